@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cli/command.h"
+#include "core/subprocess.h"
 
 namespace {
 
@@ -59,6 +60,7 @@ std::string FirstUnknownOption(CLI::App& app, int argc, char** argv, std::string
 }  // namespace
 
 int main(int argc, char** argv) {
+  bionic::StopWhenParentDies();
   CLI::App app{
       "Bionic Swarm: people with phones and soil sensors mapping a field as a swarm.\n"
       "Run `bionic <command> --help` for a command's options.",

@@ -3,9 +3,11 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <thread>
@@ -31,6 +33,10 @@ Subprocess::Subprocess(const std::vector<std::string>& argv,
     if (!overridden) env_storage.push_back(entry);
   }
   for (const std::string& extra : extra_env) env_storage.push_back(extra);
+  // Read by StopWhenParentDies in the child.
+  std::erase_if(env_storage,
+                [](const std::string& e) { return e.rfind("BIONIC_PARENT_PID=", 0) == 0; });
+  env_storage.push_back("BIONIC_PARENT_PID=" + std::to_string(getpid()));
   std::vector<char*> env;
   for (std::string& e : env_storage) env.push_back(e.data());
   env.push_back(nullptr);
@@ -93,5 +99,13 @@ int Subprocess::Stop(int signal_number, std::chrono::milliseconds timeout) {
 }
 
 std::string SelfExecutable() { return std::filesystem::read_symlink("/proc/self/exe").string(); }
+
+void StopWhenParentDies() {
+  const char* parent = std::getenv("BIONIC_PARENT_PID");
+  if (parent == nullptr) return;
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  // The parent may have died before the line above: then this process is already an orphan.
+  if (getppid() != static_cast<pid_t>(std::atol(parent))) raise(SIGTERM);
+}
 
 }  // namespace bionic

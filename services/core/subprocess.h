@@ -37,4 +37,9 @@ class Subprocess {
 // Path of the running executable, so a process can start itself in another role.
 std::string SelfExecutable();
 
+// For a process started by a Subprocess (which names itself in BIONIC_PARENT_PID): have the
+// kernel send it SIGTERM when that parent dies, so that a launcher or benchmark killed with
+// SIGKILL leaves no services behind. Does nothing for a process started otherwise.
+void StopWhenParentDies();
+
 }  // namespace bionic

@@ -5,7 +5,9 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
@@ -391,6 +393,44 @@ TEST(LiveSystem, BadSamplesAreRejectedCountedAndNeverReachTheMap) {
   })) << "counters or map not as expected";
   for (double v : live.latest_map_["bad"].estimate()) ASSERT_TRUE(std::isfinite(v));
   EXPECT_EQ(live.Counter("kriging", "accepted"), 4u);
+}
+
+// Running or not: a pid whose process is gone, or only a zombie waiting for init, is not.
+bool Alive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const size_t close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
+}
+
+std::vector<pid_t> ChildrenOf(pid_t pid) {
+  std::ifstream list("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+  std::vector<pid_t> children;
+  for (pid_t child; list >> child;) children.push_back(child);
+  return children;
+}
+
+TEST(LiveSystem, ALauncherKilledWithSigkillLeavesNoServicesBehind) {
+  LiveSystem live(118, "orphans");
+  Subprocess& up = live.Start(
+      "up", {"up", "--no-gateway", "--localhost", "--domain", "118", "--store", live.store()});
+  std::vector<pid_t> services;
+  ASSERT_TRUE(live.WaitUntil(
+      [&] {
+        services = ChildrenOf(up.pid());
+        return services.size() >= 3;
+      },
+      std::chrono::seconds(30)))
+      << "the launcher started " << services.size() << " services";
+  live.Kill("up");
+  const bool gone =
+      live.WaitUntil([&] { return std::none_of(services.begin(), services.end(), Alive); },
+                     std::chrono::seconds(30));
+  for (pid_t pid : services) {
+    EXPECT_FALSE(Alive(pid)) << "service " << pid << " outlived its launcher";
+    if (!gone && Alive(pid)) kill(pid, SIGKILL);
+  }
 }
 
 }  // namespace

@@ -15,6 +15,9 @@ endfunction()
 bionic_test(dds_slice_test dds/dds_slice_test.cpp)
 
 add_test(NAME cli.usage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_usage_test.sh $<TARGET_FILE:bionic>)
+# The README's first command, end to end (DDS domain 130)
+add_test(NAME cli.demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_cli_test.sh $<TARGET_FILE:bionic>)
+set_tests_properties(cli.demo PROPERTIES TIMEOUT 120)
 add_test(NAME format.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
 
 # Geostatistics
@@ -54,7 +57,11 @@ bionic_unit_test(service_logic_test services/kriging_sessions_test.cpp
   services/planner_sessions_test.cpp services/sim_swarm_test.cpp services/store_test.cpp)
 target_link_libraries(service_logic_test PRIVATE bionic_services)
 
-# The live system as separate processes (each test on its own DDS domain, 111–117)
+# Replay and the field analysis, reading a store (replay on DDS domain 129)
+bionic_unit_test(store_tools_test services/store_tools_test.cpp)
+target_link_libraries(store_tools_test PRIVATE bionic_services)
+
+# The live system as separate processes (each test on its own DDS domain, 111–118)
 bionic_unit_test(live_system_test services/live_system_test.cpp)
 target_link_libraries(live_system_test PRIVATE bionic_services)
 target_compile_definitions(live_system_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")

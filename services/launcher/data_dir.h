@@ -1,5 +1,5 @@
 // Where the session store lives by default: $BIONIC_DATA_DIR, else
-// $XDG_DATA_HOME/bionic-swarm, else ~/.local/share/bionic-swarm (README, "Data").
+// $XDG_DATA_HOME/bionic-swarm, else ~/.local/share/bionic-swarm (README, Quick start).
 #pragma once
 
 #include <string>

@@ -217,6 +217,15 @@ Status RunDemo(const DemoOptions& options, std::ostream& out) {
   }
   if (tty) out << "\n";
   out << "stopping the services…\n" << std::flush;
+  // The people first, so that the recorder stores their leaving; then the session is marked
+  // finished, so that a later `bionic up` on the same store does not bring it back.
+  supervisor.Stop("simagent");
+  config.revision(config.revision() + 1);
+  config.active(false);
+  const Status finished = (*config_writer)->Write(config);
+  if (!finished.ok() || !(*config_writer)->WaitForAcknowledgments(std::chrono::seconds(5)).ok()) {
+    BIONIC_LOG(Warning) << "the store may still list " << session_id << " as active";
+  }
   supervisor.StopAll();
 
   out << "\nsession   " << session_id << "\nstore     " << store << "\nreadings  "

@@ -53,6 +53,14 @@ void Supervisor::StopAll(std::chrono::milliseconds grace) {
   }
 }
 
+void Supervisor::Stop(const std::string& name, std::chrono::milliseconds grace) {
+  for (Child& child : children_) {
+    if (child.spec.name != name) continue;
+    child.spec.restart = false;
+    if (child.process) child.process->Stop(SIGTERM, grace);
+  }
+}
+
 size_t Supervisor::running() {
   size_t n = 0;
   for (const Child& child : children_) n += child.process && child.process->running();

@@ -29,6 +29,8 @@ class Supervisor {
   std::vector<std::string> Poll(std::chrono::milliseconds backoff = std::chrono::seconds(1));
   // SIGTERM to every child, SIGKILL after `grace`.
   void StopAll(std::chrono::milliseconds grace = std::chrono::seconds(10));
+  // The same for the child called `name`, which is not restarted after.
+  void Stop(const std::string& name, std::chrono::milliseconds grace = std::chrono::seconds(10));
   size_t running();
   size_t restarts() const { return restarts_; }
 

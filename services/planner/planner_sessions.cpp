@@ -230,6 +230,9 @@ std::vector<msg::GoalAssignment> PlannerSessions::OnMap(const msg::MapEstimate& 
   s.variance = map.variance();
   for (const msg::MapTrigger& t : map.triggers()) {
     if (!s.spec.grid.Contains(t.col(), t.row())) continue;
+    // Answered before a restart (an earlier map, delivered again): neither news nor life.
+    auto known = s.agents.find(t.agent_id());
+    if (known != s.agents.end() && t.agent_seq() <= known->second.answered_agent_seq) continue;
     // A reading is a sign of life: an agent that sends one takes part, even if it was dropped
     // for silence or never announced itself (a replay, a phone that slept).
     Agent& a = s.agents[t.agent_id()];
@@ -244,7 +247,6 @@ std::vector<msg::GoalAssignment> PlannerSessions::OnMap(const msg::MapEstimate& 
       if (a.memory.seed == 1)
         a.memory.seed = Random::Derive(std::hash<std::string>{}(t.agent_id()), 7);
     }
-    if (t.agent_seq() <= a.answered_agent_seq) continue;  // answered before a restart
     a.cell = {t.col(), t.row()};
     a.answered_agent_seq = t.agent_seq();
     a.readings = std::max(a.readings, t.agent_seq());

@@ -100,7 +100,8 @@ msg::Measurement SimSwarm::Read(Agent* a, int64_t now_ms) {
   ++a->seq;
   m.session_id(spec_.session_id);
   m.agent_id(a->id);
-  m.measurement_id(a->id + "-" + std::to_string(a->seq));
+  m.measurement_id(a->id + "-" + (options_.run_id.empty() ? "" : "r" + options_.run_id + "-") +
+                   std::to_string(a->seq));
   m.agent_seq(a->seq);
   m.taken_unix_ms(now_ms);
   m.published_unix_ms(now_ms);
@@ -158,8 +159,12 @@ msg::AgentState SimSwarm::State(Agent* a, int64_t now_ms) {
 void SimSwarm::OnGoal(const msg::GoalAssignment& goal) {
   if (goal.session_id() != spec_.session_id) return;
   for (Agent& a : agents_) {
-    if (a.id != goal.agent_id() || goal.seq() <= a.goal_seq || a.phase == Phase::kFinished)
-      continue;
+    if (a.id != goal.agent_id()) continue;
+    // A goal answering a reading this simulator has not taken was given to an earlier run of it
+    // (restarted, it gets the planner's goals from DDS): its readings continue that count, or
+    // the planner would take them for old news.
+    if (goal.for_agent_seq() > a.seq) a.seq = goal.for_agent_seq();
+    if (goal.seq() <= a.goal_seq || a.phase == Phase::kFinished) continue;
     a.goal_seq = goal.seq();
     if (goal.finished()) {
       a.phase = Phase::kFinished;

@@ -36,6 +36,9 @@ struct SimSwarmOptions {
   // measures again where it stands.
   double goal_timeout_s = 5.0;
   double state_period_s = 1.0;  // AgentState heartbeat
+  // Part of every measurement id, "<agent>-r<run_id>-<seq>", so that a restarted simulator's
+  // readings are new readings, not conflicting copies of the first run's. Empty: "<agent>-<seq>".
+  std::string run_id;
 
   bool IsValid(std::string* error) const;
 };

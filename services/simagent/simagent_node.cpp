@@ -35,7 +35,15 @@ Status RunSimAgentNode(dds::Participant& participant, const SimAgentNodeOptions&
       if (!s.meta.valid_data || s.data.session_id() != options.session_id) continue;
       StatusOr<session::SessionSpec> spec = session::SpecFromConfig(s.data);
       if (!spec.ok()) return spec.status();
-      auto created = SimSwarm::Create(*spec, options.swarm);
+      SimSwarmOptions swarm_options = options.swarm;
+      // A run id from the start time, in base 36: unique per run of this simulator.
+      if (swarm_options.run_id.empty()) {
+        for (uint64_t t = static_cast<uint64_t>(NowUnixMs()); t > 0; t /= 36) {
+          swarm_options.run_id.insert(swarm_options.run_id.begin(),
+                                      "0123456789abcdefghijklmnopqrstuvwxyz"[t % 36]);
+        }
+      }
+      auto created = SimSwarm::Create(*spec, swarm_options);
       if (!created.ok()) return created.status();
       swarm = std::move(created).value();
     }

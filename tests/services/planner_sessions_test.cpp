@@ -124,6 +124,26 @@ TEST(PlannerSessions, AfterARestartGoalsContinueAndOldReadingsAreNotAnsweredAgai
   EXPECT_EQ(next[0].for_agent_seq(), 2u);
 }
 
+TEST(PlannerSessions, AnOldMapAfterARestartDoesNotBringBackAnAgentThatIsGone) {
+  const session::SessionSpec spec = TestSpec("s1");
+  PlannerSessions before({});
+  ASSERT_TRUE(before.OnConfig(session::ConfigFromSpec(spec)).ok());
+  before.OnAgentState(State(spec, "a", 5, 5), 0);
+  const msg::MapEstimate map = MapFor(spec, {TestReading(spec, "a", 1, 5, 5, 0.2)});
+  const auto answered = before.OnMap(map, 0);
+  ASSERT_EQ(answered.size(), 1u);
+
+  // Restarted: it learns the goal it gave, then the recorder delivers the old map again; the
+  // agent itself has gone (no AgentState).
+  PlannerSessions after({});
+  ASSERT_TRUE(after.OnConfig(session::ConfigFromSpec(spec)).ok());
+  after.OnGoalSeen(answered[0]);
+  EXPECT_TRUE(after.OnMap(map, 1000).empty());
+  EXPECT_TRUE(after.Agents("s1").empty());
+  EXPECT_TRUE(after.ExpireSilent(1000000).empty());  // nobody to time out
+  EXPECT_EQ(after.counters().count("agents_joined_by_reading"), 0u);
+}
+
 TEST(PlannerSessions, ABudgetFinishesTheAgent) {
   session::SessionSpec spec = TestSpec("s1");
   spec.reading_budget = 2;

@@ -75,6 +75,25 @@ TEST(SimSwarm, MeasuresAgainWhenNoGoalAnswers) {
   EXPECT_EQ(readings, 3u);
 }
 
+TEST(SimSwarm, ARestartedSimulatorContinuesItsAgentsCountsUnderNewIds) {
+  SimSwarmOptions options;
+  options.agents = 1;
+  options.run_id = "second";
+  auto swarm = SimSwarm::Create(TestSpec("s1"), options);
+  ASSERT_TRUE(swarm.ok());
+  // The planner's newest goal, kept on DDS, answered reading 57 of the first run.
+  msg::GoalAssignment old = Goal("sim-1", 60, 12, 10);
+  old.for_agent_seq(57);
+  (*swarm)->OnGoal(old);
+  std::vector<msg::Measurement> readings;
+  for (int t = 0; t < 400 && readings.empty(); ++t) {
+    for (const msg::Measurement& m : (*swarm)->Step(0.1, 0).readings) readings.push_back(m);
+  }
+  ASSERT_EQ(readings.size(), 1u);
+  EXPECT_EQ(readings[0].agent_seq(), 58u);
+  EXPECT_EQ(readings[0].measurement_id(), "sim-1-rsecond-58");
+}
+
 TEST(SimSwarm, IsDeterministicForASeed) {
   SimSwarmOptions options;
   options.agents = 3;

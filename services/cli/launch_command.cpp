@@ -42,8 +42,9 @@ void RegisterLaunchCommands(CLI::App& app, CommandContext& context) {
     sub->add_option("--http-port", options->http_port,
                     "The gateway's plain HTTP port, on 127.0.0.1 only")
         ->capture_default_str();
-    sub->add_option("--gateway-data-dir", options->gateway_data_dir,
-                    "The gateway's certificate, tokens and journal (default: the data directory)");
+    sub->add_option(
+        "--gateway-data-dir", options->gateway_data_dir,
+        "The gateway's certificate, tokens and journal (default: the data directory's gateway/)");
     sub->add_option("--public-host", options->public_host,
                     "Host name or address phones use in join links (default: the first LAN "
                     "address)");

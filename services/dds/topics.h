@@ -1,5 +1,5 @@
-// The topics of the system: one name, one type and one QoS profile each. ARCHITECTURE.md and
-// docs/architecture.md carry the same table; `bionic topics` prints it from here.
+// The topics of the system: one name, one type and one QoS profile each. docs/architecture.md
+// carries the same table; `bionic topics` prints it from here.
 #pragma once
 
 #include <string>

@@ -3,7 +3,8 @@
 //   samples       every sample of every topic: topic, session, key, writer identity, source and
 //                 reception timestamps, and the message as JSON
 //   sessions      the newest revision of each SessionConfig
-//   readings      one row per accepted reading id (the first to arrive wins)
+//   readings      one row per measurement id published (the first to arrive wins), valid or
+//                 not: the services decide what they accept
 //   goals         one row per (session, agent, seq)
 //   map_versions  one row per map version: count, variogram, producer
 //   latest_maps   the newest map of each session, both layers

@@ -1,7 +1,9 @@
 #include "geostat/ordinary_kriging.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <limits>
 
 #include "core/parallel.h"
 
@@ -233,7 +235,7 @@ void OrdinaryKriging::KernelRow(size_t i, int row_begin, int row_end, double* ou
   }
 }
 
-void OrdinaryKriging::BuildKernels() {
+void OrdinaryKriging::BuildKernels(double support) {
   const int w = grid_.width, h = grid_.height;
   const size_t stride = static_cast<size_t>(2 * w - 1);
   offset_table_.assign(stride * static_cast<size_t>(2 * h - 1), 0.0);
@@ -257,18 +259,35 @@ void OrdinaryKriging::BuildKernels() {
   // Room for a quarter more, so that the next readings do not reallocate at once.
   ReserveExplicit(off_centre + off_centre / 4);
   for (size_t i = 0; i < n_; ++i) kernels_.push_back(KernelFor(loc_x_[i], loc_y_[i]));
-  // Fill the explicit covariances cell by cell: each column is contiguous.
+  // Fill the explicit covariances cell by cell: each column is contiguous. The locations are
+  // in x order, so those out of reach of a cell in x (covariance exactly 0 beyond `support`)
+  // are the two ends of its column.
   const size_t m = explicit_count_;
   if (m == 0) return;
+  std::vector<double> ex(m), ey(m);
+  for (size_t j = 0; j < m; ++j) {
+    ex[j] = loc_x_[explicit_location_[j]];
+    ey[j] = loc_y_[explicit_location_[j]];
+  }
   ParallelFor(grid_.cells(), threads_, 64, [&](size_t begin, size_t end) {
     std::vector<double> dx(m), dy(m);
     for (size_t g = begin; g < end; ++g) {
-      for (size_t j = 0; j < m; ++j) {
-        dx[j] = loc_x_[explicit_location_[j]] - cell_x_[g];
-        dy[j] = loc_y_[explicit_location_[j]] - cell_y_[g];
+      double* column = explicit_.col(static_cast<Eigen::Index>(g)).data();
+      size_t lo = 0, hi = m;
+      if (std::isfinite(support)) {
+        lo = static_cast<size_t>(std::upper_bound(ex.begin(), ex.end(), cell_x_[g] - support) -
+                                 ex.begin());
+        hi = static_cast<size_t>(std::lower_bound(ex.begin(), ex.end(), cell_x_[g] + support) -
+                                 ex.begin());
+        hi = std::max(lo, hi);
       }
-      TargetCovariances(dx.data(), dy.data(), m,
-                        explicit_.col(static_cast<Eigen::Index>(g)).data());
+      std::fill(column, column + lo, 0.0);
+      std::fill(column + hi, column + m, 0.0);
+      for (size_t j = lo; j < hi; ++j) {
+        dx[j - lo] = ex[j] - cell_x_[g];
+        dy[j - lo] = ey[j] - cell_y_[g];
+      }
+      TargetCovariances(dx.data(), dy.data(), hi - lo, column + lo);
     }
   });
 }
@@ -333,25 +352,32 @@ void OrdinaryKriging::KernelSum(const double* coefficient, size_t count, int row
   }
 }
 
-void OrdinaryKriging::KernelBlock(size_t begin, size_t count, Eigen::MatrixXd* block) const {
+void OrdinaryKriging::KernelBlock(const size_t* cells, size_t count, size_t skip,
+                                  Eigen::MatrixXd* block) const {
   const size_t w = static_cast<size_t>(grid_.width);
   const size_t stride = 2 * w - 1;
-  block->resize(static_cast<Eigen::Index>(n_), static_cast<Eigen::Index>(count));
+  block->resize(static_cast<Eigen::Index>(n_ - skip), static_cast<Eigen::Index>(count));
+  size_t first_explicit = 0;
+  while (first_explicit < explicit_count_ && explicit_location_[first_explicit] < skip) {
+    ++first_explicit;
+  }
   for (size_t t = 0; t < count; ++t) {
-    const size_t g = begin + t;
+    const size_t g = cells[t];
     const size_t row = g / w, col = g % w;
     // Offset of cell g in the table, for a location at cell (0, 0).
     const size_t base = (row + static_cast<size_t>(grid_.height) - 1) * stride + col + w - 1;
     double* out = block->col(static_cast<Eigen::Index>(t)).data();
-    for (size_t i = 0; i < n_; ++i) {
+    for (size_t i = skip; i < n_; ++i) {
       const LocationKernel& k = kernels_[i];
       if (k.col >= 0) {
-        out[i] =
+        out[i - skip] =
             offset_table_[base - static_cast<size_t>(k.row) * stride - static_cast<size_t>(k.col)];
       }
     }
     const double* stored = explicit_.col(static_cast<Eigen::Index>(g)).data();
-    for (size_t j = 0; j < explicit_count_; ++j) out[explicit_location_[j]] = stored[j];
+    for (size_t j = first_explicit; j < explicit_count_; ++j) {
+      out[explicit_location_[j] - skip] = stored[j];
+    }
   }
 }
 
@@ -372,19 +398,62 @@ void OrdinaryKriging::EnsureCapacity(size_t locations) {
   capacity_ = target;
 }
 
-bool OrdinaryKriging::Factorize() {
+bool OrdinaryKriging::Factorize(const std::vector<size_t>& first) {
+  const size_t n = n_;
+  // Rows [j, end[j]) of column j are inside the envelope; below them C is exactly 0.
+  std::vector<size_t> end(n);
+  for (size_t j = 0, i = 0; j < n; ++j) {
+    i = std::max(i, j);
+    while (i < n && first[i] <= j) ++i;
+    end[j] = i;
+  }
   // Fill the lower triangle of C and factor it in place; on failure retry with more jitter.
   for (double jitter = 0.0;;) {
     jitter_ = jitter;
-    auto block = factor_.topLeftCorner(n_, n_);
-    for (size_t j = 0; j < n_; ++j) {
-      for (size_t i = j; i < n_; ++i) block(i, j) = DataCovariance(i, j);
-    }
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(block);
-    if (llt.info() == Eigen::Success) return true;
+    auto block = factor_.topLeftCorner(n, n);
+    ParallelFor(n, threads_, 64, [&](size_t begin, size_t last) {
+      for (size_t j = begin; j < last; ++j) {
+        for (size_t i = j; i < end[j]; ++i) block(i, j) = DataCovariance(i, j);
+        for (size_t i = end[j]; i < n; ++i) block(i, j) = 0.0;
+      }
+    });
+    if (FactorizeEnvelope(first, end)) return true;
     jitter = jitter == 0.0 ? options_.initial_jitter : jitter * 10.0;
     if (jitter > options_.max_jitter * (1.0 + 1e-9)) return false;
   }
+}
+
+// Left-looking blocked Cholesky that keeps to the envelope: a block column is updated from the
+// columns [first, k0) its rows reach, and only the rows [k0, end) that reach it are computed.
+// Outside the envelope L is zero, as C is.
+bool OrdinaryKriging::FactorizeEnvelope(const std::vector<size_t>& first,
+                                        const std::vector<size_t>& end) {
+  const size_t n = n_;
+  if (first[n - 1] == 0) {
+    // No envelope to keep to: Eigen's dense factorisation.
+    Eigen::Ref<Eigen::MatrixXd> c = factor_.topLeftCorner(n, n);
+    return Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower>(c).info() == Eigen::Success;
+  }
+  constexpr size_t kBlock = 64;
+  for (size_t k0 = 0; k0 < n; k0 += kBlock) {
+    const size_t kb = std::min(kBlock, n - k0);
+    const size_t lo = first[k0];
+    const size_t rows = std::max(end[k0 + kb - 1], k0 + kb) - k0;
+    if (lo < k0) {
+      factor_.block(k0, k0, rows, kb).noalias() -=
+          factor_.block(k0, lo, rows, k0 - lo) * factor_.block(k0, lo, kb, k0 - lo).transpose();
+    }
+    Eigen::Ref<Eigen::MatrixXd> diagonal = factor_.block(k0, k0, kb, kb);
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower> llt(diagonal);
+    if (llt.info() != Eigen::Success) return false;
+    if (rows > kb) {
+      factor_.block(k0, k0, kb, kb)
+          .transpose()
+          .triangularView<Eigen::Upper>()
+          .solveInPlace<Eigen::OnTheRight>(factor_.block(k0 + kb, k0, rows - kb, kb));
+    }
+  }
+  return true;
 }
 
 void OrdinaryKriging::SolveBlock(Eigen::MatrixXd* v, double* q, double* s1, double* s2) const {
@@ -399,32 +468,119 @@ void OrdinaryKriging::SolveBlock(Eigen::MatrixXd* v, double* q, double* s1, doub
   }
 }
 
+// `v` holds rows [skip, n) of K for `cells`; rows below `skip` of K are zero, so those of
+// V = L⁻¹K are zero too, and row i of L is zero left of first[i] (non-decreasing). Row blocks of
+// L are solved in turn, each after subtracting the band of solved rows on its left: the work
+// is the band's area, not the triangle's.
+void OrdinaryKriging::SolveBandedBlock(size_t skip, const std::vector<size_t>& first,
+                                       const std::vector<size_t>& cells, Eigen::MatrixXd* v) {
+  const size_t n = n_;
+  constexpr size_t kRows = 64;
+  if (skip == 0 && first[n - 1] == 0) {
+    // No envelope to keep to: Eigen's blocked solve of the whole triangle.
+    factor_.topLeftCorner(n, n).triangularView<Eigen::Lower>().solveInPlace(*v);
+  } else {
+    for (size_t i0 = skip; i0 < n; i0 += kRows) {
+      const size_t rows = std::min(kRows, n - i0);
+      const size_t lo = std::max(skip, first[i0]);
+      auto target =
+          v->middleRows(static_cast<Eigen::Index>(i0 - skip), static_cast<Eigen::Index>(rows));
+      if (lo < i0) {
+        target.noalias() -=
+            factor_.block(i0, lo, rows, i0 - lo) *
+            v->middleRows(static_cast<Eigen::Index>(lo - skip), static_cast<Eigen::Index>(i0 - lo));
+      }
+      factor_.block(i0, i0, rows, rows).triangularView<Eigen::Lower>().solveInPlace(target);
+    }
+  }
+  const auto u = u_.segment(skip, n - skip);
+  const auto w = w_.segment(skip, n - skip);
+  for (size_t t = 0; t < cells.size(); ++t) {
+    const auto column = v->col(static_cast<Eigen::Index>(t));
+    q_[cells[t]] = column.squaredNorm();
+    s1_[cells[t]] = u.dot(column);
+    s2_[cells[t]] = w.dot(column);
+  }
+}
+
+void OrdinaryKriging::SortLocationsByX(bool undo) {
+  const size_t n = n_;
+  std::vector<size_t> order(n);
+  if (undo) {
+    for (size_t i = 0; i < n; ++i) order[sort_order_[i]] = i;
+  } else {
+    for (size_t i = 0; i < n; ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return loc_x_[a] < loc_x_[b]; });
+    sort_order_ = order;
+  }
+  auto permute = [&](auto& values) {
+    const auto before = values;
+    for (size_t i = 0; i < n; ++i) values[i] = before[order[i]];
+  };
+  permute(loc_x_);
+  permute(loc_y_);
+  permute(loc_value_);
+  permute(loc_sum_);
+  permute(loc_count_);
+}
+
 Status OrdinaryKriging::Recompute() {
   if (n_ == 0) return Status::FailedPrecondition("kriging has no readings");
   ++recomputes_;
   EnsureCapacity(n_);
-  BuildKernels();
-  if (!Factorize()) {
+  // A covariance that is exactly 0 beyond a distance (spherical: the range) is zero between
+  // locations that far apart in x. With the locations in x order, L keeps C's envelope, and the
+  // solve for a strip of cells skips the locations left of its reach: the same result, with a
+  // fraction of the work when the range is short against the field.
+  const double support =
+      model_.type == ModelType::kSpherical ? model_.range : std::numeric_limits<double>::infinity();
+  SortLocationsByX(false);
+  const size_t n = n_;
+  // The number of locations at least `support` left of x.
+  auto reach = [&](double x) {
+    if (!std::isfinite(support)) return size_t{0};
+    return static_cast<size_t>(std::upper_bound(loc_x_.begin(),
+                                                loc_x_.begin() + static_cast<std::ptrdiff_t>(n),
+                                                x - support) -
+                               loc_x_.begin());
+  };
+  // Row i of C and L is zero left of first[i].
+  std::vector<size_t> first(n);
+  for (size_t i = 0; i < n; ++i) first[i] = reach(loc_x_[i]);
+  BuildKernels(support);
+  if (!Factorize(first)) {
+    SortLocationsByX(true);
     return Status::FailedPrecondition(
         "the covariance matrix is singular even with the maximum jitter (" +
         std::to_string(options_.max_jitter) + " × sill); the variogram " + model_.ToString() +
         " does not fit these locations");
   }
-  const size_t n = n_;
   const auto lower = factor_.topLeftCorner(n, n).triangularView<Eigen::Lower>();
   u_.head(n) = lower.solve(Eigen::VectorXd::Ones(n));
   w_.head(n) = lower.solve(Eigen::Map<const Eigen::VectorXd>(loc_value_.data(), n));
 
-  const size_t cells = grid_.cells();
-  const size_t block = static_cast<size_t>(options_.block_cells);
-  const size_t blocks = (cells + block - 1) / block;
-  ParallelFor(blocks, threads_, 1, [&](size_t first, size_t last) {
+  // Strips of whole grid columns, about block_cells cells each.
+  const size_t width = static_cast<size_t>(grid_.width);
+  const size_t height = static_cast<size_t>(grid_.height);
+  const size_t strip = std::max<size_t>(1, static_cast<size_t>(options_.block_cells) / height);
+  const size_t strips = (width + strip - 1) / strip;
+  // Strips on the left cost the most: each worker takes the next strip, so none is left with
+  // the expensive half.
+  std::atomic<size_t> next_strip{0};
+  const size_t workers = std::min<size_t>(static_cast<size_t>(threads_), strips);
+  ParallelFor(workers, static_cast<int>(workers), 1, [&](size_t, size_t) {
     Eigen::MatrixXd v;
-    for (size_t b = first; b < last; ++b) {
-      const size_t begin = b * block;
-      const size_t count = std::min(block, cells - begin);
-      KernelBlock(begin, count, &v);
-      SolveBlock(&v, q_.data() + begin, s1_.data() + begin, s2_.data() + begin);
+    std::vector<size_t> cells;
+    for (size_t b; (b = next_strip.fetch_add(1)) < strips;) {
+      const size_t col_begin = b * strip, col_end = std::min(width, col_begin + strip);
+      cells.clear();
+      for (size_t row = 0; row < height; ++row) {
+        for (size_t col = col_begin; col < col_end; ++col) cells.push_back(row * width + col);
+      }
+      const size_t skip = reach(grid_.CentreX(static_cast<int>(col_begin)));
+      KernelBlock(cells.data(), cells.size(), skip, &v);
+      SolveBandedBlock(skip, first, cells, &v);
     }
   });
   return Finalize();

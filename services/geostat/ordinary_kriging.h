@@ -142,19 +142,26 @@ class OrdinaryKriging {
   void ReserveExplicit(size_t rows);
   // Classifies a new location; an off-centre one gets a row of explicit_ (not yet filled).
   LocationKernel KernelFor(double x, double y);
-  void BuildKernels();
+  // Classifies the locations and fills explicit_; covariances are 0 beyond `support` metres.
+  void BuildKernels(double support);
   // out[g − first] = Σ_{i < count} coefficient[i] · c_g,i for the cells of grid rows
   // [row_begin, row_end). With `append`, also stores those cells' covariances with a new
   // off-centre location (row `explicit_count_ − 1` of explicit_) during the same pass.
   void KernelSum(const double* coefficient, size_t count, int row_begin, int row_end, double* out,
                  const double* append);
-  // The n × count block of covariances for cells [begin, begin + count), column-major.
-  void KernelBlock(size_t begin, size_t count, Eigen::MatrixXd* block) const;
+  // The covariances of the given cells (columns) with locations [skip, n) (rows).
+  void KernelBlock(const size_t* cells, size_t count, size_t skip, Eigen::MatrixXd* block) const;
   // The covariances of location `i` with the cells of grid rows [row_begin, row_end).
   void KernelRow(size_t i, int row_begin, int row_end, double* out) const;
   void EnsureCapacity(size_t locations);
-  bool Factorize();
+  // Factors C, whose row i is zero left of first[i], with the jitter ladder.
+  bool Factorize(const std::vector<size_t>& first);
+  bool FactorizeEnvelope(const std::vector<size_t>& first, const std::vector<size_t>& end);
   void SolveBlock(Eigen::MatrixXd* v, double* q, double* s1, double* s2) const;
+  void SolveBandedBlock(size_t skip, const std::vector<size_t>& first,
+                        const std::vector<size_t>& cells, Eigen::MatrixXd* v);
+  // Puts the locations in x order (or back in the order before, with `undo`).
+  void SortLocationsByX(bool undo);
   Status Finalize();
   StatusOr<AddResult> AppendLocation(const Reading& reading);
   void RemoveLastLocation();
@@ -170,6 +177,7 @@ class OrdinaryKriging {
   std::vector<double> cell_x_, cell_y_;  // cell centres
   std::vector<double> loc_x_, loc_y_, loc_value_, loc_sum_;
   std::vector<int> loc_count_;
+  std::vector<size_t> sort_order_;  // the permutation of the last SortLocationsByX
   std::vector<LocationKernel> kernels_;
   size_t n_ = 0;
   size_t readings_ = 0;

@@ -70,13 +70,14 @@ VariogramModel M(ModelType type, double nugget, double psill, double range, doub
 
 INSTANTIATE_TEST_SUITE_P(
     Models, GstatAgreement,
-    ::testing::Values(Case{"golden_spherical.csv", M(ModelType::kSpherical, 0.0, 0.006, 60)},
-                      Case{"golden_spherical_nugget.csv",
-                           M(ModelType::kSpherical, 0.0004, 0.005, 45)},
-                      Case{"golden_exponential.csv", M(ModelType::kExponential, 0.0002, 0.006, 20)},
-                      Case{"golden_gaussian.csv", M(ModelType::kGaussian, 0.0003, 0.006, 25)},
-                      Case{"golden_matern.csv", M(ModelType::kMatern, 0.0002, 0.006, 15, 1.5)},
-                      Case{"golden_stable.csv", M(ModelType::kStable, 0.0002, 0.006, 20, 1.3)}),
+    ::testing::Values(
+        Case{"golden_spherical.csv", M(ModelType::kSpherical, 0.0, 0.006, 60)},
+        Case{"golden_spherical_nugget.csv", M(ModelType::kSpherical, 0.0004, 0.005, 45)},
+        Case{"golden_spherical_short.csv", M(ModelType::kSpherical, 0.0001, 0.006, 18)},
+        Case{"golden_exponential.csv", M(ModelType::kExponential, 0.0002, 0.006, 20)},
+        Case{"golden_gaussian.csv", M(ModelType::kGaussian, 0.0003, 0.006, 25)},
+        Case{"golden_matern.csv", M(ModelType::kMatern, 0.0002, 0.006, 15, 1.5)},
+        Case{"golden_stable.csv", M(ModelType::kStable, 0.0002, 0.006, 20, 1.3)}),
     [](const ::testing::TestParamInfo<Case>& info) {
       std::string name = info.param.file;
       name = name.substr(7, name.size() - 11);

@@ -18,6 +18,8 @@ coordinates(grid) <- ~x + y
 models <- list(
   spherical = vgm(psill = 0.006, model = "Sph", range = 60, nugget = 0),
   spherical_nugget = vgm(psill = 0.005, model = "Sph", range = 45, nugget = 0.0004),
+  # Short against the 150 m field: most location pairs and cells are out of reach.
+  spherical_short = vgm(psill = 0.006, model = "Sph", range = 18, nugget = 0.0001),
   exponential = vgm(psill = 0.006, model = "Exp", range = 20, nugget = 0.0002),
   gaussian = vgm(psill = 0.006, model = "Gau", range = 25, nugget = 0.0003),
   matern = vgm(psill = 0.006, model = "Mat", range = 15, nugget = 0.0002, kappa = 1.5),

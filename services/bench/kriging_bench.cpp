@@ -96,7 +96,9 @@ Status RunOneKind(const KrigingBenchOptions& options, bool at_cell_centres, std:
     geostat::VariogramFitSummary fit;
     for (int k = 0; k < std::max(5, options.repeats); ++k) {
       const auto start = Clock::now();
-      fit = geostat::FitVariogram(empirical, geostat::VariogramFitOptions{});
+      geostat::VariogramFitOptions fit_options;
+      fit_options.model = options.model;
+      fit = geostat::FitVariogram(empirical, fit_options);
       fit_times.push_back(Seconds(start));
     }
     std::vector<double> full_times, add_times;
@@ -137,6 +139,7 @@ Status RunOneKind(const KrigingBenchOptions& options, bool at_cell_centres, std:
     geostat::LiveKrigingOptions live_options;
     live_options.grid = options.grid;
     live_options.kriging = kriging;
+    live_options.fit.model = options.model;
     auto live = geostat::LiveKriging::Create(live_options);
     if (!live.ok()) return live.status();
     double worst = 0.0;
@@ -166,9 +169,9 @@ Status RunKrigingBench(const KrigingBenchOptions& options, std::ostream& out) {
   if (!options.grid.IsValid(&error)) return Status::InvalidArgument(error);
   if (options.repeats < 1) return Status::InvalidArgument("--repeats must be at least 1");
   out << "kriging benchmark: " << options.grid.width << "x" << options.grid.height << " grid ("
-      << options.grid.cells() << " cells of 1 m), spherical model, "
-      << ResolveThreads(options.threads) << " threads, seed " << options.seed << ", median of "
-      << options.repeats << "\n";
+      << options.grid.cells() << " cells of 1 m), " << geostat::ModelName(options.model)
+      << " model, " << ResolveThreads(options.threads) << " threads, seed " << options.seed
+      << ", median of " << options.repeats << "\n";
   BIONIC_RETURN_IF_ERROR(RunOneKind(options, /*at_cell_centres=*/false, out));
   BIONIC_RETURN_IF_ERROR(RunOneKind(options, /*at_cell_centres=*/true, out));
   char buffer[64];

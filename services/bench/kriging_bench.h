@@ -8,6 +8,7 @@
 
 #include "core/grid.h"
 #include "core/status.h"
+#include "geostat/variogram_model.h"
 
 namespace bionic::bench {
 
@@ -18,6 +19,9 @@ struct KrigingBenchOptions {
   int repeats = 3;                            // timings are the median of this many runs
   int threads = 0;                            // 0: one per hardware thread
   uint32_t seed = 1;
+  // The model fitted. Spherical is 0 beyond its range, which the engine exploits; the others
+  // are never 0, so they show the cost without that.
+  geostat::ModelType model = geostat::ModelType::kSpherical;
   std::string dump_dir;  // when set, writes the benchmark's points for the gstat reference
 };
 

@@ -16,6 +16,7 @@ void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
   auto kriging = std::make_shared<bench::KrigingBenchOptions>();
   auto grid = std::make_shared<std::string>("100x100");
   auto sizes = std::make_shared<std::string>("200,800,1600");
+  auto model = std::make_shared<std::string>("spherical");
   CLI::App* k = bench->add_subcommand(
       "kriging", "Full recompute, add-one-point, variogram fit, memory, and a live session");
   k->add_option("--grid", *grid, "Grid size in 1 m cells, WxH")->capture_default_str();
@@ -28,11 +29,19 @@ void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
   k->add_option("--threads", kriging->threads, "Worker threads (0: one per core)")
       ->capture_default_str();
   k->add_option("--seed", kriging->seed, "Seed of the synthetic readings")->capture_default_str();
+  k->add_option("--model", *model,
+                "Variogram model fitted: spherical, exponential, gaussian, matern or stable")
+      ->capture_default_str();
   k->add_option("--dump-points", kriging->dump_dir,
                 "Directory to write the readings and fitted models to (for the gstat reference, "
                 "tests/bench/gstat_reference.R)");
-  k->callback([kriging, grid, sizes, &context] {
+  k->callback([kriging, grid, sizes, model, &context] {
     Status status = ParseGridSize(*grid, &kriging->grid.width, &kriging->grid.height);
+    if (status.ok()) {
+      StatusOr<geostat::ModelType> type = geostat::ParseModelType(*model);
+      if (type.ok()) kriging->model = *type;
+      status = type.status();
+    }
     if (status.ok()) {
       StatusOr<std::vector<int>> list = ParseIntList(*sizes, "--sizes");
       if (list.ok()) {

@@ -20,7 +20,8 @@ void CovarianceOfDistances(const VariogramModel& m, const double* h, size_t coun
     case ModelType::kSpherical:
       for (size_t i = 0; i < count; ++i) {
         const double t = h[i] * inv_a;
-        const double v = t < 1.0 ? c * (1.0 - t * (1.5 - 0.5 * t * t)) : 0.0;
+        // h < range rather than t < 1: exactly 0 wherever the engine takes it to be (Support).
+        const double v = h[i] < m.range ? c * (1.0 - t * (1.5 - 0.5 * t * t)) : 0.0;
         out[i] = h[i] > 0.0 ? v : at_zero;
       }
       return;
@@ -177,15 +178,36 @@ bool OrdinaryKriging::AtCellCentre(double x, double y, int* col, int* row) const
          std::abs(y - grid_.CentreY(*row)) <= tolerance;
 }
 
-void OrdinaryKriging::ReserveExplicit(size_t rows) {
-  if (rows <= explicit_capacity_) return;
-  const size_t grown = std::max<size_t>({16, rows, explicit_capacity_ + explicit_capacity_ / 2});
-  Eigen::MatrixXd larger(static_cast<Eigen::Index>(grown),
-                         static_cast<Eigen::Index>(grid_.cells()));
-  const auto used = static_cast<Eigen::Index>(explicit_count_);
-  if (used > 0) larger.topRows(used) = explicit_.topRows(used);
-  explicit_ = std::move(larger);
-  explicit_capacity_ = grown;
+double OrdinaryKriging::Support() const {
+  return model_.type == ModelType::kSpherical ? model_.range
+                                              : std::numeric_limits<double>::infinity();
+}
+
+OrdinaryKriging::CovarianceBox OrdinaryKriging::BoxFor(double x, double y) const {
+  CovarianceBox box;
+  box.col_end = grid_.width;
+  box.row_end = grid_.height;
+  const double support = Support();
+  if (!std::isfinite(support)) return box;
+  // The cells whose centres are less than `support` away along each axis; every other cell's
+  // covariance is exactly 0. Found by stepping, so rounding cannot leave a cell out.
+  auto span = [](double centre_of_0, double cell, int count, double at, double reach, int* begin,
+                 int* end) {
+    auto centre = [&](int i) { return centre_of_0 + i * cell; };
+    int b = static_cast<int>(
+        std::clamp(std::floor((at - reach - centre_of_0) / cell), 0.0, static_cast<double>(count)));
+    while (b > 0 && centre(b - 1) > at - reach) --b;
+    while (b < count && centre(b) <= at - reach) ++b;
+    int e = static_cast<int>(
+        std::clamp(std::ceil((at + reach - centre_of_0) / cell), 0.0, static_cast<double>(count)));
+    while (e < count && centre(e) < at + reach) ++e;
+    while (e > b && centre(e - 1) >= at + reach) --e;
+    *begin = b;
+    *end = std::max(b, e);
+  };
+  span(grid_.CentreX(0), grid_.cell_size_m, grid_.width, x, support, &box.col_begin, &box.col_end);
+  span(grid_.CentreY(0), grid_.cell_size_m, grid_.height, y, support, &box.row_begin, &box.row_end);
+  return box;
 }
 
 OrdinaryKriging::LocationKernel OrdinaryKriging::KernelFor(double x, double y) {
@@ -196,9 +218,12 @@ OrdinaryKriging::LocationKernel OrdinaryKriging::KernelFor(double x, double y) {
     kernel.row = row;
     return kernel;
   }
-  // Otherwise a row of explicit_, filled by the caller.
-  ReserveExplicit(explicit_count_ + 1);
-  kernel.explicit_row = static_cast<int>(explicit_count_++);
+  // Otherwise a box of box_values_, filled by the caller.
+  CovarianceBox box = BoxFor(x, y);
+  box.offset = box_values_.size();
+  box_values_.resize(box.offset + box.cells());
+  kernel.explicit_row = static_cast<int>(boxes_.size());
+  boxes_.push_back(box);
   explicit_location_.push_back(kernels_.size());
   return kernel;
 }
@@ -219,8 +244,15 @@ void OrdinaryKriging::KernelRow(size_t i, int row_begin, int row_end, double* ou
     return;
   }
   if (i < kernels_.size() && kernels_[i].explicit_row >= 0) {
-    const Eigen::Index r = kernels_[i].explicit_row;
-    for (size_t t = 0; t < count; ++t) out[t] = explicit_(r, static_cast<Eigen::Index>(first + t));
+    const CovarianceBox& box = boxes_[static_cast<size_t>(kernels_[i].explicit_row)];
+    std::fill(out, out + count, 0.0);
+    for (int row = std::max(row_begin, box.row_begin); row < std::min(row_end, box.row_end);
+         ++row) {
+      const double* values = box.Row(box_values_, row);
+      std::copy(
+          values, values + box.width(),
+          out + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(box.col_begin));
+    }
     return;
   }
   // Not stored yet (a location being added): compute from coordinates.
@@ -235,7 +267,7 @@ void OrdinaryKriging::KernelRow(size_t i, int row_begin, int row_end, double* ou
   }
 }
 
-void OrdinaryKriging::BuildKernels(double support) {
+void OrdinaryKriging::BuildKernels() {
   const int w = grid_.width, h = grid_.height;
   const size_t stride = static_cast<size_t>(2 * w - 1);
   offset_table_.assign(stride * static_cast<size_t>(2 * h - 1), 0.0);
@@ -250,44 +282,34 @@ void OrdinaryKriging::BuildKernels(double support) {
   }
   kernels_.clear();
   explicit_location_.clear();
-  explicit_count_ = 0;
-  size_t off_centre = 0;
+  boxes_.clear();
+  box_values_.clear();
+  size_t off_centre_cells = 0;
   for (size_t i = 0; i < n_; ++i) {
     int col, row;
-    off_centre += !AtCellCentre(loc_x_[i], loc_y_[i], &col, &row);
+    if (!AtCellCentre(loc_x_[i], loc_y_[i], &col, &row)) {
+      off_centre_cells += BoxFor(loc_x_[i], loc_y_[i]).cells();
+    }
   }
   // Room for a quarter more, so that the next readings do not reallocate at once.
-  ReserveExplicit(off_centre + off_centre / 4);
+  box_values_.reserve(off_centre_cells + off_centre_cells / 4);
   for (size_t i = 0; i < n_; ++i) kernels_.push_back(KernelFor(loc_x_[i], loc_y_[i]));
-  // Fill the explicit covariances cell by cell: each column is contiguous. The locations are
-  // in x order, so those out of reach of a cell in x (covariance exactly 0 beyond `support`)
-  // are the two ends of its column.
-  const size_t m = explicit_count_;
-  if (m == 0) return;
-  std::vector<double> ex(m), ey(m);
-  for (size_t j = 0; j < m; ++j) {
-    ex[j] = loc_x_[explicit_location_[j]];
-    ey[j] = loc_y_[explicit_location_[j]];
-  }
-  ParallelFor(grid_.cells(), threads_, 64, [&](size_t begin, size_t end) {
-    std::vector<double> dx(m), dy(m);
-    for (size_t g = begin; g < end; ++g) {
-      double* column = explicit_.col(static_cast<Eigen::Index>(g)).data();
-      size_t lo = 0, hi = m;
-      if (std::isfinite(support)) {
-        lo = static_cast<size_t>(std::upper_bound(ex.begin(), ex.end(), cell_x_[g] - support) -
-                                 ex.begin());
-        hi = static_cast<size_t>(std::lower_bound(ex.begin(), ex.end(), cell_x_[g] + support) -
-                                 ex.begin());
-        hi = std::max(lo, hi);
+  ParallelFor(boxes_.size(), threads_, 16, [&](size_t begin, size_t end) {
+    std::vector<double> dx, dy;
+    for (size_t j = begin; j < end; ++j) {
+      const CovarianceBox& box = boxes_[j];
+      const size_t i = explicit_location_[j];
+      dx.resize(box.width());
+      dy.resize(box.width());
+      for (int row = box.row_begin; row < box.row_end; ++row) {
+        for (int col = box.col_begin; col < box.col_end; ++col) {
+          dx[static_cast<size_t>(col - box.col_begin)] = loc_x_[i] - grid_.CentreX(col);
+          dy[static_cast<size_t>(col - box.col_begin)] = loc_y_[i] - grid_.CentreY(row);
+        }
+        TargetCovariances(
+            dx.data(), dy.data(), box.width(),
+            &box_values_[box.offset + box.width() * static_cast<size_t>(row - box.row_begin)]);
       }
-      std::fill(column, column + lo, 0.0);
-      std::fill(column + hi, column + m, 0.0);
-      for (size_t j = lo; j < hi; ++j) {
-        dx[j - lo] = ex[j] - cell_x_[g];
-        dy[j - lo] = ey[j] - cell_y_[g];
-      }
-      TargetCovariances(dx.data(), dy.data(), hi - lo, column + lo);
     }
   });
 }
@@ -296,7 +318,6 @@ void OrdinaryKriging::KernelSum(const double* coefficient, size_t count, int row
                                 double* out, const double* append) {
   const size_t w = static_cast<size_t>(grid_.width);
   const size_t stride = 2 * w - 1;
-  const size_t first = static_cast<size_t>(row_begin) * w;
   const size_t cells = static_cast<size_t>(row_end - row_begin) * w;
   std::fill(out, out + cells, 0.0);
   // Cell-centre locations: short vector updates from the cached offset table, four locations
@@ -336,47 +357,83 @@ void OrdinaryKriging::KernelSum(const double* coefficient, size_t count, int row
     }
   }
   if (filled > 0) flush(filled);
-  // Off-centre locations: one dot product per cell over the stored covariances.
+  // Off-centre locations: each adds its box of stored covariances, row by row. Four boxes
+  // with the same extent (every box, for a model without finite support) share one pass over
+  // the output, as above.
   size_t m = 0;
-  while (m < explicit_count_ && explicit_location_[m] < count) ++m;
-  Eigen::VectorXd a(static_cast<Eigen::Index>(m));
-  for (size_t j = 0; j < m; ++j) {
-    a[static_cast<Eigen::Index>(j)] = coefficient[explicit_location_[j]];
+  while (m < boxes_.size() && explicit_location_[m] < count) ++m;
+  auto same_extent = [&](size_t a, size_t b) {
+    return boxes_[a].col_begin == boxes_[b].col_begin && boxes_[a].col_end == boxes_[b].col_end &&
+           boxes_[a].row_begin == boxes_[b].row_begin && boxes_[a].row_end == boxes_[b].row_end;
+  };
+  for (size_t j = 0; j < m;) {
+    const CovarianceBox& box = boxes_[j];
+    const size_t bw = box.width();
+    const int r0 = std::max(row_begin, box.row_begin), r1 = std::min(row_end, box.row_end);
+    if (j + 4 <= m && same_extent(j, j + 1) && same_extent(j, j + 2) && same_extent(j, j + 3)) {
+      const double a0 = coefficient[explicit_location_[j]];
+      const double a1 = coefficient[explicit_location_[j + 1]];
+      const double a2 = coefficient[explicit_location_[j + 2]];
+      const double a3 = coefficient[explicit_location_[j + 3]];
+      for (int row = r0; row < r1; ++row) {
+        const double* v0 = box.Row(box_values_, row);
+        const double* v1 = boxes_[j + 1].Row(box_values_, row);
+        const double* v2 = boxes_[j + 2].Row(box_values_, row);
+        const double* v3 = boxes_[j + 3].Row(box_values_, row);
+        double* o =
+            out + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(box.col_begin);
+        for (size_t c = 0; c < bw; ++c) o[c] += a0 * v0[c] + a1 * v1[c] + a2 * v2[c] + a3 * v3[c];
+      }
+      j += 4;
+      continue;
+    }
+    const double a = coefficient[explicit_location_[j]];
+    for (int row = r0; row < r1 && a != 0.0; ++row) {
+      const double* values = box.Row(box_values_, row);
+      double* o =
+          out + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(box.col_begin);
+      for (size_t c = 0; c < bw; ++c) o[c] += a * values[c];
+    }
+    ++j;
   }
-  for (size_t t = 0; t < cells; ++t) {
-    double* column = explicit_.col(static_cast<Eigen::Index>(first + t)).data();
-    if (m > 0)
-      out[t] += Eigen::Map<const Eigen::VectorXd>(column, static_cast<Eigen::Index>(m)).dot(a);
-    // The new location's covariance goes right after the ones just read: same cache lines.
-    if (append != nullptr) column[m] = append[t];
+  // The location being added is the newest box; its covariances come from `append`.
+  if (append != nullptr) {
+    const CovarianceBox& box = boxes_.back();
+    for (int row = std::max(row_begin, box.row_begin); row < std::min(row_end, box.row_end);
+         ++row) {
+      const double* from =
+          append + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(box.col_begin);
+      std::copy(from, from + box.width(),
+                &box_values_[box.offset + box.width() * static_cast<size_t>(row - box.row_begin)]);
+    }
   }
 }
 
-void OrdinaryKriging::KernelBlock(const size_t* cells, size_t count, size_t skip,
-                                  Eigen::MatrixXd* block) const {
+void OrdinaryKriging::KernelBlock(int row_begin, int row_end, size_t skip, RowMatrix* block) const {
   const size_t w = static_cast<size_t>(grid_.width);
   const size_t stride = 2 * w - 1;
-  block->resize(static_cast<Eigen::Index>(n_ - skip), static_cast<Eigen::Index>(count));
-  size_t first_explicit = 0;
-  while (first_explicit < explicit_count_ && explicit_location_[first_explicit] < skip) {
-    ++first_explicit;
-  }
-  for (size_t t = 0; t < count; ++t) {
-    const size_t g = cells[t];
-    const size_t row = g / w, col = g % w;
-    // Offset of cell g in the table, for a location at cell (0, 0).
-    const size_t base = (row + static_cast<size_t>(grid_.height) - 1) * stride + col + w - 1;
-    double* out = block->col(static_cast<Eigen::Index>(t)).data();
-    for (size_t i = skip; i < n_; ++i) {
-      const LocationKernel& k = kernels_[i];
-      if (k.col >= 0) {
-        out[i - skip] =
-            offset_table_[base - static_cast<size_t>(k.row) * stride - static_cast<size_t>(k.col)];
+  const size_t cells = static_cast<size_t>(row_end - row_begin) * w;
+  block->resize(static_cast<Eigen::Index>(n_ - skip), static_cast<Eigen::Index>(cells));
+  for (size_t i = skip; i < n_; ++i) {
+    double* out = block->row(static_cast<Eigen::Index>(i - skip)).data();
+    const LocationKernel& k = kernels_[i];
+    if (k.col >= 0) {
+      for (int row = row_begin; row < row_end; ++row) {
+        const double* t =
+            &offset_table_[static_cast<size_t>(row - k.row + grid_.height - 1) * stride +
+                           (w - 1 - static_cast<size_t>(k.col))];
+        std::copy(t, t + w, out + static_cast<size_t>(row - row_begin) * w);
       }
+      continue;
     }
-    const double* stored = explicit_.col(static_cast<Eigen::Index>(g)).data();
-    for (size_t j = first_explicit; j < explicit_count_; ++j) {
-      out[explicit_location_[j] - skip] = stored[j];
+    const CovarianceBox& box = boxes_[static_cast<size_t>(k.explicit_row)];
+    std::fill(out, out + cells, 0.0);
+    for (int row = std::max(row_begin, box.row_begin); row < std::min(row_end, box.row_end);
+         ++row) {
+      const double* values = box.Row(box_values_, row);
+      std::copy(
+          values, values + box.width(),
+          out + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(box.col_begin));
     }
   }
 }
@@ -468,12 +525,12 @@ void OrdinaryKriging::SolveBlock(Eigen::MatrixXd* v, double* q, double* s1, doub
   }
 }
 
-// `v` holds rows [skip, n) of K for `cells`; rows below `skip` of K are zero, so those of
-// V = L⁻¹K are zero too, and row i of L is zero left of first[i] (non-decreasing). Row blocks of
-// L are solved in turn, each after subtracting the band of solved rows on its left: the work
-// is the band's area, not the triangle's.
-void OrdinaryKriging::SolveBandedBlock(size_t skip, const std::vector<size_t>& first,
-                                       const std::vector<size_t>& cells, Eigen::MatrixXd* v) {
+// `v` holds rows [skip, n) of K for the cells of grid rows [row_begin, row_end); rows below
+// `skip` of K are zero, so those of V = L⁻¹K are zero too, and row i of L is zero left of
+// first[i] (non-decreasing). Row blocks of L are solved in turn, each after subtracting the band
+// of solved rows on its left: the work is the band's area, not the triangle's.
+void OrdinaryKriging::SolveBandedBlock(size_t skip, const std::vector<size_t>& first, int row_begin,
+                                       RowMatrix* v) {
   const size_t n = n_;
   constexpr size_t kRows = 64;
   if (skip == 0 && first[n - 1] == 0) {
@@ -493,17 +550,25 @@ void OrdinaryKriging::SolveBandedBlock(size_t skip, const std::vector<size_t>& f
       factor_.block(i0, i0, rows, rows).triangularView<Eigen::Lower>().solveInPlace(target);
     }
   }
-  const auto u = u_.segment(skip, n - skip);
-  const auto w = w_.segment(skip, n - skip);
-  for (size_t t = 0; t < cells.size(); ++t) {
-    const auto column = v->col(static_cast<Eigen::Index>(t));
-    q_[cells[t]] = column.squaredNorm();
-    s1_[cells[t]] = u.dot(column);
-    s2_[cells[t]] = w.dot(column);
+  // q, s1 and s2 of every cell, a row of V at a time (rows are contiguous).
+  const Eigen::Index cells = v->cols();
+  Eigen::ArrayXd q = Eigen::ArrayXd::Zero(cells), s1 = q, s2 = q;
+  for (Eigen::Index r = 0; r < v->rows(); ++r) {
+    const auto row = v->row(r).transpose().array();
+    q += row.square();
+    s1 += u_[static_cast<Eigen::Index>(skip) + r] * row;
+    s2 += w_[static_cast<Eigen::Index>(skip) + r] * row;
+  }
+  const size_t first_cell = static_cast<size_t>(row_begin) * static_cast<size_t>(grid_.width);
+  for (Eigen::Index t = 0; t < cells; ++t) {
+    const size_t g = first_cell + static_cast<size_t>(t);
+    q_[g] = q[t];
+    s1_[g] = s1[t];
+    s2_[g] = s2[t];
   }
 }
 
-void OrdinaryKriging::SortLocationsByX(bool undo) {
+void OrdinaryKriging::SortLocationsByY(bool undo) {
   const size_t n = n_;
   std::vector<size_t> order(n);
   if (undo) {
@@ -511,7 +576,7 @@ void OrdinaryKriging::SortLocationsByX(bool undo) {
   } else {
     for (size_t i = 0; i < n; ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return loc_x_[a] < loc_x_[b]; });
+                     [&](size_t a, size_t b) { return loc_y_[a] < loc_y_[b]; });
     sort_order_ = order;
   }
   auto permute = [&](auto& values) {
@@ -530,27 +595,26 @@ Status OrdinaryKriging::Recompute() {
   ++recomputes_;
   EnsureCapacity(n_);
   // A covariance that is exactly 0 beyond a distance (spherical: the range) is zero between
-  // locations that far apart in x. With the locations in x order, L keeps C's envelope, and the
-  // solve for a strip of cells skips the locations left of its reach: the same result, with a
+  // locations that far apart in y. With the locations in y order, L keeps C's envelope, and the
+  // solve for a strip of grid rows skips the locations below its reach: the same result, with a
   // fraction of the work when the range is short against the field.
-  const double support =
-      model_.type == ModelType::kSpherical ? model_.range : std::numeric_limits<double>::infinity();
-  SortLocationsByX(false);
+  const double support = Support();
+  SortLocationsByY(false);
   const size_t n = n_;
-  // The number of locations at least `support` left of x.
-  auto reach = [&](double x) {
+  // The number of locations at least `support` below y.
+  auto reach = [&](double y) {
     if (!std::isfinite(support)) return size_t{0};
-    return static_cast<size_t>(std::upper_bound(loc_x_.begin(),
-                                                loc_x_.begin() + static_cast<std::ptrdiff_t>(n),
-                                                x - support) -
-                               loc_x_.begin());
+    return static_cast<size_t>(std::upper_bound(loc_y_.begin(),
+                                                loc_y_.begin() + static_cast<std::ptrdiff_t>(n),
+                                                y - support) -
+                               loc_y_.begin());
   };
   // Row i of C and L is zero left of first[i].
   std::vector<size_t> first(n);
-  for (size_t i = 0; i < n; ++i) first[i] = reach(loc_x_[i]);
-  BuildKernels(support);
+  for (size_t i = 0; i < n; ++i) first[i] = reach(loc_y_[i]);
+  BuildKernels();
   if (!Factorize(first)) {
-    SortLocationsByX(true);
+    SortLocationsByY(true);
     return Status::FailedPrecondition(
         "the covariance matrix is singular even with the maximum jitter (" +
         std::to_string(options_.max_jitter) + " × sill); the variogram " + model_.ToString() +
@@ -560,27 +624,22 @@ Status OrdinaryKriging::Recompute() {
   u_.head(n) = lower.solve(Eigen::VectorXd::Ones(n));
   w_.head(n) = lower.solve(Eigen::Map<const Eigen::VectorXd>(loc_value_.data(), n));
 
-  // Strips of whole grid columns, about block_cells cells each.
-  const size_t width = static_cast<size_t>(grid_.width);
-  const size_t height = static_cast<size_t>(grid_.height);
-  const size_t strip = std::max<size_t>(1, static_cast<size_t>(options_.block_cells) / height);
-  const size_t strips = (width + strip - 1) / strip;
-  // Strips on the left cost the most: each worker takes the next strip, so none is left with
+  // Strips of whole grid rows, about block_cells cells each.
+  const int height = grid_.height;
+  const int strip = std::max(1, options_.block_cells / grid_.width);
+  const size_t strips = static_cast<size_t>((height + strip - 1) / strip);
+  // The southern strips cost the most: each worker takes the next strip, so none is left with
   // the expensive half.
   std::atomic<size_t> next_strip{0};
   const size_t workers = std::min<size_t>(static_cast<size_t>(threads_), strips);
   ParallelFor(workers, static_cast<int>(workers), 1, [&](size_t, size_t) {
-    Eigen::MatrixXd v;
-    std::vector<size_t> cells;
+    RowMatrix v;
     for (size_t b; (b = next_strip.fetch_add(1)) < strips;) {
-      const size_t col_begin = b * strip, col_end = std::min(width, col_begin + strip);
-      cells.clear();
-      for (size_t row = 0; row < height; ++row) {
-        for (size_t col = col_begin; col < col_end; ++col) cells.push_back(row * width + col);
-      }
-      const size_t skip = reach(grid_.CentreX(static_cast<int>(col_begin)));
-      KernelBlock(cells.data(), cells.size(), skip, &v);
-      SolveBandedBlock(skip, first, cells, &v);
+      const int row_begin = static_cast<int>(b) * strip;
+      const int row_end = std::min(height, row_begin + strip);
+      const size_t skip = reach(grid_.CentreY(row_begin));
+      KernelBlock(row_begin, row_end, skip, &v);
+      SolveBandedBlock(skip, first, row_begin, &v);
     }
   });
   return Finalize();
@@ -605,7 +664,7 @@ void OrdinaryKriging::Rescale(const VariogramModel& model) {
   w_.head(n) /= root;
   for (double& q : q_) q *= k;
   for (double& t : offset_table_) t *= k;
-  explicit_.topRows(static_cast<Eigen::Index>(explicit_count_)) *= k;
+  for (double& v : box_values_) v *= k;
   model_ = model;
 }
 
@@ -636,7 +695,8 @@ void OrdinaryKriging::RemoveLastLocation() {
   loc_count_.pop_back();
   if (kernels_.size() > loc_x_.size()) {
     if (kernels_.back().explicit_row >= 0) {
-      --explicit_count_;
+      box_values_.resize(boxes_.back().offset);
+      boxes_.pop_back();
       explicit_location_.pop_back();
     }
     kernels_.pop_back();
@@ -824,8 +884,8 @@ std::vector<double> OrdinaryKriging::Weights(const TargetPoint& target) const {
 
 size_t OrdinaryKriging::MemoryBytes() const {
   const size_t cells = grid_.cells();
-  return sizeof(double) * (capacity_ * capacity_ + explicit_capacity_ * cells +
-                           offset_table_.size() + 2 * capacity_ + 7 * cells + 4 * loc_x_.size()) +
+  return sizeof(double) * (capacity_ * capacity_ + box_values_.capacity() + offset_table_.size() +
+                           2 * capacity_ + 7 * cells + 4 * loc_x_.size()) +
          sizeof(int) * loc_count_.size() + sizeof(LocationKernel) * kernels_.size();
 }
 

@@ -16,8 +16,15 @@
 // The covariances c_g are not stored as an n × cells matrix where that can be avoided: a
 // location at a cell centre (every simulated agent's reading) sees the cells through one table
 // of covariances by cell offset, (2W−1) × (2H−1) values that stay in cache, so its part of a
-// kernel sum is a few short vector updates. Other locations (GPS positions) keep a row of
-// `cells` covariances each (8 bytes per cell: 80 kB per reading on a 100 × 100 grid).
+// kernel sum is a few short vector updates. Other locations (GPS positions) keep their
+// covariances with the cells of a box around them, outside which the covariance is exactly 0
+// (8 bytes per cell; the whole grid, 80 kB on 100 × 100, for a model without finite support).
+//
+// The spherical model is exactly 0 beyond its range, and a full recompute uses that: with the
+// locations in y order, C and L are zero left of an envelope (L keeps C's), the factorisation
+// stays inside it, and the solve for a strip of grid rows starts at the first location within
+// reach and subtracts only the band of L that is not zero. With a range of a third of the
+// field that is about half the work; with a range beyond the field it is the dense computation.
 //
 // A change of the variogram that only rescales it (same range and shape, same nugget-to-sill
 // ratio) rescales the factor and the maps in O(n² + cells); any other change recomputes.
@@ -117,7 +124,7 @@ class OrdinaryKriging {
   // incremental updates do not count.
   size_t recomputes() const { return recomputes_; }
   // Locations whose covariances are stored as a row (not at a cell centre).
-  size_t explicit_locations() const { return explicit_count_; }
+  size_t explicit_locations() const { return boxes_.size(); }
   // Bytes held by the factor, the stored covariances and the per-cell arrays.
   size_t MemoryBytes() const;
 
@@ -128,8 +135,21 @@ class OrdinaryKriging {
   struct LocationKernel {
     int col = -1;  // ≥ 0: the location is this cell's centre; the offset table applies
     int row = -1;
-    int explicit_row = -1;  // otherwise: its row in explicit_
+    int explicit_row = -1;  // otherwise: its box in boxes_
   };
+  // The cells [col_begin, col_end) × [row_begin, row_end) around an off-centre location, outside
+  // which its covariances are exactly 0 (the whole grid for a model without finite support);
+  // its covariances with them, row by row, start at box_values_[offset].
+  struct CovarianceBox {
+    int col_begin = 0, col_end = 0, row_begin = 0, row_end = 0;
+    size_t offset = 0;
+    size_t width() const { return static_cast<size_t>(col_end - col_begin); }
+    size_t cells() const { return width() * static_cast<size_t>(row_end - row_begin); }
+    const double* Row(const std::vector<double>& values, int row) const {
+      return &values[offset + width() * static_cast<size_t>(row - row_begin)];
+    }
+  };
+  using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
   // Covariance between two data locations i and j (i == j includes nugget and jitter).
   double DataCovariance(size_t i, size_t j) const;
@@ -139,18 +159,21 @@ class OrdinaryKriging {
   double TargetVariance() const;
   int FindLocation(double x, double y) const;
   bool AtCellCentre(double x, double y, int* col, int* row) const;
-  void ReserveExplicit(size_t rows);
-  // Classifies a new location; an off-centre one gets a row of explicit_ (not yet filled).
+  // Distance beyond which the covariance is exactly 0, metres (infinite but for spherical).
+  double Support() const;
+  CovarianceBox BoxFor(double x, double y) const;
+  // Classifies a new location; an off-centre one gets a box (not yet filled).
   LocationKernel KernelFor(double x, double y);
-  // Classifies the locations and fills explicit_; covariances are 0 beyond `support` metres.
-  void BuildKernels(double support);
+  // Classifies the locations, fills the offset table and the boxes.
+  void BuildKernels();
   // out[g − first] = Σ_{i < count} coefficient[i] · c_g,i for the cells of grid rows
   // [row_begin, row_end). With `append`, also stores those cells' covariances with a new
-  // off-centre location (row `explicit_count_ − 1` of explicit_) during the same pass.
+  // off-centre location (the newest box) during the same pass.
   void KernelSum(const double* coefficient, size_t count, int row_begin, int row_end, double* out,
                  const double* append);
-  // The covariances of the given cells (columns) with locations [skip, n) (rows).
-  void KernelBlock(const size_t* cells, size_t count, size_t skip, Eigen::MatrixXd* block) const;
+  // The covariances of the cells of grid rows [row_begin, row_end) (columns) with locations
+  // [skip, n) (rows).
+  void KernelBlock(int row_begin, int row_end, size_t skip, RowMatrix* block) const;
   // The covariances of location `i` with the cells of grid rows [row_begin, row_end).
   void KernelRow(size_t i, int row_begin, int row_end, double* out) const;
   void EnsureCapacity(size_t locations);
@@ -158,10 +181,9 @@ class OrdinaryKriging {
   bool Factorize(const std::vector<size_t>& first);
   bool FactorizeEnvelope(const std::vector<size_t>& first, const std::vector<size_t>& end);
   void SolveBlock(Eigen::MatrixXd* v, double* q, double* s1, double* s2) const;
-  void SolveBandedBlock(size_t skip, const std::vector<size_t>& first,
-                        const std::vector<size_t>& cells, Eigen::MatrixXd* v);
-  // Puts the locations in x order (or back in the order before, with `undo`).
-  void SortLocationsByX(bool undo);
+  void SolveBandedBlock(size_t skip, const std::vector<size_t>& first, int row_begin, RowMatrix* v);
+  // Puts the locations in y order (or back in the order before, with `undo`).
+  void SortLocationsByY(bool undo);
   Status Finalize();
   StatusOr<AddResult> AppendLocation(const Reading& reading);
   void RemoveLastLocation();
@@ -177,7 +199,7 @@ class OrdinaryKriging {
   std::vector<double> cell_x_, cell_y_;  // cell centres
   std::vector<double> loc_x_, loc_y_, loc_value_, loc_sum_;
   std::vector<int> loc_count_;
-  std::vector<size_t> sort_order_;  // the permutation of the last SortLocationsByX
+  std::vector<size_t> sort_order_;  // the permutation of the last SortLocationsByY
   std::vector<LocationKernel> kernels_;
   size_t n_ = 0;
   size_t readings_ = 0;
@@ -187,12 +209,10 @@ class OrdinaryKriging {
 
   // Target covariance at cell offset (dc, dr), at [(dr + H − 1)(2W − 1) + dc + W − 1].
   std::vector<double> offset_table_;
-  // Covariances of off-centre locations: column g holds cell g's covariance with each of
-  // them, so a kernel sum is one dot product per cell. explicit_capacity_ × cells.
-  Eigen::MatrixXd explicit_;
-  std::vector<size_t> explicit_location_;  // location index of each explicit row
-  size_t explicit_count_ = 0;
-  size_t explicit_capacity_ = 0;
+  // Covariances of off-centre locations, one box each.
+  std::vector<CovarianceBox> boxes_;
+  std::vector<double> box_values_;
+  std::vector<size_t> explicit_location_;  // location index of each box
 
   Eigen::MatrixXd factor_;  // capacity × capacity; lower triangle of the top n × n is L
   Eigen::VectorXd u_, w_;   // L⁻¹1 and L⁻¹z

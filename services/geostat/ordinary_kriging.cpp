@@ -410,31 +410,10 @@ void OrdinaryKriging::KernelSum(const double* coefficient, size_t count, int row
 }
 
 void OrdinaryKriging::KernelBlock(int row_begin, int row_end, size_t skip, RowMatrix* block) const {
-  const size_t w = static_cast<size_t>(grid_.width);
-  const size_t stride = 2 * w - 1;
-  const size_t cells = static_cast<size_t>(row_end - row_begin) * w;
+  const size_t cells = static_cast<size_t>(row_end - row_begin) * static_cast<size_t>(grid_.width);
   block->resize(static_cast<Eigen::Index>(n_ - skip), static_cast<Eigen::Index>(cells));
   for (size_t i = skip; i < n_; ++i) {
-    double* out = block->row(static_cast<Eigen::Index>(i - skip)).data();
-    const LocationKernel& k = kernels_[i];
-    if (k.col >= 0) {
-      for (int row = row_begin; row < row_end; ++row) {
-        const double* t =
-            &offset_table_[static_cast<size_t>(row - k.row + grid_.height - 1) * stride +
-                           (w - 1 - static_cast<size_t>(k.col))];
-        std::copy(t, t + w, out + static_cast<size_t>(row - row_begin) * w);
-      }
-      continue;
-    }
-    const CovarianceBox& box = boxes_[static_cast<size_t>(k.explicit_row)];
-    std::fill(out, out + cells, 0.0);
-    for (int row = std::max(row_begin, box.row_begin); row < std::min(row_end, box.row_end);
-         ++row) {
-      const double* values = box.Row(box_values_, row);
-      std::copy(
-          values, values + box.width(),
-          out + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(box.col_begin));
-    }
+    KernelRow(i, row_begin, row_end, block->row(static_cast<Eigen::Index>(i - skip)).data());
   }
 }
 

@@ -101,44 +101,51 @@ TEST(PlannerSessions, AnAgentThatLeavesDropsOutOfThePartition) {
   EXPECT_TRUE(quiet.Agents("s1").empty());
 }
 
+// What a planner did before it stopped: agent a's first reading, the map with it, and the goal
+// that answered it.
+struct BeforeARestart {
+  msg::MapEstimate map;
+  msg::GoalAssignment answered;
+};
+BeforeARestart AnswerTheFirstReading(const session::SessionSpec& spec) {
+  PlannerSessions before({});
+  EXPECT_TRUE(before.OnConfig(session::ConfigFromSpec(spec)).ok());
+  before.OnAgentState(State(spec, "a", 5, 5), 0);
+  BeforeARestart result{MapFor(spec, {TestReading(spec, "a", 1, 5, 5, 0.2)}), {}};
+  const auto answered = before.OnMap(result.map, 0);
+  EXPECT_EQ(answered.size(), 1u);
+  if (!answered.empty()) result.answered = answered[0];
+  return result;
+}
+
 TEST(PlannerSessions, AfterARestartGoalsContinueAndOldReadingsAreNotAnsweredAgain) {
   const session::SessionSpec spec = TestSpec("s1");
-  PlannerSessions before({});
-  ASSERT_TRUE(before.OnConfig(session::ConfigFromSpec(spec)).ok());
-  before.OnAgentState(State(spec, "a", 5, 5), 0);
-  const msg::MapEstimate map = MapFor(spec, {TestReading(spec, "a", 1, 5, 5, 0.2)});
-  const auto answered = before.OnMap(map, 0);
-  ASSERT_EQ(answered.size(), 1u);
+  const BeforeARestart before = AnswerTheFirstReading(spec);
 
   PlannerSessions after({});
   ASSERT_TRUE(after.OnConfig(session::ConfigFromSpec(spec)).ok());
-  after.OnGoalSeen(answered[0]);  // from the recorder
+  after.OnGoalSeen(before.answered);  // from the recorder
   after.OnAgentState(State(spec, "a", 6, 5), 0);
-  EXPECT_TRUE(after.OnMap(map, 0).empty());
+  EXPECT_TRUE(after.OnMap(before.map, 0).empty());
   const auto next = after.OnMap(
       MapFor(spec, {TestReading(spec, "a", 1, 5, 5, 0.2), TestReading(spec, "a", 2, 6, 5, 0.3)},
-             map.version()),
+             before.map.version()),
       0);
   ASSERT_EQ(next.size(), 1u);
-  EXPECT_EQ(next[0].seq(), answered[0].seq() + 1);
+  EXPECT_EQ(next[0].seq(), before.answered.seq() + 1);
   EXPECT_EQ(next[0].for_agent_seq(), 2u);
 }
 
 TEST(PlannerSessions, AnOldMapAfterARestartDoesNotBringBackAnAgentThatIsGone) {
   const session::SessionSpec spec = TestSpec("s1");
-  PlannerSessions before({});
-  ASSERT_TRUE(before.OnConfig(session::ConfigFromSpec(spec)).ok());
-  before.OnAgentState(State(spec, "a", 5, 5), 0);
-  const msg::MapEstimate map = MapFor(spec, {TestReading(spec, "a", 1, 5, 5, 0.2)});
-  const auto answered = before.OnMap(map, 0);
-  ASSERT_EQ(answered.size(), 1u);
+  const BeforeARestart before = AnswerTheFirstReading(spec);
 
   // Restarted: it learns the goal it gave, then the recorder delivers the old map again; the
   // agent itself has gone (no AgentState).
   PlannerSessions after({});
   ASSERT_TRUE(after.OnConfig(session::ConfigFromSpec(spec)).ok());
-  after.OnGoalSeen(answered[0]);
-  EXPECT_TRUE(after.OnMap(map, 1000).empty());
+  after.OnGoalSeen(before.answered);
+  EXPECT_TRUE(after.OnMap(before.map, 1000).empty());
   EXPECT_TRUE(after.Agents("s1").empty());
   EXPECT_TRUE(after.ExpireSilent(1000000).empty());  // nobody to time out
   EXPECT_EQ(after.counters().count("agents_joined_by_reading"), 0u);

@@ -64,7 +64,8 @@ struct KrigingOptions {
   double max_jitter = 1e-6;
   // Worker threads for the passes over cells; 0 = one per hardware thread.
   int threads = 0;
-  // Cells per block in the full recompute (a block's n × cells slice should stay in cache).
+  // Cells per strip of whole grid rows in the full recompute (at least one row); a strip's
+  // n × cells slice should stay in cache.
   int block_cells = 256;
 
   bool IsValid(std::string* error) const;
@@ -110,7 +111,8 @@ class OrdinaryKriging {
   const std::vector<double>& variance() const { return variance_; }
   // Estimate and variance at arbitrary points, with the current factor.
   StatusOr<std::vector<Prediction>> Predict(const std::vector<TargetPoint>& targets) const;
-  // The kriging weights of each location for a target; they sum to 1.
+  // The kriging weights of each location for a target, in the engine's location order (a full
+  // recompute sorts the locations south to north); they sum to 1.
   std::vector<double> Weights(const TargetPoint& target) const;
 
   const GridSpec& grid() const { return grid_; }
@@ -123,7 +125,7 @@ class OrdinaryKriging {
   // Full recomputations so far (creation, model changes, jitter escalation); rescales and
   // incremental updates do not count.
   size_t recomputes() const { return recomputes_; }
-  // Locations whose covariances are stored as a row (not at a cell centre).
+  // Locations whose covariances are stored in a box (not at a cell centre).
   size_t explicit_locations() const { return boxes_.size(); }
   // Bytes held by the factor, the stored covariances and the per-cell arrays.
   size_t MemoryBytes() const;

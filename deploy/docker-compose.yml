@@ -66,9 +66,16 @@ services:
       retries: 3
       start_period: 30s
 
+  # Kriging and the planner are healthy when `bionic status` hears their own heartbeat on DDS.
   kriging:
     <<: *bionic
     command: [kriging, --shard, "0/${BIONIC_KRIGING_SHARDS:-1}", --id, kriging-0]
+    healthcheck: &service-heartbeat
+      test: [CMD, bionic, status, --instance, kriging-0, --wait, "4"]
+      interval: 10s
+      timeout: 5s
+      retries: 3
+      start_period: 20s
 
   # The second shard. Each session is kriged by the instance whose shard its id hashes to, so
   # both must agree on the count: run this profile with BIONIC_KRIGING_SHARDS=2 (without it
@@ -77,10 +84,16 @@ services:
     <<: *bionic
     profiles: [scale]
     command: [kriging, --shard, "1/${BIONIC_KRIGING_SHARDS:-1}", --id, kriging-1]
+    healthcheck:
+      <<: *service-heartbeat
+      test: [CMD, bionic, status, --instance, kriging-1, --wait, "4"]
 
   planner:
     <<: *bionic
     command: [planner]
+    healthcheck:
+      <<: *service-heartbeat
+      test: [CMD, bionic, status, --instance, planner, --wait, "4"]
 
   # Simulated agents in a session created through the gateway's API; not restarted, since each
   # start creates a new session.

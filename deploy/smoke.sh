@@ -196,9 +196,11 @@ api() { curl -sS --max-time 10 --fail-with-body -H 'Content-Type: application/js
 healthy() { [ "$(health "$1")" = healthy ]; }
 wait_for 90 "the recorder became healthy" healthy recorder
 wait_for 90 "the gateway became healthy" healthy gateway
+wait_for 90 "kriging became healthy (bionic status heard its heartbeat)" healthy kriging
+wait_for 90 "the planner became healthy" healthy planner
 system_ok() { [ "$(curl -fsS --max-time 3 "$gateway/healthz" | json status)" = ok ]; }
 wait_for 30 "the gateway heard kriging, planner and recorder (/healthz status ok)" system_ok
-say "healthy: recorder, gateway; /healthz: $(curl -fsS "$gateway/healthz" | cut -c1-90)…"
+say "healthy: recorder, gateway, kriging, planner; /healthz: $(curl -fsS "$gateway/healthz" | cut -c1-90)…"
 
 # The phones' side: HTTPS with the certificate /healthz names, and the pages of the web app.
 fingerprint() {
@@ -307,6 +309,7 @@ readings_before="$(count readings "$session")"
 crash kriging
 crash recorder
 wait_for 90 "the recorder healthy again" healthy recorder
+wait_for 90 "kriging healthy again" healthy kriging
 more_readings() { at_least readings "$session" $((readings_before + 20)); }
 more_maps() { at_least map_versions "$session" $((maps_before + 3)); }
 wait_for 90 "readings stored again after the crashes" more_readings

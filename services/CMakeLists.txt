@@ -42,7 +42,8 @@ add_library(bionic_services STATIC
   recorder/recorder_node.cpp recorder/export.cpp recorder/replay.cpp
   simagent/sim_swarm.cpp simagent/simagent_node.cpp
   analysis/field_analysis.cpp
-  launcher/supervisor.cpp launcher/data_dir.cpp launcher/demo.cpp launcher/up.cpp)
+  launcher/supervisor.cpp launcher/data_dir.cpp launcher/demo.cpp launcher/up.cpp
+  launcher/service_probe.cpp)
 target_link_libraries(bionic_services PUBLIC bionic_session bionic_store bionic::dds
   bionic::study bionic::fields)
 
@@ -55,7 +56,8 @@ target_link_libraries(bionic_bench PUBLIC bionic::geostat bionic_services PkgCon
 # The bionic executable: one subcommand per file in cli/.
 add_executable(bionic cli/main.cpp cli/parse.cpp cli/dds_flags.cpp cli/topics_command.cpp
   cli/version_command.cpp cli/krige_command.cpp cli/bench_command.cpp cli/study_command.cpp
-  cli/services_command.cpp cli/launch_command.cpp cli/store_commands.cpp cli/gateway_command.cpp)
+  cli/services_command.cpp cli/launch_command.cpp cli/store_commands.cpp cli/gateway_command.cpp
+  cli/status_command.cpp)
 target_link_libraries(bionic PRIVATE bionic::dds bionic::api_proto bionic::geostat bionic::study
   bionic_services bionic_gateway bionic_bench
   CLI11::CLI11

@@ -19,6 +19,7 @@ void RegisterBenchCommand(CLI::App& app, CommandContext& context);
 void RegisterGatewayCommand(CLI::App& app, CommandContext& context);
 void RegisterKrigeCommand(CLI::App& app, CommandContext& context);
 void RegisterStudyCommand(CLI::App& app, CommandContext& context);
+void RegisterStatusCommand(CLI::App& app, CommandContext& context);
 void RegisterTopicsCommand(CLI::App& app, CommandContext& context);
 void RegisterVersionCommand(CLI::App& app, CommandContext& context);
 

@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
   bionic::cli::RegisterGatewayCommand(app, context);
   bionic::cli::RegisterKrigeCommand(app, context);
   bionic::cli::RegisterStudyCommand(app, context);
+  bionic::cli::RegisterStatusCommand(app, context);
   bionic::cli::RegisterTopicsCommand(app, context);
   bionic::cli::RegisterVersionCommand(app, context);
 

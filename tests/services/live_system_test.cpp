@@ -433,5 +433,24 @@ TEST(LiveSystem, ALauncherKilledWithSigkillLeavesNoServicesBehind) {
   }
 }
 
+// `bionic status` as the containers' health check: exit 0 once the named service's heartbeat
+// arrives, 1 for one that is not running or has been killed.
+TEST(LiveSystem, StatusAnswersForRunningServicesOnly) {
+  LiveSystem live(119, "status");
+  live.StartCore();
+  const std::vector<std::string> env{"BIONIC_DOMAIN_ID=119", "BIONIC_DDS_LOCALHOST=1"};
+  auto probe = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), {BIONIC_EXE, "status"});
+    Subprocess status(args, env);
+    return status.Wait(std::chrono::seconds(90));
+  };
+  EXPECT_EQ(probe({"--kind", "kriging", "--instance", "kriging-a", "--wait", "60"}), 0);
+  EXPECT_EQ(probe({"--kind", "planner", "--wait", "60"}), 0);
+  EXPECT_EQ(probe({"--kind", "recorder", "--wait", "60"}), 0);
+  EXPECT_EQ(probe({"--instance", "kriging-b", "--wait", "1"}), 1);
+  live.Kill("kriging");
+  EXPECT_EQ(probe({"--kind", "kriging", "--wait", "2"}), 1);
+}
+
 }  // namespace
 }  // namespace bionic

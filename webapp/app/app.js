@@ -12,6 +12,7 @@ import * as proto from '../lib/proto.js';
 import { displayNameError, parseManualValue, makeReadingId, parseJoinFragment } from '../lib/validate.js';
 import { measurementFromReading, sensorMeasures, adviceFor } from '../lib/sensor-protocol.js';
 import { drawField, legendGradient, legendLabels, agentColour, minEstimateSpan } from '../lib/map-view.js';
+import { WakeLockKeeper } from '../lib/wake-lock.js';
 import { BleSensor, bluetoothAvailable } from './ble.js';
 
 const $ = (id) => document.getElementById(id);
@@ -88,7 +89,6 @@ const state = {
   busy: false,
   sensorStatus: 'none',
   sensorDetail: '',
-  wakeLock: null,
   wakeLockNote: '',
   notice: '',
   noticeIsError: false,
@@ -100,6 +100,14 @@ let stream = null;
 let sensor = null;
 const statePolicy = new StatePolicy();
 let statePosting = false;
+const wakeLock = new WakeLockKeeper({
+  navigator,
+  document,
+  onChange: (note) => {
+    state.wakeLockNote = note;
+    render();
+  },
+});
 
 // ---------------------------------------------------------------------------------------------
 // Start-up
@@ -213,7 +221,7 @@ async function startSession() {
   startGps();
   startCompass();
   startStream();
-  startWakeLock();
+  wakeLock.start();
   setupSensorButton();
   setInterval(stateTick, STATE_TICK_MS);
   setInterval(pollAgents, AGENTS_POLL_MS);
@@ -292,42 +300,8 @@ function startCompass() {
   document.addEventListener('click', ask, { once: true, capture: true });
 }
 
-let wakeLockPending = false;  // one request at a time, or a tap and a visibility change make two locks
-async function requestWakeLock() {
-  if (!('wakeLock' in navigator)) {
-    state.wakeLockNote = 'may turn off (this browser cannot keep it on)';
-    render();
-    return;
-  }
-  if (document.visibilityState !== 'visible' || state.wakeLock || wakeLockPending) return;
-  wakeLockPending = true;
-  try {
-    const lock = await navigator.wakeLock.request('screen');
-    state.wakeLock = lock;
-    state.wakeLockNote = 'kept on';
-    lock.addEventListener('release', () => {
-      if (state.wakeLock === lock) state.wakeLock = null;
-      state.wakeLockNote = 'may turn off';
-      render();
-    });
-  } catch (error) {
-    state.wakeLockNote = `may turn off (${error.message})`;
-  } finally {
-    wakeLockPending = false;
-  }
-  render();
-}
-
-function startWakeLock() {
-  requestWakeLock();
-  // A lock is released whenever the page is hidden; it must be asked for again on return.
-  // Some browsers also refuse it before the first tap.
-  document.addEventListener('click', () => { if (!state.wakeLock) requestWakeLock(); }, { capture: true });
-}
-
 document.addEventListener('visibilitychange', () => {
   if (document.visibilityState !== 'visible' || !state.agent) return;
-  requestWakeLock();
   stream?.nudge();
   stateTick();
 });

@@ -216,6 +216,11 @@ OrdinaryKriging::LocationKernel OrdinaryKriging::KernelFor(double x, double y) {
   if (AtCellCentre(x, y, &col, &row)) {
     kernel.col = col;
     kernel.row = row;
+    const CovarianceBox reach = BoxFor(x, y);
+    kernel.col_begin = reach.col_begin;
+    kernel.col_end = reach.col_end;
+    kernel.row_begin = reach.row_begin;
+    kernel.row_end = reach.row_end;
     return kernel;
   }
   // Otherwise a box of box_values_, filled by the caller.
@@ -348,8 +353,22 @@ void OrdinaryKriging::KernelSum(const double* coefficient, size_t count, int row
       }
     }
   };
+  // With a finite range each location updates only the cells within it instead: fewer cells
+  // than four passes over the whole rows save once the range is under about half the field.
+  const bool clip = std::isfinite(Support());
   for (size_t i = 0; i < count; ++i) {
     if (coefficient[i] == 0.0 || kernels_[i].col < 0) continue;
+    if (clip) {
+      const LocationKernel& k = kernels_[i];
+      const double a = coefficient[i];
+      const size_t cb = static_cast<size_t>(k.col_begin), ce = static_cast<size_t>(k.col_end);
+      for (int row = std::max(row_begin, k.row_begin); row < std::min(row_end, k.row_end); ++row) {
+        const double* t = table_row(k, row);
+        double* o = out + static_cast<size_t>(row - row_begin) * w;
+        for (size_t c = cb; c < ce; ++c) o[c] += a * t[c];
+      }
+      continue;
+    }
     batch[filled++] = i;
     if (filled == 4) {
       flush(4);

@@ -138,6 +138,8 @@ class OrdinaryKriging {
     int col = -1;  // ≥ 0: the location is this cell's centre; the offset table applies
     int row = -1;
     int explicit_row = -1;  // otherwise: its box in boxes_
+    // At a cell centre: the cells where its covariance is not 0 (see CovarianceBox).
+    int col_begin = 0, col_end = 0, row_begin = 0, row_end = 0;
   };
   // The cells [col_begin, col_end) × [row_begin, row_end) around an off-centre location, outside
   // which its covariances are exactly 0 (the whole grid for a model without finite support);

@@ -183,8 +183,8 @@ double OrdinaryKriging::Support() const {
                                               : std::numeric_limits<double>::infinity();
 }
 
-OrdinaryKriging::CovarianceBox OrdinaryKriging::BoxFor(double x, double y) const {
-  CovarianceBox box;
+OrdinaryKriging::Reach OrdinaryKriging::ReachFor(double x, double y) const {
+  Reach box;
   box.col_end = grid_.width;
   box.row_end = grid_.height;
   const double support = Support();
@@ -216,7 +216,7 @@ OrdinaryKriging::LocationKernel OrdinaryKriging::KernelFor(double x, double y) {
   if (AtCellCentre(x, y, &col, &row)) {
     kernel.col = col;
     kernel.row = row;
-    const CovarianceBox reach = BoxFor(x, y);
+    const Reach reach = ReachFor(x, y);
     kernel.col_begin = reach.col_begin;
     kernel.col_end = reach.col_end;
     kernel.row_begin = reach.row_begin;
@@ -224,13 +224,39 @@ OrdinaryKriging::LocationKernel OrdinaryKriging::KernelFor(double x, double y) {
     return kernel;
   }
   // Otherwise a box of box_values_, filled by the caller.
-  CovarianceBox box = BoxFor(x, y);
-  box.offset = box_values_.size();
-  box_values_.resize(box.offset + box.cells());
   kernel.explicit_row = static_cast<int>(boxes_.size());
-  boxes_.push_back(box);
+  boxes_.push_back(AddBox(x, y));
   explicit_location_.push_back(kernels_.size());
   return kernel;
+}
+
+OrdinaryKriging::CovarianceBox OrdinaryKriging::AddBox(double x, double y) {
+  const Reach reach = ReachFor(x, y);
+  CovarianceBox box;
+  box.row_begin = reach.row_begin;
+  box.row_end = reach.row_end;
+  box.first_span = spans_.size();
+  box.offset = box_values_end_;
+  size_t offset = box.offset;
+  const double support = Support();
+  for (int row = reach.row_begin; row < reach.row_end; ++row) {
+    RowSpan span{reach.col_begin, reach.col_end, offset};
+    if (std::isfinite(support)) {
+      // The cells of the row nearer than the range, by the very distance TargetCovariances
+      // computes, so that every cell left out has a covariance of exactly 0.
+      const double dy = y - grid_.CentreY(row);
+      auto near = [&](int col) {
+        const double dx = x - grid_.CentreX(col);
+        return std::sqrt(dx * dx + dy * dy) < support;
+      };
+      while (span.col_begin < span.col_end && !near(span.col_begin)) ++span.col_begin;
+      while (span.col_end > span.col_begin && !near(span.col_end - 1)) --span.col_end;
+    }
+    offset += span.width();
+    spans_.push_back(span);
+  }
+  box_values_end_ = offset;
+  return box;
 }
 
 void OrdinaryKriging::KernelRow(size_t i, int row_begin, int row_end, double* out) const {
@@ -253,10 +279,11 @@ void OrdinaryKriging::KernelRow(size_t i, int row_begin, int row_end, double* ou
     std::fill(out, out + count, 0.0);
     for (int row = std::max(row_begin, box.row_begin); row < std::min(row_end, box.row_end);
          ++row) {
-      const double* values = box.Row(box_values_, row);
+      const RowSpan& span = Span(box, row);
+      const double* values = &box_values_[span.offset];
       std::copy(
-          values, values + box.width(),
-          out + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(box.col_begin));
+          values, values + span.width(),
+          out + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(span.col_begin));
     }
     return;
   }
@@ -288,32 +315,27 @@ void OrdinaryKriging::BuildKernels() {
   kernels_.clear();
   explicit_location_.clear();
   boxes_.clear();
-  box_values_.clear();
-  size_t off_centre_cells = 0;
-  for (size_t i = 0; i < n_; ++i) {
-    int col, row;
-    if (!AtCellCentre(loc_x_[i], loc_y_[i], &col, &row)) {
-      off_centre_cells += BoxFor(loc_x_[i], loc_y_[i]).cells();
-    }
-  }
-  // Room for a quarter more, so that the next readings do not reallocate at once.
-  box_values_.reserve(off_centre_cells + off_centre_cells / 4);
+  box_values_.clear();  // keeps its capacity, so a rebuild of the same size does not reallocate
+  box_values_end_ = 0;
+  spans_.clear();
   for (size_t i = 0; i < n_; ++i) kernels_.push_back(KernelFor(loc_x_[i], loc_y_[i]));
+  // Room for a quarter more, so that the next readings do not reallocate at once.
+  box_values_.reserve(box_values_end_ + box_values_end_ / 4);
+  box_values_.resize(box_values_end_);
   ParallelFor(boxes_.size(), threads_, 16, [&](size_t begin, size_t end) {
     std::vector<double> dx, dy;
     for (size_t j = begin; j < end; ++j) {
       const CovarianceBox& box = boxes_[j];
       const size_t i = explicit_location_[j];
-      dx.resize(box.width());
-      dy.resize(box.width());
       for (int row = box.row_begin; row < box.row_end; ++row) {
-        for (int col = box.col_begin; col < box.col_end; ++col) {
-          dx[static_cast<size_t>(col - box.col_begin)] = loc_x_[i] - grid_.CentreX(col);
-          dy[static_cast<size_t>(col - box.col_begin)] = loc_y_[i] - grid_.CentreY(row);
+        const RowSpan& span = Span(box, row);
+        dx.resize(span.width());
+        dy.resize(span.width());
+        for (int col = span.col_begin; col < span.col_end; ++col) {
+          dx[static_cast<size_t>(col - span.col_begin)] = loc_x_[i] - grid_.CentreX(col);
+          dy[static_cast<size_t>(col - span.col_begin)] = loc_y_[i] - grid_.CentreY(row);
         }
-        TargetCovariances(
-            dx.data(), dy.data(), box.width(),
-            &box_values_[box.offset + box.width() * static_cast<size_t>(row - box.row_begin)]);
+        TargetCovariances(dx.data(), dy.data(), span.width(), &box_values_[span.offset]);
       }
     }
   });
@@ -376,42 +398,36 @@ void OrdinaryKriging::KernelSum(const double* coefficient, size_t count, int row
     }
   }
   if (filled > 0) flush(filled);
-  // Off-centre locations: each adds its box of stored covariances, row by row. Four boxes
-  // with the same extent (every box, for a model without finite support) share one pass over
-  // the output, as above.
+  // Off-centre locations: each adds its box of stored covariances, row by row. Without a finite
+  // range every box is the whole grid, and four share one pass over the output, as above.
   size_t m = 0;
   while (m < boxes_.size() && explicit_location_[m] < count) ++m;
-  auto same_extent = [&](size_t a, size_t b) {
-    return boxes_[a].col_begin == boxes_[b].col_begin && boxes_[a].col_end == boxes_[b].col_end &&
-           boxes_[a].row_begin == boxes_[b].row_begin && boxes_[a].row_end == boxes_[b].row_end;
-  };
   for (size_t j = 0; j < m;) {
-    const CovarianceBox& box = boxes_[j];
-    const size_t bw = box.width();
-    const int r0 = std::max(row_begin, box.row_begin), r1 = std::min(row_end, box.row_end);
-    if (j + 4 <= m && same_extent(j, j + 1) && same_extent(j, j + 2) && same_extent(j, j + 3)) {
+    if (!clip && j + 4 <= m) {
       const double a0 = coefficient[explicit_location_[j]];
       const double a1 = coefficient[explicit_location_[j + 1]];
       const double a2 = coefficient[explicit_location_[j + 2]];
       const double a3 = coefficient[explicit_location_[j + 3]];
-      for (int row = r0; row < r1; ++row) {
-        const double* v0 = box.Row(box_values_, row);
-        const double* v1 = boxes_[j + 1].Row(box_values_, row);
-        const double* v2 = boxes_[j + 2].Row(box_values_, row);
-        const double* v3 = boxes_[j + 3].Row(box_values_, row);
-        double* o =
-            out + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(box.col_begin);
-        for (size_t c = 0; c < bw; ++c) o[c] += a0 * v0[c] + a1 * v1[c] + a2 * v2[c] + a3 * v3[c];
+      for (int row = row_begin; row < row_end; ++row) {
+        const double* v0 = &box_values_[Span(boxes_[j], row).offset];
+        const double* v1 = &box_values_[Span(boxes_[j + 1], row).offset];
+        const double* v2 = &box_values_[Span(boxes_[j + 2], row).offset];
+        const double* v3 = &box_values_[Span(boxes_[j + 3], row).offset];
+        double* o = out + static_cast<size_t>(row - row_begin) * w;
+        for (size_t c = 0; c < w; ++c) o[c] += a0 * v0[c] + a1 * v1[c] + a2 * v2[c] + a3 * v3[c];
       }
       j += 4;
       continue;
     }
+    const CovarianceBox& box = boxes_[j];
     const double a = coefficient[explicit_location_[j]];
+    const int r0 = std::max(row_begin, box.row_begin), r1 = std::min(row_end, box.row_end);
     for (int row = r0; row < r1 && a != 0.0; ++row) {
-      const double* values = box.Row(box_values_, row);
+      const RowSpan& span = Span(box, row);
+      const double* values = &box_values_[span.offset];
       double* o =
-          out + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(box.col_begin);
-      for (size_t c = 0; c < bw; ++c) o[c] += a * values[c];
+          out + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(span.col_begin);
+      for (size_t c = 0; c < span.width(); ++c) o[c] += a * values[c];
     }
     ++j;
   }
@@ -420,10 +436,10 @@ void OrdinaryKriging::KernelSum(const double* coefficient, size_t count, int row
     const CovarianceBox& box = boxes_.back();
     for (int row = std::max(row_begin, box.row_begin); row < std::min(row_end, box.row_end);
          ++row) {
+      const RowSpan& span = Span(box, row);
       const double* from =
-          append + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(box.col_begin);
-      std::copy(from, from + box.width(),
-                &box_values_[box.offset + box.width() * static_cast<size_t>(row - box.row_begin)]);
+          append + static_cast<size_t>(row - row_begin) * w + static_cast<size_t>(span.col_begin);
+      std::copy(from, from + span.width(), &box_values_[span.offset]);
     }
   }
 }
@@ -693,7 +709,9 @@ void OrdinaryKriging::RemoveLastLocation() {
   loc_count_.pop_back();
   if (kernels_.size() > loc_x_.size()) {
     if (kernels_.back().explicit_row >= 0) {
-      box_values_.resize(boxes_.back().offset);
+      box_values_end_ = boxes_.back().offset;
+      box_values_.resize(box_values_end_);
+      spans_.resize(boxes_.back().first_span);
       boxes_.pop_back();
       explicit_location_.pop_back();
     }
@@ -776,6 +794,7 @@ StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::AppendLocation(const Readi
   EnsureCapacity(n + 1);
   const LocationKernel kernel = KernelFor(reading.x_m, reading.y_m);
   const bool store = kernel.explicit_row >= 0;
+  box_values_.resize(box_values_end_);
   if (!store) kernels_.push_back(kernel);  // the table serves its row at once
   const size_t w = static_cast<size_t>(grid_.width);
   ParallelFor(static_cast<size_t>(grid_.height), threads_, 8, [&](size_t begin, size_t end) {
@@ -882,7 +901,8 @@ std::vector<double> OrdinaryKriging::Weights(const TargetPoint& target) const {
 
 size_t OrdinaryKriging::MemoryBytes() const {
   const size_t cells = grid_.cells();
-  return sizeof(double) * (capacity_ * capacity_ + box_values_.capacity() + offset_table_.size() +
+  return sizeof(RowSpan) * spans_.capacity() +
+         sizeof(double) * (capacity_ * capacity_ + box_values_.capacity() + offset_table_.size() +
                            2 * capacity_ + 7 * cells + 4 * loc_x_.size()) +
          sizeof(int) * loc_count_.size() + sizeof(LocationKernel) * kernels_.size();
 }

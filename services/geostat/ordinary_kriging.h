@@ -138,20 +138,27 @@ class OrdinaryKriging {
     int col = -1;  // ≥ 0: the location is this cell's centre; the offset table applies
     int row = -1;
     int explicit_row = -1;  // otherwise: its box in boxes_
-    // At a cell centre: the cells where its covariance is not 0 (see CovarianceBox).
+    // At a cell centre: the cells where its covariance is not 0 (see Reach).
     int col_begin = 0, col_end = 0, row_begin = 0, row_end = 0;
   };
-  // The cells [col_begin, col_end) × [row_begin, row_end) around an off-centre location, outside
-  // which its covariances are exactly 0 (the whole grid for a model without finite support);
-  // its covariances with them, row by row, start at box_values_[offset].
-  struct CovarianceBox {
+  // The cells [col_begin, col_end) × [row_begin, row_end) nearer to a location than the range
+  // along each axis (the whole grid for a model without finite support).
+  struct Reach {
     int col_begin = 0, col_end = 0, row_begin = 0, row_end = 0;
+  };
+  // In one grid row, the cells [col_begin, col_end) of a box; their covariances start at
+  // box_values_[offset].
+  struct RowSpan {
+    int col_begin = 0, col_end = 0;
     size_t offset = 0;
     size_t width() const { return static_cast<size_t>(col_end - col_begin); }
-    size_t cells() const { return width() * static_cast<size_t>(row_end - row_begin); }
-    const double* Row(const std::vector<double>& values, int row) const {
-      return &values[offset + width() * static_cast<size_t>(row - row_begin)];
-    }
+  };
+  // The covariances of an off-centre location with the cells nearer than the range (every
+  // other cell's is exactly 0): for each grid row in [row_begin, row_end), a span in spans_.
+  struct CovarianceBox {
+    int row_begin = 0, row_end = 0;
+    size_t first_span = 0;  // spans_[first_span + row − row_begin]
+    size_t offset = 0;      // where its values start in box_values_
   };
   using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
@@ -165,7 +172,13 @@ class OrdinaryKriging {
   bool AtCellCentre(double x, double y, int* col, int* row) const;
   // Distance beyond which the covariance is exactly 0, metres (infinite but for spherical).
   double Support() const;
-  CovarianceBox BoxFor(double x, double y) const;
+  Reach ReachFor(double x, double y) const;
+  // Appends the box of an off-centre location at (x, y) to spans_ and moves box_values_end_;
+  // the caller sizes box_values_ and fills it.
+  CovarianceBox AddBox(double x, double y);
+  const RowSpan& Span(const CovarianceBox& box, int row) const {
+    return spans_[box.first_span + static_cast<size_t>(row - box.row_begin)];
+  }
   // Classifies a new location; an off-centre one gets a box (not yet filled).
   LocationKernel KernelFor(double x, double y);
   // Classifies the locations, fills the offset table and the boxes.
@@ -215,7 +228,9 @@ class OrdinaryKriging {
   std::vector<double> offset_table_;
   // Covariances of off-centre locations, one box each.
   std::vector<CovarianceBox> boxes_;
+  std::vector<RowSpan> spans_;
   std::vector<double> box_values_;
+  size_t box_values_end_ = 0;  // what the boxes take; box_values_ is resized to it by the caller
   std::vector<size_t> explicit_location_;  // location index of each box
 
   Eigen::MatrixXd factor_;  // capacity × capacity; lower triangle of the top n × n is L

@@ -185,6 +185,37 @@ TEST(OrdinaryKriging, IncrementalEqualsBatchForCellCentresAndFreePositions) {
   EXPECT_NEAR((*p)[1].variance, (*batch)->variance()[grid.Index(33, 2)], 1e-10);
 }
 
+// With a short range most readings reach only part of the grid, and one far outside it reaches
+// none of it: the cells it cannot reach are left out of its stored covariances, and the result
+// is still what the dense computation gives (Predict works from coordinates, cell by cell).
+TEST(OrdinaryKriging, ShortRangeAndReadingsBeyondTheGridMatchTheDenseComputation) {
+  const GridSpec grid = Grid(50, 40, 1.0);
+  std::vector<Reading> readings = RandomReadings(120, 50, 40, 23);
+  readings.push_back({-300.0, 20.0, 0.4});  // beyond the grid by more than the range
+  readings.push_back({25.5, 65.0, -0.2});   // beyond it by less
+  const VariogramModel model = Spherical(0.0, 1.0, 9.0);
+  auto incremental = OrdinaryKriging::Create(grid, model, {readings[0], readings[1]}, {});
+  ASSERT_TRUE(incremental.ok());
+  for (size_t i = 2; i < readings.size(); ++i) ASSERT_TRUE((*incremental)->Add(readings[i]).ok());
+  auto batch = OrdinaryKriging::Create(grid, model, readings, {});
+  ASSERT_TRUE(batch.ok());
+  ExpectClose((*incremental)->estimate(), (*batch)->estimate(), 1e-9, 2.0, "estimate");
+  ExpectClose((*incremental)->variance(), (*batch)->variance(), 1e-9, model.sill(), "variance");
+  std::vector<TargetPoint> cells;
+  for (size_t g = 0; g < grid.cells(); ++g) {
+    cells.push_back({grid.CentreX(grid.ColOf(g)), grid.CentreY(grid.RowOf(g))});
+  }
+  auto dense = (*batch)->Predict(cells);
+  ASSERT_TRUE(dense.ok());
+  std::vector<double> estimate, variance;
+  for (const Prediction& p : *dense) {
+    estimate.push_back(p.estimate);
+    variance.push_back(p.variance);
+  }
+  ExpectClose((*batch)->estimate(), estimate, 1e-9, 2.0, "estimate against Predict");
+  ExpectClose((*batch)->variance(), variance, 1e-9, model.sill(), "variance against Predict");
+}
+
 TEST(OrdinaryKriging, RescaledModelEqualsFreshComputation) {
   const GridSpec grid = Grid(30, 30);
   const std::vector<Reading> readings = RandomReadings(90, 30, 30, 4);

@@ -2,7 +2,7 @@
 // map. The logic with rules worth testing lives in ../lib/ (unit-tested in Node); this file
 // wires it to the browser's APIs and the DOM.
 
-import { Api, sessionPath } from '../lib/api.js';
+import { Api, sessionPath, fetchNewestMap } from '../lib/api.js';
 import { cellOf, cellCentre, distanceAndBearing, arrowAngleDeg, gridMetres, sameCell } from '../lib/geo.js';
 import { headingFromEvent, compassPlan } from '../lib/compass.js';
 import { Outbox, webStorage, memoryStorage } from '../lib/outbox.js';
@@ -397,13 +397,9 @@ async function fetchMap() {
   if (state.mapFetching) return;
   state.mapFetching = true;
   try {
-    for (let tries = 0; tries < MAP_FETCH_TRIES; tries++) {
-      const r = await state.api.request('GET', sessionPath(state.sessionId, 'map'));
-      if (r.status !== 200) break;
-      state.map = proto.map(r.body);
-      // A newer version announced while this one was on its way: fetch again.
-      if (!state.summary || state.map.version >= state.summary.version) break;
-    }
+    const map = await fetchNewestMap(state.api, state.sessionId,
+      () => state.summary?.version ?? -Infinity, MAP_FETCH_TRIES);
+    if (map) state.map = map;
   } catch {
     // keep the last map
   } finally {

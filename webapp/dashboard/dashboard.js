@@ -6,7 +6,7 @@
 // the creation answer, or the join URL the session list gives the laptop), so the same page
 // also works from another machine with the admin token.
 
-import { Api, sessionPath } from '../lib/api.js';
+import { Api, sessionPath, fetchNewestMap } from '../lib/api.js';
 import { EventStream } from '../lib/events.js';
 import * as proto from '../lib/proto.js';
 import { gridMetres } from '../lib/geo.js';
@@ -287,13 +287,9 @@ async function fetchMap() {
   if (state.mapFetching) return;
   state.mapFetching = true;
   try {
-    // A map announced as newer than /map returns is fetched again, a few times at most.
-    for (let tries = 0; tries < 3; tries++) {
-      const r = await sessionApi().request('GET', sessionPath(state.sessionId, 'map'));
-      if (r.status !== 200) break;
-      state.map = proto.map(r.body);
-      if (!state.summary || state.map.version >= state.summary.version) break;
-    }
+    const map = await fetchNewestMap(sessionApi(), state.sessionId,
+      () => state.summary?.version ?? -Infinity);
+    if (map) state.map = map;
   } catch {
     // keep the map shown
   } finally {

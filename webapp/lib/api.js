@@ -2,6 +2,8 @@
 // callers get {status, body} and decide (the outbox, for one, treats statuses differently);
 // it throws only when no answer arrived at all (network down, gateway stopped, timeout).
 
+import { map as mapFromJson } from './proto.js';
+
 export class ApiError extends Error {
   constructor(status, message) {
     super(message);
@@ -84,4 +86,27 @@ export class Api {
 /** Path of a session resource; ids are URL-encoded. */
 export function sessionPath(sessionId, ...rest) {
   return ['/api/v1/sessions', encodeURIComponent(sessionId), ...rest.map((p) => encodeURIComponent(p))].join('/');
+}
+
+/**
+ * The session's map, fetched again (`tries` times at most) while it is older than the version
+ * `wanted()` names: a newer one was announced while this one was on its way. → the newest map
+ * fetched, or null when /map did not answer 200. Throws only when no answer arrived and no map
+ * had been fetched before.
+ */
+export async function fetchNewestMap(api, sessionId, wanted, tries = 3) {
+  let newest = null;
+  for (let t = 0; t < tries; t++) {
+    let r;
+    try {
+      r = await api.request('GET', sessionPath(sessionId, 'map'));
+    } catch (error) {
+      if (newest) return newest;
+      throw error;
+    }
+    if (r.status !== 200) break;
+    newest = mapFromJson(r.body);
+    if (newest.version >= wanted()) break;
+  }
+  return newest;
 }

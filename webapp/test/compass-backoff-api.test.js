@@ -75,3 +75,41 @@ test('Api: a request that hangs is aborted after the timeout', async () => {
   });
   await assert.rejects(new Api({ fetch, timeoutMs: 20 }).request('GET', '/slow'), /aborted/);
 });
+
+test('fetchNewestMap: fetches again while older than announced, at most `tries` times', async () => {
+  const { fetchNewestMap } = await import('../lib/api.js');
+  const answers = [];
+  const api = {
+    calls: 0,
+    async request(method, path) {
+      this.calls += 1;
+      assert.equal(method, 'GET');
+      assert.equal(path, '/api/v1/sessions/s%201/map');
+      const next = answers.shift();
+      if (next instanceof Error) throw next;
+      return next;
+    },
+  };
+  const map = (version) => ({ status: 200, body: { version: String(version) } });
+
+  answers.push(map(3), map(5));
+  let newest = await fetchNewestMap(api, 's 1', () => 5);
+  assert.equal(newest.version, 5);
+  assert.equal(api.calls, 2);
+
+  api.calls = 0;
+  answers.push(map(1), map(1), map(1), map(9));
+  newest = await fetchNewestMap(api, 's 1', () => 4, 3);
+  assert.equal(newest.version, 1, 'gives up after three tries');
+  assert.equal(api.calls, 3);
+  answers.length = 0;
+
+  answers.push({ status: 404, body: {} });
+  assert.equal(await fetchNewestMap(api, 's 1', () => 0), null);
+  answers.push(map(2), new Error('network down'));
+  assert.equal((await fetchNewestMap(api, 's 1', () => 7)).version, 2, 'keeps what it had');
+  answers.push(new Error('network down'));
+  await assert.rejects(fetchNewestMap(api, 's 1', () => 7), /network down/);
+  answers.push(map(2));
+  assert.equal((await fetchNewestMap(api, 's 1', () => -Infinity)).version, 2, 'nothing announced: one fetch');
+});

@@ -582,20 +582,19 @@ void OrdinaryKriging::SolveBandedBlock(size_t skip, const std::vector<size_t>& f
   }
 }
 
-void OrdinaryKriging::SortLocationsByY(bool undo) {
-  const size_t n = n_;
-  std::vector<size_t> order(n);
-  if (undo) {
-    for (size_t i = 0; i < n; ++i) order[sort_order_[i]] = i;
-  } else {
-    for (size_t i = 0; i < n; ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return loc_y_[a] < loc_y_[b]; });
-    sort_order_ = order;
-  }
+std::vector<size_t> OrdinaryKriging::SortLocationsByY() {
+  std::vector<size_t> order(n_);
+  for (size_t i = 0; i < n_; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return loc_y_[a] < loc_y_[b]; });
+  PermuteLocations(order);
+  return order;
+}
+
+void OrdinaryKriging::PermuteLocations(const std::vector<size_t>& order) {
   auto permute = [&](auto& values) {
     const auto before = values;
-    for (size_t i = 0; i < n; ++i) values[i] = before[order[i]];
+    for (size_t i = 0; i < order.size(); ++i) values[i] = before[order[i]];
   };
   permute(loc_x_);
   permute(loc_y_);
@@ -613,7 +612,7 @@ Status OrdinaryKriging::Recompute() {
   // solve for a strip of grid rows skips the locations below its reach: the same result, with a
   // fraction of the work when the range is short against the field.
   const double support = Support();
-  SortLocationsByY(false);
+  const std::vector<size_t> sorted = SortLocationsByY();
   const size_t n = n_;
   // The number of locations at least `support` below y.
   auto reach = [&](double y) {
@@ -628,7 +627,9 @@ Status OrdinaryKriging::Recompute() {
   for (size_t i = 0; i < n; ++i) first[i] = reach(loc_y_[i]);
   BuildKernels();
   if (!Factorize(first)) {
-    SortLocationsByY(true);
+    std::vector<size_t> inverse(n);
+    for (size_t i = 0; i < n; ++i) inverse[sorted[i]] = i;
+    PermuteLocations(inverse);
     return Status::FailedPrecondition(
         "the covariance matrix is singular even with the maximum jitter (" +
         std::to_string(options_.max_jitter) + " × sill); the variogram " + model_.ToString() +

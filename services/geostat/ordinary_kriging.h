@@ -199,8 +199,10 @@ class OrdinaryKriging {
   bool FactorizeEnvelope(const std::vector<size_t>& first, const std::vector<size_t>& end);
   void SolveBlock(Eigen::MatrixXd* v, double* q, double* s1, double* s2) const;
   void SolveBandedBlock(size_t skip, const std::vector<size_t>& first, int row_begin, RowMatrix* v);
-  // Puts the locations in y order (or back in the order before, with `undo`).
-  void SortLocationsByY(bool undo);
+  // Puts the locations in y order; returns the permutation (new position → old).
+  std::vector<size_t> SortLocationsByY();
+  // Location i becomes the one at order[i].
+  void PermuteLocations(const std::vector<size_t>& order);
   Status Finalize();
   StatusOr<AddResult> AppendLocation(const Reading& reading);
   void RemoveLastLocation();
@@ -216,7 +218,6 @@ class OrdinaryKriging {
   std::vector<double> cell_x_, cell_y_;  // cell centres
   std::vector<double> loc_x_, loc_y_, loc_value_, loc_sum_;
   std::vector<int> loc_count_;
-  std::vector<size_t> sort_order_;  // the permutation of the last SortLocationsByY
   std::vector<LocationKernel> kernels_;
   size_t n_ = 0;
   size_t readings_ = 0;

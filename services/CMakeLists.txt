@@ -49,7 +49,7 @@ target_link_libraries(bionic_services PUBLIC bionic_session bionic_store bionic:
 
 # Benchmarks behind `bionic bench`.
 add_library(bionic_bench STATIC bench/kriging_bench.cpp bench/latency_bench.cpp
-  bench/gateway_bench.cpp)
+  bench/gateway_bench.cpp bench/planner_bench.cpp)
 target_link_libraries(bionic_bench PUBLIC bionic::geostat bionic_services PkgConfig::HTTPLIB
   OpenSSL::SSL OpenSSL::Crypto nlohmann_json::nlohmann_json)
 
@@ -71,9 +71,9 @@ add_library(bionic::fields ALIAS bionic_fields)
 target_link_libraries(bionic_fields PUBLIC bionic::core PRIVATE PkgConfig::FFTW3)
 
 add_library(bionic_planning STATIC planning/astar.cpp planning/score.cpp planning/spiral.cpp
-  planning/planner.cpp)
+  planning/partition.cpp planning/planner.cpp)
 add_library(bionic::planning ALIAS bionic_planning)
-target_link_libraries(bionic_planning PUBLIC bionic::fields)
+target_link_libraries(bionic_planning PUBLIC bionic::fields nlohmann_json::nlohmann_json)
 
 add_library(bionic_metrics STATIC metrics/map_metrics.cpp metrics/hypothesis.cpp)
 add_library(bionic::metrics ALIAS bionic_metrics)

@@ -67,6 +67,13 @@ target_link_libraries(live_system_test PRIVATE bionic_services)
 target_compile_definitions(live_system_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
 add_dependencies(live_system_test bionic)
 
+# Three people through the gateway, with kriging, planner and recorder processes: answered
+# and kept apart (DDS domain 131)
+bionic_unit_test(agents_apart_test services/agents_apart_test.cpp)
+target_link_libraries(agents_apart_test PRIVATE bionic_gateway bionic_services)
+target_compile_definitions(agents_apart_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
+add_dependencies(agents_apart_test bionic)
+
 # The gateway's HTTP API (in-process, DDS domains 121–126) and its registry on its own
 bionic_unit_test(gateway_api_test gateway/gateway_api_test.cpp)
 target_link_libraries(gateway_api_test PRIVATE bionic_gateway)

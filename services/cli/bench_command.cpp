@@ -4,6 +4,7 @@
 #include "bench/gateway_bench.h"
 #include "bench/kriging_bench.h"
 #include "bench/latency_bench.h"
+#include "bench/planner_bench.h"
 #include "cli/command.h"
 #include "cli/parse.h"
 
@@ -102,6 +103,26 @@ void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
     gateway->https = !*plain;
     gateway->planning = !*no_planning;
     context.exit_code = ReportStatus("bench gateway", bench::RunGatewayBench(*gateway, std::cout));
+  });
+
+  auto planner = std::make_shared<bench::PlannerBenchOptions>();
+  auto planner_agents = std::make_shared<std::string>("1,4,16");
+  CLI::App* p = bench->add_subcommand(
+      "planner", "Cost of one agent's plan (score, partition, goal, route) by agent count");
+  p->add_option("--agents", *planner_agents, "Agent counts")->capture_default_str();
+  p->add_option("--steps", planner->steps, "Time steps timed per agent count")
+      ->capture_default_str();
+  p->add_option("--grid", planner->grid_cells, "Cells on a side")->capture_default_str();
+  p->add_option("--seed", planner->seed, "Seed of the field and the readings")
+      ->capture_default_str();
+  p->callback([planner, planner_agents, &context] {
+    StatusOr<std::vector<int>> a = ParseIntList(*planner_agents, "--agents");
+    Status status = a.status();
+    if (status.ok()) {
+      planner->agents = *a;
+      status = bench::RunPlannerBench(*planner, std::cout);
+    }
+    context.exit_code = ReportStatus("bench planner", status);
   });
 }
 

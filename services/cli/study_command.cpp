@@ -30,6 +30,11 @@ struct StudyArgs {
   std::string levels = "0,0.1,1,10,100";
   double step_cost = 0.01;
   double rebuild_tolerance = 0.05;
+  std::string partition = "walking";
+  std::string partition_scope = "scores";
+  int separation_cells = 3;
+  double separation_penalty = 10.0;
+  std::string ptp_goal = "sbs";
   std::string map_transform;
   int jobs = 0;
   std::string out = "study";
@@ -100,6 +105,25 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
   if (given("--steps")) config.simulation.total_steps = a.steps;
   if (given("--rebuild-tolerance")) config.simulation.rebuild_tolerance = a.rebuild_tolerance;
   if (given("--map-transform")) config.map_transform = a.map_transform;
+  planning::TeamRules& team = config.simulation.team;
+  if (given("--partition")) {
+    StatusOr<planning::PartitionMetric> m = planning::ParsePartitionMetric(a.partition);
+    if (!m.ok()) return m.status().WithContext("--partition");
+    team.partition_metric = *m;
+  }
+  if (given("--partition-scope")) {
+    StatusOr<planning::PartitionScope> s = planning::ParsePartitionScope(a.partition_scope);
+    if (!s.ok()) return s.status().WithContext("--partition-scope");
+    team.partition_scope = *s;
+  }
+  if (given("--separation-cells")) team.separation_cells = a.separation_cells;
+  if (given("--separation-penalty")) team.separation_penalty = a.separation_penalty;
+  if (given("--ptp-goal")) {
+    if (a.ptp_goal != "sbs" && a.ptp_goal != "no-current-goal") {
+      return Status::InvalidArgument("--ptp-goal must be sbs or no-current-goal");
+    }
+    team.ptp_current_goal_term = a.ptp_goal == "sbs";
+  }
   if (given("--jobs")) config.jobs = a.jobs;
   if (given("--out") || a.config_file.empty()) config.out_dir = a.out;
   if (given("--dump")) config.dump_dir = a.dump;
@@ -183,6 +207,22 @@ void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
   sub->add_option("--rebuild-tolerance", args->rebuild_tolerance,
                   "Kriging refit policy: rebuild the maps when the fitted variogram moves by "
                   "more than this fraction")
+      ->capture_default_str();
+  sub->add_option("--partition", args->partition,
+                  "Voronoi distance: walking (around obstacles) or euclidean")
+      ->capture_default_str();
+  sub->add_option("--partition-scope", args->partition_scope,
+                  "scores: goal and route stay in the agent's region; goal: only the goal does")
+      ->capture_default_str();
+  sub->add_option("--separation-cells", args->separation_cells,
+                  "Goals nearer than this to another agent's goal or route are penalised (cells)")
+      ->capture_default_str();
+  sub->add_option("--separation-penalty", args->separation_penalty,
+                  "Score taken off a goal on another agent's route (0: no penalty)")
+      ->capture_default_str();
+  sub->add_option("--ptp-goal", args->ptp_goal,
+                  "PtP goal choice: sbs (SBS's score, current-goal term included) or "
+                  "no-current-goal")
       ->capture_default_str();
   sub->add_option("--map-transform", args->map_transform, "none or scurve");
   sub->add_option("--jobs", args->jobs, "Parallel runs (0: one per core)")->capture_default_str();

@@ -108,7 +108,9 @@ nlohmann::json ToJson(const msg::MapEstimate& m, bool with_layers) {
                         {"measurement_id", t.measurement_id()},
                         {"agent_seq", t.agent_seq()},
                         {"col", t.col()},
-                        {"row", t.row()}});
+                        {"row", t.row()},
+                        {"east_m", t.east_m()},
+                        {"north_m", t.north_m()}});
   }
   nlohmann::json j = {{"session_id", m.session_id()},
                       {"version", m.version()},

@@ -193,8 +193,7 @@ void KrigingSessions::ExpirePending(int64_t now_ms) {
   }
 }
 
-msg::MapEstimate KrigingSessions::MakeMap(Session* s, const std::vector<size_t>& triggers,
-                                          int64_t now_ms) {
+msg::MapEstimate KrigingSessions::MakeMap(Session* s, int64_t now_ms) {
   msg::MapEstimate map;
   map.session_id(s->spec.session_id);
   map.version(++s->version);
@@ -204,10 +203,11 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, const std::vector<size_t>&
   map.height_cells(static_cast<uint32_t>(s->spec.grid.height));
   map.cell_size_m(s->spec.grid.cell_size_m);
   map.producer(options_.instance_id);
-  // One trigger per agent: its newest reading in this update (a restart re-krigs everything;
-  // the planner answers only readings newer than the last one it answered).
+  // One trigger per agent: its newest reading in the map (not only in this update), so a
+  // planner that missed a map version still answers every reading; it answers only readings
+  // newer than the last one it answered, which also covers a restart that re-krigs everything.
   std::map<std::string, size_t> newest;
-  for (size_t index : triggers) {
+  for (size_t index = 0; index < s->accepted.size(); ++index) {
     const msg::Measurement& m = s->accepted[index];
     auto [it, inserted] = newest.emplace(m.agent_id(), index);
     if (!inserted && s->accepted[it->second].agent_seq() < m.agent_seq()) it->second = index;
@@ -222,6 +222,8 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, const std::vector<size_t>&
     s->spec.grid.CellOf(m.position().east_m(), m.position().north_m(), &col, &row);
     t.col(col);
     t.row(row);
+    t.east_m(m.position().east_m());
+    t.north_m(m.position().north_m());
     map.triggers().push_back(t);
   }
   if (s->kriging->ready()) {
@@ -265,7 +267,6 @@ std::vector<msg::MapEstimate> KrigingSessions::Flush(int64_t now_ms) {
   std::vector<msg::MapEstimate> maps;
   for (auto& [id, s] : sessions_) {
     if (!s.dirty) continue;
-    std::vector<size_t> triggers;
     for (size_t index : s.queued) {
       const msg::Measurement& m = s.accepted[index];
       auto update = s.kriging->Add({m.position().east_m(), m.position().north_m(), m.value()});
@@ -274,11 +275,10 @@ std::vector<msg::MapEstimate> KrigingSessions::Flush(int64_t now_ms) {
         BIONIC_LOG(Error) << "session " << id << ": kriging reading " << m.measurement_id()
                           << " failed: " << update.status().ToString();
       }
-      triggers.push_back(index);
     }
     s.queued.clear();
     s.dirty = false;
-    maps.push_back(MakeMap(&s, triggers, now_ms));
+    maps.push_back(MakeMap(&s, now_ms));
     Count("maps_published");
   }
   return maps;

@@ -3,8 +3,9 @@
 // and publishes what Flush returns.
 //
 // Readings are queued as they arrive and incorporated together by Flush, so a burst becomes
-// one map update whose triggers name every reading in it; nothing is queued beyond what DDS
-// has already delivered, and the latest map always reflects every accepted reading.
+// one map update; every map names each agent's newest reading in it (its triggers); nothing is
+// queued beyond what DDS has already delivered, and the latest map always reflects every accepted
+// reading.
 #pragma once
 
 #include <map>
@@ -90,7 +91,7 @@ class KrigingSessions {
 
   Status Rebuild(Session* s);
   Outcome Accept(Session* s, const msg::Measurement& m, session::Rejection* rejection);
-  msg::MapEstimate MakeMap(Session* s, const std::vector<size_t>& triggers, int64_t now_ms);
+  msg::MapEstimate MakeMap(Session* s, int64_t now_ms);
   void Count(const std::string& name) { ++counters_[name]; }
 
   KrigingServiceOptions options_;

@@ -1,6 +1,7 @@
 #include "planner/planner_sessions.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/log.h"
 #include "core/random.h"
@@ -59,6 +60,18 @@ Status PlannerSessions::OnConfig(const msg::SessionConfig& config) {
   return Status::Ok();
 }
 
+bool PlannerSessions::Place(const Session& s, double east_m, double north_m, Agent* agent) {
+  int col, row;
+  if (!std::isfinite(east_m) || !std::isfinite(north_m) ||
+      !s.spec.grid.CellOf(east_m, north_m, &col, &row) || s.spec.obstacles.Blocked(col, row)) {
+    return false;
+  }
+  agent->cell = {col, row};
+  agent->x = (east_m - s.spec.grid.origin_x_m) / s.spec.grid.cell_size_m;
+  agent->y = (north_m - s.spec.grid.origin_y_m) / s.spec.grid.cell_size_m;
+  return true;
+}
+
 planning::Planner* PlannerSessions::PlannerFor(Session* s, int live_agents) {
   const planning::SbsWeights weights = s->spec.WeightsFor(live_agents);
   auto& slot = s->planners[weights.prefer_current_goal];
@@ -69,6 +82,7 @@ planning::Planner* PlannerSessions::PlannerFor(Session* s, int live_agents) {
     options.weights = weights;
     options.spiral_steps = s->spec.reading_budget > 0 ? static_cast<int>(s->spec.reading_budget)
                                                       : static_cast<int>(s->spec.grid.cells() / 12);
+    options.team = options_.team;
     auto planner = planning::Planner::Create(options);
     if (!planner.ok()) {
       BIONIC_LOG(Error) << "session " << s->spec.session_id << ": " << planner.status().ToString();
@@ -83,15 +97,24 @@ StatusOr<msg::GoalAssignment> PlannerSessions::PlanFor(Session* s, const std::st
                                                        Agent* agent,
                                                        const std::string& for_measurement,
                                                        uint32_t for_seq, int64_t now_ms) {
-  // Live agents in a fixed order; the planned one plans from its own latest cell.
-  std::vector<planning::Cell> positions;
+  // Live agents in a fixed order, each with what the planner last told it; the planned one
+  // plans from its own latest position.
+  planning::Team team;
   size_t self = 0;
   for (const auto& [id, a] : s->agents) {
     if (!a.alive) continue;
-    if (id == agent_id) self = positions.size();
-    positions.push_back(a.cell);
+    if (id == agent_id) self = team.size();
+    planning::TeamMember m;
+    m.seed.cell = a.cell;
+    m.seed.x = a.x;
+    m.seed.y = a.y;
+    m.seed.id = id;
+    m.goal = a.memory.goal;
+    if (a.next && *a.next != a.cell) m.next = a.next;
+    m.route = a.route;
+    team.push_back(std::move(m));
   }
-  planning::Planner* planner = PlannerFor(s, static_cast<int>(positions.size()));
+  planning::Planner* planner = PlannerFor(s, static_cast<int>(team.size()));
   if (planner == nullptr) return Status::Internal("no planner for session " + s->spec.session_id);
   std::vector<double> proxy_estimate, proxy_variance;
   planning::MapView map{&s->estimate, &s->variance};
@@ -100,8 +123,10 @@ StatusOr<msg::GoalAssignment> PlannerSessions::PlanFor(Session* s, const std::st
     planning::ProxyMaps(s->spec.obstacles, {}, &proxy_estimate, &proxy_variance);
     map = {&proxy_estimate, &proxy_variance};
   }
-  StatusOr<planning::AgentPlan> plan = planner->Plan(self, positions, map, &agent->memory);
+  StatusOr<planning::AgentPlan> plan = planner->Plan(self, team, map, &agent->memory);
   if (!plan.ok()) return plan.status();
+  agent->next = plan->next;
+  agent->route.assign(plan->route.begin() + (plan->route.empty() ? 0 : 1), plan->route.end());
   msg::GoalAssignment goal;
   goal.session_id(s->spec.session_id);
   goal.agent_id(agent_id);
@@ -145,9 +170,8 @@ std::vector<msg::GoalAssignment> PlannerSessions::OnAgentState(const msg::AgentS
     OnAgentGone(state.session_id(), state.agent_id());
     return goals;
   }
-  int col, row;
-  if (!s.spec.grid.CellOf(state.position().east_m(), state.position().north_m(), &col, &row) ||
-      s.spec.obstacles.Blocked(col, row)) {
+  Agent placed;
+  if (!Place(s, state.position().east_m(), state.position().north_m(), &placed)) {
     Count("agent_state_outside_grid");
     return goals;
   }
@@ -155,14 +179,16 @@ std::vector<msg::GoalAssignment> PlannerSessions::OnAgentState(const msg::AgentS
   const bool joining = !a.alive;
   a.alive = true;
   a.last_seen_ms = now_ms;
-  a.cell = {col, row};
+  a.cell = placed.cell;
+  a.x = placed.x;
+  a.y = placed.y;
   a.readings = std::max(a.readings, state.readings());
   if (a.memory.seed == 1)
     a.memory.seed = Random::Derive(std::hash<std::string>{}(state.agent_id()), 7);
   if (joining) {
     Count("agents_joined");
     BIONIC_LOG(Info) << "session " << s.spec.session_id << ": agent " << state.agent_id()
-                     << " joined at (" << col << ", " << row << ")";
+                     << " joined at (" << a.cell.col << ", " << a.cell.row << ")";
     // A first goal, so a new phone shows an arrow before its first reading.
     if (a.seq == 0) {
       auto goal = PlanFor(&s, state.agent_id(), &a, "", 0, now_ms);
@@ -206,6 +232,11 @@ void PlannerSessions::OnGoalSeen(const msg::GoalAssignment& goal) {
   a.answered_agent_seq = std::max(a.answered_agent_seq, goal.for_agent_seq());
   a.memory.goal = planning::Cell{goal.goal().col(), goal.goal().row()};
   a.memory.steps = static_cast<int>(goal.seq());
+  a.next = planning::Cell{goal.waypoint().col(), goal.waypoint().row()};
+  a.route.clear();
+  for (size_t i = 1; i < goal.route().size(); ++i) {
+    a.route.push_back({goal.route()[i].col(), goal.route()[i].row()});
+  }
 }
 
 std::vector<msg::GoalAssignment> PlannerSessions::OnMap(const msg::MapEstimate& map,
@@ -228,9 +259,23 @@ std::vector<msg::GoalAssignment> PlannerSessions::OnMap(const msg::MapEstimate& 
   s.map_version = map.version();
   s.estimate = map.estimate();
   s.variance = map.variance();
+  // First every answered agent moves to where its reading was taken, then each is planned in
+  // turn (agent-id order), so that every plan sees the others' newest positions and the goals
+  // just given to the ones before it.
+  std::vector<std::pair<std::string, const msg::MapTrigger*>> to_answer;
   for (const msg::MapTrigger& t : map.triggers()) {
-    if (!s.spec.grid.Contains(t.col(), t.row())) continue;
-    // Answered before a restart (an earlier map, delivered again): neither news nor life.
+    if (!s.spec.grid.Contains(t.col(), t.row()) || s.spec.obstacles.Blocked(t.col(), t.row()))
+      continue;
+    // The reading's position, where it agrees with its cell (maps stored before positions
+    // were sent carry only the cell).
+    Agent placed;
+    if (!Place(s, t.east_m(), t.north_m(), &placed) || placed.cell.col != t.col() ||
+        placed.cell.row != t.row()) {
+      placed.cell = {t.col(), t.row()};
+      placed.x = t.col() + 0.5;
+      placed.y = t.row() + 0.5;
+    }
+    // Answered already (by this planner, or before a restart): neither news nor life.
     auto known = s.agents.find(t.agent_id());
     if (known != s.agents.end() && t.agent_seq() <= known->second.answered_agent_seq) continue;
     // A reading is a sign of life: an agent that sends one takes part, even if it was dropped
@@ -247,16 +292,24 @@ std::vector<msg::GoalAssignment> PlannerSessions::OnMap(const msg::MapEstimate& 
       if (a.memory.seed == 1)
         a.memory.seed = Random::Derive(std::hash<std::string>{}(t.agent_id()), 7);
     }
-    a.cell = {t.col(), t.row()};
+    a.cell = placed.cell;
+    a.x = placed.x;
+    a.y = placed.y;
     a.answered_agent_seq = t.agent_seq();
     a.readings = std::max(a.readings, t.agent_seq());
     a.last_seen_ms = now_ms;
-    auto goal = PlanFor(&s, t.agent_id(), &a, t.measurement_id(), t.agent_seq(), now_ms);
+    to_answer.push_back({t.agent_id(), &t});
+  }
+  std::sort(to_answer.begin(), to_answer.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [agent_id, t] : to_answer) {
+    auto goal =
+        PlanFor(&s, agent_id, &s.agents[agent_id], t->measurement_id(), t->agent_seq(), now_ms);
     if (goal.ok()) {
       goals.push_back(*goal);
     } else {
       Count("planning_errors");
-      BIONIC_LOG(Error) << "planning for " << t.agent_id() << ": " << goal.status().ToString();
+      BIONIC_LOG(Error) << "planning for " << agent_id << ": " << goal.status().ToString();
     }
   }
   return goals;

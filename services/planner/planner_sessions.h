@@ -1,12 +1,14 @@
 // The planner service's state, free of DDS: per session, the planning library, the agents that
-// take part and what the planner remembers of each (goal, plans made, the last reading it
-// answered), and the newest map. Agents are asynchronous: a map answers only the agents whose
-// readings it is the first to include, each planned from the cell of its reading while the
-// others stay where they last reported.
+// take part and what the planner remembers of each (goal, next cell, route, plans made, the
+// last reading it answered), and the newest map. Agents are asynchronous: a map answers every
+// agent whose newest reading in it has not been answered yet, each planned from where that
+// reading was taken, one after another in agent-id order, each plan seeing the goals, next
+// cells and routes just given to the others, so that no two hold the same goal.
 #pragma once
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,8 @@ struct PlannerServiceOptions {
   int64_t agent_timeout_ms = 60000;
   // Route cells sent to the agent (for display), the waypoint first.
   size_t route_preview = 64;
+  // How agents are kept apart (the study uses the same rules).
+  planning::TeamRules team;
 
   bool IsValid(std::string* error) const;
 };
@@ -62,6 +66,10 @@ class PlannerSessions {
  private:
   struct Agent {
     planning::Cell cell;
+    // Where it stands, in cell units (col + 0.5, row + 0.5 is the centre of `cell`).
+    double x = 0.5, y = 0.5;
+    std::optional<planning::Cell> next;  // the waypoint it was last sent to
+    std::vector<planning::Cell> route;   // the rest of that route, after the waypoint
     int64_t last_seen_ms = 0;
     bool alive = false;
     planning::AgentMemory memory;
@@ -78,6 +86,8 @@ class PlannerSessions {
     uint64_t map_version = 0;
   };
 
+  // Moves the agent to a position in metres (local frame); false when it is off the free cells.
+  bool Place(const Session& s, double east_m, double north_m, Agent* agent);
   StatusOr<msg::GoalAssignment> PlanFor(Session* s, const std::string& agent_id, Agent* agent,
                                         const std::string& for_measurement, uint32_t for_seq,
                                         int64_t now_ms);

@@ -1,5 +1,7 @@
-// Planning one agent's next step, for every strategy of the study. Agents are asynchronous:
-// planning for one agent needs the current map and where the others are, not their moves.
+// Planning one agent's next step, for every strategy of the study and the live planner. A plan
+// needs the current map and what is known of the others (where they stand, their goals, where
+// they were sent next), never their moves: the study calls it for each agent in turn within a
+// time step, the live planner whenever one agent's reading has been kriged.
 #pragma once
 
 #include <memory>
@@ -7,10 +9,13 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/random.h"
 #include "core/status.h"
 #include "fields/obstacles.h"
 #include "planning/cell.h"
+#include "planning/partition.h"
 #include "planning/score.h"
 
 namespace bionic::planning {
@@ -25,6 +30,53 @@ enum class Strategy {
 const char* StrategyName(Strategy s);
 StatusOr<Strategy> ParseStrategy(const std::string& name);
 
+// Where the partition restricts an agent (SBS; PtP restricts only its goal, as the paper says).
+enum class PartitionScope {
+  // Each agent's score is the field's score in its own region and floored outside it, and both
+  // the goal and the A* route cost use it, so routes stay in the region too (the paper:
+  // "partitioning ... by modifying the per-agent scores", and A* costs come from the scores).
+  kScores,
+  // Only the goal is chosen in the region; routes use the whole field's score.
+  kGoal,
+};
+
+const char* PartitionScopeName(PartitionScope s);
+StatusOr<PartitionScope> ParsePartitionScope(const std::string& name);
+StatusOr<PartitionMetric> ParsePartitionMetric(const std::string& name);
+
+// What the planner knows of one live agent when it plans any of them.
+struct TeamMember {
+  PartitionSeed seed;        // where it stands: cell, position in cell units, id
+  std::optional<Cell> goal;  // its current goal, if it has one
+  std::optional<Cell> next;  // the cell it has been sent to measure next, if not there yet
+  std::vector<Cell> route;   // the rest of its route (may be cut short or empty)
+};
+using Team = std::vector<TeamMember>;
+
+// Agents at their cells' centres with nothing else known (ids are their indices).
+Team TeamAt(const std::vector<Cell>& cells);
+
+// How agents are kept apart: the same rules in the study and in the live planner.
+struct TeamRules {
+  // How the field is divided among the agents (see partition.h) and where the division binds.
+  PartitionMetric partition_metric = PartitionMetric::kWalking;
+  PartitionScope partition_scope = PartitionScope::kScores;
+  // A goal closer than this (Chebyshev, cells) to another agent's goal, next cell or route
+  // loses `separation_penalty` × (1 − d / separation_cells) of its score: at 10 (the uncertainty
+  // weight) a cell on another's route is worth no more than a measured one, and 3 cells keep two
+  // people's next readings out of each other's way without pushing goals off small regions.
+  // 0 turns the penalty off. No two agents ever hold the same goal (a rule, not a penalty).
+  int separation_cells = 3;
+  double separation_penalty = 10.0;
+  // PtP chooses goals "with the same strategy as used in our full algorithm" (the paper),
+  // current-goal term included; false leaves the term out (the rule before).
+  bool ptp_current_goal_term = true;
+
+  bool IsValid(std::string* error) const;
+  nlohmann::json ToJson() const;
+  static StatusOr<TeamRules> FromJson(const nlohmann::json& json);
+};
+
 struct PlannerOptions {
   fields::ObstacleMask obstacles;
   Strategy strategy = Strategy::kSbs;
@@ -35,6 +87,7 @@ struct PlannerOptions {
   int spiral_steps = 800;
   // Wander: probability of keeping the heading at each step (else turn 45° left or right).
   double wander_keep_heading = 0.7;
+  TeamRules team;
 
   bool IsValid(std::string* error) const;
 };
@@ -52,14 +105,23 @@ struct AgentPlan {
   Cell next;                // the cell to move to and measure in (one step)
   Cell goal;                // where the route leads
   std::vector<Cell> route;  // remaining route, `next` first
+  // The route's next cell was taken (another agent stands there or was sent there), so the
+  // agent steps to another free neighbour instead.
+  bool detoured = false;
+  // Every neighbour was taken: the agent steps where another is anyway.
+  bool blocked = false;
 };
 
 class Planner {
  public:
   static StatusOr<std::unique_ptr<Planner>> Create(const PlannerOptions& options);
 
-  // Plans agent `self` (an index into `positions`, which holds the current cell of every live
-  // agent). `map` is the latest kriging map, or ProxyMaps before one exists.
+  // Plans agent `self` (an index into `team`, which holds every live agent). `map` is the latest
+  // kriging map, or ProxyMaps before one exists. The entry of `self` gives only its position;
+  // its goal is in `memory`.
+  StatusOr<AgentPlan> Plan(size_t self, const Team& team, const MapView& map,
+                           AgentMemory* memory) const;
+  // The same for agents at their cells' centres with no goals known (TeamAt).
   StatusOr<AgentPlan> Plan(size_t self, const std::vector<Cell>& positions, const MapView& map,
                            AgentMemory* memory) const;
 
@@ -68,23 +130,28 @@ class Planner {
 
  private:
   explicit Planner(const PlannerOptions& options);
-  AgentPlan PlanSbs(size_t self, const std::vector<Cell>& positions, const MapView& map,
-                    AgentMemory* memory) const;
-  AgentPlan PlanPtp(size_t self, const std::vector<Cell>& positions, const MapView& map,
-                    AgentMemory* memory) const;
+  // What one plan works on: the agent's score, its region and the cells the others hold.
+  struct Context;
+  Context Prepare(size_t self, const Team& team, const MapView& map) const;
+  // Divides the field among the team into context.owner, once per plan and only when needed.
+  void Partition(Context& context) const;
+  AgentPlan PlanSbs(Context& context, AgentMemory* memory) const;
+  AgentPlan PlanPtp(Context& context, AgentMemory* memory) const;
   AgentPlan PlanSpiral(Cell here, AgentMemory* memory) const;
   AgentPlan PlanWander(Cell here, AgentMemory* memory) const;
-  Cell ChooseGoal(size_t self, const std::vector<Cell>& positions, const MapView& map,
-                  const std::optional<Cell>& current_goal, std::vector<double>* score) const;
+  // The best cell for a goal (see PlannerOptions), after the cells in `excluded` (a mask).
+  Cell ChooseGoal(Context& context, const std::optional<Cell>& current_goal,
+                  const std::vector<uint8_t>& excluded) const;
   // A step that always moves: toward the route's next cell, or to the best-scoring neighbour
-  // when the agent already stands on its goal.
-  AgentPlan StepAlong(Cell here, Cell goal, const std::vector<Cell>& path,
-                      const std::vector<double>* score) const;
+  // when the agent already stands on its goal, and never onto a cell another agent holds
+  // while another neighbour is free.
+  AgentPlan StepAlong(const Context& context, Cell goal, const std::vector<Cell>& path) const;
 
   PlannerOptions options_;
   ScoreGeometry geometry_;
   std::vector<Cell> spiral_;
   std::vector<double> uniform_cost_;
+  std::vector<int> component_;  // connected component of every free cell (−1: blocked)
 };
 
 }  // namespace bionic::planning

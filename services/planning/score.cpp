@@ -95,48 +95,6 @@ void ComputeScore(const ScoreGeometry& geometry, const MapView& map, Cell agent,
   }
 }
 
-std::vector<int> VoronoiPartition(const fields::ObstacleMask& obstacles,
-                                  const std::vector<Cell>& seeds) {
-  const int w = obstacles.width, h = obstacles.height;
-  std::vector<int> owner(static_cast<size_t>(w) * h, -1);
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) {
-      if (obstacles.Blocked(c, r)) continue;
-      long best = std::numeric_limits<long>::max();
-      int who = -1;
-      for (size_t k = 0; k < seeds.size(); ++k) {
-        const long dc = c - seeds[k].col, dr = r - seeds[k].row;
-        const long d2 = dc * dc + dr * dr;
-        if (d2 < best) {
-          best = d2;
-          who = static_cast<int>(k);
-        }
-      }
-      owner[static_cast<size_t>(r) * w + c] = who;
-    }
-  }
-  return owner;
-}
-
-std::optional<Cell> BestCell(const fields::ObstacleMask& obstacles,
-                             const std::vector<double>& score, const std::vector<int>& owner,
-                             int self, const std::optional<Cell>& exclude) {
-  std::optional<Cell> best;
-  double best_score = -std::numeric_limits<double>::infinity();
-  const size_t excluded = exclude ? static_cast<size_t>(exclude->row) * obstacles.width +
-                                        static_cast<size_t>(exclude->col)
-                                  : score.size();
-  for (size_t g = 0; g < score.size(); ++g) {
-    if (obstacles.blocked[g] || g == excluded) continue;
-    if (!owner.empty() && owner[g] != self) continue;
-    if (score[g] > best_score) {
-      best_score = score[g];
-      best = Cell{static_cast<int>(g % obstacles.width), static_cast<int>(g / obstacles.width)};
-    }
-  }
-  return best;
-}
-
 void ProxyMaps(const fields::ObstacleMask& obstacles, const std::vector<Cell>& sampled,
                std::vector<double>* estimate, std::vector<double>* uncertainty) {
   const int w = obstacles.width, h = obstacles.height;

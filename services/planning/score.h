@@ -1,5 +1,6 @@
-// Score-Biased-Search: the score map, the Voronoi partition and the goal choice of the paper's
-// Search Algorithm section. All quantities are in cells and normalised over the free cells.
+// Score-Biased-Search: the score map of the paper's Search Algorithm section (the partition is
+// in partition.h, the goal choice in planner.h). All quantities are in cells and normalised
+// over the free cells.
 #pragma once
 
 #include <optional>
@@ -55,17 +56,6 @@ class ScoreGeometry {
 void ComputeScore(const ScoreGeometry& geometry, const MapView& map, Cell agent,
                   const std::optional<Cell>& current_goal, const SbsWeights& weights,
                   std::vector<double>* score);
-
-// owner[cell] = index of the nearest seed (Euclidean distance between cell centres; ties go
-// to the lower index); −1 for blocked cells.
-std::vector<int> VoronoiPartition(const fields::ObstacleMask& obstacles,
-                                  const std::vector<Cell>& seeds);
-
-// The highest-scoring free cell owned by `self` (the whole free grid when `owner` is empty),
-// other than `exclude`; ties go to the lowest cell index.
-std::optional<Cell> BestCell(const fields::ObstacleMask& obstacles,
-                             const std::vector<double>& score, const std::vector<int>& owner,
-                             int self, const std::optional<Cell>& exclude = std::nullopt);
 
 // Before the first kriging map exists: uncertainty grows with the distance to the nearest
 // reading (what a kriging variance does), and every estimate is equal.

@@ -29,12 +29,15 @@ Status RunStore::Write(const std::string& key, int map, const RunResult& result)
   fs::create_directories(fs::path(path).parent_path(), ec);
   if (ec) return Status::Unavailable("cannot create " + fs::path(path).parent_path().string());
   std::ostringstream csv;
-  csv << "step,cumulative,ca50,ca75,ca90,ca95,ca99,sse\n";
-  char line[256];
+  csv << "step,cumulative,ca50,ca75,ca90,ca95,ca99,sse,duplicate_samples,revisits,shared_goals,"
+         "detours,blocked\n";
+  char line[320];
   for (const StepMetrics& s : result.steps) {
-    std::snprintf(line, sizeof line, "%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", s.step, s.cumulative,
-                  s.score.ca[0], s.score.ca[1], s.score.ca[2], s.score.ca[3], s.score.ca[4],
-                  s.score.sse);
+    const TeamEvents& e = s.events;
+    std::snprintf(line, sizeof line, "%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%d,%d\n", s.step,
+                  s.cumulative, s.score.ca[0], s.score.ca[1], s.score.ca[2], s.score.ca[3],
+                  s.score.ca[4], s.score.sse, e.duplicate_samples, e.revisits, e.shared_goals,
+                  e.detours, e.blocked);
     csv << line;
   }
   return WriteFileAtomically(path, csv.str());
@@ -45,7 +48,9 @@ StatusOr<std::vector<StepMetrics>> RunStore::Read(const std::string& key, int ma
   if (!fs::exists(path)) return Status::NotFound(path);
   StatusOr<CsvTable> table = ReadCsvFile(path);
   if (!table.ok()) return table.status();
-  const char* names[] = {"step", "cumulative", "ca50", "ca75", "ca90", "ca95", "ca99", "sse"};
+  const char* names[] = {
+      "step", "cumulative",        "ca50",     "ca75",         "ca90",    "ca95",   "ca99",
+      "sse",  "duplicate_samples", "revisits", "shared_goals", "detours", "blocked"};
   std::vector<std::vector<double>> columns;
   for (const char* n : names) {
     StatusOr<std::vector<double>> c = table->Numbers(n);
@@ -58,6 +63,12 @@ StatusOr<std::vector<StepMetrics>> RunStore::Read(const std::string& key, int ma
     steps[i].cumulative = static_cast<int>(columns[1][i]);
     for (size_t k = 0; k < 5; ++k) steps[i].score.ca[k] = columns[2 + k][i];
     steps[i].score.sse = columns[7][i];
+    TeamEvents& e = steps[i].events;
+    e.duplicate_samples = static_cast<int>(columns[8][i]);
+    e.revisits = static_cast<int>(columns[9][i]);
+    e.shared_goals = static_cast<int>(columns[10][i]);
+    e.detours = static_cast<int>(columns[11][i]);
+    e.blocked = static_cast<int>(columns[12][i]);
   }
   return steps;
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numeric>
 
 #include "core/random.h"
@@ -47,7 +48,7 @@ bool SimulationOptions::IsValid(std::string* error) const {
       return false;
     }
   }
-  return true;
+  return team.IsValid(error);
 }
 
 int MilestoneStep(int percent, int total_steps, int agents) {
@@ -99,6 +100,7 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   planner_options.strategy = spec.strategy;
   planner_options.weights = spec.EffectiveWeights();
   planner_options.spiral_steps = per_agent;
+  planner_options.team = options.team;
   auto planner = planning::Planner::Create(planner_options);
   if (!planner.ok()) return planner.status();
 
@@ -128,18 +130,37 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   }
 
   const metrics::MapScorer scorer(truth.values);
-  std::vector<uint8_t> sampled(static_cast<size_t>(w) * h, 0);
+  // Who measured each cell first (−1: nobody), whether another agent measured it too, and the
+  // step it was last measured in.
+  std::vector<int> first_sampler(static_cast<size_t>(w) * h, -1);
+  std::vector<uint8_t> shared_cell(static_cast<size_t>(w) * h, 0);
+  std::vector<int> sampled_at(static_cast<size_t>(w) * h, 0);
   std::vector<planning::Cell> sampled_cells;
   double value_sum = 0.0;
   std::vector<double> proxy_estimate, proxy_uncertainty, constant_map;
+  // What each agent's plan knows of the others: where they stand, their goals, their routes.
+  planning::Team team = planning::TeamAt(positions);
   RunResult result;
   for (int step = 1; step <= per_agent; ++step) {
     // Every agent samples where it stands. The simulated sensor is exact, so a cell sampled
     // before adds nothing and is not kriged twice.
-    for (const planning::Cell& c : positions) {
+    TeamEvents events;
+    for (int a = 0; a < spec.agents; ++a) {
+      const planning::Cell c = positions[a];
       const size_t g = static_cast<size_t>(c.row) * w + c.col;
-      if (sampled[g]) continue;
-      sampled[g] = 1;
+      if (first_sampler[g] >= 0) {
+        const bool by_another = first_sampler[g] != a || shared_cell[g] || sampled_at[g] == step;
+        if (by_another) {
+          ++events.duplicate_samples;
+          shared_cell[g] = 1;
+        } else {
+          ++events.revisits;
+        }
+        sampled_at[g] = step;
+        continue;
+      }
+      first_sampler[g] = a;
+      sampled_at[g] = step;
       sampled_cells.push_back(c);
       value_sum += truth.values[g];
       auto update = (*kriging)->Add({c.col + 0.5, c.row + 0.5, truth.values[g]});
@@ -157,6 +178,7 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
     m.step = step;
     m.cumulative = step * spec.agents;
     m.score = scorer.Score(*estimate);
+    m.events = events;
     result.steps.push_back(m);
     if (sink) {
       for (size_t k = 0; k < milestone_steps.size(); ++k) {
@@ -175,13 +197,28 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
       map.estimate = &proxy_estimate;
       map.uncertainty = &proxy_uncertainty;
     }
-    // Agents plan one after the other and each sees the others' newest positions.
+    // Agents plan one after the other and each sees the others' newest positions, goals and
+    // routes (the step an agent has just taken is no longer ahead of it).
     for (int a = 0; a < spec.agents; ++a) {
-      auto plan = (*planner)->Plan(static_cast<size_t>(a), positions, map, &memory[a]);
+      auto plan = (*planner)->Plan(static_cast<size_t>(a), team, map, &memory[a]);
       if (!plan.ok()) return plan.status().WithContext("planning");
       positions[a] = plan->next;
+      planning::TeamMember& self = team[a];
+      self.seed = planning::PartitionSeed::AtCentre(plan->next, self.seed.id);
+      self.goal = plan->goal;
+      self.route.assign(plan->route.begin() + (plan->route.empty() ? 0 : 1), plan->route.end());
+      result.steps.back().events.detours += plan->detoured ? 1 : 0;
+      result.steps.back().events.blocked += plan->blocked ? 1 : 0;
+    }
+    std::map<std::pair<int, int>, int> holders;
+    for (const planning::TeamMember& t : team) {
+      if (t.goal) ++holders[{t.goal->col, t.goal->row}];
+    }
+    for (const auto& [goal, count] : holders) {
+      if (count > 1) result.steps.back().events.shared_goals += count;
     }
   }
+  result.distinct_cells = static_cast<int>(sampled_cells.size());
   result.kriging_rebuilds = static_cast<int>((*kriging)->rebuilds());
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();

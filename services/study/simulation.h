@@ -37,18 +37,35 @@ struct SimulationOptions {
   int min_readings = 3;
   // Milestones, in percent of the budget, at which reconstructions are handed to the sink.
   std::vector<int> milestones_percent = {25, 50, 100};
+  // How agents are kept apart (partition, separation, PtP's goal rule): the live planner's
+  // rules, so the study measures what the field system does.
+  planning::TeamRules team;
 
   bool IsValid(std::string* error) const;
+};
+
+// What the agents did in one time step that spends budget without news, or that the rules for
+// keeping agents apart had to prevent.
+struct TeamEvents {
+  // Samples of a cell another agent had already measured, or measured in the same step: the
+  // simulated sensor is exact, so they add nothing.
+  int duplicate_samples = 0;
+  int revisits = 0;      // samples of a cell the same agent had measured before (only it)
+  int shared_goals = 0;  // agents holding a goal another agent also holds, after planning
+  int detours = 0;       // moves off the route because its next cell was taken
+  int blocked = 0;       // moves onto a taken cell because no neighbour was free
 };
 
 struct StepMetrics {
   int step = 0;        // time step, 1-based
   int cumulative = 0;  // steps taken over all agents: step × agents
   metrics::MapScore score;
+  TeamEvents events;
 };
 
 struct RunResult {
   std::vector<StepMetrics> steps;
+  int distinct_cells = 0;  // cells measured at least once
   int kriging_rebuilds = 0;
   double seconds = 0.0;
 };

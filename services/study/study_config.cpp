@@ -113,6 +113,7 @@ nlohmann::json StudyConfig::Fingerprint() const {
           {"refit_every_reading", simulation.refit_every_reading},
           {"min_readings", simulation.min_readings},
           {"milestones_percent", simulation.milestones_percent},
+          {"team", simulation.team.ToJson()},
           {"runs", runs_json}};
 }
 
@@ -141,6 +142,11 @@ StatusOr<StudyConfig> StudyConfig::FromJson(const nlohmann::json& j) {
     config.simulation.min_readings = j.value("min_readings", config.simulation.min_readings);
     if (j.contains("milestones_percent")) {
       config.simulation.milestones_percent = j.at("milestones_percent").get<std::vector<int>>();
+    }
+    if (j.contains("team")) {
+      StatusOr<planning::TeamRules> team = planning::TeamRules::FromJson(j.at("team"));
+      if (!team.ok()) return team.status().WithContext("study configuration");
+      config.simulation.team = *team;
     }
     config.jobs = j.value("jobs", config.jobs);
     config.out_dir = j.value("out", config.out_dir);

@@ -368,6 +368,41 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
       t1md << "\n";
     }
   }
+  // How often agents got in each other's way, over whole runs: percent of all samples (or
+  // moves), and agents holding a shared goal per run.
+  std::ostringstream events_md;
+  events_md << "| configuration | duplicate samples | revisits | shared goals per run | detours "
+               "| blocked moves |\n|---|---|---|---|---|---|\n";
+  const char* event_names[] = {"duplicate_samples_pct", "revisits_pct", "shared_goals_per_run",
+                               "detours_pct", "blocked_pct"};
+  for (const ConfigResults& c : results.configs) {
+    if (c.runs.empty() || c.spec.weights) continue;
+    std::vector<std::vector<double>> per_map(5);
+    for (const std::vector<StepMetrics>& run : c.runs) {
+      double totals[5] = {0, 0, 0, 0, 0};
+      for (const StepMetrics& step : run) {
+        totals[0] += step.events.duplicate_samples;
+        totals[1] += step.events.revisits;
+        totals[2] += step.events.shared_goals;
+        totals[3] += step.events.detours;
+        totals[4] += step.events.blocked;
+      }
+      const double samples = run.empty() ? 1.0 : static_cast<double>(run.back().cumulative);
+      for (int e = 0; e < 5; ++e)
+        per_map[e].push_back(e == 2 ? totals[e] : 100.0 * totals[e] / samples);
+    }
+    events_md << "| " << Label(c.spec) << " |";
+    for (int e = 0; e < 5; ++e) {
+      const metrics::SampleSummary s = metrics::Summarise(per_map[e]);
+      t1csv << c.spec.Key() << "," << c.maps.size() << ",100," << event_names[e] << "," << s.mean
+            << "," << s.sd << "\n";
+      events_md << " " << Fixed(s.mean, 2) << (e == 2 ? "" : " %") << " |";
+    }
+    events_md << "\n";
+  }
+  t1md << "\nAgents in each other's way (whole runs, mean over maps; percentages of all "
+          "samples):\n\n"
+       << events_md.str();
   BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table1.csv").string(), t1csv.str()));
   BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table1.md").string(), t1md.str()));
 

@@ -30,6 +30,16 @@ TEST(KrigingSessions, CoalescesABurstIntoOneMapWithATriggerPerAgent) {
   ASSERT_EQ(map.triggers().size(), 2u);  // the newest reading of each agent
   for (const msg::MapTrigger& t : map.triggers()) EXPECT_EQ(t.agent_seq(), 3u);
   EXPECT_TRUE(sessions.Flush(0).empty());  // nothing new, no map
+  // The next map names both agents again, though only one has a new reading: a reader that
+  // missed a version still learns every agent's newest reading.
+  EXPECT_EQ(sessions.OnMeasurement(TestReading(spec, "a", 4, 5, 5, 0.3), 0), Outcome::kAccepted);
+  const std::vector<msg::MapEstimate> next = sessions.Flush(0);
+  ASSERT_EQ(next.size(), 1u);
+  ASSERT_EQ(next[0].triggers().size(), 2u);
+  EXPECT_EQ(next[0].triggers()[0].agent_id(), "a");
+  EXPECT_EQ(next[0].triggers()[0].agent_seq(), 4u);
+  EXPECT_DOUBLE_EQ(next[0].triggers()[0].east_m(), spec.grid.CentreX(5));
+  EXPECT_EQ(next[0].triggers()[1].agent_seq(), 3u);
 }
 
 TEST(KrigingSessions, RejectsBadReadingsAndCountsThem) {

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <set>
+
 #include "kriging/kriging_sessions.h"
 #include "services/test_session.h"
 
@@ -68,6 +71,91 @@ TEST(PlannerSessions, AnswersEachTriggeringReadingOnceFromWhereItWasTaken) {
   }
   // The same map again (a republished sample) answers nothing twice.
   EXPECT_TRUE(planner.OnMap(map, 0).empty());
+}
+
+TEST(PlannerSessions, TwoAgentsAFewMetresApartInOneCellGetGoalsOnDifferentSides) {
+  PlannerSessions planner({});
+  session::SessionSpec spec = TestSpec("s1");
+  spec.grid.cell_size_m = 10.0;  // the paper's field cells: both people stand in one of them
+  ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
+  msg::AgentState west = State(spec, "a", 10, 10), east = State(spec, "b", 10, 10);
+  west.position().east_m(spec.grid.CentreX(10) - 1.5);  // 3 m apart, west and east of the centre
+  east.position().east_m(spec.grid.CentreX(10) + 1.5);
+  const auto first = planner.OnAgentState(west, 0);
+  const auto second = planner.OnAgentState(east, 0);
+  ASSERT_EQ(first.size(), 1u);
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_NE(std::make_pair(first[0].goal().col(), first[0].goal().row()),
+            std::make_pair(second[0].goal().col(), second[0].goal().row()));
+  // Both readings arrive in one map: each is answered, west goes west and east goes east.
+  msg::Measurement ra = TestReading(spec, "a", 1, 10, 10, 0.2);
+  msg::Measurement rb = TestReading(spec, "b", 1, 10, 10, 0.3);
+  ra.position().east_m(west.position().east_m());
+  rb.position().east_m(east.position().east_m());
+  const auto goals = planner.OnMap(MapFor(spec, {ra, rb}), 0);
+  ASSERT_EQ(goals.size(), 2u);
+  const msg::GoalAssignment& ga = goals[0].agent_id() == "a" ? goals[0] : goals[1];
+  const msg::GoalAssignment& gb = goals[0].agent_id() == "a" ? goals[1] : goals[0];
+  // The cell's region is split through its centre (column 10 lies on the line): west of it
+  // for a, east of it for b, and never the same cell.
+  EXPECT_LE(ga.goal().col(), 10);
+  EXPECT_GE(gb.goal().col(), 10);
+  EXPECT_LE(ga.waypoint().col(), 10);
+  EXPECT_GE(gb.waypoint().col(), 10);
+  EXPECT_NE(std::make_pair(ga.waypoint().col(), ga.waypoint().row()),
+            std::make_pair(gb.waypoint().col(), gb.waypoint().row()));
+  EXPECT_FALSE(ga.goal().col() == 10 && gb.goal().col() == 10);
+}
+
+TEST(PlannerSessions, SixteenReadingsInOneMapGetSixteenAnswersWithDistinctGoals) {
+  PlannerSessions planner({});
+  const session::SessionSpec spec = TestSpec("s1");
+  ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
+  std::vector<msg::Measurement> readings;
+  for (int k = 0; k < 16; ++k) {
+    const std::string agent = "agent-" + std::to_string(k);
+    planner.OnAgentState(State(spec, agent, 10, 10), 0);
+    // All taken at the same millisecond, where everyone stands.
+    msg::Measurement m = TestReading(spec, agent, 1, 10, 10, 0.01 * k);
+    m.taken_unix_ms(1765760000000LL);
+    readings.push_back(m);
+  }
+  const auto goals = planner.OnMap(MapFor(spec, readings), 0);
+  ASSERT_EQ(goals.size(), 16u);
+  std::set<std::string> answered;
+  std::set<std::pair<int, int>> targets;
+  for (const auto& g : goals) {
+    EXPECT_EQ(g.for_measurement_id(), g.agent_id() + "-1");
+    EXPECT_EQ(g.for_agent_seq(), 1u);
+    answered.insert(g.agent_id());
+    targets.insert({g.goal().col(), g.goal().row()});
+  }
+  EXPECT_EQ(answered.size(), 16u);
+  EXPECT_EQ(targets.size(), 16u);
+}
+
+TEST(PlannerSessions, AMapThatNeverArrivedLeavesNoReadingUnanswered) {
+  // Maps are keep-last 1: when v2 is replaced by v3 before the planner takes it, v3 still
+  // names every agent's newest reading, so the readings first kriged in v2 are answered.
+  PlannerSessions planner({});
+  const session::SessionSpec spec = TestSpec("s1");
+  ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
+  kriging::KrigingSessions kriging({});
+  ASSERT_TRUE(kriging.OnConfig(session::ConfigFromSpec(spec), 0).ok());
+  for (const char* agent : {"a", "b", "c"}) planner.OnAgentState(State(spec, agent, 10, 10), 0);
+  kriging.OnMeasurement(TestReading(spec, "a", 1, 10, 10, 0.2), 0);
+  const msg::MapEstimate v1 = kriging.Flush(0).front();
+  kriging.OnMeasurement(TestReading(spec, "b", 1, 10, 10, 0.3), 0);
+  kriging.OnMeasurement(TestReading(spec, "c", 1, 10, 10, 0.4), 0);
+  const msg::MapEstimate v2 = kriging.Flush(0).front();  // never reaches the planner
+  kriging.OnMeasurement(TestReading(spec, "a", 2, 11, 10, 0.25), 0);
+  const msg::MapEstimate v3 = kriging.Flush(0).front();
+  ASSERT_EQ(v3.version(), v2.version() + 1);
+  ASSERT_EQ(planner.OnMap(v1, 0).size(), 1u);
+  const auto goals = planner.OnMap(v3, 0);
+  std::map<std::string, uint32_t> answered;
+  for (const auto& g : goals) answered[g.agent_id()] = g.for_agent_seq();
+  EXPECT_EQ(answered, (std::map<std::string, uint32_t>{{"a", 2}, {"b", 1}, {"c", 1}}));
 }
 
 TEST(PlannerSessions, AnAgentThatLeavesDropsOutOfThePartition) {

@@ -81,6 +81,40 @@ TEST(Simulation, ScoresEveryStepAndImproves) {
   EXPECT_GT(result->steps.back().score.ca[0], 0.6);
 }
 
+TEST(Simulation, CountsWhatAgentsDoInEachOthersWay) {
+  StudyConfig config = SmallStudy("unused");
+  auto truth = StudyMap(config, 0);
+  ASSERT_TRUE(truth.ok());
+  SimulationOptions options;
+  options.total_steps = 200;
+  for (planning::Strategy strategy :
+       {planning::Strategy::kSbs, planning::Strategy::kPtp, planning::Strategy::kWander}) {
+    RunSpec spec;
+    spec.strategy = strategy;
+    spec.agents = 4;
+    auto result = SimulateRun(spec, *truth, fields::ObstacleMask::None(40, 40), options, 1, {});
+    ASSERT_TRUE(result.ok()) << result.status().ToString();
+    TeamEvents total;
+    for (const StepMetrics& s : result->steps) {
+      total.duplicate_samples += s.events.duplicate_samples;
+      total.revisits += s.events.revisits;
+      total.shared_goals += s.events.shared_goals;
+      total.detours += s.events.detours;
+      total.blocked += s.events.blocked;
+    }
+    // Every sample is a new cell, a duplicate of another agent's or a revisit of its own.
+    EXPECT_EQ(result->distinct_cells + total.duplicate_samples + total.revisits, 200)
+        << planning::StrategyName(strategy);
+    if (strategy == planning::Strategy::kWander) {
+      // Uninformed walkers on a small field cross each other's tracks.
+      EXPECT_GT(total.duplicate_samples + total.revisits, 0);
+    } else {
+      EXPECT_EQ(total.shared_goals, 0) << planning::StrategyName(strategy);
+      EXPECT_EQ(total.blocked, 0) << planning::StrategyName(strategy);
+    }
+  }
+}
+
 TEST(Study, WritesRunsCurvesTablesPlotsAndReport) {
   const fs::path out = TempDir("structure");
   StudyConfig config = SmallStudy(out.string());
@@ -106,7 +140,8 @@ TEST(Study, WritesRunsCurvesTablesPlotsAndReport) {
   ASSERT_TRUE(WriteReport(*results, summary->wall_s).ok());
   auto table1 = ReadCsvFile((out / "table1.csv").string());
   ASSERT_TRUE(table1.ok());
-  EXPECT_EQ(table1->rows.size(), config.runs.size() * 3 * 6);
+  // Six metrics at three milestones, then five rates of agents in each other's way.
+  EXPECT_EQ(table1->rows.size(), config.runs.size() * (3 * 6 + 5));
   auto table2 = ReadCsvFile((out / "table2.csv").string());
   ASSERT_TRUE(table2.ok());
   EXPECT_EQ(table2->rows.size(), 2u * 3 * 6);  // N = 1, 2 × milestones × metrics
@@ -177,6 +212,18 @@ TEST(StudyConfig, PaperSetAndValidation) {
   EXPECT_EQ(json->Fingerprint(), paper.Fingerprint());
   EXPECT_EQ(StudyConfig::Factorial({0, 1}, 0.01).size(), 32u);
   EXPECT_FALSE(StudyConfig::FromJson(nlohmann::json{{"maps", 3}}).ok());
+  // The rules for keeping agents apart are part of the study.
+  StudyConfig apart = paper;
+  apart.simulation.team.partition_scope = planning::PartitionScope::kGoal;
+  apart.simulation.team.separation_cells = 0;
+  EXPECT_NE(apart.Fingerprint(), paper.Fingerprint());
+  auto round_trip = StudyConfig::FromJson(apart.ToJson());
+  ASSERT_TRUE(round_trip.ok()) << round_trip.status().ToString();
+  EXPECT_EQ(round_trip->simulation.team.partition_scope, planning::PartitionScope::kGoal);
+  EXPECT_EQ(round_trip->Fingerprint(), apart.Fingerprint());
+  nlohmann::json wrong = paper.ToJson();
+  wrong["team"]["partition_scope"] = "everywhere";
+  EXPECT_FALSE(StudyConfig::FromJson(wrong).ok());
 }
 
 }  // namespace

@@ -1,0 +1,249 @@
+// Three people through the gateway's HTTP API, with the real kriging, planner and recorder
+// processes behind it on a private DDS domain (131): they report fixes within 3 m of each other,
+// then walk at the same time, each posting a reading where it was sent. Every reading must be
+// answered, no two people may hold the same goal, and none may measure a cell another has
+// measured (their first reading, where they stand together, excepted).
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <atomic>
+#include <barrier>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <thread>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "core/clock.h"
+#include "core/subprocess.h"
+#include "dds/participant.h"
+#include "gateway/gateway_node.h"
+#include "support/dds_test_options.h"
+
+namespace bionic {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kDomain = 131;
+constexpr double kLat = 40.7643, kLon = -74.1712;  // the first person: the grid's centre
+constexpr int kPeople = 3;
+constexpr int kReadings = 11;  // the first where they stand, then 10 where they are sent
+
+class Gateway {
+ public:
+  explicit Gateway(const fs::path& dir) {
+    auto participant = dds::Participant::Create(testing::TestDdsOptions(kDomain, "gateway"));
+    EXPECT_TRUE(participant.ok()) << participant.status().ToString();
+    participant_ = std::move(participant).value();
+    options_.http_port = 0;
+    options_.https_port = 0;
+    options_.bind_address = "127.0.0.1";
+    options_.https = false;
+    options_.data_dir = (dir / "gateway").string();
+    options_.webapp_dir = (dir / "webapp").string();
+    options_.admin_token = "admin-secret";
+    options_.on_listening = [this](int http, int) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      port_ = http;
+      ready_.notify_all();
+    };
+    thread_ = std::thread([this] {
+      const Status s = gateway::RunGatewayNode(
+          *participant_, options_, [this] { return stop_.load(); }, log_);
+      EXPECT_TRUE(s.ok()) << s.ToString();
+      std::lock_guard<std::mutex> lock(mutex_);
+      ended_ = true;
+      ready_.notify_all();
+    });
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_.wait_for(lock, std::chrono::seconds(30), [this] { return port_ > 0 || ended_; });
+  }
+  ~Gateway() {
+    stop_ = true;
+    thread_.join();
+  }
+  int port() const { return port_; }
+
+ private:
+  std::unique_ptr<dds::Participant> participant_;
+  gateway::GatewayOptions options_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  int port_ = 0;
+  bool ended_ = false;
+  std::ostringstream log_;
+};
+
+struct Person {
+  std::string agent, token;
+  double lat = kLat, lon = kLon;
+  std::vector<std::pair<int, int>> measured;  // cells of its readings, in order
+  std::pair<int, int> goal{-1, -1};
+};
+
+json Post(httplib::Client& client, const std::string& path, const json& body,
+          const std::string& token) {
+  auto r = client.Post(path.c_str(), {{"Authorization", "Bearer " + token}}, body.dump(),
+                       "application/json");
+  EXPECT_TRUE(r) << path;
+  if (!r) return json();
+  EXPECT_LT(r->status, 300) << path << ": " << r->body;
+  return json::parse(r->body, nullptr, false);
+}
+
+json Fix(const Person& p) { return {{"latDeg", p.lat}, {"lonDeg", p.lon}, {"accuracyM", 3.0}}; }
+
+// Polls the person's goal until it answers `reading_id` (or, with an empty id, until there is
+// one); returns the goal, or null after the deadline.
+json AwaitGoal(httplib::Client& client, const std::string& session, const Person& p,
+               const std::string& reading_id, std::chrono::seconds deadline) {
+  const auto until = Clock::now() + deadline;
+  while (Clock::now() < until) {
+    auto r = client.Get(("/api/v1/sessions/" + session + "/agents/" + p.agent + "/goal").c_str(),
+                        {{"Authorization", "Bearer " + p.token}});
+    if (r && r->status == 200) {
+      json goal = json::parse(r->body, nullptr, false);
+      if (reading_id.empty() || goal.value("forReadingId", "") == reading_id) return goal;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return json();
+}
+
+TEST(AgentsApart, ThreePeopleFromOneSpotAreAnsweredAndNeverSentToTheSameCell) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "bionic_agents_apart";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "webapp" / "app");
+  std::ofstream(dir / "webapp" / "index.html") << "<title>dashboard</title>";
+  std::ofstream(dir / "webapp" / "app" / "index.html") << "<title>phone</title>";
+  const std::vector<std::string> env = {"BIONIC_DOMAIN_ID=" + std::to_string(kDomain),
+                                        "BIONIC_DDS_LOCALHOST=1"};
+  std::vector<std::unique_ptr<Subprocess>> services;
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{BIONIC_EXE, "recorder", "--store",
+                                 (dir / "store.sqlite").string()},
+        std::vector<std::string>{BIONIC_EXE, "kriging", "--id", "kriging-apart"},
+        std::vector<std::string>{BIONIC_EXE, "planner", "--agent-timeout", "60"}}) {
+    services.push_back(
+        std::make_unique<Subprocess>(args, env, (dir / (args[1] + ".log")).string()));
+    ASSERT_TRUE(services.back()->started()) << args[1];
+  }
+  Gateway gateway(dir);
+  ASSERT_GT(gateway.port(), 0);
+  httplib::Client admin("127.0.0.1", gateway.port());
+  admin.set_read_timeout(10, 0);
+  // The services are heard on DDS before anyone walks.
+  const auto healthy_by = Clock::now() + std::chrono::seconds(60);
+  bool healthy = false;
+  while (!healthy && Clock::now() < healthy_by) {
+    auto h = admin.Get("/healthz");
+    healthy = h && json::parse(h->body, nullptr, false).value("status", "") == "ok";
+    if (!healthy) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(healthy) << "kriging, planner and recorder were not heard within 60 s";
+
+  const json created = Post(admin, "/api/v1/sessions",
+                            {{"name", "three at the laptop"},
+                             {"centreOnFirstAgent", true},
+                             {"cellSizeM", 10},
+                             {"widthCells", 15},
+                             {"heightCells", 15}},
+                            "admin-secret");
+  const std::string session = created["session"]["sessionId"];
+  const std::string join = created["joinToken"];
+  // Three people within 3 m: at the first one's spot, 2 m east of it and 2 m north of it.
+  std::vector<Person> people(kPeople);
+  const double m_per_deg_lat = 111320.0, m_per_deg_lon = 111320.0 * std::cos(kLat * M_PI / 180);
+  people[1].lon += 2.0 / m_per_deg_lon;
+  people[2].lat += 2.0 / m_per_deg_lat;
+  for (int i = 0; i < kPeople; ++i) {
+    const json joined = Post(admin, "/api/v1/sessions/" + session + "/agents",
+                             {{"displayName", "person " + std::to_string(i)}}, join);
+    people[i].agent = joined["agentId"];
+    people[i].token = joined["agentToken"];
+    Post(admin, "/api/v1/sessions/" + session + "/agents/" + people[i].agent + "/state",
+         {{"fix", Fix(people[i])}, {"stampUnixMs", std::to_string(NowUnixMs())}}, people[i].token);
+  }
+  for (Person& p : people) {
+    const json first = AwaitGoal(admin, session, p, "", std::chrono::seconds(15));
+    ASSERT_FALSE(first.is_null()) << p.agent << " got no first goal";
+  }
+
+  // Every round, all three post at once (their readings reach the kriging service together),
+  // then each waits for the answer to its own reading and walks to the waypoint.
+  double slowest_answer_ms = 0.0;
+  for (int k = 1; k <= kReadings; ++k) {
+    std::barrier start(kPeople);
+    std::vector<json> answers(kPeople);
+    std::vector<double> waited_ms(kPeople, 0.0);
+    std::vector<std::thread> walkers;
+    for (int i = 0; i < kPeople; ++i) {
+      walkers.emplace_back([&, i] {
+        Person& p = people[i];
+        httplib::Client client("127.0.0.1", gateway.port());
+        client.set_read_timeout(10, 0);
+        const std::string id = "r-" + std::to_string(k);
+        start.arrive_and_wait();
+        const json response = Post(client, "/api/v1/sessions/" + session + "/measurements",
+                                   {{"readingId", id},
+                                    {"takenUnixMs", std::to_string(NowUnixMs())},
+                                    {"fix", Fix(p)},
+                                    {"value", 0.2 + 0.01 * i + 0.002 * k},
+                                    {"source", "manual"}},
+                                   p.token);
+        EXPECT_TRUE(response.value("accepted", false)) << response.dump();
+        const auto posted = Clock::now();
+        answers[i] = AwaitGoal(client, session, p, id, std::chrono::seconds(15));
+        waited_ms[i] = std::chrono::duration<double, std::milli>(Clock::now() - posted).count();
+      });
+    }
+    for (std::thread& t : walkers) t.join();
+    std::set<std::pair<int, int>> goals;
+    for (int i = 0; i < kPeople; ++i) {
+      ASSERT_FALSE(answers[i].is_null())
+          << people[i].agent << "'s reading " << k << " was never answered";
+      slowest_answer_ms = std::max(slowest_answer_ms, waited_ms[i]);
+      Person& p = people[i];
+      // Where the reading was taken: the cell of the fix (the grid is centred on person 0).
+      const double east = (p.lon - kLon) * m_per_deg_lon, north = (p.lat - kLat) * m_per_deg_lat;
+      p.measured.push_back({static_cast<int>(std::floor((east + 75.0) / 10.0)),
+                            static_cast<int>(std::floor((north + 75.0) / 10.0))});
+      p.goal = {answers[i]["goal"].value("col", 0), answers[i]["goal"].value("row", 0)};
+      goals.insert(p.goal);
+      // Walk to the waypoint's centre.
+      p.lat = answers[i]["waypointLatDeg"];
+      p.lon = answers[i]["waypointLonDeg"];
+    }
+    EXPECT_EQ(goals.size(), static_cast<size_t>(kPeople)) << "two people share a goal, round " << k;
+  }
+  std::printf("slowest answer to a reading: %.0f ms\n", slowest_answer_ms);
+
+  for (int i = 0; i < kPeople; ++i) {
+    for (size_t r = 1; r < people[i].measured.size(); ++r) {
+      for (int j = 0; j < kPeople; ++j) {
+        if (j == i) continue;
+        for (const auto& cell : people[j].measured) {
+          EXPECT_NE(people[i].measured[r], cell)
+              << "person " << i << "'s reading " << r + 1 << " is in a cell person " << j
+              << " measured (" << cell.first << ", " << cell.second << ")";
+        }
+      }
+    }
+  }
+  for (auto& s : services) s->Stop(SIGTERM, std::chrono::seconds(10));
+}
+
+}  // namespace
+}  // namespace bionic

@@ -37,7 +37,7 @@ add_library(bionic_store STATIC store/sqlite.cpp store/session_store.cpp)
 target_link_libraries(bionic_store PUBLIC bionic::dds SQLite::SQLite3)
 
 add_library(bionic_services STATIC
-  kriging/kriging_sessions.cpp kriging/kriging_node.cpp
+  kriging/kriging_sessions.cpp kriging/ownership.cpp kriging/kriging_node.cpp
   planner/planner_sessions.cpp planner/planner_node.cpp
   recorder/recorder_node.cpp recorder/export.cpp recorder/replay.cpp
   simagent/sim_swarm.cpp simagent/simagent_node.cpp

@@ -34,15 +34,20 @@ void RegisterServiceCommands(CLI::App& app, CommandContext& context) {
   {
     auto flags = std::make_shared<DdsFlags>();
     auto options = std::make_shared<kriging::KrigingNodeOptions>();
-    auto shard = std::make_shared<std::string>("0/1");
+    auto shard = std::make_shared<std::string>();
     CLI::App* sub = app.add_subcommand(
         "kriging", "Service: kriges each session's readings into MapEstimate after every reading");
     AddDdsFlags(sub, flags.get());
     sub->add_option("--shard", *shard,
-                    "I/N: serve the sessions whose hash modulo N is I (to split sessions "
-                    "between instances)")
+                    "I/N: serve exactly the sessions whose hash modulo N is I, with no takeover "
+                    "(default: share the sessions with the other instances heard on DDS, and take "
+                    "over those of an instance that falls silent)");
+    sub->add_option("--id", options->service.instance_id,
+                    "Instance name; instances share sessions by it, so give each its own")
         ->capture_default_str();
-    sub->add_option("--id", options->service.instance_id, "Instance name")->capture_default_str();
+    sub->add_option("--takeover-after-ms", options->ownership.takeover_after_ms,
+                    "Take over the sessions of an instance not heard for this long (0: never)")
+        ->capture_default_str();
     sub->add_option("--rebuild-tolerance", options->service.rebuild_tolerance,
                     "Rebuild the maps when the fitted variogram moves by more than this fraction")
         ->capture_default_str();
@@ -52,15 +57,20 @@ void RegisterServiceCommands(CLI::App& app, CommandContext& context) {
                     "How long readings for an unknown session wait for its configuration")
         ->capture_default_str();
     sub->callback([flags, options, shard, &context] {
-      const size_t slash = shard->find('/');
-      char* end = nullptr;
-      if (slash == std::string::npos) {
-        context.exit_code = ReportStatus("kriging", Status::InvalidArgument("--shard must be I/N"));
-        return;
+      options->service.assignment = kriging::Assignment::kRendezvous;
+      if (!shard->empty()) {
+        const size_t slash = shard->find('/');
+        char* end = nullptr;
+        if (slash == std::string::npos) {
+          context.exit_code =
+              ReportStatus("kriging", Status::InvalidArgument("--shard must be I/N"));
+          return;
+        }
+        options->service.assignment = kriging::Assignment::kShard;
+        options->service.shard = static_cast<uint32_t>(std::strtoul(shard->c_str(), &end, 10));
+        options->service.shards =
+            static_cast<uint32_t>(std::strtoul(shard->c_str() + slash + 1, &end, 10));
       }
-      options->service.shard = static_cast<uint32_t>(std::strtoul(shard->c_str(), &end, 10));
-      options->service.shards =
-          static_cast<uint32_t>(std::strtoul(shard->c_str() + slash + 1, &end, 10));
       context.exit_code = RunService("kriging", *flags, [&](dds::Participant& p, auto stop) {
         return kriging::RunKrigingNode(p, *options, stop);
       });

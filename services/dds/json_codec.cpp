@@ -159,9 +159,20 @@ nlohmann::json ToJson(const msg::GoalAssignment& m) {
 nlohmann::json ToJson(const msg::ServiceStatus& m) {
   nlohmann::json counters = nlohmann::json::object();
   for (const msg::Counter& c : m.counters()) counters[c.name()] = c.value();
-  return {
-      {"service_id", m.service_id()}, {"kind", m.kind()},     {"stamp_unix_ms", m.stamp_unix_ms()},
-      {"sessions", m.sessions()},     {"counters", counters}, {"detail", m.detail()}};
+  nlohmann::json claims = nlohmann::json::array();
+  for (const msg::SessionClaim& c : m.claims()) {
+    claims.push_back({{"session_id", c.session_id()},
+                      {"owned", c.owned()},
+                      {"map_version", c.map_version()},
+                      {"measurement_count", c.measurement_count()}});
+  }
+  return {{"service_id", m.service_id()},
+          {"kind", m.kind()},
+          {"stamp_unix_ms", m.stamp_unix_ms()},
+          {"sessions", m.sessions()},
+          {"counters", counters},
+          {"detail", m.detail()},
+          {"claims", claims}};
 }
 
 }  // namespace bionic::dds

@@ -38,19 +38,45 @@ bool SameReading(const msg::Measurement& a, const msg::Measurement& b) {
 
 KrigingSessions::KrigingSessions(const KrigingServiceOptions& options) : options_(options) {}
 
+bool KrigingSessions::Keeps(const std::string& session_id) const {
+  return options_.assignment == Assignment::kRendezvous ||
+         session::ShardOf(session_id, options_.shards) == options_.shard;
+}
+
 bool KrigingSessions::Serves(const std::string& session_id) const {
-  return session::ShardOf(session_id, options_.shards) == options_.shard;
+  if (options_.assignment == Assignment::kShard) return Keeps(session_id);
+  auto found = sessions_.find(session_id);
+  return found != sessions_.end() && found->second.served;
 }
 
 std::vector<std::string> KrigingSessions::sessions() const {
   std::vector<std::string> out;
+  for (const auto& [id, s] : sessions_) {
+    if (s.served) out.push_back(id);
+  }
+  return out;
+}
+
+std::vector<std::string> KrigingSessions::known_sessions() const {
+  std::vector<std::string> out;
   for (const auto& [id, s] : sessions_) out.push_back(id);
+  return out;
+}
+
+std::vector<KrigingSessions::Claim> KrigingSessions::Claims() const {
+  std::vector<Claim> out;
+  for (const auto& [id, s] : sessions_) out.push_back({id, s.served, s.version, s.known_count});
   return out;
 }
 
 size_t KrigingSessions::accepted_readings(const std::string& session_id) const {
   auto found = sessions_.find(session_id);
   return found == sessions_.end() ? 0 : found->second.accepted.size();
+}
+
+uint64_t KrigingSessions::map_version(const std::string& session_id) const {
+  auto found = sessions_.find(session_id);
+  return found == sessions_.end() ? 0 : found->second.version;
 }
 
 bool KrigingSessions::has_work() const {
@@ -61,6 +87,12 @@ bool KrigingSessions::has_work() const {
 }
 
 Status KrigingSessions::Rebuild(Session* s) {
+  if (!s->served) {
+    s->kriging.reset();
+    s->queued.clear();
+    s->dirty = false;
+    return Status::Ok();
+  }
   geostat::LiveKrigingOptions options;
   options.grid = s->spec.grid;
   options.fit.model = s->spec.variogram_model;
@@ -78,7 +110,7 @@ Status KrigingSessions::Rebuild(Session* s) {
 }
 
 Status KrigingSessions::OnConfig(const msg::SessionConfig& config, int64_t now_ms) {
-  if (!Serves(config.session_id())) return Status::Ok();
+  if (!Keeps(config.session_id())) return Status::Ok();
   StatusOr<session::SessionSpec> spec = session::SpecFromConfig(config);
   if (!spec.ok()) {
     Count("rejected_config");
@@ -94,13 +126,17 @@ Status KrigingSessions::OnConfig(const msg::SessionConfig& config, int64_t now_m
                                   spec->obstacles.blocked != s.spec.obstacles.blocked ||
                                   spec->variogram_model != s.spec.variogram_model;
     s.spec = *spec;
-    if (geometry_changed) return Rebuild(&s);
-    return Status::Ok();
+    if (!geometry_changed) return Status::Ok();
+    s.grid_changed = s.served;
+    return Rebuild(&s);
   }
   Session& s = sessions_[spec->session_id];
   s.spec = *spec;
+  s.served = options_.assignment == Assignment::kShard;
   auto seen = seen_versions_.find(spec->session_id);
   if (seen != seen_versions_.end()) s.version = seen->second;
+  auto seen_count = seen_counts_.find(spec->session_id);
+  if (seen_count != seen_counts_.end()) s.known_count = seen_count->second;
   BIONIC_RETURN_IF_ERROR(Rebuild(&s));
   // Readings that arrived before their session did.
   auto pending = pending_.find(spec->session_id);
@@ -115,11 +151,46 @@ Status KrigingSessions::OnConfig(const msg::SessionConfig& config, int64_t now_m
   return Status::Ok();
 }
 
-void KrigingSessions::OnMapSeen(const std::string& session_id, uint64_t version) {
+void KrigingSessions::OnMapSeen(const std::string& session_id, uint64_t version,
+                                uint32_t measurement_count) {
+  if (!Keeps(session_id)) return;
   uint64_t& seen = seen_versions_[session_id];
   seen = std::max(seen, version);
+  uint32_t& seen_count = seen_counts_[session_id];
+  seen_count = std::max(seen_count, measurement_count);
   auto found = sessions_.find(session_id);
-  if (found != sessions_.end()) found->second.version = std::max(found->second.version, version);
+  if (found == sessions_.end()) return;
+  found->second.version = std::max(found->second.version, version);
+  found->second.known_count = std::max(found->second.known_count, measurement_count);
+}
+
+bool KrigingSessions::Acquire(const std::string& session_id, uint64_t version_floor,
+                              uint32_t count_floor) {
+  auto found = sessions_.find(session_id);
+  if (found == sessions_.end()) return false;
+  Session& s = found->second;
+  s.version = std::max(s.version, version_floor);
+  s.known_count = std::max(s.known_count, count_floor);
+  if (s.served) return true;
+  if (s.version > 0) s.version += options_.takeover_version_gap;
+  s.served = true;
+  const Status rebuilt = Rebuild(&s);
+  if (!rebuilt.ok()) {
+    // The spec was valid when it arrived, so this is a kriging set-up failure: say so, and
+    // stay the owner (another instance would fail alike).
+    Count("kriging_errors");
+    BIONIC_LOG(Error) << "session " << session_id << ": " << rebuilt.ToString();
+  }
+  Count("sessions_acquired");
+  return true;
+}
+
+void KrigingSessions::Release(const std::string& session_id) {
+  auto found = sessions_.find(session_id);
+  if (found == sessions_.end() || !found->second.served) return;
+  found->second.served = false;
+  Rebuild(&found->second);  // drops the model; the readings stay
+  Count("sessions_released");
 }
 
 Outcome KrigingSessions::Accept(Session* s, const msg::Measurement& m,
@@ -146,8 +217,10 @@ Outcome KrigingSessions::Accept(Session* s, const msg::Measurement& m,
   }
   s->by_id[m.measurement_id()] = s->accepted.size();
   s->accepted.push_back(m);
-  s->queued.push_back(s->accepted.size() - 1);
-  s->dirty = true;
+  if (s->served) {
+    s->queued.push_back(s->accepted.size() - 1);
+    s->dirty = true;
+  }
   Count("accepted");
   return Outcome::kAccepted;
 }
@@ -162,7 +235,7 @@ Outcome KrigingSessions::OnMeasurement(const msg::Measurement& m, int64_t now_ms
                         << m.session_id() << "', reading '" << m.measurement_id() << "')";
     return Outcome::kRejected;
   }
-  if (!Serves(m.session_id())) return Outcome::kNotServed;
+  if (!Keeps(m.session_id())) return Outcome::kNotServed;
   auto found = sessions_.find(m.session_id());
   if (found == sessions_.end()) {
     Pending& p = pending_[m.session_id()];
@@ -261,10 +334,12 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, const std::vector<size_t>&
   return map;
 }
 
-std::vector<msg::MapEstimate> KrigingSessions::Flush(int64_t now_ms) {
+std::vector<msg::MapEstimate> KrigingSessions::Flush(
+    int64_t now_ms, const std::function<bool(const std::string&)>& may_publish) {
   std::vector<msg::MapEstimate> maps;
   for (auto& [id, s] : sessions_) {
-    if (!s.dirty) continue;
+    if (!s.served || !s.dirty) continue;
+    if (may_publish && !may_publish(id)) continue;
     std::vector<size_t> triggers;
     for (size_t index : s.queued) {
       const msg::Measurement& m = s.accepted[index];
@@ -278,6 +353,11 @@ std::vector<msg::MapEstimate> KrigingSessions::Flush(int64_t now_ms) {
     }
     s.queued.clear();
     s.dirty = false;
+    // A map counting no more readings than one already out adds nothing (a restart or a
+    // takeover that has nothing new yet), and one counting fewer would step back.
+    if (s.accepted.size() <= s.known_count && !s.grid_changed) continue;
+    s.grid_changed = false;
+    s.known_count = static_cast<uint32_t>(s.accepted.size());
     maps.push_back(MakeMap(&s, triggers, now_ms));
     Count("maps_published");
   }

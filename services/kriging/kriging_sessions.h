@@ -7,6 +7,7 @@
 // has already delivered, and the latest map always reflects every accepted reading.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <set>
@@ -23,10 +24,21 @@
 
 namespace bionic::kriging {
 
+// How an instance finds the sessions it krigs.
+enum class Assignment {
+  // Fixed: the sessions whose ShardOf(session_id, shards) == shard; nobody takes them over.
+  kShard,
+  // Given and taken away with Acquire and Release (the node decides with SessionOwnership).
+  // Meanwhile the readings of every session are kept, not kriged, so that a takeover rebuilds
+  // at once from memory.
+  kRendezvous,
+};
+
 struct KrigingServiceOptions {
   // Name in MapEstimate.producer and ServiceStatus, e.g. "kriging-0".
   std::string instance_id = "kriging";
-  // This instance serves the sessions whose ShardOf(session_id, shards) == shard.
+  Assignment assignment = Assignment::kShard;
+  // With kShard: this instance serves the sessions whose ShardOf(session_id, shards) == shard.
   uint32_t shard = 0;
   uint32_t shards = 1;
   // Kriging: refit after every reading, rebuild when the fit moves beyond this fraction.
@@ -35,6 +47,10 @@ struct KrigingServiceOptions {
   int threads = 0;       // per map update; 0 = one per core
   // Readings for a session whose configuration has not arrived yet wait this long (ms) and at
   // most this many per session, then count as rejected.
+  // kRendezvous: a new owner of a session that already has maps skips this many versions, so
+  // that a map the previous owner had in flight when its link went down (seen by some readers,
+  // not by us) cannot share a version with ours. Readers only need versions to rise.
+  uint64_t takeover_version_gap = 16;
   int64_t pending_timeout_ms = 10000;
   size_t max_pending_per_session = 100000;
 
@@ -54,24 +70,50 @@ class KrigingSessions {
  public:
   explicit KrigingSessions(const KrigingServiceOptions& options);
 
+  // Krigs the session and publishes its maps.
   bool Serves(const std::string& session_id) const;
+  // Keeps the session's readings (all sessions with kRendezvous, the served ones with kShard).
+  bool Keeps(const std::string& session_id) const;
   // A new session or a new revision of one. A changed grid re-krigs every reading.
   Status OnConfig(const msg::SessionConfig& config, int64_t now_ms);
   // `rejection` is set when the outcome is kRejected.
   Outcome OnMeasurement(const msg::Measurement& m, int64_t now_ms,
                         session::Rejection* rejection = nullptr);
-  // A map version seen on the topic (from an earlier incarnation, via the recorder), so that
-  // versions keep rising across restarts.
-  void OnMapSeen(const std::string& session_id, uint64_t version);
-  // Incorporates every queued reading; one map per session that changed.
-  std::vector<msg::MapEstimate> Flush(int64_t now_ms);
+  // A map seen on the topic (from an earlier incarnation, another instance, the recorder), so
+  // that versions keep rising across restarts and takeovers, and so that no map is published
+  // that counts no more readings than one already out (`measurement_count`).
+  void OnMapSeen(const std::string& session_id, uint64_t version, uint32_t measurement_count = 0);
+  // kRendezvous: start serving a kept session (false if it is not known yet). Every kept
+  // reading is kriged at the next Flush; versions continue above `version_floor`, and a map is
+  // published once it counts more readings than `count_floor` (what the previous owner said).
+  bool Acquire(const std::string& session_id, uint64_t version_floor, uint32_t count_floor);
+  // kRendezvous: stop serving it; its readings stay kept.
+  void Release(const std::string& session_id);
+  // Incorporates every queued reading of the served sessions; one map per session that holds
+  // more readings than the newest map known of it (or whose grid changed). `may_publish`, when
+  // set, can hold a session back: its readings stay queued for a later Flush.
+  std::vector<msg::MapEstimate> Flush(
+      int64_t now_ms, const std::function<bool(const std::string&)>& may_publish = {});
+
+  struct Claim {
+    std::string session_id;
+    bool owned = false;
+    uint64_t map_version = 0;  // newest version published or seen
+    uint32_t measurement_count = 0;
+  };
+  // Every kept session, for the heartbeat.
+  std::vector<Claim> Claims() const;
+  std::vector<std::string> known_sessions() const;
   // Pending readings whose session never appeared; call now and then.
   void ExpirePending(int64_t now_ms);
 
   // accepted, duplicate, rejected_<reason>, … for ServiceStatus.
   const std::map<std::string, uint64_t>& counters() const { return counters_; }
+  // The served sessions.
   std::vector<std::string> sessions() const;
   size_t accepted_readings(const std::string& session_id) const;
+  // Newest map version published or seen (0 for an unknown session).
+  uint64_t map_version(const std::string& session_id) const;
   bool has_work() const;
 
  private:
@@ -83,6 +125,10 @@ class KrigingSessions {
     std::vector<size_t> queued;                     // indices not yet kriged
     uint64_t version = 0;
     bool dirty = false;
+    bool served = false;
+    // Readings in the newest map of this session known to be out (ours or another's).
+    uint32_t known_count = 0;
+    bool grid_changed = false;  // publish even without new readings
   };
   struct Pending {
     std::vector<std::pair<int64_t, msg::Measurement>> readings;
@@ -97,6 +143,7 @@ class KrigingSessions {
   std::map<std::string, Session> sessions_;
   std::map<std::string, Pending> pending_;
   std::map<std::string, uint64_t> seen_versions_;
+  std::map<std::string, uint32_t> seen_counts_;
   std::map<std::string, uint64_t> counters_;
 };
 

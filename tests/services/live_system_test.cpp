@@ -242,10 +242,13 @@ TEST(LiveSystem, KilledKrigingRebuildsFromTheRecorderAndCountsEveryReading) {
   const size_t readings = live.reading_ids_["krs"].size();
   live.Kill("kriging");
   live.Start("kriging2", {"kriging", "--id", "kriging-b"});
+  // Rebuilt, it holds only what the newest map on the topic holds, and publishes nothing until
+  // something new arrives (the reading waits in our writer's history until it matches).
+  live.Inject(testing::TestReading(spec, "late", 1, 2, 3, 0.4));
   ASSERT_TRUE(live.WaitUntil([&] { return live.producers_["krs"].count("kriging-b") > 0; }));
   for (const auto& m : live.maps_seen_) {
     if (m.producer == "kriging-b") {
-      EXPECT_EQ(m.count, readings);  // its first map counts every reading
+      EXPECT_EQ(m.count, readings + 1);  // its first map counts every reading
       break;
     }
   }

@@ -68,6 +68,15 @@ target_link_libraries(live_system_test PRIVATE bionic_services)
 target_compile_definitions(live_system_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
 add_dependencies(live_system_test bionic)
 
+# Three hosts as network namespaces, a Discovery Server, a host lost and back (needs root;
+# skips otherwise). Its own process and network namespaces, so no domain id is shared.
+add_executable(multi_host_test services/multi_host_test.cpp)
+target_link_libraries(multi_host_test PRIVATE bionic_test_support bionic_services GTest::gtest_main)
+target_compile_definitions(multi_host_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>"
+  BIONIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(multi_host_test bionic)
+gtest_discover_tests(multi_host_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 150)
+
 # The gateway's HTTP API (in-process, DDS domains 121–126) and its registry on its own
 bionic_unit_test(gateway_api_test gateway/gateway_api_test.cpp)
 target_link_libraries(gateway_api_test PRIVATE bionic_gateway)

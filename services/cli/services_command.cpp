@@ -34,14 +34,15 @@ void RegisterServiceCommands(CLI::App& app, CommandContext& context) {
   {
     auto flags = std::make_shared<DdsFlags>();
     auto options = std::make_shared<kriging::KrigingNodeOptions>();
-    auto shard = std::make_shared<std::string>();
+    auto shard = std::make_shared<std::string>("auto");
     CLI::App* sub = app.add_subcommand(
         "kriging", "Service: kriges each session's readings into MapEstimate after every reading");
     AddDdsFlags(sub, flags.get());
     sub->add_option("--shard", *shard,
-                    "I/N: serve exactly the sessions whose hash modulo N is I, with no takeover "
-                    "(default: share the sessions with the other instances heard on DDS, and take "
-                    "over those of an instance that falls silent)");
+                    "I/N: serve exactly the sessions whose hash modulo N is I, with no takeover; "
+                    "auto: share the sessions with the other instances heard on DDS, and take "
+                    "over those of an instance that falls silent")
+        ->capture_default_str();
     sub->add_option("--id", options->service.instance_id,
                     "Instance name; instances share sessions by it, so give each its own")
         ->capture_default_str();
@@ -58,12 +59,12 @@ void RegisterServiceCommands(CLI::App& app, CommandContext& context) {
         ->capture_default_str();
     sub->callback([flags, options, shard, &context] {
       options->service.assignment = kriging::Assignment::kRendezvous;
-      if (!shard->empty()) {
+      if (*shard != "auto") {
         const size_t slash = shard->find('/');
         char* end = nullptr;
         if (slash == std::string::npos) {
           context.exit_code =
-              ReportStatus("kriging", Status::InvalidArgument("--shard must be I/N"));
+              ReportStatus("kriging", Status::InvalidArgument("--shard must be I/N or auto"));
           return;
         }
         options->service.assignment = kriging::Assignment::kShard;

@@ -2,8 +2,9 @@
 #
 #   docker compose -f deploy/docker-compose.yml up -d                   the services
 #   docker compose -f deploy/docker-compose.yml --profile sim up -d     … plus simulated agents
-#   BIONIC_KRIGING_SHARDS=2 docker compose -f deploy/docker-compose.yml --profile scale up -d
-#                                                                       … with two kriging shards
+#   docker compose -f deploy/docker-compose.yml --profile scale up -d   … with two kriging instances
+#
+# A second machine runs deploy/docker-compose.host.yml (docs/deploy.md, "Several machines").
 #
 # DDS networking: every container shares the host's network and IPC namespaces. DDS then works
 # as between processes on one machine (shared memory needs the common /dev/shm: with the host
@@ -67,9 +68,19 @@ services:
       start_period: 30s
 
   # Kriging and the planner are healthy when `bionic status` hears their own heartbeat on DDS.
+  # Kriging instances share the sessions by rendezvous hashing of their --id over the instances
+  # they hear (`--shard auto`), and take over the sessions of one that falls silent for
+  # BIONIC_KRIGING_TAKEOVER_MS; BIONIC_KRIGING_SHARD=I/N pins a static shard instead.
   kriging:
     <<: *bionic
-    command: [kriging, --shard, "0/${BIONIC_KRIGING_SHARDS:-1}", --id, kriging-0]
+    command:
+      - kriging
+      - --id
+      - kriging-0
+      - --shard
+      - "${BIONIC_KRIGING_SHARD:-auto}"
+      - --takeover-after-ms
+      - "${BIONIC_KRIGING_TAKEOVER_MS:-5000}"
     healthcheck: &service-heartbeat
       test: [CMD, bionic, status, --instance, kriging-0, --wait, "4"]
       interval: 10s
@@ -77,13 +88,19 @@ services:
       retries: 3
       start_period: 20s
 
-  # The second shard. Each session is kriged by the instance whose shard its id hashes to, so
-  # both must agree on the count: run this profile with BIONIC_KRIGING_SHARDS=2 (without it
-  # this service refuses shard 1/1 and exits, rather than krige sessions twice).
+  # A second instance on this machine. With static shards, set BIONIC_KRIGING_SHARD=0/2 and
+  # BIONIC_KRIGING_SHARD_1=1/2 (both, or the two would krige some sessions twice).
   kriging-1:
     <<: *bionic
     profiles: [scale]
-    command: [kriging, --shard, "1/${BIONIC_KRIGING_SHARDS:-1}", --id, kriging-1]
+    command:
+      - kriging
+      - --id
+      - kriging-1
+      - --shard
+      - "${BIONIC_KRIGING_SHARD_1:-auto}"
+      - --takeover-after-ms
+      - "${BIONIC_KRIGING_TAKEOVER_MS:-5000}"
     healthcheck:
       <<: *service-heartbeat
       test: [CMD, bionic, status, --instance, kriging-1, --wait, "4"]

@@ -149,7 +149,7 @@ for _ in $(seq 50); do [ -S "$work/podman.sock" ] && break; sleep 0.1; done
 export DOCKER_HOST="unix://$work/podman.sock"
 export BIONIC_IMAGE="$image" BIONIC_DOMAIN_ID="$domain" BIONIC_DDS_LOCALHOST=1 \
   BIONIC_HTTP_PORT="$http_port" BIONIC_HTTPS_PORT="$https_port"
-unset BIONIC_KRIGING_SHARDS BIONIC_DDS_PROFILES ROS_DISCOVERY_SERVER BIONIC_DISCOVERY_ADDRESS \
+unset BIONIC_KRIGING_SHARD BIONIC_KRIGING_SHARD_1 BIONIC_DDS_PROFILES ROS_DISCOVERY_SERVER BIONIC_DISCOVERY_ADDRESS \
   BIONIC_DISCOVERY_PORT BIONIC_SIM_SESSION
 
 # Docker runs health checks itself; podman leaves that to systemd timers, which this machine
@@ -319,7 +319,9 @@ say "crashes: kriging and recorder killed and restarted; store now $(count readi
 
 # --- two kriging shards (the compose `scale` profile) ----------------------------------------
 compose stop sim >/dev/null 2>&1
-export BIONIC_KRIGING_SHARDS=2
+# Static shards here (the rendezvous sharing and takeover are proven by tests/services/
+# multi_host_test.cpp, across network namespaces).
+export BIONIC_KRIGING_SHARD=0/2 BIONIC_KRIGING_SHARD_1=1/2
 compose up -d --no-build kriging kriging-1 >>"$work/up.log" 2>&1 ||
   { cat "$work/up.log" >&2; fail "compose up kriging-1"; }
 # The shard of a session is FNV-1a of its id modulo the count (session::ShardOf).

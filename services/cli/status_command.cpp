@@ -50,6 +50,13 @@ void RegisterStatusCommand(CLI::App& app, CommandContext& context) {
       std::snprintf(age, sizeof age, "%.1f s ago", (now - s.stamp_unix_ms) / 1000.0);
       std::cout << s.service_id << "  " << s.kind << "  " << age << "  sessions "
                 << s.sessions.size();
+      // Which kriging instance serves which session: after a takeover or a hand-back this is
+      // where to look. Long lists stay a count.
+      if (!s.sessions.empty() && s.sessions.size() <= 8) {
+        std::string ids;
+        for (const std::string& id : s.sessions) ids += (ids.empty() ? "" : ",") + id;
+        std::cout << " (" << ids << ")";
+      }
       for (const auto& [name, value] : s.counters) std::cout << "  " << name << "=" << value;
       std::cout << "\n";
     }

@@ -54,7 +54,8 @@ add_subdirectory(firmware)
 
 # The services' logic (no DDS), the store and the exports
 bionic_unit_test(service_logic_test services/kriging_sessions_test.cpp
-  services/planner_sessions_test.cpp services/sim_swarm_test.cpp services/store_test.cpp)
+  services/planner_sessions_test.cpp services/sim_swarm_test.cpp services/store_test.cpp
+  services/ownership_test.cpp)
 target_link_libraries(service_logic_test PRIVATE bionic_services)
 
 # Replay and the field analysis, reading a store (replay on DDS domain 129)
@@ -73,6 +74,15 @@ bionic_unit_test(agents_apart_test services/agents_apart_test.cpp)
 target_link_libraries(agents_apart_test PRIVATE bionic_gateway bionic_services)
 target_compile_definitions(agents_apart_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
 add_dependencies(agents_apart_test bionic)
+
+# Three hosts as network namespaces, a Discovery Server, a host lost and back (needs root;
+# skips otherwise). Its own process and network namespaces, so no domain id is shared.
+add_executable(multi_host_test services/multi_host_test.cpp)
+target_link_libraries(multi_host_test PRIVATE bionic_test_support bionic_services GTest::gtest_main)
+target_compile_definitions(multi_host_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>"
+  BIONIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(multi_host_test bionic)
+gtest_discover_tests(multi_host_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 150)
 
 # The gateway's HTTP API (in-process, DDS domains 121–126) and its registry on its own
 bionic_unit_test(gateway_api_test gateway/gateway_api_test.cpp)

@@ -1,8 +1,11 @@
 # The HTTPS gateway between phones and DDS (docs/api.md).
 add_library(bionic_gateway STATIC certificate.cpp gateway_store.cpp event_hub.cpp validation.cpp
-  registry.cpp qr_svg.cpp http_api.cpp gateway_node.cpp)
+  registry.cpp qr_svg.cpp http_api.cpp gateway_node.cpp field_shape.cpp geotiff_export.cpp
+  session_routes.cpp progress.cpp)
+# GDAL/OGR (with GEOS inside) reads field shapes and writes the GeoTIFF export.
+find_package(GDAL CONFIG REQUIRED)
 target_include_directories(bionic_gateway PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bionic_gateway PUBLIC bionic_services bionic::api_proto PkgConfig::HTTPLIB
-  OpenSSL::SSL OpenSSL::Crypto PkgConfig::QRENCODE)
+  OpenSSL::SSL OpenSSL::Crypto PkgConfig::QRENCODE GDAL::GDAL)
 # Where the pages are when running from the source tree; images pass --webapp.
 target_compile_definitions(bionic_gateway PRIVATE BIONIC_WEBAPP_DIR="${PROJECT_SOURCE_DIR}/webapp")

@@ -17,6 +17,7 @@
 #include "dds/wakeup.h"
 #include "gateway/certificate.h"
 #include "gateway/http_api.h"
+#include "gateway/session_routes.h"
 #include "launcher/data_dir.h"
 
 namespace bionic::gateway {
@@ -190,6 +191,7 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
     server->new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
     server->set_keep_alive_max_count(1000);
     server->set_read_timeout(30, 0);
+    RegisterSessionRoutes(*server, **registry, publisher);
     RegisterRoutes(*server, **registry, hub, publisher, api_options);
   }
   std::thread http_thread([&] { http.listen_after_bind(); });

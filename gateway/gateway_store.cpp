@@ -16,6 +16,7 @@ CREATE TABLE IF NOT EXISTS journal (
   seq INTEGER PRIMARY KEY, session_id TEXT NOT NULL, measurement_id TEXT NOT NULL,
   agent_id TEXT NOT NULL, content_hash TEXT NOT NULL, acknowledged INTEGER NOT NULL DEFAULT 0,
   cdr BLOB NOT NULL, UNIQUE (session_id, measurement_id));
+CREATE TABLE IF NOT EXISTS session_ends (session_id TEXT PRIMARY KEY, ended_unix_ms INTEGER);
 )sql";
 
 }  // namespace
@@ -54,6 +55,26 @@ Status GatewayStore::PutAgent(const StoredAgent& a) {
   stmt->Bind(1, a.session_id).Bind(2, a.agent_id).Bind(3, a.token).Bind(4, a.display_name);
   stmt->Bind(5, a.joined_unix_ms);
   return stmt->Run();
+}
+
+Status GatewayStore::PutSessionEnd(const std::string& session_id, int64_t ended_unix_ms) {
+  std::lock_guard<std::mutex> db(sync_->db);
+  auto stmt =
+      db_.Prepare("INSERT OR IGNORE INTO session_ends (session_id, ended_unix_ms) VALUES (?, ?)");
+  if (!stmt.ok()) return stmt.status();
+  stmt->Bind(1, session_id).Bind(2, ended_unix_ms);
+  return stmt->Run();
+}
+
+StatusOr<std::vector<std::pair<std::string, int64_t>>> GatewayStore::SessionEnds() {
+  std::lock_guard<std::mutex> db(sync_->db);
+  auto stmt = db_.Prepare("SELECT session_id, ended_unix_ms FROM session_ends");
+  if (!stmt.ok()) return stmt.status();
+  std::vector<std::pair<std::string, int64_t>> out;
+  Status status;
+  while (stmt->Step(&status)) out.emplace_back(stmt->Text(0), stmt->Int(1));
+  if (!status.ok()) return status;
+  return out;
 }
 
 struct GatewayStore::Writer {

@@ -47,6 +47,9 @@ class GatewayStore {
 
   Status PutSession(const StoredSession& s);
   Status PutAgent(const StoredAgent& a);
+  // The laptop ended a session (kept apart from the session row: set once, never cleared).
+  Status PutSessionEnd(const std::string& session_id, int64_t ended_unix_ms);
+  StatusOr<std::vector<std::pair<std::string, int64_t>>> SessionEnds();
   // Journals a reading before it is acknowledged; false if its id is already there. Returns
   // once the reading is on disk. Readings journaled by several threads at once are committed
   // together, in one transaction and one sync, by whichever of them came first (as LevelDB

@@ -10,9 +10,9 @@
 #include "core/clock.h"
 #include "core/log.h"
 #include "core/png_image.h"
+#include "gateway/field_shape.h"
 #include "gateway/qr_svg.h"
 #include "gateway/validation.h"
-#include "recorder/export.h"
 
 namespace bionic::gateway {
 
@@ -100,17 +100,21 @@ const char* ContentType(const std::string& path) {
   return "text/plain; charset=utf-8";
 }
 
+}  // namespace
+
 void SendError(httplib::Response& res, const Status& status) {
-  res.status = HttpStatusFor(status);
+  res.status = IsSessionEnded(status) ? 410 : HttpStatusFor(status);
   api::Error error;
   error.set_error(status.message());
   res.set_content(ToApiJson(error), "application/json");
 }
 
-void SendJson(httplib::Response& res, const google::protobuf::Message& message, int code = 200) {
+void SendJson(httplib::Response& res, const google::protobuf::Message& message, int code) {
   res.status = code;
   res.set_content(ToApiJson(message), "application/json");
 }
+
+namespace {
 
 bool Loopback(const httplib::Request& req) {
   return req.remote_addr == "127.0.0.1" || req.remote_addr == "::1" ||
@@ -123,7 +127,8 @@ std::string TokenOf(const httplib::Request& req) {
   return req.get_param_value("token");
 }
 
-// Authorizes for a session and requires at least `role` (admin > agent > join).
+}  // namespace
+
 StatusOr<Caller> Require(Registry& registry, const httplib::Request& req,
                          const std::string& session_id, Role role) {
   StatusOr<Caller> caller = registry.Authorize(session_id, TokenOf(req), Loopback(req));
@@ -136,6 +141,8 @@ StatusOr<Caller> Require(Registry& registry, const httplib::Request& req,
   }
   return caller;
 }
+
+namespace {
 
 // The agent a request acts for: an agent token acts only for its own agent.
 Status RequireAgent(const Caller& caller, const std::string& agent_id) {
@@ -186,6 +193,7 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
     if (!caller.ok()) return SendError(res, caller.status());
     auto request = ParseBody<api::CreateSessionRequest>(req);
     if (!request.ok()) return SendError(res, request.status());
+    if (Status s = ApplyFieldShape(&*request); !s.ok()) return SendError(res, s);
     Outbox out;
     auto created = registry.CreateSession(*request, NowUnixMs(), &out);
     if (!created.ok()) return SendError(res, created.status());
@@ -366,25 +374,6 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
     SendJson(res, *list);
   });
 
-  for (const char* format : {"csv", "geojson"}) {
-    const std::string kind = format;
-    server.Get("/api/v1/sessions/([^/]+)/export\\." + kind,
-               [&registry, kind](const httplib::Request& req, httplib::Response& res) {
-                 const std::string id = req.matches[1];
-                 auto caller = Require(registry, req, id, Role::kJoin);
-                 if (!caller.ok()) return SendError(res, caller.status());
-                 auto readings = registry.AllReadings(id);
-                 if (!readings.ok()) return SendError(res, readings.status());
-                 if (kind == "csv") {
-                   res.set_content(recorder::ReadingsCsv(*readings), "text/csv; charset=utf-8");
-                 } else {
-                   res.set_content(recorder::ReadingsGeoJson(*readings), "application/geo+json");
-                 }
-                 res.set_header("Content-Disposition",
-                                "attachment; filename=\"" + id + "." + kind + "\"");
-               });
-  }
-
   server.Get(R"(/api/v1/sessions/([^/]+)/events)", [&](const httplib::Request& req,
                                                        httplib::Response& res) {
     const std::string id = req.matches[1];
@@ -434,7 +423,10 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
             stream->after = e.id;
           }
           if (events.empty()) {
-            const std::string beat = ": heartbeat\n\n";
+            // A named event, not a comment: EventSource hides comments from the page, and the
+            // page needs the beats to tell a live link from one that swallows packets.
+            const std::string beat =
+                "event: heartbeat\ndata: {\"intervalMs\":" + std::to_string(heartbeat) + "}\n\n";
             if (!sink.write(beat.data(), beat.size())) return false;
           }
           return !hub.closed();

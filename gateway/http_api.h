@@ -22,8 +22,10 @@ class Publisher {
 };
 
 struct HttpApiOptions {
-  std::string webapp_dir;    // static files; nothing outside it is served
-  int heartbeat_ms = 15000;  // SSE comment lines
+  std::string webapp_dir;  // static files; nothing outside it is served
+  // A `heartbeat` event on an idle stream this often: the pages call the link lost after 2.5
+  // intervals without one.
+  int heartbeat_ms = 5000;
   size_t max_body_bytes = 16 * 1024;
 };
 
@@ -32,6 +34,14 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
 
 // The HTTP status for a Status (docs/api.md, "Errors").
 int HttpStatusFor(const Status& status);
+
+// Shared by the route files: an Error body with the status's code (410 for an ended session),
+// a message as JSON, and who the caller is for a session with at least `role`
+// (admin > agent > join).
+void SendError(httplib::Response& res, const Status& status);
+void SendJson(httplib::Response& res, const google::protobuf::Message& message, int code = 200);
+StatusOr<Caller> Require(Registry& registry, const httplib::Request& req,
+                         const std::string& session_id, Role role);
 // Maps a URL path to a file under `root`, or NotFound: "..", encoded or not, backslashes and
 // NUL never leave the root, and "/" or a directory means its index.html. Hidden files and the web
 // app's development files (node_modules, test, package*.json, README.md) are not served.

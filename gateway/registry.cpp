@@ -12,6 +12,7 @@
 #include "core/log.h"
 #include "dds/json_codec.h"
 #include "dds/qos.h"
+#include "gateway/progress.h"
 #include "gateway/validation.h"
 #include "planning/planner.h"
 
@@ -71,6 +72,18 @@ std::string Hash(const api::MeasurementRequest& r) {
   return buffer;
 }
 
+// Names compare without case and surrounding spaces: "ana " and "Ana" are one person to a reader.
+bool SameName(const std::string& a, const std::string& b) {
+  auto trimmed = [](const std::string& s) {
+    const size_t first = s.find_first_not_of(' ');
+    if (first == std::string::npos) return std::string();
+    std::string t = s.substr(first, s.find_last_not_of(' ') - first + 1);
+    std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
+    return t;
+  };
+  return trimmed(a) == trimmed(b);
+}
+
 api::Cell CellOf(int col, int row) {
   api::Cell c;
   c.set_col(col);
@@ -125,6 +138,11 @@ Status Registry::Load(Outbox* recovered) {
     a.joined_ms = stored.joined_unix_ms;
     s->agent_of_token[a.token] = a.agent_id;
   }
+  auto ends = store_->SessionEnds();
+  if (!ends.ok()) return ends.status();
+  for (const auto& [id, ended_ms] : *ends) {
+    if (Session* s = Find(id)) s->ended_ms = ended_ms;
+  }
   auto journal = store_->JournalEntries();
   if (!journal.ok()) return journal.status();
   for (const JournalEntry& entry : *journal) {
@@ -133,6 +151,18 @@ Status Registry::Load(Outbox* recovered) {
     auto agent = s->agents.find(entry.reading.agent_id());
     if (agent != s->agents.end()) {
       agent->second.readings = std::max(agent->second.readings, entry.reading.agent_seq());
+    }
+    if (agent != s->agents.end()) {
+      // "Last seen" and the position survive a restart: the newest reading is the best record
+      // of them the gateway kept (positions between readings are not written to disk).
+      Agent& a = agent->second;
+      if (entry.reading.published_unix_ms() > a.last_seen_ms) {
+        a.last_seen_ms = entry.reading.published_unix_ms();
+        a.fix.set_lat_deg(entry.reading.fix().lat_deg());
+        a.fix.set_lon_deg(entry.reading.fix().lon_deg());
+        a.fix.set_accuracy_m(entry.reading.fix().accuracy_m());
+        a.has_fix = true;
+      }
     }
     s->journaled[entry.reading.measurement_id()] = {entry.content_hash, entry.reading.agent_seq()};
     s->reading_index[entry.reading.measurement_id()] = s->readings.size();
@@ -329,7 +359,8 @@ api::Session Registry::SessionView(const Session& s, bool admin) const {
   v.set_value_max(s.request.value_max());
   v.set_strategy(s.request.strategy());
   v.set_reading_budget(s.request.reading_budget());
-  v.set_active(true);
+  v.set_active(s.ended_ms == 0);
+  v.set_ended_unix_ms(s.ended_ms);
   v.set_created_unix_ms(s.created_ms);
   v.set_max_gps_accuracy_m(s.request.max_gps_accuracy_m());
   *v.mutable_obstacles() = s.request.obstacles();
@@ -381,12 +412,66 @@ StatusOr<std::string> Registry::JoinUrl(const std::string& id) const {
   return options_.public_base_url + "/app/#s=" + id + "&t=" + s->join_token;
 }
 
+StatusOr<api::Session> Registry::EndSession(const std::string& id, int64_t now_ms, Outbox* out) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Session* s = Find(id);
+  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (s->ended_ms != 0) return SessionView(*s, true);
+  const Status stored = store_->PutSessionEnd(id, now_ms);
+  if (!stored.ok()) return Status::Unavailable("cannot store the end: " + stored.message());
+  s->ended_ms = now_ms;
+  if (s->spec) {
+    s->spec->active = false;
+    s->spec->revision += 1;
+    s->config.active(false);
+    s->config.revision(s->spec->revision);
+    const Status persisted =
+        store_->PutSession({s->id, s->join_token, s->created_ms, ToApiJson(s->request), s->config});
+    if (!persisted.ok())
+      BIONIC_LOG(Error) << "storing session " << id << ": " << persisted.ToString();
+    out->configs.push_back(s->config);
+  }
+  BIONIC_LOG(Info) << "session " << id << " ended";
+  PublishEvent(id, "session", "", false, SessionView(*s, false));
+  PublishAgents(*s, now_ms, /*at_once=*/true);
+  return SessionView(*s, true);
+}
+
+StatusOr<int64_t> Registry::EndedAt(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const Session* s = Find(id);
+  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  return s->ended_ms;
+}
+
+StatusOr<Registry::ExportInfo> Registry::ExportInfoOf(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const Session* s = Find(id);
+  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  ExportInfo info;
+  info.name = s->request.name();
+  info.variable = s->request.variable();
+  info.unit = s->request.unit();
+  info.created_ms = s->created_ms;
+  for (const auto& [aid, a] : s->agents) info.display_names[aid] = a.display_name;
+  info.spec = s->spec;
+  return info;
+}
+
 StatusOr<api::JoinResponse> Registry::Join(const std::string& id, const api::JoinRequest& request,
                                            int64_t now_ms) {
   BIONIC_RETURN_IF_ERROR(CheckText(request.display_name(), "displayName", kMaxDisplayNameChars));
   std::lock_guard<std::mutex> lock(mutex_);
   Session* s = Find(id);
   if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (s->ended_ms != 0) return Status::FailedPrecondition(kSessionEndedMessage);
+  // Two people with one name cannot be told apart on the map or in the export.
+  for (const auto& [aid, other] : s->agents) {
+    if (SameName(other.display_name, request.display_name())) {
+      return Status::AlreadyExists("the name '" + request.display_name() +
+                                   "' is taken in this session; add an initial or a number");
+    }
+  }
   if (s->agents.size() >= static_cast<size_t>(dds::kMaxAgentsPerSession)) {
     return Status::ResourceExhausted("this session has the most agents it can take (" +
                                      std::to_string(dds::kMaxAgentsPerSession) + ")");
@@ -472,6 +557,7 @@ StatusOr<api::AgentStateResponse> Registry::PostState(const std::string& id,
   if (s == nullptr) return Status::NotFound("no session '" + id + "'");
   auto found = s->agents.find(agent_id);
   if (found == s->agents.end()) return Status::NotFound("no agent '" + agent_id + "'");
+  if (s->ended_ms != 0) return Status::FailedPrecondition(kSessionEndedMessage);
   if (!s->spec) {
     BIONIC_RETURN_IF_ERROR(
         DefineGrid(s, request.fix().lat_deg(), request.fix().lon_deg(), /*centred=*/true, out));
@@ -537,6 +623,10 @@ StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
     if (a.goal) *outcome.response.mutable_goal() = GoalView(*a.goal);
     return outcome;
   }
+  // A reading taken before the end (waiting in an outbox) is still taken; a later one is not.
+  if (s->ended_ms != 0 && (r.taken_unix_ms() > s->ended_ms || !s->spec)) {
+    return Status::FailedPrecondition(kSessionEndedMessage);
+  }
   if (!s->spec) {
     BIONIC_RETURN_IF_ERROR(
         DefineGrid(s, r.fix().lat_deg(), r.fix().lon_deg(), /*centred=*/true, out));
@@ -544,7 +634,8 @@ StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
         store_->PutSession({s->id, s->join_token, s->created_ms, ToApiJson(s->request), s->config});
     if (!persisted.ok()) return Status::Unavailable("cannot store the session's grid");
   }
-  const session::SessionSpec& spec = *s->spec;
+  session::SessionSpec spec = *s->spec;
+  spec.active = true;  // checked above: an ended session still takes what was taken before
   if (r.fix().accuracy_m() > s->request.max_gps_accuracy_m()) {
     char buffer[160];
     std::snprintf(buffer, sizeof buffer,
@@ -842,6 +933,9 @@ void Registry::OnMap(const msg::MapEstimate& map) {
     ++free;
   }
   summary.set_mean_variance(free ? sum / free : 0.0);
+  const double reach = 2.0 * s->spec->grid.cell_size_m;
+  summary.set_unmapped_reach_m(reach);
+  summary.set_unmapped_share(UnmappedShare(*s->spec, s->readings, reach));
   s->map_summary = summary;
   PublishEvent(s->id, "map", "", false, summary);
 }

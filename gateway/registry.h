@@ -46,6 +46,14 @@ struct RegistryOptions {
 
 enum class Role { kAdmin, kJoin, kAgent };
 
+// What joins, positions and late readings of an ended session are told (HTTP 410).
+inline constexpr const char* kSessionEndedMessage =
+    "this session has ended: the laptop closed it (readings taken before the end are kept)";
+// True for the Status the registry answers for an ended session.
+inline bool IsSessionEnded(const Status& s) {
+  return s.code() == Status::Code::kFailedPrecondition && s.message() == kSessionEndedMessage;
+}
+
 struct Caller {
   Role role = Role::kJoin;
   std::string agent_id;  // for kAgent
@@ -78,6 +86,20 @@ class Registry {
   api::SessionList ListSessions() const;
   StatusOr<api::Session> GetSession(const std::string& session_id, bool admin) const;
   StatusOr<std::string> JoinUrl(const std::string& session_id) const;
+  // Ends a session (once; ending it again answers the same): joins, positions and readings
+  // taken after `now_ms` are refused from then on, the SessionConfig goes out inactive (the
+  // planner stops, the recorder marks it), and the streams hear the ended session.
+  StatusOr<api::Session> EndSession(const std::string& session_id, int64_t now_ms, Outbox* out);
+  // When the session ended, 0 while it runs (NotFound for no such session).
+  StatusOr<int64_t> EndedAt(const std::string& session_id) const;
+  // What the gateway knows of a session for exports: name, variable, unit, people's names.
+  struct ExportInfo {
+    std::string name, variable, unit;
+    int64_t created_ms = 0;
+    std::map<std::string, std::string> display_names;  // by agent id
+    std::optional<session::SessionSpec> spec;
+  };
+  StatusOr<ExportInfo> ExportInfoOf(const std::string& session_id) const;
   StatusOr<api::JoinResponse> Join(const std::string& session_id, const api::JoinRequest& request,
                                    int64_t now_ms);
   StatusOr<api::AgentStateResponse> PostState(const std::string& session_id,
@@ -151,6 +173,7 @@ class Registry {
       uint32_t agent_seq = 0;
     };
     std::unordered_map<std::string, Journaled> journaled;  // by measurement id: phones' readings
+    int64_t ended_ms = 0;                                  // 0 while the session runs
     int64_t agents_event_ms = 0;                           // when the last "agents" event went out
     bool agents_changed = false;                           // since then
   };

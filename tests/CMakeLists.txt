@@ -71,6 +71,7 @@ add_dependencies(live_system_test bionic)
 bionic_unit_test(gateway_api_test gateway/gateway_api_test.cpp)
 target_link_libraries(gateway_api_test PRIVATE bionic_gateway)
 bionic_unit_test(gateway_logic_test gateway/registry_test.cpp gateway/gateway_store_test.cpp
+  gateway/field_shape_test.cpp
   gateway/event_hub_test.cpp)
 target_link_libraries(gateway_logic_test PRIVATE bionic_gateway)
 

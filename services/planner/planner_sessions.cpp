@@ -145,6 +145,11 @@ std::vector<msg::GoalAssignment> PlannerSessions::OnAgentState(const msg::AgentS
     OnAgentGone(state.session_id(), state.agent_id());
     return goals;
   }
+  // An ended session (the laptop closed it) gets no more goals.
+  if (!s.spec.active) {
+    Count("agent_state_ended_session");
+    return goals;
+  }
   int col, row;
   if (!s.spec.grid.CellOf(state.position().east_m(), state.position().north_m(), &col, &row) ||
       s.spec.obstacles.Blocked(col, row)) {
@@ -217,6 +222,10 @@ std::vector<msg::GoalAssignment> PlannerSessions::OnMap(const msg::MapEstimate& 
     return goals;
   }
   Session& s = found->second;
+  if (!s.spec.active) {
+    Count("map_ended_session");
+    return goals;
+  }
   const size_t cells = s.spec.grid.cells();
   if (map.version() <= s.map_version) return goals;  // an older or repeated map
   if (map.width_cells() != static_cast<uint32_t>(s.spec.grid.width) ||

@@ -1,5 +1,7 @@
 #include "recorder/export.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -76,12 +78,36 @@ std::string Projection(const session::SessionSpec& spec) {
   return buffer;
 }
 
+std::string PersonOf(const ReadingsContext& c, const std::string& agent_id) {
+  auto found = c.person.find(agent_id);
+  return found == c.person.end() ? "" : found->second;
+}
+
 }  // namespace
 
-std::string ReadingsCsv(const std::vector<msg::Measurement>& readings) {
+std::string ExportBaseName(const std::string& session_name, const std::string& session_id,
+                           int64_t unix_ms) {
+  std::string base;
+  for (char ch : session_name) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (std::isalnum(c) || ch == '-' || ch == '_') {
+      base += ch;
+    } else if (!base.empty() && base.back() != '-') {
+      base += '-';  // spaces, commas, accents' bytes…: one dash
+    }
+  }
+  while (!base.empty() && base.back() == '-') base.pop_back();
+  if (base.empty()) base = session_id;
+  if (base.size() > 60) base.resize(60);
+  return base + "_" + Iso8601(unix_ms).substr(0, 10);
+}
+
+std::string ReadingsCsv(const std::vector<msg::Measurement>& readings,
+                        const ReadingsContext& context) {
   std::ostringstream csv;
   csv << "session_id,measurement_id,agent_id,agent_seq,taken_utc,lat_deg,lon_deg,accuracy_m,"
-         "east_m,north_m,col,row,value,vwc_m3m3,temperature_c,ec_us_cm,sensor_id,source\n";
+         "east_m,north_m,col,row,value,vwc_m3m3,temperature_c,ec_us_cm,sensor_id,source,"
+         "session_name,person,variable,unit\n";
   for (const msg::Measurement& m : readings) {
     csv << CsvField(m.session_id()) << ',' << CsvField(m.measurement_id()) << ','
         << CsvField(m.agent_id()) << ',' << m.agent_seq() << ',' << Iso8601(m.taken_unix_ms())
@@ -89,13 +115,15 @@ std::string ReadingsCsv(const std::vector<msg::Measurement>& readings) {
         << Num(m.fix().accuracy_m()) << ',' << Num(m.position().east_m()) << ','
         << Num(m.position().north_m()) << ',' << m.position().col() << ',' << m.position().row()
         << ',' << Num(m.value()) << ',' << Num(m.vwc_m3m3()) << ',' << Num(m.temperature_c()) << ','
-        << Num(m.ec_us_cm()) << ',' << CsvField(m.sensor_id()) << ',' << CsvField(m.source())
-        << '\n';
+        << Num(m.ec_us_cm()) << ',' << CsvField(m.sensor_id()) << ',' << CsvField(m.source()) << ','
+        << CsvField(context.session_name) << ',' << CsvField(PersonOf(context, m.agent_id())) << ','
+        << CsvField(context.variable) << ',' << CsvField(context.unit) << '\n';
   }
   return csv.str();
 }
 
-std::string ReadingsGeoJson(const std::vector<msg::Measurement>& readings) {
+std::string ReadingsGeoJson(const std::vector<msg::Measurement>& readings,
+                            const ReadingsContext& context) {
   nlohmann::json features = nlohmann::json::array();
   for (const msg::Measurement& m : readings) {
     features.push_back(
@@ -115,7 +143,11 @@ std::string ReadingsGeoJson(const std::vector<msg::Measurement>& readings) {
            {"temperature_c", OrNull(m.temperature_c())},
            {"ec_us_cm", OrNull(m.ec_us_cm())},
            {"sensor_id", m.sensor_id()},
-           {"source", m.source()}}}});
+           {"source", m.source()},
+           {"session_name", context.session_name},
+           {"person", PersonOf(context, m.agent_id())},
+           {"variable", context.variable},
+           {"unit", context.unit}}}});
   }
   const nlohmann::json collection = {{"type", "FeatureCollection"}, {"features", features}};
   return collection.dump() + "\n";
@@ -124,8 +156,19 @@ std::string ReadingsGeoJson(const std::vector<msg::Measurement>& readings) {
 namespace {
 
 StatusOr<std::vector<msg::Measurement>> StoredReadings(store::SessionStore& store,
-                                                       const std::string& session_id) {
-  BIONIC_RETURN_IF_ERROR(SpecOf(store, session_id).status());
+                                                       const std::string& session_id,
+                                                       ReadingsContext* context) {
+  auto config = store.Session(session_id);
+  if (!config.ok()) return config.status();
+  if (!config->has_value()) return Status::NotFound("no session '" + session_id + "' in the store");
+  context->session_name = (*config)->name();
+  context->variable = (*config)->variable();
+  context->unit = (*config)->unit();
+  auto agents = store.Agents(session_id);
+  if (!agents.ok()) return agents.status();
+  for (const msg::AgentState& a : *agents) {
+    if (!a.display_name().empty()) context->person[a.agent_id()] = a.display_name();
+  }
   auto rows = store.Readings(session_id);
   if (!rows.ok()) return rows.status();
   std::vector<msg::Measurement> readings;
@@ -136,15 +179,17 @@ StatusOr<std::vector<msg::Measurement>> StoredReadings(store::SessionStore& stor
 }  // namespace
 
 StatusOr<std::string> ReadingsCsv(store::SessionStore& store, const std::string& session_id) {
-  auto readings = StoredReadings(store, session_id);
+  ReadingsContext context;
+  auto readings = StoredReadings(store, session_id, &context);
   if (!readings.ok()) return readings.status();
-  return ReadingsCsv(*readings);
+  return ReadingsCsv(*readings, context);
 }
 
 StatusOr<std::string> ReadingsGeoJson(store::SessionStore& store, const std::string& session_id) {
-  auto readings = StoredReadings(store, session_id);
+  ReadingsContext context;
+  auto readings = StoredReadings(store, session_id, &context);
   if (!readings.ok()) return readings.status();
-  return ReadingsGeoJson(*readings);
+  return ReadingsGeoJson(*readings, context);
 }
 
 StatusOr<std::vector<std::string>> WriteLatestMapRaster(store::SessionStore& store,

@@ -2,7 +2,9 @@
 // latitude; flat properties), and the latest map as a georeferenced raster.
 #pragma once
 
+#include <map>
 #include <string>
+#include <vector>
 
 #include "store/session_store.h"
 
@@ -10,9 +12,24 @@ namespace bionic::recorder {
 
 StatusOr<std::string> ReadingsCsv(store::SessionStore& store, const std::string& session_id);
 StatusOr<std::string> ReadingsGeoJson(store::SessionStore& store, const std::string& session_id);
+// What a reading means outside the system: the session's name, the variable and its unit,
+// and each person's name (agent id → display name). Exports carry them in every row, so a
+// table opened alone in a spreadsheet or QGIS says what it holds.
+struct ReadingsContext {
+  std::string session_name, variable, unit;
+  std::map<std::string, std::string> person;
+};
+
 // The same from readings in hand (the gateway keeps them in memory).
-std::string ReadingsCsv(const std::vector<msg::Measurement>& readings);
-std::string ReadingsGeoJson(const std::vector<msg::Measurement>& readings);
+std::string ReadingsCsv(const std::vector<msg::Measurement>& readings,
+                        const ReadingsContext& context = {});
+std::string ReadingsGeoJson(const std::vector<msg::Measurement>& readings,
+                            const ReadingsContext& context = {});
+
+// "Branch-Brook-morning_2026-12-16": a file name (no extension) from the session's name and a
+// date, with only letters, digits, '-' and '_'; the session id when the name has none of them.
+std::string ExportBaseName(const std::string& session_name, const std::string& session_id,
+                           int64_t unix_ms);
 
 // Writes BASE.asc (estimate) and BASE_variance.asc as ESRI ASCII grids in the session's local
 // frame, a .prj beside each (an azimuthal equidistant projection centred on the grid origin,

@@ -206,6 +206,26 @@ TEST(GatewayApi, HappyPathFromSessionToReading) {
             404);  // no kriging here
   EXPECT_EQ(api.Get("/")->body, "<title>dashboard</title>");
   EXPECT_EQ(api.Get("/app/")->body, "<title>phone</title>");
+
+  // Exports are named after the session and its day; a second "Ana" is refused.
+  EXPECT_NE(csv->get_header_value("Content-Disposition").find("_20"), std::string::npos);
+  auto twin =
+      api.Post("/api/v1/sessions/" + j.session + "/agents", {{"displayName", "ana"}}, j.join);
+  EXPECT_EQ(twin->status, 409) << twin->body;
+  // The laptop ends the session: joins and positions answer 410, the exports still work.
+  auto ended = api.Post("/api/v1/sessions/" + j.session + "/end", json::object());
+  ASSERT_EQ(ended->status, 200) << ended->body;
+  EXPECT_FALSE(Body(ended)["session"]["active"].get<bool>());
+  auto late =
+      api.Post("/api/v1/sessions/" + j.session + "/agents", {{"displayName", "Late"}}, j.join);
+  EXPECT_EQ(late->status, 410) << late->body;
+  EXPECT_NE(Body(late)["error"].get<std::string>().find("has ended"), std::string::npos);
+  auto moved = api.Post("/api/v1/sessions/" + j.session + "/agents/" + j.agent + "/state",
+                        {{"fix", Fix()}, {"stampUnixMs", std::to_string(NowUnixMs())}}, j.token);
+  EXPECT_EQ(moved->status, 410) << moved->body;
+  EXPECT_EQ(api.Post("/api/v1/sessions/" + j.session + "/end", json::object(), j.join)->status,
+            403);  // only the laptop ends a session
+  EXPECT_EQ(api.Get("/api/v1/sessions/" + j.session + "/export.csv", j.join)->status, 200);
 }
 
 TEST(GatewayApi, BadInputIsAnsweredWithItsStatusAndStoresNothing) {

@@ -107,5 +107,107 @@ TEST(Registry, AJoinIsAnnouncedAtOnceAndMovesAtMostOnceASecond) {
   EXPECT_EQ(listed->readings(0).agent_id(), ana);
 }
 
+api::MeasurementRequest Reading(const std::string& id, int64_t taken_ms, const api::Fix& fix) {
+  api::MeasurementRequest r;
+  r.set_reading_id(id);
+  r.set_taken_unix_ms(taken_ms);
+  *r.mutable_fix() = fix;
+  r.set_value(0.3);
+  return r;
+}
+
+std::unique_ptr<Registry> Restarted(Fixture& f) {
+  Outbox recovered;
+  auto made = Registry::Create(f.store.get(), &f.hub, RegistryOptions{}, &recovered);
+  EXPECT_TRUE(made.ok()) << made.status().ToString();
+  return std::move(made).value();
+}
+
+TEST(Registry, AnEndedSessionRefusesJoinsPositionsAndLaterReadingsButTakesEarlierOnes) {
+  Fixture f;
+  const std::string ana = f.Join("Ana", kStart);
+  Outbox out;
+  auto ended = f.registry->EndSession(f.session, kStart + 1000, &out);
+  ASSERT_TRUE(ended.ok()) << ended.status().ToString();
+  EXPECT_FALSE(ended->active());
+  EXPECT_EQ(ended->ended_unix_ms(), kStart + 1000);
+  // The services hear it: the SessionConfig goes out inactive, with a newer revision.
+  ASSERT_EQ(out.configs.size(), 1u);
+  EXPECT_FALSE(out.configs[0].active());
+  EXPECT_EQ(out.configs[0].revision(), 2u);
+  // Ending again changes nothing.
+  Outbox again;
+  auto twice = f.registry->EndSession(f.session, kStart + 5000, &again);
+  ASSERT_TRUE(twice.ok());
+  EXPECT_EQ(twice->ended_unix_ms(), kStart + 1000);
+  EXPECT_TRUE(again.configs.empty());
+
+  api::JoinRequest join;
+  join.set_display_name("Ben");
+  EXPECT_TRUE(IsSessionEnded(f.registry->Join(f.session, join, kStart + 1100).status()));
+  api::AgentStateRequest state;
+  *state.mutable_fix() = f.Fix();
+  EXPECT_TRUE(
+      IsSessionEnded(f.registry->PostState(f.session, ana, state, kStart + 1100, &out).status()));
+  // Taken before the end, sent after it (it waited in the phone's outbox): stored.
+  auto early = f.registry->PostMeasurement(f.session, ana, Reading("r-1", kStart + 900, f.Fix()),
+                                           kStart + 1200, &out);
+  ASSERT_TRUE(early.ok()) << early.status().ToString();
+  EXPECT_TRUE(early->created);
+  auto late = f.registry->PostMeasurement(f.session, ana, Reading("r-2", kStart + 1001, f.Fix()),
+                                          kStart + 1200, &out);
+  EXPECT_TRUE(IsSessionEnded(late.status())) << late.status().ToString();
+
+  // The end survives a restart of the gateway.
+  auto restarted = Restarted(f);
+  auto session = restarted->GetSession(f.session, false);
+  ASSERT_TRUE(session.ok());
+  EXPECT_FALSE(session->active());
+  EXPECT_EQ(session->ended_unix_ms(), kStart + 1000);
+  EXPECT_TRUE(IsSessionEnded(restarted->Join(f.session, join, kStart + 9000).status()));
+}
+
+TEST(Registry, ANameTakenInTheSessionIsRefused) {
+  Fixture f;
+  f.Join("Ana", kStart);
+  api::JoinRequest join;
+  join.set_display_name(" ana ");
+  auto twin = f.registry->Join(f.session, join, kStart + 10);
+  EXPECT_EQ(twin.status().code(), Status::Code::kAlreadyExists) << twin.status().ToString();
+  EXPECT_NE(twin.status().message().find("taken"), std::string::npos);
+  join.set_display_name("Ana B");
+  EXPECT_TRUE(f.registry->Join(f.session, join, kStart + 20).ok());
+}
+
+TEST(Registry, LastSeenAndPositionSurviveARestartFromTheNewestReading) {
+  Fixture f;
+  const std::string ana = f.Join("Ana", kStart);
+  const std::string ben = f.Join("Ben", kStart);
+  Outbox out;
+  ASSERT_TRUE(f.registry
+                  ->PostMeasurement(f.session, ana, Reading("r-1", kStart + 400, f.Fix()),
+                                    kStart + 500, &out)
+                  .ok());
+  ASSERT_TRUE(f.registry
+                  ->PostMeasurement(f.session, ana, Reading("r-2", kStart + 1400, f.Fix()),
+                                    kStart + 1500, &out)
+                  .ok());
+  auto restarted = Restarted(f);
+  auto agents = restarted->Agents(f.session, kStart + 2000);
+  ASSERT_TRUE(agents.ok());
+  ASSERT_EQ(agents->agents_size(), 2);
+  for (const api::AgentInfo& a : agents->agents()) {
+    if (a.agent_id() == ana) {
+      EXPECT_EQ(a.last_seen_unix_ms(), kStart + 1500);
+      EXPECT_NEAR(a.fix().lat_deg(), f.Fix().lat_deg(), 1e-12);
+      EXPECT_TRUE(a.active());
+    } else {
+      EXPECT_EQ(a.agent_id(), ben);
+      EXPECT_EQ(a.last_seen_unix_ms(), 0);  // never sent anything: never seen
+      EXPECT_FALSE(a.active());
+    }
+  }
+}
+
 }  // namespace
 }  // namespace bionic::gateway

@@ -151,6 +151,22 @@ TEST(PlannerSessions, AnOldMapAfterARestartDoesNotBringBackAnAgentThatIsGone) {
   EXPECT_EQ(after.counters().count("agents_joined_by_reading"), 0u);
 }
 
+TEST(PlannerSessions, AnEndedSessionGetsNoMoreGoals) {
+  PlannerSessions planner({});
+  session::SessionSpec spec = TestSpec("s1");
+  ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
+  ASSERT_EQ(planner.OnAgentState(State(spec, "a", 2, 2), 0).size(), 1u);
+  // The map is computed before the end (kriging drops readings of an inactive session).
+  const msg::MapEstimate map = MapFor(spec, {TestReading(spec, "a", 1, 3, 3, 0.2)});
+  spec.active = false;
+  spec.revision += 1;
+  ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
+  EXPECT_TRUE(planner.OnMap(map, 10).empty());
+  EXPECT_TRUE(planner.OnAgentState(State(spec, "b", 5, 5), 10).empty());  // no first goal either
+  EXPECT_EQ(planner.counters().at("map_ended_session"), 1u);
+  EXPECT_EQ(planner.counters().at("agent_state_ended_session"), 1u);
+}
+
 TEST(PlannerSessions, ABudgetFinishesTheAgent) {
   session::SessionSpec spec = TestSpec("s1");
   spec.reading_budget = 2;

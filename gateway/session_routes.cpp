@@ -1,0 +1,83 @@
+#include "gateway/session_routes.h"
+
+#include "core/clock.h"
+#include "core/log.h"
+#include "gateway/geotiff_export.h"
+#include "recorder/export.h"
+
+namespace bionic::gateway {
+namespace {
+
+void Attach(httplib::Response& res, const std::string& file_name) {
+  res.set_header("Content-Disposition", "attachment; filename=\"" + file_name + "\"");
+}
+
+recorder::ReadingsContext ContextOf(const Registry::ExportInfo& info) {
+  recorder::ReadingsContext c;
+  c.session_name = info.name;
+  c.variable = info.variable;
+  c.unit = info.unit;
+  c.person = info.display_names;
+  return c;
+}
+
+}  // namespace
+
+void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publisher& publisher) {
+  server.Post(R"(/api/v1/sessions/([^/]+)/end)",
+              [&](const httplib::Request& req, httplib::Response& res) {
+                const std::string id = req.matches[1];
+                auto caller = Require(registry, req, id, Role::kAdmin);
+                if (!caller.ok()) return SendError(res, caller.status());
+                Outbox out;
+                auto ended = registry.EndSession(id, NowUnixMs(), &out);
+                if (!ended.ok()) return SendError(res, ended.status());
+                const Status published = publisher.Publish(out);
+                if (!published.ok())
+                  BIONIC_LOG(Warning) << "publishing the end: " << published.ToString();
+                api::EndSessionResponse response;
+                *response.mutable_session() = *ended;
+                SendJson(res, response);
+              });
+
+  for (const char* format : {"csv", "geojson"}) {
+    const std::string kind = format;
+    server.Get(
+        "/api/v1/sessions/([^/]+)/export\\." + kind,
+        [&registry, kind](const httplib::Request& req, httplib::Response& res) {
+          const std::string id = req.matches[1];
+          auto caller = Require(registry, req, id, Role::kJoin);
+          if (!caller.ok()) return SendError(res, caller.status());
+          auto info = registry.ExportInfoOf(id);
+          if (!info.ok()) return SendError(res, info.status());
+          auto readings = registry.AllReadings(id);
+          if (!readings.ok()) return SendError(res, readings.status());
+          const recorder::ReadingsContext context = ContextOf(*info);
+          if (kind == "csv") {
+            res.set_content(recorder::ReadingsCsv(*readings, context), "text/csv; charset=utf-8");
+          } else {
+            res.set_content(recorder::ReadingsGeoJson(*readings, context), "application/geo+json");
+          }
+          Attach(res, recorder::ExportBaseName(info->name, id, info->created_ms) + "." + kind);
+        });
+  }
+
+  server.Get(R"(/api/v1/sessions/([^/]+)/export\.tif)",
+             [&registry](const httplib::Request& req, httplib::Response& res) {
+               const std::string id = req.matches[1];
+               auto caller = Require(registry, req, id, Role::kJoin);
+               if (!caller.ok()) return SendError(res, caller.status());
+               auto info = registry.ExportInfoOf(id);
+               if (!info.ok()) return SendError(res, info.status());
+               if (!info->spec)
+                 return SendError(res, Status::NotFound("the field is not placed yet"));
+               auto map = registry.LatestMap(id);
+               if (!map.ok()) return SendError(res, map.status());
+               auto tiff = MapGeoTiff(*info->spec, *map, {info->name, info->variable, info->unit});
+               if (!tiff.ok()) return SendError(res, tiff.status());
+               res.set_content(*tiff, "image/tiff");
+               Attach(res, recorder::ExportBaseName(info->name, id, info->created_ms) + "_map.tif");
+             });
+}
+
+}  // namespace bionic::gateway

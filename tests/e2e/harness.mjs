@@ -7,6 +7,7 @@
 // (ctest passes both; BIONIC_EXE / BIONIC_SENSOR_SIM work too).
 
 import { spawn } from 'node:child_process';
+import net from 'node:net';
 import { createRequire } from 'node:module';
 import { mkdtempSync, rmSync, existsSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -16,7 +17,8 @@ import { fileURLToPath } from 'node:url';
 import { fromLocal, toLocal } from '../../webapp/lib/geo.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-export const WEBAPP_DIR = path.resolve(here, '../../webapp');
+// BIONIC_WEBAPP_DIR serves another copy of the web app (the screenshots of an older version).
+export const WEBAPP_DIR = process.env.BIONIC_WEBAPP_DIR ?? path.resolve(here, '../../webapp');
 export const BIONIC = process.argv[2] ?? process.env.BIONIC_EXE ?? path.resolve(here, '../../build/release/bin/bionic');
 export const SENSOR_SIM = process.argv[3] ?? process.env.BIONIC_SENSOR_SIM ?? path.resolve(here, '../../build/release/bin/bionic-sensor-sim');
 export const CHROMIUM = process.env.BIONIC_CHROMIUM ?? '/usr/bin/chromium';
@@ -214,10 +216,10 @@ export async function shot(page, name) {
 }
 
 /** A phone: its own context (own storage), a portrait phone viewport, GPS at `position`. */
-export async function newPhone(browser, { position, accuracyM = 4 }) {
+export async function newPhone(browser, { position, accuracyM = 4, deviceScaleFactor = 2 }) {
   const context = await browser.newContext({
     viewport: { width: 390, height: 844 },
-    deviceScaleFactor: 2,
+    deviceScaleFactor,
     isMobile: true,
     hasTouch: true,
     geolocation: { latitude: position.latDeg, longitude: position.lonDeg, accuracy: accuracyM },
@@ -456,4 +458,95 @@ export function phoneView(page) {
       sent: outbox.sent,
     };
   });
+}
+
+// ---------------------------------------------------------------------------------------------
+// A network that swallows packets
+
+/**
+ * A TCP relay in front of the gateway that can go silent the way Wi-Fi out of range does: no
+ * reset, no refusal, nothing delivered in either direction (connections made meanwhile are
+ * accepted but get nothing through). When it recovers, what was held flows on, as TCP
+ * retransmission would deliver it.
+ */
+export class SwallowingProxy {
+  constructor(targetPort) {
+    this.targetPort = targetPort;
+    this.swallowing = false;
+    this.links = new Set();  // {from, to, held: Buffer[]} per direction
+    this.server = net.createServer((client) => {
+      const upstream = net.connect(targetPort, '127.0.0.1');
+      for (const [from, to] of [[client, upstream], [upstream, client]]) {
+        const link = { from, to, held: [] };
+        this.links.add(link);
+        // By hand rather than pipe(): pipe() resumes a paused socket by itself.
+        from.on('data', (chunk) => {
+          if (this.swallowing) link.held.push(chunk);
+          else to.write(chunk);
+        });
+        from.on('end', () => { if (!this.swallowing) to.end(); else link.ended = true; });
+        from.on('error', () => to.destroy());
+        from.on('close', () => {
+          this.links.delete(link);
+          if (!this.swallowing) to.destroy();
+        });
+      }
+    });
+  }
+
+  /** Listens on a free loopback port; resolves with it. */
+  listen() {
+    return new Promise((resolve) => {
+      this.server.listen(0, '127.0.0.1', () => {
+        this.port = this.server.address().port;
+        resolve(this.port);
+      });
+    });
+  }
+
+  /** Holds (true) or delivers (false) all traffic; what was held is delivered in order. */
+  swallow(on) {
+    this.swallowing = on;
+    if (on) return;
+    for (const link of this.links) {
+      for (const chunk of link.held) link.to.write(chunk);
+      link.held = [];
+      if (link.ended) link.to.end();
+    }
+  }
+
+  close() {
+    for (const link of this.links) link.from.destroy();
+    return new Promise((resolve) => this.server.close(() => resolve()));
+  }
+}
+
+/** Types a value through "Type value" on the phone; → the new reading's id. */
+export async function typeReading(page, value) {
+  const before = await page.evaluate(() => {
+    const o = JSON.parse(localStorage.getItem('bionic.outbox') ?? '{"items":[],"sent":[]}');
+    return [...o.items, ...o.sent].map((i) => i.readingId);
+  });
+  await page.waitForFunction(() => !document.getElementById('btn-manual').disabled);
+  await page.click('#btn-manual');
+  await page.waitForSelector('#manual[open]');
+  await page.fill('#manual-value', value);
+  await page.click('#manual-save');
+  await page.waitForFunction(() => !document.getElementById('manual').open);
+  const after = await page.evaluate(() => {
+    const o = JSON.parse(localStorage.getItem('bionic.outbox') ?? '{"items":[],"sent":[]}');
+    return [...o.items, ...o.sent].map((i) => i.readingId);
+  });
+  const added = after.filter((id) => !before.includes(id));
+  if (added.length !== 1) throw new Error(`expected one new reading in the outbox, found ${added}`);
+  return added[0];
+}
+
+/** axe-core on a page: the violations of impact serious or critical (WCAG 2.x A/AA rules). */
+export async function seriousA11yViolations(page) {
+  const require = createRequire(path.join(WEBAPP_DIR, 'package.json'));
+  const { AxeBuilder } = require('@axe-core/playwright');
+  const results = await new AxeBuilder({ page }).withTags(['wcag2a', 'wcag2aa', 'wcag21a', 'wcag21aa']).analyze();
+  return results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
+    .map((v) => `${v.id} (${v.impact}): ${v.help} — ${v.nodes.map((n) => n.target.join(' ')).slice(0, 5).join(', ')}`);
 }

@@ -181,10 +181,12 @@ test('two phones walk to their goals, read the simulated sensor, and the dashboa
         // People turn as they walk: a new compass heading each step.
         p.heading = (p.heading + 67) % 360;
         await p.phone.setHeading(p.heading);
-        // The page has both once it shows the new heading and the distance from the new place.
+        // The page has both once it shows the new heading and the distance from the new place,
+        // or, inside the target cell, no arrow but "You are there".
         await p.phone.page.waitForFunction(([heading, metres]) =>
           document.getElementById('st-compass').textContent === `Compass ${heading}°`
-          && Math.abs(Number(document.getElementById('arrow').dataset.distance) - metres) < 0.2,
+          && (Math.abs(Number(document.getElementById('arrow').dataset.distance) - metres) < 0.2
+            || document.getElementById('prompt').dataset.state === 'go'),
         [p.heading, distance(next, target).distanceM]);
       }
       throw new Error(`${p.name} did not reach the waypoint in ${MAX_STEPS} steps`);
@@ -210,8 +212,9 @@ test('two phones walk to their goals, read the simulated sensor, and the dashboa
         const steps = await walk(p, goal);
         const v = await h.phoneView(p.phone.page);
         if (round === 0) await h.shot(p.phone.page, `phone-${p.name}-green`);
-        assert.match(v.promptText, /take a measurement/);
-        assert.equal(v.promptColour, 'rgb(21, 163, 74)', 'the prompt is green');
+        assert.match(v.promptText, /You are there: take the reading/);
+        assert.equal(v.promptColour, 'rgb(20, 83, 45)', 'the prompt is green');
+        assert.equal(v.angle, null, 'no arrow inside the target cell');
         const id = await takeReading(p);
         p.readingIds.push(id);
         const next = await waitForGoalAfter(p, id);
@@ -270,7 +273,7 @@ test('two phones walk to their goals, read the simulated sensor, and the dashboa
     assert.notEqual(await dashboard.textContent('#p-cells'), '–');
     await h.shot(dashboard, 'dashboard-estimate');
     await dashboard.check('input[name=layer][value=variance]');
-    await dashboard.waitForFunction(() => document.getElementById('map-caption').textContent.startsWith('Kriging variance'));
+    await dashboard.waitForFunction(() => document.getElementById('map-caption').textContent.startsWith('Uncertainty: ± kriging standard deviation'));
     await h.shot(dashboard, 'dashboard-variance');
     const csv = (await h.api(base, 'GET', `/api/v1/sessions/${sessionId}/export.csv`)).body;
     const href = await dashboard.getAttribute('#export-csv', 'href');
@@ -283,7 +286,7 @@ test('two phones walk to their goals, read the simulated sensor, and the dashboa
     await ana.waitForFunction((v) => Number(document.getElementById('map').dataset.mapVersion) >= v, Number(lastMap.version));
     await h.shot(ana, 'phone-walking-full');
     await ana.check('input[name=layer][value=variance]');
-    await ana.waitForFunction(() => document.getElementById('map-caption').textContent.startsWith('Kriging variance'));
+    await ana.waitForFunction(() => document.getElementById('map-caption').textContent.startsWith('Uncertainty: ± kriging standard deviation'));
     failed = false;
   } finally {
     if (browser) await browser.close();

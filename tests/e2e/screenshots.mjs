@@ -55,7 +55,7 @@ async function main() {
     for (const [name, readings] of people) {
       const phone = await h.newPhone(browser, { position: at(readings[0][0], readings[0][1]), deviceScaleFactor: 1 });
       await phone.setHeading(20);
-      await h.joinPhone(phone, gateway.base, joinHash, name);
+      phone.agent = await h.joinPhone(phone, gateway.base, joinHash, name);
       for (const [col, row, value] of readings) {
         await phone.moveTo(at(col, row));
         await typeReading(phone.page, value);
@@ -72,6 +72,13 @@ async function main() {
     await ana.moveTo(h.step(ana.position, 200, 4));
     await ana.page.waitForTimeout(1500);
     await ana.page.screenshot({ path: path.join(OUT, `${PREFIX}-phone.png`) });
+    // Inside the target cell (the pages from before this change have no such state to show).
+    if (PREFIX !== 'before') {
+      const goal = (await h.api(gateway.base, 'GET', `/api/v1/sessions/${sessionId}/agents/${ana.agent.agentId}/goal`, undefined, ana.agent.agentToken)).body;
+      await ana.moveTo(at(goal.waypoint.col, goal.waypoint.row));
+      await ana.page.waitForFunction(() => document.getElementById('prompt').dataset.state === 'go');
+      await ana.page.screenshot({ path: path.join(OUT, `${PREFIX}-phone-there.png`) });
+    }
 
     const context = await browser.newContext({ viewport: { width: 1366, height: 768 } });
     const dashboard = await context.newPage();
@@ -79,7 +86,7 @@ async function main() {
     await dashboard.waitForFunction(() => Number(document.getElementById('map').dataset.mapVersion) > 0);
     await dashboard.waitForTimeout(1500);
     await dashboard.screenshot({ path: path.join(OUT, `${PREFIX}-dashboard.png`) });
-    console.log(`wrote ${PREFIX}-phone.png and ${PREFIX}-dashboard.png in ${OUT}`);
+    console.log(`wrote the ${PREFIX}-*.png pictures in ${OUT}`);
   } finally {
     if (browser) await browser.close();
     for (const p of processes.reverse()) await p.stop();

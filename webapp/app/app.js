@@ -7,12 +7,14 @@ import { cellOf, cellCentre, distanceAndBearing, arrowAngleDeg, gridMetres, same
 import { headingFromEvent, compassPlan } from '../lib/compass.js';
 import { Outbox, webStorage, memoryStorage } from '../lib/outbox.js';
 import { EventStream } from '../lib/events.js';
-import { readingGate, StatePolicy } from '../lib/policy.js';
+import { readingGate, StatePolicy, fieldPrompt, nextRouteCell } from '../lib/policy.js';
+import { LinkMonitor } from '../lib/link-status.js';
 import * as proto from '../lib/proto.js';
 import { displayNameError, parseManualValue, makeReadingId, parseJoinFragment } from '../lib/validate.js';
 import { measurementFromReading, sensorMeasures, adviceFor } from '../lib/sensor-protocol.js';
 import { drawField, legendGradient, legendLabels, agentColour, minEstimateSpan } from '../lib/map-view.js';
 import { WakeLockKeeper } from '../lib/wake-lock.js';
+import { unmappedFigure } from '../lib/progress.js';
 import { BleSensor, bluetoothAvailable } from './ble.js';
 
 const $ = (id) => document.getElementById(id);
@@ -25,6 +27,9 @@ const KEY_LAST_NAME = 'bionic.lastName';
 const KEY_SEQ = (sid, aid) => `bionic.seq.${sid}.${aid}`;
 const KEY_TRACK = (sid, aid) => `bionic.track.${sid}.${aid}`;
 const KEY_OUTBOX = 'bionic.outbox';
+// The newest reading taken and the goal current then: no second prompt in that cell until the
+// planner answers, also across a reload.
+const KEY_LAST_READING = (sid, aid) => `bionic.lastReading.${sid}.${aid}`;
 // The last session seen, so a reload while the gateway is busy (503) still knows the grid and
 // the accuracy limit, and readings can be taken into the outbox.
 const KEY_SESSION = (sid) => `bionic.session.${sid}`;
@@ -84,8 +89,10 @@ const state = {
   agents: [],
   track: [],
   layer: 'estimate',
-  link: 'connecting',     // event stream status
+  link: 'connecting',     // LinkMonitor's verdict: 'live' | 'offline' | 'connecting'
   reachable: true,
+  lastReading: null,      // {goalSeq, cell, readingId} of the newest reading taken here
+  ended: false,           // the session has ended (the laptop said so)
   busy: false,
   sensorStatus: 'none',
   sensorDetail: '',
@@ -97,6 +104,7 @@ const state = {
 
 let outbox = null;
 let stream = null;
+const link = new LinkMonitor();
 let sensor = null;
 const statePolicy = new StatePolicy();
 let statePosting = false;
@@ -151,6 +159,11 @@ async function showJoin() {
   try {
     const s = proto.session(await new Api({ token: state.joinToken }).get(sessionPath(state.sessionId)));
     $('join-session').textContent = s.name || state.sessionId;
+    if (s.endedUnixMs) {
+      // An old QR code: say so before anyone types a name.
+      $('join-error').textContent = `This session ended at ${new Date(s.endedUnixMs).toLocaleTimeString()}. Ask for the QR code of the current one.`;
+      $('join-button').disabled = true;
+    }
   } catch (error) {
     if (error.status === 401 || error.status === 403 || error.status === 404) {
       $('join-error').textContent = `This link does not open a session (${error.message}). Scan the QR code again.`;
@@ -216,6 +229,8 @@ async function startSession() {
   $('me-name').textContent = state.agent.displayName ?? '';
   $('me-agent').textContent = state.agent.agentId;
   $('me-session').textContent = state.session?.name ? `${state.session.name} (${state.sessionId})` : state.sessionId;
+  state.lastReading = load(KEY_LAST_READING(state.sessionId, state.agent.agentId), null);
+  if (state.session?.endedUnixMs) state.ended = true;
 
   startOutbox();
   startGps();
@@ -224,6 +239,8 @@ async function startSession() {
   wakeLock.start();
   setupSensorButton();
   setInterval(stateTick, STATE_TICK_MS);
+  // A missed heartbeat is news by itself: nothing else would happen to say it.
+  setInterval(updateLink, STATE_TICK_MS);
   setInterval(pollAgents, AGENTS_POLL_MS);
   fetchGoal();
   fetchMap();
@@ -321,28 +338,39 @@ function currentFix() {
   return f;
 }
 
+// Every answer (or its absence) is evidence about the link: LinkMonitor decides what the chip
+// says. Back from an outage, the outbox is sent now instead of at the end of its backoff.
 function setReachable(reachable) {
-  const was = state.reachable;
-  state.reachable = reachable;
-  // Back from an outage: send the outbox now instead of at the end of its backoff.
-  if (reachable && !was) outbox?.retryNow();
+  if (reachable) link.success(); else link.failure();
+  updateLink();
+}
+
+function updateLink() {
+  const was = state.link;
+  state.link = link.status();
+  state.reachable = state.link !== 'offline';
+  if (state.link === 'live' && was === 'offline') outbox?.retryNow();
+  if (state.link !== was) renderSoon();
 }
 
 async function stateTick() {
   const fix = currentFix();
   const now = Date.now();
-  if (!state.agent || statePosting || !statePolicy.due(now, fix)) return;
+  if (!state.agent || state.ended || statePosting || !statePolicy.due(now, fix)) return;
   statePolicy.posted(now, fix);
   statePosting = true;
   try {
     const r = await state.api.request('POST', sessionPath(state.sessionId, 'agents', state.agent.agentId, 'state'),
       { body: { fix, stampUnixMs: String(now) } });
-    if (r.status === 200) {
+    if (r.status === 410) {
+      sessionEnded(r.body.error);
+    } else if (r.status === 200) {
       setReachable(true);
       if (r.body.session) updateSession(proto.session(r.body.session));
       if (r.body.goal) updateGoal(proto.goal(r.body.goal));
       state.inField = Boolean(r.body.inField);
     } else if (r.status === 401 || r.status === 403) {
+      setReachable(true);
       notify(`The laptop refused this phone's position: ${r.body.error ?? r.status}`, true);
     } else {
       setReachable(r.status < 500);
@@ -376,6 +404,15 @@ function updateSession(s) {
   if (!s) return;
   state.session = s;
   save(KEY_SESSION(state.sessionId), s);
+  if (s.endedUnixMs) sessionEnded();
+}
+
+// The laptop ended the session: no more goals, no more readings; what waits in the outbox
+// was taken before the end and is still sent.
+function sessionEnded(message) {
+  if (!state.ended) notify(message || 'The laptop ended this session. Readings taken before the end are kept.');
+  state.ended = true;
+  renderSoon();
 }
 
 function updateGoal(g) {
@@ -387,8 +424,10 @@ function updateGoal(g) {
 async function fetchGoal() {
   try {
     const r = await state.api.request('GET', sessionPath(state.sessionId, 'agents', state.agent.agentId, 'goal'));
+    setReachable(r.status < 500);
     if (r.status === 200) updateGoal(proto.goal(r.body));
   } catch {
+    setReachable(false);
     // the event stream delivers it when the gateway is back
   }
 }
@@ -425,8 +464,10 @@ function startStream() {
   const url = `${sessionPath(state.sessionId, 'events')}?token=${encodeURIComponent(state.agent.agentToken)}`;
   stream = new EventStream({
     url,
-    events: ['session', 'goal', 'map'],
+    events: ['session', 'goal', 'map', 'heartbeat'],
     onEvent: (type, data) => {
+      link.heartbeat(type === 'heartbeat' ? Number(data.intervalMs) : undefined);
+      updateLink();
       if (type === 'session') updateSession(proto.session(data));
       else if (type === 'goal') updateGoal(proto.goal(data));
       else if (type === 'map') {
@@ -436,9 +477,9 @@ function startStream() {
       renderSoon();
     },
     onStatus: (status) => {
-      state.link = status;
-      if (status === 'open') setReachable(true);
-      else if (status === 'retrying') setReachable(false);
+      link.stream(status === 'open');
+      updateLink();
+      if (status === 'retrying') setReachable(false);
       // Each failed reconnection (every 2 s while the browser retries) asks whether the laptop
       // answers at all: a gateway shutting down closes the stream before it stops listening.
       else if (status === 'connecting') probeGateway();
@@ -458,7 +499,9 @@ function startOutbox() {
     storage: store,
     send: async (item) => {
       try {
-        return await new Api({ token: item.token }).request('POST', item.url, { bodyText: item.body });
+        const r = await new Api({ token: item.token }).request('POST', item.url, { bodyText: item.body });
+        setReachable(r.status < 500);
+        return r;
       } catch (error) {
         setReachable(false);  // no answer at all: say "Offline" now, not at the next heartbeat
         throw error;
@@ -490,8 +533,13 @@ function queueReading({ value, source, sensorMsg, fix, takenUnixMs }) {
   const readingId = makeReadingId(state.agent.agentId, nextSeq());
   const body = { readingId, takenUnixMs: String(takenUnixMs), fix, value, source };
   if (sensorMsg) body.sensor = sensorMsg;
-  notify(`Reading ${formatValue(value)} saved; ${state.reachable ? 'sending…' : 'it will be sent when the laptop is reachable.'}`);
+  notify(state.link === 'offline'
+    ? `Reading ${formatValue(value)} saved — waiting for the laptop`
+    : `Reading ${formatValue(value)} saved; sending…`);
   state.noticeReadingId = readingId;
+  const here = state.session?.grid ? cellOf(state.session.grid, fix) : null;
+  state.lastReading = { goalSeq: state.goal?.seq ?? 0, cell: here?.inside ? { col: here.col, row: here.row } : null, readingId };
+  save(KEY_LAST_READING(state.sessionId, state.agent.agentId), state.lastReading);
   outbox.add({
     readingId,
     url: sessionPath(state.sessionId, 'measurements'),
@@ -650,63 +698,72 @@ function setChip(id, text, kind) {
   el.className = `chip${kind ? ` ${kind}` : ''}`;
 }
 
-function targetPosition() {
-  const g = state.goal;
-  if (!g) return null;
-  if (g.waypointPos) return g.waypointPos;
-  return state.session?.grid ? cellCentre(state.session.grid, g.waypoint) : null;
+function cellPosition(cell) {
+  return state.session?.grid ? cellCentre(state.session.grid, cell) : null;
+}
+
+/** What the headline says and where the arrow points (policy.js fieldPrompt). */
+function currentPrompt() {
+  const s = state.session;
+  const here = state.fix && s?.grid ? cellOf(s.grid, state.fix) : null;
+  return fieldPrompt({
+    goal: state.goal,
+    here,
+    link: state.link,
+    lastReading: state.lastReading,
+    gate: gate(),
+    geoError: state.geoError,
+    hasFix: Boolean(state.fix),
+    ended: state.ended,
+  });
 }
 
 /** The part that follows the compass, cheap enough for every orientation event. */
 function renderArrow() {
-  const s = state.session;
   const fix = state.fix;
   if (state.heading !== null) setChip('st-compass', `Compass ${Math.round(state.heading) % 360}°`, state.compassNote ? 'warn' : 'ok');
   else setChip('st-compass', state.compass === 'none' ? 'No compass' : 'Compass …', 'warn');
 
-  const target = targetPosition();
-  const arrow = $('arrow');
-  const here = fix && s?.grid ? cellOf(s.grid, fix) : null;
-  const inTarget = Boolean(here?.inside && state.goal && !state.goal.finished && sameCell(here, state.goal.waypoint));
+  const p = currentPrompt();
   const prompt = $('prompt');
-  if (state.goal?.finished) {
-    prompt.className = 'prompt done';
-    prompt.textContent = 'Your readings are done. Thank you!';
-  } else if (inTarget) {
-    prompt.className = 'prompt go';
-    prompt.textContent = 'You are there: take a measurement';
-  } else if (!state.goal) {
-    prompt.className = 'prompt';
-    prompt.textContent = gate().ok ? 'No target yet: take a first reading where you stand' : 'Waiting for a target…';
-  } else {
-    prompt.className = 'prompt';
-    prompt.textContent = 'Walk where the arrow points';
-  }
-  prompt.dataset.state = state.goal?.finished ? 'done' : inTarget ? 'go' : state.goal ? 'walk' : 'none';
+  const kind = { go: 'go', done: 'done', ended: 'done', blocked: 'bad', saved: 'saved', 'saved-offline': 'saved' }[p.state] ?? '';
+  prompt.className = `prompt${kind ? ` ${kind}` : ''}`;
+  prompt.textContent = p.text;
+  prompt.dataset.state = p.state;
 
-  if (target && fix && !state.goal.finished) {
+  const targetCell = p.arrow === 'waypoint' ? state.goal.waypoint : p.arrow === 'next' ? nextRouteCell(state.goal) : null;
+  const target = p.arrow === 'waypoint' && state.goal.waypointPos ? state.goal.waypointPos : targetCell ? cellPosition(targetCell) : null;
+  const arrow = $('arrow');
+  if (target && fix) {
     const { distanceM, bearingDeg } = distanceAndBearing(fix, target);
     const heading = state.heading;
     const angle = arrowAngleDeg(bearingDeg, heading);
     $('arrow-shape').setAttribute('transform', `rotate(${angle.toFixed(1)})`);
-    arrow.classList.remove('idle');
+    arrow.removeAttribute('hidden');  // an SVG element has no .hidden property
     arrow.classList.toggle('north-up', heading === null);
     arrow.dataset.angle = angle.toFixed(1);
     arrow.dataset.bearing = bearingDeg.toFixed(1);
     arrow.dataset.distance = distanceM.toFixed(1);
     $('distance').textContent = `${distanceM < 10 ? distanceM.toFixed(1) : Math.round(distanceM)} m`;
-    $('target').textContent = `to cell ${state.goal.waypoint.col}, ${state.goal.waypoint.row}` +
+    $('target').textContent = `to cell ${targetCell.col}, ${targetCell.row}` +
       (heading === null ? ' · no compass: the arrow is north-up' : '') +
       (state.compassNote ? ` · ${state.compassNote}` : '');
   } else {
-    arrow.classList.add('idle');
+    // No arrow at all where there is nowhere to walk: the headline says what to do.
+    arrow.setAttribute('hidden', '');
     delete arrow.dataset.angle;
     delete arrow.dataset.bearing;
     delete arrow.dataset.distance;
     $('distance').textContent = '';
-    $('target').textContent = state.compassNote;
+    $('target').textContent = p.state === 'go' && state.goal
+      ? `cell ${state.goal.waypoint.col}, ${state.goal.waypoint.row}: push the sensor into the soil, then Get Reading`
+      : state.compassNote;
   }
+}
 
+function renderLink() {
+  const text = { live: 'Live', offline: 'Offline', connecting: 'Connecting' }[state.link];
+  setChip('st-link', text, state.link === 'live' ? 'ok' : state.link === 'offline' ? 'bad' : 'warn');
 }
 
 function render() {
@@ -722,24 +779,24 @@ function render() {
     const kind = s && fix.accuracyM > s.maxGpsAccuracyM ? 'bad' : 'ok';
     setChip('st-gps', `GPS ±${Math.round(fix.accuracyM)} m`, kind);
   }
-  const linkText = state.link === 'open' ? 'Live'
-    : state.link === 'connecting' && state.reachable ? 'Connecting'
-      : 'Offline';
-  setChip('st-link', linkText, state.link === 'open' ? 'ok' : 'bad');
+  renderLink();
   const snap = outbox.snapshot();
   const pending = snap.items.filter((i) => i.state === 'pending');
   const rejected = snap.items.filter((i) => i.state === 'rejected');
   setChip('st-outbox', `Outbox ${pending.length}${rejected.length ? ` · ${rejected.length} refused` : ''}`,
     rejected.length ? 'bad' : pending.length ? 'warn' : 'ok');
+  $('offline-note').hidden = !(state.link === 'offline' && pending.length > 0);
 
   renderArrow();
 
   // Reading gate
   const readButton = $('btn-read');
-  readButton.disabled = !g.ok || state.busy;
+  readButton.disabled = !g.ok || state.busy || state.ended;
   readButton.textContent = state.busy ? 'Reading…' : 'Get Reading';
-  $('btn-manual').disabled = !g.ok;
-  $('gate').textContent = g.ok ? '' : (state.geoError && !fix ? state.geoError : g.message);
+  $('btn-manual').disabled = !g.ok || state.ended;
+  // When the reason is already the headline, it is not repeated below the arrow.
+  const headline = $('prompt').dataset.state;
+  $('gate').textContent = g.ok || headline === 'blocked' || state.ended ? '' : (state.geoError && !fix ? state.geoError : g.message);
   $('gate').dataset.code = g.code;
   const notice = $('notice');
   notice.textContent = state.notice;
@@ -764,7 +821,9 @@ function renderMetrics(snap) {
   $('m-count').textContent = sum ? String(sum.measurementCount) : '–';
   $('m-version').textContent = sum ? String(sum.version) : '–';
   $('m-cells').textContent = sum ? String(sum.cellsSampled) : '–';
-  $('m-variance').textContent = sum && Number.isFinite(sum.meanVariance) ? sum.meanVariance.toPrecision(3) : '–';
+  const unmapped = unmappedFigure(sum);
+  $('m-unmapped').textContent = unmapped.value;
+  $('m-explain').textContent = unmapped.explain;
 }
 
 function describeTime(ms) {
@@ -822,13 +881,14 @@ function renderMap(snap) {
   const toM = (p) => gridMetres(grid, p);
   const ids = state.agents.map((a) => a.agentId);
   const agents = state.agents.filter((a) => a.fix && a.agentId !== state.agent.agentId).map((a) => ({
-    ...toM(a.fix), label: a.displayName, colour: agentColour(a.agentId, ids), self: false,
+    ...toM(a.fix), label: a.displayName, colour: agentColour(a.agentId, ids), self: false, gone: !a.active,
   }));
   if (state.fix) agents.push({ ...toM(state.fix), label: 'me', colour: agentColour(state.agent.agentId, ids), self: true });
-  const goals = state.agents.filter((a) => a.goal && a.agentId !== state.agent.agentId)
+  // Others' next cells; people who are gone get no goals and show none.
+  const goals = state.agents.filter((a) => a.goal && a.active && !a.goal.finished && a.agentId !== state.agent.agentId)
     .map((a) => ({ colour: agentColour(a.agentId, ids), waypoint: a.goal.waypoint }));
-  if (state.goal && !state.goal.finished) {
-    goals.push({ colour: '#d62020', waypoint: state.goal.waypoint, goal: state.goal.goal, route: [state.goal.waypoint, ...state.goal.route] });
+  if (state.goal && !state.goal.finished && !state.ended) {
+    goals.push({ colour: '#d62020', waypoint: state.goal.waypoint, goal: state.goal.goal, route: [state.goal.waypoint, ...state.goal.route], selected: true });
   }
   const mine = [...snap.sent.map((x) => x.summary), ...snap.items.map((x) => x.summary)]
     .filter((x) => x && x.sessionId === state.sessionId && typeof x.latDeg === 'number').map(toM);
@@ -845,7 +905,7 @@ function renderMap(snap) {
   });
   canvas.dataset.mapVersion = String(state.map?.version ?? 0);
   $('legend-bar').style.background = legendGradient(state.layer);
-  const legend = legendLabels(state.map, state.layer, minEstimateSpan(s), s.variable);
+  const legend = legendLabels(state.map, state.layer, minEstimateSpan(s), s.variable, s.unit);
   $('legend-lo').textContent = legend.lo;
   $('legend-hi').textContent = legend.hi;
   $('map-caption').textContent = legend.caption;

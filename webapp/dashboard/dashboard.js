@@ -12,6 +12,9 @@ import * as proto from '../lib/proto.js';
 import { gridMetres } from '../lib/geo.js';
 import { buildCreateSessionRequest, formatFingerprint, parseJoinFragment, VARIABLES } from '../lib/validate.js';
 import { drawField, legendGradient, legendLabels, agentColour, minEstimateSpan } from '../lib/map-view.js';
+import { LinkMonitor } from '../lib/link-status.js';
+import { unmappedFigure, variogramText } from '../lib/progress.js';
+import { DEFAULT_STATE_POLICY } from '../lib/policy.js';
 
 const $ = (id) => document.getElementById(id);
 const KEY_ADMIN = 'bionic.dashboard.adminToken';
@@ -19,6 +22,9 @@ const KEY_ADMIN = 'bionic.dashboard.adminToken';
 const READINGS_SHOWN = 500;
 const HEALTH_POLL_MS = 5000;
 const AGENTS_REFRESH_MS = 500;
+// A phone posts its position at least every 10 s (policy.js): one that has not been heard for
+// 2.5 of those is offline on the dashboard; after the gateway's two minutes it is gone.
+const PHONE_OFFLINE_MS = 2.5 * DEFAULT_STATE_POLICY.maxIntervalMs;
 
 const state = {
   adminToken: sessionStorage.getItem(KEY_ADMIN) ?? '',
@@ -35,9 +41,12 @@ const state = {
   lastIndex: 0,
   fetchingReadings: false,
   layer: 'estimate',
-  link: 'closed',
+  link: 'connecting',
   offeredCreate: false,
+  selected: '',           // the person whose goal and route the map shows
+  fieldText: '',          // the chosen field shape file's text
 };
+let link = new LinkMonitor();
 const joinTokens = new Map();  // sessionId → join token learned this page's lifetime
 let stream = null;
 
@@ -134,9 +143,21 @@ function applyVariableDefaults() {
 }
 
 function applyPlacement() {
-  const fixed = form.elements.placement.value === 'fixed';
-  for (const input of $('origin-fields').querySelectorAll('input')) input.disabled = !fixed;
+  const placement = form.elements.placement.value;
+  for (const input of $('origin-fields').querySelectorAll('input')) input.disabled = placement !== 'fixed';
+  $('field-file').disabled = placement !== 'shape';
+  // A shape gives the grid's size; only the cell size is asked.
+  form.elements.widthCells.disabled = placement === 'shape';
+  form.elements.heightCells.disabled = placement === 'shape';
 }
+
+$('field-file').addEventListener('change', async () => {
+  const file = $('field-file').files[0];
+  state.fieldText = file ? await file.text() : '';
+  $('field-summary').textContent = file
+    ? `${file.name}: ${Math.round(file.size / 102.4) / 10} KB. The gateway checks the polygons when you create the session.`
+    : 'Choose a GeoJSON or KML file.';
+});
 
 function showCreate(visible) {
   form.hidden = !visible;
@@ -155,9 +176,11 @@ form.addEventListener('submit', async (event) => {
   event.preventDefault();
   const values = Object.fromEntries(new FormData(form).entries());
   if (values.variable === 'custom') values.variable = values.customVariable ?? '';
+  values.fieldGeojson = state.fieldText;
   const { request, errors } = buildCreateSessionRequest(values);
   for (const input of form.querySelectorAll('input')) input.classList.toggle('invalid', Boolean(errors[input.name]));
   if (errors.variable) form.elements.customVariable?.classList.add('invalid');
+  $('field-file').classList.toggle('invalid', Boolean(errors.fieldFile));
   if (!request) {
     $('create-error').textContent = Object.values(errors).join(' ');
     return;
@@ -186,8 +209,11 @@ form.addEventListener('submit', async (event) => {
 async function openSession(sessionId, created = null) {
   if (stream) stream.stop();
   Object.assign(state, {
-    sessionId, session: null, summary: null, map: null, agents: [], readings: new Map(), lastIndex: 0,
+    sessionId, session: null, summary: null, map: null, agents: [], readings: new Map(), lastIndex: 0, selected: '',
   });
+  link = new LinkMonitor();
+  $('end-confirm').hidden = true;
+  $('end-error').textContent = '';
   history.replaceState(null, '', `#session=${encodeURIComponent(sessionId)}`);
   const listed = state.sessions.find((s) => s.sessionId === sessionId);
   state.joinUrl = created?.joinUrl ?? listed?.joinUrl ?? '';
@@ -199,10 +225,11 @@ async function openSession(sessionId, created = null) {
   const token = state.adminToken || state.token;
   stream = new EventStream({
     url: `${sessionPath(sessionId, 'events')}${token ? `?token=${encodeURIComponent(token)}` : ''}`,
-    events: ['session', 'map', 'agents', 'reading'],
+    events: ['session', 'map', 'agents', 'reading', 'heartbeat'],
     onEvent,
     onStatus: (status) => {
-      state.link = status;
+      link.stream(status === 'open');
+      state.link = link.status();
       // A fresh connection may have missed readings: catch up from the last index.
       if (status === 'open') {
         fetchReadings();
@@ -235,6 +262,8 @@ async function refreshAgents() {
 }
 
 function onEvent(type, data) {
+  link.heartbeat(type === 'heartbeat' ? Number(data.intervalMs) : undefined);
+  state.link = link.status();
   if (type === 'session') state.session = proto.session(data);
   else if (type === 'agents') state.agents = proto.agentList(data);
   else if (type === 'map') {
@@ -302,6 +331,32 @@ for (const radio of document.querySelectorAll('input[name=layer]')) {
   radio.addEventListener('change', () => { state.layer = radio.value; render(); });
 }
 
+// Ending: asked once more in place (no browser dialog), then POST …/end.
+$('btn-end').addEventListener('click', () => { $('end-confirm').hidden = false; });
+$('btn-end-no').addEventListener('click', () => { $('end-confirm').hidden = true; });
+$('btn-end-yes').addEventListener('click', async () => {
+  $('btn-end-yes').disabled = true;
+  try {
+    const r = await adminApi().post(`${sessionPath(state.sessionId)}/end`, {});
+    state.session = proto.session(r.session);
+    $('end-confirm').hidden = true;
+    $('end-error').textContent = '';
+    loadSessions();
+  } catch (error) {
+    $('end-error').textContent = error.status ? `The gateway refused: ${error.message}` : 'The gateway does not answer.';
+  } finally {
+    $('btn-end-yes').disabled = false;
+    render();
+  }
+});
+
+$('agents').tBodies[0].addEventListener('click', (event) => {
+  const tr = event.target.closest('tr');
+  if (!tr) return;
+  state.selected = state.selected === tr.dataset.agentId ? '' : tr.dataset.agentId;
+  render();
+});
+
 // ---------------------------------------------------------------------------------------------
 // Drawing
 
@@ -338,25 +393,34 @@ function render() {
     : 'The grid is placed on the first phone\'s first GPS fix.';
   const tokenQuery = state.adminToken || state.token ? `?token=${encodeURIComponent(state.adminToken || state.token)}` : '';
   $('export-csv').href = `${sessionPath(s.sessionId, 'export.csv')}${tokenQuery}`;
-  $('export-csv').download = `${s.sessionId}.csv`;
   $('export-geojson').href = `${sessionPath(s.sessionId, 'export.geojson')}${tokenQuery}`;
-  $('export-geojson').download = `${s.sessionId}.geojson`;
+  $('export-geojson').download = '';  // the gateway names the file after the session and date
+  $('export-csv').download = '';
+  $('export-tif').href = `${sessionPath(s.sessionId, 'export.tif')}${tokenQuery}`;
+  $('export-tif').hidden = !state.map;
+  const ended = Boolean(s.endedUnixMs);
+  $('s-state').hidden = !ended;
+  $('s-state').textContent = ended ? `Ended at ${new Date(s.endedUnixMs).toLocaleTimeString()}: no more goals or joins` : '';
+  $('s-state').className = 'pill warn';
+  $('btn-end').hidden = ended;
+  if (ended) $('end-confirm').hidden = true;
+  $('qr-box').hidden = ended;
   const qrSrc = `${sessionPath(s.sessionId, 'qr.svg')}${state.adminToken ? `?token=${encodeURIComponent(state.adminToken)}` : ''}`;
   if ($('qr').getAttribute('src') !== qrSrc) $('qr').src = qrSrc;
   $('join-url').textContent = state.joinUrl;
   $('join-url').href = state.joinUrl || '#';
 
-  const linkText = { open: 'live', connecting: 'connecting', retrying: 'offline', closed: 'offline' }[state.link];
-  $('link').textContent = linkText;
-  $('link').className = `pill ${state.link === 'open' ? 'ok' : 'bad'}`;
+  state.link = link.status();
+  $('link').textContent = state.link;
+  $('link').className = `pill ${state.link === 'live' ? 'ok' : state.link === 'offline' ? 'bad' : 'warn'}`;
   const sum = state.summary;
   $('p-readings').textContent = String(Math.max(state.lastIndex, s.readings));
   $('p-version').textContent = sum ? String(sum.version) : '–';
   $('p-cells').textContent = sum ? String(sum.cellsSampled) : '–';
-  $('p-variance').textContent = sum && Number.isFinite(sum.meanVariance) ? sum.meanVariance.toPrecision(3) : '–';
-  $('p-variogram').textContent = sum?.variogram.model
-    ? `${sum.variogram.model}, range ${sum.variogram.rangeM.toFixed(0)} m${sum.variogram.fitted ? '' : ' (not fitted)'}`
-    : '–';
+  const unmapped = unmappedFigure(sum);
+  $('p-unmapped').textContent = unmapped.value;
+  $('p-explain').textContent = unmapped.explain;
+  $('p-variogram').textContent = variogramText(sum);
   $('p-agents').textContent = String(state.agents.length);
 
   const ids = state.agents.map((a) => a.agentId);
@@ -366,10 +430,16 @@ function render() {
     swatch.style.background = agentColour(a.agentId, ids);
     const name = document.createElement('span');
     name.append(swatch, a.displayName);
-    const tr = row([name, a.agentId, ago(a.lastSeenUnixMs), a.fix ? `${a.fix.accuracyM.toFixed(1)} m` : '–',
-      cellText(a.fix ? a.cell : null), String(a.readings), a.goal ? (a.goal.finished ? 'done' : cellText(a.goal.waypoint)) : '–'],
-    a.active ? '' : 'inactive');
+    const status = phoneStatus(a, Boolean(s.endedUnixMs));
+    const linkCell = document.createElement('span');
+    linkCell.className = `pill ${status.kind}`;
+    linkCell.textContent = status.text;
+    const next = status.gone || s.endedUnixMs ? '–' : a.goal ? (a.goal.finished ? 'done' : cellText(a.goal.waypoint)) : '–';
+    const tr = row([name, linkCell, ago(a.lastSeenUnixMs), a.fix ? `${a.fix.accuracyM.toFixed(1)} m` : '–',
+      cellText(a.fix ? a.cell : null), String(a.readings), next],
+    `${status.gone ? 'inactive' : ''}${state.selected === a.agentId ? ' selected' : ''}`);
     tr.dataset.agentId = a.agentId;
+    tr.dataset.link = status.code;
     return tr;
   }));
 
@@ -385,6 +455,19 @@ function render() {
   renderMap(ids);
 }
 
+/**
+ * A phone's link as the dashboard sees it: from when it was last heard (positions come at
+ * least every 10 s), and the gateway's verdict that it left (silent two minutes).
+ */
+function phoneStatus(a, ended) {
+  const age = a.lastSeenUnixMs ? Date.now() - a.lastSeenUnixMs : Infinity;
+  if (ended) return { code: 'ended', text: 'ended', kind: '', gone: true };
+  if (!a.lastSeenUnixMs) return { code: 'never', text: 'never seen', kind: 'warn', gone: true };
+  if (!a.active) return { code: 'gone', text: 'gone', kind: '', gone: true };
+  if (age <= PHONE_OFFLINE_MS) return { code: 'live', text: 'live', kind: 'ok', gone: false };
+  return { code: 'offline', text: `offline ${ago(a.lastSeenUnixMs).replace(' ago', '')}`, kind: 'bad', gone: false };
+}
+
 function renderMap(ids) {
   const s = state.session;
   if (!s.grid) {
@@ -392,18 +475,22 @@ function renderMap(ids) {
     return;
   }
   const toM = (p) => gridMetres(s.grid, p);
+  const ended = Boolean(s.endedUnixMs);
   const agents = state.agents.filter((a) => a.fix).map((a) => ({
-    ...toM(a.fix), label: a.displayName, colour: agentColour(a.agentId, ids), self: false,
+    ...toM(a.fix), label: a.displayName, colour: agentColour(a.agentId, ids), self: a.agentId === state.selected,
+    gone: phoneStatus(a, ended).gone,
   }));
-  const goals = state.agents.filter((a) => a.goal && !a.goal.finished).map((a) => ({
+  // People who are gone (or a session that ended) have no goal to show.
+  const goals = ended ? [] : state.agents.filter((a) => a.goal && !a.goal.finished && !phoneStatus(a, false).gone).map((a) => ({
     colour: agentColour(a.agentId, ids), waypoint: a.goal.waypoint, goal: a.goal.goal, route: a.goal.route,
+    selected: a.agentId === state.selected,
   }));
   const readings = [...state.readings.values()].filter((r) => r.fix).map((r) => toM(r.fix));
   const canvas = $('map');
   drawField(canvas.getContext('2d'), { grid: s.grid, map: state.map, layer: state.layer, minSpan: minEstimateSpan(s), obstacles: s.obstacles, readings, agents, goals });
   canvas.dataset.mapVersion = String(state.map?.version ?? 0);
   $('legend-bar').style.background = legendGradient(state.layer);
-  const legend = legendLabels(state.map, state.layer, minEstimateSpan(s), s.variable);
+  const legend = legendLabels(state.map, state.layer, minEstimateSpan(s), s.variable, s.unit);
   $('legend-lo').textContent = legend.lo;
   $('legend-hi').textContent = legend.hi;
   $('map-caption').textContent = legend.caption;

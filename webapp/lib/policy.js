@@ -82,3 +82,50 @@ export class StatePolicy {
     this.lastFix = fix;
   }
 }
+
+/**
+ * The headline of the phone and where its arrow points, from what the page knows → {state,
+ * text, arrow}: `arrow` is 'waypoint' (the planner's next cell), 'next' (the cell after it on
+ * the route, while a reading waits for the laptop) or null (no arrow at all).
+ *
+ * After a reading the page does not ask for another one until the planner answers with a newer
+ * goal (`lastReading.goalSeq` is the goal that was current when it was taken): online the answer
+ * is a moment away, offline the person may walk on along the route or wait.
+ *
+ * @param {object} o
+ * @param {object|null} o.goal normalised Goal (proto.js)
+ * @param {{inside: boolean, col: number, row: number}|null} o.here the phone's cell
+ * @param {'live'|'offline'|'connecting'} o.link
+ * @param {{goalSeq: number, cell: {col, row}|null}|null} o.lastReading
+ * @param {{ok: boolean, message: string}} o.gate readingGate()
+ * @param {string} [o.geoError] why there is no GPS position
+ * @param {boolean} [o.hasFix]
+ * @param {boolean} [o.ended] the session has ended
+ */
+export function fieldPrompt({ goal, here, link, lastReading, gate, geoError = '', hasFix = true, ended = false }) {
+  if (ended) return { state: 'ended', text: 'This session has ended. Thank you!', arrow: null };
+  if (goal?.finished) return { state: 'done', text: 'Your readings are done. Thank you!', arrow: null };
+  if (!hasFix && geoError) return { state: 'blocked', text: geoError, arrow: null };
+  const inCell = (c) => Boolean(here?.inside && c && sameCell(here, c));
+  if (lastReading && (!goal || goal.seq <= lastReading.goalSeq)) {
+    if (link !== 'offline') return { state: 'saved', text: 'Saved — next target coming', arrow: null };
+    const readInWaypoint = goal && lastReading.cell && sameCell(lastReading.cell, goal.waypoint);
+    let arrow = null;
+    if (goal && !readInWaypoint) arrow = 'waypoint';
+    else if (goal && nextRouteCell(goal)) arrow = 'next';
+    return { state: 'saved-offline', text: 'Saved — walk on to the next cell, or wait', arrow };
+  }
+  if (!goal) {
+    return gate.ok
+      ? { state: 'first', text: 'Take a first reading where you stand', arrow: null }
+      : { state: 'blocked', text: gate.message || 'Waiting for a GPS fix…', arrow: null };
+  }
+  if (inCell(goal.waypoint)) return { state: 'go', text: 'You are there: take the reading', arrow: null };
+  return { state: 'walk', text: 'Walk where the arrow points', arrow: 'waypoint' };
+}
+
+/** The first cell of the goal's route after its waypoint, or null. */
+export function nextRouteCell(goal) {
+  const route = goal?.route ?? [];
+  return route.find((c) => !sameCell(c, goal.waypoint)) ?? null;
+}

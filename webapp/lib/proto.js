@@ -45,6 +45,7 @@ export function session(s) {
     joinUrl: s.joinUrl ?? '',
     agents: num(s.agents),
     readings: num(s.readings),
+    endedUnixMs: num(s.endedUnixMs),
   };
 }
 
@@ -102,6 +103,8 @@ export function mapSummary(m) {
     provisional: Boolean(m.provisional),
     cellsSampled: num(m.cellsSampled),
     meanVariance: num(m.meanVariance, NaN),
+    unmappedShare: num(m.unmappedShare, NaN),
+    unmappedReachM: num(m.unmappedReachM, NaN),
   };
 }
 

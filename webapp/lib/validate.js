@@ -71,6 +71,9 @@ export const STRATEGIES = ['sbs', 'ptp', 'spiral', 'wander'];
  * the inputs; `errors` maps a field name to a message, and `request` (a CreateSessionRequest)
  * is null when any error exists.
  */
+// The gateway takes request bodies up to 16 KB; the other fields need well under 1 KB.
+export const FIELD_FILE_MAX_CHARS = 15 * 1024;
+
 export function buildCreateSessionRequest(form) {
   const errors = {};
   const number = (field, label) => {
@@ -108,8 +111,10 @@ export function buildCreateSessionRequest(form) {
   if (!errors.cellSizeM && (cellSizeM < 0.5 || cellSizeM > 1000)) {
     errors.cellSizeM = 'The cell size must be from 0.5 to 1000 m.';
   }
-  const widthCells = integer('widthCells', 'The width', 2, 1000);
-  const heightCells = integer('heightCells', 'The height', 2, 1000);
+  const placement = ['fixed', 'shape'].includes(form.placement) ? form.placement : 'centre';
+  // With a field shape the grid's size comes from the boundary: width and height are unused.
+  const widthCells = placement === 'shape' ? 0 : integer('widthCells', 'The width', 2, 1000);
+  const heightCells = placement === 'shape' ? 0 : integer('heightCells', 'The height', 2, 1000);
 
   const strategy = String(form.strategy ?? 'sbs');
   if (!STRATEGIES.includes(strategy)) errors.strategy = `The strategy is one of ${STRATEGIES.join(', ')}.`;
@@ -122,7 +127,13 @@ export function buildCreateSessionRequest(form) {
   const budgetText = String(form.readingBudget ?? '').trim();
   const readingBudget = budgetText === '' ? 0 : integer('readingBudget', 'The reading budget', 0, 100000);
 
-  const placement = form.placement === 'fixed' ? 'fixed' : 'centre';
+  const fieldText = String(form.fieldGeojson ?? '');
+  if (placement === 'shape') {
+    if (fieldText.trim() === '') errors.fieldFile = 'Choose the field\'s GeoJSON (or KML) file.';
+    else if (fieldText.length > FIELD_FILE_MAX_CHARS) {
+      errors.fieldFile = `The field file is larger than ${FIELD_FILE_MAX_CHARS / 1024} KB: simplify the polygons in QGIS (Vector › Geometry Tools › Simplify) and export again.`;
+    }
+  }
   let originLatDeg = NaN;
   let originLonDeg = NaN;
   if (placement === 'fixed') {
@@ -142,6 +153,8 @@ export function buildCreateSessionRequest(form) {
   if (readingBudget > 0) request.readingBudget = readingBudget;
   if (placement === 'fixed') {
     request.grid = { originLatDeg, originLonDeg, cellSizeM, widthCells, heightCells };
+  } else if (placement === 'shape') {
+    Object.assign(request, { fieldGeojson: fieldText, cellSizeM });
   } else {
     Object.assign(request, { centreOnFirstAgent: true, cellSizeM, widthCells, heightCells });
   }

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { colourAt, SCALES, layerPixels, layerRange, minEstimateSpan, fieldTransform, NO_DATA_RGBA, OBSTACLE_RGBA, agentColour, AGENT_COLOURS, legendGradient, legendLabels } from '../lib/map-view.js';
+import { colourAt, SCALES, layerPixels, layerRange, minEstimateSpan, fieldTransform, NO_DATA_RGBA, OBSTACLE_RGBA, agentColour, AGENT_COLOURS, legendGradient, legendLabels, tickStep, scaleBarMetres, placeLabels } from '../lib/map-view.js';
 import { map as parseMap } from '../lib/proto.js';
 
 test('colour scales: ends, midpoint interpolation, clamping', () => {
@@ -29,8 +29,9 @@ test('layer pixels are north up, scaled over the layer range, grey where no valu
   assert.deepEqual(at(1, 0), [...SCALES.estimate.at(-1), 255], 'cell (1, 1) = 4, the maximum, top middle');
   assert.deepEqual(at(2, 0), NO_DATA_RGBA, 'NaN');
   assert.deepEqual(at(1, 1), OBSTACLE_RGBA, 'obstacle');
+  // The uncertainty layer is the standard deviation: √0.5 of √1 up the scale.
   const v = layerPixels(m, 'variance');
-  assert.deepEqual([...v.slice(0, 4)], [...colourAt(SCALES.variance, 0.5), 255]);
+  assert.deepEqual([...v.slice(0, 4)], [...colourAt(SCALES.variance, Math.sqrt(0.5)), 255]);
 });
 
 test('layer ranges fall back to the data, and a flat map is not degenerate', () => {
@@ -73,6 +74,35 @@ test('the legend names the layer, the version and the readings, or says there is
   const shown = legendLabels({ ...m, version: 7, measurementCount: 12 }, 'estimate', 0, 'vwc');
   assert.deepEqual([shown.lo, shown.hi], ['0.00', '4.00']);
   assert.equal(shown.caption, 'Estimated vwc · version 7 · 12 readings');
-  const early = legendLabels({ ...m, version: 1, measurementCount: 1, provisional: true }, 'variance', 0, 'vwc');
-  assert.match(early.caption, /^Kriging variance · version 1 · 1 readings · provisional/);
+  const early = legendLabels({ ...m, version: 1, measurementCount: 1, provisional: true }, 'variance', 0, 'vwc', 'm3/m3');
+  assert.match(early.caption, /^Uncertainty: ± kriging standard deviation of vwc in m3\/m3 · version 1 · 1 readings · provisional/);
+  assert.deepEqual([early.lo, early.hi], ['±0.00 m3/m3', '±1.00 m3/m3'], 'the legend names the unit');
+  const withUnit = legendLabels({ ...m, version: 7, measurementCount: 12 }, 'estimate', 0, 'vwc', 'm3/m3');
+  assert.equal(withUnit.hi, '4.00 m3/m3');
+});
+
+test('axis numbers thin out on small cells; the scale bar is a round length', () => {
+  assert.equal(tickStep(40), 1);
+  assert.equal(tickStep(15), 2);
+  assert.equal(tickStep(5), 5);
+  assert.equal(tickStep(1), 50);
+  assert.equal(scaleBarMetres(4, 200), 50, '200 px at 4 px/m is 50 m');
+  assert.equal(scaleBarMetres(4, 190), 20);
+  assert.equal(scaleBarMetres(0.5, 180), 200);
+});
+
+test('name labels never overlap each other or anyone\'s dot', () => {
+  // Five people within a few pixels of each other (they stand together at the car).
+  const items = [0, 1, 2, 3, 4].map((i) => ({ x: 200 + i, y: 200 + (i % 2), w: 50, h: 17 }));
+  const spots = placeLabels(items, { width: 400, height: 400 });
+  const rects = spots.map((p, i) => ({ x: p.x, y: p.y, w: items[i].w, h: items[i].h }));
+  const overlap = (a, b) => a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h;
+  for (let i = 0; i < rects.length; i++) {
+    for (let j = i + 1; j < rects.length; j++) assert.equal(overlap(rects[i], rects[j]), false, `labels ${i} and ${j}`);
+    for (const it of items) assert.equal(overlap(rects[i], { x: it.x - 8, y: it.y - 8, w: 16, h: 16 }), false, `label ${i} on a dot`);
+    assert.ok(rects[i].x >= 0 && rects[i].y >= 0 && rects[i].x + 50 <= 400 && rects[i].y + 17 <= 400);
+  }
+  // A lone person's label sits beside the dot, up and right.
+  const [alone] = placeLabels([{ x: 100, y: 100, w: 40, h: 17 }], { width: 400, height: 400 });
+  assert.deepEqual(alone, { x: 110, y: 100 - 10 - 17, leader: false });
 });

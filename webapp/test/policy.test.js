@@ -40,3 +40,33 @@ test('AgentState: at most once a second, on change, and at least every 10 s', ()
   assert.equal(p.due(9999, f0), false);
   assert.equal(p.due(10000, f0), true, 'heartbeat after 10 s');
 });
+
+test('the there-state: no arrow in the target cell, no second prompt until a newer goal', async () => {
+  const { fieldPrompt } = await import('../lib/policy.js');
+  const goal = { seq: 4, finished: false, waypoint: { col: 2, row: 3 }, route: [{ col: 2, row: 3 }, { col: 3, row: 3 }, { col: 4, row: 3 }] };
+  const ok = { ok: true, message: '' };
+  const inWaypoint = { inside: true, col: 2, row: 3 };
+  const base = { goal, here: inWaypoint, link: 'live', lastReading: null, gate: ok };
+  assert.deepEqual(fieldPrompt(base), { state: 'go', text: 'You are there: take the reading', arrow: null });
+  assert.equal(fieldPrompt({ ...base, here: { inside: true, col: 0, row: 0 } }).arrow, 'waypoint');
+  // A reading in the cell: saved, and no new "take the reading" while goal 4 stands.
+  const read = { goalSeq: 4, cell: { col: 2, row: 3 } };
+  assert.deepEqual(fieldPrompt({ ...base, lastReading: read }), { state: 'saved', text: 'Saved — next target coming', arrow: null });
+  // Offline: walk on along the route (the cell after the waypoint), or wait.
+  assert.deepEqual(fieldPrompt({ ...base, lastReading: read, link: 'offline' }),
+    { state: 'saved-offline', text: 'Saved — walk on to the next cell, or wait', arrow: 'next' });
+  // The planner's answer: a newer goal, even in the same cell, asks again.
+  assert.equal(fieldPrompt({ ...base, goal: { ...goal, seq: 5 }, lastReading: read }).state, 'go');
+  // A reading elsewhere, offline: the arrow still leads to the waypoint.
+  assert.equal(fieldPrompt({ ...base, here: { inside: true, col: 0, row: 0 }, lastReading: { goalSeq: 4, cell: { col: 0, row: 0 } }, link: 'offline' }).arrow, 'waypoint');
+});
+
+test('the headline says why nothing can be done: location refused, no goal yet, ended', async () => {
+  const { fieldPrompt } = await import('../lib/policy.js');
+  const denied = 'Location access was refused: allow it for this site in the browser settings, then reload.';
+  assert.deepEqual(fieldPrompt({ goal: { seq: 1, waypoint: { col: 0, row: 0 }, route: [] }, here: null, link: 'live', lastReading: null, gate: { ok: false, message: 'Waiting for a GPS fix…' }, geoError: denied, hasFix: false }),
+    { state: 'blocked', text: denied, arrow: null });
+  assert.equal(fieldPrompt({ goal: null, here: null, link: 'live', lastReading: null, gate: { ok: true } }).text, 'Take a first reading where you stand');
+  assert.equal(fieldPrompt({ goal: null, here: null, link: 'live', lastReading: null, gate: { ok: false, message: 'You are outside the field' } }).text, 'You are outside the field');
+  assert.equal(fieldPrompt({ goal: null, here: null, link: 'live', lastReading: null, gate: { ok: true }, ended: true }).state, 'ended');
+});

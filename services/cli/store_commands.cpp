@@ -9,6 +9,7 @@
 #include "cli/parse.h"
 #include "core/atomic_file.h"
 #include "core/shutdown.h"
+#include "gateway/geotiff_export.h"
 #include "launcher/data_dir.h"
 #include "recorder/export.h"
 #include "recorder/replay.h"
@@ -27,6 +28,27 @@ Status RunExport(const ExportArgs& a) {
   const std::string path = a.store.empty() ? launcher::DefaultStorePath() : a.store;
   auto store = store::SessionStore::Open(path, /*read_only=*/true);
   if (!store.ok()) return store.status();
+  if (a.format == "geotiff") {
+    auto config = store->Session(a.session);
+    if (!config.ok()) return config.status();
+    if (!config->has_value())
+      return Status::NotFound("no session '" + a.session + "' in the store");
+    auto spec = session::SpecFromConfig(**config);
+    if (!spec.ok()) return spec.status();
+    auto map = store->LatestMap(a.session);
+    if (!map.ok()) return map.status();
+    if (!map->has_value()) return Status::NotFound("session '" + a.session + "' has no map yet");
+    auto tiff = gateway::MapGeoTiff(*spec, **map,
+                                    {(*config)->name(), (*config)->variable(), (*config)->unit()});
+    if (!tiff.ok()) return tiff.status();
+    const std::string out = a.out.empty() ? recorder::ExportBaseName((*config)->name(), a.session,
+                                                                     (*config)->created_unix_ms()) +
+                                                "_map.tif"
+                                          : a.out;
+    BIONIC_RETURN_IF_ERROR(WriteFileAtomically(out, *tiff));
+    std::cout << out << "\n";
+    return Status::Ok();
+  }
   if (a.format == "raster") {
     const std::string base = a.out.empty() ? a.session + "_map" : a.out;
     auto files = recorder::WriteLatestMapRaster(*store, a.session, base);
@@ -38,7 +60,7 @@ Status RunExport(const ExportArgs& a) {
                                : a.format == "geojson"
                                    ? recorder::ReadingsGeoJson(*store, a.session)
                                    : StatusOr<std::string>(Status::InvalidArgument(
-                                         "--format must be csv, geojson or raster"));
+                                         "--format must be csv, geojson, geotiff or raster"));
   if (!text.ok()) return text.status();
   if (a.out.empty() || a.out == "-") {
     std::cout << *text;
@@ -56,11 +78,13 @@ void RegisterStoreCommands(CLI::App& app, CommandContext& context) {
         "export", "A recorded session's readings (CSV, GeoJSON) or latest map (raster)");
     sub->add_option("--session", args->session, "Session id")->required();
     sub->add_option("--format", args->format,
-                    "csv, geojson (RFC 7946, WGS84) or raster (ESRI ASCII grid + .prj + PNG)")
+                    "csv, geojson (RFC 7946, WGS84), geotiff (estimate and standard deviation, "
+                    "with its CRS) or raster (ESRI ASCII grid + .prj + PNG)")
         ->capture_default_str();
     sub->add_option("--store", args->store, "SQLite store (default: the data directory)");
     sub->add_option("--out", args->out,
-                    "File to write (default: standard output; for raster the base name)");
+                    "File to write (default: standard output; for raster the base name; for "
+                    "geotiff <session name>_<date>_map.tif)");
     sub->callback(
         [args, &context] { context.exit_code = ReportStatus("export", RunExport(*args)); });
   }

@@ -161,6 +161,21 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
     const meadow = (await run('gdallocationinfo', ['-valonly', '-geoloc', tifPath, '15', '15'])).stdout.trim().split('\n').map(Number);
     assert.ok(meadow[0] > 0.15 && meadow[0] < 0.4 && meadow[1] >= 0, `an estimate and a deviation where Ana measured: ${meadow}`);
 
+    // The same from the recorder's store, from the command line.
+    const cliTif = `${scratch.dir}/cli.tif`;
+    await h.waitFor('the recorder to hold a map', async () => {
+      try {
+        await run(h.BIONIC, ['export', '--store', store, '--session', sessionId, '--format', 'geotiff', '--out', cliTif]);
+        return true;
+      } catch {
+        return false;
+      }
+    });
+    const cliInfo = JSON.parse((await run('gdalinfo', ['-json', cliTif])).stdout);
+    assert.deepEqual(cliInfo.size, [12, 10]);
+    assert.deepEqual(cliInfo.cornerCoordinates, info.cornerCoordinates);
+    assert.deepEqual(cliInfo.wgs84Extent, info.wgs84Extent);
+
     const csvResponse = await fetch(`${base}/api/v1/sessions/${sessionId}/export.csv`);
     assert.equal(csvResponse.headers.get('content-disposition'), `attachment; filename="e2e-field-shape_${day}.csv"`);
     const [header, ...rows] = (await csvResponse.text()).trim().split('\n');

@@ -194,6 +194,7 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
     await dashboard.waitForSelector('#s-state:not([hidden])');
     assert.match(await dashboard.textContent('#s-state'), /^Ended at /);
     assert.equal(await dashboard.isHidden('#qr-box'), true, 'no QR code of an ended session');
+    await dashboard.waitForFunction(() => / · ended$/.test(document.querySelector('#session-select option').textContent));
     await page.waitForFunction(() => document.getElementById('prompt').dataset.state === 'ended');
     assert.equal((await h.phoneView(page)).promptText, 'This session has ended. Thank you!');
     assert.equal(await page.isDisabled('#btn-manual'), true);

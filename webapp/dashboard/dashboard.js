@@ -101,7 +101,7 @@ async function loadSessions() {
   select.replaceChildren(...state.sessions.map((s) => {
     const o = document.createElement('option');
     o.value = s.sessionId;
-    o.textContent = `${s.name || s.sessionId} · ${s.readings} readings · ${new Date(s.createdUnixMs).toLocaleString()}`;
+    o.textContent = `${s.name || s.sessionId} · ${s.readings} readings · ${new Date(s.createdUnixMs).toLocaleString()}${s.endedUnixMs ? ' · ended' : ''}`;
     return o;
   }));
   const wanted = new URLSearchParams(location.hash.slice(1)).get('session');

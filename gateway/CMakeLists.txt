@@ -1,6 +1,7 @@
 # The HTTPS gateway between phones and DDS (docs/api.md).
 add_library(bionic_gateway STATIC certificate.cpp gateway_store.cpp event_hub.cpp validation.cpp
-  registry.cpp qr_svg.cpp http_api.cpp gateway_node.cpp)
+  json_check.cpp registry.cpp qr_svg.cpp http_api.cpp connection_guard.cpp socket_stats.cpp
+  gateway_node.cpp)
 target_include_directories(bionic_gateway PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bionic_gateway PUBLIC bionic_services bionic::api_proto PkgConfig::HTTPLIB
   OpenSSL::SSL OpenSSL::Crypto PkgConfig::QRENCODE)

@@ -14,8 +14,10 @@
 
 #include "core/clock.h"
 #include "core/log.h"
+#include "dds/service_status.h"
 #include "dds/wakeup.h"
 #include "gateway/certificate.h"
+#include "gateway/connection_guard.h"
 #include "gateway/http_api.h"
 #include "launcher/data_dir.h"
 
@@ -34,6 +36,10 @@ bool GatewayOptions::IsValid(std::string* error) const {
   }
   if (!(rate_per_s > 0.0) || rate_burst < 1.0) {
     *error = "the request rate must be > 0 per second, with bursts of at least 1";
+    return false;
+  }
+  if (max_connections_per_ip < 1 || request_timeout_ms < 1000) {
+    *error = "at least 1 connection per address and a request timeout of at least 1000 ms";
     return false;
   }
   if (agent_silence_s < 10) {
@@ -129,19 +135,35 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
   auto goals = participant.CreateReader<msg::GoalAssignment>();
   auto all_readings = participant.CreateReader<msg::Measurement>();
   auto statuses = participant.CreateReader<msg::ServiceStatus>();
-  for (const Status& s : {configs.status(), states.status(), readings.status(), maps.status(),
-                          goals.status(), all_readings.status(), statuses.status()}) {
+  auto own_status = participant.CreateWriter<msg::ServiceStatus>();
+  for (const Status& s :
+       {configs.status(), states.status(), readings.status(), maps.status(), goals.status(),
+        all_readings.status(), statuses.status(), own_status.status()}) {
     BIONIC_RETURN_IF_ERROR(s);
   }
   DdsPublisher publisher(configs->get(), states->get(), readings->get());
 
-  httplib::Server http;
-  std::unique_ptr<httplib::SSLServer> https;
+  // Next to HTTPS, the loopback listener only serves this laptop's dashboards and tools.
+  ConnectionLimits https_limits, http_limits;
+  https_limits.max_connections = options.worker_threads;
+  https_limits.max_connections_per_ip = options.max_connections_per_ip;
+  https_limits.request_timeout = std::chrono::milliseconds(options.request_timeout_ms);
+  http_limits = https_limits;
+  if (options.https) http_limits.max_connections = std::max(16, options.worker_threads / 4);
+  ConnectionGuard https_guard(https_limits), http_guard(http_limits);
+  GuardedServer http(&http_guard);
+  std::unique_ptr<GuardedSslServer> https;
   if (options.https) {
-    https = std::make_unique<httplib::SSLServer>(certificate.cert_path.c_str(),
-                                                 certificate.key_path.c_str());
+    https = std::make_unique<GuardedSslServer>(certificate.cert_path.c_str(),
+                                               certificate.key_path.c_str(), &https_guard);
     if (!https->is_valid())
       return Status::Internal("the HTTPS server could not load its certificate");
+    // TLS 1.2 with forward-secret AEAD suites only (no CBC), and TLS 1.3.
+    SSL_CTX* ctx = https->ssl_context();
+    if (SSL_CTX_set_min_proto_version(ctx, TLS1_2_VERSION) != 1 ||
+        SSL_CTX_set_cipher_list(ctx, "ECDHE+AESGCM:ECDHE+CHACHA20") != 1) {
+      return Status::Internal("OpenSSL refused the gateway's TLS settings");
+    }
   }
   // Headers and body go out as separate writes: with Nagle's algorithm the second would wait
   // for the peer's delayed ACK (40 ms on Linux). Set before binding: it is a listener option.
@@ -175,22 +197,41 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
   auto registry = Registry::Create(&*store, &hub, registry_options, &recovered);
   if (!registry.ok()) return registry.status();
   (*registry)->set_certificate_sha256(certificate.sha256);
-  BIONIC_RETURN_IF_ERROR(publisher.Publish(recovered));
-  if (!recovered.readings.empty()) {
+  // What was accepted is bounded below the DDS histories (RegistryOptions), so this fits; if
+  // it still fails the gateway serves on and says so in /healthz rather than exiting, since a
+  // restart would fail the same way.
+  const Status republished = publisher.Publish(recovered);
+  if (!republished.ok()) {
+    BIONIC_LOG(Error) << "republishing the journal: " << republished.ToString();
+    (*registry)->set_recovery_problem("republishing the journal after the restart failed: " +
+                                      republished.message());
+  } else if (!recovered.readings.empty()) {
     BIONIC_LOG(Info) << "republished " << recovered.readings.size() << " journaled readings";
   }
 
-  HttpApiOptions api_options;
-  api_options.webapp_dir = webapp;
-  for (httplib::Server* server : {&http, static_cast<httplib::Server*>(https.get())}) {
+  HttpApiOptions http_api, https_api;
+  http_api.webapp_dir = webapp;
+  http_api.streams = std::make_shared<StreamCounter>(512, 4, 32);
+  http_api.all_guards = {&https_guard, &http_guard};
+  if (!https) http_api.all_guards = {&http_guard};
+  https_api = http_api;
+  http_api.loopback_listener = true;
+  http_api.port = http_port;
+  http_api.guard = &http_guard;
+  https_api.https = true;
+  https_api.port = https_port;
+  https_api.guard = &https_guard;
+  for (httplib::Server* server :
+       {static_cast<httplib::Server*>(&http), static_cast<httplib::Server*>(https.get())}) {
     if (server == nullptr) continue;
-    // Next to HTTPS, the loopback listener only serves this laptop's dashboards and tools.
-    const int workers = server == &http && https ? std::max(16, options.worker_threads / 4)
-                                                 : options.worker_threads;
-    server->new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
+    ConnectionGuard* guard = server == &http ? &http_guard : &https_guard;
+    server->new_task_queue = [guard] { return guard->NewTaskQueue(); };
     server->set_keep_alive_max_count(1000);
-    server->set_read_timeout(30, 0);
-    RegisterRoutes(*server, **registry, hub, publisher, api_options);
+    // Per read; the guard bounds the whole head and body.
+    const int timeout_s = std::max(1, options.request_timeout_ms / 1000);
+    server->set_read_timeout(timeout_s, 0);
+    server->set_keep_alive_timeout(std::min(5, timeout_s));
+    RegisterRoutes(*server, **registry, hub, publisher, server == &http ? http_api : https_api);
   }
   std::thread http_thread([&] { http.listen_after_bind(); });
   std::thread https_thread;
@@ -211,6 +252,8 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
   (*all_readings)->SetDataCallback(wakeup.Callback());
   const std::string own_readings = (*readings)->guid();
   auto last_expiry = std::chrono::steady_clock::now();
+  auto last_status = last_expiry - std::chrono::seconds(10);
+  const std::string status_id = dds::ServiceId("gateway");
   while (!stop()) {
     wakeup.Wait(std::chrono::milliseconds(200));
     for (auto& s : (*maps)->Take()) {
@@ -229,6 +272,28 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
       if (s.meta.valid_data) (*registry)->OnServiceSeen(s.data.kind(), now_ms);
     }
     (*registry)->FlushAgentEvents(now_ms);
+    if (std::chrono::steady_clock::now() - last_status > std::chrono::seconds(1)) {
+      // `bionic status` shows the gateway with its bounds: each one's use and maximum.
+      std::map<std::string, uint64_t> counters;
+      std::string detail;
+      const api::Health health = (*registry)->Health(now_ms);
+      for (const api::Limit& l : health.limits()) {
+        counters[l.name()] = l.used();
+        counters[l.name() + "Max"] = l.max();
+      }
+      for (const auto& [name, guard] :
+           {std::pair<std::string, ConnectionGuard*>{"https", &https_guard},
+            {"http", &http_guard}}) {
+        const ConnectionStats c = guard->stats();
+        counters[name + "Connections"] = static_cast<uint64_t>(c.open);
+        counters[name + "Refused"] = c.refused_total + c.refused_per_ip;
+        counters[name + "Cut"] = c.cut_slow + c.cut_large;
+      }
+      for (const std::string& p : health.problems()) detail += (detail.empty() ? "" : "; ") + p;
+      (void)(*own_status)
+          ->Write(dds::MakeServiceStatus(status_id, "gateway", {}, counters, detail));
+      last_status = std::chrono::steady_clock::now();
+    }
     // The phones' presence (AgentState liveliness) rides on this process staying alive.
     (*states)->AssertLiveliness();
     if (std::chrono::steady_clock::now() - last_expiry > std::chrono::seconds(5)) {

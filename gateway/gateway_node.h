@@ -20,9 +20,14 @@ struct GatewayOptions {
   std::string webapp_dir;   // the pages; default: the source tree's webapp/
   std::string admin_token;  // default: a new random one, printed at start
   std::string public_host;  // in join URLs; default: the first LAN IPv4 address
-  // HTTPS request threads; each open event stream holds one. The loopback listener gets a
-  // quarter (all of them with https = false).
-  int worker_threads = 256;
+  // Connections served at once per listener, each on its own thread (an open event stream
+  // holds one); the loopback listener gets a quarter (all of them with https = false).
+  int worker_threads = 1024;
+  // From one address other than 127.0.0.1, per listener.
+  int max_connections_per_ip = 64;
+  // A request's head (idle keep-alive time included) must arrive within this, and its body
+  // and answer within this again; event streams are exempt once open.
+  int request_timeout_ms = 10000;
   int agent_silence_s = 120;  // a phone silent this long leaves the partition
   double rate_per_s = 10.0;   // requests per agent per second (burst rate_burst)
   double rate_burst = 20.0;

@@ -1,5 +1,10 @@
 #include "gateway/gateway_store.h"
 
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include "dds/cdr_codec.h"
 
 namespace bionic::gateway {
@@ -21,10 +26,35 @@ CREATE TABLE IF NOT EXISTS journal (
 }  // namespace
 
 StatusOr<GatewayStore> GatewayStore::Open(const std::string& path) {
+  // The file holds join tokens and the journal: created owner-only, and tightened if an older
+  // gateway left it (or its WAL and shared-memory files) readable by others.
+  const mode_t previous = ::umask(077);
   auto db = store::Database::Open(path);
-  if (!db.ok()) return db.status();
-  BIONIC_RETURN_IF_ERROR(db->Exec(kSchema));
+  ::umask(previous);
+  if (!db.ok()) return db.status().WithContext(path);
+  for (const std::string& file : {path, path + "-wal", path + "-shm"}) {
+    if (::chmod(file.c_str(), 0600) != 0 && errno != ENOENT) {
+      return Status::Unavailable("cannot make " + file + " owner-only: " + std::strerror(errno));
+    }
+  }
+  const Status schema = db->Exec(kSchema);
+  if (!schema.ok()) return schema.WithContext(path);
   return GatewayStore(std::move(db).value());
+}
+
+Status GatewayStore::SetAgentToken(const std::string& session_id, const std::string& agent_id,
+                                   const std::string& token) {
+  std::lock_guard<std::mutex> db(sync_->db);
+  auto stmt = db_.Prepare("UPDATE agents SET token = ? WHERE session_id = ? AND agent_id = ?");
+  if (!stmt.ok()) return stmt.status();
+  return stmt->Bind(1, token).Bind(2, session_id).Bind(3, agent_id).Run();
+}
+
+Status GatewayStore::SetJoinToken(const std::string& session_id, const std::string& join_token) {
+  std::lock_guard<std::mutex> db(sync_->db);
+  auto stmt = db_.Prepare("UPDATE sessions SET join_token = ? WHERE session_id = ?");
+  if (!stmt.ok()) return stmt.status();
+  return stmt->Bind(1, join_token).Bind(2, session_id).Run();
 }
 
 Status GatewayStore::PutSession(const StoredSession& s) {

@@ -1,7 +1,7 @@
 // What the gateway must not forget across a restart, in its own SQLite file (WAL, synchronous
-// writes): the sessions it created with their join tokens, the agents that joined with their
-// tokens, and the journal of every reading it acknowledged to a phone. Safe to use from many
-// threads: calls take turns on the one connection.
+// writes; the file and its WAL readable by the owner only): the sessions it created with their join
+// tokens, the agents that joined with their tokens, and the journal of every reading it
+// acknowledged to a phone. Safe to use from many threads: calls take turns on the one connection.
 #pragma once
 
 #include <condition_variable>
@@ -30,7 +30,7 @@ struct StoredSession {
 struct StoredAgent {
   std::string session_id;
   std::string agent_id;
-  std::string token;
+  std::string token;  // "sha256:<hex of the token>", or "revoked:…" (see Registry)
   std::string display_name;
   int64_t joined_unix_ms = 0;
 };
@@ -47,6 +47,10 @@ class GatewayStore {
 
   Status PutSession(const StoredSession& s);
   Status PutAgent(const StoredAgent& a);
+  // Replaces what the agents table keeps as the agent's token (its hash, or a revocation).
+  Status SetAgentToken(const std::string& session_id, const std::string& agent_id,
+                       const std::string& token);
+  Status SetJoinToken(const std::string& session_id, const std::string& join_token);
   // Journals a reading before it is acknowledged; false if its id is already there. Returns
   // once the reading is on disk. Readings journaled by several threads at once are committed
   // together, in one transaction and one sync, by whichever of them came first (as LevelDB

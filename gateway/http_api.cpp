@@ -1,6 +1,7 @@
 #include "gateway/http_api.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -10,6 +11,7 @@
 #include "core/clock.h"
 #include "core/log.h"
 #include "core/png_image.h"
+#include "gateway/json_check.h"
 #include "gateway/qr_svg.h"
 #include "gateway/validation.h"
 #include "recorder/export.h"
@@ -17,6 +19,47 @@
 namespace bionic::gateway {
 
 namespace fs = std::filesystem;
+
+const char kContentSecurityPolicy[] =
+    "default-src 'self'; script-src 'self'; style-src 'self'; img-src 'self' data: blob:; "
+    "connect-src 'self'; font-src 'self'; manifest-src 'self'; worker-src 'self'; "
+    "object-src 'none'; base-uri 'none'; form-action 'self'; frame-ancestors 'none'";
+
+StatusOr<std::shared_ptr<void>> StreamCounter::Acquire(const std::string& session_id,
+                                                       const std::string& agent_id) {
+  const std::string key = session_id + "/" + agent_id;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (open_ >= max_total_) {
+    return Status::Unavailable("the gateway has the most event streams it serves (" +
+                               std::to_string(max_total_) + "); try again shortly");
+  }
+  const int limit = agent_id.empty() ? per_session_ : per_agent_;
+  int& used = by_key_[key];
+  if (used >= limit) {
+    return Status::ResourceExhausted(std::string(
+        agent_id.empty()
+            ? "this session has the most dashboard event streams (" + std::to_string(limit) + ")"
+            : "this agent has the most event streams (" + std::to_string(limit) +
+                  "); close another page"));
+  }
+  ++used;
+  ++open_;
+  // The handle is held by the stream's content provider, which httplib destroys with the
+  // response: the slot is freed however the stream ends.
+  return std::shared_ptr<void>(nullptr, [this, key](void*) { Release(key); });
+}
+
+void StreamCounter::Release(const std::string& key) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  --open_;
+  auto found = by_key_.find(key);
+  if (found != by_key_.end() && --found->second <= 0) by_key_.erase(found);
+}
+
+int StreamCounter::open() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return open_;
+}
 
 int HttpStatusFor(const Status& status) {
   switch (status.code()) {
@@ -30,6 +73,8 @@ int HttpStatusFor(const Status& status) {
       return 403;
     case Status::Code::kNotFound:
       return 404;
+    case Status::Code::kDataLoss:
+      return 413;
     case Status::Code::kAlreadyExists:
       return 409;
     case Status::Code::kOutOfRange:
@@ -117,11 +162,103 @@ bool Loopback(const httplib::Request& req) {
          req.remote_addr == "::ffff:127.0.0.1";
 }
 
+// From the Authorization header; `?token=` only on GET, for what browsers cannot send headers
+// with (EventSource, <img src>, download links).
 std::string TokenOf(const httplib::Request& req) {
   const std::string auth = req.get_header_value("Authorization");
   if (auth.rfind("Bearer ", 0) == 0) return auth.substr(7);
-  return req.get_param_value("token");
+  return req.method == "GET" ? req.get_param_value("token") : "";
 }
+
+// Token buckets per client address (127.0.0.1 is never limited: it is the laptop). The table
+// is bounded: when full, addresses whose bucket has refilled are forgotten first.
+class IpBuckets {
+ public:
+  IpBuckets(double rate, double burst) : rate_(rate), burst_(burst) {}
+  // Takes one token; false when the address has none left.
+  bool Take(const std::string& ip, int64_t now_ms) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (buckets_.size() >= kMaxAddresses && !buckets_.count(ip)) Forget(now_ms);
+    if (buckets_.size() >= kMaxAddresses && !buckets_.count(ip)) return false;
+    auto [it, fresh] = buckets_.try_emplace(ip, Bucket{burst_, now_ms});
+    Bucket& b = it->second;
+    b.tokens = std::min(burst_, b.tokens + (now_ms - b.at_ms) / 1000.0 * rate_);
+    b.at_ms = now_ms;
+    if (b.tokens < 1.0) return false;
+    b.tokens -= 1.0;
+    return true;
+  }
+  // Without taking: would Take fail?
+  bool Empty(const std::string& ip, int64_t now_ms) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = buckets_.find(ip);
+    if (it == buckets_.end()) return false;
+    return std::min(burst_, it->second.tokens + (now_ms - it->second.at_ms) / 1000.0 * rate_) < 1.0;
+  }
+
+ private:
+  static constexpr size_t kMaxAddresses = 4096;
+  struct Bucket {
+    double tokens;
+    int64_t at_ms;
+  };
+  void Forget(int64_t now_ms) {
+    for (auto it = buckets_.begin(); it != buckets_.end();) {
+      const double full = it->second.tokens + (now_ms - it->second.at_ms) / 1000.0 * rate_;
+      it = full >= burst_ ? buckets_.erase(it) : std::next(it);
+    }
+  }
+  const double rate_, burst_;
+  std::mutex mutex_;
+  std::map<std::string, Bucket> buckets_;
+};
+
+std::string HostOnly(const std::string& host_header) {
+  if (!host_header.empty() && host_header[0] == '[') {
+    const size_t end = host_header.find(']');
+    return end == std::string::npos ? host_header : host_header.substr(0, end + 1);
+  }
+  return host_header.substr(0, host_header.find(':'));
+}
+
+// A browser's request made by a page of another origin, or on its behalf (Sec-Fetch-Site is
+// sent by current browsers on every request; Origin by all on cross-origin and POST ones).
+bool FromAnotherOrigin(const httplib::Request& req, const std::string& own_origin) {
+  const std::string site = req.get_header_value("Sec-Fetch-Site");
+  if (!site.empty() && site != "same-origin" && site != "none") return true;
+  if (req.has_header("Origin") && req.get_header_value("Origin") != own_origin) return true;
+  return false;
+}
+
+bool JsonContentType(const httplib::Request& req) {
+  std::string type = req.get_header_value("Content-Type");
+  type = type.substr(0, type.find(';'));
+  std::transform(type.begin(), type.end(), type.begin(), ::tolower);
+  while (!type.empty() && type.back() == ' ') type.pop_back();
+  return type == "application/json";
+}
+
+// Rendered maps, one per (session, layer, scale) for the newest version: a crowd of phones
+// asking for the same picture costs one rendering.
+class MapCache {
+ public:
+  std::shared_ptr<const std::string> Get(const std::string& key, uint64_t version) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto found = entries_.find(key);
+    if (found == entries_.end() || found->second.first != version) return nullptr;
+    return found->second.second;
+  }
+  void Put(const std::string& key, uint64_t version, std::shared_ptr<const std::string> value) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (entries_.size() >= kMaxEntries && !entries_.count(key)) entries_.clear();
+    entries_[key] = {version, std::move(value)};
+  }
+
+ private:
+  static constexpr size_t kMaxEntries = 256;
+  std::mutex mutex_;
+  std::map<std::string, std::pair<uint64_t, std::shared_ptr<const std::string>>> entries_;
+};
 
 // Authorizes for a session and requires at least `role` (admin > agent > join).
 StatusOr<Caller> Require(Registry& registry, const httplib::Request& req,
@@ -130,6 +267,12 @@ StatusOr<Caller> Require(Registry& registry, const httplib::Request& req,
   if (!caller.ok()) return caller;
   if (role == Role::kAdmin && caller->role != Role::kAdmin) {
     return Status::PermissionDenied("this needs the laptop or the admin token");
+  }
+  // A cross-origin page can send a "simple" POST (text/plain, no preflight) but never one
+  // with a JSON type, which the browser must first ask about (and this server never allows).
+  const bool has_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
+  if (role == Role::kAdmin && TokenOf(req).empty() && has_body && !JsonContentType(req)) {
+    return Status::InvalidArgument("this needs Content-Type: application/json");
   }
   if (role == Role::kAgent && caller->role == Role::kJoin) {
     return Status::PermissionDenied("this needs an agent token (join the session first)");
@@ -142,14 +285,25 @@ Status RequireAgent(const Caller& caller, const std::string& agent_id) {
   if (caller.role == Role::kAgent && caller.agent_id != agent_id) {
     return Status::PermissionDenied("this token belongs to another agent");
   }
-  if (caller.role == Role::kJoin) return Status::PermissionDenied("this needs an agent token");
+  if (caller.role != Role::kAgent) {
+    return Status::PermissionDenied("this needs that agent's token (the admin is not an agent)");
+  }
   return Status::Ok();
 }
 
+// The body as `Request`: JSON by its Content-Type, no key twice, and each of `required` present
+// and not null (proto3 would read a missing number as 0).
 template <typename Request>
-StatusOr<Request> ParseBody(const httplib::Request& req) {
+StatusOr<Request> ParseBody(const httplib::Request& req,
+                            const std::vector<std::string>& required = {}) {
   Request message;
   if (req.body.empty()) return Status::InvalidArgument("the request needs a JSON body");
+  if (!JsonContentType(req)) {
+    return Status::InvalidArgument("the body must be sent as Content-Type: application/json");
+  }
+  auto shape = ScanJson(req.body);
+  if (!shape.ok()) return shape.status();
+  BIONIC_RETURN_IF_ERROR(RequireFields(*shape, required));
   BIONIC_RETURN_IF_ERROR(FromApiJson(req.body, &message));
   return message;
 }
@@ -158,13 +312,101 @@ StatusOr<Request> ParseBody(const httplib::Request& req) {
 
 void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
                     Publisher& publisher, const HttpApiOptions& options) {
+  auto streams = options.streams ? options.streams : std::make_shared<StreamCounter>(512, 4, 32);
+  auto requests = std::make_shared<IpBuckets>(options.ip_rate_per_s, options.ip_rate_burst);
+  auto failures =
+      std::make_shared<IpBuckets>(options.auth_failures_per_s, options.auth_failure_burst);
+  auto maps = std::make_shared<MapCache>();
+  ConnectionGuard* guard = options.guard;
+  const std::vector<const ConnectionGuard*> guards = options.all_guards;
   server.set_payload_max_length(options.max_body_bytes);
+
+  httplib::Headers security = {
+      {"Content-Security-Policy", kContentSecurityPolicy},
+      {"X-Content-Type-Options", "nosniff"},
+      {"X-Frame-Options", "DENY"},
+      {"Referrer-Policy", "no-referrer"},
+      {"Cross-Origin-Opener-Policy", "same-origin"},
+      {"Cross-Origin-Resource-Policy", "same-origin"},
+  };
+  if (options.https) security.emplace("Strict-Transport-Security", "max-age=31536000");
+  server.set_default_headers(security);
+
+  // Before routing (the head is read, the body not yet): bounds that do not need the body,
+  // and who may talk to this listener at all.
+  const bool loopback_listener = options.loopback_listener;
+  const int port = options.port;
+  const size_t max_headers = options.max_headers, max_body = options.max_body_bytes;
+  const std::string scheme = options.https ? "https://" : "http://";
+  server.set_pre_routing_handler([=](const httplib::Request& req, httplib::Response& res) {
+    if (guard != nullptr) guard->OnRequestHead();
+    auto refuse = [&](const Status& status, int code = 0) {
+      SendError(res, status);
+      if (code != 0) res.status = code;
+      return httplib::Server::HandlerResponse::Handled;
+    };
+    if (req.headers.size() > max_headers) {
+      if (guard != nullptr) guard->CloseAfterResponse();
+      return refuse(
+          Status::InvalidArgument("more than " + std::to_string(max_headers) + " header lines"),
+          431);
+    }
+    const std::string length = req.get_header_value("Content-Length");
+    if (!length.empty() &&
+        (length.size() > 12 || std::strtoull(length.c_str(), nullptr, 10) > max_body)) {
+      // Answered before any of the body is read; the connection is closed after it.
+      if (guard != nullptr) guard->CloseAfterResponse();
+      return refuse(
+          Status::DataLoss("the body is larger than " + std::to_string(max_body) + " bytes"));
+    }
+    const std::string ip = req.remote_addr;
+    const int64_t now = NowUnixMs();
+    if (ip != "127.0.0.1" && !requests->Take(ip, now)) {
+      res.set_header("Retry-After", "1");
+      return refuse(Status::ResourceExhausted("too many requests from " + ip + "; wait a moment"));
+    }
+    if (ip != "127.0.0.1" && failures->Empty(ip, now)) {
+      res.set_header("Retry-After", "10");
+      return refuse(
+          Status::ResourceExhausted("too many failed logins from " + ip + "; wait a moment"));
+    }
+    // Pages are public; what a rebinding or foreign page must not reach is the API.
+    const bool api = req.path.rfind("/api/", 0) == 0;
+    const std::string host = HostOnly(req.get_header_value("Host"));
+    if (loopback_listener && api) {
+      // A page on another site whose name was made to point at 127.0.0.1 (DNS rebinding)
+      // arrives with its own name as Host.
+      const std::string with_port = req.get_header_value("Host");
+      const bool ours = (host == "127.0.0.1" || host == "localhost" || host == "[::1]") &&
+                        (with_port == host || with_port == host + ":" + std::to_string(port));
+      if (!ours) {
+        return refuse(Status::PermissionDenied(
+            "this listener answers only to 127.0.0.1:" + std::to_string(port) +
+            " or localhost:" + std::to_string(port)));
+      }
+    }
+    if (!api) return httplib::Server::HandlerResponse::Unhandled;
+    if (FromAnotherOrigin(req, scheme + req.get_header_value("Host"))) {
+      return refuse(Status::PermissionDenied("requests from pages of another origin are refused"));
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  // After each answer: the connection's next request (or idle time) starts; failed logins
+  // count against their address.
+  server.set_logger([guard, failures](const httplib::Request& req, const httplib::Response& res) {
+    if (guard != nullptr) guard->OnResponseDone();
+    if ((res.status == 401 || res.status == 403) && req.remote_addr != "127.0.0.1") {
+      failures->Take(req.remote_addr, NowUnixMs());
+    }
+  });
   server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
     if (!res.body.empty()) return;
     Status status = Status::NotFound("no such endpoint");
     if (res.status == 413) {
       status = Status::ResourceExhausted("the body is larger than " +
                                          std::to_string(kMaxBodyBytes) + " bytes");
+    } else if (res.status == 414) {
+      status = Status::InvalidArgument("the URL is too long");
     } else if (res.status == 400) {
       status = Status::InvalidArgument("malformed request");
     }
@@ -177,9 +419,24 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
         SendError(res, Status::Internal("the gateway failed on this request"));
       });
 
-  server.Get("/healthz", [&](const httplib::Request&, httplib::Response& res) {
-    SendJson(res, registry.Health(NowUnixMs()));
-  });
+  server.Get("/healthz",
+             [&registry, streams, guards](const httplib::Request&, httplib::Response& res) {
+               std::vector<api::Limit> extra;
+               api::Limit l;
+               l.set_name("eventStreams");
+               l.set_used(static_cast<uint32_t>(streams->open()));
+               l.set_max(static_cast<uint32_t>(streams->max_total()));
+               extra.push_back(l);
+               for (size_t i = 0; i < guards.size(); ++i) {
+                 const ConnectionStats stats = guards[i]->stats();
+                 l.set_name(guards.size() > 1 && i == 0 ? "connectionsHttps" : "connections");
+                 if (guards.size() > 1 && i == 1) l.set_name("connectionsLoopback");
+                 l.set_used(static_cast<uint32_t>(stats.open));
+                 l.set_max(static_cast<uint32_t>(guards[i]->limits().max_connections));
+                 extra.push_back(l);
+               }
+               SendJson(res, registry.Health(NowUnixMs(), extra));
+             });
 
   server.Post("/api/v1/sessions", [&](const httplib::Request& req, httplib::Response& res) {
     auto caller = Require(registry, req, "", Role::kAdmin);
@@ -228,11 +485,35 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
                 const std::string id = req.matches[1];
                 auto caller = Require(registry, req, id, Role::kJoin);
                 if (!caller.ok()) return SendError(res, caller.status());
-                auto request = ParseBody<api::JoinRequest>(req);
+                auto request = ParseBody<api::JoinRequest>(req, {"displayName"});
                 if (!request.ok()) return SendError(res, request.status());
                 auto joined = registry.Join(id, *request, NowUnixMs());
                 if (!joined.ok()) return SendError(res, joined.status());
                 SendJson(res, *joined, 201);
+              });
+
+  server.Delete(R"(/api/v1/sessions/([^/]+)/agents/([^/]+))",
+                [&](const httplib::Request& req, httplib::Response& res) {
+                  const std::string id = req.matches[1], agent = req.matches[2];
+                  auto caller = Require(registry, req, id, Role::kAdmin);
+                  if (!caller.ok()) return SendError(res, caller.status());
+                  Outbox out;
+                  const Status revoked = registry.RevokeAgent(id, agent, NowUnixMs(), &out);
+                  if (!revoked.ok()) return SendError(res, revoked);
+                  const Status published = publisher.Publish(out);
+                  if (!published.ok())
+                    BIONIC_LOG(Warning) << "publishing revocation: " << published.ToString();
+                  res.status = 204;
+                });
+
+  server.Post(R"(/api/v1/sessions/([^/]+)/join-token)",
+              [&](const httplib::Request& req, httplib::Response& res) {
+                const std::string id = req.matches[1];
+                auto caller = Require(registry, req, id, Role::kAdmin);
+                if (!caller.ok()) return SendError(res, caller.status());
+                auto rotated = registry.RotateJoinToken(id);
+                if (!rotated.ok()) return SendError(res, rotated.status());
+                SendJson(res, *rotated);
               });
 
   server.Get(R"(/api/v1/sessions/([^/]+)/agents)",
@@ -254,7 +535,7 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
                 const int64_t now = NowUnixMs();
                 if (Status s = registry.RateLimit(id, agent, now); !s.ok())
                   return SendError(res, s);
-                auto request = ParseBody<api::AgentStateRequest>(req);
+                auto request = ParseBody<api::AgentStateRequest>(req, {"fix.latDeg", "fix.lonDeg"});
                 if (!request.ok()) return SendError(res, request.status());
                 Outbox out;
                 auto response = registry.PostState(id, agent, *request, now, &out);
@@ -286,7 +567,8 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
     }
     const int64_t now = NowUnixMs();
     if (Status s = registry.RateLimit(id, caller->agent_id, now); !s.ok()) return SendError(res, s);
-    auto request = ParseBody<api::MeasurementRequest>(req);
+    auto request = ParseBody<api::MeasurementRequest>(
+        req, {"readingId", "takenUnixMs", "fix.latDeg", "fix.lonDeg", "value"});
     if (!request.ok()) return SendError(res, request.status());
     Outbox out;
     auto outcome = registry.PostMeasurement(id, caller->agent_id, *request, now, &out);
@@ -296,59 +578,76 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
     SendJson(res, outcome->response, outcome->created ? 201 : 200);
   });
 
-  server.Get(
-      R"(/api/v1/sessions/([^/]+)/map)", [&](const httplib::Request& req, httplib::Response& res) {
-        const std::string id = req.matches[1];
-        auto caller = Require(registry, req, id, Role::kJoin);
-        if (!caller.ok()) return SendError(res, caller.status());
-        auto map = registry.LatestMap(id);
-        if (!map.ok()) return SendError(res, map.status());
-        api::Map out;
-        out.set_session_id(id);
-        out.set_version(map->version());
-        out.set_measurement_count(map->measurement_count());
-        out.set_width_cells(map->width_cells());
-        out.set_height_cells(map->height_cells());
-        out.set_cell_size_m(map->cell_size_m());
-        *out.mutable_estimate() = {map->estimate().begin(), map->estimate().end()};
-        *out.mutable_variance() = {map->variance().begin(), map->variance().end()};
-        out.mutable_variogram()->set_model(map->variogram().model());
-        out.mutable_variogram()->set_nugget(map->variogram().nugget());
-        out.mutable_variogram()->set_psill(map->variogram().psill());
-        out.mutable_variogram()->set_range_m(map->variogram().range_m());
-        out.mutable_variogram()->set_fitted(map->variogram_fitted());
-        out.mutable_variogram()->set_converged(map->variogram_converged());
-        out.set_computed_unix_ms(map->computed_unix_ms());
-        out.set_provisional(map->provisional());
-        const auto [lo, hi] = std::minmax_element(map->estimate().begin(), map->estimate().end());
-        out.set_estimate_min(*lo);
-        out.set_estimate_max(*hi);
-        out.set_variance_max(*std::max_element(map->variance().begin(), map->variance().end()));
-        SendJson(res, out);
-      });
-
-  server.Get(R"(/api/v1/sessions/([^/]+)/map\.png)", [&](const httplib::Request& req,
-                                                         httplib::Response& res) {
+  server.Get(R"(/api/v1/sessions/([^/]+)/map)", [&registry, maps](const httplib::Request& req,
+                                                                  httplib::Response& res) {
     const std::string id = req.matches[1];
     auto caller = Require(registry, req, id, Role::kJoin);
     if (!caller.ok()) return SendError(res, caller.status());
     auto map = registry.LatestMap(id);
     if (!map.ok()) return SendError(res, map.status());
-    const std::string layer = req.has_param("layer") ? req.get_param_value("layer") : "estimate";
-    if (layer != "estimate" && layer != "variance") {
-      return SendError(res, Status::InvalidArgument("layer must be estimate or variance"));
+    const std::string key = id + "/json";
+    if (auto cached = maps->Get(key, map->version())) {
+      return res.set_content(*cached, "application/json");
     }
-    int scale = 8;
-    if (req.has_param("scale")) scale = std::atoi(req.get_param_value("scale").c_str());
-    if (scale < 1 || scale > 32)
-      return SendError(res, Status::InvalidArgument("scale must be 1 to 32"));
-    const std::vector<double>& values = layer == "estimate" ? map->estimate() : map->variance();
-    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-    auto png = EncodeMapPng(values, static_cast<int>(map->width_cells()),
-                            static_cast<int>(map->height_cells()), *lo, *hi, scale);
-    if (!png.ok()) return SendError(res, png.status());
-    res.set_content(*png, "image/png");
+    api::Map out;
+    out.set_session_id(id);
+    out.set_version(map->version());
+    out.set_measurement_count(map->measurement_count());
+    out.set_width_cells(map->width_cells());
+    out.set_height_cells(map->height_cells());
+    out.set_cell_size_m(map->cell_size_m());
+    *out.mutable_estimate() = {map->estimate().begin(), map->estimate().end()};
+    *out.mutable_variance() = {map->variance().begin(), map->variance().end()};
+    out.mutable_variogram()->set_model(map->variogram().model());
+    out.mutable_variogram()->set_nugget(map->variogram().nugget());
+    out.mutable_variogram()->set_psill(map->variogram().psill());
+    out.mutable_variogram()->set_range_m(map->variogram().range_m());
+    out.mutable_variogram()->set_fitted(map->variogram_fitted());
+    out.mutable_variogram()->set_converged(map->variogram_converged());
+    out.set_computed_unix_ms(map->computed_unix_ms());
+    out.set_provisional(map->provisional());
+    const auto [lo, hi] = std::minmax_element(map->estimate().begin(), map->estimate().end());
+    out.set_estimate_min(*lo);
+    out.set_estimate_max(*hi);
+    out.set_variance_max(*std::max_element(map->variance().begin(), map->variance().end()));
+    auto json = std::make_shared<const std::string>(ToApiJson(out));
+    maps->Put(key, map->version(), json);
+    res.set_content(*json, "application/json");
   });
+
+  const int max_side = options.max_map_png_side_px;
+  server.Get(
+      R"(/api/v1/sessions/([^/]+)/map\.png)",
+      [&registry, maps, max_side](const httplib::Request& req, httplib::Response& res) {
+        const std::string id = req.matches[1];
+        auto caller = Require(registry, req, id, Role::kJoin);
+        if (!caller.ok()) return SendError(res, caller.status());
+        auto map = registry.LatestMap(id);
+        if (!map.ok()) return SendError(res, map.status());
+        const std::string layer =
+            req.has_param("layer") ? req.get_param_value("layer") : "estimate";
+        if (layer != "estimate" && layer != "variance") {
+          return SendError(res, Status::InvalidArgument("layer must be estimate or variance"));
+        }
+        int scale = 8;
+        if (req.has_param("scale")) scale = std::atoi(req.get_param_value("scale").c_str());
+        if (scale < 1 || scale > 32)
+          return SendError(res, Status::InvalidArgument("scale must be 1 to 32"));
+        // A big grid at a big scale would be a picture of millions of pixels for every phone.
+        const int side = static_cast<int>(std::max(map->width_cells(), map->height_cells()));
+        scale = std::max(1, std::min(scale, max_side / std::max(1, side)));
+        const std::string key = id + "/" + layer + "/" + std::to_string(scale);
+        if (auto cached = maps->Get(key, map->version()))
+          return res.set_content(*cached, "image/png");
+        const std::vector<double>& values = layer == "estimate" ? map->estimate() : map->variance();
+        const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
+        auto png = EncodeMapPng(values, static_cast<int>(map->width_cells()),
+                                static_cast<int>(map->height_cells()), *lo, *hi, scale);
+        if (!png.ok()) return SendError(res, png.status());
+        auto shared = std::make_shared<const std::string>(std::move(*png));
+        maps->Put(key, map->version(), shared);
+        res.set_content(*shared, "image/png");
+      });
 
   server.Get(R"(/api/v1/sessions/([^/]+)/readings)", [&](const httplib::Request& req,
                                                          httplib::Response& res) {
@@ -385,8 +684,8 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
                });
   }
 
-  server.Get(R"(/api/v1/sessions/([^/]+)/events)", [&](const httplib::Request& req,
-                                                       httplib::Response& res) {
+  server.Get(R"(/api/v1/sessions/([^/]+)/events)", [&, streams, guard](const httplib::Request& req,
+                                                                       httplib::Response& res) {
     const std::string id = req.matches[1];
     auto caller = Require(registry, req, id, Role::kJoin);
     if (!caller.ok()) return SendError(res, caller.status());
@@ -394,51 +693,59 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
       StreamFilter filter;
       uint64_t after = 0;
       bool started = false;
+      std::shared_ptr<void> slot;  // in StreamCounter, until httplib drops the provider
     };
     auto stream = std::make_shared<Stream>();
     stream->filter.session_id = id;
     stream->filter.agent_id = caller->role == Role::kAgent ? caller->agent_id : "";
+    auto slot = streams->Acquire(id, stream->filter.agent_id);
+    if (!slot.ok()) {
+      res.set_header("Retry-After", "10");
+      return SendError(res, slot.status());
+    }
+    stream->slot = *slot;
     const std::string last = req.get_header_value("Last-Event-ID");
     stream->after = last.empty() ? 0 : std::strtoull(last.c_str(), nullptr, 10);
     res.set_header("Cache-Control", "no-cache");
     res.set_header("X-Accel-Buffering", "no");
     const int heartbeat = options.heartbeat_ms;
-    res.set_chunked_content_provider(
-        "text/event-stream", [&registry, &hub, stream, heartbeat](size_t, httplib::DataSink& sink) {
-          if (hub.closed()) return false;
-          auto snapshot = [&] {
-            const uint64_t now_id = hub.last_id();
-            for (Event e : registry.Snapshot(stream->filter.session_id, stream->filter.agent_id,
-                                             NowUnixMs())) {
-              e.id = now_id;
-              const std::string text = FormatEvent(e);
-              if (!sink.write(text.data(), text.size())) return false;
-            }
-            stream->after = now_id;
-            return true;
-          };
-          if (!stream->started) {
-            stream->started = true;
-            const std::string retry = "retry: 2000\n\n";
-            if (!sink.write(retry.data(), retry.size())) return false;
-            // A fresh stream starts from the current state; a resumed one replays what it missed.
-            if (stream->after == 0 && !snapshot()) return false;
-          }
-          bool gap = false;
-          std::vector<Event> events =
-              hub.Next(stream->filter, stream->after, std::chrono::milliseconds(heartbeat), &gap);
-          if (gap) return snapshot();
-          for (const Event& e : events) {
-            const std::string text = FormatEvent(e);
-            if (!sink.write(text.data(), text.size())) return false;
-            stream->after = e.id;
-          }
-          if (events.empty()) {
-            const std::string beat = ": heartbeat\n\n";
-            if (!sink.write(beat.data(), beat.size())) return false;
-          }
-          return !hub.closed();
-        });
+    res.set_chunked_content_provider("text/event-stream", [&registry, &hub, stream, heartbeat,
+                                                           guard](size_t, httplib::DataSink& sink) {
+      if (hub.closed()) return false;
+      auto snapshot = [&] {
+        const uint64_t now_id = hub.last_id();
+        for (Event e :
+             registry.Snapshot(stream->filter.session_id, stream->filter.agent_id, NowUnixMs())) {
+          e.id = now_id;
+          const std::string text = FormatEvent(e);
+          if (!sink.write(text.data(), text.size())) return false;
+        }
+        stream->after = now_id;
+        return true;
+      };
+      if (!stream->started) {
+        stream->started = true;
+        if (guard != nullptr) guard->OnStreaming();
+        const std::string retry = "retry: 2000\n\n";
+        if (!sink.write(retry.data(), retry.size())) return false;
+        // A fresh stream starts from the current state; a resumed one replays what it missed.
+        if (stream->after == 0 && !snapshot()) return false;
+      }
+      bool gap = false;
+      std::vector<Event> events =
+          hub.Next(stream->filter, stream->after, std::chrono::milliseconds(heartbeat), &gap);
+      if (gap) return snapshot();
+      for (const Event& e : events) {
+        const std::string text = FormatEvent(e);
+        if (!sink.write(text.data(), text.size())) return false;
+        stream->after = e.id;
+      }
+      if (events.empty()) {
+        const std::string beat = ": heartbeat\n\n";
+        if (!sink.write(beat.data(), beat.size())) return false;
+      }
+      return !hub.closed();
+    });
   });
 
   const std::string root = options.webapp_dir;

@@ -4,10 +4,15 @@
 #pragma once
 
 #include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include <httplib.h>
 
+#include "gateway/connection_guard.h"
 #include "gateway/event_hub.h"
 #include "gateway/registry.h"
 
@@ -21,11 +26,58 @@ class Publisher {
   virtual Status Publish(const Outbox& outbox) = 0;
 };
 
+// Open event streams, counted across both listeners: at most `max_total`, `per_agent` per
+// agent and `per_session_dashboards` join/admin streams per session.
+class StreamCounter {
+ public:
+  StreamCounter(int max_total, int per_agent, int per_session_dashboards)
+      : max_total_(max_total), per_agent_(per_agent), per_session_(per_session_dashboards) {}
+  // A slot held while the returned handle lives, or ResourceExhausted.
+  StatusOr<std::shared_ptr<void>> Acquire(const std::string& session_id,
+                                          const std::string& agent_id);
+  int open() const;
+  int max_total() const { return max_total_; }
+
+ private:
+  void Release(const std::string& key);
+  const int max_total_, per_agent_, per_session_;
+  mutable std::mutex mutex_;
+  int open_ = 0;
+  std::map<std::string, int> by_key_;  // "session/agent" or "session/" for dashboards
+};
+
 struct HttpApiOptions {
   std::string webapp_dir;    // static files; nothing outside it is served
   int heartbeat_ms = 15000;  // SSE comment lines
   size_t max_body_bytes = 16 * 1024;
+  size_t max_headers = 100;  // header lines in one request (431 beyond)
+  // The listener these routes serve: the loopback one checks Host (DNS rebinding) and serves
+  // the laptop's admin; the HTTPS one adds Strict-Transport-Security.
+  bool loopback_listener = false;
+  bool https = false;
+  int port = 0;
+  // Event streams held open at once, in total and per agent (an agent token) or per session
+  // for dashboards (join or admin). Each holds a connection thread (connection_guard.h).
+  // Shared by both listeners; made with the defaults (512 in total, 4 per agent, 32 dashboard
+  // streams per session) when not given.
+  std::shared_ptr<StreamCounter> streams;
+  // Requests per second from one address other than 127.0.0.1 (burst), and failed
+  // authentications per second (burst) before that address gets 429.
+  double ip_rate_per_s = 50.0;
+  double ip_rate_burst = 200.0;
+  double auth_failures_per_s = 0.5;
+  double auth_failure_burst = 20.0;
+  // map.png: the picture's longer side at most this many pixels (scale is capped to fit).
+  int max_map_png_side_px = 2048;
+  ConnectionGuard* guard = nullptr;  // the listener's connection guard (its phases and stats)
+  // Every listener's guard, for /healthz.
+  std::vector<const ConnectionGuard*> all_guards;
 };
+
+// The Content-Security-Policy every page and answer carries: only the gateway's own scripts,
+// styles, images (plus data:/blob: images the map view draws), fetches and event streams; no
+// plugins, no framing, no foreign form targets.
+extern const char kContentSecurityPolicy[];
 
 void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
                     Publisher& publisher, const HttpApiOptions& options);

@@ -1,7 +1,9 @@
 #include "gateway/registry.h"
 
 #include <google/protobuf/util/json_util.h>
+#include <openssl/crypto.h>
 #include <openssl/rand.h>
+#include <openssl/sha.h>
 
 #include <algorithm>
 #include <cmath>
@@ -36,16 +38,42 @@ Status FromApiJson(const std::string& body, google::protobuf::Message* message) 
   return Status::Ok();
 }
 
-std::string RandomToken(size_t bytes) {
-  std::vector<unsigned char> raw(bytes);
-  RAND_bytes(raw.data(), static_cast<int>(raw.size()));
+namespace {
+
+std::string Hex(const unsigned char* data, size_t size) {
   std::string out;
   char hex[3];
-  for (unsigned char b : raw) {
-    std::snprintf(hex, sizeof hex, "%02x", b);
+  for (size_t i = 0; i < size; ++i) {
+    std::snprintf(hex, sizeof hex, "%02x", data[i]);
     out += hex;
   }
   return out;
+}
+
+// In the agents table: "sha256:<hex>" for a token, "revoked:<session>:<agent>" for none (the
+// column is unique); a bare token is from before tokens were hashed and is hashed on load.
+constexpr char kHashPrefix[] = "sha256:";
+constexpr char kRevokedPrefix[] = "revoked:";
+
+}  // namespace
+
+std::string RandomToken(size_t bytes) {
+  std::vector<unsigned char> raw(bytes);
+  if (RAND_bytes(raw.data(), static_cast<int>(raw.size())) != 1) {
+    BIONIC_LOG(Error) << "OpenSSL RAND_bytes failed: no random source for tokens; stopping";
+    std::abort();
+  }
+  return Hex(raw.data(), raw.size());
+}
+
+std::string TokenHash(const std::string& token) {
+  unsigned char digest[SHA256_DIGEST_LENGTH];
+  SHA256(reinterpret_cast<const unsigned char*>(token.data()), token.size(), digest);
+  return Hex(digest, sizeof digest);
+}
+
+bool ConstantTimeEquals(const std::string& a, const std::string& b) {
+  return a.size() == b.size() && CRYPTO_memcmp(a.data(), b.data(), a.size()) == 0;
 }
 
 namespace {
@@ -81,7 +109,11 @@ api::Cell CellOf(int col, int row) {
 }  // namespace
 
 Registry::Registry(GatewayStore* store, EventHub* hub, const RegistryOptions& options)
-    : store_(store), hub_(hub), options_(options), started_ms_(0) {}
+    : store_(store),
+      hub_(hub),
+      options_(options),
+      admin_hash_(options.admin_token.empty() ? "" : TokenHash(options.admin_token)),
+      started_ms_(0) {}
 
 StatusOr<std::unique_ptr<Registry>> Registry::Create(GatewayStore* store, EventHub* hub,
                                                      const RegistryOptions& options,
@@ -103,6 +135,8 @@ Status Registry::Load(Outbox* recovered) {
     Session& s = sessions_[stored.session_id];
     s.id = stored.session_id;
     s.join_token = stored.join_token;
+    s.join_hash = TokenHash(s.join_token);
+    s.join_tokens = options_.join_burst;
     s.created_ms = stored.created_unix_ms;
     BIONIC_RETURN_IF_ERROR(FromApiJson(stored.request_json, &s.request));
     if (stored.config) {
@@ -120,10 +154,21 @@ Status Registry::Load(Outbox* recovered) {
     if (s == nullptr) continue;
     Agent& a = s->agents[stored.agent_id];
     a.agent_id = stored.agent_id;
-    a.token = stored.token;
     a.display_name = stored.display_name;
     a.joined_ms = stored.joined_unix_ms;
-    s->agent_of_token[a.token] = a.agent_id;
+    a.tokens = options_.rate_burst;
+    if (stored.token.rfind(kRevokedPrefix, 0) == 0) {
+      a.revoked = true;
+      a.left = true;
+    } else if (stored.token.rfind(kHashPrefix, 0) == 0) {
+      a.token_hash = stored.token.substr(sizeof kHashPrefix - 1);
+    } else {
+      // Stored before tokens were hashed: hash it, and keep only the hash from now on.
+      a.token_hash = TokenHash(stored.token);
+      const Status rewritten = store_->SetAgentToken(s->id, a.agent_id, kHashPrefix + a.token_hash);
+      if (!rewritten.ok()) return rewritten.WithContext("hashing stored agent tokens");
+    }
+    if (!a.revoked) s->agent_of_token[a.token_hash] = a.agent_id;
   }
   auto journal = store_->JournalEntries();
   if (!journal.ok()) return journal.status();
@@ -160,16 +205,21 @@ StatusOr<Caller> Registry::Authorize(const std::string& session_id, const std::s
   }
   // A session's own token says who is calling, from the laptop too (phones tested on loopback
   // are still agents); without one, the laptop is the admin.
+  // Tokens are compared as hashes: the store keeps no agent token, and a lookup by hash tells
+  // an attacker nothing about how close a guess was.
+  const std::string hash = token.empty() ? "" : TokenHash(token);
   if (!session_id.empty() && !token.empty()) {
     const Session& s = *Find(session_id);
-    if (token == s.join_token) return Caller{Role::kJoin, ""};
-    auto agent = s.agent_of_token.find(token);
+    if (ConstantTimeEquals(hash, s.join_hash)) return Caller{Role::kJoin, ""};
+    auto agent = s.agent_of_token.find(hash);
     if (agent != s.agent_of_token.end()) return Caller{Role::kAgent, agent->second};
   }
-  if (!options_.admin_token.empty() && token == options_.admin_token)
+  if (!admin_hash_.empty() && ConstantTimeEquals(hash, admin_hash_)) {
     return Caller{Role::kAdmin, ""};
+  }
   for (const auto& [id, other] : sessions_) {
-    if (!token.empty() && (token == other.join_token || other.agent_of_token.count(token))) {
+    if (!token.empty() &&
+        (ConstantTimeEquals(hash, other.join_hash) || other.agent_of_token.count(hash))) {
       return Status::PermissionDenied("this token belongs to another session");
     }
   }
@@ -216,6 +266,11 @@ StatusOr<api::CreateSessionResponse> Registry::CreateSession(
   if (width < 2 || height < 2 || width > 1000 || height > 1000) {
     return Status::InvalidArgument("the grid must have 2 to 1000 cells on each side");
   }
+  if (static_cast<int64_t>(width) * height > options_.max_grid_cells) {
+    return Status::InvalidArgument("the grid may have at most " +
+                                   std::to_string(options_.max_grid_cells) +
+                                   " cells (width × height)");
+  }
   if (fixed && !ValidLatLon(r.grid().origin_lat_deg(), r.grid().origin_lon_deg())) {
     return Status::InvalidArgument("grid.originLatDeg/originLonDeg must be a WGS84 position");
   }
@@ -236,6 +291,10 @@ StatusOr<api::CreateSessionResponse> Registry::CreateSession(
   }
 
   std::lock_guard<std::mutex> lock(mutex_);
+  if (sessions_.size() >= static_cast<size_t>(options_.max_sessions)) {
+    return Status::ResourceExhausted("the gateway holds the most sessions it can (" +
+                                     std::to_string(options_.max_sessions) + ")");
+  }
   std::string id;
   do {
     id = "s-" + RandomToken(3);
@@ -243,24 +302,28 @@ StatusOr<api::CreateSessionResponse> Registry::CreateSession(
   Session& s = sessions_[id];
   s.id = id;
   s.join_token = RandomToken(16);
+  s.join_hash = TokenHash(s.join_token);
+  s.join_tokens = options_.join_burst;
+  s.join_bucket_ms = now_ms;
   s.created_ms = now_ms;
   s.request = r;
   if (s.request.name().empty()) s.request.set_name("Session " + id);
   StoredSession stored{id, s.join_token, now_ms, ToApiJson(s.request), std::nullopt};
   if (fixed) {
-    const Status defined = DefineGrid(&s, r.grid().origin_lat_deg(), r.grid().origin_lon_deg(),
-                                      /*centred=*/false, out);
-    if (!defined.ok()) {
+    auto config =
+        MakeGrid(s, r.grid().origin_lat_deg(), r.grid().origin_lon_deg(), /*centred=*/false);
+    if (!config.ok()) {
       sessions_.erase(id);
-      return defined;
+      return config.status();
     }
-    stored.config = s.config;
+    stored.config = *config;
   }
   const Status persisted = store_->PutSession(stored);
   if (!persisted.ok()) {
     sessions_.erase(id);
     return Status::Unavailable("cannot store the session: " + persisted.message());
   }
+  if (stored.config) CommitGrid(&s, *stored.config, out);
   BIONIC_LOG(Info) << "session " << id << " created (" << s.request.name() << ")";
   api::CreateSessionResponse response;
   *response.mutable_session() = SessionView(s, true);
@@ -270,7 +333,9 @@ StatusOr<api::CreateSessionResponse> Registry::CreateSession(
 }
 
 // `lat/lon`: the grid origin for a fixed grid, or (for a centred session) its centre.
-Status Registry::DefineGrid(Session* s, double lat_deg, double lon_deg, bool centred, Outbox* out) {
+StatusOr<msg::SessionConfig> Registry::MakeGrid(const Session& session, double lat_deg,
+                                                double lon_deg, bool centred) const {
+  const Session* s = &session;
   const api::CreateSessionRequest& r = s->request;
   const double cell = r.grid().cell_size_m();
   const int w = static_cast<int>(r.grid().width_cells()),
@@ -312,11 +377,39 @@ Status Registry::DefineGrid(Session* s, double lat_deg, double lon_deg, bool cen
   config.created_unix_ms(s->created_ms);
   auto checked = session::SpecFromConfig(config);
   if (!checked.ok()) return checked.status();
-  s->spec = *checked;
+  return config;
+}
+
+void Registry::CommitGrid(Session* s, const msg::SessionConfig& config, Outbox* out) {
+  s->spec = *session::SpecFromConfig(config);  // MakeGrid checked it
   s->config = config;
   out->configs.push_back(config);
   PublishEvent(s->id, "session", "", false, SessionView(*s, false));
+}
+
+Status Registry::DefineCentredGrid(Session* s, double lat_deg, double lon_deg, Outbox* out) {
+  auto config = MakeGrid(*s, lat_deg, lon_deg, /*centred=*/true);
+  if (!config.ok()) return config.status();
+  const Status persisted =
+      store_->PutSession({s->id, s->join_token, s->created_ms, ToApiJson(s->request), *config});
+  if (!persisted.ok()) {
+    return Status::Unavailable("cannot store the session's grid (" + persisted.message() +
+                               "); send the fix again");
+  }
+  CommitGrid(s, *config, out);
   return Status::Ok();
+}
+
+size_t Registry::AgentCount() const {
+  size_t n = 0;
+  for (const auto& [id, s] : sessions_) n += s.agents.size();
+  return n;
+}
+
+size_t Registry::ReadingCount() const {
+  size_t n = 0;
+  for (const auto& [id, s] : sessions_) n += s.journaled.size();
+  return n;
 }
 
 api::Session Registry::SessionView(const Session& s, bool admin) const {
@@ -387,29 +480,83 @@ StatusOr<api::JoinResponse> Registry::Join(const std::string& id, const api::Joi
   std::lock_guard<std::mutex> lock(mutex_);
   Session* s = Find(id);
   if (s == nullptr) return Status::NotFound("no session '" + id + "'");
-  if (s->agents.size() >= static_cast<size_t>(dds::kMaxAgentsPerSession)) {
+  if (s->agents.size() >= static_cast<size_t>(options_.max_agents_per_session)) {
     return Status::ResourceExhausted("this session has the most agents it can take (" +
-                                     std::to_string(dds::kMaxAgentsPerSession) + ")");
+                                     std::to_string(options_.max_agents_per_session) + ")");
   }
+  if (AgentCount() >= static_cast<size_t>(options_.max_agents)) {
+    return Status::ResourceExhausted("the gateway holds the most agents it can (" +
+                                     std::to_string(options_.max_agents) + ")");
+  }
+  // One join token shared by the whole team: its bucket bounds how fast agents can be made.
+  s->join_tokens =
+      std::min(options_.join_burst,
+               s->join_tokens + (now_ms - s->join_bucket_ms) / 1000.0 * options_.join_rate_per_s);
+  s->join_bucket_ms = now_ms;
+  if (s->join_tokens < 1.0) {
+    return Status::ResourceExhausted("too many joins to this session; wait a moment");
+  }
+  s->join_tokens -= 1.0;
   Agent a;
   a.agent_id = "a";
   a.agent_id += std::to_string(s->agents.size() + 1);
-  a.token = RandomToken(32);
+  const std::string token = RandomToken(32);
+  a.token_hash = TokenHash(token);
   a.display_name = request.display_name();
   a.joined_ms = now_ms;
   a.tokens = options_.rate_burst;
   a.bucket_ms = now_ms;
-  const Status stored = store_->PutAgent({id, a.agent_id, a.token, a.display_name, now_ms});
+  const Status stored =
+      store_->PutAgent({id, a.agent_id, kHashPrefix + a.token_hash, a.display_name, now_ms});
   if (!stored.ok()) return Status::Unavailable("cannot store the agent: " + stored.message());
-  s->agent_of_token[a.token] = a.agent_id;
+  s->agent_of_token[a.token_hash] = a.agent_id;
   const std::string agent_id = a.agent_id;
   s->agents[agent_id] = a;
   BIONIC_LOG(Info) << "session " << id << ": " << agent_id << " (" << a.display_name << ") joined";
   api::JoinResponse response;
   response.set_agent_id(agent_id);
-  response.set_agent_token(s->agents[agent_id].token);
+  response.set_agent_token(token);
   *response.mutable_session() = SessionView(*s, false);
   PublishAgents(*s, now_ms, /*at_once=*/true);
+  return response;
+}
+
+Status Registry::RevokeAgent(const std::string& id, const std::string& agent_id, int64_t now_ms,
+                             Outbox* out) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Session* s = Find(id);
+  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  auto found = s->agents.find(agent_id);
+  if (found == s->agents.end()) return Status::NotFound("no agent '" + agent_id + "'");
+  Agent& a = found->second;
+  if (a.revoked) return Status::Ok();
+  const Status stored =
+      store_->SetAgentToken(id, agent_id, std::string(kRevokedPrefix) + id + ":" + agent_id);
+  if (!stored.ok()) return Status::Unavailable("cannot store the revocation: " + stored.message());
+  s->agent_of_token.erase(a.token_hash);
+  a.token_hash.clear();
+  a.revoked = true;
+  a.left = true;
+  out->states.push_back(StateMessage(*s, a, now_ms));
+  BIONIC_LOG(Info) << "session " << id << ": " << agent_id << "'s token revoked";
+  PublishAgents(*s, now_ms, /*at_once=*/true);
+  return Status::Ok();
+}
+
+StatusOr<api::CreateSessionResponse> Registry::RotateJoinToken(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Session* s = Find(id);
+  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  const std::string token = RandomToken(16);
+  const Status stored = store_->SetJoinToken(id, token);
+  if (!stored.ok()) return Status::Unavailable("cannot store the join token: " + stored.message());
+  s->join_token = token;
+  s->join_hash = TokenHash(token);
+  BIONIC_LOG(Info) << "session " << id << ": join token replaced";
+  api::CreateSessionResponse response;
+  *response.mutable_session() = SessionView(*s, true);
+  response.set_join_url(options_.public_base_url + "/app/#s=" + id + "&t=" + token);
+  response.set_join_token(token);
   return response;
 }
 
@@ -474,11 +621,7 @@ StatusOr<api::AgentStateResponse> Registry::PostState(const std::string& id,
   if (found == s->agents.end()) return Status::NotFound("no agent '" + agent_id + "'");
   if (!s->spec) {
     BIONIC_RETURN_IF_ERROR(
-        DefineGrid(s, request.fix().lat_deg(), request.fix().lon_deg(), /*centred=*/true, out));
-    const Status persisted =
-        store_->PutSession({s->id, s->join_token, s->created_ms, ToApiJson(s->request), s->config});
-    if (!persisted.ok())
-      BIONIC_LOG(Error) << "storing session " << s->id << ": " << persisted.ToString();
+        DefineCentredGrid(s, request.fix().lat_deg(), request.fix().lon_deg(), out));
   }
   Agent& a = found->second;
   a.fix = request.fix();
@@ -537,12 +680,16 @@ StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
     if (a.goal) *outcome.response.mutable_goal() = GoalView(*a.goal);
     return outcome;
   }
+  if (s->readings.size() >= static_cast<size_t>(options_.max_readings_per_session)) {
+    return Status::FailedPrecondition("this session holds the most readings it can (" +
+                                      std::to_string(options_.max_readings_per_session) + ")");
+  }
+  if (ReadingCount() >= static_cast<size_t>(options_.max_readings)) {
+    return Status::FailedPrecondition("the gateway holds the most readings it can (" +
+                                      std::to_string(options_.max_readings) + ")");
+  }
   if (!s->spec) {
-    BIONIC_RETURN_IF_ERROR(
-        DefineGrid(s, r.fix().lat_deg(), r.fix().lon_deg(), /*centred=*/true, out));
-    const Status persisted =
-        store_->PutSession({s->id, s->join_token, s->created_ms, ToApiJson(s->request), s->config});
-    if (!persisted.ok()) return Status::Unavailable("cannot store the session's grid");
+    BIONIC_RETURN_IF_ERROR(DefineCentredGrid(s, r.fix().lat_deg(), r.fix().lon_deg(), out));
   }
   const session::SessionSpec& spec = *s->spec;
   if (r.fix().accuracy_m() > s->request.max_gps_accuracy_m()) {
@@ -602,7 +749,13 @@ StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
   auto journaled = store_->Journal(m, hash);
   lock.lock();
   s->in_flight.erase(measurement_id);
-  if (!journaled.ok()) return Status::Unavailable("journal: " + journaled.status().message());
+  if (!journaled.ok()) {
+    // Not stored, so not counted: the next reading gets this sequence number again.
+    if (a.reserved_seq == m.agent_seq()) a.reserved_seq = m.agent_seq() - 1;
+    journal_problem_ = "the journal cannot be written: " + journaled.status().message();
+    return Status::Unavailable("journal: " + journaled.status().message());
+  }
+  journal_problem_.clear();
   a.readings = std::max(a.readings, m.agent_seq());
   a.last_seen_ms = now_ms;
   a.fix = r.fix();
@@ -761,12 +914,43 @@ std::vector<Event> Registry::Snapshot(const std::string& id, const std::string& 
   return events;
 }
 
-api::Health Registry::Health(int64_t now_ms) const {
+void Registry::set_recovery_problem(const std::string& problem) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  recovery_problem_ = problem;
+}
+
+api::Health Registry::Health(int64_t now_ms, const std::vector<api::Limit>& extra) const {
   std::lock_guard<std::mutex> lock(mutex_);
   api::Health h;
   h.set_version("0.1.0");
   h.set_uptime_s((now_ms - started_ms_) / 1000);
   h.set_sessions(static_cast<uint32_t>(sessions_.size()));
+  auto limit = [&h](const std::string& name, uint64_t used, uint64_t max) {
+    api::Limit* l = h.add_limits();
+    l->set_name(name);
+    l->set_used(static_cast<uint32_t>(used));
+    l->set_max(static_cast<uint32_t>(max));
+  };
+  limit("sessions", sessions_.size(), options_.max_sessions);
+  limit("agents", AgentCount(), options_.max_agents);
+  limit("readings", ReadingCount(), options_.max_readings);
+  size_t fullest = 0;
+  for (const auto& [id, s] : sessions_) fullest = std::max(fullest, s.readings.size());
+  limit("readingsInOneSession", fullest, options_.max_readings_per_session);
+  for (const api::Limit& l : extra) *h.add_limits() = l;
+  for (const api::Limit& l : h.limits()) {
+    if (l.max() > 0 && l.used() >= l.max()) {
+      h.add_problems(l.name() + ": the limit of " + std::to_string(l.max()) +
+                     " is reached; more are refused");
+    }
+  }
+  if (!journal_problem_.empty()) h.add_problems(journal_problem_);
+  if (!recovery_problem_.empty()) h.add_problems(recovery_problem_);
+  if (readings_dropped_ > 0) {
+    h.add_problems(std::to_string(readings_dropped_) +
+                   " readings from DDS were not kept: their session had the most readings it "
+                   "can hold");
+  }
   for (const char* kind : {"kriging", "planner", "recorder"}) {
     auto seen = services_seen_.find(kind);
     if (seen == services_seen_.end() || now_ms - seen->second > 5000) {
@@ -865,6 +1049,10 @@ void Registry::OnReading(const msg::Measurement& m, bool from_recorder) {
     acknowledged_.emplace_back(m.session_id(), m.measurement_id());
   }
   if (s->reading_index.count(m.measurement_id())) return;
+  if (s->readings.size() >= static_cast<size_t>(options_.max_readings_per_session)) {
+    ++readings_dropped_;
+    return;
+  }
   s->reading_index[m.measurement_id()] = s->readings.size();
   s->readings.push_back(m);
 }

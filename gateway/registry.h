@@ -42,6 +42,19 @@ struct RegistryOptions {
   // The dashboard's "agents" event (every agent, so it grows with the team) is sent at most
   // this often per session for positions and readings; a join is sent at once.
   int64_t agents_event_interval_ms = 1000;
+
+  // Bounds (docs/api.md, "Limits"). Each stays below the DDS history that carries it
+  // (dds/qos.h), so that what the gateway accepted can always be published, also after a
+  // restart, with room left for simulated sessions and agents on the same domain.
+  int max_sessions = 64;             // SessionConfig holds dds::kMaxSessions (256)
+  int max_agents_per_session = 256;  // dds::kMaxAgentsPerSession
+  int max_agents = 2048;             // AgentState holds dds::kMaxAgentInstances (4096)
+  int max_readings_per_session = 20000;
+  int max_readings = 400000;        // Measurement holds dds::kMaxReadingsPerEntity (500000)
+  int64_t max_grid_cells = 250000;  // width × height: 500 × 500, or 1000 × 250
+  // Joins per session: a burst for a team scanning the QR code at once, then a steady rate.
+  double join_rate_per_s = 2.0;
+  double join_burst = 120.0;
 };
 
 enum class Role { kAdmin, kJoin, kAgent };
@@ -95,13 +108,21 @@ class Registry {
   StatusOr<api::Goal> GetGoal(const std::string& session_id, const std::string& agent_id) const;
   StatusOr<msg::MapEstimate> LatestMap(const std::string& session_id) const;
   StatusOr<api::AgentList> Agents(const std::string& session_id, int64_t now_ms) const;
+  // The agent's token stops working at once (and after a restart); it is announced as left.
+  Status RevokeAgent(const std::string& session_id, const std::string& agent_id, int64_t now_ms,
+                     Outbox* out);
+  // A new join token; the old one stops working. Returns the new join URL.
+  StatusOr<api::CreateSessionResponse> RotateJoinToken(const std::string& session_id);
   StatusOr<api::ReadingList> Readings(const std::string& session_id, uint64_t after,
                                       size_t limit) const;
   StatusOr<std::vector<msg::Measurement>> AllReadings(const std::string& session_id) const;
   // The events a new stream starts with: session, the agent's goal, the map, the agents.
   std::vector<Event> Snapshot(const std::string& session_id, const std::string& agent_id,
                               int64_t now_ms) const;
-  api::Health Health(int64_t now_ms) const;
+  // `extra`: limits the caller enforces (connections, event streams), reported alongside.
+  api::Health Health(int64_t now_ms, const std::vector<api::Limit>& extra = {}) const;
+  // After a restart, republishing what was accepted failed: /healthz says so until it works.
+  void set_recovery_problem(const std::string& problem);
 
   // From DDS.
   void OnMap(const msg::MapEstimate& map);
@@ -122,7 +143,8 @@ class Registry {
 
  private:
   struct Agent {
-    std::string agent_id, token, display_name;
+    std::string agent_id, token_hash, display_name;
+    bool revoked = false;
     int64_t joined_ms = 0, last_seen_ms = 0;
     api::Fix fix;
     bool has_fix = false;
@@ -134,13 +156,15 @@ class Registry {
     int64_t bucket_ms = 0;
   };
   struct Session {
-    std::string id, join_token;
+    std::string id, join_token, join_hash;
+    double join_tokens = 0.0;  // join rate bucket
+    int64_t join_bucket_ms = 0;
     int64_t created_ms = 0;
     api::CreateSessionRequest request;
     std::optional<session::SessionSpec> spec;  // once the grid is defined
     msg::SessionConfig config;
     std::map<std::string, Agent> agents;
-    std::map<std::string, std::string> agent_of_token;
+    std::map<std::string, std::string> agent_of_token;  // by token hash
     std::optional<msg::MapEstimate> map;
     api::MapSummary map_summary;             // of `map`, as the event streams announced it
     std::vector<msg::Measurement> readings;  // every reading of the session, arrival order
@@ -158,8 +182,16 @@ class Registry {
   Registry(GatewayStore* store, EventHub* hub, const RegistryOptions& options);
   Status Load(Outbox* recovered);
   // The grid from the origin (`centred` false) or from the first agent's position at its
-  // centre; publishes the SessionConfig.
-  Status DefineGrid(Session* s, double lat_deg, double lon_deg, bool centred, Outbox* out);
+  // centre. Nothing changes in `s` until CommitGrid.
+  StatusOr<msg::SessionConfig> MakeGrid(const Session& s, double lat_deg, double lon_deg,
+                                        bool centred) const;
+  // Uses the grid and publishes it (the caller stored it first).
+  void CommitGrid(Session* s, const msg::SessionConfig& config, Outbox* out);
+  // A centred session's grid from its first fix, stored before anything uses it: a grid that
+  // is not on disk would be replaced by another one after a restart.
+  Status DefineCentredGrid(Session* s, double lat_deg, double lon_deg, Outbox* out);
+  size_t AgentCount() const;
+  size_t ReadingCount() const;
   api::Session SessionView(const Session& s, bool admin) const;
   api::Goal GoalView(const msg::GoalAssignment& g) const;
   api::AgentInfo AgentView(const Session& s, const Agent& a, int64_t now_ms) const;
@@ -180,6 +212,10 @@ class Registry {
   std::map<std::string, int64_t> services_seen_;
   std::vector<std::pair<std::string, std::string>> acknowledged_;  // (session, measurement id)
   std::string certificate_sha256_;
+  std::string admin_hash_;
+  std::string journal_problem_;  // the last journal write failed (cleared by the next success)
+  std::string recovery_problem_;
+  uint64_t readings_dropped_ = 0;  // DDS readings past a session's bound, not kept
   int64_t started_ms_;
 };
 
@@ -187,7 +223,12 @@ class Registry {
 std::string ToApiJson(const google::protobuf::Message& message);
 // Parses a request body; unknown fields are an error.
 Status FromApiJson(const std::string& body, google::protobuf::Message* message);
-// A random token of `bytes` bytes, as hex.
+// A random token of `bytes` bytes, as hex. A gateway that cannot draw random bytes must not
+// hand out credentials: it aborts (OpenSSL's RAND_bytes failing means no entropy source).
 std::string RandomToken(size_t bytes);
+// SHA-256 of a token, hex: what the store keeps and what requests are compared against.
+std::string TokenHash(const std::string& token);
+// Equal, in time independent of where they differ (for secrets of equal length).
+bool ConstantTimeEquals(const std::string& a, const std::string& b);
 
 }  // namespace bionic::gateway

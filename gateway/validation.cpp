@@ -1,6 +1,9 @@
 #include "gateway/validation.h"
 
+#include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 
 namespace bionic::gateway {
 namespace {
@@ -35,10 +38,67 @@ Status CheckText(const std::string& value, const std::string& field, size_t max)
     return Status::InvalidArgument(field + " must have 1 to " + std::to_string(max) +
                                    " characters");
   }
-  for (unsigned char c : value) {
-    if (c < 0x20 || c == 0x7f) {
+  // Decoded, so that an over-long or truncated sequence cannot smuggle a control character
+  // past the checks below.
+  for (size_t i = 0; i < value.size();) {
+    const unsigned char lead = static_cast<unsigned char>(value[i]);
+    const size_t length = lead < 0x80           ? 1
+                          : (lead >> 5) == 0x6  ? 2
+                          : (lead >> 4) == 0xE  ? 3
+                          : (lead >> 3) == 0x1E ? 4
+                                                : 0;
+    if (length == 0 || i + length > value.size()) {
+      return Status::InvalidArgument(field + " must be UTF-8 text");
+    }
+    uint32_t code = length == 1 ? lead : lead & (0x7F >> length);
+    for (size_t k = 1; k < length; ++k) {
+      const unsigned char c = static_cast<unsigned char>(value[i + k]);
+      if ((c & 0xC0) != 0x80) return Status::InvalidArgument(field + " must be UTF-8 text");
+      code = (code << 6) | (c & 0x3F);
+    }
+    static const uint32_t kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (code < kSmallest[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) {
+      return Status::InvalidArgument(field + " must be UTF-8 text");
+    }
+    i += length;
+    if (code < 0x20 || (code >= 0x7F && code <= 0x9F)) {
       return Status::InvalidArgument(field + " must not contain control characters");
     }
+    if (IsInvisibleOrBidi(code)) {
+      return Status::InvalidArgument(field +
+                                     " must not contain invisible or text-direction characters");
+    }
+  }
+  return Status::Ok();
+}
+
+bool IsInvisibleOrBidi(uint32_t code) {
+  return code == 0x00AD ||                      // soft hyphen
+         code == 0x034F ||                      // combining grapheme joiner
+         code == 0x061C ||                      // Arabic letter mark
+         code == 0x115F || code == 0x1160 ||    // Hangul fillers
+         code == 0x180E ||                      // Mongolian vowel separator
+         (code >= 0x200B && code <= 0x200F) ||  // zero-width space/joiners, LRM, RLM
+         (code >= 0x202A && code <= 0x202E) ||  // bidi embeddings and overrides
+         (code >= 0x2060 && code <= 0x206F) ||  // word joiner, invisible operators, bidi isolates
+         code == 0x3164 || code == 0xFEFF ||    // Hangul filler, byte-order mark
+         code == 0xFFA0 || (code >= 0xFFF0 && code <= 0xFFFB) ||  // specials, annotation marks
+         (code >= 0xE0000 && code <= 0xE007F);                    // tag characters
+}
+
+Status CheckSensorId(const std::string& value) {
+  if (value.size() > 64) {
+    return Status::InvalidArgument("sensor.sensorId must have at most 64 characters");
+  }
+  for (char c : value) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == ':' ||
+          c == '-' || c == '/' || c == ' ')) {
+      return Status::InvalidArgument(
+          "sensor.sensorId may only contain A-Z a-z 0-9 . _ : - / and spaces");
+    }
+  }
+  if (!value.empty() && (value.front() == ' ' || value.front() == '-')) {
+    return Status::InvalidArgument("sensor.sensorId must start with a letter or digit");
   }
   return Status::Ok();
 }
@@ -84,10 +144,7 @@ Status CheckSensor(const ::bionic::api::v1::Sensor& s) {
                                       "sensor.temperatureC", "°C"));
   BIONIC_RETURN_IF_ERROR(
       CheckChannel(s.has_ec_us_cm(), s.ec_us_cm(), 0.0, 20000.0, "sensor.ecUsCm", "µS/cm"));
-  if (s.sensor_id().size() > 64) {
-    return Status::InvalidArgument("sensor.sensorId must have at most 64 characters");
-  }
-  return Status::Ok();
+  return CheckSensorId(s.sensor_id());
 }
 
 Status CheckTimestamp(int64_t unix_ms, int64_t now_ms, int64_t max_age_ms, int64_t max_ahead_ms,

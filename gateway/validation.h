@@ -2,6 +2,7 @@
 // is a Status whose code decides the HTTP status: InvalidArgument → 400, OutOfRange → 422.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include <api/v1/bionic_api.pb.h>
@@ -17,9 +18,15 @@ inline constexpr size_t kMaxReadingIdLength = 128;
 // Counted in characters (Unicode code points), so that "Zoë" and "Jürgen" are not penalised.
 inline constexpr size_t kMaxDisplayNameChars = 32;
 
-// 1–`max` printable characters (Unicode code points, so UTF-8 multi-byte letters count once),
-// no control characters.
+// 1–`max` printable characters (Unicode code points, so UTF-8 multi-byte letters count once) of
+// valid UTF-8: no control characters, and none of the invisible or text-direction characters
+// that let one name pass for another on the dashboard (IsInvisibleOrBidi).
 Status CheckText(const std::string& value, const std::string& field, size_t max);
+// Zero-width and joiner characters, bidi embeddings, overrides and isolates, BOM, tags.
+bool IsInvisibleOrBidi(uint32_t code_point);
+// A sensor's serial as the TEROS-12 reports it: at most 64 of A-Z a-z 0-9 . _ : - / and space,
+// starting with a letter or digit (so a spreadsheet never reads it as a formula).
+Status CheckSensorId(const std::string& value);
 // An id of A–Z a–z 0–9 . _ : - , 1–`max` characters.
 Status CheckId(const std::string& value, const std::string& field, size_t max);
 // A GPS fix: lat/lon in range, accuracy 0–1000 m, heading (when given) 0–360.

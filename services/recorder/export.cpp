@@ -32,10 +32,16 @@ std::string Num(double v) {
   return buffer;
 }
 
+// RFC 4180 quoting, and no formulas: a spreadsheet runs a cell that starts with = + - @ (or a
+// tab or CR before one), so such a text gets a leading apostrophe, which shows as text.
 std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string text = s;
+  if (!text.empty() && std::string("=+-@\t\r").find(text[0]) != std::string::npos) {
+    text = "'" + text;
+  }
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
   std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
 }
 

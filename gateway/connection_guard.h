@@ -1,0 +1,121 @@
+// What keeps one client from starving the gateway's listeners (docs/api.md, "Limits"), on
+// Debian's cpp-httplib 0.11, which serves each connection on one thread for its whole life:
+// - an elastic thread pool: a thread per connection up to a bound, so a held connection (an
+//   event stream, a slow client) never queues another client's post behind it;
+// - caps on admitted connections, in total and per client address (127.0.0.1, the laptop's
+//   own tools and pages, is exempt from the per-address cap but not from the total);
+// - a watchdog that cuts a connection whose request head (idle keep-alive time included) or
+//   body and handling take longer than the request timeout, or whose head grows past its byte
+//   bound (httplib counts neither headers nor their total size); event streams are exempt
+//   once they have started.
+// The servers below hand each accepted socket to the guard before httplib sees it.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+
+#include <httplib.h>
+
+namespace bionic::gateway {
+
+struct ConnectionLimits {
+  int max_connections = 1024;       // admitted at once on one listener
+  int max_connections_per_ip = 64;  // from one address other than 127.0.0.1
+  // A request's head must arrive (counting the idle time since the previous response on a
+  // kept-alive connection) within this, and its body and answer within this again.
+  std::chrono::milliseconds request_timeout{10000};
+  size_t max_head_bytes = 64 * 1024;  // request line and headers
+  size_t max_headers = 100;
+  size_t max_body_bytes = 16 * 1024;
+  // How often the watchdog looks; the byte bound is enforced within about this much reading.
+  std::chrono::milliseconds watch_period{10};
+};
+
+struct ConnectionStats {
+  int open = 0;
+  int peak = 0;
+  uint64_t refused_total = 0;   // over max_connections
+  uint64_t refused_per_ip = 0;  // over max_connections_per_ip
+  uint64_t cut_slow = 0;        // request timeout
+  uint64_t cut_large = 0;       // head or body bytes
+};
+
+class ConnectionGuard {
+ public:
+  explicit ConnectionGuard(const ConnectionLimits& limits);
+  ~ConnectionGuard();
+  ConnectionGuard(const ConnectionGuard&) = delete;
+  ConnectionGuard& operator=(const ConnectionGuard&) = delete;
+
+  const ConnectionLimits& limits() const { return limits_; }
+  ConnectionStats stats() const;
+
+  // Serves `sock` with `serve` (httplib's own processing) if it is admitted, else answers 503
+  // (plain HTTP) or closes it (TLS). Runs on the pool thread that picked the socket up.
+  bool Serve(int sock, bool tls, const std::function<bool()>& serve);
+
+  // Phases of the calling thread's connection, from the server's hooks. The request's head
+  // has been read: the body and handler get their own timeout.
+  void OnRequestHead();
+  // The answer has been written: the next request's head (or idle time) starts.
+  void OnResponseDone();
+  // The handler streams events from now on: no timeout or byte bound.
+  void OnStreaming();
+  // The connection closes after this answer (it was refused before its body was read).
+  void CloseAfterResponse();
+
+  // A thread per connection up to max_connections plus a reserve for refusing the rest.
+  httplib::TaskQueue* NewTaskQueue();
+
+ private:
+  enum class Phase { kHead, kHandling, kStreaming };
+  struct Connection {
+    int watch_fd = -1;  // a dup: the watchdog never touches a descriptor number httplib reused
+    std::string ip;
+    Phase phase = Phase::kHead;
+    std::chrono::steady_clock::time_point since;
+    uint64_t bytes_at_start = 0;
+    bool cut = false;
+    bool close_after = false;
+  };
+  void Watch();
+
+  ConnectionLimits limits_;
+  mutable std::mutex mutex_;
+  std::unordered_map<Connection*, std::unique_ptr<Connection>> open_;
+  std::unordered_map<std::string, int> per_ip_;
+  ConnectionStats stats_;
+  bool stopping_ = false;
+  std::condition_variable wake_;
+  std::thread watchdog_;
+};
+
+// httplib's servers with every accepted socket going through a ConnectionGuard.
+class GuardedServer : public httplib::Server {
+ public:
+  explicit GuardedServer(ConnectionGuard* guard) : guard_(guard) {}
+
+ private:
+  bool process_and_close_socket(socket_t sock) override;
+  ConnectionGuard* guard_;
+};
+
+class GuardedSslServer : public httplib::SSLServer {
+ public:
+  GuardedSslServer(const char* cert_path, const char* key_path, ConnectionGuard* guard)
+      : httplib::SSLServer(cert_path, key_path), guard_(guard) {}
+
+ private:
+  bool process_and_close_socket(socket_t sock) override;
+  ConnectionGuard* guard_;
+};
+
+}  // namespace bionic::gateway

@@ -14,9 +14,9 @@ add_test(NAME webapp.unit COMMAND ${BIONIC_NODE} --test ${webapp_unit_tests} WOR
 set_tests_properties(webapp.unit PROPERTIES
   ENVIRONMENT "BIONIC_SENSOR_SIM=$<TARGET_FILE:bionic-sensor-sim>" TIMEOUT 60)
 
-# Each scenario runs its own processes on its own DDS domain (phones 180, offline 181) and
-# lets the gateway choose free ports, so they may run in parallel.
-foreach(scenario phones offline)
+# Each scenario runs its own processes on its own DDS domain (phones 180, offline 181,
+# cross_origin 182) and lets the gateway choose free ports, so they may run in parallel.
+foreach(scenario phones offline cross_origin)
   add_test(NAME e2e.${scenario}
            COMMAND ${BIONIC_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${scenario}.test.mjs
                    $<TARGET_FILE:bionic> $<TARGET_FILE:bionic-sensor-sim>)

@@ -228,24 +228,43 @@ void ConnectionGuard::CloseAfterResponse() {
 
 void ConnectionGuard::Watch() {
   std::unique_lock<std::mutex> lock(mutex_);
-  while (!stopping_) {
+  std::vector<pollfd> fds;
+  std::vector<Connection*> watched;
+  for (uint64_t round = 1; !stopping_; ++round) {
     wake_.wait_for(lock, limits_.watch_period);
     const auto now = std::chrono::steady_clock::now();
-    for (auto& [key, c] : open_) {
-      if (c->cut || c->watch_fd < 0 || c->phase == Phase::kStreaming) continue;
-      const uint64_t bytes = TcpBytesReceived(c->watch_fd) - c->bytes_at_start;
-      const size_t bound = c->phase == Phase::kHead
-                               ? limits_.max_head_bytes
-                               : limits_.max_head_bytes + limits_.max_body_bytes;
-      const bool slow = now - c->since > limits_.request_timeout;
-      const bool large = bytes > bound;
-      if (!slow && !large) continue;
+    auto cut = [&](Connection* c, bool large) {
       Abort(c->watch_fd);
       c->cut = true;
       ++(large ? stats_.cut_large : stats_.cut_slow);
       BIONIC_LOG(Info) << "connection from " << c->ip << " cut: "
                        << (large ? "request larger than the gateway reads"
                                  : "request not complete within the request timeout");
+    };
+    fds.clear();
+    watched.clear();
+    for (auto& [key, c] : open_) {
+      if (c->cut || c->watch_fd < 0 || c->phase == Phase::kStreaming) continue;
+      if (now - c->since > limits_.request_timeout) {
+        cut(c.get(), /*large=*/false);
+        continue;
+      }
+      fds.push_back({c->watch_fd, POLLIN, 0});
+      watched.push_back(c.get());
+    }
+    // The byte counter is read for connections with data waiting (one poll for all of them),
+    // and for every connection each tenth round: idle kept-alive phones cost nothing, and a
+    // sender that is read as fast as it writes is still caught within ten periods.
+    const bool sweep = round % 10 == 0;
+    if (!sweep && !fds.empty()) ::poll(fds.data(), fds.size(), 0);
+    for (size_t i = 0; i < watched.size(); ++i) {
+      if (!sweep && (fds[i].revents & POLLIN) == 0) continue;
+      Connection* c = watched[i];
+      const uint64_t bytes = TcpBytesReceived(c->watch_fd) - c->bytes_at_start;
+      const size_t bound = c->phase == Phase::kHead
+                               ? limits_.max_head_bytes
+                               : limits_.max_head_bytes + limits_.max_body_bytes;
+      if (bytes > bound) cut(c, /*large=*/true);
     }
   }
 }

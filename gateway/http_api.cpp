@@ -73,8 +73,6 @@ int HttpStatusFor(const Status& status) {
       return 403;
     case Status::Code::kNotFound:
       return 404;
-    case Status::Code::kDataLoss:
-      return 413;
     case Status::Code::kAlreadyExists:
       return 409;
     case Status::Code::kOutOfRange:
@@ -356,8 +354,9 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
         (length.size() > 12 || std::strtoull(length.c_str(), nullptr, 10) > max_body)) {
       // Answered before any of the body is read; the connection is closed after it.
       if (guard != nullptr) guard->CloseAfterResponse();
-      return refuse(
-          Status::DataLoss("the body is larger than " + std::to_string(max_body) + " bytes"));
+      return refuse(Status::ResourceExhausted("the body is larger than " +
+                                              std::to_string(max_body) + " bytes"),
+                    413);
     }
     const std::string ip = req.remote_addr;
     const int64_t now = NowUnixMs();

@@ -382,14 +382,14 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
     const std::string host = HostOnly(req.get_header_value("Host"));
     if (loopback_listener && api) {
       // A page on another site whose name was made to point at 127.0.0.1 (DNS rebinding)
-      // arrives with its own name as Host.
-      const std::string with_port = req.get_header_value("Host");
-      const bool ours = (host == "127.0.0.1" || host == "localhost" || host == "[::1]") &&
-                        (with_port == host || with_port == host + ":" + std::to_string(port));
+      // arrives with its own name as Host. The port is not checked: a loopback relay or an ssh
+      // forward reaches this listener under another port, and a page of another local origin
+      // is refused by its Origin below.
+      const bool ours = host == "127.0.0.1" || host == "localhost" || host == "[::1]";
       if (!ours) {
         return refuse(Status::PermissionDenied(
-            "this listener answers only to 127.0.0.1:" + std::to_string(port) +
-            " or localhost:" + std::to_string(port)));
+            "this listener answers only to 127.0.0.1, localhost or [::1] (port " +
+            std::to_string(port) + ")"));
       }
     }
     if (!api) return httplib::Server::HandlerResponse::Unhandled;

@@ -32,7 +32,10 @@ std::vector<Group> GroupByCell(const fields::ObstacleMask& obstacles,
                    [&](size_t a, size_t b) { return index(a) < index(b); });
   std::vector<Group> groups;
   for (size_t s : order) {
-    if (groups.empty() || groups.back().cell != seeds[s].cell) groups.push_back({seeds[s].cell});
+    if (groups.empty() || groups.back().cell != seeds[s].cell) {
+      groups.emplace_back();
+      groups.back().cell = seeds[s].cell;
+    }
     groups.back().members.push_back(s);
   }
   for (Group& g : groups) {
@@ -54,8 +57,44 @@ constexpr int64_t kSide = 985, kDiagonal = 1393;
 // Multi-source Dijkstra from every group's cell (Dial's buckets): each free cell goes to the
 // group it is the shortest walk from (ties to the lower group). A group starts at the distance
 // from its mean position to its cell's centre, so a real position shifts the boundaries a little.
+// The start distance of a group: from its mean position to its cell's centre, at most half a
+// side step (so the offsets stay inside the bucket ring with every later offer).
+int64_t StartOffset(const Group& g) {
+  return std::llround(
+      std::min(0.5, std::hypot(g.x - (g.cell.col + 0.5), g.y - (g.cell.row + 0.5))) * kSide);
+}
+
+// On a field without obstacles the shortest walk between two cells is the octile distance, so
+// the partition needs no search: each cell takes the group with the least start offset plus
+// octile distance (ties to the lower group, as in the search). This is the study's usual case.
+std::vector<int> OpenFieldOwners(const fields::ObstacleMask& obstacles,
+                                 const std::vector<Group>& groups) {
+  const int w = obstacles.width, h = obstacles.height;
+  std::vector<int> owner(obstacles.blocked.size(), -1);
+  std::vector<int64_t> best(obstacles.blocked.size(), std::numeric_limits<int64_t>::max());
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const int64_t offset = StartOffset(groups[g]);
+    const Cell seed = groups[g].cell;
+    for (int r = 0; r < h; ++r) {
+      const int64_t dr = std::abs(r - seed.row);
+      const size_t row = static_cast<size_t>(r) * w;
+      for (int c = 0; c < w; ++c) {
+        const int64_t dc = std::abs(c - seed.col);
+        const int64_t d =
+            offset + std::max(dr, dc) * kSide + std::min(dr, dc) * (kDiagonal - kSide);
+        if (d < best[row + c]) {
+          best[row + c] = d;
+          owner[row + c] = static_cast<int>(g);
+        }
+      }
+    }
+  }
+  return owner;
+}
+
 std::vector<int> WalkingOwners(const fields::ObstacleMask& obstacles,
                                const std::vector<Group>& groups) {
+  if (obstacles.BlockedCount() == 0) return OpenFieldOwners(obstacles, groups);
   const size_t cells = obstacles.blocked.size();
   std::vector<int> owner(cells, -1);
   std::vector<int64_t> distance(cells, std::numeric_limits<int64_t>::max());
@@ -92,10 +131,7 @@ std::vector<int> WalkingOwners(const fields::ObstacleMask& obstacles,
     const Cell c = groups[g].cell;
     if (obstacles.Blocked(c.col, c.row)) continue;  // a seed off the free cells owns nothing
     const size_t cell = static_cast<size_t>(c.row) * obstacles.width + c.col;
-    // At most half a side step, so the offsets stay inside the ring with every later offer.
-    const int64_t offset = std::llround(
-        std::min(0.5, std::hypot(groups[g].x - (c.col + 0.5), groups[g].y - (c.row + 0.5))) *
-        kSide);
+    const int64_t offset = StartOffset(groups[g]);
     offer(cell, offset, static_cast<int>(g));
     d = std::min(d, offset);
   }

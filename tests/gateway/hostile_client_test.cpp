@@ -250,13 +250,14 @@ TEST(HostileClient, ReadingsAgentsAndGridCellsAreBounded) {
   EXPECT_EQ((*registry)->CreateSession(request, now, &out).status().code(),
             Status::Code::kResourceExhausted);
   api::JoinRequest join;
-  join.set_display_name("Ana");
   std::vector<std::pair<std::string, std::string>> agents;  // (session, agent)
   for (int i = 0; i < 3; ++i) {
+    join.set_display_name("Ana " + std::to_string(i));  // names are unique in a session
     auto joined = (*registry)->Join(ids[i % 2], join, now);
     ASSERT_TRUE(joined.ok()) << joined.status().ToString();
     agents.emplace_back(ids[i % 2], joined->agent_id());
   }
+  join.set_display_name("Ana 3");
   EXPECT_EQ((*registry)->Join(ids[0], join, now).status().code(), Status::Code::kResourceExhausted);
   auto post = [&](const std::string& session, const std::string& agent, const std::string& id) {
     api::MeasurementRequest m;
@@ -588,7 +589,8 @@ TEST(HostileClient, CsvExportNeutralisesFormulasAndQuotesLineBreaks) {
   const std::string csv = recorder::ReadingsCsv({m});
   EXPECT_NE(csv.find(",'=cmd|'/c calc'!A1,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",\"'@SUM(1+1)\r\nx\","), std::string::npos) << csv;
-  EXPECT_NE(csv.find(",'+phone\n"), std::string::npos) << csv;
+  // The source column, followed by the session name, person, variable and unit (empty here).
+  EXPECT_NE(csv.find(",'+phone,"), std::string::npos) << csv;
   EXPECT_EQ(csv.find(",=cmd"), std::string::npos);
 }
 

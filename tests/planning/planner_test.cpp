@@ -130,6 +130,32 @@ TEST(Partition, ACellBehindAWallBelongsToWhoeverWalksThereSoonest) {
   }
 }
 
+TEST(Partition, OnAnOpenFieldTheWalkIsTheOctileDistance) {
+  // No obstacles: the partition takes a shortcut past the search; it must agree with it.
+  const fields::ObstacleMask open = fields::ObstacleMask::None(30, 20);
+  const std::vector<Cell> cells = {{3, 4}, {25, 17}, {14, 9}, {15, 9}, {28, 1}};
+  std::vector<PartitionSeed> seeds;
+  for (const Cell& c : cells) seeds.push_back(PartitionSeed::AtCentre(c));
+  const std::vector<int> owner = PartitionCells(open, seeds, PartitionMetric::kWalking);
+  std::vector<std::vector<double>> d;
+  for (const Cell& c : cells) d.push_back(WalkingDistances(open, c));
+  for (size_t g = 0; g < open.blocked.size(); ++g) {
+    size_t best = 0;
+    bool tie = false;
+    for (size_t k = 1; k < cells.size(); ++k) {
+      if (d[k][g] < d[best][g] - 1e-9) {
+        best = k;
+        tie = false;
+      } else if (std::fabs(d[k][g] - d[best][g]) <= 1e-9) {
+        tie = true;
+      }
+    }
+    if (!tie) {
+      EXPECT_EQ(owner[g], static_cast<int>(best)) << g;
+    }
+  }
+}
+
 TEST(Partition, CellsNoAgentCanReachBelongToNobody) {
   fields::ObstacleMask mask = fields::ObstacleMask::None(10, 10);
   for (int c = 0; c < 10; ++c) mask.blocked[static_cast<size_t>(5) * 10 + c] = 1;  // cut in two

@@ -7,25 +7,13 @@
 
 #include <signal.h>
 
-#include <atomic>
 #include <barrier>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
-#include <filesystem>
-#include <fstream>
-#include <map>
 #include <set>
-#include <thread>
 
-#include <httplib.h>
-#include <nlohmann/json.hpp>
-
-#include "core/clock.h"
 #include "core/subprocess.h"
-#include "dds/participant.h"
-#include "gateway/gateway_node.h"
-#include "support/dds_test_options.h"
+#include "support/gateway_under_test.h"
 
 namespace bionic {
 namespace {
@@ -38,53 +26,6 @@ constexpr int kDomain = 131;
 constexpr double kLat = 40.7643, kLon = -74.1712;  // the first person: the grid's centre
 constexpr int kPeople = 3;
 constexpr int kReadings = 11;  // the first where they stand, then 10 where they are sent
-
-class Gateway {
- public:
-  explicit Gateway(const fs::path& dir) {
-    auto participant = dds::Participant::Create(testing::TestDdsOptions(kDomain, "gateway"));
-    EXPECT_TRUE(participant.ok()) << participant.status().ToString();
-    participant_ = std::move(participant).value();
-    options_.http_port = 0;
-    options_.https_port = 0;
-    options_.bind_address = "127.0.0.1";
-    options_.https = false;
-    options_.data_dir = (dir / "gateway").string();
-    options_.webapp_dir = (dir / "webapp").string();
-    options_.admin_token = "admin-secret";
-    options_.on_listening = [this](int http, int) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      port_ = http;
-      ready_.notify_all();
-    };
-    thread_ = std::thread([this] {
-      const Status s = gateway::RunGatewayNode(
-          *participant_, options_, [this] { return stop_.load(); }, log_);
-      EXPECT_TRUE(s.ok()) << s.ToString();
-      std::lock_guard<std::mutex> lock(mutex_);
-      ended_ = true;
-      ready_.notify_all();
-    });
-    std::unique_lock<std::mutex> lock(mutex_);
-    ready_.wait_for(lock, std::chrono::seconds(30), [this] { return port_ > 0 || ended_; });
-  }
-  ~Gateway() {
-    stop_ = true;
-    thread_.join();
-  }
-  int port() const { return port_; }
-
- private:
-  std::unique_ptr<dds::Participant> participant_;
-  gateway::GatewayOptions options_;
-  std::thread thread_;
-  std::atomic<bool> stop_{false};
-  std::mutex mutex_;
-  std::condition_variable ready_;
-  int port_ = 0;
-  bool ended_ = false;
-  std::ostringstream log_;
-};
 
 struct Person {
   std::string agent, token;
@@ -103,7 +44,7 @@ json Post(httplib::Client& client, const std::string& path, const json& body,
   return json::parse(r->body, nullptr, false);
 }
 
-json Fix(const Person& p) { return {{"latDeg", p.lat}, {"lonDeg", p.lon}, {"accuracyM", 3.0}}; }
+json Fix(const Person& p) { return testing::Fix(p.lat, p.lon, 3.0); }
 
 // Polls the person's goal until it answers `reading_id` (or, with an empty id, until there is
 // one); returns the goal, or null after the deadline.
@@ -117,17 +58,13 @@ json AwaitGoal(httplib::Client& client, const std::string& session, const Person
       json goal = json::parse(r->body, nullptr, false);
       if (reading_id.empty() || goal.value("forReadingId", "") == reading_id) return goal;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
   }
   return json();
 }
 
 TEST(AgentsApart, ThreePeopleFromOneSpotAreAnsweredAndNeverSentToTheSameCell) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "bionic_agents_apart";
-  fs::remove_all(dir);
-  fs::create_directories(dir / "webapp" / "app");
-  std::ofstream(dir / "webapp" / "index.html") << "<title>dashboard</title>";
-  std::ofstream(dir / "webapp" / "app" / "index.html") << "<title>phone</title>";
+  const fs::path dir = testing::FreshDir("agents_apart");
   const std::vector<std::string> env = {"BIONIC_DOMAIN_ID=" + std::to_string(kDomain),
                                         "BIONIC_DDS_LOCALHOST=1"};
   std::vector<std::unique_ptr<Subprocess>> services;
@@ -140,9 +77,9 @@ TEST(AgentsApart, ThreePeopleFromOneSpotAreAnsweredAndNeverSentToTheSameCell) {
         std::make_unique<Subprocess>(args, env, (dir / (args[1] + ".log")).string()));
     ASSERT_TRUE(services.back()->started()) << args[1];
   }
-  Gateway gateway(dir);
-  ASSERT_GT(gateway.port(), 0);
-  httplib::Client admin("127.0.0.1", gateway.port());
+  testing::GatewayUnderTest gateway(kDomain, dir);
+  ASSERT_GT(gateway.http_port(), 0);
+  httplib::Client admin("127.0.0.1", gateway.http_port());
   admin.set_read_timeout(10, 0);
   // The services are heard on DDS before anyone walks.
   const auto healthy_by = Clock::now() + std::chrono::seconds(60);
@@ -192,7 +129,7 @@ TEST(AgentsApart, ThreePeopleFromOneSpotAreAnsweredAndNeverSentToTheSameCell) {
     for (int i = 0; i < kPeople; ++i) {
       walkers.emplace_back([&, i] {
         Person& p = people[i];
-        httplib::Client client("127.0.0.1", gateway.port());
+        httplib::Client client("127.0.0.1", gateway.http_port());
         client.set_read_timeout(10, 0);
         const std::string id = "r-" + std::to_string(k);
         start.arrive_and_wait();

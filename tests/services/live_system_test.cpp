@@ -39,7 +39,10 @@ class LiveSystem {
     configs_ = std::move(participant_->CreateWriter<msg::SessionConfig>()).value();
     raw_readings_ = std::move(participant_->CreateWriter<msg::Measurement>()).value();
     maps_ = std::move(participant_->CreateReader<msg::MapEstimate>()).value();
-    goals_ = std::move(participant_->CreateReader<msg::GoalAssignment>()).value();
+    // Every goal, not only each agent's newest: a restarted planner answers what its
+    // predecessor left unanswered and then the next reading, two goals in a few milliseconds.
+    goals_ = std::move(participant_->CreateReader<msg::GoalAssignment>(dds::ReaderRole::kArchive))
+                 .value();
     readings_ = std::move(participant_->CreateReader<msg::Measurement>()).value();
     statuses_ = std::move(participant_->CreateReader<msg::ServiceStatus>()).value();
     for (auto* r : {static_cast<void*>(maps_.get())}) (void)r;

@@ -419,8 +419,10 @@ AgentPlan Planner::PlanPtp(Context& c, AgentMemory* memory) const {
   const std::optional<Cell> previous =
       options_.team.ptp_current_goal_term ? memory->goal : std::optional<Cell>();
   // The goal is kept until reached, unless another agent has come to hold it (goals restored
-  // after a restart) or it lies where this agent cannot walk.
+  // after a restart), it lies where this agent cannot walk, or it is off the free cells (a goal
+  // restored from a malformed sample).
   const bool keep = memory->goal && *memory->goal != c.here &&
+                    obstacles.Free(memory->goal->col, memory->goal->row) &&
                     component_[index(*memory->goal)] == component_[c.here_index] &&
                     (c.others_goal.empty() || !c.others_goal[index(*memory->goal)]);
   if (!keep) memory->goal = ChooseGoal(c, previous, {});

@@ -376,6 +376,21 @@ TEST(Ptp, AnUnreachableGoalIsNeverChosen) {
   EXPECT_EQ(ChebyshevSteps(plan->next, {5, 5}), 1);
 }
 
+TEST(Ptp, AGoalOffTheGridIsReplaced) {
+  // A goal restored from a malformed sample after a restart: never indexed, chosen anew.
+  auto planner = Planner::Create(Options(Strategy::kPtp));
+  ASSERT_TRUE(planner.ok());
+  Maps maps = Flat(30, 30);
+  maps.uncertainty[static_cast<size_t>(20) * 30 + 20] = 10.0;
+  for (const Cell bad : {Cell{-5, 100}, Cell{30, 2}, Cell{3, -1}}) {
+    AgentMemory memory;
+    memory.goal = bad;
+    auto plan = (*planner)->Plan(0, std::vector<Cell>{{5, 5}}, maps.view(), &memory);
+    ASSERT_TRUE(plan.ok());
+    EXPECT_EQ(plan->goal, (Cell{20, 20}));
+  }
+}
+
 TEST(Ptp, ChoosesGoalsWithTheCurrentGoalTermUnlessTurnedOff) {
   // Having reached its goal at (10, 10), the agent weighs a slightly less uncertain cell near
   // it against a more uncertain one far away: the current-goal term brings the near one ahead.

@@ -71,9 +71,7 @@ Status RunPlannerBench(const PlannerBenchOptions& options, std::ostream& out) {
               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                   .count());
           if (!plan.ok()) return plan.status();
-          team[a].seed = planning::PartitionSeed::AtCentre(plan->next, team[a].seed.id);
-          team[a].goal = plan->goal;
-          team[a].route.assign(plan->route.begin() + 1, plan->route.end());
+          team[a].Follow(*plan);
         }
       }
       double sum = 0.0;

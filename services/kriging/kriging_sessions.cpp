@@ -216,6 +216,10 @@ Outcome KrigingSessions::Accept(Session* s, const msg::Measurement& m,
     return Outcome::kRejected;
   }
   s->by_id[m.measurement_id()] = s->accepted.size();
+  auto [newest, first] = s->newest_of_agent.emplace(m.agent_id(), s->accepted.size());
+  if (!first && s->accepted[newest->second].agent_seq() < m.agent_seq()) {
+    newest->second = s->accepted.size();
+  }
   s->accepted.push_back(m);
   if (s->served) {
     s->queued.push_back(s->accepted.size() - 1);
@@ -279,13 +283,7 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, int64_t now_ms) {
   // One trigger per agent: its newest reading in the map (not only in this update), so a
   // planner that missed a map version still answers every reading; it answers only readings
   // newer than the last one it answered, which also covers a restart that re-krigs everything.
-  std::map<std::string, size_t> newest;
-  for (size_t index = 0; index < s->accepted.size(); ++index) {
-    const msg::Measurement& m = s->accepted[index];
-    auto [it, inserted] = newest.emplace(m.agent_id(), index);
-    if (!inserted && s->accepted[it->second].agent_seq() < m.agent_seq()) it->second = index;
-  }
-  for (const auto& [agent, index] : newest) {
+  for (const auto& [agent, index] : s->newest_of_agent) {
     const msg::Measurement& m = s->accepted[index];
     msg::MapTrigger t;
     t.agent_id(m.agent_id());

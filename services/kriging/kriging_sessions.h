@@ -121,7 +121,9 @@ class KrigingSessions {
   struct Session {
     session::SessionSpec spec;
     std::unique_ptr<geostat::LiveKriging> kriging;
-    std::vector<msg::Measurement> accepted;         // in arrival order
+    std::vector<msg::Measurement> accepted;  // in arrival order
+    // Each agent's newest reading (highest agent_seq) in `accepted`: the map's triggers.
+    std::map<std::string, size_t> newest_of_agent;
     std::unordered_map<std::string, size_t> by_id;  // measurement id → index
     std::vector<size_t> queued;                     // indices not yet kriged
     uint64_t version = 0;

@@ -91,6 +91,13 @@ Team TeamAt(const std::vector<Cell>& cells) {
   return team;
 }
 
+void TeamMember::Follow(const AgentPlan& plan) {
+  seed = PartitionSeed::AtCentre(plan.next, seed.id);
+  goal = plan.goal;
+  next.reset();
+  route.assign(plan.route.begin() + (plan.route.empty() ? 0 : 1), plan.route.end());
+}
+
 bool TeamRules::IsValid(std::string* error) const {
   if (separation_cells < 0 || separation_cells > 1000) {
     *error = "TeamRules.separation_cells must be in [0, 1000]";

@@ -44,12 +44,18 @@ const char* PartitionScopeName(PartitionScope s);
 StatusOr<PartitionScope> ParsePartitionScope(const std::string& name);
 StatusOr<PartitionMetric> ParsePartitionMetric(const std::string& name);
 
+struct AgentPlan;
+
 // What the planner knows of one live agent when it plans any of them.
 struct TeamMember {
   PartitionSeed seed;        // where it stands: cell, position in cell units, id
   std::optional<Cell> goal;  // its current goal, if it has one
   std::optional<Cell> next;  // the cell it has been sent to measure next, if not there yet
   std::vector<Cell> route;   // the rest of its route (may be cut short or empty)
+
+  // The agent took `plan`'s step at once (the study): it stands at the centre of plan.next,
+  // holds plan.goal, and the rest of the route lies ahead.
+  void Follow(const AgentPlan& plan);
 };
 using Team = std::vector<TeamMember>;
 

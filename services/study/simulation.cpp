@@ -116,8 +116,8 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   auto kriging = geostat::LiveKriging::Create(kriging_options);
   if (!kriging.ok()) return kriging.status();
 
-  std::vector<planning::Cell> positions = StartCells(obstacles, spec.agents);
-  if (static_cast<int>(positions.size()) < spec.agents) {
+  const std::vector<planning::Cell> starts = StartCells(obstacles, spec.agents);
+  if (static_cast<int>(starts.size()) < spec.agents) {
     return Status::InvalidArgument("fewer free cells than agents");
   }
   std::vector<planning::AgentMemory> memory(static_cast<size_t>(spec.agents));
@@ -139,14 +139,14 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   double value_sum = 0.0;
   std::vector<double> proxy_estimate, proxy_uncertainty, constant_map;
   // What each agent's plan knows of the others: where they stand, their goals, their routes.
-  planning::Team team = planning::TeamAt(positions);
+  planning::Team team = planning::TeamAt(starts);
   RunResult result;
   for (int step = 1; step <= per_agent; ++step) {
     // Every agent samples where it stands. The simulated sensor is exact, so a cell sampled
     // before adds nothing and is not kriged twice.
     TeamEvents events;
     for (int a = 0; a < spec.agents; ++a) {
-      const planning::Cell c = positions[a];
+      const planning::Cell c = team[a].seed.cell;
       const size_t g = static_cast<size_t>(c.row) * w + c.col;
       if (first_sampler[g] >= 0) {
         const bool by_another = first_sampler[g] != a || shared_cell[g] || sampled_at[g] == step;
@@ -202,11 +202,7 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
     for (int a = 0; a < spec.agents; ++a) {
       auto plan = (*planner)->Plan(static_cast<size_t>(a), team, map, &memory[a]);
       if (!plan.ok()) return plan.status().WithContext("planning");
-      positions[a] = plan->next;
-      planning::TeamMember& self = team[a];
-      self.seed = planning::PartitionSeed::AtCentre(plan->next, self.seed.id);
-      self.goal = plan->goal;
-      self.route.assign(plan->route.begin() + (plan->route.empty() ? 0 : 1), plan->route.end());
+      team[a].Follow(*plan);
       result.steps.back().events.detours += plan->detoured ? 1 : 0;
       result.steps.back().events.blocked += plan->blocked ? 1 : 0;
     }

@@ -23,15 +23,6 @@ const ORIGIN = { latDeg: 40.7636, lonDeg: -74.1721 };
 const CELL_M = 10;
 const at = (col, row) => h.fromLocal(ORIGIN, { eastM: (col + 0.5) * CELL_M, northM: (row + 0.5) * CELL_M });
 
-async function typeReading(page, value) {
-  await page.waitForFunction(() => !document.getElementById('btn-manual').disabled);
-  await page.click('#btn-manual');
-  await page.waitForSelector('#manual[open]');
-  await page.fill('#manual-value', value);
-  await page.click('#manual-save');
-  await page.waitForFunction(() => !document.getElementById('manual').open);
-}
-
 async function main() {
   h.checkPrerequisites();
   const scratch = h.scratchDir('shots');
@@ -58,7 +49,7 @@ async function main() {
       phone.agent = await h.joinPhone(phone, gateway.base, joinHash, name);
       for (const [col, row, value] of readings) {
         await phone.moveTo(at(col, row));
-        await typeReading(phone.page, value);
+        await h.typeReading(phone.page, value);
       }
       phones.push(phone);
     }

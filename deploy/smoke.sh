@@ -192,6 +192,8 @@ for k in sys.argv[1].split("."):
     d = (d[int(k)] if int(k) < len(d) else "") if isinstance(d, list) else d.get(k, "")
 print(d)' "$1"; }
 api() { curl -sS --max-time 10 --fail-with-body -H 'Content-Type: application/json' "$@"; }
+# As the laptop: with the key the gateway keeps in its volume (read once it is healthy).
+laptop() { api -H "Authorization: Bearer $laptop_key" "$@"; }
 
 healthy() { [ "$(health "$1")" = healthy ]; }
 wait_for 90 "the recorder became healthy" healthy recorder
@@ -200,6 +202,8 @@ wait_for 90 "kriging became healthy (bionic status heard its heartbeat)" healthy
 wait_for 90 "the planner became healthy" healthy planner
 system_ok() { [ "$(curl -fsS --max-time 3 "$gateway/healthz" | json status)" = ok ]; }
 wait_for 30 "the gateway heard kriging, planner and recorder (/healthz status ok)" system_ok
+laptop_key="$(compose exec -T gateway cat /data/gateway/laptop.key)"
+[ -n "$laptop_key" ] || fail "the gateway wrote no laptop key"
 say "healthy: recorder, gateway, kriging, planner; /healthz: $(curl -fsS "$gateway/healthz" | cut -c1-90)…"
 
 # The phones' side: HTTPS with the certificate /healthz names, and the pages of the web app.
@@ -237,13 +241,13 @@ four_goals() { [ "$(agents_with_goals)" -ge 4 ]; }
 wait_for 60 "goals for the 4 agents in the store" four_goals
 exported="$(compose exec -T recorder bionic export --session "$session" --store /data/store.sqlite | wc -l)"
 [ "$exported" -gt 60 ] || fail "bionic export in the recorder gave $exported lines"
-map="$(api "$gateway/api/v1/sessions/$session/map")" || fail "GET map: $map"
+map="$(laptop "$gateway/api/v1/sessions/$session/map")" || fail "GET map: $map"
 say "stored: $(count readings "$session") readings, $(count map_versions "$session") maps," \
   "goals for $(agents_with_goals) agents; export $exported lines; gateway map $(
   json version <<<"$map") ($(json measurementCount <<<"$map") readings)"
 
 # --- a phone's calls: join, state, readings over HTTP; the goal and the map come back --------
-created="$(api -X POST --data '{"name": "smoke phone", "strategy": "sbs",
+created="$(laptop -X POST --data '{"name": "smoke phone", "strategy": "sbs",
   "grid": {"originLatDeg": 40.7643, "originLonDeg": -74.1712, "cellSizeM": 10,
            "widthCells": 20, "heightCells": 20}}' "$gateway/api/v1/sessions")" ||
   fail "POST /api/v1/sessions: $created"
@@ -332,7 +336,7 @@ print(h % int(sys.argv[2]))' "$1" 2; }
 declare -A by_shard=()
 for _ in $(seq 16); do
   [ -n "${by_shard[0]:-}" ] && [ -n "${by_shard[1]:-}" ] && break
-  made="$(api -X POST --data '{"name": "smoke shard", "grid": {"originLatDeg": 40.7643,
+  made="$(laptop -X POST --data '{"name": "smoke shard", "grid": {"originLatDeg": 40.7643,
     "originLonDeg": -74.1712, "cellSizeM": 10, "widthCells": 15, "heightCells": 15}}' \
     "$gateway/api/v1/sessions")" || fail "POST /api/v1/sessions: $made"
   s="$(json session.sessionId <<<"$made")"

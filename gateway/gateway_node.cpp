@@ -19,6 +19,7 @@
 #include "gateway/certificate.h"
 #include "gateway/connection_guard.h"
 #include "gateway/http_api.h"
+#include "gateway/secrets.h"
 #include "gateway/session_routes.h"
 #include "launcher/data_dir.h"
 
@@ -89,6 +90,41 @@ int Bind(httplib::Server& server, const std::string& host, int port) {
   return bound;
 }
 
+// The journal's readings after a restart, a page per turn of the node loop.
+class RepublishPages {
+ public:
+  static constexpr size_t kPage = 1000;  // readings per turn (a turn is at most 200 ms)
+  RepublishPages(Publisher* publisher, Registry* registry, std::vector<msg::Measurement> readings)
+      : publisher_(publisher), registry_(registry), readings_(std::move(readings)) {}
+  void Next() {
+    if (done_ || next_ >= readings_.size()) return;
+    Outbox page;
+    const size_t end = std::min(readings_.size(), next_ + kPage);
+    page.readings.assign(readings_.begin() + static_cast<std::ptrdiff_t>(next_),
+                         readings_.begin() + static_cast<std::ptrdiff_t>(end));
+    if (const Status s = publisher_->Publish(page); !s.ok()) return Fail(s);
+    next_ = end;
+    if (next_ == readings_.size()) {
+      BIONIC_LOG(Info) << "republished " << readings_.size() << " journaled readings";
+      done_ = true;
+      readings_ = {};
+    }
+  }
+  void Fail(const Status& s) {
+    BIONIC_LOG(Error) << "republishing the journal: " << s.ToString();
+    registry_->set_recovery_problem("republishing the journal after the restart failed: " +
+                                    s.message());
+    done_ = true;
+  }
+
+ private:
+  Publisher* publisher_;
+  Registry* registry_;
+  std::vector<msg::Measurement> readings_;
+  size_t next_ = 0;
+  bool done_ = false;
+};
+
 }  // namespace
 
 Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& options,
@@ -96,7 +132,7 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
   std::string error;
   if (!options.IsValid(&error)) return Status::InvalidArgument(error);
   const std::string data_dir =
-      options.data_dir.empty() ? launcher::DefaultDataDir() + "/gateway" : options.data_dir;
+      options.data_dir.empty() ? launcher::DefaultGatewayDir() : options.data_dir;
   std::error_code ec;
   fs::create_directories(data_dir, ec);
   if (ec) return Status::Unavailable("cannot create " + data_dir);
@@ -190,6 +226,16 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
                                            : "http://127.0.0.1:" + std::to_string(http_port);
   registry_options.admin_token =
       options.admin_token.empty() ? RandomToken(16) : options.admin_token;
+  if (options.laptop_key.empty()) {
+    auto key = LoadOrCreateSecret(launcher::LaptopKeyPath(data_dir));
+    if (!key.ok()) return key.status();
+    registry_options.laptop_key = *key;
+  } else {
+    registry_options.laptop_key = options.laptop_key;
+  }
+  auto join_key = LoadOrCreateSecret((fs::path(data_dir) / "join.key").string());
+  if (!join_key.ok()) return join_key.status();
+  registry_options.join_key = *join_key;
   registry_options.agent_silence_ms = static_cast<int64_t>(options.agent_silence_s) * 1000;
   registry_options.rate_per_s = options.rate_per_s;
   registry_options.rate_burst = options.rate_burst;
@@ -200,15 +246,11 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
   (*registry)->set_certificate_sha256(certificate.sha256);
   // What was accepted is bounded below the DDS histories (RegistryOptions), so this fits; if
   // it still fails the gateway serves on and says so in /healthz rather than exiting, since a
-  // restart would fail the same way.
-  const Status republished = publisher.Publish(recovered);
-  if (!republished.ok()) {
-    BIONIC_LOG(Error) << "republishing the journal: " << republished.ToString();
-    (*registry)->set_recovery_problem("republishing the journal after the restart failed: " +
-                                      republished.message());
-  } else if (!recovered.readings.empty()) {
-    BIONIC_LOG(Info) << "republished " << recovered.readings.size() << " journaled readings";
-  }
+  // restart would fail the same way. The sessions go out now; the journal's readings in pages
+  // from the loop below, so a big journal neither delays the listeners nor floods the writer.
+  RepublishPages republish(&publisher, registry->get(), std::move(recovered.readings));
+  recovered.readings.clear();
+  if (const Status s = publisher.Publish(recovered); !s.ok()) republish.Fail(s);
 
   HttpApiOptions http_api, https_api;
   http_api.webapp_dir = webapp;
@@ -239,7 +281,8 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
   std::thread https_thread;
   if (https) https_thread = std::thread([&] { https->listen_after_bind(); });
 
-  out << "gateway: http://127.0.0.1:" << http_port << "\n";
+  out << "gateway: http://127.0.0.1:" << http_port << "\n"
+      << "gateway: laptop key in " << launcher::LaptopKeyPath(data_dir) << "\n";
   if (https) {
     out << "gateway: https://" << options.bind_address << ":" << https_port << "\n"
         << "gateway: phones join at " << registry_options.public_base_url << "/app/\n"
@@ -274,6 +317,7 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
       if (s.meta.valid_data) (*registry)->OnServiceSeen(s.data.kind(), now_ms);
     }
     (*registry)->FlushAgentEvents(now_ms);
+    republish.Next();
     if (std::chrono::steady_clock::now() - last_status > std::chrono::seconds(1)) {
       // `bionic status` shows the gateway with its bounds: each one's use and maximum.
       std::map<std::string, uint64_t> counters;

@@ -19,6 +19,9 @@ struct GatewayOptions {
   std::string data_dir;     // certificate, tokens, journal; default: data dir/gateway
   std::string webapp_dir;   // the pages; default: the source tree's webapp/
   std::string admin_token;  // default: a new random one, printed at start
+  // What the loopback listener asks for (RegistryOptions::laptop_key); default: the one in
+  // data_dir/laptop.key, made there if missing (`bionic up` removes it to make a new one).
+  std::string laptop_key;
   std::string public_host;  // in join URLs; default: the first LAN IPv4 address
   // Connections served at once per listener, each on its own thread (an open event stream
   // holds one); the loopback listener gets a quarter (all of them with https = false).

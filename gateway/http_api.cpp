@@ -159,9 +159,12 @@ void SendJson(httplib::Response& res, const google::protobuf::Message& message, 
 
 namespace {
 
+// The laptop's own listener: plain HTTP, from loopback. The HTTPS listener is the phones', also
+// when a phone is tested from the laptop.
 bool Loopback(const httplib::Request& req) {
-  return req.remote_addr == "127.0.0.1" || req.remote_addr == "::1" ||
-         req.remote_addr == "::ffff:127.0.0.1";
+  const bool from_loopback = req.remote_addr == "127.0.0.1" || req.remote_addr == "::1" ||
+                             req.remote_addr == "::ffff:127.0.0.1";
+  return from_loopback && req.ssl == nullptr;
 }
 
 // From the Authorization header; `?token=` only on GET, for what browsers cannot send headers
@@ -270,12 +273,14 @@ StatusOr<Caller> Require(Registry& registry, const httplib::Request& req,
   StatusOr<Caller> caller = registry.Authorize(session_id, TokenOf(req), Loopback(req));
   if (!caller.ok()) return caller;
   if (role == Role::kAdmin && caller->role != Role::kAdmin) {
-    return Status::PermissionDenied("this needs the laptop or the admin token");
+    return Status::PermissionDenied("this needs the laptop key or the admin token");
   }
   // A cross-origin page can send a "simple" POST (text/plain, no preflight) but never one
   // with a JSON type, which the browser must first ask about (and this server never allows).
+  // Its POST cannot carry a token either (no header, and ?token= counts only on GET): this
+  // is the second fence.
   const bool has_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
-  if (role == Role::kAdmin && TokenOf(req).empty() && has_body && !JsonContentType(req)) {
+  if (role == Role::kAdmin && has_body && !JsonContentType(req)) {
     return Status::InvalidArgument("this needs Content-Type: application/json");
   }
   if (role == Role::kAgent && caller->role == Role::kJoin) {
@@ -645,8 +650,12 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
         const int side = static_cast<int>(std::max(map->width_cells(), map->height_cells()));
         scale = std::max(1, std::min(scale, max_side / std::max(1, side)));
         const std::string key = id + "/" + layer + "/" + std::to_string(scale);
-        if (auto cached = maps->Get(key, map->version()))
+        // RFC 9211: a client (or a test) can tell a rendering from a copy.
+        if (auto cached = maps->Get(key, map->version())) {
+          res.set_header("Cache-Status", "bionic-gateway; hit");
           return res.set_content(*cached, "image/png");
+        }
+        res.set_header("Cache-Status", "bionic-gateway; fwd=miss; stored");
         const std::vector<double>& values = layer == "estimate" ? map->estimate() : map->variance();
         const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
         auto png = EncodeMapPng(values, static_cast<int>(map->width_cells()),

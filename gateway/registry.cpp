@@ -15,6 +15,7 @@
 #include "dds/json_codec.h"
 #include "dds/qos.h"
 #include "gateway/progress.h"
+#include "gateway/secrets.h"
 #include "gateway/validation.h"
 #include "planning/planner.h"
 
@@ -55,6 +56,9 @@ std::string Hex(const unsigned char* data, size_t size) {
 // column is unique); a bare token is from before tokens were hashed and is hashed on load.
 constexpr char kHashPrefix[] = "sha256:";
 constexpr char kRevokedPrefix[] = "revoked:";
+// In the sessions table: "hmac:<nonce>", from which the join token is derived with the join
+// key; a bare value is a token from before, kept until the join token is replaced.
+constexpr char kDerivedPrefix[] = "hmac:";
 
 }  // namespace
 
@@ -126,11 +130,16 @@ Registry::Registry(GatewayStore* store, EventHub* hub, const RegistryOptions& op
       hub_(hub),
       options_(options),
       admin_hash_(options.admin_token.empty() ? "" : TokenHash(options.admin_token)),
+      laptop_hash_(options.laptop_key.empty() ? "" : TokenHash(options.laptop_key)),
       started_ms_(0) {}
 
 StatusOr<std::unique_ptr<Registry>> Registry::Create(GatewayStore* store, EventHub* hub,
                                                      const RegistryOptions& options,
                                                      Outbox* recovered) {
+  if (options.join_key.empty()) {
+    return Status::InvalidArgument(
+        "RegistryOptions.join_key is required (join tokens are derived)");
+  }
   std::unique_ptr<Registry> registry(new Registry(store, hub, options));
   registry->started_ms_ = std::chrono::duration_cast<std::chrono::milliseconds>(
                               std::chrono::system_clock::now().time_since_epoch())
@@ -140,14 +149,17 @@ StatusOr<std::unique_ptr<Registry>> Registry::Create(GatewayStore* store, EventH
 }
 
 // Sessions, agents and the journal from the gateway's store: a restarted gateway serves the
-// same tokens, and republishes every reading it ever acknowledged (the recorder keeps one copy).
+// same tokens and republishes, first, every reading the recorder has not confirmed, then the
+// confirmed ones of active sessions (for a recorder whose store was restored from a backup).
+// An ended session's confirmed readings are the recorder's to keep.
 Status Registry::Load(Outbox* recovered) {
   auto sessions = store_->Sessions();
   if (!sessions.ok()) return sessions.status();
   for (const StoredSession& stored : *sessions) {
     Session& s = sessions_[stored.session_id];
     s.id = stored.session_id;
-    s.join_token = stored.join_token;
+    s.join_stored = stored.join_token;
+    s.join_token = JoinToken(s.id, s.join_stored);
     s.join_hash = TokenHash(s.join_token);
     s.join_tokens = options_.join_burst;
     s.created_ms = stored.created_unix_ms;
@@ -190,6 +202,7 @@ Status Registry::Load(Outbox* recovered) {
   }
   auto journal = store_->JournalEntries();
   if (!journal.ok()) return journal.status();
+  std::vector<msg::Measurement> confirmed;
   for (const JournalEntry& entry : *journal) {
     Session* s = Find(entry.reading.session_id());
     if (s == nullptr) continue;
@@ -212,8 +225,13 @@ Status Registry::Load(Outbox* recovered) {
     s->journaled[entry.reading.measurement_id()] = {entry.content_hash, entry.reading.agent_seq()};
     s->reading_index[entry.reading.measurement_id()] = s->readings.size();
     s->readings.push_back(entry.reading);
-    recovered->readings.push_back(entry.reading);
+    if (!entry.acknowledged) {
+      recovered->readings.push_back(entry.reading);
+    } else if (s->ended_ms == 0) {
+      confirmed.push_back(entry.reading);
+    }
   }
+  recovered->readings.insert(recovered->readings.end(), confirmed.begin(), confirmed.end());
   return Status::Ok();
 }
 
@@ -225,6 +243,12 @@ Registry::Session* Registry::Find(const std::string& id) {
 const Registry::Session* Registry::Find(const std::string& id) const {
   auto found = sessions_.find(id);
   return found == sessions_.end() ? nullptr : &found->second;
+}
+
+std::string Registry::JoinToken(const std::string& id, const std::string& stored) const {
+  if (stored.rfind(kDerivedPrefix, 0) != 0) return stored;
+  return DeriveToken(options_.join_key,
+                     "join/" + id + "/" + stored.substr(sizeof kDerivedPrefix - 1));
 }
 
 StatusOr<Caller> Registry::Authorize(const std::string& session_id, const std::string& token,
@@ -247,6 +271,10 @@ StatusOr<Caller> Registry::Authorize(const std::string& session_id, const std::s
   if (!admin_hash_.empty() && ConstantTimeEquals(hash, admin_hash_)) {
     return Caller{Role::kAdmin, ""};
   }
+  // The laptop key is good only where the laptop's own pages and tools call from.
+  if (loopback && !laptop_hash_.empty() && ConstantTimeEquals(hash, laptop_hash_)) {
+    return Caller{Role::kAdmin, ""};
+  }
   for (const auto& [id, other] : sessions_) {
     if (!token.empty() &&
         (ConstantTimeEquals(hash, other.join_hash) || other.agent_of_token.count(hash))) {
@@ -255,7 +283,13 @@ StatusOr<Caller> Registry::Authorize(const std::string& session_id, const std::s
   }
   // A token that was sent but is unknown is refused even from the laptop.
   if (!token.empty()) return Status::Unauthenticated("unknown token");
-  if (loopback) return Caller{Role::kAdmin, ""};
+  // Any process of any user on the laptop, and any page in its browser, can reach loopback:
+  // being there is not enough.
+  if (loopback) {
+    return Status::Unauthenticated(
+        "the laptop's listener needs the laptop key: open the dashboard link that `bionic up` "
+        "printed, or send Authorization: Bearer with the key in the gateway's laptop.key");
+  }
   return Status::Unauthenticated("a token is required (Authorization: Bearer or ?token=)");
 }
 
@@ -331,14 +365,15 @@ StatusOr<api::CreateSessionResponse> Registry::CreateSession(
   } while (sessions_.count(id));
   Session& s = sessions_[id];
   s.id = id;
-  s.join_token = RandomToken(16);
+  s.join_stored = kDerivedPrefix + RandomToken(16);
+  s.join_token = JoinToken(id, s.join_stored);
   s.join_hash = TokenHash(s.join_token);
   s.join_tokens = options_.join_burst;
   s.join_bucket_ms = now_ms;
   s.created_ms = now_ms;
   s.request = r;
   if (s.request.name().empty()) s.request.set_name("Session " + id);
-  StoredSession stored{id, s.join_token, now_ms, ToApiJson(s.request), std::nullopt};
+  StoredSession stored{id, s.join_stored, now_ms, ToApiJson(s.request), std::nullopt};
   if (fixed) {
     auto config =
         MakeGrid(s, r.grid().origin_lat_deg(), r.grid().origin_lon_deg(), /*centred=*/false);
@@ -421,7 +456,7 @@ Status Registry::DefineCentredGrid(Session* s, double lat_deg, double lon_deg, O
   auto config = MakeGrid(*s, lat_deg, lon_deg, /*centred=*/true);
   if (!config.ok()) return config.status();
   const Status persisted =
-      store_->PutSession({s->id, s->join_token, s->created_ms, ToApiJson(s->request), *config});
+      store_->PutSession({s->id, s->join_stored, s->created_ms, ToApiJson(s->request), *config});
   if (!persisted.ok()) {
     return Status::Unavailable("cannot store the session's grid (" + persisted.message() +
                                "); send the fix again");
@@ -518,8 +553,8 @@ StatusOr<api::Session> Registry::EndSession(const std::string& id, int64_t now_m
     s->spec->revision += 1;
     s->config.active(false);
     s->config.revision(s->spec->revision);
-    const Status persisted =
-        store_->PutSession({s->id, s->join_token, s->created_ms, ToApiJson(s->request), s->config});
+    const Status persisted = store_->PutSession(
+        {s->id, s->join_stored, s->created_ms, ToApiJson(s->request), s->config});
     if (!persisted.ok())
       BIONIC_LOG(Error) << "storing session " << id << ": " << persisted.ToString();
     out->configs.push_back(s->config);
@@ -632,9 +667,11 @@ StatusOr<api::CreateSessionResponse> Registry::RotateJoinToken(const std::string
   std::lock_guard<std::mutex> lock(mutex_);
   Session* s = Find(id);
   if (s == nullptr) return Status::NotFound("no session '" + id + "'");
-  const std::string token = RandomToken(16);
-  const Status stored = store_->SetJoinToken(id, token);
+  const std::string join_stored = kDerivedPrefix + RandomToken(16);
+  const std::string token = JoinToken(id, join_stored);
+  const Status stored = store_->SetJoinToken(id, join_stored);
   if (!stored.ok()) return Status::Unavailable("cannot store the join token: " + stored.message());
+  s->join_stored = join_stored;
   s->join_token = token;
   s->join_hash = TokenHash(token);
   BIONIC_LOG(Info) << "session " << id << ": join token replaced";

@@ -31,7 +31,13 @@ namespace api = ::bionic::api::v1;
 struct RegistryOptions {
   // "https://192.168.43.10:8443": the join URL's base, as phones reach the laptop.
   std::string public_base_url = "https://localhost:8443";
-  std::string admin_token;   // Authorization for everything from off the laptop
+  std::string admin_token;  // Authorization for everything from off the laptop
+  // Authorization for everything on the loopback listener only: what `bionic up` hands the
+  // laptop's dashboard (secrets.h). Empty: the loopback listener has no admin but the token.
+  std::string laptop_key;
+  // Every session's join token is derived from this key (secrets.h), so the store holds none.
+  // Required.
+  std::string join_key;
   double rate_per_s = 10.0;  // per agent
   double rate_burst = 20.0;
   int64_t agent_active_ms = 120000;  // "active" on the dashboard: seen this recently
@@ -179,6 +185,7 @@ class Registry {
   };
   struct Session {
     std::string id, join_token, join_hash;
+    std::string join_stored;   // the store's form of the join token (JoinToken)
     double join_tokens = 0.0;  // join rate bucket
     int64_t join_bucket_ms = 0;
     int64_t created_ms = 0;
@@ -216,6 +223,8 @@ class Registry {
   size_t AgentCount() const;
   size_t ReadingCount() const;
   api::Session SessionView(const Session& s, bool admin) const;
+  // The join token of session `id` from its stored form (kDerivedPrefix).
+  std::string JoinToken(const std::string& id, const std::string& stored) const;
   api::Goal GoalView(const msg::GoalAssignment& g) const;
   api::AgentInfo AgentView(const Session& s, const Agent& a, int64_t now_ms) const;
   msg::AgentState StateMessage(const Session& s, const Agent& a, int64_t now_ms) const;
@@ -236,6 +245,7 @@ class Registry {
   std::vector<std::pair<std::string, std::string>> acknowledged_;  // (session, measurement id)
   std::string certificate_sha256_;
   std::string admin_hash_;
+  std::string laptop_hash_;
   std::string journal_problem_;  // the last journal write failed (cleared by the next success)
   std::string recovery_problem_;
   uint64_t readings_dropped_ = 0;  // DDS readings past a session's bound, not kept

@@ -24,6 +24,7 @@
 #include "core/geo.h"
 #include "core/random.h"
 #include "core/subprocess.h"
+#include "launcher/data_dir.h"
 #include "metrics/map_metrics.h"
 #include "store/session_store.h"
 
@@ -228,6 +229,10 @@ Status RunGatewayBench(const GatewayBenchOptions& o, std::ostream& out) {
   }
   const int phone_port = o.https ? https_port : http_port;
   auto admin = MakeClient(false, http_port);
+  // The laptop's key, which the gateway wrote before it listened.
+  std::string laptop_key;
+  std::getline(std::ifstream(launcher::LaptopKeyPath((dir / "gateway").string())), laptop_key);
+  admin->set_default_headers({{"Authorization", "Bearer " + laptop_key}});
   // The services announce themselves on DDS; the gateway's health says when it heard them.
   for (const auto until = Clock::now() + std::chrono::seconds(60);;) {
     auto health = admin->Get("/healthz");

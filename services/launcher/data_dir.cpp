@@ -14,4 +14,8 @@ std::string DefaultDataDir() {
 
 std::string DefaultStorePath() { return DefaultDataDir() + "/store.sqlite"; }
 
+std::string DefaultGatewayDir() { return DefaultDataDir() + "/gateway"; }
+
+std::string LaptopKeyPath(const std::string& gateway_dir) { return gateway_dir + "/laptop.key"; }
+
 }  // namespace bionic::launcher

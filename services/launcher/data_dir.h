@@ -7,6 +7,10 @@
 namespace bionic::launcher {
 
 std::string DefaultDataDir();
-std::string DefaultStorePath();  // DefaultDataDir()/store.sqlite
+std::string DefaultStorePath();   // DefaultDataDir()/store.sqlite
+std::string DefaultGatewayDir();  // DefaultDataDir()/gateway
+// The gateway's laptop key in its data folder (gateway/secrets.h): `bionic up` removes it at
+// start, the gateway makes a new one, and `bionic up` prints the dashboard link that holds it.
+std::string LaptopKeyPath(const std::string& gateway_dir);
 
 }  // namespace bionic::launcher

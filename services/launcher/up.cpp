@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "core/env.h"
@@ -11,6 +12,21 @@
 #include "launcher/supervisor.h"
 
 namespace bionic::launcher {
+namespace {
+
+// The dashboard's link, once the gateway has written the key: in the fragment, which the
+// browser never sends, so the key is in no request line or log.
+bool PrintDashboardLink(const std::string& key_path, int http_port, std::ostream& out) {
+  std::ifstream in(key_path);
+  std::string key;
+  if (!std::getline(in, key) || key.size() < 32) return false;
+  out << "  dashboard (this laptop only; the link holds this start's key):\n"
+      << "    http://127.0.0.1:" << http_port << "/#laptop=" << key << "\n"
+      << std::flush;
+  return true;
+}
+
+}  // namespace
 
 Status RunUp(const UpOptions& options, std::ostream& out) {
   InstallShutdownHandlers();
@@ -63,20 +79,28 @@ Status RunUp(const UpOptions& options, std::ostream& out) {
     child.env = env;
     supervisor.Add(child);
   }
+  // A new laptop key for each start (the gateway makes it): a dashboard link from an earlier
+  // start, in a browser's history or a terminal's scroll-back, no longer opens the admin.
+  const std::string key_path = LaptopKeyPath(
+      options.gateway_data_dir.empty() ? DefaultGatewayDir() : options.gateway_data_dir);
+  if (options.gateway && std::filesystem::remove(key_path, ec) && !ec) {
+    out << "bionic up: a new laptop key replaces the last start's\n";
+  }
   out << "bionic up: recorder, kriging, planner" << (options.gateway ? ", gateway" : "")
       << " on DDS domain " << domain << (options.localhost_only ? " (loopback)" : "")
       << "\n  store " << store
-      << (options.gateway ? "\n  dashboard http://127.0.0.1:" + std::to_string(options.http_port) +
-                                "/ (on this laptop); phones https://<this laptop>:" +
-                                std::to_string(options.https_port) + "/app/"
-                          : "")
+      << (options.gateway
+              ? "\n  phones https://<this laptop>:" + std::to_string(options.https_port) + "/app/"
+              : "")
       << "\n  Ctrl-C stops them\n"
       << std::flush;
   BIONIC_RETURN_IF_ERROR(supervisor.StartAll());
   const auto start = std::chrono::steady_clock::now();
+  bool linked = !options.gateway;
   while (!ShutdownRequested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     for (const std::string& event : supervisor.Poll()) out << "  [" << event << "]\n" << std::flush;
+    if (!linked) linked = PrintDashboardLink(key_path, options.http_port, out);
     if (options.duration_s > 0 && std::chrono::steady_clock::now() - start >=
                                       std::chrono::duration<double>(options.duration_s)) {
       break;

@@ -143,7 +143,10 @@ Status RunRecorderNode(dds::Participant& participant, const RecorderOptions& opt
       const StatusOr<bool> stored =
           db->PutReading(s.data, s.meta.writer_guid, s.meta.reception_unix_ns / 1000000);
       Tally(stored, "readings_stored", &counters, &failure);
-      if (stored.ok() && *stored) (*out_readings)->Write(s.data);
+      // Mirrored when new, and again when the store already had it: a gateway republishes
+      // only readings it never heard back from here (a restart, an acknowledgment lost to a
+      // full disk), and this answer is what confirms them.
+      if (stored.ok()) (*out_readings)->Write(s.data);
     }
     for (auto& s : (*agents)->Take()) {
       if (!s.meta.valid_data) continue;

@@ -28,7 +28,7 @@ test('axe-core finds no serious or critical violation on the phone page and the 
     };
 
     const dashboard = await (await browser.newContext({ viewport: { width: 1366, height: 768 } })).newPage();
-    await dashboard.goto(`${gateway.base}/`);
+    await dashboard.goto(h.dashboardUrl(gateway.base));
     await dashboard.waitForSelector('#create:not([hidden])');
     await check(dashboard, 'dashboard, new session form');
 
@@ -59,7 +59,7 @@ test('axe-core finds no serious or critical violation on the phone page and the 
     await phone.page.waitForFunction(() => Number(document.getElementById('map').dataset.mapVersion) > 0);
     await check(phone.page, 'phone, field screen with the map');
 
-    await dashboard.goto(`${gateway.base}/#session=${sessionId}`);
+    await dashboard.goto(h.dashboardUrl(gateway.base, { session: sessionId }));
     await dashboard.reload();  // a new page load, as when the laptop opens the dashboard
     await dashboard.waitForFunction(() => Number(document.getElementById('map').dataset.mapVersion) > 0);
     await dashboard.waitForFunction(() => document.querySelectorAll('#agents tbody tr').length === 1);

@@ -68,7 +68,7 @@ test('a page of another origin cannot create a session; the gateway pages pass t
     // Each page's script shows it ran: the dashboard's health pill is filled in from /healthz,
     // the phone page without a join link shows its welcome screen.
     const pages = [
-      [`${base}/`, () => !/…/.test(document.getElementById('health').textContent)],
+      [h.dashboardUrl(base), () => !/…/.test(document.getElementById('health').textContent)],
       [`https://127.0.0.1:${gateway.httpsPort}/app/`, () => !document.getElementById('welcome').hidden],
     ];
     for (const [url, ready] of pages) {

@@ -54,7 +54,7 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
     const dashboard = await (await browser.newContext({ viewport: { width: 1366, height: 768 } })).newPage();
     const dashboardErrors = [];
     dashboard.on('pageerror', (e) => dashboardErrors.push(e.message));
-    await dashboard.goto(`${base}/`);
+    await dashboard.goto(h.dashboardUrl(base));
     await dashboard.waitForSelector('#create:not([hidden])');
     await dashboard.fill('input[name=name]', 'e2e field shape');
     await dashboard.fill('input[name=cellSizeM]', String(CELL_M));
@@ -132,7 +132,7 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
 
     // --- Exports ------------------------------------------------------------------------------
     const day = new Date(Number(session.createdUnixMs)).toISOString().slice(0, 10);
-    const tif = await fetch(`${base}/api/v1/sessions/${sessionId}/export.tif`);
+    const tif = await fetch(`${base}/api/v1/sessions/${sessionId}/export.tif`, { headers: h.laptopHeaders(base) });
     assert.equal(tif.status, 200);
     assert.equal(tif.headers.get('content-disposition'), `attachment; filename="e2e-field-shape_${day}_map.tif"`);
     const tifPath = `${scratch.dir}/map.tif`;
@@ -176,7 +176,7 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
     assert.deepEqual(cliInfo.cornerCoordinates, info.cornerCoordinates);
     assert.deepEqual(cliInfo.wgs84Extent, info.wgs84Extent);
 
-    const csvResponse = await fetch(`${base}/api/v1/sessions/${sessionId}/export.csv`);
+    const csvResponse = await fetch(`${base}/api/v1/sessions/${sessionId}/export.csv`, { headers: h.laptopHeaders(base) });
     assert.equal(csvResponse.headers.get('content-disposition'), `attachment; filename="e2e-field-shape_${day}.csv"`);
     const [header, ...rows] = (await csvResponse.text()).trim().split('\n');
     const columns = header.split(',');

@@ -9,7 +9,7 @@
 import { spawn } from 'node:child_process';
 import net from 'node:net';
 import { createRequire } from 'node:module';
-import { mkdtempSync, rmSync, existsSync } from 'node:fs';
+import { mkdtempSync, rmSync, existsSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import readline from 'node:readline';
@@ -152,7 +152,24 @@ export async function startGateway({ domain, dataDir, httpPort = 0, httpsPort = 
   child.httpPort = Number(http[1]);
   child.httpsPort = Number(https[1]);
   child.base = `http://127.0.0.1:${child.httpPort}`;
+  // The gateway wrote it before it listened; the tests call as the laptop with it.
+  child.laptopKey = readFileSync(path.join(dataDir, 'laptop.key'), 'utf8').trim();
+  laptopKeys.set(child.base, child.laptopKey);
   return child;
+}
+
+// base → the laptop key of the gateway there: api() calls as the laptop unless given a token.
+const laptopKeys = new Map();
+
+/** Headers that make a raw fetch() call as the laptop (its key). */
+export function laptopHeaders(base) {
+  return { Authorization: `Bearer ${laptopKeys.get(base)}` };
+}
+
+/** The dashboard's address as `bionic up` prints it (the key in the fragment), with `params`. */
+export function dashboardUrl(base, params = {}) {
+  const hash = new URLSearchParams({ laptop: laptopKeys.get(base) ?? '', ...params });
+  return `${base}/#${hash}`;
 }
 
 /** Waits until /healthz says every service is heard from on DDS. */
@@ -163,11 +180,12 @@ export function waitHealthy(base, timeoutMs = 30000) {
   }, { timeoutMs, intervalMs: 200 });
 }
 
-/** One API call from the test (loopback: allowed everything). → {status, body} */
+/** One API call from the test: as the laptop (its key) unless `token` is given. → {status, body} */
 export async function api(base, method, urlPath, body, token) {
   const headers = {};
   if (body !== undefined) headers['Content-Type'] = 'application/json';
-  if (token) headers.Authorization = `Bearer ${token}`;
+  const credential = token || laptopKeys.get(base);
+  if (credential) headers.Authorization = `Bearer ${credential}`;
   const r = await fetch(base + urlPath, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
   const text = await r.text();
   let parsed = text;

@@ -45,7 +45,7 @@ test('a swallowed-packet drop turns the chip Offline and back; one reading per g
     const agent = await h.joinPhone(phone, proxyBase, joinHash, 'Dora');
     const { page } = phone;
     const dashboard = await (await browser.newContext({ viewport: { width: 1366, height: 768 } })).newPage();
-    await dashboard.goto(`${gateway.base}/#session=${sessionId}`);
+    await dashboard.goto(h.dashboardUrl(gateway.base, { session: sessionId }));
     const rowLink = () => dashboard.$eval(`#agents tbody tr[data-agent-id="${agent.agentId}"]`, (tr) => tr.dataset.link).catch(() => null);
 
     await page.waitForFunction(() => document.getElementById('st-link').textContent === 'Live');

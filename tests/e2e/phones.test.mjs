@@ -48,7 +48,7 @@ test('two phones walk to their goals, read the simulated sensor, and the dashboa
     const dashboard = await (await browser.newContext({ viewport: { width: 1280, height: 1600 } })).newPage();
     const dashboardErrors = [];
     dashboard.on('pageerror', (e) => dashboardErrors.push(e.message));
-    await dashboard.goto(`${base}/`);
+    await dashboard.goto(h.dashboardUrl(base));
     await dashboard.waitForSelector('#create:not([hidden])');  // no session yet: the form is open
     const fp = await dashboard.waitForFunction(() => document.getElementById('fingerprint').dataset.present === 'yes');
     assert.ok(fp);

@@ -73,7 +73,7 @@ async function main() {
 
     const context = await browser.newContext({ viewport: { width: 1366, height: 768 } });
     const dashboard = await context.newPage();
-    await dashboard.goto(`${gateway.base}/#session=${sessionId}`);
+    await dashboard.goto(h.dashboardUrl(gateway.base, { session: sessionId }));
     await dashboard.waitForFunction(() => Number(document.getElementById('map').dataset.mapVersion) > 0);
     await dashboard.waitForTimeout(1500);
     await dashboard.screenshot({ path: path.join(OUT, `${PREFIX}-dashboard.png`) });

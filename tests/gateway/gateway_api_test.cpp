@@ -163,7 +163,7 @@ TEST(GatewayApi, BadInputIsAnsweredWithItsStatusAndStoresNothing) {
   json unknown_field = Reading("unknown", 0.3);
   unknown_field["colour"] = "red";
   std::vector<Case> cases;
-  // The laptop without a token is the admin, who has no agent to post for.
+  // The laptop (its key) is the admin, who has no agent to post for.
   cases.push_back({"no agent token", 403, api.Post(readings, Reading("x1", 0.3))});
   cases.push_back({"unknown token", 401, api.Post(readings, Reading("x2", 0.3), "nope")});
   cases.push_back({"join token", 403, api.Post(readings, Reading("x3", 0.3), j.join)});

@@ -3,7 +3,7 @@
 // client does starves the others. Loopback only: attackers connect from other 127.0.0.0/8
 // addresses (127.0.0.2 …), which the gateway treats as other hosts; the phone and the laptop
 // use 127.0.0.1. Counts are bounded; the only time asserted is the correctness bound
-// (a phone's post completes within 2 s during an attack). DDS domains 135–146.
+// (a phone's post completes within 2 s during an attack). DDS domains 135–148.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <openssl/err.h>
@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include <bionic/msg/MapEstimate.h>
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
@@ -30,9 +31,13 @@
 #include "gateway/http_api.h"
 #include "gateway/json_check.h"
 #include "gateway/registry.h"
+#include "gateway/secrets.h"
 #include "gateway/validation.h"
 #include "recorder/export.h"
+#include "recorder/recorder_node.h"
+#include "store/session_store.h"
 #include "store/sqlite.h"
+#include "support/dds_test_options.h"
 #include "support/gateway_under_test.h"
 
 namespace bionic::gateway {
@@ -227,6 +232,7 @@ TEST(HostileClient, ReadingsAgentsAndGridCellsAreBounded) {
   ASSERT_TRUE(store.ok());
   EventHub hub(1);
   RegistryOptions options;
+  options.join_key = "0123456789abcdef0123456789abcdef";
   options.max_sessions = 2;
   options.max_agents = 3;
   options.max_readings_per_session = 2;
@@ -300,23 +306,33 @@ TEST(HostileClient, AWebPageOfAnotherOriginIsNotTheAdmin) {
   Api api(port);
   const std::string body = FixedGrid().dump();
   const std::string host = "127.0.0.1:" + std::to_string(port);
-  // A no-cors POST from a page is text/plain: refused, nothing made.
-  auto plain = api.client.Post("/api/v1/sessions", body, "text/plain");
+  // Being on loopback is not enough: any process or page of the laptop is there too.
+  Api nobody(port, "");
+  auto keyless = nobody.Post("/api/v1/sessions", FixedGrid());
+  EXPECT_EQ(keyless->status, 401) << keyless->body;
+  EXPECT_NE(keyless->body.find("laptop key"), std::string::npos) << keyless->body;
+  EXPECT_EQ(nobody.Get("/api/v1/sessions")->status, 401);
+  EXPECT_EQ(Api(port, "a-guessed-key").Get("/api/v1/sessions")->status, 401);
+  // A no-cors POST from a page is text/plain: refused, nothing made (even with the key, which
+  // such a page cannot send).
+  const std::pair<std::string, std::string> key = {
+      "Authorization", "Bearer " + std::string(testing::kTestLaptopKey)};
+  auto plain = api.client.Post("/api/v1/sessions", {key}, body, "text/plain");
   EXPECT_EQ(plain->status, 400) << plain->body;
   // JSON with a foreign Origin, or marked cross-site by the browser.
-  auto foreign = api.client.Post("/api/v1/sessions", {{"Origin", "http://evil.example"}}, body,
+  auto foreign = api.client.Post("/api/v1/sessions", {{"Origin", "http://evil.example"}, key}, body,
                                  "application/json");
   EXPECT_EQ(foreign->status, 403) << foreign->body;
-  auto cross = api.client.Post("/api/v1/sessions", {{"Sec-Fetch-Site", "cross-site"}}, body,
+  auto cross = api.client.Post("/api/v1/sessions", {{"Sec-Fetch-Site", "cross-site"}, key}, body,
                                "application/json");
   EXPECT_EQ(cross->status, 403) << cross->body;
-  auto same_site = api.client.Post("/api/v1/sessions", {{"Sec-Fetch-Site", "same-site"}}, body,
+  auto same_site = api.client.Post("/api/v1/sessions", {{"Sec-Fetch-Site", "same-site"}, key}, body,
                                    "application/json");
   EXPECT_EQ(same_site->status, 403) << same_site->body;
   EXPECT_EQ(Body(api.Get("/api/v1/sessions"))["sessions"].size(), 0u);
   // The dashboard's own page: same origin.
   auto own = api.client.Post("/api/v1/sessions",
-                             {{"Origin", "http://" + host}, {"Sec-Fetch-Site", "same-origin"}},
+                             {{"Origin", "http://" + host}, {"Sec-Fetch-Site", "same-origin"}, key},
                              body, "application/json");
   ASSERT_EQ(own->status, 201) << own->body;
   const std::string session = Body(own)["session"]["sessionId"];
@@ -662,6 +678,138 @@ TEST(HostileClient, ANonWritableJournalIsRefusedLoudlyAndCountsNothing) {
       << opened.status().ToString();
 }
 
+// A reading whose confirmation from the recorder was lost (its write failed on a full disk, or
+// the gateway died first) is republished at the restart, and the recorder's answer, though it
+// had the reading already, confirms it: journalPending comes back to 0 and the store holds it
+// once.
+TEST(HostileClient, AnUnconfirmedReadingIsConfirmedAfterARestart) {
+  const fs::path dir = FreshDir("hostile_pending");
+  constexpr int kDomain = 147;
+  std::atomic<bool> stop_recorder{false};
+  auto participant = dds::Participant::Create(testing::TestDdsOptions(kDomain, "recorder-test"));
+  ASSERT_TRUE(participant.ok());
+  recorder::RecorderOptions recorder_options;
+  recorder_options.store_path = (dir / "store.sqlite").string();
+  std::thread recorder_thread([&] {
+    const Status s = recorder::RunRecorderNode(**participant, recorder_options,
+                                               [&] { return stop_recorder.load(); });
+    EXPECT_TRUE(s.ok()) << s.ToString();
+  });
+  const auto pending_becomes = [](Api& api, int want) {
+    for (const auto until = Clock::now() + std::chrono::seconds(30); Clock::now() < until;) {
+      auto h = api.Get("/healthz");
+      if (h && Body(h).value("journalPending", -1) == want) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  };
+  std::string id;
+  {
+    GatewayUnderTest gateway(kDomain, dir);
+    ASSERT_GT(gateway.http_port(), 0);
+    Api api(gateway.http_port());
+    const Session s = CreateWithAgents(api, 1);
+    id = s.id;
+    for (const char* reading : {"r-1", "r-2"}) {
+      auto posted = api.Post("/api/v1/sessions/" + s.id + "/measurements", Reading(reading, 0.3),
+                             s.agents[0].second);
+      ASSERT_EQ(posted->status, 201) << posted->body;
+    }
+    EXPECT_TRUE(pending_becomes(api, 0)) << "the recorder did not confirm both readings";
+  }
+  // The confirmation of r-2 is lost.
+  {
+    auto db = store::Database::Open((dir / "gateway" / "gateway.sqlite").string());
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE(db->Exec("UPDATE journal SET acknowledged = 0 WHERE measurement_id = 'r-2'").ok());
+  }
+  {
+    GatewayUnderTest again(kDomain, dir);
+    Api api(again.http_port());
+    EXPECT_TRUE(pending_becomes(api, 0))
+        << "journalPending stayed at " << Body(api.Get("/healthz"))["journalPending"];
+  }
+  stop_recorder = true;
+  recorder_thread.join();
+  auto store = store::SessionStore::Open(recorder_options.store_path);
+  ASSERT_TRUE(store.ok());
+  auto rows = store->Readings(id);
+  ASSERT_TRUE(rows.ok());
+  EXPECT_EQ(rows->size(), 2u);
+}
+
+// --- 8: renderings bounded and cached -----------------------------------------------------------
+
+// A map.png of a big grid at the biggest scale is capped at max_map_png_side_px (2048) pixels on
+// a side, and a crowd asking for it costs one rendering per map version.
+TEST(HostileClient, MapPicturesAreCappedAndRenderedOncePerVersion) {
+  const fs::path dir = FreshDir("hostile_map_png");
+  constexpr int kDomain = 148;
+  GatewayUnderTest gateway(kDomain, dir);
+  ASSERT_GT(gateway.http_port(), 0);
+  Api api(gateway.http_port());
+  json request = FixedGrid();
+  request["grid"]["widthCells"] = 400;
+  request["grid"]["heightCells"] = 100;
+  auto created = api.Post("/api/v1/sessions", request);
+  ASSERT_EQ(created->status, 201) << created->body;
+  const std::string id = Body(created)["session"]["sessionId"];
+  const std::string join = Body(created)["joinToken"];
+
+  auto participant = dds::Participant::Create(testing::TestDdsOptions(kDomain, "kriging-test"));
+  ASSERT_TRUE(participant.ok());
+  auto maps = (*participant)->CreateWriter<msg::MapEstimate>();
+  ASSERT_TRUE(maps.ok());
+  ASSERT_TRUE((*maps)->WaitForMatched(1, std::chrono::seconds(20)));
+  const auto publish = [&](uint64_t version) {
+    msg::MapEstimate map;
+    map.session_id(id);
+    map.version(version);
+    map.width_cells(400);
+    map.height_cells(100);
+    std::vector<double> estimate(400 * 100), variance(400 * 100, 0.01);
+    for (size_t g = 0; g < estimate.size(); ++g) estimate[g] = 0.1 + 0.5 * (g % 400) / 400.0;
+    map.estimate(estimate);
+    map.variance(variance);
+    EXPECT_TRUE((*maps)->Write(map).ok());
+    for (const auto until = Clock::now() + std::chrono::seconds(20); Clock::now() < until;) {
+      auto m = api.Get("/api/v1/sessions/" + id + "/map", join);
+      if (m && m->status == 200 && Body(m).value("version", "") == std::to_string(version)) {
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  };
+  ASSERT_TRUE(publish(1));
+  const std::string png = "/api/v1/sessions/" + id + "/map.png?scale=32";
+  // PNG: the width and height are big-endian at bytes 16 and 20 of the IHDR chunk.
+  const auto side = [](const std::string& body, int at) {
+    const auto* b = reinterpret_cast<const unsigned char*>(body.data());
+    return (b[at] << 24) | (b[at + 1] << 16) | (b[at + 2] << 8) | b[at + 3];
+  };
+  auto first = api.Get(png, join);
+  ASSERT_EQ(first->status, 200) << first->body;
+  ASSERT_GT(first->body.size(), 24u);
+  EXPECT_EQ(side(first->body, 16), 2000);  // 400 cells at the scale that fits: 5, not 32
+  EXPECT_EQ(side(first->body, 20), 500);
+  EXPECT_EQ(first->get_header_value("Cache-Status"), "bionic-gateway; fwd=miss; stored");
+  for (int i = 0; i < 5; ++i) {
+    auto again = api.Get(png, join);
+    EXPECT_EQ(again->get_header_value("Cache-Status"), "bionic-gateway; hit");
+    EXPECT_EQ(again->body, first->body);
+  }
+  // The biggest scale is asked for in another spelling: the same picture, from the cache.
+  EXPECT_EQ(api.Get("/api/v1/sessions/" + id + "/map.png?scale=6", join)
+                ->get_header_value("Cache-Status"),
+            "bionic-gateway; hit");
+  EXPECT_EQ(api.Get("/api/v1/sessions/" + id + "/map.png?scale=33", join)->status, 400);
+  // A new version is drawn anew.
+  ASSERT_TRUE(publish(2));
+  EXPECT_EQ(api.Get(png, join)->get_header_value("Cache-Status"),
+            "bionic-gateway; fwd=miss; stored");
+}
+
 // --- 9, 12: rate limits per address, tokens, files and TLS ------------------------------------
 
 TEST(HostileClient, FailedLoginsAndJoinsAreRateLimited) {
@@ -699,7 +847,7 @@ TEST(HostileClient, FailedLoginsAndJoinsAreRateLimited) {
 
 TEST(HostileClient, TokensAreHashedRevocableAndTlsIsAeadOnly) {
   const fs::path dir = FreshDir("hostile_tokens");
-  std::string session, join, agent, token;
+  std::string session, join, agent, token, first_join;
   {
     GatewayUnderTest gateway(145, dir, /*https=*/true);
     ASSERT_GT(gateway.https_port(), 0);
@@ -713,7 +861,9 @@ TEST(HostileClient, TokensAreHashedRevocableAndTlsIsAeadOnly) {
     const std::string state_path = "/api/v1/sessions/" + session + "/agents/";
     const json state = {{"fix", Fix()}, {"stampUnixMs", std::to_string(NowUnixMs())}};
     EXPECT_EQ(
-        api.client.Delete(("/api/v1/sessions/" + session + "/agents/" + agent).c_str())->status,
+        api.client
+            .Delete(("/api/v1/sessions/" + session + "/agents/" + agent).c_str(), api.Auth(""))
+            ->status,
         204);
     EXPECT_EQ(api.Post(state_path + agent + "/state", state, token)->status, 401);
     EXPECT_EQ(
@@ -725,9 +875,20 @@ TEST(HostileClient, TokensAreHashedRevocableAndTlsIsAeadOnly) {
     EXPECT_EQ(api.Get("/api/v1/sessions/" + session, join)->status, 401);
     join = Body(rotated)["joinToken"];
     EXPECT_EQ(api.Get("/api/v1/sessions/" + session, join)->status, 200);
+    first_join = s.join;
 
     // HTTPS: HSTS, and no CBC suite on TLS 1.2.
     auto phone = Phone(gateway.https_port());
+    // The laptop key is good on loopback only; the admin token anywhere.
+    auto keyed = phone->Get(
+        "/api/v1/sessions",
+        httplib::Headers{{"Authorization", "Bearer " + std::string(testing::kTestLaptopKey)}});
+    ASSERT_TRUE(keyed);
+    EXPECT_EQ(keyed->status, 401);
+    EXPECT_EQ(
+        phone->Get("/api/v1/sessions", httplib::Headers{{"Authorization", "Bearer admin-secret"}})
+            ->status,
+        200);
     auto page = phone->Get("/healthz");
     ASSERT_TRUE(page);
     EXPECT_EQ(page->get_header_value("Strict-Transport-Security"), "max-age=31536000");
@@ -750,15 +911,20 @@ TEST(HostileClient, TokensAreHashedRevocableAndTlsIsAeadOnly) {
                   "ECDHE-RSA-AES256-SHA:ECDHE-ECDSA-AES256-SHA"));
     EXPECT_TRUE(handshake("ECDHE-RSA-AES128-GCM-SHA256:ECDHE-ECDSA-AES128-GCM-SHA256"));
   }
-  // The file is the owner's only, and holds no agent token.
+  // The files are the owner's only; the database holds no agent token and no join token (those
+  // are derived from join.key, which a copy of the database does not carry).
   const fs::path db = dir / "gateway" / "gateway.sqlite";
-  struct stat info {};
-  ASSERT_EQ(::stat(db.c_str(), &info), 0);
-  EXPECT_EQ(info.st_mode & 0777, 0600u);
+  for (const fs::path& file : {db, dir / "gateway" / "join.key"}) {
+    struct stat info {};
+    ASSERT_EQ(::stat(file.c_str(), &info), 0) << file;
+    EXPECT_EQ(info.st_mode & 0777, 0600u) << file;
+  }
   for (const fs::path& file : {db, fs::path(db.string() + "-wal")}) {
     std::ifstream in(file, std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    EXPECT_EQ(bytes.find(token), std::string::npos) << file;
+    for (const std::string& secret : {token, join, first_join}) {
+      EXPECT_EQ(bytes.find(secret), std::string::npos) << file;
+    }
   }
   // After a restart the revocation and the new join token hold.
   GatewayUnderTest again(145, dir);
@@ -768,6 +934,42 @@ TEST(HostileClient, TokensAreHashedRevocableAndTlsIsAeadOnly) {
       api.Post("/api/v1/sessions/" + session + "/agents/" + agent + "/state", state, token)->status,
       401);
   EXPECT_EQ(api.Get("/api/v1/sessions/" + session, join)->status, 200);
+  // The dashboard can still show the join link: the same token, derived again.
+  const json view = Body(api.Get("/api/v1/sessions/" + session));
+  EXPECT_NE(view["joinUrl"].get<std::string>().find("&t=" + join), std::string::npos) << view;
+}
+
+TEST(HostileClient, TheLaptopKeyIsAnOwnerOnlyFileKeptAcrossRestarts) {
+  const fs::path dir = FreshDir("hostile_laptop_key");
+  const auto from_file = [](gateway::GatewayOptions& o) { o.laptop_key.clear(); };
+  const fs::path file = dir / "gateway" / "laptop.key";
+  std::string key;
+  {
+    GatewayUnderTest gateway(146, dir, false, from_file);
+    ASSERT_GT(gateway.http_port(), 0);
+    struct stat info {};
+    ASSERT_EQ(::stat(file.c_str(), &info), 0);
+    EXPECT_EQ(info.st_mode & 0777, 0600u);
+    std::ifstream(file) >> key;
+    EXPECT_EQ(key.size(), 64u);
+    EXPECT_EQ(Api(gateway.http_port(), key).Get("/api/v1/sessions")->status, 200);
+    EXPECT_EQ(Api(gateway.http_port()).Get("/api/v1/sessions")->status, 401);
+  }
+  {
+    // A restart (the supervisor's) keeps it: open dashboards go on working.
+    GatewayUnderTest again(146, dir, false, from_file);
+    EXPECT_EQ(Api(again.http_port(), key).Get("/api/v1/sessions")->status, 200);
+  }
+  // A file that holds no key is refused, by name, rather than used.
+  std::ofstream(file, std::ios::trunc) << "short\n";
+  const auto loaded = LoadOrCreateSecret(file.string());
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_NE(loaded.status().message().find(file.string()), std::string::npos);
+  // Removed (what `bionic up` does at each start): a new one.
+  fs::remove(file);
+  const auto made = LoadOrCreateSecret(file.string());
+  ASSERT_TRUE(made.ok()) << made.status().ToString();
+  EXPECT_NE(*made, key);
 }
 
 }  // namespace

@@ -16,6 +16,13 @@ namespace api = ::bionic::api::v1;
 
 constexpr int64_t kStart = 1'765'760'000'000;  // Unix ms
 
+RegistryOptions TestOptions() {
+  RegistryOptions options;
+  options.join_key = "0123456789abcdef0123456789abcdef";
+  options.laptop_key = "laptop";
+  return options;
+}
+
 struct Fixture {
   Fixture() {
     const fs::path dir = fs::path(::testing::TempDir()) / "bionic_registry_test";
@@ -25,7 +32,7 @@ struct Fixture {
     EXPECT_TRUE(opened.ok());
     store = std::make_unique<GatewayStore>(std::move(opened).value());
     Outbox recovered;
-    auto made = Registry::Create(store.get(), &hub, RegistryOptions{}, &recovered);
+    auto made = Registry::Create(store.get(), &hub, TestOptions(), &recovered);
     EXPECT_TRUE(made.ok());
     registry = std::move(made).value();
     api::CreateSessionRequest request;
@@ -118,7 +125,7 @@ api::MeasurementRequest Reading(const std::string& id, int64_t taken_ms, const a
 
 std::unique_ptr<Registry> Restarted(Fixture& f) {
   Outbox recovered;
-  auto made = Registry::Create(f.store.get(), &f.hub, RegistryOptions{}, &recovered);
+  auto made = Registry::Create(f.store.get(), &f.hub, TestOptions(), &recovered);
   EXPECT_TRUE(made.ok()) << made.status().ToString();
   return std::move(made).value();
 }
@@ -207,6 +214,57 @@ TEST(Registry, LastSeenAndPositionSurviveARestartFromTheNewestReading) {
       EXPECT_FALSE(a.active());
     }
   }
+}
+
+TEST(Registry, ARestartRepublishesTheUnconfirmedFirstAndNoEndedSessionsConfirmedReadings) {
+  Fixture f;
+  const std::string ana = f.Join("Ana", kStart);
+  Outbox out;
+  for (int i = 1; i <= 3; ++i) {
+    const std::string id = "r-" + std::to_string(i);
+    ASSERT_TRUE(f.registry
+                    ->PostMeasurement(f.session, ana, Reading(id, kStart + 100 * i, f.Fix()),
+                                      kStart + 100 * i + 50, &out)
+                    .ok());
+  }
+  ASSERT_EQ(out.readings.size(), 3u);
+  // The recorder's mirror of the first two comes back; the third's never does.
+  f.registry->OnReading(out.readings[0], /*from_recorder=*/true);
+  f.registry->OnReading(out.readings[1], /*from_recorder=*/true);
+  f.registry->FlushAcknowledgments();
+  EXPECT_EQ(f.registry->Health(kStart + 1000).journal_pending(), 1u);
+
+  const auto ids = [](const Outbox& o) {
+    std::vector<std::string> v;
+    for (const msg::Measurement& m : o.readings) v.push_back(m.measurement_id());
+    return v;
+  };
+  Outbox recovered;
+  auto made = Registry::Create(f.store.get(), &f.hub, TestOptions(), &recovered);
+  ASSERT_TRUE(made.ok()) << made.status().ToString();
+  // The unconfirmed one first; the confirmed ones after it, for a recorder restored from a
+  // backup older than them.
+  EXPECT_EQ(ids(recovered), (std::vector<std::string>{out.readings[2].measurement_id(),
+                                                      out.readings[0].measurement_id(),
+                                                      out.readings[1].measurement_id()}));
+  // All three are still known: a phone's retry of the first is answered as a duplicate.
+  Outbox again;
+  auto retry = (*made)->PostMeasurement(f.session, ana, Reading("r-1", kStart + 100, f.Fix()),
+                                        kStart + 2000, &again);
+  ASSERT_TRUE(retry.ok()) << retry.status().ToString();
+  EXPECT_FALSE(retry->created);
+  EXPECT_TRUE(again.readings.empty());
+  // The recorder's answer to the republished one (it had it already) confirms it at last.
+  (*made)->OnReading(recovered.readings[0], /*from_recorder=*/true);
+  (*made)->FlushAcknowledgments();
+  EXPECT_EQ((*made)->Health(kStart + 3000).journal_pending(), 0u);
+
+  // An ended session, all confirmed: nothing of it is republished.
+  ASSERT_TRUE((*made)->EndSession(f.session, kStart + 4000, &again).ok());
+  Outbox after_end;
+  auto ended = Registry::Create(f.store.get(), &f.hub, TestOptions(), &after_end);
+  ASSERT_TRUE(ended.ok()) << ended.status().ToString();
+  EXPECT_TRUE(after_end.readings.empty()) << after_end.readings.size();
 }
 
 }  // namespace

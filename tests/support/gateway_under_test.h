@@ -25,6 +25,9 @@ namespace bionic::testing {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+// What the fixture's gateway asks its loopback callers for (GatewayOptions::laptop_key).
+inline constexpr char kTestLaptopKey[] = "laptop-key-of-the-tests";
+
 class GatewayUnderTest {
  public:
   // `tweak` changes the options before the gateway starts.
@@ -40,6 +43,7 @@ class GatewayUnderTest {
     options_.data_dir = (dir / "gateway").string();
     options_.webapp_dir = (dir / "webapp").string();
     options_.admin_token = "admin-secret";
+    options_.laptop_key = kTestLaptopKey;
     if (tweak) tweak(options_);
     options_.on_listening = [this](int http, int https_port) {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -87,24 +91,30 @@ inline fs::path FreshDir(const std::string& name) {
   return dir;
 }
 
+// A caller on the loopback listener: the laptop (with the laptop key) unless a call names
+// another token; `laptop_key` "" makes a caller with no key at all.
 struct Api {
-  explicit Api(int port) : client("127.0.0.1", port) { client.set_read_timeout(10, 0); }
+  explicit Api(int port, std::string laptop_key = kTestLaptopKey)
+      : client("127.0.0.1", port), laptop_key(std::move(laptop_key)) {
+    client.set_read_timeout(10, 0);
+  }
   httplib::Result Post(const std::string& path, const json& body, const std::string& token = "") {
-    httplib::Headers headers;
-    if (!token.empty()) headers.emplace("Authorization", "Bearer " + token);
-    return client.Post(path.c_str(), headers, body.dump(), "application/json");
+    return client.Post(path.c_str(), Auth(token), body.dump(), "application/json");
   }
   httplib::Result PostRaw(const std::string& path, const std::string& body,
                           const std::string& token) {
-    return client.Post(path.c_str(), {{"Authorization", "Bearer " + token}}, body,
-                       "application/json");
+    return client.Post(path.c_str(), Auth(token), body, "application/json");
   }
   httplib::Result Get(const std::string& path, const std::string& token = "") {
-    httplib::Headers headers;
-    if (!token.empty()) headers.emplace("Authorization", "Bearer " + token);
-    return client.Get(path.c_str(), headers);
+    return client.Get(path.c_str(), Auth(token));
+  }
+  httplib::Headers Auth(const std::string& token) const {
+    const std::string& used = token.empty() ? laptop_key : token;
+    if (used.empty()) return {};
+    return {{"Authorization", "Bearer " + used}};
   }
   httplib::Client client;
+  std::string laptop_key;
 };
 
 inline json Body(const httplib::Result& r) { return json::parse(r->body); }

@@ -1,7 +1,9 @@
 // The laptop dashboard: create a session, show its QR code and the certificate fingerprint,
 // follow the people, the readings and the map live, export.
 //
-// It runs from http://127.0.0.1:8080, where the gateway allows everything without a token.
+// It runs from http://127.0.0.1:8080, opened through the link `bionic up` prints: the link's
+// fragment holds that start's laptop key, which the gateway's loopback listener asks for (any
+// process or page on the laptop reaches loopback; only the one who started it has the key).
 // Session-scoped reads still carry the session's join token when the dashboard knows it (from
 // the creation answer, or the join URL the session list gives the laptop), so the same page
 // also works from another machine with the admin token.
@@ -25,6 +27,16 @@ const AGENTS_REFRESH_MS = 500;
 // A phone posts its position at least every 10 s (policy.js): one that has not been heard for
 // 2.5 of those is offline on the dashboard; after the gateway's two minutes it is gone.
 const PHONE_OFFLINE_MS = 2.5 * DEFAULT_STATE_POLICY.maxIntervalMs;
+
+// The key is kept for this tab and taken out of the address bar (and so out of a bookmark or a
+// shared screen); the fragment is never sent to the server.
+const fragment = new URLSearchParams(location.hash.slice(1));
+if (fragment.has('laptop')) {
+  sessionStorage.setItem(KEY_ADMIN, fragment.get('laptop'));
+  fragment.delete('laptop');
+  const rest = fragment.toString();
+  history.replaceState(null, '', `${location.pathname}${location.search}${rest ? `#${rest}` : ''}`);
+}
 
 const state = {
   adminToken: sessionStorage.getItem(KEY_ADMIN) ?? '',

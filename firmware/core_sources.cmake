@@ -2,15 +2,15 @@
 # library (firmware/CMakeLists.txt) and the clang/libFuzzer build (tests/firmware/fuzz). The
 # PlatformIO build compiles the same folder (platformio.ini).
 set(BIONIC_FIRMWARE_CORE_SOURCES
-    core/json_writer.cpp
-    core/line_assembler.cpp
-    core/notification_framer.cpp
-    core/printable.cpp
-    core/protocol.cpp
-    core/result.cpp
-    core/sdi12_command.cpp
-    core/sdi12_crc.cpp
-    core/sdi12_reader.cpp
-    core/sdi12_response.cpp
-    core/sensor_node.cpp
-    core/teros12.cpp)
+    sensor_core/json_writer.cpp
+    sensor_core/line_assembler.cpp
+    sensor_core/notification_framer.cpp
+    sensor_core/printable.cpp
+    sensor_core/protocol.cpp
+    sensor_core/result.cpp
+    sensor_core/sdi12_command.cpp
+    sensor_core/sdi12_crc.cpp
+    sensor_core/sdi12_reader.cpp
+    sensor_core/sdi12_response.cpp
+    sensor_core/sensor_node.cpp
+    sensor_core/teros12.cpp)

@@ -1,5 +1,7 @@
 #include "gateway/gateway_node.h"
 
+#include <unistd.h>
+
 #include <arpa/inet.h>
 #include <sys/socket.h>
 
@@ -12,7 +14,9 @@
 
 #include <httplib.h>
 
+#include "core/atomic_file.h"
 #include "core/clock.h"
+#include "core/data_dir.h"
 #include "core/log.h"
 #include "dds/service_status.h"
 #include "dds/wakeup.h"
@@ -21,7 +25,6 @@
 #include "gateway/http_api.h"
 #include "gateway/secrets.h"
 #include "gateway/session_routes.h"
-#include "launcher/data_dir.h"
 
 namespace bionic::gateway {
 
@@ -131,8 +134,7 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
                       const std::function<bool()>& stop, std::ostream& out) {
   std::string error;
   if (!options.IsValid(&error)) return Status::InvalidArgument(error);
-  const std::string data_dir =
-      options.data_dir.empty() ? launcher::DefaultGatewayDir() : options.data_dir;
+  const std::string data_dir = options.data_dir.empty() ? DefaultGatewayDir() : options.data_dir;
   std::error_code ec;
   fs::create_directories(data_dir, ec);
   if (ec) return Status::Unavailable("cannot create " + data_dir);
@@ -227,7 +229,7 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
   registry_options.admin_token =
       options.admin_token.empty() ? RandomToken(16) : options.admin_token;
   if (options.laptop_key.empty()) {
-    auto key = LoadOrCreateSecret(launcher::LaptopKeyPath(data_dir));
+    auto key = LoadOrCreateSecret(LaptopKeyPath(data_dir));
     if (!key.ok()) return key.status();
     registry_options.laptop_key = *key;
   } else {
@@ -282,13 +284,21 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
   if (https) https_thread = std::thread([&] { https->listen_after_bind(); });
 
   out << "gateway: http://127.0.0.1:" << http_port << "\n"
-      << "gateway: laptop key in " << launcher::LaptopKeyPath(data_dir) << "\n";
+      << "gateway: laptop key in " << LaptopKeyPath(data_dir) << "\n";
   if (https) {
     out << "gateway: https://" << options.bind_address << ":" << https_port << "\n"
         << "gateway: phones join at " << registry_options.public_base_url << "/app/\n"
         << "gateway: certificate SHA-256 " << certificate.sha256 << "\n";
   }
   out << "gateway: admin token " << registry_options.admin_token << "\n" << std::flush;
+  // For tools (the benchmark, scripts): where it listens, in a form made to be read, written
+  // whole once both listeners are bound.
+  const std::string listening = (fs::path(data_dir) / "listening.json").string();
+  const Status announced = WriteFileAtomically(
+      listening, "{\"pid\": " + std::to_string(::getpid()) +
+                     ", \"http\": " + std::to_string(http_port) +
+                     ", \"https\": " + std::to_string(https ? https_port : 0) + "}\n");
+  if (!announced.ok()) BIONIC_LOG(Warning) << "announcing the ports: " << announced.ToString();
   if (options.on_listening) options.on_listening(http_port, https_port);
 
   dds::Wakeup wakeup;
@@ -299,6 +309,7 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
   auto last_expiry = std::chrono::steady_clock::now();
   auto last_status = last_expiry - std::chrono::seconds(10);
   const std::string status_id = dds::ServiceId("gateway");
+  bool presence_ok = true;  // logged once per lapse, not every turn
   while (!stop()) {
     wakeup.Wait(std::chrono::milliseconds(200));
     for (auto& s : (*maps)->Take()) {
@@ -341,11 +352,19 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
       last_status = std::chrono::steady_clock::now();
     }
     // The phones' presence (AgentState liveliness) rides on this process staying alive.
-    (*states)->AssertLiveliness();
+    if (const Status alive = (*states)->AssertLiveliness(); !alive.ok() && presence_ok) {
+      BIONIC_LOG(Warning) << "keeping the phones' presence: " << alive.ToString();
+      presence_ok = false;
+    } else if (alive.ok()) {
+      presence_ok = true;
+    }
     if (std::chrono::steady_clock::now() - last_expiry > std::chrono::seconds(5)) {
       Outbox leaving;
       (*registry)->ExpireSilentAgents(now_ms, &leaving);
-      if (!leaving.states.empty()) publisher.Publish(leaving);
+      if (!leaving.states.empty()) {
+        if (const Status s = publisher.Publish(leaving); !s.ok())
+          BIONIC_LOG(Warning) << "announcing agents that left: " << s.ToString();
+      }
       last_expiry = std::chrono::steady_clock::now();
     }
   }

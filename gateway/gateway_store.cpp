@@ -147,8 +147,10 @@ StatusOr<bool> GatewayStore::Journal(const msg::Measurement& m, const std::strin
     }
     if (status.ok()) status = db_.Exec("COMMIT");
     if (!status.ok()) {
-      db_.Exec("ROLLBACK");
-      for (Writer* w : batch) w->result = status;  // none of them is on disk
+      // SQLite may have rolled back by itself already (a full disk does): either way none of
+      // them is on disk, which is what each writer is told.
+      (void)db_.Exec("ROLLBACK");
+      for (Writer* w : batch) w->result = status;
     }
   }
   queue.lock();
@@ -173,7 +175,8 @@ Status GatewayStore::MarkAcknowledged(
         "UPDATE journal SET acknowledged = 1 WHERE session_id = ? AND measurement_id = ?");
     Status status = stmt.ok() ? stmt->Bind(1, session_id).Bind(2, id).Run() : stmt.status();
     if (!status.ok()) {
-      db_.Exec("ROLLBACK");
+      // As above: rolled back either way; the entries stay unconfirmed and are republished.
+      (void)db_.Exec("ROLLBACK");
       return status;
     }
   }

@@ -3,7 +3,7 @@
 #include "core/clock.h"
 #include "core/log.h"
 #include "gateway/geotiff_export.h"
-#include "recorder/export.h"
+#include "store/export.h"
 
 namespace bionic::gateway {
 namespace {
@@ -12,8 +12,8 @@ void Attach(httplib::Response& res, const std::string& file_name) {
   res.set_header("Content-Disposition", "attachment; filename=\"" + file_name + "\"");
 }
 
-recorder::ReadingsContext ContextOf(const Registry::ExportInfo& info) {
-  recorder::ReadingsContext c;
+store::ReadingsContext ContextOf(const Registry::ExportInfo& info) {
+  store::ReadingsContext c;
   c.session_name = info.name;
   c.variable = info.variable;
   c.unit = info.unit;
@@ -52,13 +52,13 @@ void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publishe
           if (!info.ok()) return SendError(res, info.status());
           auto readings = registry.AllReadings(id);
           if (!readings.ok()) return SendError(res, readings.status());
-          const recorder::ReadingsContext context = ContextOf(*info);
+          const store::ReadingsContext context = ContextOf(*info);
           if (kind == "csv") {
-            res.set_content(recorder::ReadingsCsv(*readings, context), "text/csv; charset=utf-8");
+            res.set_content(store::ReadingsCsv(*readings, context), "text/csv; charset=utf-8");
           } else {
-            res.set_content(recorder::ReadingsGeoJson(*readings, context), "application/geo+json");
+            res.set_content(store::ReadingsGeoJson(*readings, context), "application/geo+json");
           }
-          Attach(res, recorder::ExportBaseName(info->name, id, info->created_ms) + "." + kind);
+          Attach(res, store::ExportBaseName(info->name, id, info->created_ms) + "." + kind);
         });
   }
 
@@ -76,7 +76,7 @@ void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publishe
                auto tiff = MapGeoTiff(*info->spec, *map, {info->name, info->variable, info->unit});
                if (!tiff.ok()) return SendError(res, tiff.status());
                res.set_content(*tiff, "image/tiff");
-               Attach(res, recorder::ExportBaseName(info->name, id, info->created_ms) + "_map.tif");
+               Attach(res, store::ExportBaseName(info->name, id, info->created_ms) + "_map.tif");
              });
 }
 

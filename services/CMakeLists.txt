@@ -3,7 +3,7 @@
 configure_file(core/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/build_info.h)
 
 add_library(bionic_core STATIC core/status.cpp core/log.cpp core/env.cpp core/csv.cpp
-  core/atomic_file.cpp core/subprocess.cpp core/shutdown.cpp core/png_image.cpp)
+  core/atomic_file.cpp core/subprocess.cpp core/shutdown.cpp core/png_image.cpp core/data_dir.cpp)
 add_library(bionic::core ALIAS bionic_core)
 target_include_directories(bionic_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                               ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -33,19 +33,37 @@ target_compile_options(bionic_geostat PUBLIC -Wno-maybe-uninitialized)
 add_library(bionic_session STATIC session/session_spec.cpp)
 target_link_libraries(bionic_session PUBLIC bionic::planning bionic::geostat bionic::dds_types)
 
-add_library(bionic_store STATIC store/sqlite.cpp store/session_store.cpp)
-target_link_libraries(bionic_store PUBLIC bionic::dds SQLite::SQLite3)
+add_library(bionic_store STATIC store/sqlite.cpp store/session_store.cpp store/export.cpp)
+target_link_libraries(bionic_store PUBLIC bionic::dds bionic_session SQLite::SQLite3)
 
-add_library(bionic_services STATIC
-  kriging/kriging_sessions.cpp kriging/ownership.cpp kriging/kriging_node.cpp
-  planner/planner_sessions.cpp planner/planner_node.cpp
-  recorder/recorder_node.cpp recorder/export.cpp recorder/replay.cpp
-  simagent/sim_swarm.cpp simagent/simagent_node.cpp
-  analysis/field_analysis.cpp
-  launcher/supervisor.cpp launcher/data_dir.cpp launcher/demo.cpp launcher/up.cpp
+# The field experiment's analysis (bionic analyze), a library.
+add_library(bionic_analysis STATIC analysis/field_analysis.cpp)
+target_link_libraries(bionic_analysis PUBLIC bionic_store bionic_session bionic::study
+  bionic::metrics bionic::geostat)
+
+# One library per service: its logic and the node that wires it to DDS.
+add_library(bionic_kriging STATIC kriging/kriging_sessions.cpp kriging/ownership.cpp
+  kriging/kriging_service.cpp kriging/kriging_node.cpp)
+target_link_libraries(bionic_kriging PUBLIC bionic_session bionic::dds bionic::geostat
+  bionic::planning)
+add_library(bionic_planner STATIC planner/planner_sessions.cpp planner/planner_node.cpp)
+target_link_libraries(bionic_planner PUBLIC bionic_session bionic::dds bionic::planning)
+add_library(bionic_recorder STATIC recorder/recorder.cpp recorder/recorder_node.cpp
+  recorder/replay.cpp)
+target_link_libraries(bionic_recorder PUBLIC bionic_store bionic::dds)
+add_library(bionic_simagent STATIC simagent/sim_swarm.cpp simagent/simagent_node.cpp)
+target_link_libraries(bionic_simagent PUBLIC bionic_session bionic::dds bionic::fields)
+
+# Tools: the launcher (bionic up, bionic demo) starts the services as processes.
+add_library(bionic_launcher STATIC launcher/supervisor.cpp launcher/demo.cpp launcher/up.cpp
   launcher/service_probe.cpp)
-target_link_libraries(bionic_services PUBLIC bionic_session bionic_store bionic::dds
-  bionic::study bionic::fields)
+target_link_libraries(bionic_launcher PUBLIC bionic_session bionic::dds bionic::fields
+  bionic::metrics)
+
+# Everything above, for the CLI and the tests that use several of them.
+add_library(bionic_services INTERFACE)
+target_link_libraries(bionic_services INTERFACE bionic_kriging bionic_planner bionic_recorder
+  bionic_simagent bionic_analysis bionic_launcher)
 
 # Benchmarks behind `bionic bench`.
 add_library(bionic_bench STATIC bench/kriging_bench.cpp bench/latency_bench.cpp

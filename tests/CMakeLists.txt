@@ -19,6 +19,9 @@ add_test(NAME cli.usage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_usage_test.s
 add_test(NAME cli.demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_cli_test.sh $<TARGET_FILE:bionic>)
 set_tests_properties(cli.demo PROPERTIES TIMEOUT 120)
 add_test(NAME format.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
+# Libraries include only libraries; services, libraries and their own folder (architecture.md).
+add_test(NAME layout.dependency_rule
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${PROJECT_SOURCE_DIR})
 
 # Geostatistics
 function(bionic_unit_test name)
@@ -28,6 +31,9 @@ function(bionic_unit_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+# The node loop shared by the services (DDS domain 149)
+bionic_unit_test(service_pump_test dds/service_pump_test.cpp)
+target_link_libraries(service_pump_test PRIVATE bionic::dds)
 bionic_unit_test(ordinary_kriging_test geostat/ordinary_kriging_test.cpp)
 target_link_libraries(ordinary_kriging_test PRIVATE bionic::geostat)
 bionic_unit_test(gstat_agreement_test geostat/gstat_agreement_test.cpp)
@@ -55,7 +61,7 @@ add_subdirectory(firmware)
 # The services' logic (no DDS), the store and the exports
 bionic_unit_test(service_logic_test services/kriging_sessions_test.cpp
   services/planner_sessions_test.cpp services/sim_swarm_test.cpp services/store_test.cpp
-  services/ownership_test.cpp services/supervisor_test.cpp)
+  services/ownership_test.cpp services/supervisor_test.cpp services/recorder_test.cpp)
 target_link_libraries(service_logic_test PRIVATE bionic_services)
 
 # Replay and the field analysis, reading a store (replay on DDS domain 129)
@@ -94,7 +100,7 @@ target_link_libraries(gateway_logic_test PRIVATE bionic_gateway)
 # The gateway against a hostile client: bounds, starvation, origins, disk faults (issue 13;
 # in-process, DDS domains 135–145, attackers on other 127.0.0.0/8 addresses)
 bionic_unit_test(gateway_hostile_test gateway/hostile_client_test.cpp)
-target_link_libraries(gateway_hostile_test PRIVATE bionic_gateway)
+target_link_libraries(gateway_hostile_test PRIVATE bionic_gateway bionic_recorder)
 
 # The web app: its logic in Node, and the phones end to end in headless Chromium (DDS 180–181)
 add_subdirectory(e2e)

@@ -2,7 +2,7 @@
 
 #include <Arduino.h>
 
-#include "core/clock.h"
+#include "sensor_core/clock.h"
 
 namespace bionic::firmware {
 

@@ -2,12 +2,12 @@
 // but the pins is in core/ and tested on the host; this file only wires it to the hardware.
 #include <Arduino.h>
 
-#include "core/sensor_node.h"
-#include "core/version.h"
 #include "esp32/arduino_clock.h"
 #include "esp32/board_config.h"
 #include "esp32/nus_link.h"
 #include "esp32/sdi12_arduino_bus.h"
+#include "sensor_core/sensor_node.h"
+#include "sensor_core/version.h"
 
 namespace {
 

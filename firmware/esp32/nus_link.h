@@ -7,7 +7,7 @@
 #include <mutex>
 #include <string>
 
-#include "core/phone_link.h"
+#include "sensor_core/phone_link.h"
 
 namespace bionic::firmware {
 

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "core/sdi12_bus.h"
+#include "sensor_core/sdi12_bus.h"
 
 namespace bionic::firmware {
 

@@ -2,7 +2,7 @@
 
 #include <cstdint>
 
-#include "core/clock.h"
+#include "sensor_core/clock.h"
 
 namespace bionic::firmware {
 

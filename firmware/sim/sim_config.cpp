@@ -3,8 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
-#include "core/printable.h"
-#include "core/sdi12_command.h"
+#include "sensor_core/printable.h"
+#include "sensor_core/sdi12_command.h"
 
 namespace bionic::firmware {
 

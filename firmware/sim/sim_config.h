@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "core/result.h"
-#include "core/sensor_node.h"
+#include "sensor_core/result.h"
+#include "sensor_core/sensor_node.h"
 #include "sim/simulated_teros12.h"
 #include "sim/stdio_link.h"
 

@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "core/printable.h"
-#include "core/sensor_node.h"
+#include "sensor_core/printable.h"
+#include "sensor_core/sensor_node.h"
 #include "sim/manual_clock.h"
 #include "sim/simulated_teros12.h"
 #include "sim/stdio_link.h"

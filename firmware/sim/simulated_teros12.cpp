@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "core/sdi12_crc.h"
+#include "sensor_core/sdi12_crc.h"
 
 namespace bionic::firmware {
 namespace {

@@ -6,8 +6,8 @@
 #include <string>
 #include <string_view>
 
-#include "core/clock.h"
-#include "core/sdi12_bus.h"
+#include "sensor_core/clock.h"
+#include "sensor_core/sdi12_bus.h"
 
 namespace bionic::firmware {
 

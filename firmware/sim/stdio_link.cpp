@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "core/json_writer.h"
+#include "sensor_core/json_writer.h"
 
 namespace bionic::firmware {
 

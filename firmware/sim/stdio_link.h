@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/phone_link.h"
+#include "sensor_core/phone_link.h"
 
 namespace bionic::firmware {
 

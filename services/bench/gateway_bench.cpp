@@ -12,7 +12,6 @@
 #include <map>
 #include <memory>
 #include <mutex>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -21,10 +20,10 @@
 #include <nlohmann/json.hpp>
 
 #include "core/clock.h"
+#include "core/data_dir.h"
 #include "core/geo.h"
 #include "core/random.h"
 #include "core/subprocess.h"
-#include "launcher/data_dir.h"
 #include "metrics/map_metrics.h"
 #include "store/session_store.h"
 
@@ -93,19 +92,15 @@ std::unique_ptr<httplib::Client> MakeClient(bool https, int port) {
 
 httplib::Headers Bearer(const std::string& token) { return {{"Authorization", "Bearer " + token}}; }
 
-// Reads the ports the gateway printed when it started ("gateway: http://127.0.0.1:PORT").
-bool ReadPorts(const std::string& log, bool https, int* http_port, int* https_port) {
-  std::ifstream file(log);
-  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-  std::smatch m;
-  if (!std::regex_search(text, m, std::regex("gateway: http://127\\.0\\.0\\.1:(\\d+)")))
-    return false;
-  *http_port = std::stoi(m[1]);
-  if (!https) return true;
-  if (!std::regex_search(text, m, std::regex("gateway: https://127\\.0\\.0\\.1:(\\d+)")))
-    return false;
-  *https_port = std::stoi(m[1]);
-  return true;
+// The ports from the gateway's listening.json (written whole once it listens), if it is there
+// and written by `pid`.
+bool ReadPorts(const std::string& path, int pid, bool https, int* http_port, int* https_port) {
+  std::ifstream file(path);
+  const json ports = json::parse(file, nullptr, /*allow_exceptions=*/false);
+  if (!ports.is_object() || ports.value("pid", -1) != pid) return false;
+  *http_port = ports.value("http", 0);
+  *https_port = ports.value("https", 0);
+  return *http_port > 0 && (!https || *https_port > 0);
 }
 
 // An event stream that reconnects with Last-Event-ID, as EventSource does, until stopped.
@@ -223,7 +218,8 @@ Status RunGatewayBench(const GatewayBenchOptions& o, std::ostream& out) {
 
   int http_port = 0, https_port = 0;
   for (const auto until = Clock::now() + std::chrono::seconds(30);
-       !ReadPorts(gateway_log, o.https, &http_port, &https_port);) {
+       !ReadPorts((dir / "gateway" / "listening.json").string(), gateway.pid(), o.https, &http_port,
+                  &https_port);) {
     if (Clock::now() > until || !gateway.running()) return failed("the gateway did not start");
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
@@ -231,7 +227,7 @@ Status RunGatewayBench(const GatewayBenchOptions& o, std::ostream& out) {
   auto admin = MakeClient(false, http_port);
   // The laptop's key, which the gateway wrote before it listened.
   std::string laptop_key;
-  std::getline(std::ifstream(launcher::LaptopKeyPath((dir / "gateway").string())), laptop_key);
+  std::getline(std::ifstream(LaptopKeyPath((dir / "gateway").string())), laptop_key);
   admin->set_default_headers({{"Authorization", "Bearer " + laptop_key}});
   // The services announce themselves on DDS; the gateway's health says when it heard them.
   for (const auto until = Clock::now() + std::chrono::seconds(60);;) {

@@ -142,8 +142,9 @@ Status RunLatencyBench(const LatencyBenchOptions& options, std::ostream& out) {
     while (point < options.at_readings.size()) {
       if (Clock::now() > deadline) return Status::DeadlineExceeded("the loop stalled");
       wakeup.Wait(std::chrono::milliseconds(200));
-      // These agents are alive as long as this process is (AgentState liveliness).
-      (*states)->AssertLiveliness();
+      // These agents are alive as long as this process is (AgentState liveliness); a lapse
+      // would show as agents leaving and the run stalling, which the deadline reports.
+      (void)(*states)->AssertLiveliness();
       for (auto& s : (*goals)->Take()) {
         if (!s.meta.valid_data || s.data.session_id() != spec.session_id) continue;
         for (Agent& a : team) {

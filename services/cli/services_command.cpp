@@ -5,10 +5,10 @@
 #include "cli/command.h"
 #include "cli/dds_flags.h"
 #include "cli/parse.h"
+#include "core/data_dir.h"
 #include "core/log.h"
 #include "core/shutdown.h"
 #include "kriging/kriging_node.h"
-#include "launcher/data_dir.h"
 #include "planner/planner_node.h"
 #include "recorder/recorder_node.h"
 #include "simagent/simagent_node.h"
@@ -104,7 +104,7 @@ void RegisterServiceCommands(CLI::App& app, CommandContext& context) {
     sub->add_option("--store", options->store_path, "SQLite store (default: the data directory)");
     sub->add_option("--id", options->instance_id, "Instance name")->capture_default_str();
     sub->callback([flags, options, &context] {
-      if (options->store_path.empty()) options->store_path = launcher::DefaultStorePath();
+      if (options->store_path.empty()) options->store_path = DefaultStorePath();
       context.exit_code = RunService("recorder", *flags, [&](dds::Participant& p, auto stop) {
         return recorder::RunRecorderNode(p, *options, stop);
       });

@@ -8,11 +8,11 @@
 #include "cli/dds_flags.h"
 #include "cli/parse.h"
 #include "core/atomic_file.h"
+#include "core/data_dir.h"
 #include "core/shutdown.h"
 #include "gateway/geotiff_export.h"
-#include "launcher/data_dir.h"
-#include "recorder/export.h"
 #include "recorder/replay.h"
+#include "store/export.h"
 
 namespace bionic::cli {
 namespace {
@@ -25,7 +25,7 @@ struct ExportArgs {
 };
 
 Status RunExport(const ExportArgs& a) {
-  const std::string path = a.store.empty() ? launcher::DefaultStorePath() : a.store;
+  const std::string path = a.store.empty() ? DefaultStorePath() : a.store;
   auto store = store::SessionStore::Open(path, /*read_only=*/true);
   if (!store.ok()) return store.status();
   if (a.format == "geotiff") {
@@ -41,8 +41,8 @@ Status RunExport(const ExportArgs& a) {
     auto tiff = gateway::MapGeoTiff(*spec, **map,
                                     {(*config)->name(), (*config)->variable(), (*config)->unit()});
     if (!tiff.ok()) return tiff.status();
-    const std::string out = a.out.empty() ? recorder::ExportBaseName((*config)->name(), a.session,
-                                                                     (*config)->created_unix_ms()) +
+    const std::string out = a.out.empty() ? store::ExportBaseName((*config)->name(), a.session,
+                                                                  (*config)->created_unix_ms()) +
                                                 "_map.tif"
                                           : a.out;
     BIONIC_RETURN_IF_ERROR(WriteFileAtomically(out, *tiff));
@@ -51,14 +51,14 @@ Status RunExport(const ExportArgs& a) {
   }
   if (a.format == "raster") {
     const std::string base = a.out.empty() ? a.session + "_map" : a.out;
-    auto files = recorder::WriteLatestMapRaster(*store, a.session, base);
+    auto files = store::WriteLatestMapRaster(*store, a.session, base);
     if (!files.ok()) return files.status();
     for (const std::string& f : *files) std::cout << f << "\n";
     return Status::Ok();
   }
-  StatusOr<std::string> text = a.format == "csv" ? recorder::ReadingsCsv(*store, a.session)
+  StatusOr<std::string> text = a.format == "csv" ? store::ReadingsCsv(*store, a.session)
                                : a.format == "geojson"
-                                   ? recorder::ReadingsGeoJson(*store, a.session)
+                                   ? store::ReadingsGeoJson(*store, a.session)
                                    : StatusOr<std::string>(Status::InvalidArgument(
                                          "--format must be csv, geojson, geotiff or raster"));
   if (!text.ok()) return text.status();
@@ -102,7 +102,7 @@ void RegisterStoreCommands(CLI::App& app, CommandContext& context) {
     sub->add_option("--store", options->store_path, "SQLite store (default: the data directory)");
     sub->callback([flags, options, &context] {
       InstallShutdownHandlers();
-      if (options->store_path.empty()) options->store_path = launcher::DefaultStorePath();
+      if (options->store_path.empty()) options->store_path = DefaultStorePath();
       StatusOr<dds::DdsOptions> dds_options = ResolveDds(*flags, "replay");
       if (!dds_options.ok()) {
         context.exit_code = ReportStatus("replay", dds_options.status());
@@ -128,7 +128,7 @@ void RegisterStoreCommands(CLI::App& app, CommandContext& context) {
         ->required();
     sub->add_option("--out", options->out_dir, "Output folder")->required();
     sub->callback([options, sessions, &context] {
-      if (options->store_path.empty()) options->store_path = launcher::DefaultStorePath();
+      if (options->store_path.empty()) options->store_path = DefaultStorePath();
       StatusOr<std::vector<std::string>> list = ParseNameList(*sessions, "--sessions");
       if (!list.ok()) {
         context.exit_code = ReportStatus("analyze", list.status());

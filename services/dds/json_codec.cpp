@@ -1,5 +1,7 @@
 #include "dds/json_codec.h"
 
+#include "core/strategies.h"
+
 #include <cmath>
 
 namespace bionic::dds {
@@ -25,19 +27,7 @@ nlohmann::json CellJson(const msg::GridCell& c) { return {{"col", c.col()}, {"ro
 
 }  // namespace
 
-const char* StrategyName(msg::Strategy s) {
-  switch (s) {
-    case msg::STRATEGY_SBS:
-      return "sbs";
-    case msg::STRATEGY_PTP:
-      return "ptp";
-    case msg::STRATEGY_SPIRAL:
-      return "spiral";
-    case msg::STRATEGY_WANDER:
-      return "wander";
-  }
-  return "unknown";
-}
+const char* StrategyName(msg::Strategy s) { return StrategyNameAt(static_cast<int>(s)); }
 
 nlohmann::json ToJson(const msg::SessionConfig& m) {
   const msg::SbsWeights& w = m.weights();

@@ -189,7 +189,8 @@ void KrigingSessions::Release(const std::string& session_id) {
   auto found = sessions_.find(session_id);
   if (found == sessions_.end() || !found->second.served) return;
   found->second.served = false;
-  Rebuild(&found->second);  // drops the model; the readings stay
+  // Unserved, Rebuild only drops the model (the readings stay): it cannot fail.
+  (void)Rebuild(&found->second);
   Count("sessions_released");
 }
 

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/clock.h"
+#include "core/data_dir.h"
 #include "core/env.h"
 #include "core/log.h"
 #include "core/shutdown.h"
@@ -17,7 +18,6 @@
 #include "dds/participant.h"
 #include "dds/wakeup.h"
 #include "fields/fbm.h"
-#include "launcher/data_dir.h"
 #include "launcher/supervisor.h"
 #include "metrics/map_metrics.h"
 #include "session/session_spec.h"

@@ -5,10 +5,10 @@
 #include <fstream>
 #include <thread>
 
+#include "core/data_dir.h"
 #include "core/env.h"
 #include "core/shutdown.h"
 #include "core/subprocess.h"
-#include "launcher/data_dir.h"
 #include "launcher/supervisor.h"
 
 namespace bionic::launcher {

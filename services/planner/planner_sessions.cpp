@@ -324,4 +324,19 @@ std::vector<msg::GoalAssignment> PlannerSessions::OnMap(const msg::MapEstimate& 
   return goals;
 }
 
+std::map<std::string, uint64_t> PlannerSessions::StatusCounters() const {
+  std::map<std::string, uint64_t> counters = counters_;
+  counters["live_agents"] = 0;
+  for (const std::string& id : sessions()) counters["live_agents"] += Agents(id).size();
+  return counters;
+}
+
+std::string PlannerSessions::LiveAgentsDetail() const {
+  std::string detail;
+  for (const std::string& id : sessions()) {
+    detail += (detail.empty() ? "" : " ") + id + "=" + std::to_string(Agents(id).size());
+  }
+  return detail;
+}
+
 }  // namespace bionic::planner

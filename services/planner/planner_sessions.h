@@ -62,6 +62,10 @@ class PlannerSessions {
   std::vector<AgentView> Agents(const std::string& session_id) const;
   std::vector<std::string> sessions() const;
   const std::map<std::string, uint64_t>& counters() const { return counters_; }
+  // counters() and "live_agents" (over all sessions), for the heartbeat.
+  std::map<std::string, uint64_t> StatusCounters() const;
+  // "s-1=3 s-2=1": each session's live agents, for the heartbeat's detail.
+  std::string LiveAgentsDetail() const;
 
  private:
   struct Agent {

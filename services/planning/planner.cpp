@@ -45,26 +45,15 @@ std::vector<int> Components(const fields::ObstacleMask& obstacles) {
 
 }  // namespace
 
-const char* StrategyName(Strategy s) {
-  switch (s) {
-    case Strategy::kSbs:
-      return "sbs";
-    case Strategy::kPtp:
-      return "ptp";
-    case Strategy::kSpiral:
-      return "spiral";
-    case Strategy::kWander:
-      return "wander";
-  }
-  return "unknown";
-}
+const char* StrategyName(Strategy s) { return StrategyNameAt(static_cast<int>(s)); }
 
 StatusOr<Strategy> ParseStrategy(const std::string& name) {
-  if (name == "sbs") return Strategy::kSbs;
-  if (name == "ptp") return Strategy::kPtp;
-  if (name == "spiral") return Strategy::kSpiral;
-  if (name == "wander") return Strategy::kWander;
-  return Status::InvalidArgument("unknown strategy '" + name + "' (sbs, ptp, spiral, wander)");
+  std::string known;
+  for (int i = 0; i < kStrategyCount; ++i) {
+    if (name == kStrategyNames[i]) return static_cast<Strategy>(i);
+    known += (i ? ", " : "") + std::string(kStrategyNames[i]);
+  }
+  return Status::InvalidArgument("unknown strategy '" + name + "' (" + known + ")");
 }
 
 const char* PartitionScopeName(PartitionScope s) {

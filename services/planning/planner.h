@@ -13,6 +13,7 @@
 
 #include "core/random.h"
 #include "core/status.h"
+#include "core/strategies.h"
 #include "fields/obstacles.h"
 #include "planning/cell.h"
 #include "planning/partition.h"
@@ -20,11 +21,11 @@
 
 namespace bionic::planning {
 
+// kSbs, kPtp, kSpiral, kWander (core/strategies.h has what each is).
 enum class Strategy {
-  kSbs,     // Score-Biased-Search
-  kPtp,     // point-to-point: SBS's goal choice, shortest path, goal kept until reached
-  kSpiral,  // one agent, outward spiral from the centre
-  kWander,  // uninformed correlated random walk
+#define BIONIC_STRATEGY_ENUM(constant, idl, name) k##constant,
+  BIONIC_STRATEGIES(BIONIC_STRATEGY_ENUM)
+#undef BIONIC_STRATEGY_ENUM
 };
 
 const char* StrategyName(Strategy s);

@@ -1,48 +1,16 @@
 #include "recorder/recorder_node.h"
 
 #include <chrono>
-#include <map>
 #include <set>
+#include <type_traits>
 
-#include "core/clock.h"
 #include "core/log.h"
-#include "dds/json_codec.h"
+#include "dds/service_pump.h"
 #include "dds/service_status.h"
-#include "dds/wakeup.h"
+#include "recorder/recorder.h"
 #include "store/session_store.h"
 
 namespace bionic::recorder {
-namespace {
-
-// Per topic: store the sample, then its typed row.
-template <typename T>
-Status Record(store::SessionStore& db, const char* topic, const dds::Received<T>& sample,
-              const std::string& session_id, const std::string& key, const nlohmann::json& json,
-              std::map<std::string, uint64_t>* counters) {
-  store::SampleRecord record;
-  record.topic = topic;
-  record.session_id = session_id;
-  record.key = key;
-  record.writer_guid = sample.meta.writer_guid;
-  record.source_unix_ns = sample.meta.source_unix_ns;
-  record.reception_unix_ns = sample.meta.reception_unix_ns;
-  record.json = json.dump();
-  StatusOr<bool> stored = db.PutSample(record);
-  if (!stored.ok()) return stored.status();
-  if (*stored) ++(*counters)[std::string("samples_") + topic];
-  return Status::Ok();
-}
-
-void Tally(const StatusOr<bool>& result, const char* name,
-           std::map<std::string, uint64_t>* counters, Status* first_error) {
-  if (!result.ok()) {
-    if (first_error->ok()) *first_error = result.status();
-    return;
-  }
-  if (*result) ++(*counters)[name];
-}
-
-}  // namespace
 
 bool RecorderOptions::IsValid(std::string* error) const {
   if (store_path.empty()) {
@@ -58,143 +26,64 @@ Status RunRecorderNode(dds::Participant& participant, const RecorderOptions& opt
   if (!options.IsValid(&error)) return Status::InvalidArgument(error);
   StatusOr<store::SessionStore> db = store::SessionStore::Open(options.store_path);
   if (!db.ok()) return db.status();
-
-  const auto archive = dds::ReaderRole::kArchive;
-  auto configs = participant.CreateReader<msg::SessionConfig>(archive);
-  auto readings = participant.CreateReader<msg::Measurement>(archive);
-  auto agents = participant.CreateReader<msg::AgentState>(archive);
-  auto maps = participant.CreateReader<msg::MapEstimate>(archive);
-  auto goals = participant.CreateReader<msg::GoalAssignment>(archive);
-  auto statuses = participant.CreateReader<msg::ServiceStatus>(archive);
-  auto out_configs = participant.CreateWriter<msg::SessionConfig>();
-  auto out_readings = participant.CreateWriter<msg::Measurement>();
-  auto out_maps = participant.CreateWriter<msg::MapEstimate>();
-  auto out_goals = participant.CreateWriter<msg::GoalAssignment>();
-  auto status_writer = participant.CreateWriter<msg::ServiceStatus>();
-  for (const Status& s :
-       {configs.status(), readings.status(), agents.status(), maps.status(), goals.status(),
-        statuses.status(), out_configs.status(), out_readings.status(), out_maps.status(),
-        out_goals.status(), status_writer.status()}) {
-    BIONIC_RETURN_IF_ERROR(s);
-  }
-  // Samples of our own writers are what we republished: already stored.
-  const std::set<std::string> own = {(*out_configs)->guid(), (*out_readings)->guid(),
-                                     (*out_maps)->guid(), (*out_goals)->guid(),
-                                     (*status_writer)->guid()};
-  std::map<std::string, uint64_t> counters;
-
+  Recorder recorder(&*db);
+  dds::ServicePump pump(participant);
+  auto* out_configs = pump.MakeWriter<msg::SessionConfig>();
+  auto* out_readings = pump.MakeWriter<msg::Measurement>();
+  auto* out_maps = pump.MakeWriter<msg::MapEstimate>();
+  auto* out_goals = pump.MakeWriter<msg::GoalAssignment>();
+  auto* status = pump.MakeWriter<msg::ServiceStatus>();
+  if (!pump.status().ok()) return pump.status();
+  // Samples of its own writers are what it republished: stored already.
+  const std::set<std::string> own = {out_configs->guid(), out_readings->guid(), out_maps->guid(),
+                                     out_goals->guid(), status->guid()};
+  // Every topic: recorded, and mirrored onto `mirror` when the recorder says so (none: never).
+  const auto record = [&]<typename T>(std::type_identity<T>,
+                                      std::type_identity_t<dds::Writer<T>>* mirror) {
+    pump.On<T>(
+        [&, mirror](dds::Received<T>& s) {
+          if (!s.meta.valid_data || own.count(s.meta.writer_guid)) return;
+          const SampleOrigin origin{s.meta.writer_guid, s.meta.source_unix_ns,
+                                    s.meta.reception_unix_ns};
+          if (!recorder.Record(s.data, origin) || mirror == nullptr) return;
+          if (const Status w = mirror->Write(s.data); !w.ok())
+            recorder.MirrorFailed(dds::InfoFor(dds::TopicTraits<T>::kId).name, w);
+        },
+        dds::ReaderRole::kArchive);
+  };
+  record(std::type_identity<msg::SessionConfig>{}, out_configs);
+  record(std::type_identity<msg::Measurement>{}, out_readings);
+  record(std::type_identity<msg::AgentState>{}, nullptr);
+  record(std::type_identity<msg::MapEstimate>{}, out_maps);
+  record(std::type_identity<msg::GoalAssignment>{}, out_goals);
+  record(std::type_identity<msg::ServiceStatus>{}, nullptr);
+  if (!pump.status().ok()) return pump.status();
   if (options.republish) {
-    StatusOr<std::vector<msg::SessionConfig>> sessions = db->Sessions();
-    if (!sessions.ok()) return sessions.status();
-    for (const msg::SessionConfig& config : *sessions) {
-      if (!config.active()) continue;
-      BIONIC_RETURN_IF_ERROR((*out_configs)->Write(config));
-      auto rows = db->Readings(config.session_id());
-      if (!rows.ok()) return rows.status();
-      for (const store::ReadingRow& row : *rows) {
-        BIONIC_RETURN_IF_ERROR((*out_readings)->Write(row.reading));
-      }
-      auto latest_goals = db->LatestGoals(config.session_id());
-      if (!latest_goals.ok()) return latest_goals.status();
-      for (const msg::GoalAssignment& g : *latest_goals)
-        BIONIC_RETURN_IF_ERROR((*out_goals)->Write(g));
-      auto map = db->LatestMap(config.session_id());
-      if (!map.ok()) return map.status();
-      if (map->has_value()) BIONIC_RETURN_IF_ERROR((*out_maps)->Write(**map));
-      counters["republished_readings"] += rows->size();
-      BIONIC_LOG(Info) << "republished session " << config.session_id() << ": " << rows->size()
-                       << " readings, " << latest_goals->size() << " goals";
-    }
+    auto stored = recorder.ActiveSessions();
+    if (!stored.ok()) return stored.status();
+    for (const auto& c : stored->configs) BIONIC_RETURN_IF_ERROR(out_configs->Write(c));
+    for (const auto& r : stored->readings) BIONIC_RETURN_IF_ERROR(out_readings->Write(r));
+    for (const auto& g : stored->goals) BIONIC_RETURN_IF_ERROR(out_goals->Write(g));
+    for (const auto& m : stored->maps) BIONIC_RETURN_IF_ERROR(out_maps->Write(m));
   }
-
-  dds::Wakeup wakeup;
-  (*configs)->SetDataCallback(wakeup.Callback());
-  (*readings)->SetDataCallback(wakeup.Callback());
-  (*agents)->SetDataCallback(wakeup.Callback());
-  (*maps)->SetDataCallback(wakeup.Callback());
-  (*goals)->SetDataCallback(wakeup.Callback());
-  (*statuses)->SetDataCallback(wakeup.Callback());
+  // A failed commit loses the turn's batch: the process stops and, restarted, gets the
+  // samples again from the writers' histories rather than running on without them.
+  Status failed;
+  pump.EachTurn([&] {
+    if (failed.ok()) failed = recorder.Flush();
+  });
   const std::string service_id = dds::ServiceId(options.instance_id);
+  pump.Every(std::chrono::milliseconds(options.status_period_ms), [&] {
+    const std::string& problem = recorder.problem();
+    // A heartbeat DDS refuses is replaced by the next one, a period later.
+    (void)status->Write(
+        dds::MakeServiceStatus(service_id, "recorder", {}, recorder.counters(),
+                               options.store_path + (problem.empty() ? "" : "; ") + problem));
+  });
   BIONIC_LOG(Info) << service_id << " recording into " << options.store_path;
-  auto last_status = std::chrono::steady_clock::now() - std::chrono::hours(1);
-
-  while (!stop()) {
-    wakeup.Wait(std::chrono::milliseconds(100));
-    Status failure;
-    // One transaction per wake-up: a burst of readings costs one fsync.
-    BIONIC_RETURN_IF_ERROR(db->Begin());
-    for (auto& s : (*configs)->Take()) {
-      if (!s.meta.valid_data || own.count(s.meta.writer_guid)) continue;
-      const Status r = Record(*db, "SessionConfig", s, s.data.session_id(), s.data.session_id(),
-                              dds::ToJson(s.data), &counters);
-      if (!r.ok() && failure.ok()) failure = r;
-      const StatusOr<bool> stored = db->PutSession(s.data);
-      Tally(stored, "sessions_stored", &counters, &failure);
-      // Mirror what is new onto the persistence writers: when the original writer is gone
-      // (the gateway restarted, an agent finished), a late joiner still gets it from here.
-      if (stored.ok() && *stored) (*out_configs)->Write(s.data);
-    }
-    for (auto& s : (*readings)->Take()) {
-      if (!s.meta.valid_data || own.count(s.meta.writer_guid)) continue;
-      const Status r = Record(*db, "Measurement", s, s.data.session_id(),
-                              s.data.session_id() + "/" + s.data.measurement_id(),
-                              dds::ToJson(s.data), &counters);
-      if (!r.ok() && failure.ok()) failure = r;
-      const StatusOr<bool> stored =
-          db->PutReading(s.data, s.meta.writer_guid, s.meta.reception_unix_ns / 1000000);
-      Tally(stored, "readings_stored", &counters, &failure);
-      // Mirrored when new, and again when the store already had it: a gateway republishes
-      // only readings it never heard back from here (a restart, an acknowledgment lost to a
-      // full disk), and this answer is what confirms them.
-      if (stored.ok()) (*out_readings)->Write(s.data);
-    }
-    for (auto& s : (*agents)->Take()) {
-      if (!s.meta.valid_data) continue;
-      const Status r =
-          Record(*db, "AgentState", s, s.data.session_id(),
-                 s.data.session_id() + "/" + s.data.agent_id(), dds::ToJson(s.data), &counters);
-      if (!r.ok() && failure.ok()) failure = r;
-      Tally(db->PutAgent(s.data), "agent_states_stored", &counters, &failure);
-    }
-    for (auto& s : (*maps)->Take()) {
-      if (!s.meta.valid_data || own.count(s.meta.writer_guid)) continue;
-      const Status r = Record(*db, "MapEstimate", s, s.data.session_id(), s.data.session_id(),
-                              dds::ToJson(s.data), &counters);
-      if (!r.ok() && failure.ok()) failure = r;
-      const StatusOr<bool> stored = db->PutMap(s.data);
-      Tally(stored, "map_versions_stored", &counters, &failure);
-      if (stored.ok() && *stored) (*out_maps)->Write(s.data);
-    }
-    for (auto& s : (*goals)->Take()) {
-      if (!s.meta.valid_data || own.count(s.meta.writer_guid)) continue;
-      const Status r =
-          Record(*db, "GoalAssignment", s, s.data.session_id(),
-                 s.data.session_id() + "/" + s.data.agent_id(), dds::ToJson(s.data), &counters);
-      if (!r.ok() && failure.ok()) failure = r;
-      const StatusOr<bool> stored = db->PutGoal(s.data);
-      Tally(stored, "goals_stored", &counters, &failure);
-      if (stored.ok() && *stored) (*out_goals)->Write(s.data);
-    }
-    for (auto& s : (*statuses)->Take()) {
-      if (!s.meta.valid_data || own.count(s.meta.writer_guid)) continue;
-      const Status r =
-          Record(*db, "ServiceStatus", s, "", s.data.service_id(), dds::ToJson(s.data), &counters);
-      if (!r.ok() && failure.ok()) failure = r;
-    }
-    BIONIC_RETURN_IF_ERROR(db->Commit());
-    if (!failure.ok()) {
-      ++counters["store_errors"];
-      BIONIC_LOG(Error) << "storing samples: " << failure.ToString();
-    }
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_status >= std::chrono::milliseconds(options.status_period_ms)) {
-      (*status_writer)
-          ->Write(dds::MakeServiceStatus(service_id, "recorder", {}, counters, options.store_path));
-      last_status = now;
-    }
-  }
+  BIONIC_RETURN_IF_ERROR(pump.Run([&] { return stop() || !failed.ok(); }));
   BIONIC_LOG(Info) << service_id << " stopping";
-  return Status::Ok();
+  return failed;
 }
 
 }  // namespace bionic::recorder

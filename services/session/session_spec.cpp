@@ -4,6 +4,16 @@
 
 namespace bionic::session {
 
+// The IDL's enum and core/strategies.h list the strategies in the same order: the wire value
+// is the position in the list.
+#define BIONIC_STRATEGY_MATCHES_IDL(constant, idl, name)             \
+  static_assert(static_cast<int>(planning::Strategy::k##constant) == \
+                static_cast<int>(msg::STRATEGY_##idl));
+BIONIC_STRATEGIES(BIONIC_STRATEGY_MATCHES_IDL)
+#undef BIONIC_STRATEGY_MATCHES_IDL
+static_assert(kStrategyCount == static_cast<int>(msg::STRATEGY_WANDER) + 1,
+              "a strategy of the IDL is missing from core/strategies.h");
+
 planning::SbsWeights SessionSpec::WeightsFor(int live_agents) const {
   planning::SbsWeights w = weights;
   if (auto_goal_weight)
@@ -52,22 +62,11 @@ StatusOr<SessionSpec> SpecFromConfig(const msg::SessionConfig& c) {
       return Status::InvalidArgument("obstacles block every cell");
     }
   }
-  switch (c.strategy()) {
-    case msg::STRATEGY_SBS:
-      s.strategy = planning::Strategy::kSbs;
-      break;
-    case msg::STRATEGY_PTP:
-      s.strategy = planning::Strategy::kPtp;
-      break;
-    case msg::STRATEGY_SPIRAL:
-      s.strategy = planning::Strategy::kSpiral;
-      break;
-    case msg::STRATEGY_WANDER:
-      s.strategy = planning::Strategy::kWander;
-      break;
-    default:
-      return Status::InvalidArgument("unknown strategy");
+  const int strategy = static_cast<int>(c.strategy());
+  if (strategy < 0 || strategy >= kStrategyCount) {
+    return Status::InvalidArgument("unknown strategy " + std::to_string(strategy));
   }
+  s.strategy = static_cast<planning::Strategy>(strategy);
   const msg::SbsWeights& w = c.weights();
   s.weights = {w.expected_value(),   w.uncertainty(),         w.prefer_center(),
                w.prefer_closeness(), w.prefer_current_goal(), w.step_cost()};
@@ -102,20 +101,7 @@ msg::SessionConfig ConfigFromSpec(const SessionSpec& s) {
   c.height_cells(static_cast<uint32_t>(s.grid.height));
   c.value_min(s.value_min);
   c.value_max(s.value_max);
-  switch (s.strategy) {
-    case planning::Strategy::kSbs:
-      c.strategy(msg::STRATEGY_SBS);
-      break;
-    case planning::Strategy::kPtp:
-      c.strategy(msg::STRATEGY_PTP);
-      break;
-    case planning::Strategy::kSpiral:
-      c.strategy(msg::STRATEGY_SPIRAL);
-      break;
-    case planning::Strategy::kWander:
-      c.strategy(msg::STRATEGY_WANDER);
-      break;
-  }
+  c.strategy(static_cast<msg::Strategy>(static_cast<int>(s.strategy)));
   msg::SbsWeights w;
   w.expected_value(s.weights.expected_value);
   w.uncertainty(s.weights.uncertainty);

@@ -73,7 +73,9 @@ Status RunSimAgentNode(dds::Participant& participant, const SimAgentNodeOptions&
     }
     // The agents' presence lease (AgentState liveliness) is kept by this process being alive,
     // whatever the simulated pace.
-    (*states)->AssertLiveliness();
+    if (const Status alive = (*states)->AssertLiveliness(); !alive.ok()) {
+      BIONIC_LOG(Warning) << "keeping the agents' presence: " << alive.ToString();
+    }
   }
   // Say goodbye, so the planner drops the agents at once rather than at the lease's end.
   for (const std::string& id : swarm->agent_ids()) {
@@ -83,10 +85,20 @@ Status RunSimAgentNode(dds::Participant& participant, const SimAgentNodeOptions&
     left.stamp_unix_ms(NowUnixMs());
     left.status(msg::AGENT_LEFT);
     left.source("simagent");
-    (*states)->Write(left);
+    if (const Status s = (*states)->Write(left); !s.ok()) {
+      BIONIC_LOG(Warning) << id << " leaves by its lease instead: " << s.ToString();
+    }
   }
-  (*states)->WaitForAcknowledgments(std::chrono::milliseconds(1000));
-  (*readings)->WaitForAcknowledgments(std::chrono::milliseconds(2000));
+  // Best effort at the end: what is not acknowledged by then is lost with this process, and
+  // said so.
+  if (const Status s = (*states)->WaitForAcknowledgments(std::chrono::milliseconds(1000));
+      !s.ok()) {
+    BIONIC_LOG(Warning) << "the goodbyes were not all acknowledged: " << s.ToString();
+  }
+  if (const Status s = (*readings)->WaitForAcknowledgments(std::chrono::milliseconds(2000));
+      !s.ok()) {
+    BIONIC_LOG(Warning) << "the last readings were not all acknowledged: " << s.ToString();
+  }
   return Status::Ok();
 }
 

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/phone_link.h"
+#include "sensor_core/phone_link.h"
 
 namespace bionic::firmware::testing {
 

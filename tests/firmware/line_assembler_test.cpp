@@ -1,4 +1,4 @@
-#include "core/line_assembler.h"
+#include "sensor_core/line_assembler.h"
 
 #include <gtest/gtest.h>
 

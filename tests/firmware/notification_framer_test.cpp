@@ -1,4 +1,4 @@
-#include "core/notification_framer.h"
+#include "sensor_core/notification_framer.h"
 
 #include <gtest/gtest.h>
 

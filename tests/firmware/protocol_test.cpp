@@ -1,11 +1,11 @@
-#include "core/protocol.h"
+#include "sensor_core/protocol.h"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/version.h"
+#include "sensor_core/version.h"
 
 namespace bionic::firmware {
 namespace {

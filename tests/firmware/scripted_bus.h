@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
-#include "core/clock.h"
-#include "core/sdi12_bus.h"
+#include "sensor_core/clock.h"
+#include "sensor_core/sdi12_bus.h"
 
 namespace bionic::firmware::testing {
 

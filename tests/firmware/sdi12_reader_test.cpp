@@ -1,12 +1,12 @@
-#include "core/sdi12_reader.h"
+#include "sensor_core/sdi12_reader.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "core/sdi12_crc.h"
 #include "scripted_bus.h"
+#include "sensor_core/sdi12_crc.h"
 #include "sim/manual_clock.h"
 
 namespace bionic::firmware {

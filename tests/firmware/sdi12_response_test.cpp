@@ -1,10 +1,10 @@
-#include "core/sdi12_response.h"
+#include "sensor_core/sdi12_response.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "core/sdi12_crc.h"
+#include "sensor_core/sdi12_crc.h"
 
 namespace bionic::firmware {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/sensor_node.h"
+#include "sensor_core/sensor_node.h"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "core/sdi12_response.h"
+#include "sensor_core/sdi12_response.h"
 #include "sim/manual_clock.h"
 
 namespace bionic::firmware {

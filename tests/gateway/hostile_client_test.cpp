@@ -33,8 +33,8 @@
 #include "gateway/registry.h"
 #include "gateway/secrets.h"
 #include "gateway/validation.h"
-#include "recorder/export.h"
 #include "recorder/recorder_node.h"
+#include "store/export.h"
 #include "store/session_store.h"
 #include "store/sqlite.h"
 #include "support/dds_test_options.h"
@@ -602,7 +602,7 @@ TEST(HostileClient, CsvExportNeutralisesFormulasAndQuotesLineBreaks) {
   m.agent_id("a1");
   m.sensor_id("@SUM(1+1)\r\nx");
   m.source("+phone");
-  const std::string csv = recorder::ReadingsCsv({m});
+  const std::string csv = store::ReadingsCsv({m});
   EXPECT_NE(csv.find(",'=cmd|'/c calc'!A1,"), std::string::npos) << csv;
   EXPECT_NE(csv.find(",\"'@SUM(1+1)\r\nx\","), std::string::npos) << csv;
   // The source column, followed by the session name, person, variable and unit (empty here).

@@ -267,5 +267,26 @@ TEST(Registry, ARestartRepublishesTheUnconfirmedFirstAndNoEndedSessionsConfirmed
   EXPECT_TRUE(after_end.readings.empty()) << after_end.readings.size();
 }
 
+TEST(Registry, EachAgentHasItsOwnRateLimit) {
+  Fixture f;
+  const std::string ana = f.Join("Ana", kStart);
+  const std::string ben = f.Join("Ben", kStart);
+  const RegistryOptions options = TestOptions();
+  // Ana spends her burst at one instant; Ben, at the same instant, still has all of his.
+  int ana_allowed = 0;
+  for (int i = 0; i < 100; ++i) ana_allowed += f.registry->RateLimit(f.session, ana, kStart).ok();
+  EXPECT_EQ(ana_allowed, static_cast<int>(options.rate_burst));
+  const Status refused = f.registry->RateLimit(f.session, ana, kStart);
+  EXPECT_EQ(refused.code(), Status::Code::kResourceExhausted);
+  int ben_allowed = 0;
+  for (int i = 0; i < 100; ++i) ben_allowed += f.registry->RateLimit(f.session, ben, kStart).ok();
+  EXPECT_EQ(ben_allowed, static_cast<int>(options.rate_burst));
+  // A second later Ana has rate_per_s requests again, no more.
+  int refilled = 0;
+  for (int i = 0; i < 100; ++i)
+    refilled += f.registry->RateLimit(f.session, ana, kStart + 1000).ok();
+  EXPECT_EQ(refilled, static_cast<int>(options.rate_per_s));
+}
+
 }  // namespace
 }  // namespace bionic::gateway

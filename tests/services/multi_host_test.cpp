@@ -369,8 +369,8 @@ TEST(MultiHost, ALostHostsSessionsAreTakenOverAndHandedBackWithNothingLost) {
   start("kriging-c", 2,
         {BIONIC_EXE, "kriging", "--id", "kriging-c", "--takeover-after-ms", takeover});
   start("planner", 2, {BIONIC_EXE, "planner", "--agent-timeout", "60"});
-  configs->Write(session::ConfigFromSpec(testing::TestSpec(on_b)));
-  configs->Write(session::ConfigFromSpec(testing::TestSpec(on_c)));
+  ASSERT_TRUE(configs->Write(session::ConfigFromSpec(testing::TestSpec(on_b))).ok());
+  ASSERT_TRUE(configs->Write(session::ConfigFromSpec(testing::TestSpec(on_c))).ok());
   for (const auto& [name, session] : {std::pair{"agents-b", on_b}, std::pair{"agents-c", on_c}}) {
     start(name, 0,
           {BIONIC_EXE, "simagent", "--session", session, "--agents", "2", "--prefix", name,

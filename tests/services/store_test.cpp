@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "kriging/kriging_sessions.h"
-#include "recorder/export.h"
 #include "services/test_session.h"
+#include "store/export.h"
 
 namespace bionic::store {
 namespace {
@@ -107,7 +107,7 @@ TEST(Export, CsvGeoJsonAndRasterOfASession) {
   }
   ASSERT_TRUE(store->PutMap(k.Flush(0).front()).ok());
 
-  auto csv = recorder::ReadingsCsv(*store, "field-1");
+  auto csv = store::ReadingsCsv(*store, "field-1");
   ASSERT_TRUE(csv.ok());
   std::istringstream lines(*csv);
   std::string header;
@@ -117,7 +117,7 @@ TEST(Export, CsvGeoJsonAndRasterOfASession) {
       0u);
   EXPECT_EQ(std::count(csv->begin(), csv->end(), '\n'), 6);
 
-  auto geojson = recorder::ReadingsGeoJson(*store, "field-1");
+  auto geojson = store::ReadingsGeoJson(*store, "field-1");
   ASSERT_TRUE(geojson.ok());
   const nlohmann::json j = nlohmann::json::parse(*geojson);
   EXPECT_EQ(j["type"], "FeatureCollection");
@@ -133,14 +133,14 @@ TEST(Export, CsvGeoJsonAndRasterOfASession) {
   EXPECT_FALSE(j.contains("crs"));
 
   const std::string base = (fs::path(::testing::TempDir()) / "field-1_map").string();
-  auto files = recorder::WriteLatestMapRaster(*store, "field-1", base);
+  auto files = store::WriteLatestMapRaster(*store, "field-1", base);
   ASSERT_TRUE(files.ok()) << files.status().ToString();
   const std::string asc = Slurp(base + ".asc");
   EXPECT_EQ(asc.rfind("ncols 20\nnrows 20\n", 0), 0u);
   EXPECT_EQ(std::count(asc.begin(), asc.end(), '\n'), 6 + 20);
   EXPECT_NE(Slurp(base + ".prj").find("Azimuthal_Equidistant"), std::string::npos);
   EXPECT_EQ(Slurp(base + ".png").substr(1, 3), "PNG");
-  EXPECT_FALSE(recorder::ReadingsCsv(*store, "no-such-session").ok());
+  EXPECT_FALSE(store::ReadingsCsv(*store, "no-such-session").ok());
 }
 
 }  // namespace

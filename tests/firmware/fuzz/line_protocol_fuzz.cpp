@@ -12,9 +12,9 @@
 #include <string_view>
 #include <vector>
 
-#include "core/notification_framer.h"
-#include "core/protocol.h"
-#include "core/sensor_node.h"
+#include "sensor_core/notification_framer.h"
+#include "sensor_core/protocol.h"
+#include "sensor_core/sensor_node.h"
 #include "sim/manual_clock.h"
 #include "sim/simulated_teros12.h"
 

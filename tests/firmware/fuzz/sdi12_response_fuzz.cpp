@@ -8,11 +8,11 @@
 #include <string>
 #include <string_view>
 
-#include "core/protocol.h"
-#include "core/sdi12_crc.h"
-#include "core/sdi12_reader.h"
-#include "core/sdi12_response.h"
-#include "core/teros12.h"
+#include "sensor_core/protocol.h"
+#include "sensor_core/sdi12_crc.h"
+#include "sensor_core/sdi12_reader.h"
+#include "sensor_core/sdi12_response.h"
+#include "sensor_core/teros12.h"
 #include "sim/manual_clock.h"
 
 namespace {

@@ -8,7 +8,7 @@
 
 #include "store/session_store.h"
 
-namespace bionic::recorder {
+namespace bionic::store {
 
 StatusOr<std::string> ReadingsCsv(store::SessionStore& store, const std::string& session_id);
 StatusOr<std::string> ReadingsGeoJson(store::SessionStore& store, const std::string& session_id);
@@ -40,4 +40,4 @@ StatusOr<std::vector<std::string>> WriteLatestMapRaster(store::SessionStore& sto
                                                         const std::string& session_id,
                                                         const std::string& base_path);
 
-}  // namespace bionic::recorder
+}  // namespace bionic::store

@@ -1,4 +1,4 @@
-#include "recorder/export.h"
+#include "store/export.h"
 
 #include <algorithm>
 #include <cctype>
@@ -13,7 +13,7 @@
 #include "core/png_image.h"
 #include "session/session_spec.h"
 
-namespace bionic::recorder {
+namespace bionic::store {
 namespace {
 
 std::string Iso8601(int64_t unix_ms) {
@@ -239,4 +239,4 @@ StatusOr<std::vector<std::string>> WriteLatestMapRaster(store::SessionStore& sto
   return files;
 }
 
-}  // namespace bionic::recorder
+}  // namespace bionic::store

@@ -1,11 +1,11 @@
-#include "core/protocol.h"
+#include "sensor_core/protocol.h"
 
 #include <cassert>
 #include <cctype>
 
-#include "core/json_writer.h"
-#include "core/printable.h"
-#include "core/version.h"
+#include "sensor_core/json_writer.h"
+#include "sensor_core/printable.h"
+#include "sensor_core/version.h"
 
 namespace bionic::firmware {
 namespace {

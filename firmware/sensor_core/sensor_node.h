@@ -7,15 +7,15 @@
 #include <string>
 #include <string_view>
 
-#include "core/clock.h"
-#include "core/line_assembler.h"
-#include "core/notification_framer.h"
-#include "core/phone_link.h"
-#include "core/protocol.h"
-#include "core/result.h"
-#include "core/sdi12_bus.h"
-#include "core/sdi12_reader.h"
-#include "core/teros12.h"
+#include "sensor_core/clock.h"
+#include "sensor_core/line_assembler.h"
+#include "sensor_core/notification_framer.h"
+#include "sensor_core/phone_link.h"
+#include "sensor_core/protocol.h"
+#include "sensor_core/result.h"
+#include "sensor_core/sdi12_bus.h"
+#include "sensor_core/sdi12_reader.h"
+#include "sensor_core/teros12.h"
 
 namespace bionic::firmware {
 

@@ -1,10 +1,10 @@
-#include "core/sdi12_reader.h"
+#include "sensor_core/sdi12_reader.h"
 
 #include <cassert>
 #include <cstdio>
 
-#include "core/printable.h"
-#include "core/sdi12_command.h"
+#include "sensor_core/printable.h"
+#include "sensor_core/sdi12_command.h"
 
 namespace bionic::firmware {
 namespace {

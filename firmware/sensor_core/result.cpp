@@ -1,4 +1,4 @@
-#include "core/result.h"
+#include "sensor_core/result.h"
 
 namespace bionic::firmware {
 

@@ -1,8 +1,8 @@
-#include "launcher/data_dir.h"
+#include "core/data_dir.h"
 
 #include "core/env.h"
 
-namespace bionic::launcher {
+namespace bionic {
 
 std::string DefaultDataDir() {
   const std::string explicit_dir = GetEnvString("BIONIC_DATA_DIR", "");
@@ -18,4 +18,4 @@ std::string DefaultGatewayDir() { return DefaultDataDir() + "/gateway"; }
 
 std::string LaptopKeyPath(const std::string& gateway_dir) { return gateway_dir + "/laptop.key"; }
 
-}  // namespace bionic::launcher
+}  // namespace bionic

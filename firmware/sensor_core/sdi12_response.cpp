@@ -1,9 +1,9 @@
-#include "core/sdi12_response.h"
+#include "sensor_core/sdi12_response.h"
 
 #include <cstdio>
 
-#include "core/printable.h"
-#include "core/sdi12_crc.h"
+#include "sensor_core/printable.h"
+#include "sensor_core/sdi12_crc.h"
 
 namespace bionic::firmware {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/sdi12_command.h"
+#include "sensor_core/sdi12_command.h"
 
 #include <cassert>
 

@@ -1,4 +1,4 @@
-#include "core/printable.h"
+#include "sensor_core/printable.h"
 
 #include <cstdio>
 

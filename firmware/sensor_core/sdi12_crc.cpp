@@ -1,4 +1,4 @@
-#include "core/sdi12_crc.h"
+#include "sensor_core/sdi12_crc.h"
 
 namespace bionic::firmware {
 

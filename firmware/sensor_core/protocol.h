@@ -6,9 +6,9 @@
 #include <string>
 #include <string_view>
 
-#include "core/result.h"
-#include "core/sdi12_response.h"
-#include "core/teros12.h"
+#include "sensor_core/result.h"
+#include "sensor_core/sdi12_response.h"
+#include "sensor_core/teros12.h"
 
 namespace bionic::firmware {
 

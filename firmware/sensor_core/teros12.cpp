@@ -1,4 +1,4 @@
-#include "core/teros12.h"
+#include "sensor_core/teros12.h"
 
 #include <cmath>
 

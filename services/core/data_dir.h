@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace bionic::launcher {
+namespace bionic {
 
 std::string DefaultDataDir();
 std::string DefaultStorePath();   // DefaultDataDir()/store.sqlite
@@ -13,4 +13,4 @@ std::string DefaultGatewayDir();  // DefaultDataDir()/gateway
 // start, the gateway makes a new one, and `bionic up` prints the dashboard link that holds it.
 std::string LaptopKeyPath(const std::string& gateway_dir);
 
-}  // namespace bionic::launcher
+}  // namespace bionic

@@ -5,11 +5,11 @@
 #include <cstdint>
 #include <string>
 
-#include "core/clock.h"
-#include "core/line_assembler.h"
-#include "core/result.h"
-#include "core/sdi12_bus.h"
-#include "core/sdi12_response.h"
+#include "sensor_core/clock.h"
+#include "sensor_core/line_assembler.h"
+#include "sensor_core/result.h"
+#include "sensor_core/sdi12_bus.h"
+#include "sensor_core/sdi12_response.h"
 
 namespace bionic::firmware {
 

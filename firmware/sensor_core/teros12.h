@@ -1,7 +1,7 @@
 #pragma once
 
-#include "core/result.h"
-#include "core/sdi12_response.h"
+#include "sensor_core/result.h"
+#include "sensor_core/sdi12_response.h"
 
 namespace bionic::firmware {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/result.h"
+#include "sensor_core/result.h"
 
 namespace bionic::firmware {
 

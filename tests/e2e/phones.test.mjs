@@ -115,7 +115,11 @@ test('two phones walk to their goals, read the simulated sensor, and the dashboa
 
     // Ben's GPS is poor: Get Reading stays off and says why, until the fix improves.
     const ben = people[1];
-    await ben.phone.page.waitForFunction(() => document.getElementById('gate').dataset.code === 'accuracy');
+    // Until the first goal arrives the headline itself says why (the gate line stays empty).
+    await ben.phone.page.waitForFunction(() => {
+      const gate = document.getElementById('gate');
+      return gate.dataset.code === 'accuracy' && gate.textContent !== '';
+    });
     await h.shot(ben.phone.page, 'phone-accuracy-gate');
     let view = await h.phoneView(ben.phone.page);
     assert.equal(view.readDisabled, true);

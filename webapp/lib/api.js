@@ -88,6 +88,11 @@ export function sessionPath(sessionId, ...rest) {
   return ['/api/v1/sessions', encodeURIComponent(sessionId), ...rest.map((p) => encodeURIComponent(p))].join('/');
 }
 
+/** Whether the newest map announced (a `map` event's summary) is newer than the one shown. */
+export function mapStale({ summary, map }) {
+  return Boolean(summary) && (!map || map.version < summary.version);
+}
+
 /**
  * The session's map, fetched again (`tries` times at most) while it is older than the version
  * `wanted()` names: a newer one was announced while this one was on its way. → the newest map

@@ -80,6 +80,20 @@ export function legendLabels(map, layer, minSpan, variable, unit = '') {
   };
 }
 
+/**
+ * Puts the map's legend into the page's elements {canvas, bar, lo, hi, caption} (the phone page
+ * and the dashboard share that markup): the layer's gradient, its range labels and the caption;
+ * the canvas carries the map's version (data-map-version) for whoever waits for a new map.
+ */
+export function showLegend({ canvas, bar, lo, hi, caption }, map, layer, session) {
+  canvas.dataset.mapVersion = String(map?.version ?? 0);
+  bar.style.background = legendGradient(layer);
+  const legend = legendLabels(map, layer, minEstimateSpan(session), session.variable, session.unit);
+  lo.textContent = legend.lo;
+  hi.textContent = legend.hi;
+  caption.textContent = legend.caption;
+}
+
 function finiteMax(values) {
   let m = -Infinity;
   for (const v of values) if (Number.isFinite(v) && v > m) m = v;

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { colourAt, SCALES, layerPixels, layerRange, minEstimateSpan, fieldTransform, NO_DATA_RGBA, OBSTACLE_RGBA, agentColour, AGENT_COLOURS, legendGradient, legendLabels, tickStep, scaleBarMetres, placeLabels } from '../lib/map-view.js';
+import { colourAt, SCALES, layerPixels, layerRange, minEstimateSpan, fieldTransform, NO_DATA_RGBA, OBSTACLE_RGBA, agentColour, AGENT_COLOURS, legendGradient, legendLabels, showLegend, tickStep, scaleBarMetres, placeLabels } from '../lib/map-view.js';
 import { map as parseMap } from '../lib/proto.js';
 
 test('colour scales: ends, midpoint interpolation, clamping', () => {
@@ -105,4 +105,20 @@ test('name labels never overlap each other or anyone\'s dot', () => {
   // A lone person's label sits beside the dot, up and right.
   const [alone] = placeLabels([{ x: 100, y: 100, w: 40, h: 17 }], { width: 400, height: 400 });
   assert.deepEqual(alone, { x: 110, y: 100 - 10 - 17, leader: false });
+});
+
+test('showLegend fills the legend elements and marks the canvas with the map version', () => {
+  const el = () => ({ textContent: '', style: {}, dataset: {} });
+  const els = { canvas: el(), bar: el(), lo: el(), hi: el(), caption: el() };
+  const session = { valueMin: 0, valueMax: 0.7, variable: 'vwc', unit: 'm3/m3' };
+  const map = { version: 4, measurementCount: 6, provisional: false, estimate: [0.1, 0.3], variance: [0.01, 0.04], cols: 2, rows: 1 };
+  showLegend(els, map, 'estimate', session);
+  assert.equal(els.canvas.dataset.mapVersion, '4');
+  assert.equal(els.bar.style.background, legendGradient('estimate'));
+  const expected = legendLabels(map, 'estimate', minEstimateSpan(session), 'vwc', 'm3/m3');
+  assert.deepEqual([els.lo.textContent, els.hi.textContent, els.caption.textContent], [expected.lo, expected.hi, expected.caption]);
+  showLegend(els, null, 'variance', session);
+  assert.equal(els.canvas.dataset.mapVersion, '0');
+  assert.equal(els.bar.style.background, legendGradient('variance'));
+  assert.match(els.caption.textContent, /^No map yet/);
 });

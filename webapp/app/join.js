@@ -1,0 +1,135 @@
+// Getting onto the field screen: the secure-context check, the QR link's fragment, the join
+// form, rejoining as the remembered agent, and leaving. Everything after the field screen opens
+// is the other modules' business: `onField(api)` is called once, with the agent's Api.
+
+import { Api, sessionPath } from '../lib/api.js';
+import * as proto from '../lib/proto.js';
+import { displayNameError, parseJoinFragment } from '../lib/validate.js';
+import { KEY_AGENT, KEY_LAST_NAME, KEY_LAST_SESSION, KEY_SESSION, KEY_TRACK, KEY_LAST_READING, load, save, forget } from './storage.js';
+
+const $ = (id) => document.getElementById(id);
+
+export function show(id) {
+  for (const s of ['insecure', 'welcome', 'join', 'field']) $(s).hidden = s !== id;
+}
+
+function welcome(text) {
+  show('welcome');
+  $('welcome-text').textContent = text;
+}
+
+/** Decides which screen the page opens on, and joins or rejoins. */
+export function startJoin(store, { onField }) {
+  async function showJoin() {
+    const { sessionId, joinToken } = store.state;
+    show('join');
+    $('join-session').textContent = sessionId;
+    $('join-name').value = load(KEY_LAST_NAME, '') ?? '';
+    try {
+      const s = proto.session(await new Api({ token: joinToken }).get(sessionPath(sessionId)));
+      $('join-session').textContent = s.name || sessionId;
+      if (s.endedUnixMs) {
+        // An old QR code: say so before anyone types a name.
+        $('join-error').textContent = `This session ended at ${new Date(s.endedUnixMs).toLocaleTimeString()}. Ask for the QR code of the current one.`;
+        $('join-button').disabled = true;
+      }
+    } catch (error) {
+      if (error.status === 401 || error.status === 403 || error.status === 404) {
+        $('join-error').textContent = `This link does not open a session (${error.message}). Scan the QR code again.`;
+      }
+    }
+  }
+
+  async function openField() {
+    const { sessionId, agent, joinToken } = store.state;
+    save(KEY_LAST_SESSION, sessionId);
+    const api = new Api({ token: agent.agentToken });
+    let session = store.state.session;
+    try {
+      session = proto.session(await api.get(sessionPath(sessionId)));
+    } catch (error) {
+      if (error.status === 401 || error.status === 403) {
+        // The gateway no longer knows this agent (a new data directory): join again.
+        store.forgotten();
+        if (joinToken) {
+          showJoin();
+          $('join-error').textContent = 'The laptop no longer knows this phone; join again.';
+        } else {
+          welcome('The laptop no longer knows this phone. Scan the QR code again.');
+        }
+        return;
+      }
+      if (error.status === 404) {
+        welcome(`Session ${sessionId} does not exist on this laptop.`);
+        return;
+      }
+      // No answer: carry on with what was stored; readings queue in the outbox.
+      session = session ?? load(KEY_SESSION(sessionId));
+    }
+    show('field');
+    store.fieldOpened({
+      session,
+      track: load(KEY_TRACK(sessionId, agent.agentId), []) ?? [],
+      lastReading: load(KEY_LAST_READING(sessionId, agent.agentId), null),
+    });
+    $('me-name').textContent = agent.displayName ?? '';
+    $('me-agent').textContent = agent.agentId;
+    $('me-session').textContent = session?.name ? `${session.name} (${sessionId})` : sessionId;
+    onField(api);
+  }
+
+  $('join').addEventListener('submit', async (event) => {
+    event.preventDefault();
+    const name = $('join-name').value.trim();
+    const problem = displayNameError(name);
+    $('join-error').textContent = problem ?? '';
+    if (problem) return;
+    $('join-button').disabled = true;
+    const { sessionId, joinToken } = store.state;
+    try {
+      const r = await new Api({ token: joinToken }).post(sessionPath(sessionId, 'agents'), { displayName: name });
+      save(KEY_LAST_NAME, name);
+      store.joined({ agentId: r.agentId, agentToken: r.agentToken, displayName: name, joinToken });
+      store.sessionUpdated(proto.session(r.session));
+      await openField();
+    } catch (error) {
+      $('join-error').textContent = error.status
+        ? `The laptop refused: ${error.message}`
+        : 'The laptop does not answer. Check that this phone is on the field network.';
+    } finally {
+      $('join-button').disabled = false;
+    }
+  });
+
+  $('btn-leave').addEventListener('click', () => {
+    if (!confirm('Leave this session on this phone? Readings not yet sent are still sent.')) return;
+    store.forgotten();  // persist() forgets the stored agent
+    forget(KEY_LAST_SESSION);
+    location.hash = '';
+    location.reload();
+  });
+
+  if (!window.isSecureContext) {
+    $('insecure-url').textContent = location.href;
+    show('insecure');
+    return;
+  }
+  const fragment = parseJoinFragment(location.hash);
+  store.opened({ sessionId: fragment.sessionId || load(KEY_LAST_SESSION, '') || '', joinToken: fragment.joinToken ?? '' });
+  const { sessionId, joinToken } = store.state;
+  if (!sessionId) {
+    show('welcome');
+    return;
+  }
+  const stored = load(KEY_AGENT(sessionId));
+  if (stored?.agentId && stored?.agentToken) {
+    store.joined(stored);
+    openField();
+    return;
+  }
+  if (!joinToken) {
+    welcome('This phone has not joined this session. Scan the QR code on the laptop again.');
+    return;
+  }
+  showJoin();
+}

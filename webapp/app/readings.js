@@ -1,0 +1,139 @@
+// Taking readings: Get Reading (the sensor, or the dialog to type a value), the reading's id
+// and body, and the outbox that keeps it until the gateway acknowledges it (lib/outbox.js).
+
+import { Api, sessionPath } from '../lib/api.js';
+import { Outbox, webStorage, memoryStorage } from '../lib/outbox.js';
+import * as proto from '../lib/proto.js';
+import { parseManualValue, makeReadingId } from '../lib/validate.js';
+import { measurementFromReading, adviceFor } from '../lib/sensor-protocol.js';
+import { cellOf } from '../lib/geo.js';
+import { reportedFix, gateOf } from '../lib/phone-state.js';
+import { KEY_OUTBOX, storage, nextSeq } from './storage.js';
+
+const $ = (id) => document.getElementById(id);
+
+/** A value with the session's unit, to three decimals below 10. */
+export function formatValue(v, unit = '') {
+  const digits = Math.abs(v) < 10 ? 3 : 1;
+  return `${v.toFixed(digits)}${unit ? ` ${unit}` : ''}`;
+}
+
+export function startOutbox(store, { link, onChange }) {
+  const format = (v) => formatValue(v, store.state.session?.unit);
+  let kept = webStorage(KEY_OUTBOX);
+  if (!storage) {
+    kept = memoryStorage();
+    store.noticed('This browser does not let the page store data: readings are lost if the page is closed before they are sent.', true);
+  }
+  const outbox = new Outbox({
+    storage: kept,
+    send: async (item) => {
+      try {
+        const r = await new Api({ token: item.token }).request('POST', item.url, { bodyText: item.body });
+        link.reachable(r.status < 500);
+        return r;
+      } catch (error) {
+        link.reachable(false);  // no answer at all: say "Offline" now, not at the next heartbeat
+        throw error;
+      }
+    },
+    onChange,
+    onAck: (item, body) => {
+      link.reachable(true);
+      store.readingAcknowledged(item.readingId, `Reading ${format(item.summary.value)} reached the laptop ✓`);
+      if (body.goal && item.url.includes(`/${encodeURIComponent(store.state.sessionId)}/`)) store.goalReceived(proto.goal(body.goal));
+    },
+    onReject: (item) => store.noticed(`A reading was refused: ${item.lastError}`, true),
+    onError: (error) => store.noticed(`Could not store the outbox: ${error.message}`, true),
+  });
+  outbox.start();
+  $('btn-retry').addEventListener('click', () => outbox.retryNow());
+  window.addEventListener('online', () => outbox.retryNow());
+  return outbox;
+}
+
+export function startReadings(store, { outbox, sensor }) {
+  const format = (v) => formatValue(v, store.state.session?.unit);
+
+  function queueReading({ value, source, sensorMsg, fix, takenUnixMs }) {
+    const { sessionId, agent, link, goal } = store.state;
+    const readingId = makeReadingId(agent.agentId, nextSeq(sessionId, agent.agentId));
+    const body = { readingId, takenUnixMs: String(takenUnixMs), fix, value, source };
+    if (sensorMsg) body.sensor = sensorMsg;
+    const grid = store.state.session?.grid;
+    const here = grid ? cellOf(grid, fix) : null;
+    store.readingQueued({
+      readingId,
+      goalSeq: goal?.seq ?? 0,
+      cell: here?.inside ? here : null,
+      notice: link === 'offline'
+        ? `Reading ${format(value)} saved — waiting for the laptop`
+        : `Reading ${format(value)} saved; sending…`,
+    });
+    outbox.add({
+      readingId,
+      url: sessionPath(sessionId, 'measurements'),
+      token: agent.agentToken,
+      body,
+      summary: { value, source, takenUnixMs, latDeg: fix.latDeg, lonDeg: fix.lonDeg, sessionId },
+    });
+  }
+
+  // The fix and time of a typed value are those of the moment the dialog opened.
+  let manualFix = null;
+  let manualTakenMs = 0;
+
+  function openManual() {
+    const g = gateOf(store.state);
+    if (!g.ok) {
+      store.noticed(g.message, true);
+      return;
+    }
+    manualFix = reportedFix(store.state);
+    manualTakenMs = Date.now();
+    const s = store.state.session;
+    $('manual-label').textContent = `${s.variable || 'Value'}${s.unit ? ` (${s.unit})` : ''}, from ${s.valueMin} to ${s.valueMax}`;
+    $('manual-value').value = '';
+    $('manual-error').textContent = '';
+    $('manual').showModal();
+    $('manual-value').focus();
+  }
+
+  $('btn-read').addEventListener('click', async () => {
+    if (!gateOf(store.state).ok || store.state.busy) return;
+    if (!sensor?.connected && !sensor?.device) {
+      openManual();
+      return;
+    }
+    const fix = reportedFix(store.state);
+    const takenUnixMs = Date.now();
+    if (!store.sensorReadStarted()) return;
+    try {
+      const response = await sensor.read();
+      const s = store.state.session;
+      const { value, sensor: sensorMsg } = measurementFromReading(response, s.variable);
+      if (value < s.valueMin || value > s.valueMax) {
+        store.noticed(`The sensor read ${format(value)}, outside this session's range ${s.valueMin}–${s.valueMax}. Check the sensor or type the value.`, true);
+        return;
+      }
+      queueReading({ value, source: 'ble', sensorMsg, fix, takenUnixMs });
+    } catch (error) {
+      store.noticed(`${error.message || adviceFor(error.code)}`, true);
+    } finally {
+      store.sensorReadFinished();
+    }
+  });
+
+  $('btn-manual').addEventListener('click', openManual);
+  $('manual-cancel').addEventListener('click', () => $('manual').close());
+  $('manual-form').addEventListener('submit', (event) => {
+    event.preventDefault();
+    const parsed = parseManualValue($('manual-value').value, store.state.session);
+    if (parsed.error) {
+      $('manual-error').textContent = parsed.error;
+      return;
+    }
+    $('manual').close();
+    queueReading({ value: parsed.value, source: 'manual', sensorMsg: null, fix: manualFix, takenUnixMs: manualTakenMs });
+  });
+}

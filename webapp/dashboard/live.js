@@ -1,0 +1,155 @@
+// Following one session live: its event stream (session, map, agents, readings, heartbeats),
+// the catch-up fetches after a gap or a reconnection, the map, ending the session, and the
+// clicks that choose the layer or the person shown. Each answer is a transition of the store.
+
+import { Api, sessionPath, fetchNewestMap, mapStale } from '../lib/api.js';
+import { EventStream } from '../lib/events.js';
+import { LinkMonitor } from '../lib/link-status.js';
+import * as proto from '../lib/proto.js';
+import { sessionToken } from '../lib/dashboard-state.js';
+
+const $ = (id) => document.getElementById(id);
+const AGENTS_REFRESH_MS = 500;
+const READINGS_PAGE = 1000;
+
+export function startLive(store, { onEnded }) {
+  const adminApi = () => new Api({ token: store.state.adminToken });
+  const sessionApi = () => new Api({ token: sessionToken(store.state) });
+  let link = new LinkMonitor();
+  let stream = null;
+  let agentsTimer = null;
+  let fetchingReadings = false;
+  let mapFetching = false;
+
+  async function refreshSession() {
+    try {
+      store.sessionUpdated(proto.session(await sessionApi().get(sessionPath(store.state.sessionId))));
+    } catch (error) {
+      $('s-desc').textContent = `Could not load the session: ${error.message}`;
+    }
+  }
+
+  async function refreshAgents() {
+    try {
+      store.agentsListed(proto.agentList(await sessionApi().get(sessionPath(store.state.sessionId, 'agents'))));
+    } catch {
+      // the next `agents` event brings them
+    }
+  }
+
+  // `agents` events are rate-limited, so the one after a reading may never come: fetch the list
+  // (readings per person, last seen) a moment later, once per burst of readings.
+  function refreshAgentsSoon() {
+    if (agentsTimer !== null) return;
+    agentsTimer = setTimeout(() => {
+      agentsTimer = null;
+      refreshAgents();
+    }, AGENTS_REFRESH_MS);
+  }
+
+  async function fetchReadings() {
+    if (fetchingReadings) return;
+    fetchingReadings = true;
+    const sid = store.state.sessionId;
+    try {
+      for (;;) {
+        const list = proto.readingList(await sessionApi().get(`${sessionPath(sid, 'readings')}?after=${store.state.lastIndex}&limit=${READINGS_PAGE}`));
+        store.readingsListed(sid, list);
+        if (sid !== store.state.sessionId || list.readings.length < READINGS_PAGE) break;
+      }
+    } catch {
+      // the stream's next reconnection tries again
+    } finally {
+      fetchingReadings = false;
+    }
+  }
+
+  async function fetchMap() {
+    if (mapFetching) return;
+    mapFetching = true;
+    const sid = store.state.sessionId;
+    try {
+      store.mapReceived(sid, await fetchNewestMap(sessionApi(), sid, () => store.state.summary?.version ?? -Infinity));
+    } catch {
+      // keep the map shown
+    } finally {
+      mapFetching = false;
+    }
+  }
+
+  function onEvent(type, data) {
+    link.heartbeat(type === 'heartbeat' ? Number(data.intervalMs) : undefined);
+    store.linkChanged(link.status());
+    if (type === 'session') store.sessionUpdated(proto.session(data));
+    else if (type === 'agents') store.agentsListed(proto.agentList(data));
+    else if (type === 'map') {
+      store.mapAnnounced(proto.mapSummary(data));
+      if (mapStale(store.state)) fetchMap();
+    } else if (type === 'reading') {
+      // A gap: fetch the list rather than guess.
+      if (store.readingArrived(proto.reading(data)) === 'gap') fetchReadings();
+      refreshAgentsSoon();
+    }
+  }
+
+  async function open(sessionId, created = null) {
+    if (stream) stream.stop();
+    store.sessionOpened(sessionId, created);
+    link = new LinkMonitor();
+    $('end-confirm').hidden = true;
+    $('end-error').textContent = '';
+    history.replaceState(null, '', `#session=${encodeURIComponent(sessionId)}`);
+    $('session').hidden = false;
+    $('session-select').value = sessionId;
+
+    await refreshSession();
+    const token = sessionToken(store.state);
+    stream = new EventStream({
+      url: `${sessionPath(sessionId, 'events')}${token ? `?token=${encodeURIComponent(token)}` : ''}`,
+      events: ['session', 'map', 'agents', 'reading', 'heartbeat'],
+      onEvent,
+      onStatus: (status) => {
+        link.stream(status === 'open');
+        store.linkChanged(link.status());
+        // A fresh connection may have missed readings: catch up from the last index.
+        if (status === 'open') {
+          fetchReadings();
+          refreshAgents();
+        }
+      },
+    });
+    stream.start();
+    fetchMap();
+  }
+
+  for (const radio of document.querySelectorAll('input[name=layer]')) {
+    radio.addEventListener('change', () => store.layerChosen(radio.value));
+  }
+
+  // Ending: asked once more in place (no browser dialog), then POST …/end.
+  $('btn-end').addEventListener('click', () => { $('end-confirm').hidden = false; });
+  $('btn-end-no').addEventListener('click', () => { $('end-confirm').hidden = true; });
+  $('btn-end-yes').addEventListener('click', async () => {
+    $('btn-end-yes').disabled = true;
+    try {
+      const r = await adminApi().post(`${sessionPath(store.state.sessionId)}/end`, {});
+      store.sessionUpdated(proto.session(r.session));
+      $('end-confirm').hidden = true;
+      $('end-error').textContent = '';
+      onEnded();
+    } catch (error) {
+      $('end-error').textContent = error.status ? `The gateway refused: ${error.message}` : 'The gateway does not answer.';
+    } finally {
+      $('btn-end-yes').disabled = false;
+    }
+  });
+
+  $('agents').tBodies[0].addEventListener('click', (event) => {
+    const tr = event.target.closest('tr');
+    if (tr) store.agentToggled(tr.dataset.agentId);
+  });
+
+  /** The link as the monitor sees it now: a missed heartbeat is news without any event. */
+  const updateLink = () => store.linkChanged(link.status());
+  return { open, updateLink };
+}

@@ -1,0 +1,156 @@
+// The dashboard's session panel, drawn from the store's state: the session's description and
+// exports, the QR code, the progress figures, the people table, the readings table and the map.
+
+import { sessionPath } from '../lib/api.js';
+import { gridMetres } from '../lib/geo.js';
+import { drawField, agentColour, minEstimateSpan, showLegend } from '../lib/map-view.js';
+import { unmappedFigure, variogramText } from '../lib/progress.js';
+import { DEFAULT_STATE_POLICY } from '../lib/policy.js';
+import { sessionToken } from '../lib/dashboard-state.js';
+
+const $ = (id) => document.getElementById(id);
+// The readings table shows the newest; the export has them all.
+const READINGS_SHOWN = 500;
+// A phone posts its position at least every 10 s (policy.js): one that has not been heard for
+// 2.5 of those is offline on the dashboard; after the gateway's two minutes it is gone.
+const PHONE_OFFLINE_MS = 2.5 * DEFAULT_STATE_POLICY.maxIntervalMs;
+
+function ago(ms) {
+  if (!ms) return 'never';
+  const s = Math.max(0, Math.round((Date.now() - ms) / 1000));
+  if (s < 60) return `${s} s ago`;
+  if (s < 3600) return `${Math.floor(s / 60)} min ago`;
+  return new Date(ms).toLocaleTimeString();
+}
+
+function cellText(c) {
+  return c ? `${c.col}, ${c.row}` : '';
+}
+
+function row(cells, className = '') {
+  const tr = document.createElement('tr');
+  if (className) tr.className = className;
+  for (const c of cells) {
+    const td = document.createElement('td');
+    if (c instanceof Node) td.append(c); else td.textContent = c;
+    tr.append(td);
+  }
+  return tr;
+}
+
+/**
+ * A phone's link as the dashboard sees it: from when it was last heard (positions come at
+ * least every 10 s), and the gateway's verdict that it left (silent two minutes).
+ */
+function phoneStatus(a, ended) {
+  const age = a.lastSeenUnixMs ? Date.now() - a.lastSeenUnixMs : Infinity;
+  if (ended) return { code: 'ended', text: 'ended', kind: '', gone: true };
+  if (!a.lastSeenUnixMs) return { code: 'never', text: 'never seen', kind: 'warn', gone: true };
+  if (!a.active) return { code: 'gone', text: 'gone', kind: '', gone: true };
+  if (age <= PHONE_OFFLINE_MS) return { code: 'live', text: 'live', kind: 'ok', gone: false };
+  return { code: 'offline', text: `offline ${ago(a.lastSeenUnixMs).replace(' ago', '')}`, kind: 'bad', gone: false };
+}
+
+function renderSession(st, s) {
+  $('s-name').textContent = s.name || s.sessionId;
+  $('s-desc').textContent = `${s.sessionId} · ${s.variable}${s.unit ? ` (${s.unit})` : ''} from ${s.valueMin} to ${s.valueMax} · strategy ${s.strategy} · GPS ±${s.maxGpsAccuracyM} m or better${s.readingBudget ? ` · ${s.readingBudget} readings each` : ''}`;
+  $('s-grid').textContent = s.grid
+    ? `Grid ${s.grid.widthCells} × ${s.grid.heightCells} cells of ${s.grid.cellSizeM} m; south-west corner ${s.grid.originLatDeg.toFixed(6)}, ${s.grid.originLonDeg.toFixed(6)}`
+    : 'The grid is placed on the first phone\'s first GPS fix.';
+  const token = sessionToken(st);
+  const tokenQuery = token ? `?token=${encodeURIComponent(token)}` : '';
+  $('export-csv').href = `${sessionPath(s.sessionId, 'export.csv')}${tokenQuery}`;
+  $('export-geojson').href = `${sessionPath(s.sessionId, 'export.geojson')}${tokenQuery}`;
+  $('export-geojson').download = '';  // the gateway names the file after the session and date
+  $('export-csv').download = '';
+  $('export-tif').href = `${sessionPath(s.sessionId, 'export.tif')}${tokenQuery}`;
+  $('export-tif').hidden = !st.map;
+  const ended = Boolean(s.endedUnixMs);
+  $('s-state').hidden = !ended;
+  $('s-state').textContent = ended ? `Ended at ${new Date(s.endedUnixMs).toLocaleTimeString()}: no more goals or joins` : '';
+  $('s-state').className = 'pill warn';
+  $('btn-end').hidden = ended;
+  if (ended) $('end-confirm').hidden = true;
+  $('qr-box').hidden = ended;
+  const qrSrc = `${sessionPath(s.sessionId, 'qr.svg')}${st.adminToken ? `?token=${encodeURIComponent(st.adminToken)}` : ''}`;
+  if ($('qr').getAttribute('src') !== qrSrc) $('qr').src = qrSrc;
+  $('join-url').textContent = st.joinUrl;
+  $('join-url').href = st.joinUrl || '#';
+}
+
+function renderProgress(st, s) {
+  $('link').textContent = st.link;
+  $('link').className = `pill ${st.link === 'live' ? 'ok' : st.link === 'offline' ? 'bad' : 'warn'}`;
+  const sum = st.summary;
+  $('p-readings').textContent = String(Math.max(st.lastIndex, s.readings));
+  $('p-version').textContent = sum ? String(sum.version) : '–';
+  $('p-cells').textContent = sum ? String(sum.cellsSampled) : '–';
+  const unmapped = unmappedFigure(sum);
+  $('p-unmapped').textContent = unmapped.value;
+  $('p-explain').textContent = unmapped.explain;
+  $('p-variogram').textContent = variogramText(sum);
+  $('p-agents').textContent = String(st.agents.length);
+}
+
+function renderTables(st, s, ids) {
+  $('agents').tBodies[0].replaceChildren(...st.agents.map((a) => {
+    const swatch = document.createElement('span');
+    swatch.className = 'swatch';
+    swatch.style.background = agentColour(a.agentId, ids);
+    const name = document.createElement('span');
+    name.append(swatch, a.displayName);
+    const status = phoneStatus(a, Boolean(s.endedUnixMs));
+    const linkCell = document.createElement('span');
+    linkCell.className = `pill ${status.kind}`;
+    linkCell.textContent = status.text;
+    const next = status.gone || s.endedUnixMs ? '–' : a.goal ? (a.goal.finished ? 'done' : cellText(a.goal.waypoint)) : '–';
+    const tr = row([name, linkCell, ago(a.lastSeenUnixMs), a.fix ? `${a.fix.accuracyM.toFixed(1)} m` : '–',
+      cellText(a.fix ? a.cell : null), String(a.readings), next],
+    `${status.gone ? 'inactive' : ''}${st.selected === a.agentId ? ' selected' : ''}`);
+    tr.dataset.agentId = a.agentId;
+    tr.dataset.link = status.code;
+    return tr;
+  }));
+
+  const names = new Map(st.agents.map((a) => [a.agentId, a.displayName]));
+  const newest = [...st.readings.values()].sort((a, b) => b.index - a.index).slice(0, READINGS_SHOWN);
+  $('readings').tBodies[0].replaceChildren(...newest.map((r) => {
+    const tr = row([String(r.index), new Date(r.takenUnixMs).toLocaleTimeString(), names.get(r.agentId) ?? r.agentId,
+      cellText(r.cell), `${r.value}`, r.source, r.sensor?.sensorId ?? '', r.fix ? `${r.fix.accuracyM.toFixed(1)} m` : '']);
+    tr.dataset.readingId = r.readingId;
+    return tr;
+  }));
+}
+
+function renderMap(st, s, ids) {
+  if (!s.grid) {
+    $('map-caption').textContent = 'The map appears once the grid is placed.';
+    return;
+  }
+  const toM = (p) => gridMetres(s.grid, p);
+  const ended = Boolean(s.endedUnixMs);
+  const agents = st.agents.filter((a) => a.fix).map((a) => ({
+    ...toM(a.fix), label: a.displayName, colour: agentColour(a.agentId, ids), self: a.agentId === st.selected,
+    gone: phoneStatus(a, ended).gone,
+  }));
+  // People who are gone (or a session that ended) have no goal to show.
+  const goals = ended ? [] : st.agents.filter((a) => a.goal && !a.goal.finished && !phoneStatus(a, false).gone).map((a) => ({
+    colour: agentColour(a.agentId, ids), waypoint: a.goal.waypoint, goal: a.goal.goal, route: a.goal.route,
+    selected: a.agentId === st.selected,
+  }));
+  const readings = [...st.readings.values()].filter((r) => r.fix).map((r) => toM(r.fix));
+  const canvas = $('map');
+  drawField(canvas.getContext('2d'), { grid: s.grid, map: st.map, layer: st.layer, minSpan: minEstimateSpan(s), obstacles: s.obstacles, readings, agents, goals });
+  showLegend({ canvas, bar: $('legend-bar'), lo: $('legend-lo'), hi: $('legend-hi'), caption: $('map-caption') }, st.map, st.layer, s);
+}
+
+/** Draws the session panel from the state (nothing before a session is loaded). */
+export function render(st) {
+  const s = st.session;
+  if (!s) return;
+  const ids = st.agents.map((a) => a.agentId);
+  renderSession(st, s);
+  renderProgress(st, s);
+  renderTables(st, s, ids);
+  renderMap(st, s, ids);
+}

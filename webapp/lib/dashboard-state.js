@@ -1,0 +1,163 @@
+// The dashboard's state, in one place, changed only through the named transitions below (the
+// same design as phone-state.js: a frozen state replaced by each transition, subscribers told
+// with (state, previous, transition name); a transition that changes nothing returns false and
+// tells nobody; one called with what cannot be true throws).
+//
+// What the dashboard follows is one session at a time: sessionOpened starts afresh (no map,
+// agents or readings of the previous one), and answers that arrive late for a session no longer
+// open are ignored (readingsListed, sessionUpdated and mapReceived take the session id).
+
+import { Store, commit } from './state-cell.js';
+import { parseJoinFragment } from './validate.js';
+
+export const LINK_STATES = Object.freeze(['connecting', 'live', 'offline']);
+export const MAP_LAYERS = Object.freeze(['estimate', 'variance']);
+
+export function initialDashboardState(adminToken = '') {
+  return Object.freeze({
+    adminToken,
+    sessions: Object.freeze([]),   // the gateway's list, proto.session() each
+    joinTokens: Object.freeze({}), // sessionId → join token learned this page's lifetime
+    offeredCreate: false,          // the create form was offered once for an empty list
+    fieldText: '',                 // the chosen field shape file's text
+    sessionId: '',                 // the session followed
+    session: null,
+    token: '',                     // its join token, for session-scoped reads without an admin token
+    joinUrl: '',
+    summary: null,
+    map: null,
+    agents: Object.freeze([]),
+    readings: new Map(),           // index → reading (never changed in place: replaced)
+    lastIndex: 0,                  // the newest reading index known without a gap
+    layer: 'estimate',
+    link: 'connecting',
+    selected: '',                  // the person whose goal and route the map shows
+  });
+}
+
+const withReadings = (readings, list) => {
+  const next = new Map(readings);
+  for (const r of list) next.set(r.index, r);
+  return next;
+};
+
+export class DashboardStore extends Store {
+  constructor(state = initialDashboardState()) {
+    super(state);
+  }
+
+  #apply(name, changes) {
+    return commit(this, name, changes);
+  }
+
+  /** An admin token typed in (or '' to use the laptop key no more). */
+  adminTokenSet(token) {
+    return this.#apply('adminTokenSet', { adminToken: String(token ?? '').trim() });
+  }
+
+  /** The gateway's session list. */
+  sessionsListed(sessions) {
+    if (!Array.isArray(sessions)) return false;
+    return this.#apply('sessionsListed', { sessions: Object.freeze([...sessions]) });
+  }
+
+  /** The create form is offered for an empty list only once (the list refreshes every 5 s). */
+  createOffered() {
+    return this.#apply('createOffered', { offeredCreate: true });
+  }
+
+  /** The field shape file chosen in the create form, as text ('' when none). */
+  fieldFileRead(text) {
+    return this.#apply('fieldFileRead', { fieldText: String(text ?? '') });
+  }
+
+  /** A session was created here: its join token is known for the rest of the page's life. */
+  sessionCreated(sessionId, joinToken) {
+    if (typeof sessionId !== 'string' || !sessionId) throw new TypeError('sessionCreated: a session needs its id');
+    return this.#apply('sessionCreated', { joinTokens: Object.freeze({ ...this.state.joinTokens, [sessionId]: joinToken ?? '' }) });
+  }
+
+  /**
+   * Follow `sessionId` from now on, afresh. The join URL is the creation answer's or the list's;
+   * the join token the creation answer's, one learned earlier, or the join URL's fragment.
+   */
+  sessionOpened(sessionId, created = null) {
+    if (typeof sessionId !== 'string' || !sessionId) throw new TypeError('sessionOpened: a session needs its id');
+    const listed = this.state.sessions.find((s) => s.sessionId === sessionId);
+    const joinUrl = created?.joinUrl ?? listed?.joinUrl ?? '';
+    const token = created?.joinToken ?? this.state.joinTokens[sessionId]
+      ?? parseJoinFragment(new URL(joinUrl || 'http://x/').hash).joinToken;
+    return this.#apply('sessionOpened', {
+      sessionId, joinUrl, token, session: null, summary: null, map: null,
+      agents: Object.freeze([]), readings: new Map(), lastIndex: 0, selected: '', link: 'connecting',
+    });
+  }
+
+  /** The session as the gateway told it; it may bring a newer join URL. */
+  sessionUpdated(session) {
+    if (!session || (session.sessionId && session.sessionId !== this.state.sessionId)) return false;
+    return this.#apply('sessionUpdated', { session, joinUrl: session.joinUrl || this.state.joinUrl });
+  }
+
+  agentsListed(agents) {
+    if (!Array.isArray(agents)) return false;
+    return this.#apply('agentsListed', { agents: Object.freeze([...agents]) });
+  }
+
+  /** A map version was announced; api.js mapStale(state) then says whether to fetch it. */
+  mapAnnounced(summary) {
+    if (!summary) return false;
+    return this.#apply('mapAnnounced', { summary });
+  }
+
+  /** A map fetched for `sessionId`; one for another session or older than the shown is ignored. */
+  mapReceived(sessionId, map) {
+    if (!map || sessionId !== this.state.sessionId || (this.state.map && map.version < this.state.map.version)) return false;
+    return this.#apply('mapReceived', { map });
+  }
+
+  /**
+   * A `reading` event. The next index is added → 'added'; one past a gap is not (the caller
+   * fetches the list rather than guess) → 'gap'; one already known → 'known'.
+   */
+  readingArrived(reading) {
+    const { lastIndex, readings } = this.state;
+    if (reading.index === lastIndex + 1) {
+      this.#apply('readingArrived', { readings: withReadings(readings, [reading]), lastIndex: reading.index });
+      return 'added';
+    }
+    return reading.index > lastIndex ? 'gap' : 'known';
+  }
+
+  /** A page of GET …/readings?after= for `sessionId`; late pages of another session are ignored. */
+  readingsListed(sessionId, list) {
+    if (sessionId !== this.state.sessionId) return false;
+    const { lastIndex, readings } = this.state;
+    const maxIndex = list.readings.reduce((m, r) => Math.max(m, r.index), lastIndex);
+    return this.#apply('readingsListed', {
+      readings: list.readings.length ? withReadings(readings, list.readings) : readings,
+      lastIndex: Math.max(maxIndex, list.nextAfter || 0),
+    });
+  }
+
+  /** LinkMonitor's verdict on the session's event stream. */
+  linkChanged(link) {
+    if (!LINK_STATES.includes(link)) throw new RangeError(`linkChanged: unknown link state '${link}'`);
+    return this.#apply('linkChanged', { link });
+  }
+
+  layerChosen(layer) {
+    if (!MAP_LAYERS.includes(layer)) return false;
+    return this.#apply('layerChosen', { layer });
+  }
+
+  /** A click on a person's row: shows their goal and route, a second click hides it. */
+  agentToggled(agentId) {
+    return this.#apply('agentToggled', { selected: this.state.selected === agentId ? '' : String(agentId ?? '') });
+  }
+}
+
+/** The token for session-scoped reads: the admin token (valid for everything), else the join token. */
+export function sessionToken(state) {
+  return state.adminToken || state.token;
+}

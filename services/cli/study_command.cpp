@@ -9,6 +9,7 @@
 
 #include "cli/command.h"
 #include "cli/parse.h"
+#include "study/ablation.h"
 #include "study/study_report.h"
 #include "study/study_runner.h"
 
@@ -19,6 +20,7 @@ struct StudyArgs {
   bool paper = false;
   bool factorial = false;
   bool report_only = false;
+  bool ablation = false;
   std::string config_file;
   int maps = 100;
   uint64_t seed = 1;
@@ -36,6 +38,13 @@ struct StudyArgs {
   double separation_penalty = 10.0;
   std::string ptp_goal = "sbs";
   std::string map_transform;
+  std::string field_generator = "linear";
+  int window_factor = 4;
+  std::string ca_threshold = "truth";
+  std::string spiral = "inscribed";
+  std::string start = "centre";
+  std::string time = "lockstep";
+  double speed_spread = 0.3;
   int jobs = 0;
   std::string out = "study";
   std::string dump;
@@ -62,6 +71,8 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
     StatusOr<study::StudyConfig> loaded = study::StudyConfig::FromJsonFile(a.config_file);
     if (!loaded.ok()) return loaded.status();
     config = *loaded;
+  } else if (a.ablation) {
+    config = study::StudyConfig::PaperFirstReadings();
   } else if (a.paper) {
     config = study::StudyConfig::Paper();
   } else if (a.factorial) {
@@ -99,12 +110,33 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
   // Flags given explicitly override the preset or the file.
   auto given = [&](const char* name) { return sub.get_option(name)->count() > 0; };
   // Without a file or --paper the defaults of the flags apply too.
-  const bool from_flags = a.config_file.empty() && !a.paper;
+  const bool from_flags = a.config_file.empty() && !a.paper && !a.ablation;
   if (given("--maps") || from_flags) config.maps = a.maps;
   if (given("--seed")) config.seed = a.seed;
   if (given("--steps")) config.simulation.total_steps = a.steps;
   if (given("--rebuild-tolerance")) config.simulation.rebuild_tolerance = a.rebuild_tolerance;
   if (given("--map-transform")) config.map_transform = a.map_transform;
+  if (given("--field-generator")) config.field_generator = a.field_generator;
+  if (given("--window-factor")) config.window_factor = a.window_factor;
+  if (given("--ca-threshold")) {
+    StatusOr<metrics::CaThreshold> t = metrics::ParseCaThreshold(a.ca_threshold);
+    if (!t.ok()) return t.status().WithContext("--ca-threshold");
+    config.simulation.ca_threshold = *t;
+  }
+  if (given("--spiral")) {
+    StatusOr<bool> square = study::ParseSpiralCoverage(a.spiral);
+    if (!square.ok()) return square.status().WithContext("--spiral");
+    config.simulation.spiral_whole_square = *square;
+  }
+  if (given("--start")) {
+    BIONIC_RETURN_IF_ERROR(study::ParseStart(a.start, &config.simulation).WithContext("--start"));
+  }
+  if (given("--time")) {
+    StatusOr<study::TimeModel> t = study::ParseTimeModel(a.time);
+    if (!t.ok()) return t.status().WithContext("--time");
+    config.simulation.time = *t;
+  }
+  if (given("--speed-spread")) config.simulation.speed_spread = a.speed_spread;
   planning::TeamRules& team = config.simulation.team;
   if (given("--partition")) {
     StatusOr<planning::PartitionMetric> m = planning::ParsePartitionMetric(a.partition);
@@ -132,9 +164,34 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
   return config;
 }
 
+Status RunAblationCommand(const study::StudyConfig& config, bool report_only) {
+  std::string current;
+  auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  auto progress = [&](const std::string& variant, const study::StudyProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (variant != current || p.done == p.total || now - last_line > std::chrono::seconds(30)) {
+      std::fprintf(stderr, "%-18s %s\n", variant.c_str(), study::FormatProgress(p).c_str());
+      current = variant;
+      last_line = now;
+    }
+  };
+  std::cerr << "bionic study --ablation: " << study::AblationVariants().size() << " variants × "
+            << config.runs.size() << " configurations × " << config.maps << " maps into "
+            << config.out_dir << "\n";
+  const auto start = std::chrono::steady_clock::now();
+  BIONIC_RETURN_IF_ERROR(study::RunAblation(config, report_only, progress));
+  std::cerr << "bionic study --ablation: "
+            << static_cast<long>(
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
+            << " s\n";
+  std::cout << "claims: " << config.out_dir << "/claims.md\n";
+  return Status::Ok();
+}
+
 Status RunStudyCommand(const StudyArgs& args, const CLI::App& sub) {
   StatusOr<study::StudyConfig> config = BuildConfig(args, sub);
   if (!config.ok()) return config.status();
+  if (args.ablation) return RunAblationCommand(*config, args.report_only);
   double wall = 0.0;
   if (!args.report_only) {
     const bool tty = isatty(STDERR_FILENO);
@@ -187,6 +244,9 @@ void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
   sub->add_flag("--factorial", args->factorial,
                 "Parameter selection: SBS, 1 agent, S-curve maps, every combination of --levels "
                 "for the five score weights");
+  sub->add_flag("--ablation", args->ablation,
+                "From --paper's set with the first readings, change one reading at a time (and "
+                "the combination judged most faithful); writes OUT/<variant>/ and OUT/claims.md");
   sub->add_option("--config", args->config_file, "Study configuration as JSON (see docs/study.md)");
   sub->add_option("--maps", args->maps, "Number of synthetic maps")->capture_default_str();
   sub->add_option("--seed", args->seed, "Seed of the maps")->capture_default_str();
@@ -225,6 +285,29 @@ void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
                   "no-current-goal")
       ->capture_default_str();
   sub->add_option("--map-transform", args->map_transform, "none or scurve");
+  sub->add_option("--field-generator", args->field_generator,
+                  "fBm correction term: linear (exact), product (Kroese & Botev's listing) or "
+                  "window (linear, cut from a field --window-factor times larger)")
+      ->capture_default_str();
+  sub->add_option("--window-factor", args->window_factor,
+                  "With --field-generator window: how many times wider the generated field is")
+      ->capture_default_str();
+  sub->add_option("--ca-threshold", args->ca_threshold,
+                  "CAX threshold: truth (the truth's percentile for both maps) or own (each "
+                  "map's own percentile)")
+      ->capture_default_str();
+  sub->add_option("--spiral", args->spiral,
+                  "Spiral coverage: inscribed (stops at the inscribed circle) or square (reaches "
+                  "the corners)")
+      ->capture_default_str();
+  sub->add_option("--start", args->start, "Start cells: centre, spread, edges, random, file:PATH")
+      ->capture_default_str();
+  sub->add_option("--time", args->time,
+                  "lockstep (Algorithm 1) or async (each agent at its own seeded speed)")
+      ->capture_default_str();
+  sub->add_option("--speed-spread", args->speed_spread,
+                  "With --time async: each agent's speed is 1 × (1 ± spread), uniform")
+      ->capture_default_str();
   sub->add_option("--jobs", args->jobs, "Parallel runs (0: one per core)")->capture_default_str();
   sub->add_option("--out", args->out, "Output folder (runs, curves, tables, plots, report)")
       ->capture_default_str();

@@ -42,9 +42,17 @@ std::mutex& PlannerMutex() {
 
 }  // namespace
 
+const char* FbmCorrectionName(FbmCorrection c) {
+  return c == FbmCorrection::kProduct ? "product" : "linear";
+}
+
 bool FbmOptions::IsValid(std::string* error) const {
   if (width < 2 || height < 2 || width > 4096 || height > 4096) {
     *error = "FbmOptions width and height must be in [2, 4096] cells";
+    return false;
+  }
+  if (window_factor < 1 || static_cast<long>(window_factor) * std::max(width, height) > 4096) {
+    *error = "FbmOptions.window_factor must be ≥ 1 and the generated field at most 4096 cells";
     return false;
   }
   if (!(hurst > 0.0 && hurst < 1.0)) {
@@ -58,11 +66,14 @@ StatusOr<Field> FractionalBrownianField(const FbmOptions& options, uint64_t seed
   std::string error;
   if (!options.IsValid(&error)) return Status::InvalidArgument(error);
   const Embedding rho(2.0 * options.hurst);
+  const int out_width = options.width, out_height = options.height;
+  const int full_width = out_width * options.window_factor;
+  const int full_height = out_height * options.window_factor;
 
   // Grid points t_k = k·h, k = 0 … M−1, spanning [0, R]. The output field uses the first
   // width × height points; its longest lag, h·√((W−1)² + (H−1)²), must stay ≤ 1 where the
   // embedding is exact, hence h.
-  const int longest = std::max(options.width, options.height);
+  const int longest = std::max(full_width, full_height);
   const double h = 1.0 / (std::sqrt(2.0) * (longest - 1));
   const int m = static_cast<int>(std::ceil(rho.radius / h)) + 1;  // points per axis on [0, R]
   const int n = 2 * (m - 1);                                      // circulant size per axis
@@ -120,17 +131,30 @@ StatusOr<Field> FractionalBrownianField(const FbmOptions& options, uint64_t seed
   // linear field √(2 c2)·(ξ₁x + ξ₂y) adds the missing c2 r², giving increments of an fBm field.
   // (Kroese & Botev's listing adds a product term ξ₁ξ₂·x·y instead; the linear form is the one
   // their derivation calls for.)
-  const double a = std::sqrt(2.0 * rho.c2) * random.Normal();
-  const double b = std::sqrt(2.0 * rho.c2) * random.Normal();
+  const double xi1 = random.Normal();
+  const double xi2 = random.Normal();
+  const double scale = std::sqrt(2.0 * rho.c2);
+  const bool product = options.correction == FbmCorrection::kProduct;
+  // The window's offset in the larger field (0, 0 without a window).
+  const int off_c =
+      full_width > out_width
+          ? static_cast<int>(random.Below(static_cast<uint64_t>(full_width - out_width + 1)))
+          : 0;
+  const int off_r =
+      full_height > out_height
+          ? static_cast<int>(random.Below(static_cast<uint64_t>(full_height - out_height + 1)))
+          : 0;
   Field field;
-  field.width = options.width;
-  field.height = options.height;
-  field.values.resize(static_cast<size_t>(options.width) * options.height);
+  field.width = out_width;
+  field.height = out_height;
+  field.values.resize(static_cast<size_t>(out_width) * out_height);
   const double origin = noise[0].real();
-  for (int r = 0; r < options.height; ++r) {
-    for (int c = 0; c < options.width; ++c) {
-      field.values[static_cast<size_t>(r) * options.width + c] =
-          noise[static_cast<size_t>(r) * n + c].real() - origin + a * c * h + b * r * h;
+  for (int r = 0; r < out_height; ++r) {
+    for (int c = 0; c < out_width; ++c) {
+      const double x = (c + off_c) * h, y = (r + off_r) * h;
+      const double correction = product ? scale * xi1 * xi2 * x * y : scale * (xi1 * x + xi2 * y);
+      field.values[static_cast<size_t>(r) * out_width + c] =
+          noise[static_cast<size_t>(r + off_r) * n + c + off_c].real() - origin + correction;
     }
   }
   const auto [lo, hi] = std::minmax_element(field.values.begin(), field.values.end());
@@ -138,6 +162,29 @@ StatusOr<Field> FractionalBrownianField(const FbmOptions& options, uint64_t seed
   if (!(span > 0.0)) return Status::Internal("generated field is constant");
   for (double& v : field.values) v = (v - low) / span;
   return field;
+}
+
+double PlanarTrendShare(const Field& field) {
+  // Least squares on centred coordinates: on a full grid the columns are orthogonal, so the
+  // plane's slopes are separate regressions.
+  const int w = field.width, hh = field.height;
+  const size_t n = field.values.size();
+  if (n == 0) return 0.0;
+  double mean = 0.0;
+  for (double v : field.values) mean += v;
+  mean /= static_cast<double>(n);
+  const double cx = (w - 1) / 2.0, cy = (hh - 1) / 2.0;
+  double sxx = 0, syy = 0, sxv = 0, syv = 0, total = 0;
+  for (int r = 0; r < hh; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const double v = field.values[static_cast<size_t>(r) * w + c] - mean;
+      const double x = c - cx, y = r - cy;
+      sxx += x * x, syy += y * y, sxv += x * v, syv += y * v, total += v * v;
+    }
+  }
+  if (!(total > 0.0)) return 0.0;
+  const double explained = (sxx > 0 ? sxv * sxv / sxx : 0.0) + (syy > 0 ? syv * syv / syy : 0.0);
+  return std::clamp(explained / total, 0.0, 1.0);
 }
 
 Status ApplySCurve(double threshold_value, double curve_power, Field* field) {

@@ -14,10 +14,27 @@
 
 namespace bionic::fields {
 
+// How the intrinsic embedding's missing c2·r² term is restored (a reading of the paper, which
+// adapts Kroese & Botev's listing without saying which).
+enum class FbmCorrection {
+  // An independent random linear field √(2 c2)(ξ₁x + ξ₂y): what the derivation calls for; the
+  // increments are exactly those of fBm. At H = 0.7 it carries much of the variance at the
+  // map's longest lags (a planar trend: peaks at edges and corners).
+  kLinear,
+  // √(2 c2)·ξ₁ξ₂·x·y, as Kroese & Botev's published listing has it.
+  kProduct,
+};
+const char* FbmCorrectionName(FbmCorrection c);
+
 struct FbmOptions {
   int width = 100;     // cells
   int height = 100;    // cells
   double hurst = 0.7;  // in (0, 1); the paper uses 0.7
+  FbmCorrection correction = FbmCorrection::kLinear;
+  // 1: the field is the whole generated grid. k > 1: a field k times as wide and high is
+  // generated and a width × height window at a random (seeded) offset is cut from it before
+  // normalising (the paper's "100 × 100 pixel sections" read as sections of a larger field).
+  int window_factor = 1;
   bool IsValid(std::string* error) const;
 };
 
@@ -31,6 +48,10 @@ struct Field {
 
 // Deterministic for a seed.
 StatusOr<Field> FractionalBrownianField(const FbmOptions& options, uint64_t seed);
+
+// The share of the field's variance in its least-squares planar trend a + b·col + c·row
+// (R² of the plane), in [0, 1].
+double PlanarTrendShare(const Field& field);
 
 // Maps values in [0, 1] through the S-curve used for the paper's parameter selection:
 //   f(x) = 1 / (1 + ((1 − x)/x · t/(1 − t))^p)

@@ -171,8 +171,8 @@ bool PlannerOptions::IsValid(std::string* error) const {
 
 Planner::Planner(const PlannerOptions& options) : options_(options), geometry_(options.obstacles) {
   if (options_.strategy == Strategy::kSpiral) {
-    spiral_ =
-        SpiralRoute(options_.obstacles.width, options_.obstacles.height, options_.spiral_steps);
+    spiral_ = SpiralRoute(options_.obstacles.width, options_.obstacles.height,
+                          options_.spiral_steps, options_.spiral_whole_square);
   }
   uniform_cost_.assign(options_.obstacles.blocked.size(), 1.0);
   component_ = Components(options_.obstacles);

@@ -89,8 +89,10 @@ struct PlannerOptions {
   SbsWeights weights;
   // 1/score is taken with the normalised score floored here, so the worst cell costs 1000.
   double min_normalised_score = 1e-3;
-  // Spiral: steps the spiral is sized for (it covers the domain in this many).
+  // Spiral: steps the spiral is sized for (it covers the domain in this many), and whether it
+  // reaches the corners of the grid (true) or stops at the inscribed circle (false).
   int spiral_steps = 800;
+  bool spiral_whole_square = false;
   // Wander: probability of keeping the heading at each step (else turn 45° left or right).
   double wander_keep_heading = 0.7;
   TeamRules team;

@@ -34,8 +34,8 @@ Status RunStore::Write(const std::string& key, int map, const RunResult& result)
   char line[320];
   for (const StepMetrics& s : result.steps) {
     const TeamEvents& e = s.events;
-    std::snprintf(line, sizeof line, "%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%d,%d\n", s.step,
-                  s.cumulative, s.score.ca[0], s.score.ca[1], s.score.ca[2], s.score.ca[3],
+    std::snprintf(line, sizeof line, "%d,%d,%.12g,%.12g,%.12g,%.12g,%.12g,%.12g,%d,%d,%d,%d,%d\n",
+                  s.step, s.cumulative, s.score.ca[0], s.score.ca[1], s.score.ca[2], s.score.ca[3],
                   s.score.ca[4], s.score.sse, e.duplicate_samples, e.revisits, e.shared_goals,
                   e.detours, e.blocked);
     csv << line;

@@ -28,6 +28,28 @@ struct RunSpec {
   std::string Key() const;
 };
 
+// Where the agents start (the field experiment compared the centre, the edges and users'
+// choice; the simulation section does not say).
+enum class StartRule {
+  kCentre,  // the free cells nearest the centre, one per cell
+  kSpread,  // the centres of a ⌈√N⌉-column lattice of equal tiles over the field
+  kEdges,   // evenly along the border, from the middle of the first row
+  kRandom,  // distinct free cells drawn uniformly (seeded per map)
+  kFile,    // "col,row" lines of a CSV file (header optional); the first N are used
+};
+const char* StartRuleName(StartRule s);
+
+// How time passes for the agents.
+enum class TimeModel {
+  // Algorithm 1: every agent samples, the map is kriged once, every agent plans and steps.
+  kLockstep,
+  // Each agent walks at its own speed (mean 1 cell per time unit, × (1 ± speed_spread),
+  // uniform, with a random phase: the simulated people of simagent): one agent samples, the map
+  // takes its reading, that agent plans and steps, then the next event in time order.
+  kAsync,
+};
+const char* TimeModelName(TimeModel t);
+
 struct SimulationOptions {
   // Steps over all agents (the paper: 800, 8 % of a 100 × 100 map): N agents take B/N each.
   int total_steps = 800;
@@ -40,6 +62,14 @@ struct SimulationOptions {
   // How agents are kept apart (partition, separation, PtP's goal rule): the live planner's
   // rules, so the study measures what the field system does.
   planning::TeamRules team;
+  // The CA threshold: the truth's percentile for both maps, or each map's own.
+  metrics::CaThreshold ca_threshold = metrics::CaThreshold::kTruth;
+  // The spiral stops at the inscribed circle (false) or reaches the corners (true).
+  bool spiral_whole_square = false;
+  StartRule start = StartRule::kCentre;
+  std::string start_file;  // with StartRule::kFile
+  TimeModel time = TimeModel::kLockstep;
+  double speed_spread = 0.3;  // with TimeModel::kAsync, as simagent's default
 
   bool IsValid(std::string* error) const;
 };
@@ -79,6 +109,11 @@ int MilestoneStep(int percent, int total_steps, int agents);
 
 // Agents start on the free cells nearest the centre, one per cell.
 std::vector<planning::Cell> StartCells(const fields::ObstacleMask& obstacles, int agents);
+// Start cells by `rule`: distinct free cells, each the free cell nearest the rule's point.
+// `seed` draws kRandom; `file` is read for kFile.
+StatusOr<std::vector<planning::Cell>> StartCellsFor(StartRule rule, const std::string& file,
+                                                    const fields::ObstacleMask& obstacles,
+                                                    int agents, uint64_t seed);
 
 StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
                                 const fields::ObstacleMask& obstacles,

@@ -24,9 +24,88 @@ planning::SbsWeights WeightsFromJson(const nlohmann::json& j, planning::SbsWeigh
   return w;
 }
 
+// The readings of the paper that are switches: JSON keys and their parsers.
+Status ApplySwitches(const nlohmann::json& j, StudyConfig* config) {
+  SimulationOptions& sim = config->simulation;
+  config->field_generator = j.value("field_generator", config->field_generator);
+  config->window_factor = j.value("window_factor", config->window_factor);
+  if (j.contains("ca_threshold")) {
+    StatusOr<metrics::CaThreshold> t =
+        metrics::ParseCaThreshold(j.at("ca_threshold").get<std::string>());
+    if (!t.ok()) return t.status();
+    sim.ca_threshold = *t;
+  }
+  if (j.contains("spiral")) {
+    StatusOr<bool> square = ParseSpiralCoverage(j.at("spiral").get<std::string>());
+    if (!square.ok()) return square.status();
+    sim.spiral_whole_square = *square;
+  }
+  if (j.contains("start"))
+    BIONIC_RETURN_IF_ERROR(ParseStart(j.at("start").get<std::string>(), &sim));
+  if (j.contains("time")) {
+    StatusOr<TimeModel> t = ParseTimeModel(j.at("time").get<std::string>());
+    if (!t.ok()) return t.status();
+    sim.time = *t;
+  }
+  sim.speed_spread = j.value("speed_spread", sim.speed_spread);
+  return Status::Ok();
+}
+
 }  // namespace
 
+StatusOr<bool> ParseSpiralCoverage(const std::string& name) {
+  if (name == "inscribed") return false;
+  if (name == "square") return true;
+  return Status::InvalidArgument("spiral must be inscribed or square, not '" + name + "'");
+}
+
+StatusOr<TimeModel> ParseTimeModel(const std::string& name) {
+  if (name == "lockstep") return TimeModel::kLockstep;
+  if (name == "async") return TimeModel::kAsync;
+  return Status::InvalidArgument("time must be lockstep or async, not '" + name + "'");
+}
+
+Status ParseStart(const std::string& name, SimulationOptions* options) {
+  options->start_file.clear();
+  if (name.rfind("file:", 0) == 0) {
+    options->start = StartRule::kFile;
+    options->start_file = name.substr(5);
+    if (options->start_file.empty()) return Status::InvalidArgument("start file: needs a path");
+    return Status::Ok();
+  }
+  for (StartRule r :
+       {StartRule::kCentre, StartRule::kSpread, StartRule::kEdges, StartRule::kRandom}) {
+    if (name == StartRuleName(r)) {
+      options->start = r;
+      return Status::Ok();
+    }
+  }
+  return Status::InvalidArgument("start must be centre, spread, edges, random or file:PATH, not '" +
+                                 name + "'");
+}
+
+std::string StartName(const SimulationOptions& options) {
+  return options.start == StartRule::kFile ? "file:" + options.start_file
+                                           : StartRuleName(options.start);
+}
+
+fields::FbmOptions StudyConfig::FieldOptions() const {
+  fields::FbmOptions options;
+  options.width = width;
+  options.height = height;
+  options.hurst = hurst;
+  options.correction = field_generator == "product" ? fields::FbmCorrection::kProduct
+                                                    : fields::FbmCorrection::kLinear;
+  options.window_factor = field_generator == "window" ? window_factor : 1;
+  return options;
+}
+
 StudyConfig StudyConfig::Paper() {
+  StudyConfig config = PaperFirstReadings();
+  return config;
+}
+
+StudyConfig StudyConfig::PaperFirstReadings() {
   StudyConfig config;
   config.maps = 100;
   RunSpec spiral;
@@ -102,19 +181,34 @@ nlohmann::json StudyConfig::Fingerprint() const {
     if (r.weights) j["weights"] = WeightsToJson(*r.weights);
     runs_json.push_back(j);
   }
-  return {{"maps", maps},
-          {"seed", seed},
-          {"width", width},
-          {"height", height},
-          {"hurst", hurst},
-          {"map_transform", map_transform},
-          {"steps", simulation.total_steps},
-          {"rebuild_tolerance", simulation.rebuild_tolerance},
-          {"refit_every_reading", simulation.refit_every_reading},
-          {"min_readings", simulation.min_readings},
-          {"milestones_percent", simulation.milestones_percent},
-          {"team", simulation.team.ToJson()},
-          {"runs", runs_json}};
+  nlohmann::json j = {{"maps", maps},
+                      {"seed", seed},
+                      {"width", width},
+                      {"height", height},
+                      {"hurst", hurst},
+                      {"map_transform", map_transform},
+                      {"steps", simulation.total_steps},
+                      {"rebuild_tolerance", simulation.rebuild_tolerance},
+                      {"refit_every_reading", simulation.refit_every_reading},
+                      {"min_readings", simulation.min_readings},
+                      {"milestones_percent", simulation.milestones_percent},
+                      {"team", simulation.team.ToJson()},
+                      {"runs", runs_json}};
+  // The switches appear only when they differ from the first reading, so that a study recorded
+  // before they existed is still the same study.
+  const SimulationOptions first;
+  if (field_generator != "linear") j["field_generator"] = field_generator;
+  if (field_generator == "window") j["window_factor"] = window_factor;
+  if (simulation.ca_threshold != first.ca_threshold) {
+    j["ca_threshold"] = metrics::CaThresholdName(simulation.ca_threshold);
+  }
+  if (simulation.spiral_whole_square) j["spiral"] = "square";
+  if (simulation.start != first.start) j["start"] = StartName(simulation);
+  if (simulation.time != first.time) {
+    j["time"] = TimeModelName(simulation.time);
+    j["speed_spread"] = simulation.speed_spread;
+  }
+  return j;
 }
 
 nlohmann::json StudyConfig::ToJson() const {
@@ -148,6 +242,7 @@ StatusOr<StudyConfig> StudyConfig::FromJson(const nlohmann::json& j) {
       if (!team.ok()) return team.status().WithContext("study configuration");
       config.simulation.team = *team;
     }
+    BIONIC_RETURN_IF_ERROR(ApplySwitches(j, &config));
     config.jobs = j.value("jobs", config.jobs);
     config.out_dir = j.value("out", config.out_dir);
     config.dump_dir = j.value("dump", config.dump_dir);
@@ -197,6 +292,14 @@ bool StudyConfig::IsValid(std::string* error) const {
   }
   if (!(hurst > 0.0 && hurst < 1.0)) {
     *error = "study hurst must be in (0, 1)";
+    return false;
+  }
+  if (field_generator != "linear" && field_generator != "product" && field_generator != "window") {
+    *error = "study field_generator must be linear, product or window";
+    return false;
+  }
+  if (window_factor < 1 || window_factor > 16) {
+    *error = "study window_factor must be in [1, 16]";
     return false;
   }
   if (map_transform != "none" && map_transform != "scurve") {

@@ -20,6 +20,11 @@ struct StudyConfig {
   // with a random threshold_value in [0.2, 0.8] and curve_power in [0.5, 8] (log-uniform), as
   // in the paper's parameter selection.
   std::string map_transform = "none";
+  // How the fields are generated (fields/fbm.h): "linear" (the exact linear correction),
+  // "product" (Kroese & Botev's listing's ξ₁ξ₂·x·y) or "window" (linear, a width × height
+  // window of a field window_factor times as wide and high).
+  std::string field_generator = "linear";
+  int window_factor = 4;
   std::vector<RunSpec> runs;  // the configurations; every one runs on every map
   SimulationOptions simulation;
   int jobs = 0;  // parallel runs; 0 = one per hardware thread
@@ -27,8 +32,13 @@ struct StudyConfig {
   std::string dump_dir;  // when set: truth and reconstruction at each milestone
 
   // The paper's full set: 100 maps; spiral; PtP and SBS at 1, 2, 4, 8, 16 agents; SBS at
-  // 4 agents on each obstacle set.
+  // 4 agents on each obstacle set; with the readings of the paper chosen in docs/study.md.
   static StudyConfig Paper();
+  // The same set with every reading at its first default (the configuration of --paper before
+  // the ablation): the base of `bionic study --ablation`.
+  static StudyConfig PaperFirstReadings();
+  // The FbmOptions of the study's fields.
+  fields::FbmOptions FieldOptions() const;
   // Every strategy × agent count × obstacle set; the spiral only with one agent.
   static std::vector<RunSpec> CrossProduct(const std::vector<planning::Strategy>& strategies,
                                            const std::vector<int>& agents,
@@ -46,5 +56,11 @@ struct StudyConfig {
   // The part of the configuration that determines results (not jobs, not paths).
   nlohmann::json Fingerprint() const;
 };
+
+// Parsers of the switches' names (flags and configuration keys).
+StatusOr<bool> ParseSpiralCoverage(const std::string& name);  // true: whole square
+StatusOr<TimeModel> ParseTimeModel(const std::string& name);
+Status ParseStart(const std::string& name, SimulationOptions* options);  // also file:PATH
+std::string StartName(const SimulationOptions& options);
 
 }  // namespace bionic::study

@@ -4,12 +4,15 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/random.h"
 #include "metrics/hypothesis.h"
 #include "study/run_store.h"
+#include "study/study_runner.h"
 #include "study/svg_plot.h"
 
 namespace bionic::study {
@@ -76,10 +79,38 @@ void ApplyBenjaminiHochberg(std::vector<TestRow>* rows, double alpha) {
   for (size_t i = 0; i < rows->size(); ++i) (*rows)[i].rejected = rejected[i];
 }
 
+// The values of metric m at milestone k on the maps both configurations ran.
+void Aligned(const ConfigResults& a, const ConfigResults& b, int m, size_t k,
+             std::vector<double>* va, std::vector<double>* vb) {
+  va->clear();
+  vb->clear();
+  size_t j = 0;
+  for (size_t i = 0; i < a.maps.size(); ++i) {
+    while (j < b.maps.size() && b.maps[j] < a.maps[i]) ++j;
+    if (j < b.maps.size() && b.maps[j] == a.maps[i]) {
+      va->push_back(a.milestone_values[m][k][i]);
+      vb->push_back(b.milestone_values[m][k][j]);
+    }
+  }
+}
+
+double PValueFor(const ConfigResults& a, const ConfigResults& b, int m, size_t k, double margin,
+                 TestKind kind) {
+  if (kind == TestKind::kPaired) {
+    std::vector<double> va, vb;
+    Aligned(a, b, m, k, &va, &vb);
+    return metrics::PairedMarginTestPValue(va, vb, margin, HigherIsBetter(m));
+  }
+  return metrics::MarginTestPValue(
+      metrics::Summarise(a.milestone_values[m][k]), metrics::Summarise(b.milestone_values[m][k]),
+      margin, HigherIsBetter(m),
+      kind == TestKind::kStudent ? metrics::TTest::kStudent : metrics::TTest::kWelch);
+}
+
 std::vector<TestRow> CompareConfigs(
     const StudyResults& results,
     const std::vector<std::tuple<std::string, const ConfigResults*, const ConfigResults*>>& pairs,
-    double margin, double alpha) {
+    double margin, double alpha, TestOptions options = {}) {
   std::vector<TestRow> rows;
   for (const auto& [label, a, b] : pairs) {
     for (size_t k = 0; k < results.config.simulation.milestones_percent.size(); ++k) {
@@ -90,7 +121,8 @@ std::vector<TestRow> CompareConfigs(
         row.label = label;
         row.milestone = results.config.simulation.milestones_percent[k];
         row.metric = m;
-        row.p_value = metrics::MarginTestPValue(sa, sb, margin, HigherIsBetter(m));
+        row.p_value = options.reverse ? PValueFor(*b, *a, m, k, margin, options.kind)
+                                      : PValueFor(*a, *b, m, k, margin, options.kind);
         row.rejected = false;
         row.mean_a = sa.mean;
         row.mean_b = sb.mean;
@@ -248,17 +280,19 @@ StatusOr<StudyResults> LoadResults(const StudyConfig& config) {
   return results;
 }
 
-std::vector<TestRow> SbsVersusPtp(const StudyResults& results, double margin, double alpha) {
+std::vector<TestRow> SbsVersusPtp(const StudyResults& results, double margin, double alpha,
+                                  TestOptions options) {
   std::vector<std::tuple<std::string, const ConfigResults*, const ConfigResults*>> pairs;
   for (int n : {1, 2, 4, 8, 16, 32}) {
     const ConfigResults* sbs = Find(results, planning::Strategy::kSbs, n, "none");
     const ConfigResults* ptp = Find(results, planning::Strategy::kPtp, n, "none");
     if (sbs && ptp) pairs.emplace_back("N=" + std::to_string(n), sbs, ptp);
   }
-  return CompareConfigs(results, pairs, margin, alpha);
+  return CompareConfigs(results, pairs, margin, alpha, options);
 }
 
-std::vector<TestRow> AgentsVersusHalf(const StudyResults& results, double margin, double alpha) {
+std::vector<TestRow> AgentsVersusHalf(const StudyResults& results, double margin, double alpha,
+                                      TestOptions options) {
   std::vector<std::tuple<std::string, const ConfigResults*, const ConfigResults*>> pairs;
   for (int n : {2, 4, 8, 16, 32}) {
     const ConfigResults* more = Find(results, planning::Strategy::kSbs, n, "none");
@@ -267,7 +301,84 @@ std::vector<TestRow> AgentsVersusHalf(const StudyResults& results, double margin
       pairs.emplace_back("N=" + std::to_string(n) + " vs " + std::to_string(n / 2), more, half);
     }
   }
-  return CompareConfigs(results, pairs, margin, alpha);
+  return CompareConfigs(results, pairs, margin, alpha, options);
+}
+
+const char* TestKindName(TestKind kind) {
+  switch (kind) {
+    case TestKind::kWelch:
+      return "welch";
+    case TestKind::kStudent:
+      return "student";
+    case TestKind::kPaired:
+      return "paired";
+  }
+  return "welch";
+}
+
+std::vector<AggregateRow> AggregateSseTest(const StudyResults& results, double margin,
+                                           TestOptions options) {
+  std::vector<AggregateRow> rows;
+  const auto& milestones = results.config.simulation.milestones_percent;
+  for (size_t k = 0; k < milestones.size(); ++k) {
+    double mean_s = 0, var_s = 0, mean_p = 0, var_p = 0;
+    size_t n_s = 0, n_p = 0, groups = 0;
+    std::vector<double> paired_s, paired_p;
+    for (int n : {1, 2, 4, 8, 16}) {
+      const ConfigResults* sbs = Find(results, planning::Strategy::kSbs, n, "none");
+      const ConfigResults* ptp = Find(results, planning::Strategy::kPtp, n, "none");
+      if (!sbs || !ptp) continue;
+      const metrics::SampleSummary a = metrics::Summarise(sbs->milestone_values[5][k]);
+      const metrics::SampleSummary b = metrics::Summarise(ptp->milestone_values[5][k]);
+      mean_s += a.mean, var_s += a.sd * a.sd, n_s += a.n;
+      mean_p += b.mean, var_p += b.sd * b.sd, n_p += b.n;
+      std::vector<double> va, vb;
+      Aligned(*sbs, *ptp, 5, k, &va, &vb);
+      paired_s.insert(paired_s.end(), va.begin(), va.end());
+      paired_p.insert(paired_p.end(), vb.begin(), vb.end());
+      ++groups;
+    }
+    if (groups == 0) continue;
+    const metrics::SampleSummary a{mean_s / groups, std::sqrt(var_s / groups), n_s};
+    const metrics::SampleSummary b{mean_p / groups, std::sqrt(var_p / groups), n_p};
+    AggregateRow row;
+    row.milestone = milestones[k];
+    row.mean_sbs = a.mean;
+    row.mean_ptp = b.mean;
+    row.n = n_s;
+    if (options.kind == TestKind::kPaired) {
+      // Every (map, agent count) pair is one paired observation.
+      row.p_value = options.reverse
+                        ? metrics::PairedMarginTestPValue(paired_p, paired_s, margin, false)
+                        : metrics::PairedMarginTestPValue(paired_s, paired_p, margin, false);
+    } else {
+      const metrics::TTest t =
+          options.kind == TestKind::kStudent ? metrics::TTest::kStudent : metrics::TTest::kWelch;
+      row.p_value = options.reverse ? metrics::MarginTestPValue(b, a, margin, false, t)
+                                    : metrics::MarginTestPValue(a, b, margin, false, t);
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+StatusOr<std::vector<double>> TrendShares(const StudyConfig& config) {
+  std::vector<double> shares;
+  for (int m = 0; m < config.maps; ++m) {
+    char name[32];
+    std::snprintf(name, sizeof name, "map_%03d.json", m);
+    const fs::path path = fs::path(config.out_dir) / "fields" / name;
+    std::ifstream in(path);
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (!j.is_discarded() && j.contains("trend_share") && j.at("trend_share").is_number()) {
+      shares.push_back(j.at("trend_share").get<double>());
+      continue;
+    }
+    StatusOr<fields::Field> field = StudyMap(config, m);
+    if (!field.ok()) return field.status();
+    shares.push_back(fields::PlanarTrendShare(*field));
+  }
+  return shares;
 }
 
 StatusOr<std::string> WriteFactorialRanking(const StudyResults& results, size_t top) {
@@ -414,26 +525,104 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
   // The paper's aggregate SSE test: SBS against PtP over all agent counts, pooling as
   // "the mean of means and the mean of variances", n = 100 maps × agent counts.
   std::ostringstream aggregate;
-  for (size_t k = 0; k < milestones.size(); ++k) {
-    double mean_s = 0, var_s = 0, mean_p = 0, var_p = 0;
-    size_t n_s = 0, n_p = 0, groups = 0;
-    for (int n : {1, 2, 4, 8, 16}) {
-      const ConfigResults* sbs = Find(results, planning::Strategy::kSbs, n, "none");
-      const ConfigResults* ptp = Find(results, planning::Strategy::kPtp, n, "none");
-      if (!sbs || !ptp) continue;
-      const metrics::SampleSummary a = metrics::Summarise(sbs->milestone_values[5][k]);
-      const metrics::SampleSummary b = metrics::Summarise(ptp->milestone_values[5][k]);
-      mean_s += a.mean, var_s += a.sd * a.sd, n_s += a.n;
-      mean_p += b.mean, var_p += b.sd * b.sd, n_p += b.n;
-      ++groups;
+  {
+    const std::vector<AggregateRow> welch = AggregateSseTest(results, 0.10);
+    const std::vector<AggregateRow> student =
+        AggregateSseTest(results, 0.10, {TestKind::kStudent, false});
+    const std::vector<AggregateRow> paired =
+        AggregateSseTest(results, 0.10, {TestKind::kPaired, false});
+    const std::vector<AggregateRow> reverse =
+        AggregateSseTest(results, 0.10, {TestKind::kStudent, true});
+    for (size_t k = 0; k < welch.size(); ++k) {
+      aggregate << "| T=" << welch[k].milestone << "% | " << Fixed(welch[k].mean_sbs, 1) << " | "
+                << Fixed(welch[k].mean_ptp, 1) << " | " << welch[k].n << " | "
+                << PValue(welch[k].p_value) << " | " << PValue(student[k].p_value) << " | "
+                << PValue(paired[k].p_value) << " | " << PValue(reverse[k].p_value) << " |\n";
     }
-    if (groups == 0) continue;
-    const metrics::SampleSummary a{mean_s / groups, std::sqrt(var_s / groups), n_s};
-    const metrics::SampleSummary b{mean_p / groups, std::sqrt(var_p / groups), n_p};
-    aggregate << "| T=" << milestones[k] << "% | " << Fixed(a.mean, 1) << " | " << Fixed(b.mean, 1)
-              << " | " << n_s << " | " << PValue(metrics::MarginTestPValue(a, b, 0.10, false))
-              << " |\n";
   }
+
+  // Every test of Tables 2 and 3 in both directions with each kind of test.
+  std::ostringstream all_tests, reverse_md;
+  all_tests << "table,direction,test,comparison,milestone_percent,metric,mean_a,mean_b,p_value,"
+               "rejected_bh\n";
+  all_tests.precision(9);
+  std::map<std::string, int> rejections;
+  for (int table : {2, 3}) {
+    for (bool reverse : {false, true}) {
+      for (TestKind kind : {TestKind::kWelch, TestKind::kStudent, TestKind::kPaired}) {
+        const TestOptions options{kind, reverse};
+        const std::vector<TestRow> rows = table == 2
+                                              ? SbsVersusPtp(results, 0.10, 0.05, options)
+                                              : AgentsVersusHalf(results, 0.05, 0.05, options);
+        const std::string direction = table == 2 ? (reverse ? "ptp_beats_sbs" : "sbs_beats_ptp")
+                                                 : (reverse ? "half_beats_n" : "n_beats_half");
+        int rejected = 0;
+        for (const TestRow& r : rows) {
+          all_tests << table << "," << direction << "," << TestKindName(kind) << "," << r.label
+                    << "," << r.milestone << "," << MetricName(r.metric) << "," << r.mean_a << ","
+                    << r.mean_b << "," << r.p_value << "," << (r.rejected ? 1 : 0) << "\n";
+          rejected += r.rejected ? 1 : 0;
+        }
+        rejections[std::to_string(table) + " " + direction + " " + TestKindName(kind)] = rejected;
+        if (reverse && kind == TestKind::kStudent) {
+          reverse_md << "### Table " << table << " reversed (" << direction << ", Student's t)\n\n"
+                     << TestTableMarkdown(results, rows) << "\n";
+        }
+      }
+    }
+  }
+  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "tests_all.csv").string(), all_tests.str()));
+  std::ostringstream rejections_md;
+  rejections_md << "| table | H1 | Welch | Student | paired |\n|---|---|---|---|---|\n";
+  for (const char* row :
+       {"2 sbs_beats_ptp", "2 ptp_beats_sbs", "3 n_beats_half", "3 half_beats_n"}) {
+    rejections_md << "| " << std::string(row).substr(0, 1) << " | " << std::string(row).substr(2)
+                  << " |";
+    for (const char* kind : {"welch", "student", "paired"}) {
+      rejections_md << " " << rejections[std::string(row) + " " + kind] << " |";
+    }
+    rejections_md << "\n";
+  }
+
+  // Bootstrap 95 % intervals of Table 1's means (seeded by the study's seed).
+  std::ostringstream ci_csv, ci_md;
+  ci_csv << "configuration,maps,milestone_percent,metric,mean,ci95_low,ci95_high\n";
+  ci_csv.precision(9);
+  ci_md << "| configuration | T |";
+  for (int m = 0; m < kMetricCount; ++m) ci_md << " " << MetricName(m) << " |";
+  ci_md << "\n|---|---|";
+  for (int m = 0; m < kMetricCount; ++m) ci_md << "---|";
+  ci_md << "\n";
+  uint64_t stream = 0;
+  for (const ConfigResults& c : results.configs) {
+    if (c.runs.empty() || c.spec.weights) continue;
+    for (size_t k = 0; k < milestones.size(); ++k) {
+      ci_md << "| " << Label(c.spec) << " | " << milestones[k] << "% |";
+      for (int m = 0; m < kMetricCount; ++m) {
+        const std::vector<double>& v = c.milestone_values[m][k];
+        const metrics::Interval ci = metrics::BootstrapMeanInterval(
+            v, 0.95, 2000, Random::Derive(results.config.seed, 0xB007 + stream++));
+        const double mean = metrics::Summarise(v).mean;
+        ci_csv << c.spec.Key() << "," << c.maps.size() << "," << milestones[k] << ","
+               << MetricName(m) << "," << mean << "," << ci.low << "," << ci.high << "\n";
+        const int digits = m < 5 ? 2 : 1;
+        ci_md << " " << Fixed(mean, digits) << " [" << Fixed(ci.low, digits) << ", "
+              << Fixed(ci.high, digits) << "] |";
+      }
+      ci_md << "\n";
+    }
+  }
+  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table1_ci.csv").string(), ci_csv.str()));
+
+  // How much of each field is a plane (the linear correction's trend shows here).
+  StatusOr<std::vector<double>> shares = TrendShares(results.config);
+  if (!shares.ok()) return shares.status();
+  std::ostringstream trend_csv;
+  trend_csv << "map,trend_share\n";
+  trend_csv.precision(9);
+  for (size_t m = 0; m < shares->size(); ++m) trend_csv << m << "," << (*shares)[m] << "\n";
+  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "fields.csv").string(), trend_csv.str()));
+  const metrics::SampleSummary trend = metrics::Summarise(*shares);
 
   std::ostringstream md;
   md << "# Simulation study report\n\n";
@@ -444,6 +633,19 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
      << " steps over all agents. Kriging: spherical, refitted after every reading, maps rebuilt "
         "when the fit moves by more than "
      << results.config.simulation.rebuild_tolerance * 100 << " %.\n\n";
+  const SimulationOptions& sim = results.config.simulation;
+  md << "Readings of the paper: field generator " << results.config.field_generator
+     << (results.config.field_generator == "window"
+             ? " (factor " + std::to_string(results.config.window_factor) + ")"
+             : std::string())
+     << ", CA threshold " << metrics::CaThresholdName(sim.ca_threshold) << ", spiral "
+     << (sim.spiral_whole_square ? "square" : "inscribed") << ", start " << StartName(sim)
+     << ", time " << TimeModelName(sim.time) << ".\n\n";
+  md << "Share of each field's variance in its planar trend (R² of the least-squares plane; "
+        "per map in fields.csv): mean "
+     << Fixed(trend.mean, 3) << ", sd " << Fixed(trend.sd, 3) << ", median "
+     << Fixed(metrics::Percentile(*shares, 50), 3) << ", max "
+     << Fixed(metrics::Percentile(*shares, 100), 3) << ".\n\n";
   if (wall_seconds > 0)
     md << "Wall time of this invocation: " << Fixed(wall_seconds, 0) << " s.\n\n";
   md << "## Table 1: mean (standard deviation) at " << milestones.size() << " milestones\n\n"
@@ -455,8 +657,19 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
   md << "## Table 3: p-values for \"SBS at N agents outperforms SBS at N/2 by at least 5 %\"\n\n"
      << TestTableMarkdown(results, t3) << "\n";
   md << "## Aggregate SSE test (SBS vs PtP, all agent counts, 10 % margin)\n\n"
-     << "| milestone | mean SSE SBS | mean SSE PtP | n per side | p |\n|---|---|---|---|---|\n"
+     << "p of H1 \"SBS's SSE at least 10 % below PtP's\" by Welch's, Student's and the paired "
+        "test, and of the reverse (PtP's 10 % below SBS's, Student's).\n\n"
+     << "| milestone | mean SSE SBS | mean SSE PtP | n per side | p Welch | p Student | p paired "
+        "| p reverse |\n|---|---|---|---|---|---|---|---|\n"
      << aggregate.str() << "\n";
+  md << "## Every test in both directions\n\n"
+     << "Rejections after Benjamini–Hochberg (α = 0.05, over each table) of each H1, with each "
+        "test (every p-value in tests_all.csv):\n\n"
+     << rejections_md.str() << "\n"
+     << reverse_md.str();
+  md << "## Table 1 with bootstrap 95 % intervals of the means\n\n"
+     << "2000 resamples of the maps, percentile intervals, seeded by the study's seed.\n\n"
+     << ci_md.str() << "\n";
   md << "## Plots\n\n";
   for (int m : {2, 4, 5}) {
     md << "![" << MetricName(m) << "](plots/compare_" << MetricName(m) << ".svg)\n\n";

@@ -43,10 +43,41 @@ struct TestRow {
   double mean_a, mean_b;
 };
 
+// Which test a table uses and in which direction.
+enum class TestKind {
+  kWelch,    // two-sample, unequal variances
+  kStudent,  // two-sample, pooled variance (what the paper most likely used)
+  kPaired,   // one-sample on the per-map differences (every configuration runs on the same maps)
+};
+const char* TestKindName(TestKind kind);
+struct TestOptions {
+  TestKind kind = TestKind::kWelch;
+  // false: the paper's H1 (SBS beats PtP; N beats N/2). true: the reverse (PtP beats SBS; N/2
+  // beats N), which the paper also checked.
+  bool reverse = false;
+};
+
 // Table 2: "SBS beats PtP by at least `margin`", per agent count, milestone and metric.
-std::vector<TestRow> SbsVersusPtp(const StudyResults& results, double margin, double alpha);
+std::vector<TestRow> SbsVersusPtp(const StudyResults& results, double margin, double alpha,
+                                  TestOptions options = {});
 // Table 3: "SBS at N agents beats SBS at N/2 by at least `margin`".
-std::vector<TestRow> AgentsVersusHalf(const StudyResults& results, double margin, double alpha);
+std::vector<TestRow> AgentsVersusHalf(const StudyResults& results, double margin, double alpha,
+                                      TestOptions options = {});
+
+// The paper's aggregate SSE test, SBS against PtP over the agent counts 1–16 pooled as "the
+// mean of means and mean of variances" (n = maps × agent counts per side), at each milestone.
+struct AggregateRow {
+  int milestone = 0;
+  double mean_sbs = 0.0, mean_ptp = 0.0;
+  size_t n = 0;  // per side
+  double p_value = 1.0;
+};
+std::vector<AggregateRow> AggregateSseTest(const StudyResults& results, double margin,
+                                           TestOptions options = {});
+
+// The share of each map's variance in its planar trend (fields::PlanarTrendShare), per map
+// index: read from OUT/fields/map_NNN.json as the runner wrote it, or computed from the map.
+StatusOr<std::vector<double>> TrendShares(const StudyConfig& config);
 
 // The parameter-selection factorial: every weighted configuration ranked by its overall score,
 // the mean over milestones of the mean CA50…CA99 (higher is better), into OUT/factorial.csv.

@@ -21,10 +21,7 @@ namespace bionic::study {
 namespace fs = std::filesystem;
 
 StatusOr<fields::Field> StudyMap(const StudyConfig& config, int index) {
-  fields::FbmOptions options;
-  options.width = config.width;
-  options.height = config.height;
-  options.hurst = config.hurst;
+  const fields::FbmOptions options = config.FieldOptions();
   const uint64_t seed = Random::Derive(config.seed, static_cast<uint64_t>(index));
   StatusOr<fields::Field> field = fields::FractionalBrownianField(options, seed);
   if (!field.ok() || config.map_transform != "scurve") return field;
@@ -50,7 +47,7 @@ Status WriteDump(const std::string& dir, const std::string& key, int map, int pe
   for (int r = 0; r < truth.height; ++r) {
     for (int c = 0; c < truth.width; ++c) {
       const size_t g = static_cast<size_t>(r) * truth.width + c;
-      std::snprintf(line, sizeof line, "%.1f,%.1f,%.9g,%.9g\n", c + 0.5, r + 0.5, truth.values[g],
+      std::snprintf(line, sizeof line, "%.1f,%.1f,%.17g,%.17g\n", c + 0.5, r + 0.5, truth.values[g],
                     estimate[g]);
       csv += line;
     }
@@ -174,6 +171,15 @@ StatusOr<StudySummary> RunStudy(const StudyConfig& config,
       std::call_once(generated[task.map], [&] {
         StatusOr<fields::Field> field = StudyMap(config, task.map);
         if (field.ok()) {
+          // What the report says of the fields, kept so that it need not regenerate them.
+          char name[32];
+          std::snprintf(name, sizeof name, "map_%03d.json", task.map);
+          const fs::path folder = fs::path(config.out_dir) / "fields";
+          std::error_code ec;
+          fs::create_directories(folder, ec);
+          const nlohmann::json facts = {{"trend_share", fields::PlanarTrendShare(*field)}};
+          const Status written = WriteFileAtomically((folder / name).string(), facts.dump() + "\n");
+          if (!written.ok()) generation_status[task.map] = written;
           fields_cache[task.map] = std::make_unique<fields::Field>(std::move(field).value());
         } else {
           generation_status[task.map] = field.status();

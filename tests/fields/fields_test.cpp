@@ -72,6 +72,59 @@ TEST(FractionalBrownianField, VariogramFollowsPowerLawOfTwiceTheHurstExponent) {
   }
 }
 
+// Log-log slope of the mean semivariance over lags 1, 2, 4, 8 across `fields` fields.
+double ShortLagSlope(const FbmOptions& options, int fields, uint64_t first_seed) {
+  const int lags[] = {1, 2, 4, 8};
+  double mean_log[4] = {0, 0, 0, 0};
+  for (int s = 0; s < fields; ++s) {
+    auto f = FractionalBrownianField(options, first_seed + s);
+    EXPECT_TRUE(f.ok());
+    if (!f.ok()) return NAN;
+    for (int k = 0; k < 4; ++k) mean_log[k] += std::log(Semivariance(*f, lags[k])) / fields;
+  }
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (int k = 0; k < 4; ++k) {
+    const double x = std::log(lags[k]);
+    sx += x, sy += mean_log[k], sxx += x * x, sxy += x * mean_log[k];
+  }
+  return (4 * sxy - sx * sy) / (4 * sxx - sx * sx);
+}
+
+TEST(FractionalBrownianField, EveryGeneratorKeepsTheShortLagSlopeOfTwiceHurst) {
+  // The correction term (linear or product) and cutting a window from a larger field must not
+  // change the local roughness: γ(h) ∝ h^(2H) at short lags, 2H ± 0.1.
+  // The study's three generators: linear, product, and linear windows of a 4× field.
+  for (FbmCorrection correction : {FbmCorrection::kLinear, FbmCorrection::kProduct}) {
+    FbmOptions options;
+    options.correction = correction;
+    EXPECT_NEAR(ShortLagSlope(options, 12, 300), 1.4, 0.1) << FbmCorrectionName(correction);
+  }
+  FbmOptions window;
+  window.window_factor = 4;
+  EXPECT_NEAR(ShortLagSlope(window, 6, 300), 1.4, 0.1) << "window 4";
+}
+
+TEST(FractionalBrownianField, PlanarTrendShareAndWindows) {
+  // A plane is all trend; a checkerboard none.
+  Field plane{20, 10, std::vector<double>(200)}, checker{20, 10, std::vector<double>(200)};
+  for (int r = 0; r < 10; ++r) {
+    for (int c = 0; c < 20; ++c) {
+      plane.values[static_cast<size_t>(r) * 20 + c] = 0.3 * c - 0.7 * r;
+      checker.values[static_cast<size_t>(r) * 20 + c] = (r + c) % 2;
+    }
+  }
+  EXPECT_NEAR(PlanarTrendShare(plane), 1.0, 1e-12);
+  EXPECT_NEAR(PlanarTrendShare(checker), 0.0, 0.01);
+  // The windowed field is a window: deterministic, normalised, of the asked size.
+  FbmOptions options;
+  options.window_factor = 2;
+  auto a = FractionalBrownianField(options, 1), b = FractionalBrownianField(options, 1);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->values, b->values);
+  EXPECT_EQ(a->values.size(), 100u * 100u);
+  EXPECT_DOUBLE_EQ(*std::max_element(a->values.begin(), a->values.end()), 1.0);
+}
+
 TEST(FractionalBrownianField, RejectsBadOptions) {
   FbmOptions bad;
   bad.hurst = 1.0;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/csv.h"
+#include "study/ablation.h"
 #include "study/study_report.h"
 #include "study/study_runner.h"
 
@@ -154,6 +155,25 @@ TEST(Study, WritesRunsCurvesTablesPlotsAndReport) {
   }
   const std::string report = Slurp(out / "report.md");
   EXPECT_NE(report.find("Table 1"), std::string::npos);
+  EXPECT_NE(report.find("planar trend"), std::string::npos);
+  EXPECT_NE(report.find("bootstrap 95 %"), std::string::npos);
+  EXPECT_NE(report.find("Table 2 reversed"), std::string::npos);
+  // Every test of Tables 2 and 3 in both directions by Welch, Student and paired tests.
+  auto all_tests = ReadCsvFile((out / "tests_all.csv").string());
+  ASSERT_TRUE(all_tests.ok());
+  EXPECT_EQ(all_tests->rows.size(), (2u * 3 * 6 + 1u * 3 * 6) * 2 * 3);
+  auto ci = ReadCsvFile((out / "table1_ci.csv").string());
+  ASSERT_TRUE(ci.ok());
+  EXPECT_EQ(ci->rows.size(), config.runs.size() * 3 * 6);
+  for (const auto& row : ci->rows) {
+    EXPECT_LE(std::stod(row[5]), std::stod(row[4]) + 1e-12);  // low ≤ mean ≤ high
+    EXPECT_GE(std::stod(row[6]), std::stod(row[4]) - 1e-12);
+  }
+  auto trend = ReadCsvFile((out / "fields.csv").string());
+  ASSERT_TRUE(trend.ok());
+  ASSERT_EQ(trend->rows.size(), 2u);
+  auto map0 = StudyMap(config, 0);
+  EXPECT_NEAR(std::stod(trend->rows[0][1]), fields::PlanarTrendShare(*map0), 1e-8);
   EXPECT_NE(report.find("Table 2"), std::string::npos);
   EXPECT_NE(report.find("plots/ca_sbs-n02-none.svg"), std::string::npos);
   // A dump per run and milestone, with the truth beside the reconstruction.
@@ -196,6 +216,184 @@ TEST(Study, IsDeterministicAndResumes) {
   auto other = RunStudy(config, nullptr);
   ASSERT_FALSE(other.ok());
   EXPECT_EQ(other.status().code(), Status::Code::kFailedPrecondition);
+}
+
+TEST(Simulation, StartRulesGiveDistinctFreeCells) {
+  const fields::ObstacleMask open = fields::ObstacleMask::None(40, 30);
+  for (StartRule rule :
+       {StartRule::kCentre, StartRule::kSpread, StartRule::kEdges, StartRule::kRandom}) {
+    auto cells = StartCellsFor(rule, "", open, 8, 5);
+    ASSERT_TRUE(cells.ok()) << StartRuleName(rule);
+    ASSERT_EQ(cells->size(), 8u) << StartRuleName(rule);
+    for (size_t i = 0; i < cells->size(); ++i) {
+      for (size_t j = 0; j < i; ++j) EXPECT_NE((*cells)[i], (*cells)[j]) << StartRuleName(rule);
+    }
+  }
+  auto edges = StartCellsFor(StartRule::kEdges, "", open, 4, 1);
+  for (const planning::Cell& c : *edges) {
+    EXPECT_TRUE(c.col == 0 || c.row == 0 || c.col == 39 || c.row == 29) << c.col << "," << c.row;
+  }
+  EXPECT_EQ(edges->front(), (planning::Cell{20, 0}));
+  // Spread: one agent per tile of a 2 × 2 lattice.
+  auto spread = StartCellsFor(StartRule::kSpread, "", open, 4, 1);
+  EXPECT_EQ((*spread)[0], (planning::Cell{9, 7}));
+  EXPECT_EQ((*spread)[3], (planning::Cell{29, 22}));
+  // Random: seeded per map.
+  EXPECT_EQ(*StartCellsFor(StartRule::kRandom, "", open, 4, 9),
+            *StartCellsFor(StartRule::kRandom, "", open, 4, 9));
+  EXPECT_NE(*StartCellsFor(StartRule::kRandom, "", open, 4, 9),
+            *StartCellsFor(StartRule::kRandom, "", open, 4, 10));
+  // A file of cells; a blocked one moves to the nearest free cell.
+  const fs::path file = fs::path(::testing::TempDir()) / "bionic_starts.csv";
+  {
+    std::ofstream out(file);
+    out << "col,row\n3,4\n3,4\n10,20\n";
+  }
+  auto from_file = StartCellsFor(StartRule::kFile, file.string(), open, 3, 1);
+  ASSERT_TRUE(from_file.ok()) << from_file.status().ToString();
+  EXPECT_EQ((*from_file)[0], (planning::Cell{3, 4}));
+  EXPECT_EQ(planning::ChebyshevSteps((*from_file)[1], {3, 4}), 1);  // taken: the next nearest
+  EXPECT_EQ((*from_file)[2], (planning::Cell{10, 20}));
+  EXPECT_FALSE(StartCellsFor(StartRule::kFile, file.string(), open, 4, 1).ok());  // too few
+  EXPECT_FALSE(StartCellsFor(StartRule::kFile, "/nonexistent.csv", open, 1, 1).ok());
+}
+
+TEST(Simulation, AsynchronousTimeKeepsTheBudgetAndRows) {
+  StudyConfig config = SmallStudy("unused");
+  auto truth = StudyMap(config, 0);
+  ASSERT_TRUE(truth.ok());
+  const fields::ObstacleMask open = fields::ObstacleMask::None(40, 40);
+  SimulationOptions lockstep;
+  lockstep.total_steps = 120;
+  SimulationOptions async = lockstep;
+  async.time = TimeModel::kAsync;
+  RunSpec one;
+  one.agents = 1;
+  // One agent has nobody to wait for: both models are the same run.
+  auto a1 = SimulateRun(one, *truth, open, lockstep, 3, {});
+  auto b1 = SimulateRun(one, *truth, open, async, 3, {});
+  ASSERT_TRUE(a1.ok() && b1.ok());
+  ASSERT_EQ(a1->steps.size(), b1->steps.size());
+  for (size_t s = 0; s < a1->steps.size(); ++s) {
+    EXPECT_EQ(a1->steps[s].score.ca, b1->steps[s].score.ca);
+    EXPECT_EQ(a1->steps[s].score.sse, b1->steps[s].score.sse);
+  }
+  RunSpec four;
+  four.agents = 4;
+  auto a4 = SimulateRun(four, *truth, open, lockstep, 3, {});
+  int sinks = 0;
+  auto b4 = SimulateRun(four, *truth, open, async, 3,
+                        [&](int, int cumulative, const std::vector<double>&) {
+                          EXPECT_EQ(cumulative % 4, 0);
+                          ++sinks;
+                        });
+  auto c4 = SimulateRun(four, *truth, open, async, 3, {});
+  ASSERT_TRUE(a4.ok() && b4.ok() && c4.ok()) << b4.status().ToString();
+  ASSERT_EQ(b4->steps.size(), 30u);
+  EXPECT_EQ(sinks, 3);
+  TeamEvents total;
+  bool differs = false;
+  for (size_t s = 0; s < b4->steps.size(); ++s) {
+    EXPECT_EQ(b4->steps[s].cumulative, 4 * static_cast<int>(s + 1));
+    total.duplicate_samples += b4->steps[s].events.duplicate_samples;
+    total.revisits += b4->steps[s].events.revisits;
+    EXPECT_EQ(b4->steps[s].score.sse, c4->steps[s].score.sse);  // seeded
+    differs |= b4->steps[s].score.sse != a4->steps[s].score.sse;
+  }
+  EXPECT_EQ(b4->distinct_cells + total.duplicate_samples + total.revisits, 120);
+  EXPECT_TRUE(differs);  // agents at their own pace plan from other maps
+}
+
+TEST(Simulation, OwnThresholdAndSquareSpiralChangeWhatTheyShould) {
+  StudyConfig config = SmallStudy("unused");
+  auto truth = StudyMap(config, 1);
+  ASSERT_TRUE(truth.ok());
+  const fields::ObstacleMask open = fields::ObstacleMask::None(40, 40);
+  SimulationOptions options;
+  options.total_steps = 100;
+  RunSpec spiral;
+  spiral.strategy = planning::Strategy::kSpiral;
+  auto inscribed = SimulateRun(spiral, *truth, open, options, 1, {});
+  options.spiral_whole_square = true;
+  auto square = SimulateRun(spiral, *truth, open, options, 1, {});
+  options.ca_threshold = metrics::CaThreshold::kOwn;
+  auto own = SimulateRun(spiral, *truth, open, options, 1, {});
+  ASSERT_TRUE(inscribed.ok() && square.ok() && own.ok());
+  EXPECT_NE(inscribed->steps.back().score.sse, square->steps.back().score.sse);
+  // The threshold changes CA, never the map.
+  EXPECT_EQ(square->steps.back().score.sse, own->steps.back().score.sse);
+  EXPECT_NE(square->steps.back().score.ca, own->steps.back().score.ca);
+}
+
+TEST(StudyConfig, SwitchesRoundTripAndOnlyNonDefaultsEnterTheFingerprint) {
+  StudyConfig config = StudyConfig::PaperFirstReadings();
+  const nlohmann::json plain = config.Fingerprint();
+  for (const char* key : {"field_generator", "ca_threshold", "spiral", "start", "time"}) {
+    EXPECT_FALSE(plain.contains(key)) << key;
+  }
+  config.field_generator = "window";
+  config.window_factor = 3;
+  config.simulation.ca_threshold = metrics::CaThreshold::kOwn;
+  config.simulation.spiral_whole_square = true;
+  ASSERT_TRUE(ParseStart("file:/tmp/starts.csv", &config.simulation).ok());
+  config.simulation.time = TimeModel::kAsync;
+  config.simulation.speed_spread = 0.2;
+  auto back = StudyConfig::FromJson(config.ToJson());
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->Fingerprint(), config.Fingerprint());
+  EXPECT_EQ(back->FieldOptions().window_factor, 3);
+  EXPECT_EQ(back->simulation.start, StartRule::kFile);
+  EXPECT_EQ(back->simulation.start_file, "/tmp/starts.csv");
+  EXPECT_EQ(back->simulation.speed_spread, 0.2);
+  nlohmann::json bad = config.ToJson();
+  bad["time"] = "sometimes";
+  EXPECT_FALSE(StudyConfig::FromJson(bad).ok());
+  bad = config.ToJson();
+  bad["field_generator"] = "perlin";
+  EXPECT_FALSE(StudyConfig::FromJson(bad).ok());
+  bad = config.ToJson();
+  bad["start"] = "corner";
+  EXPECT_FALSE(StudyConfig::FromJson(bad).ok());
+}
+
+TEST(Study, AblationWritesAClaimsTableAndReusesWhatAChangeCannotAlter) {
+  const fs::path out = TempDir("ablation");
+  StudyConfig base = StudyConfig::PaperFirstReadings();
+  base.maps = 2;
+  base.width = 32;
+  base.height = 32;
+  base.simulation.total_steps = 64;
+  base.jobs = 2;
+  base.out_dir = out.string();
+  ASSERT_TRUE(RunAblation(base, false, nullptr).ok());
+  const std::string claims = Slurp(out / "claims.md");
+  for (const AblationVariant& v : AblationVariants()) {
+    EXPECT_NE(claims.find("| " + v.name + " |"), std::string::npos) << v.name;
+    EXPECT_TRUE(fs::exists(out / v.name / "report.md")) << v.name;
+  }
+  for (const Claim& claim : PaperClaims()) {
+    EXPECT_NE(claims.find("| " + claim.id + " "), std::string::npos) << claim.id;
+  }
+  EXPECT_GE(PaperClaims().size(), 10u);
+  EXPECT_NE(claims.find("| reproduced |"), std::string::npos);
+  // The square spiral cannot alter SBS: its runs are the base's; the spiral's are not.
+  EXPECT_EQ(Slurp(out / "spiral-square" / "runs" / "sbs-n04-none" / "map_001.csv"),
+            Slurp(out / "base" / "runs" / "sbs-n04-none" / "map_001.csv"));
+  EXPECT_NE(Slurp(out / "spiral-square" / "runs" / "spiral-n01-none" / "map_001.csv"),
+            Slurp(out / "base" / "runs" / "spiral-n01-none" / "map_001.csv"));
+  // The own threshold changes CA only: the same SSE as the base, run by run.
+  auto own = ReadCsvFile((out / "ca-own" / "runs" / "ptp-n02-none" / "map_000.csv").string());
+  auto first = ReadCsvFile((out / "base" / "runs" / "ptp-n02-none" / "map_000.csv").string());
+  ASSERT_TRUE(own.ok() && first.ok());
+  ASSERT_EQ(own->rows.size(), first->rows.size());
+  for (size_t i = 0; i < own->rows.size(); ++i) EXPECT_EQ(own->rows[i][7], first->rows[i][7]);
+  // Resumable: a second invocation finds every run and writes the same table.
+  const auto before =
+      fs::last_write_time(out / "faithful" / "runs" / "sbs-n01-none" / "map_000.csv");
+  ASSERT_TRUE(RunAblation(base, false, nullptr).ok());
+  EXPECT_EQ(fs::last_write_time(out / "faithful" / "runs" / "sbs-n01-none" / "map_000.csv"),
+            before);
+  EXPECT_EQ(Slurp(out / "claims.md"), claims);
 }
 
 TEST(StudyConfig, PaperSetAndValidation) {

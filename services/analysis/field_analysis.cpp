@@ -1,6 +1,9 @@
 #include "analysis/field_analysis.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <sstream>
 
 #include "core/atomic_file.h"
@@ -23,6 +26,33 @@ struct SessionReadings {
   std::string id;
   std::vector<geostat::Reading> readings;  // in the reference frame, in recorded order
 };
+
+// Ordinary Kriging of `readings` on `grid` with a variogram fitted to them.
+StatusOr<std::unique_ptr<geostat::OrdinaryKriging>> KrigeTruth(
+    const GridSpec& grid, geostat::ModelType model, const std::vector<geostat::Reading>& readings,
+    geostat::VariogramFitSummary* fit) {
+  geostat::EmpiricalVariogram empirical(
+      geostat::EmpiricalVariogramOptions::ForDomain(grid.DiagonalM()));
+  for (const geostat::Reading& r : readings) empirical.Add(r.x_m, r.y_m, r.value);
+  geostat::VariogramFitOptions fit_options;
+  fit_options.model = model;
+  *fit = geostat::FitVariogram(empirical, fit_options);
+  return geostat::OrdinaryKriging::Create(grid, fit->model, readings, {});
+}
+
+Status WriteMap(const fs::path& base, const GridSpec& grid, const std::vector<double>& map,
+                double lo, double hi) {
+  std::ostringstream csv;
+  csv << "x_m,y_m,estimate\n";
+  for (size_t g = 0; g < grid.cells(); ++g) {
+    csv << grid.CentreX(grid.ColOf(g)) << ',' << grid.CentreY(grid.RowOf(g)) << ',' << map[g]
+        << '\n';
+  }
+  BIONIC_RETURN_IF_ERROR(WriteFileAtomically(base.string() + ".csv", csv.str()));
+  auto png = EncodeMapPng(map, grid.width, grid.height, lo, hi, std::max(1, 400 / grid.width));
+  if (!png.ok()) return png.status();
+  return WriteFileAtomically(base.string() + ".png", *png);
+}
 
 std::string Fixed(double v, int digits) {
   char buffer[32];
@@ -67,20 +97,16 @@ Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
   }
   if (pooled.size() < 3) return Status::FailedPrecondition("fewer than 3 readings in all");
 
-  // The ground truth: one fit on everything, then Ordinary Kriging.
+  // The pooled ground truth: one fit on everything, then Ordinary Kriging.
   const GridSpec grid = reference->grid;
-  geostat::EmpiricalVariogram empirical(
-      geostat::EmpiricalVariogramOptions::ForDomain(grid.DiagonalM()));
-  for (const geostat::Reading& r : pooled) empirical.Add(r.x_m, r.y_m, r.value);
-  geostat::VariogramFitOptions fit_options;
-  fit_options.model = reference->variogram_model;
-  const geostat::VariogramFitSummary fit = geostat::FitVariogram(empirical, fit_options);
-  auto truth = geostat::OrdinaryKriging::Create(grid, fit.model, pooled, {});
+  geostat::VariogramFitSummary fit;
+  auto truth = KrigeTruth(grid, reference->variogram_model, pooled, &fit);
   if (!truth.ok()) return truth.status();
   const std::vector<double>& truth_map = (*truth)->estimate();
-  const metrics::MapScorer scorer(truth_map);
   out << "ground truth: " << pooled.size() << " pooled readings, " << fit.model.ToString()
       << (fit.fitted ? "" : " (" + fit.message + ")") << "\n";
+  const auto [truth_lo, truth_hi] = std::minmax_element(truth_map.begin(), truth_map.end());
+  const double lo = *truth_lo, hi = *truth_hi;
 
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
@@ -94,24 +120,51 @@ Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
           << truth_map[g] << ',' << (*truth)->variance()[g] << '\n';
     }
     BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / "ground_truth.csv").string(), csv.str()));
-    const auto [lo, hi] = std::minmax_element(truth_map.begin(), truth_map.end());
     auto png =
-        EncodeMapPng(truth_map, grid.width, grid.height, *lo, *hi, std::max(1, 400 / grid.width));
+        EncodeMapPng(truth_map, grid.width, grid.height, lo, hi, std::max(1, 400 / grid.width));
     if (!png.ok()) return png.status();
     BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / "ground_truth.png").string(), *png));
   }
 
   // Each session, reading by reading.
-  study::SvgChart ca90("CA90 against the pooled ground truth", "reading number", "CA90");
+  const char* truth_name = options.leave_one_out ? "leave-one-out" : "pooled";
+  study::SvgChart ca90(std::string("CA90 against the ") + truth_name + " ground truth",
+                       "reading number", "CA90");
   ca90.SetYRange(0.0, 1.05);
-  study::SvgChart sse("SSE against the pooled ground truth", "reading number", "SSE");
-  std::ostringstream report;
-  report << "# Field analysis\n\nGround truth: Ordinary Kriging of " << pooled.size()
-         << " pooled readings of " << sessions.size() << " sessions with " << fit.model.ToString()
-         << ".\n\n| session | readings | CA50 | CA75 | CA90 | CA95 | "
-            "CA99 | SSE |\n|---|---|---|---|---|---|---|---|\n";
+  study::SvgChart sse(std::string("SSE against the ") + truth_name + " ground truth",
+                      "reading number", "SSE");
+  std::map<std::string, std::string> starts(options.starts.begin(), options.starts.end());
+  std::ostringstream report, after;
+  report << "# Field analysis\n\nPooled ground truth: Ordinary Kriging of " << pooled.size()
+         << " readings of " << sessions.size() << " sessions with " << fit.model.ToString()
+         << ".\n\nEach session is scored against "
+         << (options.leave_one_out
+                 ? "a truth kriged from the other sessions' readings (leave-one-out)"
+                 : "the pooled truth, its own readings included")
+         << ". Last reading:\n\n| session | start | cell | truth | readings | CA50 | CA75 | CA90 | "
+            "CA95 | CA99 | SSE |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+  after << "\n## Maps after " << options.map_after << " readings\n\n";
   for (size_t k = 0; k < sessions.size(); ++k) {
     const SessionReadings& s = sessions[k];
+    // This session's truth: from the others (leave-one-out) when they can make one.
+    std::vector<geostat::Reading> others;
+    for (size_t j = 0; j < sessions.size(); ++j) {
+      if (j != k)
+        others.insert(others.end(), sessions[j].readings.begin(), sessions[j].readings.end());
+    }
+    std::string truth_used = "pooled";
+    std::unique_ptr<geostat::OrdinaryKriging> own_truth;
+    if (options.leave_one_out && others.size() >= 3) {
+      geostat::VariogramFitSummary others_fit;
+      auto loo = KrigeTruth(grid, reference->variogram_model, others, &others_fit);
+      if (!loo.ok()) return loo.status();
+      own_truth = std::move(loo).value();
+      truth_used = "others (" + std::to_string(others.size()) + ")";
+    } else if (options.leave_one_out) {
+      out << "session " << s.id << ": too few readings in the other sessions; scored against "
+          << "the pooled truth\n";
+    }
+    const metrics::MapScorer scorer(own_truth ? own_truth->estimate() : truth_map);
     geostat::LiveKrigingOptions live_options;
     live_options.grid = grid;
     live_options.fit.model = reference->variogram_model;
@@ -131,6 +184,15 @@ Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
       } else {
         score = scorer.Score(std::vector<double>(grid.cells(), sum / (i + 1)));
       }
+      if (static_cast<int>(i) + 1 ==
+          std::min<int>(options.map_after, static_cast<int>(s.readings.size()))) {
+        const std::vector<double> map = (*live)->ready()
+                                            ? (*live)->estimate()
+                                            : std::vector<double>(grid.cells(), sum / (i + 1));
+        BIONIC_RETURN_IF_ERROR(WriteMap(dir / (s.id + "_after"), grid, map, lo, hi));
+        after << "### " << s.id << " after " << i + 1 << " readings\n\n![" << s.id << "](" << s.id
+              << "_after.png)\n\n";
+      }
       csv << i + 1;
       for (double ca : score.ca) csv << ',' << ca;
       csv << ',' << score.sse << '\n';
@@ -141,13 +203,16 @@ Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
     BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / (s.id + ".csv")).string(), csv.str()));
     ca90.Line(xs, ca90_values, study::SeriesColour(k), s.id);
     sse.Line(xs, sse_values, study::SeriesColour(k), s.id);
-    report << "| " << s.id << " | " << s.readings.size();
+    const auto label = starts.find(s.id);
+    report << "| " << s.id << " | " << (label == starts.end() ? "-" : label->second) << " | "
+           << Fixed(grid.cell_size_m, 1) << " m | " << truth_used << " | " << s.readings.size();
     for (double ca : score.ca) report << " | " << Fixed(ca, 3);
     report << " | " << Fixed(score.sse, 4) << " |\n";
   }
   BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / "ca90.svg").string(), ca90.Render()));
   BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / "sse.svg").string(), sse.Render()));
-  report << "\n![CA90](ca90.svg) ![SSE](sse.svg)\n\n![ground truth](ground_truth.png)\n";
+  report << "\n![CA90](ca90.svg) ![SSE](sse.svg)\n\n![ground truth](ground_truth.png)\n"
+         << after.str();
   BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / "report.md").string(), report.str()));
   out << "wrote " << options.out_dir << "/report.md\n";
   return Status::Ok();

@@ -127,7 +127,48 @@ void RegisterStoreCommands(CLI::App& app, CommandContext& context) {
     sub->add_option("--sessions", *sessions, "Sessions A,B,… (the first one's grid is used)")
         ->required();
     sub->add_option("--out", options->out_dir, "Output folder")->required();
-    sub->callback([options, sessions, &context] {
+    auto truth = std::make_shared<std::string>("leave-one-out");
+    sub->add_option("--truth", *truth,
+                    "Each session's ground truth: leave-one-out (kriged from the other sessions) "
+                    "or pooled (from all, the session included)")
+        ->capture_default_str();
+    auto starts = std::make_shared<std::string>();
+    sub->add_option("--starts", *starts,
+                    "Start strategy of each session for the report: ID=LABEL,… (e.g. "
+                    "a=centre,b=edges)");
+    sub->add_option("--map-after", options->map_after,
+                    "Write each session's map after this many readings")
+        ->capture_default_str();
+    sub->callback([options, sessions, truth, starts, &context] {
+      if (*truth != "leave-one-out" && *truth != "pooled") {
+        context.exit_code = ReportStatus(
+            "analyze", Status::InvalidArgument("--truth must be leave-one-out or pooled"));
+        return;
+      }
+      options->leave_one_out = *truth == "leave-one-out";
+      options->starts.clear();
+      if (!starts->empty()) {
+        StatusOr<std::vector<std::string>> pairs = ParseNameList(*starts, "--starts");
+        if (!pairs.ok()) {
+          context.exit_code = ReportStatus("analyze", pairs.status());
+          return;
+        }
+        for (const std::string& pair : *pairs) {
+          const size_t eq = pair.find('=');
+          if (eq == std::string::npos || eq == 0 || eq + 1 == pair.size()) {
+            context.exit_code = ReportStatus(
+                "analyze",
+                Status::InvalidArgument("--starts takes ID=LABEL pairs, not '" + pair + "'"));
+            return;
+          }
+          options->starts.emplace_back(pair.substr(0, eq), pair.substr(eq + 1));
+        }
+      }
+      if (options->map_after < 1) {
+        context.exit_code =
+            ReportStatus("analyze", Status::InvalidArgument("--map-after must be at least 1"));
+        return;
+      }
       if (options->store_path.empty()) options->store_path = launcher::DefaultStorePath();
       StatusOr<std::vector<std::string>> list = ParseNameList(*sessions, "--sessions");
       if (!list.ok()) {

@@ -126,6 +126,7 @@ TEST(FieldAnalysis, ScoresEachSessionReadingByReadingAgainstThePooledTruth) {
   options.store_path = store;
   options.sessions = {"morning", "evening"};
   options.out_dir = out.string();
+  options.leave_one_out = false;  // today's truth: pooled, each session included
   std::ostringstream log;
   ASSERT_TRUE(analysis::RunFieldAnalysis(options, log).ok()) << log.str();
 
@@ -164,6 +165,87 @@ TEST(FieldAnalysis, ScoresEachSessionReadingByReadingAgainstThePooledTruth) {
   EXPECT_EQ(analysis::RunFieldAnalysis(options, log).code(), Status::Code::kNotFound);
   options.sessions = {};
   EXPECT_EQ(analysis::RunFieldAnalysis(options, log).code(), Status::Code::kInvalidArgument);
+}
+
+// A session of `count` readings on the test grid walked outward from (col0, row0) in a square
+// spiral, three agents taking turns: the start strategies of the field experiment.
+void PutWalk(store::SessionStore* store, const std::string& id, int col0, int row0, int count) {
+  const session::SessionSpec spec = TestSpec(id);
+  ASSERT_TRUE(store->PutSession(session::ConfigFromSpec(spec)).ok());
+  std::vector<std::pair<int, int>> cells;
+  std::vector<uint8_t> seen(400, 0);
+  for (int radius = 0; static_cast<int>(cells.size()) < count && radius < 20; ++radius) {
+    for (int dr = -radius; dr <= radius; ++dr) {
+      for (int dc = -radius; dc <= radius; ++dc) {
+        const int col = col0 + dc, row = row0 + dr;
+        if (std::max(std::abs(dc), std::abs(dr)) != radius || col < 0 || row < 0 || col >= 20 ||
+            row >= 20 || seen[row * 20 + col] || static_cast<int>(cells.size()) >= count) {
+          continue;
+        }
+        seen[row * 20 + col] = 1;
+        cells.emplace_back(col, row);
+      }
+    }
+  }
+  for (size_t k = 0; k < cells.size(); ++k) {
+    const auto [col, row] = cells[k];
+    msg::Measurement m = TestReading(spec, std::string("abc").substr(k % 3, 1),
+                                     static_cast<uint32_t>(k + 1), col, row, FieldValue(col, row));
+    m.taken_unix_ms(1765760000000LL + 1000 * static_cast<int64_t>(k));
+    ASSERT_TRUE(store->PutReading(m, "writer", 1765760000000LL + 1000 * k).ok());
+  }
+}
+
+TEST(FieldAnalysis, ThreeStartsAgainstLeaveOneOutTruthsWithMapsAfterKReadings) {
+  const fs::path path = fs::path(::testing::TempDir()) / "analyze_starts.sqlite";
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path.string() + suffix);
+  {
+    auto store = store::SessionStore::Open(path.string());
+    ASSERT_TRUE(store.ok());
+    PutWalk(&*store, "centre", 10, 10, 60);
+    PutWalk(&*store, "edges", 0, 19, 60);
+    PutWalk(&*store, "corner", 19, 0, 30);
+  }
+  const fs::path out = fs::path(::testing::TempDir()) / "bionic_analyze_starts";
+  fs::remove_all(out);
+  analysis::AnalyzeOptions options;
+  options.store_path = path.string();
+  options.sessions = {"centre", "edges", "corner"};
+  options.out_dir = out.string();
+  options.starts = {{"centre", "centre"}, {"edges", "edges"}, {"corner", "user"}};
+  options.map_after = 40;
+  std::ostringstream log;
+  ASSERT_TRUE(analysis::RunFieldAnalysis(options, log).ok()) << log.str();
+  std::string header;
+  for (const char* id : {"centre", "edges", "corner"}) {
+    EXPECT_TRUE(fs::exists(out / (std::string(id) + "_after.png"))) << id;
+    auto map = ReadCsv(out / (std::string(id) + "_after.csv"), &header);
+    EXPECT_EQ(header, "x_m,y_m,estimate");
+    EXPECT_EQ(map.size(), 400u) << id;
+  }
+  const std::string report = [&] {
+    std::ifstream in(out / "report.md");
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }();
+  EXPECT_NE(report.find("leave-one-out"), std::string::npos);
+  EXPECT_NE(report.find("| centre | centre | 2.0 m | others (90) | 60 |"), std::string::npos)
+      << report;
+  EXPECT_NE(report.find("| corner | user | 2.0 m | others (120) | 30 |"), std::string::npos);
+  EXPECT_NE(report.find("corner after 30 readings"), std::string::npos);  // fewer than K
+  EXPECT_NE(report.find("centre after 40 readings"), std::string::npos);
+
+  // Leave-one-out differs from the pooled truth, which includes the session scored.
+  auto loo = ReadCsv(out / "centre.csv", &header);
+  auto corner = ReadCsv(out / "corner.csv", &header);
+  options.leave_one_out = false;
+  ASSERT_TRUE(analysis::RunFieldAnalysis(options, log).ok());
+  auto pooled = ReadCsv(out / "centre.csv", &header);
+  ASSERT_EQ(loo.size(), 60u);
+  ASSERT_EQ(pooled.size(), 60u);
+  EXPECT_NE(loo.back()[6], pooled.back()[6]);
+  ASSERT_EQ(corner.size(), 30u);
 }
 
 }  // namespace

@@ -240,7 +240,8 @@ void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
       "study", "The paper's simulation study: spiral, PtP and SBS on synthetic fields");
   sub->add_flag("--paper", args->paper,
                 "The paper's full set: 100 maps; spiral; PtP and SBS at 1, 2, 4, 8, 16 agents; "
-                "SBS at 4 agents on each obstacle set");
+                "SBS at 4 agents on each obstacle set; windowed fields, own-percentile CA, "
+                "square spiral (docs/study.md)");
   sub->add_flag("--factorial", args->factorial,
                 "Parameter selection: SBS, 1 agent, S-curve maps, every combination of --levels "
                 "for the five score weights");

@@ -1,7 +1,8 @@
 // Planning one agent's next step, for every strategy of the study and the live planner. A plan
 // needs the current map and what is known of the others (where they stand, their goals, where
 // they were sent next), never their moves: the study calls it for each agent in turn within a
-// time step, the live planner whenever one agent's reading has been kriged.
+// lockstep time step (or, with --time async, for one agent after each of its readings), the
+// live planner whenever one agent's reading has been kriged.
 #pragma once
 
 #include <memory>

@@ -102,6 +102,11 @@ fields::FbmOptions StudyConfig::FieldOptions() const {
 
 StudyConfig StudyConfig::Paper() {
   StudyConfig config = PaperFirstReadings();
+  // The readings chosen from the ablation, each with the paper's sentence behind it in
+  // docs/study.md ("The readings of --paper").
+  config.field_generator = "window";
+  config.simulation.ca_threshold = metrics::CaThreshold::kOwn;
+  config.simulation.spiral_whole_square = true;
   return config;
 }
 

@@ -399,6 +399,16 @@ TEST(Study, AblationWritesAClaimsTableAndReusesWhatAChangeCannotAlter) {
 TEST(StudyConfig, PaperSetAndValidation) {
   const StudyConfig paper = StudyConfig::Paper();
   EXPECT_EQ(paper.maps, 100);
+  // The readings chosen from the ablation (docs/study.md); the first ones stay a flag away.
+  EXPECT_EQ(paper.field_generator, "window");
+  EXPECT_EQ(paper.FieldOptions().window_factor, 4);
+  EXPECT_EQ(paper.simulation.ca_threshold, metrics::CaThreshold::kOwn);
+  EXPECT_TRUE(paper.simulation.spiral_whole_square);
+  EXPECT_EQ(paper.simulation.start, StartRule::kCentre);
+  EXPECT_EQ(paper.simulation.time, TimeModel::kLockstep);
+  EXPECT_EQ(paper.simulation.rebuild_tolerance, 0.05);
+  EXPECT_EQ(paper.runs.size(), StudyConfig::PaperFirstReadings().runs.size());
+  EXPECT_NE(paper.Fingerprint(), StudyConfig::PaperFirstReadings().Fingerprint());
   EXPECT_EQ(paper.simulation.total_steps, 800);
   EXPECT_EQ(paper.runs.size(), 1u + 5 + 5 + 3);
   StudyConfig bad = paper;

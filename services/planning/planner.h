@@ -1,7 +1,8 @@
 // Planning one agent's next step, for every strategy of the study and the live planner. A plan
 // needs the current map and what is known of the others (where they stand, their goals, where
 // they were sent next), never their moves: the study calls it for each agent in turn within a
-// time step, the live planner whenever one agent's reading has been kriged.
+// lockstep time step (or, with --time async, for one agent after each of its readings), the
+// live planner whenever one agent's reading has been kriged.
 #pragma once
 
 #include <memory>
@@ -90,8 +91,10 @@ struct PlannerOptions {
   SbsWeights weights;
   // 1/score is taken with the normalised score floored here, so the worst cell costs 1000.
   double min_normalised_score = 1e-3;
-  // Spiral: steps the spiral is sized for (it covers the domain in this many).
+  // Spiral: steps the spiral is sized for (it covers the domain in this many), and whether it
+  // reaches the corners of the grid (true) or stops at the inscribed circle (false).
   int spiral_steps = 800;
+  bool spiral_whole_square = false;
   // Wander: probability of keeping the heading at each step (else turn 45° left or right).
   double wander_keep_heading = 0.7;
   TeamRules team;

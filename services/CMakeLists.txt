@@ -52,7 +52,7 @@ add_library(bionic_recorder STATIC recorder/recorder.cpp recorder/recorder_node.
   recorder/replay.cpp)
 target_link_libraries(bionic_recorder PUBLIC bionic_store bionic::dds)
 add_library(bionic_simagent STATIC simagent/sim_swarm.cpp simagent/simagent_node.cpp)
-target_link_libraries(bionic_simagent PUBLIC bionic_session bionic::dds bionic::fields)
+target_link_libraries(bionic_simagent PUBLIC bionic_session bionic::dds bionic::fields bionic::study)
 
 # Tools: the launcher (bionic up, bionic demo) starts the services as processes.
 add_library(bionic_launcher STATIC launcher/supervisor.cpp launcher/demo.cpp launcher/up.cpp

@@ -18,6 +18,10 @@ add_test(NAME cli.usage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_usage_test.s
 # The README's first command, end to end (DDS domain 130)
 add_test(NAME cli.demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/demo_cli_test.sh $<TARGET_FILE:bionic>)
 set_tests_properties(cli.demo PROPERTIES TIMEOUT 120)
+# The field analysis on three recorded demo sessions with different starts (DDS domain 132)
+add_test(NAME cli.analyze_demo_sessions
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_demo_test.sh $<TARGET_FILE:bionic>)
+set_tests_properties(cli.analyze_demo_sessions PROPERTIES TIMEOUT 240)
 add_test(NAME format.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
 # Libraries include only libraries; services, libraries and their own folder (architecture.md).
 add_test(NAME layout.dependency_rule

@@ -21,6 +21,9 @@ void RegisterLaunchCommands(CLI::App& app, CommandContext& context) {
         ->capture_default_str();
     sub->add_option("--time-scale", options->time_scale, "Simulated seconds per wall second")
         ->capture_default_str();
+    sub->add_option("--start", options->start,
+                    "Where the simulated people start: centre, spread, edges or random")
+        ->capture_default_str();
     sub->add_option("--strategy", options->strategy, "sbs, ptp, spiral or wander")
         ->capture_default_str();
     sub->add_option("--store", options->store_path, "SQLite store (default: the data directory)");

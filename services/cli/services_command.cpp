@@ -123,6 +123,9 @@ void RegisterServiceCommands(CLI::App& app, CommandContext& context) {
         ->capture_default_str();
     sub->add_option("--seed", options->swarm.seed, "Seed of the field and the agents")
         ->capture_default_str();
+    sub->add_option("--start", options->swarm.start,
+                    "Where the agents start: centre, spread, edges, random or file:PATH")
+        ->capture_default_str();
     sub->add_option("--speed", options->swarm.speed_m_s, "Mean walking speed, m/s")
         ->capture_default_str();
     sub->add_option("--gps-noise", options->swarm.gps_noise_m, "GPS noise per coordinate, m")

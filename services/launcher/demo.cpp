@@ -124,7 +124,7 @@ Status RunDemo(const DemoOptions& options, std::ostream& out) {
       {"simagent",
        {exe, "simagent", "--session", session_id, "--agents", std::to_string(options.agents),
         "--seed", std::to_string(options.seed), "--time-scale", std::to_string(options.time_scale),
-        "--value-range", "0.05,0.45"},
+        "--value-range", "0.05,0.45", "--start", options.start},
        env,
        logs + "/simagent.log"});
 

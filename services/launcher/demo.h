@@ -18,6 +18,8 @@ struct DemoOptions {
   std::string store_path;    // empty: DefaultStorePath()
   int domain_id = -1;        // -1: BIONIC_DOMAIN_ID, else one derived from the process id
   std::string strategy = "sbs";
+  // Where the simulated people start (SimSwarmOptions::start): centre, spread, edges, random.
+  std::string start = "centre";
   // The field: 30 × 30 cells of 5 m (a 150 m square, the paper's field size), at the paper's
   // site in Branch Brook Park, Newark.
   int grid_cells = 30;

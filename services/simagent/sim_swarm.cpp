@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "study/study_config.h"
+
 namespace bionic::simagent {
 
 bool SimSwarmOptions::IsValid(std::string* error) const {
@@ -47,15 +49,26 @@ StatusOr<std::unique_ptr<SimSwarm>> SimSwarm::Create(const session::SessionSpec&
   const double lo = std::isnan(options.truth_min) ? spec.value_min : options.truth_min;
   const double hi = std::isnan(options.truth_max) ? spec.value_max : options.truth_max;
   for (double v : field->values) swarm->truth_.push_back(lo + v * (hi - lo));
-  // Start on the free cells nearest the centre, like the study (and the paper's field start).
+  // Start on the free cells nearest the centre, like the study (and the paper's field start),
+  // or by another of the study's start rules.
   const int w = spec.grid.width, h = spec.grid.height;
   std::vector<size_t> order(spec.grid.cells());
-  for (size_t g = 0; g < order.size(); ++g) order[g] = g;
-  auto distance = [&](size_t g) {
-    return std::hypot(static_cast<double>(g % w) - w / 2, static_cast<double>(g / w) - h / 2);
-  };
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return distance(a) < distance(b); });
+  if (options.start == "centre") {
+    for (size_t g = 0; g < order.size(); ++g) order[g] = g;
+    auto distance = [&](size_t g) {
+      return std::hypot(static_cast<double>(g % w) - w / 2, static_cast<double>(g / w) - h / 2);
+    };
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return distance(a) < distance(b); });
+  } else {
+    study::SimulationOptions rule;
+    BIONIC_RETURN_IF_ERROR(study::ParseStart(options.start, &rule));
+    auto cells = study::StartCellsFor(rule.start, rule.start_file, spec.obstacles, options.agents,
+                                      options.seed);
+    if (!cells.ok()) return cells.status();
+    order.clear();
+    for (const planning::Cell& c : *cells) order.push_back(spec.grid.Index(c.col, c.row));
+  }
   size_t next_cell = 0;
   for (int i = 0; i < options.agents; ++i) {
     while (next_cell < order.size() && spec.obstacles.blocked[order[next_cell]]) ++next_cell;

@@ -81,7 +81,8 @@ target_link_libraries(bionic_metrics PUBLIC bionic::core)
 target_include_directories(bionic_metrics SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 
 add_library(bionic_study STATIC study/simulation.cpp study/study_config.cpp study/run_store.cpp
-  study/study_runner.cpp study/study_report.cpp study/svg_plot.cpp)
+  study/study_runner.cpp study/study_report.cpp study/svg_plot.cpp study/run_plan.cpp
+  study/dry_run.cpp)
 add_library(bionic::study ALIAS bionic_study)
 target_link_libraries(bionic_study PUBLIC bionic::planning bionic::metrics bionic::geostat
   nlohmann_json::nlohmann_json)

@@ -50,6 +50,16 @@ bionic_unit_test(metrics_test metrics/metrics_test.cpp)
 target_link_libraries(metrics_test PRIVATE bionic::metrics)
 bionic_unit_test(study_test study/study_test.cpp)
 target_link_libraries(study_test PRIVATE bionic::study)
+# Sharding, merging shards and the dry-run estimate
+bionic_unit_test(study_shard_test study/shard_test.cpp)
+target_link_libraries(study_shard_test PRIVATE bionic::study)
+add_test(NAME cli.study_shards COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study/shard_cli_test.sh $<TARGET_FILE:bionic>)
+set_tests_properties(cli.study_shards PROPERTIES TIMEOUT 300)
+# The same study as a Slurm array job on a single-node Slurm started by the test (as root; its
+# own munge key, ports and state; skipped with the reason when Slurm cannot start)
+add_test(NAME study.slurm_array COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study/slurm_study_test.sh
+         $<TARGET_FILE:bionic> ${PROJECT_SOURCE_DIR})
+set_tests_properties(study.slurm_array PROPERTIES TIMEOUT 420 SKIP_RETURN_CODE 77)
 add_subdirectory(firmware)
 
 # The services' logic (no DDS), the store and the exports

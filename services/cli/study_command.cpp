@@ -9,6 +9,8 @@
 
 #include "cli/command.h"
 #include "cli/parse.h"
+#include "study/dry_run.h"
+#include "study/run_plan.h"
 #include "study/study_report.h"
 #include "study/study_runner.h"
 
@@ -19,6 +21,9 @@ struct StudyArgs {
   bool paper = false;
   bool factorial = false;
   bool report_only = false;
+  bool dry_run = false;
+  std::string shard;  // "I/N"; empty: the whole study
+  int sample = 16;
   std::string config_file;
   int maps = 100;
   uint64_t seed = 1;
@@ -132,9 +137,35 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
   return config;
 }
 
-Status RunStudyCommand(const StudyArgs& args, const CLI::App& sub) {
+// Exit status of --report-only when runs are missing: the tables were written from the runs
+// that have finished, but they are not the whole study.
+constexpr int kExitIncomplete = 3;
+
+Status RunStudyCommand(const StudyArgs& args, const CLI::App& sub, int* exit_code) {
   StatusOr<study::StudyConfig> config = BuildConfig(args, sub);
   if (!config.ok()) return config.status();
+  study::Shard shard;
+  if (!args.shard.empty()) {
+    StatusOr<study::Shard> parsed = study::ParseShard(args.shard);
+    if (!parsed.ok()) return parsed.status();
+    shard = *parsed;
+  }
+  if (args.report_only && (args.dry_run || !args.shard.empty())) {
+    return Status::InvalidArgument(
+        "--report-only merges every shard; it takes no --shard or "
+        "--dry-run");
+  }
+  if (args.dry_run) {
+    study::DryRunOptions options;
+    options.sample_runs = args.sample;
+    options.shard = shard;
+    std::cerr << "bionic study --dry-run: timing a sample of the runs (nothing is written)\n";
+    StatusOr<study::DryRunEstimate> estimate = study::EstimateStudy(*config, options);
+    if (!estimate.ok()) return estimate.status();
+    std::cout << study::FormatEstimate(*estimate, shard);
+    return Status::Ok();
+  }
+  if (args.report_only) BIONIC_RETURN_IF_ERROR(study::CheckFingerprint(*config));
   double wall = 0.0;
   if (!args.report_only) {
     const bool tty = isatty(STDERR_FILENO);
@@ -151,14 +182,20 @@ Status RunStudyCommand(const StudyArgs& args, const CLI::App& sub) {
         last_done = p.done;
       }
     };
-    std::cerr << "bionic study: " << config->runs.size() << " configurations × " << config->maps
-              << " maps into " << config->out_dir << "\n";
-    StatusOr<study::StudySummary> summary = study::RunStudy(*config, progress);
+    std::cerr << "bionic study: " << (shard.IsWhole() ? "" : "shard " + shard.ToString() + " of ")
+              << config->runs.size() << " configurations × " << config->maps << " maps into "
+              << config->out_dir << "\n";
+    StatusOr<study::StudySummary> summary = study::RunStudy(*config, shard, progress);
     if (tty) std::fprintf(stderr, "\n");
     if (!summary.ok()) return summary.status();
     wall = summary->wall_s;
     std::cerr << "bionic study: " << summary->runs << " runs in " << static_cast<long>(wall)
               << " s (" << summary->resumed << " found from an earlier invocation)\n";
+    if (!args.shard.empty()) {
+      // The report is the merge of every shard: written once by --report-only, not by each.
+      std::cout << "shard " << shard.ToString() << " done; merge the shards with --report-only\n";
+      return Status::Ok();
+    }
   }
   StatusOr<study::StudyResults> results = study::LoadResults(*config);
   if (!results.ok()) return results.status();
@@ -172,6 +209,14 @@ Status RunStudyCommand(const StudyArgs& args, const CLI::App& sub) {
               << *ranking;
   }
   std::cout << "report: " << config->out_dir << "/report.md\n";
+  const size_t missing = study::MissingRunCount(*results);
+  if (missing > 0) {
+    std::cerr << "bionic study: " << missing << " of " << config->runs.size() * config->maps
+              << " runs are missing from " << config->out_dir
+              << "/runs; the tables cover only the runs that have finished (exit status "
+              << kExitIncomplete << ")\n";
+    *exit_code = kExitIncomplete;
+  }
   return Status::Ok();
 }
 
@@ -232,9 +277,19 @@ void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
                   "Folder for each run's truth and reconstruction at each milestone "
                   "(x,y,truth,estimate)");
   sub->add_flag("--report-only", args->report_only,
-                "Remake the tables, plots and report from the runs already in --out");
+                "Merge the runs in --out (of every shard) into the tables, plots and report; "
+                "exit status 3 when runs are missing");
+  sub->add_option("--shard", args->shard,
+                  "Run only shard I of N (I/N, 0 ≤ I < N): a fixed, balanced part of the runs, so "
+                  "N processes or cluster tasks share one --out without a coordinator");
+  sub->add_flag("--dry-run", args->dry_run,
+                "Print the number of runs and the CPU-hours they will take, from a short timing "
+                "sample; writes nothing");
+  sub->add_option("--sample", args->sample, "Runs timed by --dry-run")->capture_default_str();
   sub->callback([args, sub, &context] {
-    context.exit_code = ReportStatus("study", RunStudyCommand(*args, *sub));
+    int exit_code = 0;
+    const Status status = RunStudyCommand(*args, *sub, &exit_code);
+    context.exit_code = status.ok() ? exit_code : ReportStatus("study", status);
   });
 }
 

@@ -248,6 +248,14 @@ StatusOr<StudyResults> LoadResults(const StudyConfig& config) {
   return results;
 }
 
+size_t MissingRunCount(const StudyResults& results) {
+  size_t missing = 0;
+  for (const ConfigResults& c : results.configs) {
+    missing += static_cast<size_t>(results.config.maps) - c.maps.size();
+  }
+  return missing;
+}
+
 std::vector<TestRow> SbsVersusPtp(const StudyResults& results, double margin, double alpha) {
   std::vector<std::tuple<std::string, const ConfigResults*, const ConfigResults*>> pairs;
   for (int n : {1, 2, 4, 8, 16, 32}) {
@@ -446,6 +454,11 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
      << results.config.simulation.rebuild_tolerance * 100 << " %.\n\n";
   if (wall_seconds > 0)
     md << "Wall time of this invocation: " << Fixed(wall_seconds, 0) << " s.\n\n";
+  if (const size_t missing = MissingRunCount(results); missing > 0) {
+    md << "**Incomplete:** " << missing << " of " << results.config.maps * results.configs.size()
+       << " runs have no result yet; every figure below covers only the runs that have "
+          "finished.\n\n";
+  }
   md << "## Table 1: mean (standard deviation) at " << milestones.size() << " milestones\n\n"
      << t1md.str() << "\n";
   md << "## Table 2: p-values for \"SBS outperforms PtP by at least 10 %\"\n\n"

@@ -33,6 +33,8 @@ struct StudyResults {
 };
 
 StatusOr<StudyResults> LoadResults(const StudyConfig& config);
+// Runs of the study that have no (complete) result in `results`.
+size_t MissingRunCount(const StudyResults& results);
 
 struct TestRow {
   std::string label;  // e.g. "N=4"

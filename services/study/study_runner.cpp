@@ -1,5 +1,6 @@
 #include "study/study_runner.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -58,28 +59,44 @@ Status WriteDump(const std::string& dir, const std::string& key, int map, int pe
   return WriteFileAtomically((folder / name).string(), csv);
 }
 
+bool SameStudyRecorded(const fs::path& path, const nlohmann::json& fingerprint, Status* status) {
+  if (!fs::exists(path)) return false;
+  std::ifstream in(path);
+  const nlohmann::json existing = nlohmann::json::parse(in, nullptr, false);
+  if (existing.is_discarded() || !existing.contains("fingerprint")) return false;
+  if (existing.at("fingerprint") != fingerprint) {
+    *status = Status::FailedPrecondition(path.parent_path().string() +
+                                         " holds the results of a different study (see its "
+                                         "study.json); use another --out or delete it");
+  }
+  return true;
+}
+
 Status CheckOrRecordFingerprint(const StudyConfig& config) {
   std::error_code ec;
   fs::create_directories(config.out_dir, ec);
   if (ec) return Status::Unavailable("cannot create " + config.out_dir);
   const fs::path path = fs::path(config.out_dir) / "study.json";
   const nlohmann::json fingerprint = config.Fingerprint();
-  if (fs::exists(path)) {
-    std::ifstream in(path);
-    const nlohmann::json existing = nlohmann::json::parse(in, nullptr, false);
-    if (!existing.is_discarded() && existing.contains("fingerprint") &&
-        existing.at("fingerprint") != fingerprint) {
-      return Status::FailedPrecondition(
-          config.out_dir +
-          " holds the results of a different study (see its study.json); use "
-          "another --out or delete it");
-    }
-  }
+  Status status;
+  // Shards of one study start together on a shared folder: the record is written once, not by
+  // every one of them.
+  if (SameStudyRecorded(path, fingerprint, &status)) return status;
   nlohmann::json record = {{"fingerprint", fingerprint}, {"config", config.ToJson()}};
   return WriteFileAtomically(path.string(), record.dump(2) + "\n");
 }
 
 }  // namespace
+
+uint64_t RunSeed(const StudyConfig& config, int map) {
+  return Random::Derive(config.seed, 1000003ULL * (static_cast<uint64_t>(map) + 1));
+}
+
+Status CheckFingerprint(const StudyConfig& config) {
+  Status status;
+  SameStudyRecorded(fs::path(config.out_dir) / "study.json", config.Fingerprint(), &status);
+  return status;
+}
 
 std::string FormatProgress(const StudyProgress& p) {
   const int width = 30;
@@ -105,6 +122,11 @@ std::string FormatProgress(const StudyProgress& p) {
 
 StatusOr<StudySummary> RunStudy(const StudyConfig& config,
                                 const std::function<void(const StudyProgress&)>& progress) {
+  return RunStudy(config, Shard{}, progress);
+}
+
+StatusOr<StudySummary> RunStudy(const StudyConfig& config, const Shard& shard,
+                                const std::function<void(const StudyProgress&)>& progress) {
   std::string error;
   if (!config.IsValid(&error)) return Status::InvalidArgument(error);
   BIONIC_RETURN_IF_ERROR(CheckOrRecordFingerprint(config));
@@ -127,18 +149,13 @@ StatusOr<StudySummary> RunStudy(const StudyConfig& config,
   };
   std::vector<Task> tasks;
   StudySummary summary;
-  for (int m = 0; m < config.maps; ++m) {
-    for (size_t r = 0; r < config.runs.size(); ++r) {
-      const RunSpec& spec = config.runs[r];
-      const int steps = config.simulation.total_steps / spec.agents;
-      if (store.Has(spec.Key(), m, steps)) {
-        ++summary.resumed;
-      } else {
-        tasks.push_back({r, m});
-      }
-    }
-  }
-  const size_t total = tasks.size() + summary.resumed;
+  const std::vector<RunRef> mine = ShardRuns(config, shard);
+  for (const RunRef& r : MissingRuns(config, mine)) tasks.push_back({r.config, r.map});
+  summary.resumed = mine.size() - tasks.size();
+  // Map by map, so that a map's field is made once and its runs follow one another.
+  std::stable_sort(tasks.begin(), tasks.end(),
+                   [](const Task& a, const Task& b) { return a.map < b.map; });
+  const size_t total = mine.size();
 
   // Maps are generated on demand and kept: every configuration runs on the same fields.
   std::vector<std::unique_ptr<fields::Field>> fields_cache(static_cast<size_t>(config.maps));
@@ -193,7 +210,7 @@ StatusOr<StudySummary> RunStudy(const StudyConfig& config,
             }
           };
         }
-        const uint64_t run_seed = Random::Derive(config.seed, 1000003ULL * (task.map + 1));
+        const uint64_t run_seed = RunSeed(config, task.map);
         StatusOr<RunResult> result =
             SimulateRun(spec, truth, masks.at(spec.obstacles), config.simulation, run_seed, sink);
         if (result.ok()) {

@@ -378,26 +378,65 @@ void OrdinaryKriging::KernelSum(const double* coefficient, size_t count, int row
   // With a finite range each location updates only the cells within it instead: fewer cells
   // than four passes over the whole rows save once the range is under about half the field.
   const bool clip = std::isfinite(Support());
+  // Clipped, four locations also share a pass, over the cells all four reach; the cells only
+  // some of them reach get those one at a time. Every cell still receives the locations' terms
+  // one after another in location order, as with one pass per location, so the sums are the
+  // same to the last bit.
+  auto flush_clipped = [&](size_t count_in_batch) {
+    const LocationKernel* k[4];
+    double a[4];
+    int r0 = row_end, r1 = row_begin;
+    for (size_t b = 0; b < count_in_batch; ++b) {
+      k[b] = &kernels_[batch[b]];
+      a[b] = coefficient[batch[b]];
+      r0 = std::min(r0, k[b]->row_begin);
+      r1 = std::max(r1, k[b]->row_end);
+    }
+    auto apply = [&](size_t b, double* o, const double* t, size_t from, size_t to) {
+      const double ab = a[b];
+      for (size_t c = from; c < to; ++c) o[c] += ab * t[c];
+    };
+    for (int row = std::max(row_begin, r0); row < std::min(row_end, r1); ++row) {
+      double* o = out + static_cast<size_t>(row - row_begin) * w;
+      const double* t[4];
+      size_t lo = 0, hi = w;
+      bool all = count_in_batch == 4;
+      for (size_t b = 0; b < count_in_batch; ++b) {
+        t[b] = table_row(*k[b], row);
+        all = all && row >= k[b]->row_begin && row < k[b]->row_end;
+        lo = std::max(lo, static_cast<size_t>(k[b]->col_begin));
+        hi = std::min(hi, static_cast<size_t>(k[b]->col_end));
+      }
+      if (all && lo < hi) {
+        for (size_t b = 0; b < 4; ++b) apply(b, o, t[b], static_cast<size_t>(k[b]->col_begin), lo);
+        const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
+        const double *t0 = t[0], *t1 = t[1], *t2 = t[2], *t3 = t[3];
+        for (size_t c = lo; c < hi; ++c) {
+          double v = o[c];
+          v += a0 * t0[c];
+          v += a1 * t1[c];
+          v += a2 * t2[c];
+          v += a3 * t3[c];
+          o[c] = v;
+        }
+        for (size_t b = 0; b < 4; ++b) apply(b, o, t[b], hi, static_cast<size_t>(k[b]->col_end));
+        continue;
+      }
+      for (size_t b = 0; b < count_in_batch; ++b) {
+        if (row < k[b]->row_begin || row >= k[b]->row_end) continue;
+        apply(b, o, t[b], static_cast<size_t>(k[b]->col_begin), static_cast<size_t>(k[b]->col_end));
+      }
+    }
+  };
   for (size_t i = 0; i < count; ++i) {
     if (coefficient[i] == 0.0 || kernels_[i].col < 0) continue;
-    if (clip) {
-      const LocationKernel& k = kernels_[i];
-      const double a = coefficient[i];
-      const size_t cb = static_cast<size_t>(k.col_begin), ce = static_cast<size_t>(k.col_end);
-      for (int row = std::max(row_begin, k.row_begin); row < std::min(row_end, k.row_end); ++row) {
-        const double* t = table_row(k, row);
-        double* o = out + static_cast<size_t>(row - row_begin) * w;
-        for (size_t c = cb; c < ce; ++c) o[c] += a * t[c];
-      }
-      continue;
-    }
     batch[filled++] = i;
     if (filled == 4) {
-      flush(4);
+      clip ? flush_clipped(4) : flush(4);
       filled = 0;
     }
   }
-  if (filled > 0) flush(filled);
+  if (filled > 0) clip ? flush_clipped(filled) : flush(filled);
   // Off-centre locations: each adds its box of stored covariances, row by row. Without a finite
   // range every box is the whole grid, and four share one pass over the output, as above.
   size_t m = 0;

@@ -839,7 +839,10 @@ StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::AppendLocation(const Readi
   const size_t w = static_cast<size_t>(grid_.width);
   ParallelFor(static_cast<size_t>(grid_.height), threads_, 8, [&](size_t begin, size_t end) {
     const size_t count = (end - begin) * w;
-    std::vector<double> r(count), k(count);
+    // Per thread and reused: both are overwritten whole below.
+    thread_local std::vector<double> r, k;
+    r.resize(count);
+    k.resize(count);
     KernelRow(n, static_cast<int>(begin), static_cast<int>(end), k.data());
     KernelSum(y.data(), n, static_cast<int>(begin), static_cast<int>(end), r.data(),
               store ? k.data() : nullptr);

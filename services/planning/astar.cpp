@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
-#include <queue>
 
 namespace bionic::planning {
 
@@ -32,8 +32,11 @@ PathResult ShortestPath(const fields::ObstacleMask& obstacles,
   const size_t cells = obstacles.blocked.size();
   auto index = [w](Cell c) { return static_cast<size_t>(c.row) * w + c.col; };
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> g(cells, inf);
-  std::vector<int> parent(cells, -1);
+  // Per thread, so that a search allocates nothing (study runs plan on several threads).
+  thread_local std::vector<double> g;
+  thread_local std::vector<int> parent;
+  g.assign(cells, inf);
+  parent.assign(cells, -1);
 
   // Entries carry the g they were pushed with; one whose g is no longer the node's best is
   // stale and skipped. Pushing again whenever g improves is what reopens closed nodes.
@@ -48,15 +51,24 @@ PathResult ShortestPath(const fields::ObstacleMask& obstacles,
       return node > o.node;
     }
   };
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  // A binary heap on a reused vector: std::priority_queue's own algorithm (push_heap, pop_heap
+  // with the same order), so entries come off in the same order.
+  thread_local std::vector<Entry> open;
+  open.clear();
+  const std::greater<Entry> later;
+  auto push = [&](const Entry& e) {
+    open.push_back(e);
+    std::push_heap(open.begin(), open.end(), later);
+  };
   const size_t s = index(start), t = index(goal);
   g[s] = 0.0;
   const int h0 = ChebyshevSteps(start, goal);
-  open.push({min_enter_cost * h0, h0, 0.0, s});
+  push({min_enter_cost * h0, h0, 0.0, s});
   Cell next[8];
   while (!open.empty()) {
-    const Entry top = open.top();
-    open.pop();
+    std::pop_heap(open.begin(), open.end(), later);
+    const Entry top = open.back();
+    open.pop_back();
     const size_t u = top.node;
     if (top.g != g[u]) continue;
     ++result.expanded;
@@ -70,7 +82,7 @@ PathResult ShortestPath(const fields::ObstacleMask& obstacles,
         g[v] = candidate;
         parent[v] = static_cast<int>(u);
         const int hv = ChebyshevSteps(next[k], goal);
-        open.push({candidate + min_enter_cost * hv, hv, candidate, v});
+        push({candidate + min_enter_cost * hv, hv, candidate, v});
       }
     }
   }

@@ -404,13 +404,15 @@ AgentPlan Planner::PlanSbs(Context& c, AgentMemory* memory) const {
   memory->goal = goal;
   // Entering a cell costs 1/normalised score + step cost: routes bend through good cells. With
   // the partition binding the scores, another agent's region costs as much as the worst cell.
-  std::vector<double> normalised = NormaliseOverFree(options_.obstacles, c.score);
+  // Per thread, so that a plan allocates nothing (study runs plan on several threads).
+  thread_local std::vector<double> normalised, cost;
+  NormaliseOverFree(options_.obstacles, c.score, &normalised);
   if (options_.team.partition_scope == PartitionScope::kScores && !c.owner.empty()) {
     for (size_t g = 0; g < normalised.size(); ++g) {
       if (c.owner[g] != static_cast<int>(c.self)) normalised[g] = 0.0;
     }
   }
-  std::vector<double> cost(normalised.size());
+  cost.resize(normalised.size());
   for (size_t g = 0; g < cost.size(); ++g) {
     cost[g] =
         1.0 / std::max(normalised[g], options_.min_normalised_score) + options_.weights.step_cost;

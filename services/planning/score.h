@@ -36,6 +36,9 @@ struct MapView {
 // Blocked cells get 0.
 std::vector<double> NormaliseOverFree(const fields::ObstacleMask& obstacles,
                                       const std::vector<double>& values);
+// The same into `out`, reusing its storage (plans run every step: no allocation per plan).
+void NormaliseOverFree(const fields::ObstacleMask& obstacles, const std::vector<double>& values,
+                       std::vector<double>* out);
 
 // Precomputed geometry of a grid: the centre term.
 class ScoreGeometry {
@@ -50,6 +53,11 @@ class ScoreGeometry {
  private:
   fields::ObstacleMask obstacles_;
   std::vector<double> centre_term_;
+  // The distance between two cells by their offset (dc, dr), at
+  // (dr + height − 1) × (2 width − 1) + dc + width − 1: the closeness terms without a square
+  // root per cell and plan.
+  std::vector<double> offset_distance_;
+  bool open_field_ = false;  // no blocked cell: the farthest free cell is a corner
 };
 
 // score = Σ weight × term, for every cell (blocked cells: −∞).

@@ -50,7 +50,7 @@ logs() {
 cleanup() {
   if [ -n "${SLURM_CONF:-}" ] && [ -f "$SLURM_CONF" ] && [ ${#pids[@]} -ge 2 ]; then
     scancel --quiet --full --state=PENDING,RUNNING "${array_id:-0}" "${report_id:-0}" \
-      "${rereport_id:-0}" 2>/dev/null || true
+      "${rereport_id:-0}" "${bad_array:-0}" "${bad_report:-0}" 2>/dev/null || true
   fi
   # Newest first: slurmd, slurmctld, munged.
   for ((i = ${#pids[@]} - 1; i >= 0; i--)); do
@@ -175,6 +175,19 @@ if [ -n "${BIONIC_SLURM_TEST_DROP_SHARD:-}" ]; then
   [ "$(states "$rereport_id")" = "COMPLETED" ] ||
     fail "report job without shard $k ended as $(states "$rereport_id"): $(tail -n 2 "$work/log/rereport.log")"
 fi
+
+# A shard that fails (array task 2 of a 2-shard study is refused by study-array.sbatch): the
+# report job's afterok dependency can never be met, and --kill-on-invalid-dep ends it.
+bad_array="$(sbatch --parsable --array=0-2 --export="ALL,BIONIC_SHARDS=2,BIONIC=$bionic" \
+  --output="$work/log/bad-%a.log" "$root/deploy/slurm/study-array.sbatch" --config "$config" \
+  --out "$work/study/bad")"
+bad_report="$(sbatch --parsable --dependency="afterok:$bad_array" --kill-on-invalid-dep=yes \
+  --export="ALL,BIONIC=$bionic" --output="$work/log/bad-report.log" \
+  "$root/deploy/slurm/study-report.sbatch" --config "$config" --out "$work/study/bad")"
+wait_jobs 120 "$bad_array" "$bad_report" || fail "the failing array job did not end"
+grep -q "outside 0-1" "$work/log/bad-2.log" 2>/dev/null || fail "task 2 of 2 shards was not refused"
+[ "$(states "$bad_report")" = "CANCELLED" ] ||
+  fail "the report after a failed shard ended as $(states "$bad_report"), want CANCELLED"
 
 "$bionic" study --config "$config" --out "$work/study/one" --jobs 2 >"$work/log/one.log" 2>&1 ||
   fail "the single-process study failed"

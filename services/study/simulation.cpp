@@ -277,6 +277,68 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   // What each agent's plan knows of the others: where they stand, their goals, their routes.
   planning::Team team = planning::TeamAt(starts);
   RunResult result;
+  // Agent a samples where it stands. The simulated sensor is exact, so a cell sampled before
+  // adds nothing and is not kriged twice. In lockstep time a cell two agents sample in one step
+  // is a duplicate for both.
+  const auto sample = [&](int a, int step, bool same_step_is_duplicate,
+                          TeamEvents* events) -> Status {
+    const planning::Cell c = team[a].seed.cell;
+    const size_t g = static_cast<size_t>(c.row) * w + c.col;
+    if (first_sampler[g] >= 0) {
+      const bool by_another = first_sampler[g] != a || shared_cell[g] ||
+                              (same_step_is_duplicate && sampled_at[g] == step);
+      if (by_another) {
+        ++events->duplicate_samples;
+        shared_cell[g] = 1;
+      } else {
+        ++events->revisits;
+      }
+      sampled_at[g] = step;
+      return Status::Ok();
+    }
+    first_sampler[g] = a;
+    sampled_at[g] = step;
+    sampled_cells.push_back(c);
+    value_sum += truth.values[g];
+    auto update = (*kriging)->Add({c.col + 0.5, c.row + 0.5, truth.values[g]});
+    if (!update.ok()) return update.status().WithContext("kriging");
+    return Status::Ok();
+  };
+  // Before the first map, the reconstruction is the mean of the readings.
+  const auto reconstruction = [&]() -> const std::vector<double>* {
+    if ((*kriging)->ready()) return &(*kriging)->estimate();
+    constant_map.assign(static_cast<size_t>(w) * h, value_sum / sampled_cells.size());
+    return &constant_map;
+  };
+  const auto map_view = [&] {
+    planning::MapView map;
+    if ((*kriging)->ready()) {
+      map.estimate = &(*kriging)->estimate();
+      map.uncertainty = &(*kriging)->variance();
+    } else {
+      planning::ProxyMaps(obstacles, sampled_cells, &proxy_estimate, &proxy_uncertainty);
+      map.estimate = &proxy_estimate;
+      map.uncertainty = &proxy_uncertainty;
+    }
+    return map;
+  };
+  // Every agent of a goal that more than one holds.
+  const auto count_shared_goals = [&](TeamEvents* events) {
+    std::map<std::pair<int, int>, int> holders;
+    for (const planning::TeamMember& t : team) {
+      if (t.goal) ++holders[{t.goal->col, t.goal->row}];
+    }
+    for (const auto& [goal, count] : holders) {
+      if (count > 1) events->shared_goals += count;
+    }
+  };
+  const auto reached_milestones = [&](int step, int cumulative,
+                                      const std::vector<double>& estimate) {
+    if (!sink) return;
+    for (size_t k = 0; k < milestone_steps.size(); ++k) {
+      if (milestone_steps[k] == step) sink(options.milestones_percent[k], cumulative, estimate);
+    }
+  };
   if (options.time == TimeModel::kAsync) {
     // Agent a's k-th reading falls at (phase_a + k) / speed_a. Events run in time order (ties by
     // id); after every `agents` readings a row is scored, so rows and milestones are those of
@@ -295,62 +357,21 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
                                      next_time.begin());
       next_time[a] += period[a];
       const int step = (reading + spec.agents - 1) / spec.agents;
-      const planning::Cell c = team[a].seed.cell;
-      const size_t g = static_cast<size_t>(c.row) * w + c.col;
-      if (first_sampler[g] >= 0) {
-        if (first_sampler[g] != a || shared_cell[g]) {
-          ++events.duplicate_samples;
-          shared_cell[g] = 1;
-        } else {
-          ++events.revisits;
-        }
-        sampled_at[g] = step;
-      } else {
-        first_sampler[g] = a;
-        sampled_at[g] = step;
-        sampled_cells.push_back(c);
-        value_sum += truth.values[g];
-        auto update = (*kriging)->Add({c.col + 0.5, c.row + 0.5, truth.values[g]});
-        if (!update.ok()) return update.status().WithContext("kriging");
-      }
+      BIONIC_RETURN_IF_ERROR(sample(a, step, /*same_step_is_duplicate=*/false, &events));
       if (reading % spec.agents == 0) {
-        const std::vector<double>* estimate = nullptr;
-        if ((*kriging)->ready()) {
-          estimate = &(*kriging)->estimate();
-        } else {
-          constant_map.assign(static_cast<size_t>(w) * h, value_sum / sampled_cells.size());
-          estimate = &constant_map;
-        }
+        const std::vector<double>* estimate = reconstruction();
         StepMetrics m;
         m.step = step;
         m.cumulative = reading;
         m.score = scorer.Score(*estimate);
-        std::map<std::pair<int, int>, int> holders;
-        for (const planning::TeamMember& t : team) {
-          if (t.goal) ++holders[{t.goal->col, t.goal->row}];
-        }
-        for (const auto& [goal, count] : holders) {
-          if (count > 1) events.shared_goals += count;
-        }
+        count_shared_goals(&events);
         m.events = events;
         events = TeamEvents{};
         result.steps.push_back(m);
-        if (sink) {
-          for (size_t k = 0; k < milestone_steps.size(); ++k) {
-            if (milestone_steps[k] == step) sink(options.milestones_percent[k], reading, *estimate);
-          }
-        }
+        reached_milestones(step, reading, *estimate);
       }
       if (reading == total) break;
-      planning::MapView map;
-      if ((*kriging)->ready()) {
-        map.estimate = &(*kriging)->estimate();
-        map.uncertainty = &(*kriging)->variance();
-      } else {
-        planning::ProxyMaps(obstacles, sampled_cells, &proxy_estimate, &proxy_uncertainty);
-        map.estimate = &proxy_estimate;
-        map.uncertainty = &proxy_uncertainty;
-      }
+      const planning::MapView map = map_view();
       auto plan = (*planner)->Plan(static_cast<size_t>(a), team, map, &memory[a]);
       if (!plan.ok()) return plan.status().WithContext("planning");
       team[a].Follow(*plan);
@@ -361,61 +382,21 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   // Lockstep time (Algorithm 1); async runs have filled their rows above.
   const int lockstep_steps = options.time == TimeModel::kLockstep ? per_agent : 0;
   for (int step = 1; step <= lockstep_steps; ++step) {
-    // Every agent samples where it stands. The simulated sensor is exact, so a cell sampled
-    // before adds nothing and is not kriged twice.
     TeamEvents events;
     for (int a = 0; a < spec.agents; ++a) {
-      const planning::Cell c = team[a].seed.cell;
-      const size_t g = static_cast<size_t>(c.row) * w + c.col;
-      if (first_sampler[g] >= 0) {
-        const bool by_another = first_sampler[g] != a || shared_cell[g] || sampled_at[g] == step;
-        if (by_another) {
-          ++events.duplicate_samples;
-          shared_cell[g] = 1;
-        } else {
-          ++events.revisits;
-        }
-        sampled_at[g] = step;
-        continue;
-      }
-      first_sampler[g] = a;
-      sampled_at[g] = step;
-      sampled_cells.push_back(c);
-      value_sum += truth.values[g];
-      auto update = (*kriging)->Add({c.col + 0.5, c.row + 0.5, truth.values[g]});
-      if (!update.ok()) return update.status().WithContext("kriging");
+      BIONIC_RETURN_IF_ERROR(sample(a, step, /*same_step_is_duplicate=*/true, &events));
     }
-    // Before the first map, the reconstruction is the mean of the readings.
-    const std::vector<double>* estimate = nullptr;
-    if ((*kriging)->ready()) {
-      estimate = &(*kriging)->estimate();
-    } else {
-      constant_map.assign(static_cast<size_t>(w) * h, value_sum / sampled_cells.size());
-      estimate = &constant_map;
-    }
+    const std::vector<double>* estimate = reconstruction();
     StepMetrics m;
     m.step = step;
     m.cumulative = step * spec.agents;
     m.score = scorer.Score(*estimate);
     m.events = events;
     result.steps.push_back(m);
-    if (sink) {
-      for (size_t k = 0; k < milestone_steps.size(); ++k) {
-        if (milestone_steps[k] == step)
-          sink(options.milestones_percent[k], m.cumulative, *estimate);
-      }
-    }
+    reached_milestones(step, m.cumulative, *estimate);
     if (step == per_agent) break;
 
-    planning::MapView map;
-    if ((*kriging)->ready()) {
-      map.estimate = &(*kriging)->estimate();
-      map.uncertainty = &(*kriging)->variance();
-    } else {
-      planning::ProxyMaps(obstacles, sampled_cells, &proxy_estimate, &proxy_uncertainty);
-      map.estimate = &proxy_estimate;
-      map.uncertainty = &proxy_uncertainty;
-    }
+    const planning::MapView map = map_view();
     // Agents plan one after the other and each sees the others' newest positions, goals and
     // routes (the step an agent has just taken is no longer ahead of it).
     for (int a = 0; a < spec.agents; ++a) {
@@ -425,13 +406,7 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
       result.steps.back().events.detours += plan->detoured ? 1 : 0;
       result.steps.back().events.blocked += plan->blocked ? 1 : 0;
     }
-    std::map<std::pair<int, int>, int> holders;
-    for (const planning::TeamMember& t : team) {
-      if (t.goal) ++holders[{t.goal->col, t.goal->row}];
-    }
-    for (const auto& [goal, count] : holders) {
-      if (count > 1) result.steps.back().events.shared_goals += count;
-    }
+    count_shared_goals(&result.steps.back().events);
   }
   result.distinct_cells = static_cast<int>(sampled_cells.size());
   result.kriging_rebuilds = static_cast<int>((*kriging)->rebuilds());

@@ -6,7 +6,7 @@ add_library(bionic_gateway STATIC certificate.cpp gateway_store.cpp event_hub.cp
 # GDAL/OGR (with GEOS inside) reads field shapes and writes the GeoTIFF export.
 find_package(GDAL CONFIG REQUIRED)
 target_include_directories(bionic_gateway PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(bionic_gateway PUBLIC bionic_session bionic_store bionic::dds bionic::planning
+target_link_libraries(bionic_gateway PUBLIC bionic_session bionic_store bionic::dds bionic::search
   bionic::api_proto PkgConfig::HTTPLIB
   OpenSSL::SSL OpenSSL::Crypto PkgConfig::QRENCODE GDAL::GDAL)
 # Where the pages are when running from the source tree; images pass --webapp.

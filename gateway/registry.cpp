@@ -17,7 +17,7 @@
 #include "gateway/progress.h"
 #include "gateway/secrets.h"
 #include "gateway/validation.h"
-#include "planning/planner.h"
+#include "search/planner.h"
 
 namespace bionic::gateway {
 
@@ -307,7 +307,7 @@ StatusOr<api::CreateSessionResponse> Registry::CreateSession(
     return Status::InvalidArgument("valueMin must be below valueMax");
   }
   if (r.strategy().empty()) r.set_strategy("sbs");
-  BIONIC_RETURN_IF_ERROR(planning::ParseStrategy(r.strategy()).status());
+  BIONIC_RETURN_IF_ERROR(search::ParseStrategy(r.strategy()).status());
   if (r.variogram_model().empty()) r.set_variogram_model("spherical");
   BIONIC_RETURN_IF_ERROR(geostat::ParseModelType(r.variogram_model()).status());
   if (r.max_gps_accuracy_m() == 0.0) r.set_max_gps_accuracy_m(25.0);
@@ -422,13 +422,13 @@ StatusOr<msg::SessionConfig> Registry::MakeGrid(const Session& session, double l
   for (const api::Cell& c : r.obstacles()) {
     spec.obstacles.blocked[static_cast<size_t>(c.row()) * w + c.col()] = 1;
   }
-  spec.strategy = *planning::ParseStrategy(r.strategy());
+  spec.strategy = *search::ParseStrategy(r.strategy());
   if (r.has_weights()) {
     const api::Weights& wt = r.weights();
     spec.weights = {wt.expected_value(),   wt.uncertainty(),         wt.prefer_center(),
                     wt.prefer_closeness(), wt.prefer_current_goal(), wt.step_cost()};
   } else {
-    spec.weights = planning::SbsWeights::PaperDefaults(1);
+    spec.weights = search::SbsWeights::PaperDefaults(1);
     spec.auto_goal_weight = true;
   }
   spec.value_min = r.value_min();
@@ -500,7 +500,7 @@ api::Session Registry::SessionView(const Session& s, bool admin) const {
   if (s.spec) {
     g->set_origin_lat_deg(s.spec->origin_lat_deg);
     g->set_origin_lon_deg(s.spec->origin_lon_deg);
-    const planning::SbsWeights w = s.spec->WeightsFor(static_cast<int>(s.agents.size()));
+    const search::SbsWeights w = s.spec->WeightsFor(static_cast<int>(s.agents.size()));
     api::Weights* wt = v.mutable_weights();
     wt->set_expected_value(w.expected_value);
     wt->set_uncertainty(w.uncertainty);

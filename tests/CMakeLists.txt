@@ -23,7 +23,8 @@ add_test(NAME cli.analyze_demo_sessions
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_demo_test.sh $<TARGET_FILE:bionic>)
 set_tests_properties(cli.analyze_demo_sessions PROPERTIES TIMEOUT 240)
 add_test(NAME format.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
-# Libraries include only libraries; services, libraries and their own folder (architecture.md).
+# Libraries include only libraries; services, libraries and their own folder; the rooms are
+# read from the tree (architecture.md).
 add_test(NAME layout.dependency_rule
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${PROJECT_SOURCE_DIR})
 
@@ -49,13 +50,13 @@ target_link_libraries(live_kriging_test PRIVATE bionic::geostat)
 add_test(NAME cli.krige COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/krige_cli_test.sh $<TARGET_FILE:bionic>
          ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# Fields, planning, metrics and the study
+# Fields, search, metrics and the study
 bionic_unit_test(fields_test fields/fields_test.cpp)
 target_link_libraries(fields_test PRIVATE bionic::fields)
-bionic_unit_test(astar_test planning/astar_test.cpp)
-target_link_libraries(astar_test PRIVATE bionic::planning)
-bionic_unit_test(planner_test planning/planner_test.cpp)
-target_link_libraries(planner_test PRIVATE bionic::planning)
+bionic_unit_test(astar_test search/astar_test.cpp)
+target_link_libraries(astar_test PRIVATE bionic::search)
+bionic_unit_test(planner_test search/planner_test.cpp)
+target_link_libraries(planner_test PRIVATE bionic::search)
 bionic_unit_test(metrics_test metrics/metrics_test.cpp)
 target_link_libraries(metrics_test PRIVATE bionic::metrics)
 bionic_unit_test(study_test study/study_test.cpp)
@@ -77,7 +78,8 @@ add_subdirectory(firmware)
 # The services' logic (no DDS), the store and the exports
 bionic_unit_test(service_logic_test services/kriging_sessions_test.cpp
   services/planner_sessions_test.cpp services/sim_swarm_test.cpp services/store_test.cpp
-  services/ownership_test.cpp services/supervisor_test.cpp services/recorder_test.cpp)
+  services/ownership_test.cpp services/supervisor_test.cpp services/recorder_test.cpp
+  services/node_logic_test.cpp)
 target_link_libraries(service_logic_test PRIVATE bionic_services)
 
 # Replay and the field analysis, reading a store (replay on DDS domain 129)

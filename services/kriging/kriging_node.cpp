@@ -18,18 +18,16 @@ Status RunKrigingNode(dds::Participant& participant, const KrigingNodeOptions& o
   auto* maps = pump.MakeWriter<msg::MapEstimate>();
   auto* status = pump.MakeWriter<msg::ServiceStatus>();
   if (!pump.status().ok()) return pump.status();
-  const std::string own_maps = maps->guid(), own_status = status->guid();
   const std::string service_id = dds::ServiceId(options.service.instance_id);
   // Peers first: their claims and newest versions come before this turn's samples.
   pump.On<msg::ServiceStatus>([&](auto& s) {
-    if (s.meta.valid_data && s.meta.writer_guid != own_status)
-      kriging.OnHeartbeat(s.data, NowUnixMs());
+    if (s.meta.valid_data && !pump.FromOwnWriter(s.meta)) kriging.OnHeartbeat(s.data, NowUnixMs());
   });
   pump.On<msg::SessionConfig>([&](auto& s) {
     if (s.meta.valid_data) kriging.OnConfig(s.data, NowUnixMs());
   });
   pump.On<msg::MapEstimate>([&](auto& s) {
-    if (s.meta.valid_data && s.meta.writer_guid != own_maps) kriging.OnMapSeen(s.data);
+    if (s.meta.valid_data && !pump.FromOwnWriter(s.meta)) kriging.OnMapSeen(s.data);
   });
   auto* readings = pump.On<msg::Measurement>([&](auto& s) {
     if (s.meta.valid_data) kriging.OnMeasurement(s.data, NowUnixMs());

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "core/log.h"
-#include "planning/score.h"
+#include "geostat/proxy_maps.h"
 
 namespace bionic::kriging {
 
@@ -314,7 +314,7 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, int64_t now_ms) {
   } else {
     // Before kriging starts: the mean of the readings, and distance to the nearest one as the
     // uncertainty, as the simulation study plans with.
-    std::vector<planning::Cell> cells;
+    std::vector<Cell> cells;
     double sum = 0.0;
     for (const msg::Measurement& m : s->accepted) {
       int col, row;
@@ -323,7 +323,8 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, int64_t now_ms) {
       sum += m.value();
     }
     std::vector<double> estimate, uncertainty;
-    planning::ProxyMaps(s->spec.obstacles, cells, &estimate, &uncertainty);
+    geostat::ProxyMaps(s->spec.obstacles.width, s->spec.obstacles.height, cells, &estimate,
+                       &uncertainty);
     const double mean = cells.empty() ? 0.5 * (s->spec.value_min + s->spec.value_max)
                                       : sum / static_cast<double>(cells.size());
     estimate.assign(estimate.size(), mean);

@@ -5,6 +5,7 @@
 
 #include "core/log.h"
 #include "core/random.h"
+#include "geostat/proxy_maps.h"
 
 namespace bionic::planner {
 
@@ -72,18 +73,18 @@ bool PlannerSessions::Place(const Session& s, double east_m, double north_m, Age
   return true;
 }
 
-planning::Planner* PlannerSessions::PlannerFor(Session* s, int live_agents) {
-  const planning::SbsWeights weights = s->spec.WeightsFor(live_agents);
+search::Planner* PlannerSessions::PlannerFor(Session* s, int live_agents) {
+  const search::SbsWeights weights = s->spec.WeightsFor(live_agents);
   auto& slot = s->planners[weights.prefer_current_goal];
   if (!slot) {
-    planning::PlannerOptions options;
+    search::PlannerOptions options;
     options.obstacles = s->spec.obstacles;
     options.strategy = s->spec.strategy;
     options.weights = weights;
     options.spiral_steps = s->spec.reading_budget > 0 ? static_cast<int>(s->spec.reading_budget)
                                                       : static_cast<int>(s->spec.grid.cells() / 12);
     options.team = options_.team;
-    auto planner = planning::Planner::Create(options);
+    auto planner = search::Planner::Create(options);
     if (!planner.ok()) {
       BIONIC_LOG(Error) << "session " << s->spec.session_id << ": " << planner.status().ToString();
       return nullptr;
@@ -99,12 +100,12 @@ StatusOr<msg::GoalAssignment> PlannerSessions::PlanFor(Session* s, const std::st
                                                        uint32_t for_seq, int64_t now_ms) {
   // Live agents in a fixed order, each with what the planner last told it; the planned one
   // plans from its own latest position.
-  planning::Team team;
+  search::Team team;
   size_t self = 0;
   for (const auto& [id, a] : s->agents) {
     if (!a.alive) continue;
     if (id == agent_id) self = team.size();
-    planning::TeamMember m;
+    search::TeamMember m;
     m.seed.cell = a.cell;
     m.seed.x = a.x;
     m.seed.y = a.y;
@@ -114,16 +115,17 @@ StatusOr<msg::GoalAssignment> PlannerSessions::PlanFor(Session* s, const std::st
     m.route = a.route;
     team.push_back(std::move(m));
   }
-  planning::Planner* planner = PlannerFor(s, static_cast<int>(team.size()));
+  search::Planner* planner = PlannerFor(s, static_cast<int>(team.size()));
   if (planner == nullptr) return Status::Internal("no planner for session " + s->spec.session_id);
   std::vector<double> proxy_estimate, proxy_variance;
-  planning::MapView map{&s->estimate, &s->variance};
+  search::MapView map{&s->estimate, &s->variance};
   if (s->estimate.size() != s->spec.grid.cells()) {
     // No map yet: plan as before the first reading, with distances as the uncertainty.
-    planning::ProxyMaps(s->spec.obstacles, {}, &proxy_estimate, &proxy_variance);
+    geostat::ProxyMaps(s->spec.obstacles.width, s->spec.obstacles.height, {}, &proxy_estimate,
+                       &proxy_variance);
     map = {&proxy_estimate, &proxy_variance};
   }
-  StatusOr<planning::AgentPlan> plan = planner->Plan(self, team, map, &agent->memory);
+  StatusOr<search::AgentPlan> plan = planner->Plan(self, team, map, &agent->memory);
   if (!plan.ok()) return plan.status();
   agent->next = plan->next;
   agent->route.assign(plan->route.begin() + (plan->route.empty() ? 0 : 1), plan->route.end());
@@ -235,9 +237,9 @@ void PlannerSessions::OnGoalSeen(const msg::GoalAssignment& goal) {
   if (goal.seq() <= a.seq) return;
   a.seq = goal.seq();
   a.answered_agent_seq = std::max(a.answered_agent_seq, goal.for_agent_seq());
-  a.memory.goal = planning::Cell{goal.goal().col(), goal.goal().row()};
+  a.memory.goal = search::Cell{goal.goal().col(), goal.goal().row()};
   a.memory.steps = static_cast<int>(goal.seq());
-  a.next = planning::Cell{goal.waypoint().col(), goal.waypoint().row()};
+  a.next = search::Cell{goal.waypoint().col(), goal.waypoint().row()};
   a.route.clear();
   for (size_t i = 1; i < goal.route().size(); ++i) {
     a.route.push_back({goal.route()[i].col(), goal.route()[i].row()});

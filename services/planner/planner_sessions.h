@@ -1,4 +1,4 @@
-// The planner service's state, free of DDS: per session, the planning library, the agents that
+// The planner service's state, free of DDS: per session, the search library, the agents that
 // take part and what the planner remembers of each (goal, next cell, route, plans made, the
 // last reading it answered), and the newest map. Agents are asynchronous: a map answers every
 // agent whose newest reading in it has not been answered yet, each planned from where that
@@ -17,7 +17,7 @@
 #include <bionic/msg/MapEstimate.h>
 #include <bionic/msg/SessionConfig.h>
 
-#include "planning/planner.h"
+#include "search/planner.h"
 #include "session/session_spec.h"
 
 namespace bionic::planner {
@@ -30,14 +30,14 @@ struct PlannerServiceOptions {
   // Route cells sent to the agent (for display), the waypoint first.
   size_t route_preview = 64;
   // How agents are kept apart (the study uses the same rules).
-  planning::TeamRules team;
+  search::TeamRules team;
 
   bool IsValid(std::string* error) const;
 };
 
 struct AgentView {
   std::string agent_id;
-  planning::Cell cell;
+  search::Cell cell;
   int64_t last_seen_ms = 0;
   uint64_t goals = 0;
 };
@@ -69,14 +69,14 @@ class PlannerSessions {
 
  private:
   struct Agent {
-    planning::Cell cell;
+    search::Cell cell;
     // Where it stands, in cell units (col + 0.5, row + 0.5 is the centre of `cell`).
     double x = 0.5, y = 0.5;
-    std::optional<planning::Cell> next;  // the waypoint it was last sent to
-    std::vector<planning::Cell> route;   // the rest of that route, after the waypoint
+    std::optional<search::Cell> next;  // the waypoint it was last sent to
+    std::vector<search::Cell> route;   // the rest of that route, after the waypoint
     int64_t last_seen_ms = 0;
     bool alive = false;
-    planning::AgentMemory memory;
+    search::AgentMemory memory;
     uint64_t seq = 0;                 // goals issued
     uint32_t answered_agent_seq = 0;  // the newest reading answered
     uint32_t readings = 0;
@@ -84,7 +84,7 @@ class PlannerSessions {
   };
   struct Session {
     session::SessionSpec spec;
-    std::map<double, std::unique_ptr<planning::Planner>> planners;  // by current-goal weight
+    std::map<double, std::unique_ptr<search::Planner>> planners;  // by current-goal weight
     std::map<std::string, Agent> agents;
     std::vector<double> estimate, variance;
     uint64_t map_version = 0;
@@ -95,7 +95,7 @@ class PlannerSessions {
   StatusOr<msg::GoalAssignment> PlanFor(Session* s, const std::string& agent_id, Agent* agent,
                                         const std::string& for_measurement, uint32_t for_seq,
                                         int64_t now_ms);
-  planning::Planner* PlannerFor(Session* s, int live_agents);
+  search::Planner* PlannerFor(Session* s, int live_agents);
   void Count(const std::string& name) { ++counters_[name]; }
 
   PlannerServiceOptions options_;

@@ -2,8 +2,23 @@
 
 #include "core/log.h"
 #include "dds/json_codec.h"
+#include "dds/service_status.h"
 
 namespace bionic::recorder {
+
+Status RecorderOptions::Check() const {
+  if (store_path.empty())
+    return Status::InvalidArgument("recorder store_path must be set (--store)");
+  if (status_period_ms <= 0)
+    return Status::InvalidArgument("recorder status period must be > 0 ms");
+  return Status::Ok();
+}
+
+msg::ServiceStatus Recorder::Heartbeat(const std::string& service_id,
+                                       const std::string& store_path) const {
+  return dds::MakeServiceStatus(service_id, "recorder", {}, counters_,
+                                store_path + (problem_.empty() ? "" : "; ") + problem_);
+}
 namespace {
 
 // Per topic: its name in the samples table, the session and key of a sample, the typed row

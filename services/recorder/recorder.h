@@ -22,6 +22,16 @@
 
 namespace bionic::recorder {
 
+struct RecorderOptions {
+  std::string store_path;  // SQLite file, created when missing
+  std::string instance_id = "recorder";
+  int status_period_ms = 1000;  // heartbeats (ServiceStatus) every this many ms
+  // Republish the stored state of active sessions at start (off for a read-only mirror).
+  bool republish = true;
+
+  Status Check() const;
+};
+
 // Where a sample came from, as DDS reports it.
 struct SampleOrigin {
   std::string writer_guid;
@@ -49,6 +59,19 @@ class Recorder {
     std::vector<msg::MapEstimate> maps;
   };
   StatusOr<StoredState> ActiveSessions();
+  // ActiveSessions through the recorder's writers (anything with `Status Write(const T&)`):
+  // configurations first, then readings, goals and maps, the order a restarted service
+  // rebuilds in.
+  template <typename Configs, typename Readings, typename Goals, typename Maps>
+  Status Republish(Configs& c, Readings& r, Goals& g, Maps& m) {
+    StatusOr<StoredState> state = ActiveSessions();
+    if (!state.ok()) return state.status();
+    for (const auto& x : state->configs) BIONIC_RETURN_IF_ERROR(c.Write(x));
+    for (const auto& x : state->readings) BIONIC_RETURN_IF_ERROR(r.Write(x));
+    for (const auto& x : state->goals) BIONIC_RETURN_IF_ERROR(g.Write(x));
+    for (const auto& x : state->maps) BIONIC_RETURN_IF_ERROR(m.Write(x));
+    return Status::Ok();
+  }
 
   // The node could not mirror a stored sample: counted ("mirror_errors") and kept.
   void MirrorFailed(const char* topic, const Status& status);
@@ -60,6 +83,8 @@ class Recorder {
   const std::map<std::string, uint64_t>& counters() const { return counters_; }
   // The newest failure ("" while there was none), for the heartbeat's detail.
   const std::string& problem() const { return problem_; }
+  // The heartbeat: the counters, and the store's path with the newest problem as its detail.
+  msg::ServiceStatus Heartbeat(const std::string& service_id, const std::string& store_path) const;
 
  private:
   template <typename T>

@@ -67,7 +67,7 @@ StatusOr<std::unique_ptr<SimSwarm>> SimSwarm::Create(const session::SessionSpec&
                                       options.seed);
     if (!cells.ok()) return cells.status();
     order.clear();
-    for (const planning::Cell& c : *cells) order.push_back(spec.grid.Index(c.col, c.row));
+    for (const search::Cell& c : *cells) order.push_back(spec.grid.Index(c.col, c.row));
   }
   size_t next_cell = 0;
   for (int i = 0; i < options.agents; ++i) {

@@ -1,5 +1,6 @@
-// The node loop: handlers get every sample, periodic work runs on its period, a failed endpoint
-// is reported; Settle and InstanceTracker, the bookkeeping nodes share (DDS domain 149).
+// The node loop: handlers get every sample (its own writers' told apart), periodic work runs on
+// its period, a failed endpoint is reported; Settle and InstanceTracker, the bookkeeping nodes
+// share (DDS domain 149).
 #include "dds/service_pump.h"
 
 #include <gtest/gtest.h>
@@ -19,10 +20,11 @@ TEST(ServicePump, HandlersGetEverySampleAndPeriodicWorkRuns) {
   auto other = Participant::Create(testing::TestDdsOptions(kDomain, "pump-peer"));
   ASSERT_TRUE(node.ok() && other.ok());
   ServicePump pump(**node);
-  std::vector<std::string> received;
+  std::vector<std::string> received, own_samples;
   int turns = 0, beats = 0;
   auto* reader = pump.On<msg::ServiceStatus>([&](Received<msg::ServiceStatus>& s) {
-    if (s.meta.valid_data) received.push_back(s.data.service_id());
+    if (!s.meta.valid_data) return;
+    (pump.FromOwnWriter(s.meta) ? own_samples : received).push_back(s.data.service_id());
   });
   ASSERT_NE(reader, nullptr);
   auto* own = pump.MakeWriter<msg::ServiceStatus>();
@@ -34,19 +36,26 @@ TEST(ServicePump, HandlersGetEverySampleAndPeriodicWorkRuns) {
   auto writer = (*other)->CreateWriter<msg::ServiceStatus>();
   ASSERT_TRUE(writer.ok());
   ASSERT_TRUE((*writer)->WaitForMatched(1, std::chrono::seconds(20)));
-  ASSERT_TRUE(reader->WaitForMatched(1, std::chrono::seconds(20)));
+  ASSERT_TRUE(reader->WaitForMatched(2, std::chrono::seconds(20)));  // the peer's and its own
+  msg::ServiceStatus self;
+  self.service_id("self");
+  ASSERT_TRUE(own->Write(self).ok());
   for (int i = 0; i < 5; ++i) {
     msg::ServiceStatus s;
     s.service_id("peer-" + std::to_string(i));
     ASSERT_TRUE((*writer)->Write(s).ok());
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  const Status run =
-      pump.Run([&] { return received.size() >= 5 || std::chrono::steady_clock::now() > deadline; });
+  const Status run = pump.Run([&] {
+    return (received.size() >= 5 && !own_samples.empty()) ||
+           std::chrono::steady_clock::now() > deadline;
+  });
   ASSERT_TRUE(run.ok()) << run.ToString();
   // Keep-last 1 per instance, each its own instance (the service id is the key): all five.
   std::sort(received.begin(), received.end());
   EXPECT_EQ(received, (std::vector<std::string>{"peer-0", "peer-1", "peer-2", "peer-3", "peer-4"}));
+  // What its own writer wrote is told apart (a node skips its own maps and mirrors).
+  EXPECT_EQ(own_samples, (std::vector<std::string>{"self"}));
   EXPECT_GE(turns, 1);
   EXPECT_EQ(beats, 1);
   pump.Due(0);

@@ -1,3 +1,5 @@
+// Long file: one scenario in steps that build on each other (namespaces, bridge, capture,
+// processes, cut, takeover, hand-back, the capture's checks); its helpers exist only for it.
 // Three "hosts" as network namespaces joined by a bridge, DDS between them over UDP only and
 // discovered only through a Fast DDS Discovery Server: A runs the Discovery Server, the
 // gateway, the recorder, the simulated agents and this test's observer; B runs a kriging

@@ -64,8 +64,8 @@ TEST(PlannerSessions, AnswersEachTriggeringReadingOnceFromWhereItWasTaken) {
   const auto goals = planner.OnMap(map, 0);
   ASSERT_EQ(goals.size(), 2u);
   for (const auto& g : goals) {
-    const planning::Cell from = g.agent_id() == "a" ? planning::Cell{3, 3} : planning::Cell{15, 16};
-    EXPECT_EQ(planning::ChebyshevSteps({g.waypoint().col(), g.waypoint().row()}, from), 1);
+    const search::Cell from = g.agent_id() == "a" ? search::Cell{3, 3} : search::Cell{15, 16};
+    EXPECT_EQ(search::ChebyshevSteps({g.waypoint().col(), g.waypoint().row()}, from), 1);
     EXPECT_EQ(g.map_version(), map.version());
     EXPECT_EQ(g.seq(), 2u);  // after the first goal on joining
   }

@@ -17,7 +17,7 @@ inline session::SessionSpec TestSpec(const std::string& id, int cells = 20) {
   spec.grid.width = spec.grid.height = cells;
   spec.grid.cell_size_m = 2.0;
   spec.obstacles = fields::ObstacleMask::None(cells, cells);
-  spec.weights = planning::SbsWeights::PaperDefaults(4);
+  spec.weights = search::SbsWeights::PaperDefaults(4);
   spec.auto_goal_weight = true;
   spec.value_min = 0.0;
   spec.value_max = 0.7;

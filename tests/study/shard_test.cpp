@@ -39,7 +39,7 @@ StudyConfig TinyStudy(const std::string& out) {
   config.height = 30;
   config.simulation.total_steps = 40;
   config.runs = StudyConfig::CrossProduct(
-      {planning::Strategy::kSpiral, planning::Strategy::kPtp, planning::Strategy::kSbs}, {1, 2},
+      {search::Strategy::kSpiral, search::Strategy::kPtp, search::Strategy::kSbs}, {1, 2},
       {"none"});
   config.jobs = 2;
   config.out_dir = out;

@@ -29,8 +29,8 @@ StudyConfig SmallStudy(const std::string& out) {
   config.width = 40;
   config.height = 40;
   config.simulation.total_steps = 60;
-  config.runs = StudyConfig::CrossProduct({planning::Strategy::kSpiral, planning::Strategy::kPtp,
-                                           planning::Strategy::kSbs, planning::Strategy::kWander},
+  config.runs = StudyConfig::CrossProduct({search::Strategy::kSpiral, search::Strategy::kPtp,
+                                           search::Strategy::kSbs, search::Strategy::kWander},
                                           {1, 2}, {"none"});
   RunSpec obstacles;
   obstacles.agents = 2;
@@ -53,11 +53,11 @@ TEST(Simulation, MilestonesAndStartCells) {
   EXPECT_EQ(MilestoneStep(100, 800, 16), 50);
   EXPECT_EQ(MilestoneStep(50, 800, 8), 50);
   const fields::ObstacleMask mask = fields::ObstacleMask::None(100, 100);
-  const std::vector<planning::Cell> cells = StartCells(mask, 16);
+  const std::vector<search::Cell> cells = StartCells(mask, 16);
   ASSERT_EQ(cells.size(), 16u);
-  EXPECT_EQ(cells.front(), (planning::Cell{50, 50}));
+  EXPECT_EQ(cells.front(), (search::Cell{50, 50}));
   for (size_t i = 0; i < cells.size(); ++i) {
-    EXPECT_LE(planning::ChebyshevSteps(cells[i], {50, 50}), 2);
+    EXPECT_LE(search::ChebyshevSteps(cells[i], {50, 50}), 2);
     for (size_t j = 0; j < i; ++j) EXPECT_NE(cells[i], cells[j]);
   }
 }
@@ -88,8 +88,8 @@ TEST(Simulation, CountsWhatAgentsDoInEachOthersWay) {
   ASSERT_TRUE(truth.ok());
   SimulationOptions options;
   options.total_steps = 200;
-  for (planning::Strategy strategy :
-       {planning::Strategy::kSbs, planning::Strategy::kPtp, planning::Strategy::kWander}) {
+  for (search::Strategy strategy :
+       {search::Strategy::kSbs, search::Strategy::kPtp, search::Strategy::kWander}) {
     RunSpec spec;
     spec.strategy = strategy;
     spec.agents = 4;
@@ -105,13 +105,13 @@ TEST(Simulation, CountsWhatAgentsDoInEachOthersWay) {
     }
     // Every sample is a new cell, a duplicate of another agent's or a revisit of its own.
     EXPECT_EQ(result->distinct_cells + total.duplicate_samples + total.revisits, 200)
-        << planning::StrategyName(strategy);
-    if (strategy == planning::Strategy::kWander) {
+        << search::StrategyName(strategy);
+    if (strategy == search::Strategy::kWander) {
       // Uninformed walkers on a small field cross each other's tracks.
       EXPECT_GT(total.duplicate_samples + total.revisits, 0);
     } else {
-      EXPECT_EQ(total.shared_goals, 0) << planning::StrategyName(strategy);
-      EXPECT_EQ(total.blocked, 0) << planning::StrategyName(strategy);
+      EXPECT_EQ(total.shared_goals, 0) << search::StrategyName(strategy);
+      EXPECT_EQ(total.blocked, 0) << search::StrategyName(strategy);
     }
   }
 }
@@ -230,14 +230,14 @@ TEST(Simulation, StartRulesGiveDistinctFreeCells) {
     }
   }
   auto edges = StartCellsFor(StartRule::kEdges, "", open, 4, 1);
-  for (const planning::Cell& c : *edges) {
+  for (const search::Cell& c : *edges) {
     EXPECT_TRUE(c.col == 0 || c.row == 0 || c.col == 39 || c.row == 29) << c.col << "," << c.row;
   }
-  EXPECT_EQ(edges->front(), (planning::Cell{20, 0}));
+  EXPECT_EQ(edges->front(), (search::Cell{20, 0}));
   // Spread: one agent per tile of a 2 × 2 lattice.
   auto spread = StartCellsFor(StartRule::kSpread, "", open, 4, 1);
-  EXPECT_EQ((*spread)[0], (planning::Cell{9, 7}));
-  EXPECT_EQ((*spread)[3], (planning::Cell{29, 22}));
+  EXPECT_EQ((*spread)[0], (search::Cell{9, 7}));
+  EXPECT_EQ((*spread)[3], (search::Cell{29, 22}));
   // Random: seeded per map.
   EXPECT_EQ(*StartCellsFor(StartRule::kRandom, "", open, 4, 9),
             *StartCellsFor(StartRule::kRandom, "", open, 4, 9));
@@ -251,9 +251,9 @@ TEST(Simulation, StartRulesGiveDistinctFreeCells) {
   }
   auto from_file = StartCellsFor(StartRule::kFile, file.string(), open, 3, 1);
   ASSERT_TRUE(from_file.ok()) << from_file.status().ToString();
-  EXPECT_EQ((*from_file)[0], (planning::Cell{3, 4}));
-  EXPECT_EQ(planning::ChebyshevSteps((*from_file)[1], {3, 4}), 1);  // taken: the next nearest
-  EXPECT_EQ((*from_file)[2], (planning::Cell{10, 20}));
+  EXPECT_EQ((*from_file)[0], (search::Cell{3, 4}));
+  EXPECT_EQ(search::ChebyshevSteps((*from_file)[1], {3, 4}), 1);  // taken: the next nearest
+  EXPECT_EQ((*from_file)[2], (search::Cell{10, 20}));
   EXPECT_FALSE(StartCellsFor(StartRule::kFile, file.string(), open, 4, 1).ok());  // too few
   EXPECT_FALSE(StartCellsFor(StartRule::kFile, "/nonexistent.csv", open, 1, 1).ok());
 }
@@ -312,7 +312,7 @@ TEST(Simulation, OwnThresholdAndSquareSpiralChangeWhatTheyShould) {
   SimulationOptions options;
   options.total_steps = 100;
   RunSpec spiral;
-  spiral.strategy = planning::Strategy::kSpiral;
+  spiral.strategy = search::Strategy::kSpiral;
   auto inscribed = SimulateRun(spiral, *truth, open, options, 1, {});
   options.spiral_whole_square = true;
   auto square = SimulateRun(spiral, *truth, open, options, 1, {});
@@ -422,12 +422,12 @@ TEST(StudyConfig, PaperSetAndValidation) {
   EXPECT_FALSE(StudyConfig::FromJson(nlohmann::json{{"maps", 3}}).ok());
   // The rules for keeping agents apart are part of the study.
   StudyConfig apart = paper;
-  apart.simulation.team.partition_scope = planning::PartitionScope::kGoal;
+  apart.simulation.team.partition_scope = search::PartitionScope::kGoal;
   apart.simulation.team.separation_cells = 0;
   EXPECT_NE(apart.Fingerprint(), paper.Fingerprint());
   auto round_trip = StudyConfig::FromJson(apart.ToJson());
   ASSERT_TRUE(round_trip.ok()) << round_trip.status().ToString();
-  EXPECT_EQ(round_trip->simulation.team.partition_scope, planning::PartitionScope::kGoal);
+  EXPECT_EQ(round_trip->simulation.team.partition_scope, search::PartitionScope::kGoal);
   EXPECT_EQ(round_trip->Fingerprint(), apart.Fingerprint());
   nlohmann::json wrong = paper.ToJson();
   wrong["team"]["partition_scope"] = "everywhere";

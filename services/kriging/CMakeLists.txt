@@ -1,0 +1,3 @@
+# The kriging service: sessions' maps from their readings, shared between instances.
+bionic_service(kriging kriging_sessions.cpp ownership.cpp kriging_service.cpp kriging_node.cpp)
+target_link_libraries(bionic_kriging PUBLIC bionic_session bionic::dds bionic::geostat)

@@ -1,0 +1,70 @@
+# The libraries, each included as "<folder>/…". Algorithms first (free of middleware), then
+# the DDS layer, the session model and the store, then the study and the field analysis.
+configure_file(core/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/build_info.h)
+
+# Status, logging, CSV, files, grids and geodesy: what every other part uses.
+add_library(bionic_core STATIC core/status.cpp core/log.cpp core/env.cpp core/csv.cpp
+  core/atomic_file.cpp core/subprocess.cpp core/shutdown.cpp core/png_image.cpp core/data_dir.cpp)
+add_library(bionic::core ALIAS bionic_core)
+target_include_directories(bionic_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                              ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(bionic_core PUBLIC Threads::Threads ${GeographicLib_LIBRARIES} PRIVATE PNG::PNG)
+target_include_directories(bionic_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
+
+# Geostatistics: variogram models, the empirical variogram, the Ceres fit, Ordinary Kriging.
+add_library(bionic_geostat STATIC
+  geostat/variogram_model.cpp geostat/empirical_variogram.cpp geostat/variogram_fit.cpp
+  geostat/ordinary_kriging.cpp geostat/live_kriging.cpp geostat/proxy_maps.cpp)
+add_library(bionic::geostat ALIAS bionic_geostat)
+target_link_libraries(bionic_geostat PUBLIC bionic::core Eigen3::Eigen PRIVATE Ceres::ceres)
+target_include_directories(bionic_geostat SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+# GCC 12 reports a false -Wmaybe-uninitialized inside its own avx512fintrin.h wherever Eigen's
+# AVX-512 kernels are inlined (GCC bug 105593); nothing in this project's code is involved, so
+# the warning is off for code that links the Eigen-based libraries.
+target_compile_options(bionic_geostat PUBLIC -Wno-maybe-uninitialized)
+
+# Synthetic fields (fBm, obstacles).
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+add_library(bionic_fields STATIC fields/fbm.cpp fields/obstacles.cpp)
+add_library(bionic::fields ALIAS bionic_fields)
+target_link_libraries(bionic_fields PUBLIC bionic::core PRIVATE PkgConfig::FFTW3)
+
+# The search strategies: SBS's score, A*, the spiral, the partition, one agent's next step.
+add_library(bionic_search STATIC search/astar.cpp search/score.cpp search/spiral.cpp
+  search/partition.cpp search/planner.cpp)
+add_library(bionic::search ALIAS bionic_search)
+target_link_libraries(bionic_search PUBLIC bionic::fields nlohmann_json::nlohmann_json)
+
+# Map metrics (CA, SSE) and the hypothesis tests.
+add_library(bionic_metrics STATIC metrics/map_metrics.cpp metrics/hypothesis.cpp)
+add_library(bionic::metrics ALIAS bionic_metrics)
+target_link_libraries(bionic_metrics PUBLIC bionic::core)
+target_include_directories(bionic_metrics SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+
+# The DDS layer: participant, topics and their QoS, the service loop, heartbeats.
+add_library(bionic_dds STATIC dds/dds_options.cpp dds/topics.cpp dds/qos.cpp dds/participant.cpp
+  dds/json_codec.cpp dds/service_status.cpp)
+add_library(bionic::dds ALIAS bionic_dds)
+target_link_libraries(bionic_dds PUBLIC bionic::core bionic::dds_types fastrtps fastcdr
+  nlohmann_json::nlohmann_json)
+
+# The session model: a SessionConfig as the grid, frame, obstacles and settings the libraries take.
+add_library(bionic_session STATIC session/session_spec.cpp)
+target_link_libraries(bionic_session PUBLIC bionic::search bionic::geostat bionic::dds_types)
+
+# The SQLite store of sessions, readings, maps and goals, and its exports.
+add_library(bionic_store STATIC store/sqlite.cpp store/session_store.cpp store/export.cpp)
+target_link_libraries(bionic_store PUBLIC bionic::dds bionic_session SQLite::SQLite3)
+
+# The simulation study (bionic study).
+add_library(bionic_study STATIC study/simulation.cpp study/study_config.cpp study/run_store.cpp
+  study/study_runner.cpp study/study_report.cpp study/svg_plot.cpp study/ablation.cpp
+  study/run_plan.cpp study/dry_run.cpp study/comparisons.cpp)
+add_library(bionic::study ALIAS bionic_study)
+target_link_libraries(bionic_study PUBLIC bionic::search bionic::metrics bionic::geostat
+  nlohmann_json::nlohmann_json)
+
+# The field experiment's analysis (bionic analyze).
+add_library(bionic_analysis STATIC analysis/field_analysis.cpp)
+target_link_libraries(bionic_analysis PUBLIC bionic_store bionic_session bionic::study
+  bionic::metrics bionic::geostat)

@@ -1,0 +1,197 @@
+// The loop every service node runs, written once: its endpoints are created and checked in one
+// place, each reader's samples go to the handler given for its topic, periodic work runs on its
+// period, and the loop sleeps until data arrives (or the next period is due). A node is then
+// only its wiring: which topics, which handlers, which periods.
+//
+//   dds::ServicePump pump(participant);
+//   auto* maps = pump.Writer<msg::MapEstimate>();
+//   pump.On<msg::Measurement>([&](dds::Received<msg::Measurement>& s) { ... });
+//   pump.Every(std::chrono::seconds(1), [&] { ... heartbeat ... });
+//   BIONIC_RETURN_IF_ERROR(pump.Run(stop));
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dds/participant.h"
+#include "dds/wakeup.h"
+
+namespace bionic::dds {
+
+class ServicePump {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  explicit ServicePump(Participant& participant) : participant_(participant) {}
+
+  // A reader of T whose samples (notifications without data included: check meta.valid_data)
+  // go to `handler`, topic by topic in the order of the On calls. The reader is returned for
+  // what else the node asks of it (matched writers, lost writers); null if it could not be
+  // made, and Run then returns why.
+  template <typename T>
+  Reader<T>* On(std::function<void(Received<T>&)> handler, ReaderRole role = ReaderRole::kLatest) {
+    auto reader = participant_.CreateReader<T>(role);
+    if (!reader.ok()) {
+      Fail(reader.status());
+      return nullptr;
+    }
+    Reader<T>* raw = reader->get();
+    raw->SetDataCallback(wakeup_.Callback());
+    auto owned = std::shared_ptr<Reader<T>>(std::move(*reader));
+    drains_.push_back([owned, handler = std::move(handler)] {
+      for (auto& sample : owned->Take()) handler(sample);
+    });
+    return raw;
+  }
+
+  // A writer of T, owned by the pump; null if it could not be made (Run then says why).
+  template <typename T>
+  Writer<T>* MakeWriter() {
+    auto writer = participant_.CreateWriter<T>();
+    if (!writer.ok()) {
+      Fail(writer.status());
+      return nullptr;
+    }
+    Writer<T>* raw = writer->get();
+    own_writers_.insert(raw->guid());
+    writers_.push_back(std::shared_ptr<void>(std::move(*writer)));
+    return raw;
+  }
+
+  // Whether a sample came from one of the pump's own writers: what a node published (a map,
+  // a heartbeat, a mirrored reading) comes back to its own readers of the topic.
+  bool FromOwnWriter(const SampleMeta& meta) const {
+    return own_writers_.count(meta.writer_guid) > 0;
+  }
+
+  // `fn` runs after the handlers of a turn once `period` has passed since it last ran (the
+  // first turn runs it). Due() in it asks for an early run on the next turn.
+  void Every(Clock::duration period, std::function<void()> fn) {
+    periodic_.push_back({period, Clock::time_point(), std::move(fn), false, false});
+  }
+  // Marks the `index`-th Every (in the order given) as due at the next turn.
+  void Due(size_t index) {
+    if (index < periodic_.size()) periodic_[index].due = true;
+  }
+  // `fn` runs after the handlers of every turn.
+  void EachTurn(std::function<void()> fn) { each_turn_.push_back(std::move(fn)); }
+
+  // The first endpoint that could not be made, else Ok.
+  const Status& status() const { return status_; }
+
+  // Turns until `stop()`: wait for data (at most `idle`, less when a period is due sooner),
+  // handle it, then the per-turn and periodic work.
+  Status Run(const std::function<bool()>& stop,
+             Clock::duration idle = std::chrono::milliseconds(100)) {
+    if (!status_.ok()) return status_;
+    while (!stop()) {
+      wakeup_.Wait(std::chrono::duration_cast<std::chrono::milliseconds>(NextWait(idle)));
+      for (const auto& drain : drains_) drain();
+      for (const auto& fn : each_turn_) fn();
+      const auto now = Clock::now();
+      for (Periodic& p : periodic_) {
+        if (!p.due && p.ran && now - p.last < p.period) continue;
+        p.due = false;
+        p.ran = true;
+        p.last = now;
+        p.fn();
+      }
+    }
+    return Status::Ok();
+  }
+
+ private:
+  struct Periodic {
+    Clock::duration period;
+    Clock::time_point last;
+    std::function<void()> fn;
+    bool due;
+    bool ran;  // once: the first turn runs it
+  };
+  void Fail(const Status& s) {
+    if (status_.ok()) status_ = s;
+  }
+  Clock::duration NextWait(Clock::duration idle) const {
+    Clock::duration wait = idle;
+    const auto now = Clock::now();
+    for (const Periodic& p : periodic_) {
+      if (p.due || !p.ran) return Clock::duration::zero();
+      wait = std::min(wait, std::max(Clock::duration::zero(), p.last + p.period - now));
+    }
+    return wait;
+  }
+
+  Participant& participant_;
+  Wakeup wakeup_;
+  Status status_;
+  std::vector<std::function<void()>> drains_;
+  std::vector<std::shared_ptr<void>> writers_;
+  std::set<std::string> own_writers_;  // their GUIDs
+  std::vector<Periodic> periodic_;
+  std::vector<std::function<void()>> each_turn_;
+};
+
+// Holds work back until a burst has passed (the histories writers send a newly matched
+// reader): done once `quiet` passed without Touch(), or `max` after the start or Restart().
+// Each call takes the time (steady clock), so that the logic using it is testable without
+// waiting.
+class Settle {
+ public:
+  using Clock = std::chrono::steady_clock;
+  Settle(Clock::duration quiet, Clock::duration max, Clock::time_point start = Clock::now())
+      : quiet_(quiet), max_(max), start_(start), last_(start) {}
+  void Touch(Clock::time_point now = Clock::now()) { last_ = now; }
+  // As at a start: what was missed is about to arrive again (a link came back).
+  void Restart(Clock::time_point now = Clock::now()) {
+    start_ = last_ = now;
+    done_ = false;
+  }
+  // `ready`: the quiet time counts only once it is true (e.g. a writer is matched).
+  bool Done(bool ready = true, Clock::time_point now = Clock::now()) {
+    if (!done_) done_ = (ready && now - last_ >= quiet_) || now - start_ >= max_;
+    return done_;
+  }
+
+ private:
+  Clock::duration quiet_, max_;
+  Clock::time_point start_, last_;
+  bool done_ = false;
+};
+
+// Who each DDS instance and writer speaks for, so that a notification without data (an
+// instance disposed or its writer gone) and a writer whose liveliness lapsed can be named.
+template <typename Key>
+class InstanceTracker {
+ public:
+  void Seen(const SampleMeta& meta, const Key& key) {
+    key_of_instance_[meta.instance] = key;
+    keys_of_writer_[meta.writer_guid].insert(key);
+  }
+  // The key of a notification's instance, if it was seen.
+  std::optional<Key> Of(const SampleMeta& meta) const {
+    auto found = key_of_instance_.find(meta.instance);
+    if (found == key_of_instance_.end()) return std::nullopt;
+    return found->second;
+  }
+  // Every key `writer_guid` spoke for; it is forgotten.
+  std::set<Key> TakeWriter(const std::string& writer_guid) {
+    auto found = keys_of_writer_.find(writer_guid);
+    if (found == keys_of_writer_.end()) return {};
+    std::set<Key> keys = std::move(found->second);
+    keys_of_writer_.erase(found);
+    return keys;
+  }
+
+ private:
+  std::map<std::array<uint8_t, 16>, Key> key_of_instance_;
+  std::map<std::string, std::set<Key>> keys_of_writer_;
+};
+
+}  // namespace bionic::dds

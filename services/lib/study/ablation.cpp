@@ -1,0 +1,385 @@
+#include "study/ablation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "metrics/hypothesis.h"
+#include "study/comparisons.h"
+#include "study/run_store.h"
+
+namespace bionic::study {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool Everything(const RunSpec&) { return true; }
+bool NotSpiral(const RunSpec& r) { return r.strategy != search::Strategy::kSpiral; }
+
+std::string Num(double v, int digits) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
+  return buffer;
+}
+
+std::string P(double p) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, p < 1e-3 ? "%.1e" : "%.3f", p);
+  return buffer;
+}
+
+const ConfigResults* Find(const StudyResults& results, search::Strategy strategy, int agents,
+                          const std::string& obstacles = "none") {
+  for (const ConfigResults& c : results.configs) {
+    if (c.spec.strategy == strategy && c.spec.agents == agents && c.spec.obstacles == obstacles &&
+        !c.spec.weights && !c.maps.empty()) {
+      return &c;
+    }
+  }
+  return nullptr;
+}
+
+size_t MilestoneIndex(const StudyResults& results, int percent) {
+  const auto& m = results.config.simulation.milestones_percent;
+  return static_cast<size_t>(std::find(m.begin(), m.end(), percent) - m.begin());
+}
+
+// Mean of metric `metric` at milestone `percent` (NaN when missing).
+double Mean(const StudyResults& results, const ConfigResults* c, int metric, int percent) {
+  const size_t k = MilestoneIndex(results, percent);
+  if (!c || k >= results.config.simulation.milestones_percent.size()) return NAN;
+  return metrics::Summarise(c->milestone_values[metric][k]).mean;
+}
+
+// Mean of a metric's curve at the step whose cumulative count is the first ≥ `cumulative`.
+double CurveMean(const ConfigResults* c, int metric, int cumulative) {
+  if (!c || c->runs.empty()) return NAN;
+  double sum = 0.0;
+  for (const std::vector<StepMetrics>& run : c->runs) {
+    size_t s = 0;
+    while (s + 1 < run.size() && run[s].cumulative < cumulative) ++s;
+    sum += MetricValue(run[s].score, metric);
+  }
+  return sum / static_cast<double>(c->runs.size());
+}
+
+ClaimCell Unknown(const std::string& why) { return {false, false, why}; }
+
+int Rejections(const std::vector<TestRow>& rows, int milestone = -1) {
+  int n = 0;
+  for (const TestRow& r : rows) n += r.rejected && (milestone < 0 || r.milestone == milestone);
+  return n;
+}
+
+constexpr TestOptions kStudent{TestKind::kStudent, false};
+constexpr TestOptions kStudentReverse{TestKind::kStudent, true};
+
+}  // namespace
+
+std::vector<AblationVariant> AblationVariants() {
+  auto field = [](const char* generator) {
+    return [generator](StudyConfig* c) { c->field_generator = generator; };
+  };
+  return {
+      {"base", "the base configuration", [](StudyConfig*) {}, Everything},
+      {"field-product", "--field-generator product", field("product"), Everything},
+      {"field-window", "--field-generator window", field("window"), Everything},
+      {"ca-own", "--ca-threshold own",
+       [](StudyConfig* c) { c->simulation.ca_threshold = metrics::CaThreshold::kOwn; }, Everything},
+      {"spiral-square", "--spiral square",
+       [](StudyConfig* c) { c->simulation.spiral_whole_square = true; },
+       [](const RunSpec& r) { return r.strategy == search::Strategy::kSpiral; }},
+      {"start-spread", "--start spread",
+       [](StudyConfig* c) { c->simulation.start = StartRule::kSpread; }, NotSpiral},
+      {"start-edges", "--start edges",
+       [](StudyConfig* c) { c->simulation.start = StartRule::kEdges; }, NotSpiral},
+      {"time-async", "--time async", [](StudyConfig* c) { c->simulation.time = TimeModel::kAsync; },
+       [](const RunSpec& r) { return r.agents > 1; }},
+      // 0.01, not 0: rebuilding on every change costs about 10× per run (17.2 s against 1.8 s
+      // for SBS, 4 agents, one map), and 0.01 is within 2e-5 of it in SSE there.
+      {"rebuild-0.01", "--rebuild-tolerance 0.01",
+       [](StudyConfig* c) { c->simulation.rebuild_tolerance = 0.01; }, Everything},
+      {"ptp-no-goal-term", "--ptp-goal no-current-goal",
+       [](StudyConfig* c) { c->simulation.team.ptp_current_goal_term = false; },
+       [](const RunSpec& r) { return r.strategy == search::Strategy::kPtp; }},
+      // Judged before the results: the listing the paper adapted, the threshold its random
+      // baselines need, the spiral that "completes a search of the domain", Algorithm 1's
+      // lockstep time from the centre, and the map kept close to a fresh kriging every step.
+      {"faithful",
+       "--field-generator product --ca-threshold own --spiral square --rebuild-tolerance 0.01",
+       [](StudyConfig* c) {
+         c->field_generator = "product";
+         c->simulation.ca_threshold = metrics::CaThreshold::kOwn;
+         c->simulation.spiral_whole_square = true;
+         c->simulation.rebuild_tolerance = 0.01;
+       },
+       Everything},
+  };
+}
+
+StudyConfig VariantConfig(const StudyConfig& base, const AblationVariant& variant) {
+  StudyConfig config = base;
+  variant.apply(&config);
+  config.out_dir = (fs::path(base.out_dir) / variant.name).string();
+  if (!base.dump_dir.empty()) config.dump_dir = (fs::path(base.dump_dir) / variant.name).string();
+  return config;
+}
+
+std::vector<Claim> PaperClaims() {
+  using S = search::Strategy;
+  std::vector<Claim> claims;
+  claims.push_back(
+      {"C1", "Aggregate SSE: SBS ≥ 10 % better than PtP at T = 25 % and 50 %, not at 100 %",
+       "§Analysis: p = 3e-11, 1e-8, 0.51", [](const StudyResults& r) {
+         const std::vector<AggregateRow> rows = AggregateSseTest(r, 0.10, kStudent);
+         if (rows.size() < 3) return Unknown("missing PtP/SBS runs");
+         ClaimCell cell;
+         cell.known = true;
+         cell.reproduced =
+             rows[0].p_value < 0.05 && rows[1].p_value < 0.05 && rows[2].p_value >= 0.05;
+         cell.figure =
+             "p = " + P(rows[0].p_value) + " / " + P(rows[1].p_value) + " / " + P(rows[2].p_value);
+         return cell;
+       }});
+  claims.push_back({"C2",
+                    "CA99 of SBS two to four times PtP's at N = 4 and 8, early (T = 25 %, 50 %)",
+                    "§Analysis, first-glance comparison", [](const StudyResults& r) {
+                      std::string figure = "SBS/PtP CA99 (N4 T25, N4 T50, N8 T25, N8 T50):";
+                      int at_least_two = 0, known = 0;
+                      for (int n : {4, 8}) {
+                        for (int t : {25, 50}) {
+                          const double sbs = Mean(r, Find(r, S::kSbs, n), 4, t);
+                          const double ptp = Mean(r, Find(r, S::kPtp, n), 4, t);
+                          if (std::isnan(sbs) || std::isnan(ptp)) continue;
+                          ++known;
+                          const double ratio = ptp > 0 ? sbs / ptp : (sbs > 0 ? INFINITY : 1.0);
+                          at_least_two += ratio >= 2.0;
+                          figure += ' ';
+                          figure += std::isinf(ratio) ? std::string("∞") : Num(ratio, 2);
+                        }
+                      }
+                      if (known < 4) return Unknown("missing N = 4 or 8 runs");
+                      return ClaimCell{at_least_two >= 2, true, figure};
+                    }});
+  claims.push_back({"C3", "SBS beats PtP (Table 2), most at early milestones",
+                    "§Analysis, Table 2: \"SBS performs better at earlier temporal milestones\"",
+                    [](const StudyResults& r) {
+                      const std::vector<TestRow> rows = SbsVersusPtp(r, 0.10, 0.05, kStudent);
+                      if (rows.empty()) return Unknown("missing PtP/SBS runs");
+                      const int early = Rejections(rows, 25), mid = Rejections(rows, 50),
+                                late = Rejections(rows, 100);
+                      return ClaimCell{early > 0 && early >= late, true,
+                                       "rejections T25/T50/T100: " + std::to_string(early) + "/" +
+                                           std::to_string(mid) + "/" + std::to_string(late)};
+                    }});
+  claims.push_back({"C4", "More agents improve SBS slightly (SSE at T = 100 %: N = 8 below N = 1)",
+                    "§SBS with multiple agents: \"improved slightly with an increasing number\"",
+                    [](const StudyResults& r) {
+                      std::string figure = "SSE T100 N1/2/4/8:";
+                      double v[4];
+                      int i = 0;
+                      for (int n : {1, 2, 4, 8}) {
+                        v[i] = Mean(r, Find(r, S::kSbs, n), 5, 100);
+                        if (std::isnan(v[i])) return Unknown("missing SBS runs");
+                        figure += ' ';
+                        figure += Num(v[i], 1);
+                        ++i;
+                      }
+                      return ClaimCell{v[3] < v[0], true, figure};
+                    }});
+  claims.push_back({"C5", "More agents help early (Table 3 rejects at T = 25 %)",
+                    "§Analysis, Table 3; abstract: \"superlinear map reconstruction\"",
+                    [](const StudyResults& r) {
+                      const std::vector<TestRow> rows = AgentsVersusHalf(r, 0.05, 0.05, kStudent);
+                      if (rows.empty()) return Unknown("missing SBS runs");
+                      const int early = Rejections(rows, 25), late = Rejections(rows, 100);
+                      return ClaimCell{early > 0, true,
+                                       "rejections T25/T50/T100: " + std::to_string(early) + "/" +
+                                           std::to_string(Rejections(rows, 50)) + "/" +
+                                           std::to_string(late)};
+                    }});
+  claims.push_back(
+      {"C6", "SBS with 16 agents worse than with 8 early (burn-in)", "§SBS with multiple agents",
+       [](const StudyResults& r) {
+         const double s16 = Mean(r, Find(r, S::kSbs, 16), 5, 25);
+         const double s8 = Mean(r, Find(r, S::kSbs, 8), 5, 25);
+         if (std::isnan(s16) || std::isnan(s8)) return Unknown("missing N = 8, 16");
+         return ClaimCell{s16 > s8, true, "SSE T25 N16 " + Num(s16, 1) + " vs N8 " + Num(s8, 1)};
+       }});
+  claims.push_back({"C7", "All methods similar at CA50, especially at T = 100 %",
+                    "§Analysis, first-glance comparison", [](const StudyResults& r) {
+                      auto spread = [&](int t) {
+                        double lo = INFINITY, hi = -INFINITY;
+                        for (const ConfigResults& c : r.configs) {
+                          if (c.maps.empty() || c.spec.weights || c.spec.obstacles != "none")
+                            continue;
+                          const double v = Mean(r, &c, 0, t);
+                          lo = std::min(lo, v), hi = std::max(hi, v);
+                        }
+                        return hi > 0 ? (hi - lo) / hi : NAN;
+                      };
+                      const double early = spread(25), late = spread(100);
+                      if (std::isnan(late)) return Unknown("no runs");
+                      return ClaimCell{late <= 0.10 && late <= early, true,
+                                       "(max − min)/max of mean CA50: T25 " + Num(early, 3) +
+                                           ", T100 " + Num(late, 3)};
+                    }});
+  claims.push_back(
+      {"C8", "PtP never significantly better than SBS (Table 2 reversed)",
+       "§Analysis: \"PtP was never statistically significantly better\"",
+       [](const StudyResults& r) {
+         const std::vector<TestRow> rows = SbsVersusPtp(r, 0.10, 0.05, kStudentReverse);
+         if (rows.empty()) return Unknown("missing PtP/SBS runs");
+         const int n = Rejections(rows);
+         return ClaimCell{n == 0, true,
+                          std::to_string(n) + " of " + std::to_string(rows.size()) + " rejected"};
+       }});
+  claims.push_back({"C9", "N/2 never better than N, except N = 16 at T = 25 %",
+                    "§Analysis, Table 3 flipped", [](const StudyResults& r) {
+                      const std::vector<TestRow> rows =
+                          AgentsVersusHalf(r, 0.05, 0.05, kStudentReverse);
+                      if (rows.empty()) return Unknown("missing SBS runs");
+                      int inside = 0, outside = 0;
+                      for (const TestRow& row : rows) {
+                        if (!row.rejected) continue;
+                        (row.label == "N=16 vs 8" && row.milestone == 25 ? inside : outside) += 1;
+                      }
+                      return ClaimCell{outside == 0, true,
+                                       "rejected elsewhere " + std::to_string(outside) +
+                                           ", at N16 T25 " + std::to_string(inside)};
+                    }});
+  claims.push_back({"C10", "One agent: PtP's CA99 plateaus after T = 400, SBS's does not",
+                    "§SBS with one agent", [](const StudyResults& r) {
+                      // No gain at all in the first half counts as a plateau (ratio 0).
+                      auto ratio = [&](S s) {
+                        const ConfigResults* c = Find(r, s, 1);
+                        const int budget = r.config.simulation.total_steps;
+                        const double first = CurveMean(c, 4, 1), half = CurveMean(c, 4, budget / 2),
+                                     end = CurveMean(c, 4, budget);
+                        if (std::isnan(first)) return static_cast<double>(NAN);
+                        return (half - first) > 1e-9 ? (end - half) / (half - first) : 0.0;
+                      };
+                      const double ptp = ratio(S::kPtp), sbs = ratio(S::kSbs);
+                      if (std::isnan(ptp) || std::isnan(sbs)) return Unknown("missing N = 1 runs");
+                      return ClaimCell{ptp < 0.5 && sbs >= 0.5, true,
+                                       "second-half / first-half CA99 gain: PtP " + Num(ptp, 2) +
+                                           ", SBS " + Num(sbs, 2)};
+                    }});
+  claims.push_back({"C11",
+                    "Obstacles cost little (SBS, N = 4: every set within 15 % on SSE at T = 100 %)",
+                    "§Performance with obstacles", [](const StudyResults& r) {
+                      const double none = Mean(r, Find(r, S::kSbs, 4), 5, 100);
+                      if (std::isnan(none)) return Unknown("missing SBS N = 4");
+                      std::string figure = "SSE change:";
+                      bool all = true;
+                      int known = 0;
+                      for (const char* o : {"edge_block", "blocks", "corridor"}) {
+                        const double v = Mean(r, Find(r, S::kSbs, 4, o), 5, 100);
+                        if (std::isnan(v)) continue;
+                        ++known;
+                        const double change = (v - none) / none;
+                        all &= change <= 0.15;
+                        figure.append(" ").append(o).append(change >= 0 ? " +" : " ");
+                        figure.append(Num(100 * change, 0)).append(" %");
+                      }
+                      if (known == 0) return Unknown("missing obstacle runs");
+                      return ClaimCell{all, true, figure};
+                    }});
+  claims.push_back(
+      {"C12",
+       "The spiral struggles at high thresholds (CA99 at T = 100 % below SBS and PtP, N = 1)",
+       "§Naive spiral", [](const StudyResults& r) {
+         const double sp = Mean(r, Find(r, S::kSpiral, 1), 4, 100);
+         const double sbs = Mean(r, Find(r, S::kSbs, 1), 4, 100);
+         const double ptp = Mean(r, Find(r, S::kPtp, 1), 4, 100);
+         if (std::isnan(sp) || std::isnan(sbs) || std::isnan(ptp)) return Unknown("missing N = 1");
+         return ClaimCell{
+             sp < sbs && sp < ptp, true,
+             "CA99 spiral " + Num(sp, 3) + ", SBS " + Num(sbs, 3) + ", PtP " + Num(ptp, 3)};
+       }});
+  return claims;
+}
+
+std::string ClaimsMarkdown(const std::vector<std::string>& names,
+                           const std::vector<std::string>& changes,
+                           const std::vector<StudyResults>& results) {
+  const std::vector<Claim> claims = PaperClaims();
+  std::ostringstream md;
+  md << "# Claims of the paper's Results, per reading\n\n";
+  if (!results.empty()) {
+    md << "Each variant is the base configuration with one switch changed (the last: the "
+          "combination judged most faithful). Maps per configuration: "
+       << results.front().config.maps
+       << ". Tests: one-sided Student's t, Benjamini–Hochberg at α = 0.05 over each table. "
+          "✓ reproduced, ✗ not, ? runs missing.\n\n";
+  }
+  md << "| variant | change |\n|---|---|\n";
+  for (size_t v = 0; v < names.size(); ++v)
+    md << "| " << names[v] << " | `" << changes[v] << "` |\n";
+  md << "\n| claim | paper |";
+  for (const std::string& n : names) md << " " << n << " |";
+  md << "\n|---|---|";
+  for (size_t v = 0; v < names.size(); ++v) md << "---|";
+  md << "\n";
+  std::vector<int> reproduced(names.size(), 0);
+  for (const Claim& claim : claims) {
+    md << "| " << claim.id << " " << claim.statement << " | " << claim.source << " |";
+    for (size_t v = 0; v < results.size(); ++v) {
+      const ClaimCell cell = claim.evaluate(results[v]);
+      md << " " << (!cell.known ? "?" : cell.reproduced ? "✓" : "✗") << " " << cell.figure << " |";
+      reproduced[v] += cell.known && cell.reproduced;
+    }
+    md << "\n";
+  }
+  md << "| reproduced | |";
+  for (int n : reproduced) md << " " << n << " of " << claims.size() << " |";
+  md << "\n";
+  return md.str();
+}
+
+Status RunAblation(const StudyConfig& base, bool report_only,
+                   const std::function<void(const std::string&, const StudyProgress&)>& progress) {
+  const std::vector<AblationVariant> variants = AblationVariants();
+  const StudyConfig base_config = VariantConfig(base, variants.front());
+  std::vector<std::string> names, changes;
+  std::vector<StudyResults> all;
+  for (const AblationVariant& variant : variants) {
+    const StudyConfig config = VariantConfig(base, variant);
+    if (!report_only) {
+      // Runs the change cannot alter are the base's: copy them rather than run them again.
+      if (variant.name != variants.front().name) {
+        const RunStore from(base_config.out_dir), to(config.out_dir);
+        for (const RunSpec& spec : config.runs) {
+          if (variant.affects(spec)) continue;
+          const int steps = config.simulation.total_steps / spec.agents;
+          for (int m = 0; m < config.maps; ++m) {
+            if (to.Has(spec.Key(), m, steps) || !from.Has(spec.Key(), m, steps)) continue;
+            std::error_code ec;
+            fs::create_directories(fs::path(to.PathFor(spec.Key(), m)).parent_path(), ec);
+            fs::copy_file(from.PathFor(spec.Key(), m), to.PathFor(spec.Key(), m),
+                          fs::copy_options::overwrite_existing, ec);
+            if (ec) return Status::Unavailable("cannot copy " + from.PathFor(spec.Key(), m));
+          }
+        }
+      }
+      StatusOr<StudySummary> summary = RunStudy(config, [&](const StudyProgress& p) {
+        if (progress) progress(variant.name, p);
+      });
+      if (!summary.ok()) return summary.status().WithContext("ablation " + variant.name);
+    }
+    StatusOr<StudyResults> results = LoadResults(config);
+    if (!results.ok()) return results.status();
+    BIONIC_RETURN_IF_ERROR(WriteReport(*results, 0.0));
+    names.push_back(variant.name);
+    changes.push_back(variant.change);
+    all.push_back(std::move(results).value());
+  }
+  return WriteFileAtomically((fs::path(base.out_dir) / "claims.md").string(),
+                             ClaimsMarkdown(names, changes, all));
+}
+
+}  // namespace bionic::study

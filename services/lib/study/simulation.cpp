@@ -1,0 +1,420 @@
+#include "study/simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numeric>
+
+#include <fstream>
+#include <sstream>
+
+#include "core/random.h"
+#include "geostat/live_kriging.h"
+#include "geostat/proxy_maps.h"
+
+namespace bionic::study {
+
+search::SbsWeights RunSpec::EffectiveWeights() const {
+  return weights ? *weights : search::SbsWeights::PaperDefaults(agents);
+}
+
+std::string RunSpec::Key() const {
+  char buffer[128];
+  std::snprintf(buffer, sizeof buffer, "%s-n%02d-%s", search::StrategyName(strategy), agents,
+                obstacles.c_str());
+  std::string key = buffer;
+  for (char& c : key) {
+    if (c == '/' || c == ':' || c == ' ') c = '_';
+  }
+  if (weights) {
+    std::snprintf(buffer, sizeof buffer, "-w%g_%g_%g_%g_%g_%g", weights->expected_value,
+                  weights->uncertainty, weights->prefer_center, weights->prefer_closeness,
+                  weights->prefer_current_goal, weights->step_cost);
+    key += buffer;
+  }
+  return key;
+}
+
+const char* StartRuleName(StartRule s) {
+  switch (s) {
+    case StartRule::kCentre:
+      return "centre";
+    case StartRule::kSpread:
+      return "spread";
+    case StartRule::kEdges:
+      return "edges";
+    case StartRule::kRandom:
+      return "random";
+    case StartRule::kFile:
+      return "file";
+  }
+  return "centre";
+}
+
+const char* TimeModelName(TimeModel t) { return t == TimeModel::kAsync ? "async" : "lockstep"; }
+
+bool SimulationOptions::IsValid(std::string* error) const {
+  if (start == StartRule::kFile && start_file.empty()) {
+    *error = "SimulationOptions.start_file is needed with the file start rule";
+    return false;
+  }
+  if (!(speed_spread >= 0.0 && speed_spread < 1.0)) {
+    *error = "SimulationOptions.speed_spread must be in [0, 1)";
+    return false;
+  }
+  if (total_steps < 1) {
+    *error = "SimulationOptions.total_steps must be at least 1";
+    return false;
+  }
+  if (!(rebuild_tolerance >= 0.0)) {
+    *error = "SimulationOptions.rebuild_tolerance must be ≥ 0";
+    return false;
+  }
+  for (int p : milestones_percent) {
+    if (p < 1 || p > 100) {
+      *error = "SimulationOptions.milestones_percent must be in [1, 100]";
+      return false;
+    }
+  }
+  return team.IsValid(error);
+}
+
+int MilestoneStep(int percent, int total_steps, int agents) {
+  const int per_agent = total_steps / agents;
+  const int wanted = (total_steps * percent + 99) / 100;  // cumulative steps, rounded up
+  const int step = (wanted + agents - 1) / agents;
+  return std::clamp(step, 1, per_agent);
+}
+
+std::vector<search::Cell> StartCells(const fields::ObstacleMask& obstacles, int agents) {
+  const int w = obstacles.width, h = obstacles.height;
+  std::vector<size_t> order(static_cast<size_t>(w) * h);
+  std::iota(order.begin(), order.end(), 0);
+  const double cx = w / 2, cy = h / 2;
+  auto distance = [&](size_t g) {
+    return std::hypot(static_cast<double>(g % w) - cx, static_cast<double>(g / w) - cy);
+  };
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return distance(a) < distance(b); });
+  std::vector<search::Cell> cells;
+  for (size_t g : order) {
+    if (static_cast<int>(cells.size()) == agents) break;
+    if (!obstacles.blocked[g]) cells.push_back({static_cast<int>(g % w), static_cast<int>(g / w)});
+  }
+  return cells;
+}
+
+namespace {
+
+// The free cell nearest (x, y) (cell units, centres at +0.5) that `taken` does not hold.
+std::optional<search::Cell> NearestFree(const fields::ObstacleMask& obstacles, double x, double y,
+                                        const std::vector<uint8_t>& taken) {
+  const int w = obstacles.width, h = obstacles.height;
+  double best = INFINITY;
+  std::optional<search::Cell> cell;
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const size_t g = static_cast<size_t>(r) * w + c;
+      if (obstacles.blocked[g] || taken[g]) continue;
+      const double d = std::hypot(c + 0.5 - x, r + 0.5 - y);
+      if (d < best) best = d, cell = search::Cell{c, r};
+    }
+  }
+  return cell;
+}
+
+StatusOr<std::vector<std::pair<double, double>>> StartPoints(StartRule rule,
+                                                             const std::string& file, int w, int h,
+                                                             int agents, uint64_t seed) {
+  std::vector<std::pair<double, double>> points;
+  switch (rule) {
+    case StartRule::kCentre:
+      break;  // StartCells
+    case StartRule::kSpread: {
+      const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(agents))));
+      const int rows = (agents + cols - 1) / cols;
+      for (int i = 0; i < agents; ++i) {
+        points.emplace_back((i % cols + 0.5) * w / cols, (i / cols + 0.5) * h / rows);
+      }
+      break;
+    }
+    case StartRule::kEdges: {
+      // Walk the border (cell centres of the outermost ring) from the middle of row 0.
+      std::vector<std::pair<double, double>> ring;
+      for (int c = 0; c < w; ++c) ring.emplace_back(c + 0.5, 0.5);
+      for (int r = 1; r < h; ++r) ring.emplace_back(w - 0.5, r + 0.5);
+      for (int c = w - 2; c >= 0; --c) ring.emplace_back(c + 0.5, h - 0.5);
+      for (int r = h - 2; r >= 1; --r) ring.emplace_back(0.5, r + 0.5);
+      const size_t first = static_cast<size_t>(w / 2);
+      for (int i = 0; i < agents; ++i) {
+        const size_t k = first + static_cast<size_t>(i) * ring.size() / static_cast<size_t>(agents);
+        points.push_back(ring[k % ring.size()]);
+      }
+      break;
+    }
+    case StartRule::kRandom: {
+      Random random(Random::Derive(seed, 0x57A27));
+      for (int i = 0; i < agents; ++i) {
+        points.emplace_back(random.Below(static_cast<uint64_t>(w)) + 0.5,
+                            random.Below(static_cast<uint64_t>(h)) + 0.5);
+      }
+      break;
+    }
+    case StartRule::kFile: {
+      std::ifstream in(file);
+      if (!in) return Status::NotFound("cannot open start file " + file);
+      std::string line;
+      while (std::getline(in, line) && static_cast<int>(points.size()) < agents) {
+        std::istringstream s(line);
+        double c = 0, r = 0;
+        char comma = 0;
+        if (!(s >> c >> comma >> r) || comma != ',') continue;  // header or blank line
+        if (!(c >= 0 && c < w && r >= 0 && r < h)) {
+          return Status::InvalidArgument("start file " + file + ": cell " + line +
+                                         " is outside the field");
+        }
+        points.emplace_back(std::floor(c) + 0.5, std::floor(r) + 0.5);
+      }
+      if (static_cast<int>(points.size()) < agents) {
+        return Status::InvalidArgument("start file " + file + " names fewer cells than agents");
+      }
+      break;
+    }
+  }
+  return points;
+}
+
+}  // namespace
+
+StatusOr<std::vector<search::Cell>> StartCellsFor(StartRule rule, const std::string& file,
+                                                  const fields::ObstacleMask& obstacles, int agents,
+                                                  uint64_t seed) {
+  if (rule == StartRule::kCentre) return StartCells(obstacles, agents);
+  StatusOr<std::vector<std::pair<double, double>>> points =
+      StartPoints(rule, file, obstacles.width, obstacles.height, agents, seed);
+  if (!points.ok()) return points.status();
+  std::vector<uint8_t> taken(obstacles.blocked.size(), 0);
+  std::vector<search::Cell> cells;
+  for (const auto& [x, y] : *points) {
+    std::optional<search::Cell> c = NearestFree(obstacles, x, y, taken);
+    if (!c) break;
+    taken[static_cast<size_t>(c->row) * obstacles.width + c->col] = 1;
+    cells.push_back(*c);
+  }
+  return cells;
+}
+
+StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
+                                const fields::ObstacleMask& obstacles,
+                                const SimulationOptions& options, uint64_t seed,
+                                const MilestoneSink& sink) {
+  std::string error;
+  if (!options.IsValid(&error)) return Status::InvalidArgument(error);
+  if (spec.agents < 1 || spec.agents > options.total_steps) {
+    return Status::InvalidArgument("a run needs between 1 and total_steps agents");
+  }
+  if (spec.strategy == search::Strategy::kSpiral && spec.agents != 1) {
+    return Status::InvalidArgument("the spiral baseline is a single-agent strategy");
+  }
+  if (truth.width != obstacles.width || truth.height != obstacles.height) {
+    return Status::InvalidArgument("the field and the obstacle mask differ in size");
+  }
+  const auto start_time = std::chrono::steady_clock::now();
+  const int w = truth.width, h = truth.height;
+  const int per_agent = options.total_steps / spec.agents;
+
+  search::PlannerOptions planner_options;
+  planner_options.obstacles = obstacles;
+  planner_options.strategy = spec.strategy;
+  planner_options.weights = spec.EffectiveWeights();
+  planner_options.spiral_steps = per_agent;
+  planner_options.spiral_whole_square = options.spiral_whole_square;
+  planner_options.team = options.team;
+  auto planner = search::Planner::Create(planner_options);
+  if (!planner.ok()) return planner.status();
+
+  // The simulation's grid: cells of 1 m with the origin at the south-west corner.
+  geostat::LiveKrigingOptions kriging_options;
+  kriging_options.grid.width = w;
+  kriging_options.grid.height = h;
+  kriging_options.grid.cell_size_m = 1.0;
+  kriging_options.kriging.threads = 1;  // runs are parallel, each on one thread
+  kriging_options.min_readings = options.min_readings;
+  kriging_options.refit_every_reading = options.refit_every_reading;
+  kriging_options.rebuild_tolerance = options.rebuild_tolerance;
+  auto kriging = geostat::LiveKriging::Create(kriging_options);
+  if (!kriging.ok()) return kriging.status();
+
+  // The spiral starts at the centre whatever the rule: it is a spiral out from the centre.
+  const StartRule start_rule =
+      spec.strategy == search::Strategy::kSpiral ? StartRule::kCentre : options.start;
+  StatusOr<std::vector<search::Cell>> start_cells =
+      StartCellsFor(start_rule, options.start_file, obstacles, spec.agents, seed);
+  if (!start_cells.ok()) return start_cells.status();
+  const std::vector<search::Cell> starts = std::move(start_cells).value();
+  if (static_cast<int>(starts.size()) < spec.agents) {
+    return Status::InvalidArgument("fewer free cells than agents");
+  }
+  std::vector<search::AgentMemory> memory(static_cast<size_t>(spec.agents));
+  for (int a = 0; a < spec.agents; ++a)
+    memory[a].seed = Random::Derive(seed, static_cast<uint64_t>(a));
+
+  std::vector<int> milestone_steps;
+  for (int p : options.milestones_percent) {
+    milestone_steps.push_back(MilestoneStep(p, options.total_steps, spec.agents));
+  }
+
+  const metrics::MapScorer scorer(truth.values, options.ca_threshold);
+  // Who measured each cell first (−1: nobody), whether another agent measured it too, and the
+  // step it was last measured in.
+  std::vector<int> first_sampler(static_cast<size_t>(w) * h, -1);
+  std::vector<uint8_t> shared_cell(static_cast<size_t>(w) * h, 0);
+  std::vector<int> sampled_at(static_cast<size_t>(w) * h, 0);
+  std::vector<search::Cell> sampled_cells;
+  double value_sum = 0.0;
+  std::vector<double> proxy_estimate, proxy_uncertainty, constant_map;
+  // What each agent's plan knows of the others: where they stand, their goals, their routes.
+  search::Team team = search::TeamAt(starts);
+  RunResult result;
+  // Agent a samples where it stands. The simulated sensor is exact, so a cell sampled before
+  // adds nothing and is not kriged twice. In lockstep time a cell two agents sample in one step
+  // is a duplicate for both.
+  const auto sample = [&](int a, int step, bool same_step_is_duplicate,
+                          TeamEvents* events) -> Status {
+    const search::Cell c = team[a].seed.cell;
+    const size_t g = static_cast<size_t>(c.row) * w + c.col;
+    if (first_sampler[g] >= 0) {
+      const bool by_another = first_sampler[g] != a || shared_cell[g] ||
+                              (same_step_is_duplicate && sampled_at[g] == step);
+      if (by_another) {
+        ++events->duplicate_samples;
+        shared_cell[g] = 1;
+      } else {
+        ++events->revisits;
+      }
+      sampled_at[g] = step;
+      return Status::Ok();
+    }
+    first_sampler[g] = a;
+    sampled_at[g] = step;
+    sampled_cells.push_back(c);
+    value_sum += truth.values[g];
+    auto update = (*kriging)->Add({c.col + 0.5, c.row + 0.5, truth.values[g]});
+    if (!update.ok()) return update.status().WithContext("kriging");
+    return Status::Ok();
+  };
+  // Before the first map, the reconstruction is the mean of the readings.
+  const auto reconstruction = [&]() -> const std::vector<double>* {
+    if ((*kriging)->ready()) return &(*kriging)->estimate();
+    constant_map.assign(static_cast<size_t>(w) * h, value_sum / sampled_cells.size());
+    return &constant_map;
+  };
+  const auto map_view = [&] {
+    search::MapView map;
+    if ((*kriging)->ready()) {
+      map.estimate = &(*kriging)->estimate();
+      map.uncertainty = &(*kriging)->variance();
+    } else {
+      geostat::ProxyMaps(obstacles.width, obstacles.height, sampled_cells, &proxy_estimate,
+                         &proxy_uncertainty);
+      map.estimate = &proxy_estimate;
+      map.uncertainty = &proxy_uncertainty;
+    }
+    return map;
+  };
+  // Every agent of a goal that more than one holds.
+  const auto count_shared_goals = [&](TeamEvents* events) {
+    std::map<std::pair<int, int>, int> holders;
+    for (const search::TeamMember& t : team) {
+      if (t.goal) ++holders[{t.goal->col, t.goal->row}];
+    }
+    for (const auto& [goal, count] : holders) {
+      if (count > 1) events->shared_goals += count;
+    }
+  };
+  const auto reached_milestones = [&](int step, int cumulative,
+                                      const std::vector<double>& estimate) {
+    if (!sink) return;
+    for (size_t k = 0; k < milestone_steps.size(); ++k) {
+      if (milestone_steps[k] == step) sink(options.milestones_percent[k], cumulative, estimate);
+    }
+  };
+  if (options.time == TimeModel::kAsync) {
+    // Agent a's k-th reading falls at (phase_a + k) / speed_a. Events run in time order (ties by
+    // id); after every `agents` readings a row is scored, so rows and milestones are those of
+    // lockstep time, counted in readings.
+    std::vector<double> next_time(static_cast<size_t>(spec.agents)), period(next_time.size());
+    for (int a = 0; a < spec.agents; ++a) {
+      Random random(Random::Derive(seed, 1000 + static_cast<uint64_t>(a)));
+      const double speed = 1.0 + options.speed_spread * (2.0 * random.Uniform() - 1.0);
+      period[a] = 1.0 / speed;
+      next_time[a] = random.Uniform() * period[a];
+    }
+    const int total = per_agent * spec.agents;
+    TeamEvents events;
+    for (int reading = 1; reading <= total; ++reading) {
+      const int a = static_cast<int>(std::min_element(next_time.begin(), next_time.end()) -
+                                     next_time.begin());
+      next_time[a] += period[a];
+      const int step = (reading + spec.agents - 1) / spec.agents;
+      BIONIC_RETURN_IF_ERROR(sample(a, step, /*same_step_is_duplicate=*/false, &events));
+      if (reading % spec.agents == 0) {
+        const std::vector<double>* estimate = reconstruction();
+        StepMetrics m;
+        m.step = step;
+        m.cumulative = reading;
+        m.score = scorer.Score(*estimate);
+        count_shared_goals(&events);
+        m.events = events;
+        events = TeamEvents{};
+        result.steps.push_back(m);
+        reached_milestones(step, reading, *estimate);
+      }
+      if (reading == total) break;
+      const search::MapView map = map_view();
+      auto plan = (*planner)->Plan(static_cast<size_t>(a), team, map, &memory[a]);
+      if (!plan.ok()) return plan.status().WithContext("planning");
+      team[a].Follow(*plan);
+      events.detours += plan->detoured ? 1 : 0;
+      events.blocked += plan->blocked ? 1 : 0;
+    }
+  }
+  // Lockstep time (Algorithm 1); async runs have filled their rows above.
+  const int lockstep_steps = options.time == TimeModel::kLockstep ? per_agent : 0;
+  for (int step = 1; step <= lockstep_steps; ++step) {
+    TeamEvents events;
+    for (int a = 0; a < spec.agents; ++a) {
+      BIONIC_RETURN_IF_ERROR(sample(a, step, /*same_step_is_duplicate=*/true, &events));
+    }
+    const std::vector<double>* estimate = reconstruction();
+    StepMetrics m;
+    m.step = step;
+    m.cumulative = step * spec.agents;
+    m.score = scorer.Score(*estimate);
+    m.events = events;
+    result.steps.push_back(m);
+    reached_milestones(step, m.cumulative, *estimate);
+    if (step == per_agent) break;
+
+    const search::MapView map = map_view();
+    // Agents plan one after the other and each sees the others' newest positions, goals and
+    // routes (the step an agent has just taken is no longer ahead of it).
+    for (int a = 0; a < spec.agents; ++a) {
+      auto plan = (*planner)->Plan(static_cast<size_t>(a), team, map, &memory[a]);
+      if (!plan.ok()) return plan.status().WithContext("planning");
+      team[a].Follow(*plan);
+      result.steps.back().events.detours += plan->detoured ? 1 : 0;
+      result.steps.back().events.blocked += plan->blocked ? 1 : 0;
+    }
+    count_shared_goals(&result.steps.back().events);
+  }
+  result.distinct_cells = static_cast<int>(sampled_cells.size());
+  result.kriging_rebuilds = static_cast<int>((*kriging)->rebuilds());
+  result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return result;
+}
+
+}  // namespace bionic::study

@@ -1,0 +1,336 @@
+#include "study/study_config.h"
+
+#include <fstream>
+
+namespace bionic::study {
+namespace {
+
+nlohmann::json WeightsToJson(const search::SbsWeights& w) {
+  return {{"expected_value", w.expected_value},
+          {"uncertainty", w.uncertainty},
+          {"prefer_center", w.prefer_center},
+          {"prefer_closeness", w.prefer_closeness},
+          {"prefer_current_goal", w.prefer_current_goal},
+          {"step_cost", w.step_cost}};
+}
+
+search::SbsWeights WeightsFromJson(const nlohmann::json& j, search::SbsWeights w) {
+  w.expected_value = j.value("expected_value", w.expected_value);
+  w.uncertainty = j.value("uncertainty", w.uncertainty);
+  w.prefer_center = j.value("prefer_center", w.prefer_center);
+  w.prefer_closeness = j.value("prefer_closeness", w.prefer_closeness);
+  w.prefer_current_goal = j.value("prefer_current_goal", w.prefer_current_goal);
+  w.step_cost = j.value("step_cost", w.step_cost);
+  return w;
+}
+
+// The readings of the paper that are switches: JSON keys and their parsers.
+Status ApplySwitches(const nlohmann::json& j, StudyConfig* config) {
+  SimulationOptions& sim = config->simulation;
+  config->field_generator = j.value("field_generator", config->field_generator);
+  config->window_factor = j.value("window_factor", config->window_factor);
+  if (j.contains("ca_threshold")) {
+    StatusOr<metrics::CaThreshold> t =
+        metrics::ParseCaThreshold(j.at("ca_threshold").get<std::string>());
+    if (!t.ok()) return t.status();
+    sim.ca_threshold = *t;
+  }
+  if (j.contains("spiral")) {
+    StatusOr<bool> square = ParseSpiralCoverage(j.at("spiral").get<std::string>());
+    if (!square.ok()) return square.status();
+    sim.spiral_whole_square = *square;
+  }
+  if (j.contains("start"))
+    BIONIC_RETURN_IF_ERROR(ParseStart(j.at("start").get<std::string>(), &sim));
+  if (j.contains("time")) {
+    StatusOr<TimeModel> t = ParseTimeModel(j.at("time").get<std::string>());
+    if (!t.ok()) return t.status();
+    sim.time = *t;
+  }
+  sim.speed_spread = j.value("speed_spread", sim.speed_spread);
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<bool> ParseSpiralCoverage(const std::string& name) {
+  if (name == "inscribed") return false;
+  if (name == "square") return true;
+  return Status::InvalidArgument("spiral must be inscribed or square, not '" + name + "'");
+}
+
+StatusOr<TimeModel> ParseTimeModel(const std::string& name) {
+  if (name == "lockstep") return TimeModel::kLockstep;
+  if (name == "async") return TimeModel::kAsync;
+  return Status::InvalidArgument("time must be lockstep or async, not '" + name + "'");
+}
+
+Status ParseStart(const std::string& name, SimulationOptions* options) {
+  options->start_file.clear();
+  if (name.rfind("file:", 0) == 0) {
+    options->start = StartRule::kFile;
+    options->start_file = name.substr(5);
+    if (options->start_file.empty()) return Status::InvalidArgument("start file: needs a path");
+    return Status::Ok();
+  }
+  for (StartRule r :
+       {StartRule::kCentre, StartRule::kSpread, StartRule::kEdges, StartRule::kRandom}) {
+    if (name == StartRuleName(r)) {
+      options->start = r;
+      return Status::Ok();
+    }
+  }
+  return Status::InvalidArgument("start must be centre, spread, edges, random or file:PATH, not '" +
+                                 name + "'");
+}
+
+std::string StartName(const SimulationOptions& options) {
+  return options.start == StartRule::kFile ? "file:" + options.start_file
+                                           : StartRuleName(options.start);
+}
+
+fields::FbmOptions StudyConfig::FieldOptions() const {
+  fields::FbmOptions options;
+  options.width = width;
+  options.height = height;
+  options.hurst = hurst;
+  options.correction = field_generator == "product" ? fields::FbmCorrection::kProduct
+                                                    : fields::FbmCorrection::kLinear;
+  options.window_factor = field_generator == "window" ? window_factor : 1;
+  return options;
+}
+
+StudyConfig StudyConfig::Paper() {
+  StudyConfig config = PaperFirstReadings();
+  // The readings chosen from the ablation, each with the paper's sentence behind it in
+  // docs/study.md ("The readings of --paper").
+  config.field_generator = "window";
+  config.simulation.ca_threshold = metrics::CaThreshold::kOwn;
+  config.simulation.spiral_whole_square = true;
+  return config;
+}
+
+StudyConfig StudyConfig::PaperFirstReadings() {
+  StudyConfig config;
+  config.maps = 100;
+  RunSpec spiral;
+  spiral.strategy = search::Strategy::kSpiral;
+  spiral.agents = 1;
+  config.runs.push_back(spiral);
+  for (search::Strategy s : {search::Strategy::kPtp, search::Strategy::kSbs}) {
+    for (int n : {1, 2, 4, 8, 16}) {
+      RunSpec r;
+      r.strategy = s;
+      r.agents = n;
+      config.runs.push_back(r);
+    }
+  }
+  for (const char* obstacles : {"edge_block", "blocks", "corridor"}) {
+    RunSpec r;
+    r.strategy = search::Strategy::kSbs;
+    r.agents = 4;
+    r.obstacles = obstacles;
+    config.runs.push_back(r);
+  }
+  return config;
+}
+
+std::vector<RunSpec> StudyConfig::CrossProduct(const std::vector<search::Strategy>& strategies,
+                                               const std::vector<int>& agents,
+                                               const std::vector<std::string>& obstacles) {
+  std::vector<RunSpec> runs;
+  for (search::Strategy s : strategies) {
+    for (int n : agents) {
+      if (s == search::Strategy::kSpiral && n != 1) continue;
+      for (const std::string& o : obstacles) {
+        RunSpec r;
+        r.strategy = s;
+        r.agents = n;
+        r.obstacles = o;
+        runs.push_back(r);
+      }
+    }
+  }
+  return runs;
+}
+
+std::vector<RunSpec> StudyConfig::Factorial(const std::vector<double>& levels, double step_cost) {
+  std::vector<RunSpec> runs;
+  for (double ev : levels)
+    for (double unc : levels)
+      for (double centre : levels)
+        for (double close : levels)
+          for (double goal : levels) {
+            RunSpec r;
+            r.strategy = search::Strategy::kSbs;
+            r.agents = 1;
+            search::SbsWeights w;
+            w.expected_value = ev;
+            w.uncertainty = unc;
+            w.prefer_center = centre;
+            w.prefer_closeness = close;
+            w.prefer_current_goal = goal;
+            w.step_cost = step_cost;
+            r.weights = w;
+            runs.push_back(r);
+          }
+  return runs;
+}
+
+nlohmann::json StudyConfig::Fingerprint() const {
+  nlohmann::json runs_json = nlohmann::json::array();
+  for (const RunSpec& r : runs) {
+    nlohmann::json j = {{"strategy", search::StrategyName(r.strategy)},
+                        {"agents", r.agents},
+                        {"obstacles", r.obstacles}};
+    if (r.weights) j["weights"] = WeightsToJson(*r.weights);
+    runs_json.push_back(j);
+  }
+  nlohmann::json j = {{"maps", maps},
+                      {"seed", seed},
+                      {"width", width},
+                      {"height", height},
+                      {"hurst", hurst},
+                      {"map_transform", map_transform},
+                      {"steps", simulation.total_steps},
+                      {"rebuild_tolerance", simulation.rebuild_tolerance},
+                      {"refit_every_reading", simulation.refit_every_reading},
+                      {"min_readings", simulation.min_readings},
+                      {"milestones_percent", simulation.milestones_percent},
+                      {"team", simulation.team.ToJson()},
+                      {"runs", runs_json}};
+  // The switches appear only when they differ from the first reading, so that a study recorded
+  // before they existed is still the same study.
+  const SimulationOptions first;
+  if (field_generator != "linear") j["field_generator"] = field_generator;
+  if (field_generator == "window") j["window_factor"] = window_factor;
+  if (simulation.ca_threshold != first.ca_threshold) {
+    j["ca_threshold"] = metrics::CaThresholdName(simulation.ca_threshold);
+  }
+  if (simulation.spiral_whole_square) j["spiral"] = "square";
+  if (simulation.start != first.start) j["start"] = StartName(simulation);
+  if (simulation.time != first.time) {
+    j["time"] = TimeModelName(simulation.time);
+    j["speed_spread"] = simulation.speed_spread;
+  }
+  return j;
+}
+
+nlohmann::json StudyConfig::ToJson() const {
+  nlohmann::json j = Fingerprint();
+  j["jobs"] = jobs;
+  j["out"] = out_dir;
+  if (!dump_dir.empty()) j["dump"] = dump_dir;
+  return j;
+}
+
+StatusOr<StudyConfig> StudyConfig::FromJson(const nlohmann::json& j) {
+  StudyConfig config;
+  try {
+    config.maps = j.value("maps", config.maps);
+    config.seed = j.value("seed", config.seed);
+    config.width = j.value("width", config.width);
+    config.height = j.value("height", config.height);
+    config.hurst = j.value("hurst", config.hurst);
+    config.map_transform = j.value("map_transform", config.map_transform);
+    config.simulation.total_steps = j.value("steps", config.simulation.total_steps);
+    config.simulation.rebuild_tolerance =
+        j.value("rebuild_tolerance", config.simulation.rebuild_tolerance);
+    config.simulation.refit_every_reading =
+        j.value("refit_every_reading", config.simulation.refit_every_reading);
+    config.simulation.min_readings = j.value("min_readings", config.simulation.min_readings);
+    if (j.contains("milestones_percent")) {
+      config.simulation.milestones_percent = j.at("milestones_percent").get<std::vector<int>>();
+    }
+    if (j.contains("team")) {
+      StatusOr<search::TeamRules> team = search::TeamRules::FromJson(j.at("team"));
+      if (!team.ok()) return team.status().WithContext("study configuration");
+      config.simulation.team = *team;
+    }
+    BIONIC_RETURN_IF_ERROR(ApplySwitches(j, &config));
+    config.jobs = j.value("jobs", config.jobs);
+    config.out_dir = j.value("out", config.out_dir);
+    config.dump_dir = j.value("dump", config.dump_dir);
+    if (!j.contains("runs") || !j.at("runs").is_array()) {
+      return Status::InvalidArgument("study configuration needs a \"runs\" array");
+    }
+    for (const nlohmann::json& r : j.at("runs")) {
+      RunSpec spec;
+      StatusOr<search::Strategy> strategy =
+          search::ParseStrategy(r.value("strategy", std::string("sbs")));
+      if (!strategy.ok()) return strategy.status();
+      spec.strategy = *strategy;
+      spec.agents = r.value("agents", 1);
+      spec.obstacles = r.value("obstacles", std::string("none"));
+      if (r.contains("weights")) {
+        spec.weights =
+            WeightsFromJson(r.at("weights"), search::SbsWeights::PaperDefaults(spec.agents));
+      }
+      config.runs.push_back(spec);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return Status::InvalidArgument(std::string("study configuration: ") + e.what());
+  }
+  std::string error;
+  if (!config.IsValid(&error)) return Status::InvalidArgument(error);
+  return config;
+}
+
+StatusOr<StudyConfig> StudyConfig::FromJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return Status::NotFound("cannot open study configuration " + path);
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) return Status::InvalidArgument(path + " is not valid JSON");
+  StatusOr<StudyConfig> config = FromJson(j);
+  if (!config.ok()) return config.status().WithContext(path);
+  return config;
+}
+
+bool StudyConfig::IsValid(std::string* error) const {
+  if (maps < 1) {
+    *error = "study maps must be at least 1";
+    return false;
+  }
+  if (width < 10 || height < 10) {
+    *error = "study width and height must be at least 10 cells";
+    return false;
+  }
+  if (!(hurst > 0.0 && hurst < 1.0)) {
+    *error = "study hurst must be in (0, 1)";
+    return false;
+  }
+  if (field_generator != "linear" && field_generator != "product" && field_generator != "window") {
+    *error = "study field_generator must be linear, product or window";
+    return false;
+  }
+  if (window_factor < 1 || window_factor > 16) {
+    *error = "study window_factor must be in [1, 16]";
+    return false;
+  }
+  if (map_transform != "none" && map_transform != "scurve") {
+    *error = "study map_transform must be none or scurve";
+    return false;
+  }
+  if (runs.empty()) {
+    *error = "study has no configurations to run";
+    return false;
+  }
+  for (const RunSpec& r : runs) {
+    if (r.agents < 1 || r.agents > simulation.total_steps) {
+      *error = "study agents must be between 1 and the step budget";
+      return false;
+    }
+    if (r.strategy == search::Strategy::kSpiral && r.agents != 1) {
+      *error = "the spiral baseline runs with one agent only";
+      return false;
+    }
+    if (r.weights && !r.weights->IsValid(error)) return false;
+  }
+  if (jobs < 0) {
+    *error = "study jobs must be ≥ 0";
+    return false;
+  }
+  return simulation.IsValid(error);
+}
+
+}  // namespace bionic::study

@@ -1,0 +1,61 @@
+// The planner service's turn, between the node and PlannerSessions: after a restart, agent
+// states and maps are held (in arrival order) until the earlier goals have stopped arriving, so
+// no reading is answered twice; agents whose instance or writer went away leave at once; silent
+// ones leave after the timeout. Free of DDS endpoints: the node hands it samples' metadata.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dds/service_pump.h"
+#include "planner/planner_sessions.h"
+
+namespace bionic::planner {
+
+struct PlannerNodeOptions {
+  PlannerServiceOptions service;
+  std::string instance_id = "planner";
+  // At start, maps are held until the earlier goals (from the recorder) have stopped arriving
+  // for this long, ms, and at most for settle_max_ms, so no reading is answered twice.
+  int settle_quiet_ms = 300;
+  int settle_max_ms = 3000;
+  // Heartbeats (ServiceStatus) every this many ms.
+  int status_period_ms = 1000;
+};
+
+class PlannerService {
+ public:
+  using Clock = std::chrono::steady_clock;
+  // `start` begins the settle after a (re)start.
+  static StatusOr<std::unique_ptr<PlannerService>> Create(const PlannerNodeOptions& options,
+                                                          Clock::time_point start);
+
+  void OnConfig(const msg::SessionConfig& config);
+  // A goal another planner (or the recorder's mirror) published: taken up, and the settle
+  // waits on.
+  void OnGoalSeen(const msg::GoalAssignment& goal, Clock::time_point now);
+  // A state (held until settled), or a notification without data: the agent's instance was
+  // disposed or its writer died, and it leaves the partition.
+  void OnAgentState(dds::Received<msg::AgentState>& sample);
+  void OnMap(msg::MapEstimate map);
+  // Writers of AgentState whose liveliness lapsed: every agent they spoke for leaves.
+  void OnLostWriters(const std::vector<std::string>& writers);
+  // Once settled, answers what was held, in arrival order; expires silent agents.
+  std::vector<msg::GoalAssignment> Turn(Clock::time_point now, int64_t now_unix_ms);
+  msg::ServiceStatus Heartbeat(const std::string& service_id) const;
+  const PlannerSessions& sessions() const { return sessions_; }
+
+ private:
+  PlannerService(const PlannerNodeOptions& options, Clock::time_point start);
+
+  PlannerSessions sessions_;
+  dds::Settle settle_;
+  std::vector<msg::AgentState> held_states_;
+  std::vector<msg::MapEstimate> held_maps_;
+  dds::InstanceTracker<std::pair<std::string, std::string>> agents_seen_;  // (session, agent)
+};
+
+}  // namespace bionic::planner

@@ -82,8 +82,15 @@ Status Create(const std::string& cert_path, const std::string& key_path,
   X509_set_issuer_name(cert.get(), name);
 
   std::string san;
-  for (const std::string& d : dns) san += (san.empty() ? "" : ",") + ("DNS:" + d);
-  for (const std::string& ip : ips) san += (san.empty() ? "" : ",") + ("IP:" + ip);
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict, its bug 105329) on
+  // `const char* + std::string&&` here.
+  const auto add = [&san](const char* kind, const std::string& value) {
+    if (!san.empty()) san += ',';
+    san += kind;
+    san += value;
+  };
+  for (const std::string& d : dns) add("DNS:", d);
+  for (const std::string& ip : ips) add("IP:", ip);
   X509V3_CTX ctx;
   X509V3_set_ctx_nodb(&ctx);
   X509V3_set_ctx(&ctx, cert.get(), cert.get(), nullptr, nullptr, 0);

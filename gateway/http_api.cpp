@@ -14,6 +14,7 @@
 #include "gateway/field_shape.h"
 #include "gateway/json_check.h"
 #include "gateway/qr_svg.h"
+#include "gateway/rate_limiter.h"
 #include "gateway/validation.h"
 
 namespace bionic::gateway {
@@ -175,49 +176,6 @@ std::string TokenOf(const httplib::Request& req) {
   return req.method == "GET" ? req.get_param_value("token") : "";
 }
 
-// Token buckets per client address (127.0.0.1 is never limited: it is the laptop). The table
-// is bounded: when full, addresses whose bucket has refilled are forgotten first.
-class IpBuckets {
- public:
-  IpBuckets(double rate, double burst) : rate_(rate), burst_(burst) {}
-  // Takes one token; false when the address has none left.
-  bool Take(const std::string& ip, int64_t now_ms) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (buckets_.size() >= kMaxAddresses && !buckets_.count(ip)) Forget(now_ms);
-    if (buckets_.size() >= kMaxAddresses && !buckets_.count(ip)) return false;
-    auto [it, fresh] = buckets_.try_emplace(ip, Bucket{burst_, now_ms});
-    Bucket& b = it->second;
-    b.tokens = std::min(burst_, b.tokens + (now_ms - b.at_ms) / 1000.0 * rate_);
-    b.at_ms = now_ms;
-    if (b.tokens < 1.0) return false;
-    b.tokens -= 1.0;
-    return true;
-  }
-  // Without taking: would Take fail?
-  bool Empty(const std::string& ip, int64_t now_ms) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = buckets_.find(ip);
-    if (it == buckets_.end()) return false;
-    return std::min(burst_, it->second.tokens + (now_ms - it->second.at_ms) / 1000.0 * rate_) < 1.0;
-  }
-
- private:
-  static constexpr size_t kMaxAddresses = 4096;
-  struct Bucket {
-    double tokens;
-    int64_t at_ms;
-  };
-  void Forget(int64_t now_ms) {
-    for (auto it = buckets_.begin(); it != buckets_.end();) {
-      const double full = it->second.tokens + (now_ms - it->second.at_ms) / 1000.0 * rate_;
-      it = full >= burst_ ? buckets_.erase(it) : std::next(it);
-    }
-  }
-  const double rate_, burst_;
-  std::mutex mutex_;
-  std::map<std::string, Bucket> buckets_;
-};
-
 std::string HostOnly(const std::string& host_header) {
   if (!host_header.empty() && host_header[0] == '[') {
     const size_t end = host_header.find(']');
@@ -324,9 +282,10 @@ StatusOr<Request> ParseBody(const httplib::Request& req,
 void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
                     Publisher& publisher, const HttpApiOptions& options) {
   auto streams = options.streams ? options.streams : std::make_shared<StreamCounter>(512, 4, 32);
-  auto requests = std::make_shared<IpBuckets>(options.ip_rate_per_s, options.ip_rate_burst);
-  auto failures =
-      std::make_shared<IpBuckets>(options.auth_failures_per_s, options.auth_failure_burst);
+  auto requests = std::make_shared<AddressRateLimiter>(
+      RateOptions{options.ip_rate_per_s, options.ip_rate_burst});
+  auto failures = std::make_shared<AddressRateLimiter>(
+      RateOptions{options.auth_failures_per_s, options.auth_failure_burst});
   auto maps = std::make_shared<MapCache>();
   ConnectionGuard* guard = options.guard;
   const std::vector<const ConnectionGuard*> guards = options.all_guards;

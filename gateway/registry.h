@@ -1,16 +1,18 @@
-// The gateway's state and rules, free of HTTP and DDS: sessions and their join tokens, agents
-// and their tokens, validation of everything a phone sends, the journal of accepted readings,
-// and what the services sent back (maps, goals, every reading of the session). Handlers call
-// it and then publish what it put in the Outbox; the DDS pump feeds it. Thread-safe.
+// The gateway's state, free of HTTP and DDS: the façade the HTTP layer calls. It holds the
+// sessions and agents (registry_records.h) under one lock and applies, in order, the parts that
+// each own one rule: session_rules.h (what a session may be, its grid, what a reading must
+// satisfy), reading_admission.h (duplicates, in-flight readings, sequence numbers),
+// rate_limiter.h (per agent, and joins per session), tokens.h (join and agent tokens) and
+// api_views.h (everything shown through the API). It journals accepted readings and keeps what
+// the services sent back (maps, goals, every reading of the session). Handlers call it and then
+// publish what it put in the Outbox; the DDS pump feeds it. Thread-safe.
 #pragma once
 
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <set>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include <api/v1/bionic_api.pb.h>
@@ -20,8 +22,12 @@
 #include <bionic/msg/Measurement.h>
 #include <bionic/msg/SessionConfig.h>
 
+#include "gateway/api_views.h"
 #include "gateway/event_hub.h"
 #include "gateway/gateway_store.h"
+#include "gateway/rate_limiter.h"
+#include "gateway/registry_records.h"
+#include "gateway/tokens.h"
 #include "session/session_spec.h"
 
 namespace bionic::gateway {
@@ -170,77 +176,35 @@ class Registry {
   int64_t started_unix_ms() const { return started_ms_; }
 
  private:
-  struct Agent {
-    std::string agent_id, token_hash, display_name;
-    bool revoked = false;
-    int64_t joined_ms = 0, last_seen_ms = 0;
-    api::Fix fix;
-    bool has_fix = false;
-    uint32_t readings = 0;      // acknowledged readings (agent_seq of the newest)
-    uint32_t reserved_seq = 0;  // the newest agent_seq handed to a reading being journaled
-    std::optional<msg::GoalAssignment> goal;
-    bool left = false;
-    double tokens = 0.0;  // rate limiter bucket
-    int64_t bucket_ms = 0;
-  };
-  struct Session {
-    std::string id, join_token, join_hash;
-    std::string join_stored;   // the store's form of the join token (JoinToken)
-    double join_tokens = 0.0;  // join rate bucket
-    int64_t join_bucket_ms = 0;
-    int64_t created_ms = 0;
-    api::CreateSessionRequest request;
-    std::optional<session::SessionSpec> spec;  // once the grid is defined
-    msg::SessionConfig config;
-    std::map<std::string, Agent> agents;
-    std::map<std::string, std::string> agent_of_token;  // by token hash
-    std::optional<msg::MapEstimate> map;
-    api::MapSummary map_summary;             // of `map`, as the event streams announced it
-    std::vector<msg::Measurement> readings;  // every reading of the session, arrival order
-    std::map<std::string, size_t> reading_index;
-    std::set<std::string> in_flight;  // measurement ids being journaled
-    struct Journaled {
-      std::string content_hash;
-      uint32_t agent_seq = 0;
-    };
-    std::unordered_map<std::string, Journaled> journaled;  // by measurement id: phones' readings
-    int64_t ended_ms = 0;                                  // 0 while the session runs
-    int64_t agents_event_ms = 0;                           // when the last "agents" event went out
-    bool agents_changed = false;                           // since then
-  };
-
   Registry(GatewayStore* store, EventHub* hub, const RegistryOptions& options);
   Status Load(Outbox* recovered);
-  // The grid from the origin (`centred` false) or from the first agent's position at its
-  // centre. Nothing changes in `s` until CommitGrid.
-  StatusOr<msg::SessionConfig> MakeGrid(const Session& s, double lat_deg, double lon_deg,
-                                        bool centred) const;
   // Uses the grid and publishes it (the caller stored it first).
-  void CommitGrid(Session* s, const msg::SessionConfig& config, Outbox* out);
+  void CommitGrid(SessionRecord* s, const msg::SessionConfig& config, Outbox* out);
   // A centred session's grid from its first fix, stored before anything uses it: a grid that
   // is not on disk would be replaced by another one after a restart.
-  Status DefineCentredGrid(Session* s, double lat_deg, double lon_deg, Outbox* out);
+  Status DefineCentredGrid(SessionRecord* s, double lat_deg, double lon_deg, Outbox* out);
   size_t AgentCount() const;
   size_t ReadingCount() const;
-  api::Session SessionView(const Session& s, bool admin) const;
-  // The join token of session `id` from its stored form (kDerivedPrefix).
-  std::string JoinToken(const std::string& id, const std::string& stored) const;
-  api::Goal GoalView(const msg::GoalAssignment& g) const;
-  api::AgentInfo AgentView(const Session& s, const Agent& a, int64_t now_ms) const;
-  msg::AgentState StateMessage(const Session& s, const Agent& a, int64_t now_ms) const;
+  api::Session SessionView(const SessionRecord& s, bool admin) const;
+  api::AgentList AgentList(const SessionRecord& s, int64_t now_ms) const;
   // The dashboard's "agents" event: every agent of `s` as AgentView shows it, now if `at_once`
   // or the interval has passed, else at the next FlushAgentEvents after it.
-  void PublishAgents(Session& s, int64_t now_ms, bool at_once);
+  void PublishAgents(SessionRecord& s, int64_t now_ms, bool at_once);
   void PublishEvent(const std::string& session, const std::string& type, const std::string& agent,
                     bool dashboard_only, const google::protobuf::Message& data);
-  Session* Find(const std::string& id);
-  const Session* Find(const std::string& id) const;
+  SessionRecord* Find(const std::string& id);
+  const SessionRecord* Find(const std::string& id) const;
+  // Session `id` and its agent `agent_id`, or NotFound naming the one that is missing.
+  Status FindAgent(const std::string& id, const std::string& agent_id, SessionRecord** session,
+                   AgentRecord** agent);
 
   GatewayStore* store_;
   EventHub* hub_;
   RegistryOptions options_;
   mutable std::mutex mutex_;
-  std::map<std::string, Session> sessions_;
+  std::map<std::string, SessionRecord> sessions_;
+  RateLimiter agent_requests_;  // by "<session>/<agent>", for agents that exist
+  RateLimiter joins_;           // by session: its one join token is shared by the team
   std::map<std::string, int64_t> services_seen_;
   std::vector<std::pair<std::string, std::string>> acknowledged_;  // (session, measurement id)
   std::string certificate_sha256_;
@@ -251,17 +215,5 @@ class Registry {
   uint64_t readings_dropped_ = 0;  // DDS readings past a session's bound, not kept
   int64_t started_ms_;
 };
-
-// JSON of a message in the API's conventions (proto3 JSON, primitives always printed).
-std::string ToApiJson(const google::protobuf::Message& message);
-// Parses a request body; unknown fields are an error.
-Status FromApiJson(const std::string& body, google::protobuf::Message* message);
-// A random token of `bytes` bytes, as hex. A gateway that cannot draw random bytes must not
-// hand out credentials: it aborts (OpenSSL's RAND_bytes failing means no entropy source).
-std::string RandomToken(size_t bytes);
-// SHA-256 of a token, hex: what the store keeps and what requests are compared against.
-std::string TokenHash(const std::string& token);
-// Equal, in time independent of where they differ (for secrets of equal length).
-bool ConstantTimeEquals(const std::string& a, const std::string& b);
 
 }  // namespace bionic::gateway

@@ -288,5 +288,41 @@ TEST(Registry, EachAgentHasItsOwnRateLimit) {
   EXPECT_EQ(refilled, static_cast<int>(options.rate_per_s));
 }
 
+// Through the façade: a retry of a reading is answered with its first number and stored once; the
+// same id with other content is refused and changes nothing.
+TEST(Registry, AReadingSentTwiceIsStoredOnceAndAConflictingOneIsRefused) {
+  Fixture f;
+  const std::string ana = f.Join("Ana", kStart);
+  api::MeasurementRequest r;
+  r.set_reading_id("r1");
+  r.set_taken_unix_ms(kStart);
+  *r.mutable_fix() = f.Fix();
+  r.set_value(0.21);
+  Outbox out;
+  auto first = f.registry->PostMeasurement(f.session, ana, r, kStart + 10, &out);
+  ASSERT_TRUE(first.ok()) << first.status().ToString();
+  EXPECT_TRUE(first->created);
+  EXPECT_EQ(first->response.agent_seq(), 1u);
+  ASSERT_EQ(out.readings.size(), 1u);
+  Outbox again_out;
+  auto again = f.registry->PostMeasurement(f.session, ana, r, kStart + 20, &again_out);
+  ASSERT_TRUE(again.ok());
+  EXPECT_FALSE(again->created);
+  EXPECT_TRUE(again->response.duplicate());
+  EXPECT_EQ(again->response.agent_seq(), 1u);
+  EXPECT_TRUE(again_out.readings.empty());
+  api::MeasurementRequest other = r;
+  other.set_value(0.35);
+  Outbox other_out;
+  auto conflict = f.registry->PostMeasurement(f.session, ana, other, kStart + 30, &other_out);
+  EXPECT_EQ(conflict.status().code(), Status::Code::kAlreadyExists);
+  EXPECT_EQ(conflict.status().message(), "readingId r1 was sent before with other content");
+  EXPECT_TRUE(other_out.readings.empty());
+  auto list = f.registry->Readings(f.session, 0, 10);
+  ASSERT_TRUE(list.ok());
+  ASSERT_EQ(list->readings_size(), 1);
+  EXPECT_DOUBLE_EQ(list->readings(0).value(), 0.21);
+}
+
 }  // namespace
 }  // namespace bionic::gateway

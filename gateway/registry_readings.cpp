@@ -1,0 +1,261 @@
+// The registry's readings and what the services send back: admitting and journaling a phone's
+// reading, the readings list, the recorder's confirmations, maps, goals, the streams' first
+// events and the gateway's health.
+#include <algorithm>
+
+#include "core/log.h"
+#include "gateway/registry.h"
+#include "gateway/session_rules.h"
+
+namespace bionic::gateway {
+
+StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
+                                                       const std::string& agent_id,
+                                                       const api::MeasurementRequest& r,
+                                                       int64_t now_ms, Outbox* out) {
+  BIONIC_RETURN_IF_ERROR(
+      CheckReadingRequest(r, now_ms, {options_.max_reading_age_ms, options_.max_reading_ahead_ms}));
+  std::unique_lock<std::mutex> lock(mutex_);
+  SessionRecord* s = nullptr;
+  AgentRecord* agent = nullptr;
+  BIONIC_RETURN_IF_ERROR(FindAgent(id, agent_id, &s, &agent));
+  AgentRecord& a = *agent;
+  const std::string measurement_id = agent_id + ":" + r.reading_id();
+  const std::string hash = ReadingAdmission::ContentHash(r);
+  auto earlier = s->admission.Check(measurement_id, r.reading_id(), hash);
+  if (!earlier.ok()) return earlier.status();
+  if (*earlier) {
+    MeasurementOutcome outcome;
+    outcome.response.set_accepted(true);
+    outcome.response.set_duplicate(true);
+    outcome.response.set_reading_id(r.reading_id());
+    outcome.response.set_agent_seq((*earlier)->agent_seq);
+    if (a.goal) *outcome.response.mutable_goal() = GoalView(*a.goal);
+    return outcome;
+  }
+  // A reading taken before the end (waiting in an outbox) is still taken; a later one is not.
+  if (s->ended_ms != 0 && (r.taken_unix_ms() > s->ended_ms || !s->spec)) {
+    return Status::FailedPrecondition(kSessionEndedMessage);
+  }
+  BIONIC_RETURN_IF_ERROR(BelowBound(s->readings.size(), options_.max_readings_per_session,
+                                    &Status::FailedPrecondition,
+                                    "this session holds the most readings it can"));
+  BIONIC_RETURN_IF_ERROR(BelowBound(ReadingCount(), options_.max_readings,
+                                    &Status::FailedPrecondition,
+                                    "the gateway holds the most readings it can"));
+  if (!s->spec) {
+    BIONIC_RETURN_IF_ERROR(DefineCentredGrid(s, r.fix().lat_deg(), r.fix().lon_deg(), out));
+  }
+  session::SessionSpec spec = *s->spec;
+  spec.active = true;  // checked above: an ended session still takes what was taken before
+  BIONIC_RETURN_IF_ERROR(CheckAccuracy(r.fix(), s->request.max_gps_accuracy_m()));
+  // Numbered once it is taken (Reserve below).
+  msg::Measurement m = MeasurementMessage(id, agent_id, r, /*agent_seq=*/0, now_ms, spec);
+  int col = -1, row = -1;
+  BIONIC_RETURN_IF_ERROR(
+      RejectionStatus(session::CheckReading(spec, m, &col, &row), spec, s->request.unit()));
+  m.position().col(col);
+  m.position().row(row);
+  m.agent_seq(s->admission.Reserve(measurement_id, agent_id));
+  // Journal first: once the phone hears "accepted", the reading survives anything. Without the
+  // lock, so that phones posting at the same moment share one disk sync. (Sessions and agents
+  // are never removed, so `s` and `a` stay valid.)
+  lock.unlock();
+  auto journaled = store_->Journal(m, hash);
+  lock.lock();
+  if (!journaled.ok()) {
+    s->admission.Abort(measurement_id, agent_id, m.agent_seq());
+    journal_problem_ = "the journal cannot be written: " + journaled.status().message();
+    return Status::Unavailable("journal: " + journaled.status().message());
+  }
+  journal_problem_.clear();
+  s->admission.Commit(measurement_id, agent_id, hash, m.agent_seq());
+  a.last_seen_ms = now_ms;
+  a.fix = r.fix();
+  a.has_fix = true;
+  s->reading_index[measurement_id] = s->readings.size();
+  s->readings.push_back(m);
+  out->readings.push_back(m);
+  out->states.push_back(StateMessage(*s, a, now_ms));
+  MeasurementOutcome outcome;
+  outcome.created = true;
+  outcome.response.set_accepted(true);
+  outcome.response.set_reading_id(r.reading_id());
+  outcome.response.set_agent_seq(m.agent_seq());
+  if (a.goal) *outcome.response.mutable_goal() = GoalView(*a.goal);
+  // The phone's own fix and channels, as it sent them (the sample holds NaN for a missing one).
+  api::Reading reading = ReadingView(m, s->readings.size());
+  *reading.mutable_fix() = r.fix();
+  *reading.mutable_sensor() = r.sensor();
+  PublishEvent(id, "reading", "", true, reading);
+  PublishAgents(*s, now_ms, /*at_once=*/false);
+  return outcome;
+}
+
+StatusOr<api::ReadingList> Registry::Readings(const std::string& id, uint64_t after,
+                                              size_t limit) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const SessionRecord* s = Find(id);
+  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  api::ReadingList list;
+  uint64_t index = after;
+  for (size_t i = after;
+       i < s->readings.size() && static_cast<size_t>(list.readings_size()) < limit; ++i) {
+    *list.add_readings() = ReadingView(s->readings[i], i + 1);
+    index = i + 1;
+  }
+  list.set_next_after(index);
+  return list;
+}
+
+StatusOr<std::vector<msg::Measurement>> Registry::AllReadings(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const SessionRecord* s = Find(id);
+  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  return s->readings;
+}
+
+void Registry::OnReading(const msg::Measurement& m, bool from_recorder) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  SessionRecord* s = Find(m.session_id());
+  if (s == nullptr) return;
+  if (from_recorder && s->agents.count(m.agent_id())) {
+    acknowledged_.emplace_back(m.session_id(), m.measurement_id());
+  }
+  if (s->reading_index.count(m.measurement_id())) return;
+  if (s->readings.size() >= static_cast<size_t>(options_.max_readings_per_session)) {
+    ++readings_dropped_;
+    return;
+  }
+  s->reading_index[m.measurement_id()] = s->readings.size();
+  s->readings.push_back(m);
+}
+
+void Registry::FlushAcknowledgments() {
+  std::vector<std::pair<std::string, std::string>> batch;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    batch.swap(acknowledged_);
+  }
+  // Outside the lock: phones' posts need not wait for this write. Should it fail, the entries
+  // stay unacknowledged and are only published once more after a restart.
+  const Status marked = store_->MarkAcknowledged(batch);
+  if (!marked.ok()) BIONIC_LOG(Warning) << "journal: " << marked.ToString();
+}
+
+void Registry::OnMap(const msg::MapEstimate& map) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  SessionRecord* s = Find(map.session_id());
+  if (s == nullptr || !s->spec) return;
+  if (s->map && map.version() <= s->map->version()) return;
+  if (map.estimate().size() != s->spec->grid.cells()) return;
+  s->map = map;
+  s->map_summary = MapSummaryOf(*s->spec, map, s->readings);
+  PublishEvent(s->id, "map", "", false, s->map_summary);
+}
+
+void Registry::OnGoal(const msg::GoalAssignment& goal) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  SessionRecord* s = Find(goal.session_id());
+  if (s == nullptr) return;
+  auto a = s->agents.find(goal.agent_id());
+  if (a == s->agents.end()) return;
+  if (a->second.goal && goal.seq() <= a->second.goal->seq()) return;
+  a->second.goal = goal;
+  PublishEvent(s->id, "goal", goal.agent_id(), false, GoalView(goal));
+}
+
+StatusOr<api::Goal> Registry::GetGoal(const std::string& id, const std::string& agent_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const SessionRecord* s = Find(id);
+  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  auto a = s->agents.find(agent_id);
+  if (a == s->agents.end()) return Status::NotFound("no agent '" + agent_id + "'");
+  if (!a->second.goal) return Status::NotFound("no goal yet");
+  return GoalView(*a->second.goal);
+}
+
+StatusOr<msg::MapEstimate> Registry::LatestMap(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const SessionRecord* s = Find(id);
+  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (!s->map) return Status::NotFound("no map yet");
+  return *s->map;
+}
+
+std::vector<Event> Registry::Snapshot(const std::string& id, const std::string& agent_id,
+                                      int64_t now_ms) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<Event> events;
+  const SessionRecord* s = Find(id);
+  if (s == nullptr) return events;
+  events.push_back({0, id, "session", "", false, ToApiJson(SessionView(*s, false))});
+  if (!agent_id.empty()) {
+    auto a = s->agents.find(agent_id);
+    if (a != s->agents.end() && a->second.goal) {
+      events.push_back({0, id, "goal", agent_id, false, ToApiJson(GoalView(*a->second.goal))});
+    }
+  }
+  if (s->map) events.push_back({0, id, "map", "", false, ToApiJson(s->map_summary)});
+  if (agent_id.empty()) {
+    events.push_back({0, id, "agents", "", true, ToApiJson(AgentList(*s, now_ms))});
+  }
+  return events;
+}
+
+void Registry::OnServiceSeen(const std::string& kind, int64_t now_ms) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  services_seen_[kind] = now_ms;
+}
+
+void Registry::set_recovery_problem(const std::string& problem) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  recovery_problem_ = problem;
+}
+
+api::Health Registry::Health(int64_t now_ms, const std::vector<api::Limit>& extra) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  api::Health h;
+  h.set_version("0.1.0");
+  h.set_uptime_s((now_ms - started_ms_) / 1000);
+  h.set_sessions(static_cast<uint32_t>(sessions_.size()));
+  auto limit = [&h](const std::string& name, uint64_t used, uint64_t max) {
+    api::Limit* l = h.add_limits();
+    l->set_name(name);
+    l->set_used(static_cast<uint32_t>(used));
+    l->set_max(static_cast<uint32_t>(max));
+  };
+  limit("sessions", sessions_.size(), options_.max_sessions);
+  limit("agents", AgentCount(), options_.max_agents);
+  limit("readings", ReadingCount(), options_.max_readings);
+  size_t fullest = 0;
+  for (const auto& [id, s] : sessions_) fullest = std::max(fullest, s.readings.size());
+  limit("readingsInOneSession", fullest, options_.max_readings_per_session);
+  for (const api::Limit& l : extra) *h.add_limits() = l;
+  for (const api::Limit& l : h.limits()) {
+    if (l.max() > 0 && l.used() >= l.max()) {
+      h.add_problems(l.name() + ": the limit of " + std::to_string(l.max()) +
+                     " is reached; more are refused");
+    }
+  }
+  if (!journal_problem_.empty()) h.add_problems(journal_problem_);
+  if (!recovery_problem_.empty()) h.add_problems(recovery_problem_);
+  if (readings_dropped_ > 0) {
+    h.add_problems(std::to_string(readings_dropped_) +
+                   " readings from DDS were not kept: their session had the most readings it "
+                   "can hold");
+  }
+  for (const char* kind : {"kriging", "planner", "recorder"}) {
+    auto seen = services_seen_.find(kind);
+    if (seen == services_seen_.end() || now_ms - seen->second > 5000) {
+      h.add_problems(std::string("no ") + kind + " service heard from on DDS in the last 5 s");
+    }
+  }
+  auto pending = store_->PendingCount();
+  if (pending.ok()) h.set_journal_pending(static_cast<uint32_t>(*pending));
+  h.set_status(h.problems_size() == 0 ? "ok" : "degraded");
+  h.set_certificate_sha256(certificate_sha256_);
+  return h;
+}
+
+}  // namespace bionic::gateway

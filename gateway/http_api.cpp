@@ -10,9 +10,10 @@
 
 #include "core/clock.h"
 #include "core/log.h"
-#include "core/png_image.h"
+#include "gateway/event_routes.h"
 #include "gateway/field_shape.h"
 #include "gateway/json_check.h"
+#include "gateway/map_routes.h"
 #include "gateway/qr_svg.h"
 #include "gateway/rate_limiter.h"
 #include "gateway/validation.h"
@@ -201,28 +202,6 @@ bool JsonContentType(const httplib::Request& req) {
   return type == "application/json";
 }
 
-// Rendered maps, one per (session, layer, scale) for the newest version: a crowd of phones
-// asking for the same picture costs one rendering.
-class MapCache {
- public:
-  std::shared_ptr<const std::string> Get(const std::string& key, uint64_t version) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto found = entries_.find(key);
-    if (found == entries_.end() || found->second.first != version) return nullptr;
-    return found->second.second;
-  }
-  void Put(const std::string& key, uint64_t version, std::shared_ptr<const std::string> value) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (entries_.size() >= kMaxEntries && !entries_.count(key)) entries_.clear();
-    entries_[key] = {version, std::move(value)};
-  }
-
- private:
-  static constexpr size_t kMaxEntries = 256;
-  std::mutex mutex_;
-  std::map<std::string, std::pair<uint64_t, std::shared_ptr<const std::string>>> entries_;
-};
-
 }  // namespace
 
 // Authorizes for a session and requires at least `role` (admin > agent > join).
@@ -286,7 +265,6 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
       RateOptions{options.ip_rate_per_s, options.ip_rate_burst});
   auto failures = std::make_shared<AddressRateLimiter>(
       RateOptions{options.auth_failures_per_s, options.auth_failure_burst});
-  auto maps = std::make_shared<MapCache>();
   ConnectionGuard* guard = options.guard;
   const std::vector<const ConnectionGuard*> guards = options.all_guards;
   server.set_payload_max_length(options.max_body_bytes);
@@ -550,80 +528,7 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
     SendJson(res, outcome->response, outcome->created ? 201 : 200);
   });
 
-  server.Get(R"(/api/v1/sessions/([^/]+)/map)", [&registry, maps](const httplib::Request& req,
-                                                                  httplib::Response& res) {
-    const std::string id = req.matches[1];
-    auto caller = Require(registry, req, id, Role::kJoin);
-    if (!caller.ok()) return SendError(res, caller.status());
-    auto map = registry.LatestMap(id);
-    if (!map.ok()) return SendError(res, map.status());
-    const std::string key = id + "/json";
-    if (auto cached = maps->Get(key, map->version())) {
-      return res.set_content(*cached, "application/json");
-    }
-    api::Map out;
-    out.set_session_id(id);
-    out.set_version(map->version());
-    out.set_measurement_count(map->measurement_count());
-    out.set_width_cells(map->width_cells());
-    out.set_height_cells(map->height_cells());
-    out.set_cell_size_m(map->cell_size_m());
-    *out.mutable_estimate() = {map->estimate().begin(), map->estimate().end()};
-    *out.mutable_variance() = {map->variance().begin(), map->variance().end()};
-    out.mutable_variogram()->set_model(map->variogram().model());
-    out.mutable_variogram()->set_nugget(map->variogram().nugget());
-    out.mutable_variogram()->set_psill(map->variogram().psill());
-    out.mutable_variogram()->set_range_m(map->variogram().range_m());
-    out.mutable_variogram()->set_fitted(map->variogram_fitted());
-    out.mutable_variogram()->set_converged(map->variogram_converged());
-    out.set_computed_unix_ms(map->computed_unix_ms());
-    out.set_provisional(map->provisional());
-    const auto [lo, hi] = std::minmax_element(map->estimate().begin(), map->estimate().end());
-    out.set_estimate_min(*lo);
-    out.set_estimate_max(*hi);
-    out.set_variance_max(*std::max_element(map->variance().begin(), map->variance().end()));
-    auto json = std::make_shared<const std::string>(ToApiJson(out));
-    maps->Put(key, map->version(), json);
-    res.set_content(*json, "application/json");
-  });
-
-  const int max_side = options.max_map_png_side_px;
-  server.Get(
-      R"(/api/v1/sessions/([^/]+)/map\.png)",
-      [&registry, maps, max_side](const httplib::Request& req, httplib::Response& res) {
-        const std::string id = req.matches[1];
-        auto caller = Require(registry, req, id, Role::kJoin);
-        if (!caller.ok()) return SendError(res, caller.status());
-        auto map = registry.LatestMap(id);
-        if (!map.ok()) return SendError(res, map.status());
-        const std::string layer =
-            req.has_param("layer") ? req.get_param_value("layer") : "estimate";
-        if (layer != "estimate" && layer != "variance") {
-          return SendError(res, Status::InvalidArgument("layer must be estimate or variance"));
-        }
-        int scale = 8;
-        if (req.has_param("scale")) scale = std::atoi(req.get_param_value("scale").c_str());
-        if (scale < 1 || scale > 32)
-          return SendError(res, Status::InvalidArgument("scale must be 1 to 32"));
-        // A big grid at a big scale would be a picture of millions of pixels for every phone.
-        const int side = static_cast<int>(std::max(map->width_cells(), map->height_cells()));
-        scale = std::max(1, std::min(scale, max_side / std::max(1, side)));
-        const std::string key = id + "/" + layer + "/" + std::to_string(scale);
-        // RFC 9211: a client (or a test) can tell a rendering from a copy.
-        if (auto cached = maps->Get(key, map->version())) {
-          res.set_header("Cache-Status", "bionic-gateway; hit");
-          return res.set_content(*cached, "image/png");
-        }
-        res.set_header("Cache-Status", "bionic-gateway; fwd=miss; stored");
-        const std::vector<double>& values = layer == "estimate" ? map->estimate() : map->variance();
-        const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-        auto png = EncodeMapPng(values, static_cast<int>(map->width_cells()),
-                                static_cast<int>(map->height_cells()), *lo, *hi, scale);
-        if (!png.ok()) return SendError(res, png.status());
-        auto shared = std::make_shared<const std::string>(std::move(*png));
-        maps->Put(key, map->version(), shared);
-        res.set_content(*shared, "image/png");
-      });
+  RegisterMapRoutes(server, registry, options.max_map_png_side_px);
 
   server.Get(R"(/api/v1/sessions/([^/]+)/readings)", [&](const httplib::Request& req,
                                                          httplib::Response& res) {
@@ -641,72 +546,7 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
     SendJson(res, *list);
   });
 
-  server.Get(R"(/api/v1/sessions/([^/]+)/events)", [&, streams, guard](const httplib::Request& req,
-                                                                       httplib::Response& res) {
-    const std::string id = req.matches[1];
-    auto caller = Require(registry, req, id, Role::kJoin);
-    if (!caller.ok()) return SendError(res, caller.status());
-    struct Stream {
-      StreamFilter filter;
-      uint64_t after = 0;
-      bool started = false;
-      std::shared_ptr<void> slot;  // in StreamCounter, until httplib drops the provider
-    };
-    auto stream = std::make_shared<Stream>();
-    stream->filter.session_id = id;
-    stream->filter.agent_id = caller->role == Role::kAgent ? caller->agent_id : "";
-    auto slot = streams->Acquire(id, stream->filter.agent_id);
-    if (!slot.ok()) {
-      res.set_header("Retry-After", "10");
-      return SendError(res, slot.status());
-    }
-    stream->slot = *slot;
-    const std::string last = req.get_header_value("Last-Event-ID");
-    stream->after = last.empty() ? 0 : std::strtoull(last.c_str(), nullptr, 10);
-    res.set_header("Cache-Control", "no-cache");
-    res.set_header("X-Accel-Buffering", "no");
-    const int heartbeat = options.heartbeat_ms;
-    res.set_chunked_content_provider("text/event-stream", [&registry, &hub, stream, heartbeat,
-                                                           guard](size_t, httplib::DataSink& sink) {
-      if (hub.closed()) return false;
-      auto snapshot = [&] {
-        const uint64_t now_id = hub.last_id();
-        for (Event e :
-             registry.Snapshot(stream->filter.session_id, stream->filter.agent_id, NowUnixMs())) {
-          e.id = now_id;
-          const std::string text = FormatEvent(e);
-          if (!sink.write(text.data(), text.size())) return false;
-        }
-        stream->after = now_id;
-        return true;
-      };
-      if (!stream->started) {
-        stream->started = true;
-        if (guard != nullptr) guard->OnStreaming();
-        const std::string retry = "retry: 2000\n\n";
-        if (!sink.write(retry.data(), retry.size())) return false;
-        // A fresh stream starts from the current state; a resumed one replays what it missed.
-        if (stream->after == 0 && !snapshot()) return false;
-      }
-      bool gap = false;
-      std::vector<Event> events =
-          hub.Next(stream->filter, stream->after, std::chrono::milliseconds(heartbeat), &gap);
-      if (gap) return snapshot();
-      for (const Event& e : events) {
-        const std::string text = FormatEvent(e);
-        if (!sink.write(text.data(), text.size())) return false;
-        stream->after = e.id;
-      }
-      if (events.empty()) {
-        // A named event, not a comment: EventSource hides comments from the page, and the
-        // page needs the beats to tell a live link from one that swallows packets.
-        const std::string beat =
-            "event: heartbeat\ndata: {\"intervalMs\":" + std::to_string(heartbeat) + "}\n\n";
-        if (!sink.write(beat.data(), beat.size())) return false;
-      }
-      return !hub.closed();
-    });
-  });
+  RegisterEventRoutes(server, registry, hub, streams, guard, options.heartbeat_ms);
 
   const std::string root = options.webapp_dir;
   server.Get("/.*", [root](const httplib::Request& req, httplib::Response& res) {

@@ -27,6 +27,8 @@ add_test(NAME format.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_che
 # read from the tree (architecture.md).
 add_test(NAME layout.dependency_rule
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${PROJECT_SOURCE_DIR})
+# No source file over 600 lines unless its top says why (architecture.md).
+add_test(NAME layout.file_length COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/file_length.sh ${PROJECT_SOURCE_DIR})
 
 # Geostatistics
 function(bionic_unit_test name)
@@ -112,12 +114,14 @@ gtest_discover_tests(multi_host_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 150
 bionic_unit_test(gateway_api_test gateway/gateway_api_test.cpp)
 target_link_libraries(gateway_api_test PRIVATE bionic_gateway)
 bionic_unit_test(gateway_logic_test gateway/registry_test.cpp gateway/gateway_store_test.cpp
-  gateway/field_shape_test.cpp
-  gateway/event_hub_test.cpp)
+  gateway/field_shape_test.cpp gateway/event_hub_test.cpp gateway/session_rules_test.cpp
+  gateway/api_views_test.cpp gateway/reading_admission_test.cpp gateway/rate_limiter_test.cpp
+  gateway/tokens_test.cpp)
 target_link_libraries(gateway_logic_test PRIVATE bionic_gateway)
 # The gateway against a hostile client: bounds, starvation, origins, disk faults (issue 13;
 # in-process, DDS domains 135–145, attackers on other 127.0.0.0/8 addresses)
-bionic_unit_test(gateway_hostile_test gateway/hostile_client_test.cpp)
+bionic_unit_test(gateway_hostile_test gateway/hostile_bounds_test.cpp gateway/hostile_input_test.cpp
+  gateway/hostile_faults_test.cpp)
 target_link_libraries(gateway_hostile_test PRIVATE bionic_gateway bionic_recorder)
 
 # The web app: its logic in Node, and the phones end to end in headless Chromium (DDS 180–181)

@@ -26,9 +26,8 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
   pump.On<msg::GoalAssignment>([&](auto& s) {
     if (s.meta.valid_data) gateway->OnGoal(s.data);
   });
-  const std::string own_readings = writers.readings->guid();
   pump.On<msg::Measurement>([&](auto& s) {
-    if (s.meta.valid_data) gateway->OnReading(s.data, s.meta.writer_guid != own_readings);
+    if (s.meta.valid_data) gateway->OnReading(s.data, !pump.FromOwnWriter(s.meta));
   });
   pump.On<msg::ServiceStatus>([&](auto& s) {
     if (s.meta.valid_data) gateway->OnServiceSeen(s.data.kind(), NowUnixMs());

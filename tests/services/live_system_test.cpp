@@ -205,14 +205,18 @@ TEST(LiveSystem, FourAgentsGetGoalsMapsRiseAndTheMapImproves) {
            m->second.measurement_count() >= 6;
   })) << "no kriged map";
   const metrics::MapScore early = scorer.Score(live.latest_map_["loop"].estimate());
+  const uint32_t early_count = live.latest_map_["loop"].measurement_count();
   ASSERT_TRUE(live.WaitUntil([&] {
     bool all = true;
     for (int a = 1; a <= 4; ++a) all &= live.GoalsFor("loop/sim-" + std::to_string(a)) >= 8;
     return all && live.latest_map_["loop"].measurement_count() >= 80;
   })) << "agents did not all get goals";
   const metrics::MapScore late = scorer.Score(live.latest_map_["loop"].estimate());
-  EXPECT_LT(late.sse, 0.6 * early.sse);
-  EXPECT_GT(late.ca[0], early.ca[0]);
+  const uint32_t late_count = live.latest_map_["loop"].measurement_count();
+  EXPECT_LT(late.sse, 0.6 * early.sse)
+      << "readings in the maps: " << early_count << ", " << late_count;
+  EXPECT_GT(late.ca[0], early.ca[0])
+      << "readings in the maps: " << early_count << ", " << late_count;
   // From each writer, versions only rise and no map counts fewer readings than the one before.
   std::map<std::string, std::pair<uint64_t, uint32_t>> previous;
   for (const auto& m : live.maps_seen_) {

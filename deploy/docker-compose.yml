@@ -123,13 +123,13 @@ services:
       <<: *dds
       BIONIC_GATEWAY_URL: http://127.0.0.1:${BIONIC_HTTP_PORT:-8080}
       BIONIC_LAPTOP_KEY_FILE: /data/gateway/laptop.key
-    # The gateway's laptop key, which its loopback listener asks the laptop's tools for.
-    volumes:
-      - gateway:/data/gateway:ro
       BIONIC_SIM_AGENTS: ${BIONIC_SIM_AGENTS:-4}
       BIONIC_SIM_SEED: ${BIONIC_SIM_SEED:-1}
       BIONIC_SIM_TIME_SCALE: ${BIONIC_SIM_TIME_SCALE:-8}
       BIONIC_SIM_SESSION:
+    # The gateway's laptop key, which its loopback listener asks the laptop's tools for.
+    volumes:
+      - gateway:/data/gateway:ro
     depends_on:
       gateway:
         condition: service_healthy

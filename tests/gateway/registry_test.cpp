@@ -7,6 +7,7 @@
 
 #include "gateway/event_hub.h"
 #include "gateway/gateway_store.h"
+#include "support/temp_dir.h"
 
 namespace bionic::gateway {
 namespace {
@@ -25,9 +26,7 @@ RegistryOptions TestOptions() {
 
 struct Fixture {
   Fixture() {
-    const fs::path dir = fs::path(::testing::TempDir()) / "bionic_registry_test";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const fs::path dir = testing::TestTempDir("bionic_registry");
     auto opened = GatewayStore::Open((dir / "gateway.sqlite").string());
     EXPECT_TRUE(opened.ok());
     store = std::make_unique<GatewayStore>(std::move(opened).value());

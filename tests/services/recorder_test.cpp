@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "store/sqlite.h"
+#include "support/temp_dir.h"
 
 namespace bionic::recorder {
 namespace {
@@ -15,9 +16,7 @@ namespace fs = std::filesystem;
 
 struct Fixture {
   Fixture() {
-    dir = fs::path(::testing::TempDir()) / "bionic_recorder_test";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    dir = testing::TestTempDir("bionic_recorder");
     auto opened = store::SessionStore::Open((dir / "store.sqlite").string());
     EXPECT_TRUE(opened.ok());
     db = std::make_unique<store::SessionStore>(std::move(opened).value());

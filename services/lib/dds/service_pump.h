@@ -4,12 +4,13 @@
 // only its wiring: which topics, which handlers, which periods.
 //
 //   dds::ServicePump pump(participant);
-//   auto* maps = pump.Writer<msg::MapEstimate>();
+//   auto* maps = pump.MakeWriter<msg::MapEstimate>();
 //   pump.On<msg::Measurement>([&](dds::Received<msg::Measurement>& s) { ... });
 //   pump.Every(std::chrono::seconds(1), [&] { ... heartbeat ... });
 //   BIONIC_RETURN_IF_ERROR(pump.Run(stop));
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <functional>
 #include <map>

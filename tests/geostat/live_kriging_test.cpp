@@ -120,5 +120,64 @@ TEST(LiveKriging, RejectsNaNWithoutChangingTheMap) {
   EXPECT_EQ((*live)->estimate(), before);
 }
 
+TEST(LiveKriging, AStepOfReadingsIsFittedOnceAndEqualsAFreshComputation) {
+  auto live = LiveKriging::Create(Options());
+  ASSERT_TRUE(live.ok());
+  const std::vector<Reading> walk = Walk(200, 6);
+  // Four agents: the first step starts the maps, later steps join them incrementally.
+  size_t rebuilt_steps = 0;
+  for (size_t i = 0; i < walk.size(); i += 4) {
+    const std::vector<Reading> step(walk.begin() + i, walk.begin() + i + 4);
+    auto update = (*live)->AddAll(step);
+    ASSERT_TRUE(update.ok()) << update.status().ToString();
+    EXPECT_TRUE(update->ready);
+    rebuilt_steps += update->rebuilt;
+    EXPECT_EQ((*live)->fits(), i / 4 + 1);
+  }
+  EXPECT_EQ((*live)->readings(), 200u);
+  // At most one model change per step, however many readings it brought.
+  EXPECT_LE((*live)->rebuilds(), rebuilt_steps);
+  EXPECT_LE(rebuilt_steps, 50u);
+  auto fresh =
+      OrdinaryKriging::Create(Options().grid, (*live)->model_in_use(), walk, Options().kriging);
+  ASSERT_TRUE(fresh.ok());
+  EXPECT_LE(WorstRelative((*live)->estimate(), (*fresh)->estimate(), 0.4), 1e-9);
+  EXPECT_LE(
+      WorstRelative((*live)->variance(), (*fresh)->variance(), (*live)->model_in_use().sill()),
+      1e-9);
+}
+
+TEST(LiveKriging, OneReadingAtATimeAndInStepsOfOneAreTheSame) {
+  auto one = LiveKriging::Create(Options());
+  auto steps = LiveKriging::Create(Options());
+  ASSERT_TRUE(one.ok() && steps.ok());
+  for (const Reading& r : Walk(70, 7)) {
+    ASSERT_TRUE((*one)->Add(r).ok());
+    ASSERT_TRUE((*steps)->AddAll({r}).ok());
+  }
+  EXPECT_EQ((*one)->fits(), 70u);
+  EXPECT_EQ((*one)->estimate(), (*steps)->estimate());
+  EXPECT_EQ((*one)->variance(), (*steps)->variance());
+  EXPECT_EQ((*one)->rebuilds(), (*steps)->rebuilds());
+}
+
+TEST(LiveKriging, AStepWithANaNAddsNoneOfItsReadings) {
+  auto live = LiveKriging::Create(Options());
+  ASSERT_TRUE(live.ok());
+  const std::vector<Reading> walk = Walk(12, 8);
+  ASSERT_TRUE((*live)->AddAll({walk.begin(), walk.begin() + 8}).ok());
+  const std::vector<double> before = (*live)->estimate();
+  const size_t fits = (*live)->fits();
+  EXPECT_FALSE((*live)->AddAll({walk[8], {10.0, 10.0, std::nan("")}, walk[9]}).ok());
+  EXPECT_EQ((*live)->readings(), 8u);
+  EXPECT_EQ((*live)->fits(), fits);
+  EXPECT_EQ((*live)->estimate(), before);
+  // An empty step changes nothing and fits nothing.
+  auto empty = (*live)->AddAll({});
+  ASSERT_TRUE(empty.ok());
+  EXPECT_TRUE(empty->ready);
+  EXPECT_EQ((*live)->fits(), fits);
+}
+
 }  // namespace
 }  // namespace bionic::geostat

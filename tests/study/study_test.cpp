@@ -302,6 +302,17 @@ TEST(Simulation, AsynchronousTimeKeepsTheBudgetAndRows) {
   }
   EXPECT_EQ(b4->distinct_cells + total.duplicate_samples + total.revisits, 120);
   EXPECT_TRUE(differs);  // agents at their own pace plan from other maps
+
+  // Lockstep time krigs once per time step (Algorithm 1): one fit for every step that brought a
+  // new cell. Async time fits after every new reading.
+  int steps_with_news = 0;
+  for (const StepMetrics& m : a4->steps) {
+    steps_with_news += m.events.duplicate_samples + m.events.revisits < 4;
+  }
+  EXPECT_EQ(a4->variogram_fits, steps_with_news);
+  EXPECT_LT(a4->variogram_fits, a4->distinct_cells);
+  EXPECT_EQ(b4->variogram_fits, b4->distinct_cells);
+  EXPECT_EQ(a1->variogram_fits, a1->distinct_cells);
 }
 
 TEST(Simulation, OwnThresholdAndSquareSpiralChangeWhatTheyShould) {
@@ -354,6 +365,31 @@ TEST(StudyConfig, SwitchesRoundTripAndOnlyNonDefaultsEnterTheFingerprint) {
   bad = config.ToJson();
   bad["start"] = "corner";
   EXPECT_FALSE(StudyConfig::FromJson(bad).ok());
+}
+
+TEST(StudyConfig, KrigingPerStepEntersTheFingerprintOnlyWhereItCanChangeARun) {
+  StudyConfig config = StudyConfig::PaperFirstReadings();
+  EXPECT_EQ(config.simulation.lockstep_kriging, LockstepKriging::kPerStep);
+  EXPECT_EQ(config.Fingerprint().at("lockstep_kriging"), "step");
+  // Per reading is how studies were recorded before the switch: their record stays valid.
+  config.simulation.lockstep_kriging = LockstepKriging::kPerReading;
+  EXPECT_FALSE(config.Fingerprint().contains("lockstep_kriging"));
+  auto back = StudyConfig::FromJson(config.ToJson());
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->simulation.lockstep_kriging, LockstepKriging::kPerReading);
+  // A file that does not name it gets the default.
+  nlohmann::json unnamed = config.ToJson();
+  unnamed.erase("lockstep_kriging");
+  EXPECT_EQ(StudyConfig::FromJson(unnamed)->simulation.lockstep_kriging, LockstepKriging::kPerStep);
+  unnamed["lockstep_kriging"] = "sometimes";
+  EXPECT_FALSE(StudyConfig::FromJson(unnamed).ok());
+  // One agent, or async time: a step is one reading, so the factorial's record is unchanged.
+  StudyConfig factorial;
+  factorial.runs = StudyConfig::Factorial({0, 1}, 0.01);
+  EXPECT_FALSE(factorial.Fingerprint().contains("lockstep_kriging"));
+  StudyConfig async = StudyConfig::PaperFirstReadings();
+  async.simulation.time = TimeModel::kAsync;
+  EXPECT_FALSE(async.Fingerprint().contains("lockstep_kriging"));
 }
 
 TEST(Study, AblationWritesAClaimsTableAndReusesWhatAChangeCannotAlter) {

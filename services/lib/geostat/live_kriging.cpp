@@ -42,7 +42,7 @@ StatusOr<std::unique_ptr<LiveKriging>> LiveKriging::Create(const LiveKrigingOpti
   return std::unique_ptr<LiveKriging>(new LiveKriging(options));
 }
 
-VariogramFitSummary LiveKriging::Fit() {
+VariogramFitSummary LiveKriging::Fit(size_t readings_before) {
   if (options_.fixed_model) {
     VariogramFitSummary fixed;
     fixed.model = *options_.fixed_model;
@@ -53,7 +53,9 @@ VariogramFitSummary LiveKriging::Fit() {
   }
   const VariogramModel* warm = last_fit_.fitted ? &last_fit_.model : nullptr;
   VariogramFitOptions fit = options_.fit;
-  fit.multi_start = warm == nullptr || readings_.size() % options_.multi_start_every == 0;
+  // Every multi_start_every-th reading, or the first fit after a batch passed one.
+  const size_t every = static_cast<size_t>(options_.multi_start_every);
+  fit.multi_start = warm == nullptr || readings_.size() / every != readings_before / every;
   VariogramFitSummary summary = FitVariogram(empirical_, fit, warm);
   // A range at its lower bound is the collapse onto a pure nugget; look further.
   if (summary.fitted && !fit.multi_start &&
@@ -79,16 +81,32 @@ bool LiveKriging::MovedBeyondTolerance(const VariogramModel& fitted) const {
          std::abs(fitted.range - used.range) > tol * used.range;
 }
 
-StatusOr<LiveUpdate> LiveKriging::Add(const Reading& reading) {
-  if (!std::isfinite(reading.x_m) || !std::isfinite(reading.y_m) || !std::isfinite(reading.value)) {
-    return Status::InvalidArgument("a reading has a non-finite position or value");
+StatusOr<LiveUpdate> LiveKriging::Add(const Reading& reading) { return AddAll({reading}); }
+
+StatusOr<LiveUpdate> LiveKriging::AddAll(const std::vector<Reading>& readings) {
+  for (const Reading& reading : readings) {
+    if (!std::isfinite(reading.x_m) || !std::isfinite(reading.y_m) ||
+        !std::isfinite(reading.value)) {
+      return Status::InvalidArgument("a reading has a non-finite position or value");
+    }
   }
-  readings_.push_back(reading);
-  empirical_.Add(reading.x_m, reading.y_m, reading.value);
   LiveUpdate update;
+  if (readings.empty()) {
+    update.ready = ready();
+    update.fit = last_fit_;
+    return update;
+  }
+  const size_t before = readings_.size();
+  for (const Reading& reading : readings) {
+    readings_.push_back(reading);
+    empirical_.Add(reading.x_m, reading.y_m, reading.value);
+  }
 
   const bool fit_now = engine_ == nullptr || options_.refit_every_reading;
-  if (fit_now) last_fit_ = Fit();
+  if (fit_now) {
+    last_fit_ = Fit(before);
+    if (!options_.fixed_model) ++fits_;
+  }
   update.fit = last_fit_;
 
   if (static_cast<int>(readings_.size()) < options_.min_readings) return update;
@@ -97,7 +115,8 @@ StatusOr<LiveUpdate> LiveKriging::Add(const Reading& reading) {
     auto engine =
         OrdinaryKriging::Create(options_.grid, last_fit_.model, readings_, options_.kriging);
     if (!engine.ok()) {
-      readings_.pop_back();
+      readings_.resize(before);
+      RebuildEmpirical();
       return engine.status();
     }
     engine_ = std::move(engine).value();
@@ -107,22 +126,25 @@ StatusOr<LiveUpdate> LiveKriging::Add(const Reading& reading) {
     return update;
   }
 
-  auto added = engine_->Add(reading);
-  if (!added.ok()) {
-    // The engine kept its previous state; forget the reading everywhere else too.
-    readings_.pop_back();
-    RebuildEmpirical();
-    return added.status();
+  for (size_t i = before; i < readings_.size(); ++i) {
+    auto added = engine_->Add(readings_[i]);
+    if (!added.ok()) {
+      // The engine kept its previous state; forget the reading (and the ones after it)
+      // everywhere else too.
+      readings_.resize(i);
+      RebuildEmpirical();
+      return added.status();
+    }
+    update.merged = update.merged || added->merged;
+    update.rebuilt = update.rebuilt || added->recomputed;
   }
-  update.merged = added->merged;
-  update.rebuilt = added->recomputed;
   if (fit_now && MovedBeyondTolerance(last_fit_.model)) {
     const Status status = engine_->SetModel(last_fit_.model);
     if (status.ok()) {
       model_in_use_ = last_fit_.model;
       update.rebuilt = true;
     } else {
-      // The engine kept the model in use; the reading is in the maps either way.
+      // The engine kept the model in use; the readings are in the maps either way.
       update.fit.message += " (not used: " + status.message() + ")";
     }
   }

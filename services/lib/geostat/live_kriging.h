@@ -50,6 +50,12 @@ class LiveKriging {
   static StatusOr<std::unique_ptr<LiveKriging>> Create(const LiveKrigingOptions& options);
 
   StatusOr<LiveUpdate> Add(const Reading& reading);
+  // Adds the readings of one time step (Algorithm 1: every agent samples, then the map is
+  // kriged once): each joins the maps incrementally, then the variogram is fitted once to all
+  // readings and the maps are rebuilt if that fit moved beyond the tolerance. With one reading
+  // this is Add. A reading the engine rejects is forgotten and its error returned; the readings
+  // before it stay in, the ones after it are not added.
+  StatusOr<LiveUpdate> AddAll(const std::vector<Reading>& readings);
 
   bool ready() const { return engine_ != nullptr; }
   // Valid when ready().
@@ -62,10 +68,13 @@ class LiveKriging {
   const LiveKrigingOptions& options() const { return options_; }
   // Full recomputations of the maps (model changes beyond a rescale, jitter escalation).
   size_t rebuilds() const { return engine_ ? engine_->recomputes() : 0; }
+  // Variogram fits so far: one per Add or AddAll that refits (none with a fixed model).
+  size_t fits() const { return fits_; }
 
  private:
   explicit LiveKriging(const LiveKrigingOptions& options);
-  VariogramFitSummary Fit();
+  // readings_before: how many readings the previous fit saw.
+  VariogramFitSummary Fit(size_t readings_before);
   bool MovedBeyondTolerance(const VariogramModel& fitted) const;
   void RebuildEmpirical();
 
@@ -75,6 +84,7 @@ class LiveKriging {
   std::unique_ptr<OrdinaryKriging> engine_;
   VariogramModel model_in_use_;
   VariogramFitSummary last_fit_;
+  size_t fits_ = 0;
 };
 
 }  // namespace bionic::geostat

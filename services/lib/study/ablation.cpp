@@ -99,6 +99,9 @@ std::vector<AblationVariant> AblationVariants() {
        [](StudyConfig* c) { c->simulation.start = StartRule::kEdges; }, NotSpiral},
       {"time-async", "--time async", [](StudyConfig* c) { c->simulation.time = TimeModel::kAsync; },
        [](const RunSpec& r) { return r.agents > 1; }},
+      {"kriging-per-reading", "--lockstep-kriging reading",
+       [](StudyConfig* c) { c->simulation.lockstep_kriging = LockstepKriging::kPerReading; },
+       [](const RunSpec& r) { return r.agents > 1; }},
       // 0.01, not 0: rebuilding on every change costs about 10× per run (17.2 s against 1.8 s
       // for SBS, 4 agents, one map), and 0.01 is within 2e-5 of it in SSE there.
       {"rebuild-0.01", "--rebuild-tolerance 0.01",

@@ -55,6 +55,10 @@ const char* StartRuleName(StartRule s) {
 
 const char* TimeModelName(TimeModel t) { return t == TimeModel::kAsync ? "async" : "lockstep"; }
 
+const char* LockstepKrigingName(LockstepKriging k) {
+  return k == LockstepKriging::kPerReading ? "reading" : "step";
+}
+
 bool SimulationOptions::IsValid(std::string* error) const {
   if (start == StartRule::kFile && start_file.empty()) {
     *error = "SimulationOptions.start_file is needed with the file start rule";
@@ -278,6 +282,7 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   // What each agent's plan knows of the others: where they stand, their goals, their routes.
   search::Team team = search::TeamAt(starts);
   RunResult result;
+  std::vector<geostat::Reading> step_readings;
   // Agent a samples where it stands. The simulated sensor is exact, so a cell sampled before
   // adds nothing and is not kriged twice. In lockstep time a cell two agents sample in one step
   // is a duplicate for both.
@@ -301,7 +306,15 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
     sampled_at[g] = step;
     sampled_cells.push_back(c);
     value_sum += truth.values[g];
-    auto update = (*kriging)->Add({c.col + 0.5, c.row + 0.5, truth.values[g]});
+    step_readings.push_back({c.col + 0.5, c.row + 0.5, truth.values[g]});
+    return Status::Ok();
+  };
+  // The kriging of the readings sampled since the last one: once per time step in lockstep
+  // time (one fit of the variogram to all readings, as Algorithm 1's Kriging(meas)) unless
+  // told to krige every reading, once per reading in async time.
+  const auto krige = [&]() -> Status {
+    auto update = (*kriging)->AddAll(step_readings);
+    step_readings.clear();
     if (!update.ok()) return update.status().WithContext("kriging");
     return Status::Ok();
   };
@@ -360,6 +373,7 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
       next_time[a] += period[a];
       const int step = (reading + spec.agents - 1) / spec.agents;
       BIONIC_RETURN_IF_ERROR(sample(a, step, /*same_step_is_duplicate=*/false, &events));
+      BIONIC_RETURN_IF_ERROR(krige());
       if (reading % spec.agents == 0) {
         const std::vector<double>* estimate = reconstruction();
         StepMetrics m;
@@ -387,7 +401,11 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
     TeamEvents events;
     for (int a = 0; a < spec.agents; ++a) {
       BIONIC_RETURN_IF_ERROR(sample(a, step, /*same_step_is_duplicate=*/true, &events));
+      if (options.lockstep_kriging == LockstepKriging::kPerReading) {
+        BIONIC_RETURN_IF_ERROR(krige());
+      }
     }
+    BIONIC_RETURN_IF_ERROR(krige());
     const std::vector<double>* estimate = reconstruction();
     StepMetrics m;
     m.step = step;
@@ -412,6 +430,7 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   }
   result.distinct_cells = static_cast<int>(sampled_cells.size());
   result.kriging_rebuilds = static_cast<int>((*kriging)->rebuilds());
+  result.variogram_fits = static_cast<int>((*kriging)->fits());
   result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return result;

@@ -50,6 +50,17 @@ enum class TimeModel {
 };
 const char* TimeModelName(TimeModel t);
 
+// When lockstep time krigs.
+enum class LockstepKriging {
+  // Once per time step, with all the step's readings: one variogram fit, at most one rebuild
+  // (Algorithm 1: "Kriging(meas)" after every agent has sampled).
+  kPerStep,
+  // After every reading, one variogram fit each, though only the step's last map is read (the
+  // study's first reading, kept so that its results can be reproduced).
+  kPerReading,
+};
+const char* LockstepKrigingName(LockstepKriging k);
+
 struct SimulationOptions {
   // Steps over all agents (the paper: 800, 8 % of a 100 × 100 map): N agents take B/N each.
   int total_steps = 800;
@@ -69,6 +80,7 @@ struct SimulationOptions {
   StartRule start = StartRule::kCentre;
   std::string start_file;  // with StartRule::kFile
   TimeModel time = TimeModel::kLockstep;
+  LockstepKriging lockstep_kriging = LockstepKriging::kPerStep;
   double speed_spread = 0.3;  // with TimeModel::kAsync, as simagent's default
 
   bool IsValid(std::string* error) const;
@@ -97,6 +109,7 @@ struct RunResult {
   std::vector<StepMetrics> steps;
   int distinct_cells = 0;  // cells measured at least once
   int kriging_rebuilds = 0;
+  int variogram_fits = 0;  // one per time step in lockstep time, one per reading in async
   double seconds = 0.0;
 };
 

@@ -1,5 +1,6 @@
 #include "study/study_config.h"
 
+#include <algorithm>
 #include <fstream>
 
 namespace bionic::study {
@@ -48,6 +49,11 @@ Status ApplySwitches(const nlohmann::json& j, StudyConfig* config) {
     sim.time = *t;
   }
   sim.speed_spread = j.value("speed_spread", sim.speed_spread);
+  if (j.contains("lockstep_kriging")) {
+    StatusOr<LockstepKriging> k = ParseLockstepKriging(j.at("lockstep_kriging").get<std::string>());
+    if (!k.ok()) return k.status();
+    sim.lockstep_kriging = *k;
+  }
   return Status::Ok();
 }
 
@@ -63,6 +69,12 @@ StatusOr<TimeModel> ParseTimeModel(const std::string& name) {
   if (name == "lockstep") return TimeModel::kLockstep;
   if (name == "async") return TimeModel::kAsync;
   return Status::InvalidArgument("time must be lockstep or async, not '" + name + "'");
+}
+
+StatusOr<LockstepKriging> ParseLockstepKriging(const std::string& name) {
+  if (name == "step") return LockstepKriging::kPerStep;
+  if (name == "reading") return LockstepKriging::kPerReading;
+  return Status::InvalidArgument("lockstep kriging must be step or reading, not '" + name + "'");
 }
 
 Status ParseStart(const std::string& name, SimulationOptions* options) {
@@ -213,11 +225,22 @@ nlohmann::json StudyConfig::Fingerprint() const {
     j["time"] = TimeModelName(simulation.time);
     j["speed_spread"] = simulation.speed_spread;
   }
+  // Per step is not the first reading (studies recorded before it krigged every reading), so it
+  // enters, and only where it can change a run: lockstep time with more than one agent (one
+  // agent's step is one reading either way).
+  const bool many_agents =
+      std::any_of(runs.begin(), runs.end(), [](const RunSpec& r) { return r.agents > 1; });
+  if (simulation.lockstep_kriging != LockstepKriging::kPerReading &&
+      simulation.time == TimeModel::kLockstep && many_agents) {
+    j["lockstep_kriging"] = LockstepKrigingName(simulation.lockstep_kriging);
+  }
   return j;
 }
 
 nlohmann::json StudyConfig::ToJson() const {
   nlohmann::json j = Fingerprint();
+  // Always, unlike in the fingerprint (which leaves out the first reading).
+  j["lockstep_kriging"] = LockstepKrigingName(simulation.lockstep_kriging);
   j["jobs"] = jobs;
   j["out"] = out_dir;
   if (!dump_dir.empty()) j["dump"] = dump_dir;

@@ -60,7 +60,8 @@ struct StudyConfig {
 // Parsers of the switches' names (flags and configuration keys).
 StatusOr<bool> ParseSpiralCoverage(const std::string& name);  // true: whole square
 StatusOr<TimeModel> ParseTimeModel(const std::string& name);
-Status ParseStart(const std::string& name, SimulationOptions* options);  // also file:PATH
+StatusOr<LockstepKriging> ParseLockstepKriging(const std::string& name);  // step or reading
+Status ParseStart(const std::string& name, SimulationOptions* options);   // also file:PATH
 std::string StartName(const SimulationOptions& options);
 
 }  // namespace bionic::study

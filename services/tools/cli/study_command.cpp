@@ -49,6 +49,7 @@ struct StudyArgs {
   std::string spiral = "inscribed";
   std::string start = "centre";
   std::string time = "lockstep";
+  std::string lockstep_kriging = "step";
   double speed_spread = 0.3;
   int jobs = 0;
   std::string out = "study";
@@ -142,6 +143,11 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
     config.simulation.time = *t;
   }
   if (given("--speed-spread")) config.simulation.speed_spread = a.speed_spread;
+  if (given("--lockstep-kriging")) {
+    StatusOr<study::LockstepKriging> k = study::ParseLockstepKriging(a.lockstep_kriging);
+    if (!k.ok()) return k.status().WithContext("--lockstep-kriging");
+    config.simulation.lockstep_kriging = *k;
+  }
   search::TeamRules& team = config.simulation.team;
   if (given("--partition")) {
     StatusOr<search::PartitionMetric> m = search::ParsePartitionMetric(a.partition);
@@ -353,6 +359,10 @@ void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
       ->capture_default_str();
   sub->add_option("--speed-spread", args->speed_spread,
                   "With --time async: each agent's speed is 1 × (1 ± spread), uniform")
+      ->capture_default_str();
+  sub->add_option("--lockstep-kriging", args->lockstep_kriging,
+                  "Lockstep time krigs once per step with all its readings (step, Algorithm 1) or "
+                  "after every reading (reading, the study's first reading)")
       ->capture_default_str();
   sub->add_option("--jobs", args->jobs, "Parallel runs (0: one per core)")->capture_default_str();
   sub->add_option("--out", args->out, "Output folder (runs, curves, tables, plots, report)")

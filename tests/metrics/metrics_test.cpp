@@ -84,6 +84,26 @@ TEST(Hypothesis, MarginTestsMatchR) {
   EXPECT_GT(MarginTestPValue(b, a, 0.10, true), 0.99);
 }
 
+TEST(MapScorer, ItsPercentilesAreNumpysAtEveryLevelWithTiesAndTinyMaps) {
+  Random random(11);
+  for (size_t n : {1u, 2u, 3u, 5u, 7u, 100u, 1001u}) {
+    std::vector<double> truth(n), estimate(n);
+    // Two decimals: many ties, including at the levels.
+    for (double& v : truth) v = std::round(random.Uniform() * 100.0) / 100.0;
+    for (double& v : estimate) v = std::round(random.Uniform() * 100.0) / 100.0;
+    const MapScorer scorer(truth, CaThreshold::kOwn);
+    const MapScore score = scorer.Score(estimate);
+    const double top = *std::max_element(estimate.begin(), estimate.end());
+    for (size_t k = 0; k < kCaLevels.size(); ++k) {
+      EXPECT_EQ(scorer.thresholds()[k], Percentile(truth, kCaLevels[k])) << n << " " << k;
+      const double own = Percentile(estimate, kCaLevels[k]);
+      EXPECT_EQ(score.ca[k],
+                scorer.CriticalSuccessIndex(estimate, scorer.thresholds()[k], own, own >= top))
+          << n << " " << k;
+    }
+  }
+}
+
 TEST(MapScorer, OwnPercentileRandomMapsScoreThePapersBaselines) {
   // Each map cut at its own percentile: a random reconstruction of a random truth flags the
   // same share 1 − x of cells in both, so CA_X = (1 − x)/(1 + x): 1/3 and 1/19. 1000 draws.

@@ -12,10 +12,14 @@ std::array<double, kCaLevels.size()> Percentiles(std::vector<double> values) {
   std::array<double, kCaLevels.size()> out{};
   if (values.empty()) return out;
   const size_t n = values.size();
+  // The levels rise, so each selection needs only what lies above the previous one.
+  size_t from = 0;
   for (size_t k = 0; k < kCaLevels.size(); ++k) {
     const double rank = kCaLevels[k] / 100.0 * static_cast<double>(n - 1);
     const size_t lo = static_cast<size_t>(std::floor(rank));
-    std::nth_element(values.begin(), values.begin() + static_cast<long>(lo), values.end());
+    std::nth_element(values.begin() + static_cast<long>(std::min(from, lo)),
+                     values.begin() + static_cast<long>(lo), values.end());
+    from = lo + 1;
     const double low = values[lo];
     const double high =
         lo + 1 < n ? *std::min_element(values.begin() + static_cast<long>(lo) + 1, values.end())

@@ -357,6 +357,36 @@ TEST(OrdinaryKriging, ModelChangeRecomputesToTheFreshResult) {
   EXPECT_EQ((*engine)->variance(), (*fresh)->variance());
 }
 
+TEST(OrdinaryKriging, AddingReadingsWithAModelEqualsAddsThenSetModelToTheLastBit) {
+  const GridSpec grid = Grid(30, 30);
+  const std::vector<Reading> first = RandomReadings(60, 30, 30, 3);
+  std::vector<Reading> step = RandomReadings(5, 30, 30, 4);
+  step.push_back({grid.CentreX(4), grid.CentreY(7), 0.25});  // at a cell centre
+  step.push_back(first[10]);                                 // merged into a location
+  step.push_back(step[0]);                                   // merged into one of the step's
+  for (const VariogramModel& model :
+       {Spherical(0.05, 2.0, 20.0), Spherical(0.0, 3.0, 10.0) /* a rescale */}) {
+    auto stepwise = OrdinaryKriging::Create(grid, Spherical(0.0, 1.0, 10.0), first, {});
+    auto at_once = OrdinaryKriging::Create(grid, Spherical(0.0, 1.0, 10.0), first, {});
+    ASSERT_TRUE(stepwise.ok() && at_once.ok());
+    for (const Reading& r : step) ASSERT_TRUE((*stepwise)->Add(r).ok());
+    ASSERT_TRUE((*stepwise)->SetModel(model).ok());
+    ASSERT_TRUE((*at_once)->AddAllWithModel(step, model).ok());
+    EXPECT_EQ((*at_once)->estimate(), (*stepwise)->estimate());
+    EXPECT_EQ((*at_once)->variance(), (*stepwise)->variance());
+    EXPECT_EQ((*at_once)->locations(), 60u + 6u);
+    EXPECT_EQ((*at_once)->readings(), 60u + 8u);
+    EXPECT_EQ((*at_once)->model().range, model.range);
+  }
+  // Nothing is taken from a step with a non-finite reading or with an invalid model.
+  auto engine = OrdinaryKriging::Create(grid, Spherical(0.0, 1.0, 10.0), first, {});
+  ASSERT_TRUE(engine.ok());
+  EXPECT_FALSE(
+      (*engine)->AddAllWithModel({step[0], {1, 1, std::nan("")}}, Spherical(0, 2, 9)).ok());
+  EXPECT_FALSE((*engine)->AddAllWithModel(step, Spherical(0, -1, 9)).ok());
+  EXPECT_EQ((*engine)->readings(), 60u);
+}
+
 TEST(OrdinaryKriging, RejectsNonFiniteInput) {
   const GridSpec grid = Grid(10, 10);
   auto bad = OrdinaryKriging::Create(grid, Spherical(0, 1, 5), {{1, 1, std::nan("")}}, {});

@@ -126,6 +126,24 @@ StatusOr<LiveUpdate> LiveKriging::AddAll(const std::vector<Reading>& readings) {
     return update;
   }
 
+  if (fit_now && MovedBeyondTolerance(last_fit_.model)) {
+    // The maps are recomputed for the new model anyway: the readings join them in that
+    // recompute, not one incremental update each first.
+    const std::vector<Reading> added(readings_.begin() + static_cast<std::ptrdiff_t>(before),
+                                     readings_.end());
+    const size_t locations = engine_->locations();
+    const Status status = engine_->AddAllWithModel(added, last_fit_.model);
+    update.merged = engine_->locations() - locations < added.size();
+    if (status.ok()) {
+      model_in_use_ = last_fit_.model;
+    } else {
+      // The engine kept the model in use; the readings are in the maps either way.
+      update.fit.message += " (not used: " + status.message() + ")";
+    }
+    update.rebuilt = true;
+    update.ready = true;
+    return update;
+  }
   for (size_t i = before; i < readings_.size(); ++i) {
     auto added = engine_->Add(readings_[i]);
     if (!added.ok()) {
@@ -137,16 +155,6 @@ StatusOr<LiveUpdate> LiveKriging::AddAll(const std::vector<Reading>& readings) {
     }
     update.merged = update.merged || added->merged;
     update.rebuilt = update.rebuilt || added->recomputed;
-  }
-  if (fit_now && MovedBeyondTolerance(last_fit_.model)) {
-    const Status status = engine_->SetModel(last_fit_.model);
-    if (status.ok()) {
-      model_in_use_ = last_fit_.model;
-      update.rebuilt = true;
-    } else {
-      // The engine kept the model in use; the readings are in the maps either way.
-      update.fit.message += " (not used: " + status.message() + ")";
-    }
   }
   update.ready = true;
   return update;

@@ -40,7 +40,7 @@ struct LiveKrigingOptions {
 
 struct LiveUpdate {
   bool ready = false;    // maps exist (at least min_readings readings)
-  bool merged = false;   // the reading joined an existing location
+  bool merged = false;   // a reading joined an existing location
   bool rebuilt = false;  // the maps were recomputed from scratch (or rescaled to a new sill)
   VariogramFitSummary fit;
 };

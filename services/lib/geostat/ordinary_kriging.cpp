@@ -108,19 +108,7 @@ StatusOr<std::unique_ptr<OrdinaryKriging>> OrdinaryKriging::Create(
     if (!std::isfinite(r.x_m) || !std::isfinite(r.y_m) || !std::isfinite(r.value)) {
       return Status::InvalidArgument("a reading has a non-finite position or value");
     }
-    ++engine->readings_;
-    const int existing = engine->FindLocation(r.x_m, r.y_m);
-    if (existing >= 0) {
-      engine->loc_sum_[existing] += r.value;
-      engine->loc_count_[existing] += 1;
-      engine->loc_value_[existing] = engine->loc_sum_[existing] / engine->loc_count_[existing];
-      continue;
-    }
-    engine->loc_x_.push_back(r.x_m);
-    engine->loc_y_.push_back(r.y_m);
-    engine->loc_value_.push_back(r.value);
-    engine->loc_sum_.push_back(r.value);
-    engine->loc_count_.push_back(1);
+    engine->StoreReading(r);
   }
   engine->n_ = engine->loc_x_.size();
   BIONIC_RETURN_IF_ERROR(engine->Recompute());
@@ -738,6 +726,50 @@ Status OrdinaryKriging::SetModel(const VariogramModel& model) {
   const Status status = Recompute();
   if (!status.ok()) {
     // Keep serving the maps of the model that worked.
+    model_ = previous;
+    BIONIC_RETURN_IF_ERROR(Recompute());
+  }
+  return status;
+}
+
+void OrdinaryKriging::StoreReading(const Reading& r) {
+  ++readings_;
+  const int existing = FindLocation(r.x_m, r.y_m);
+  if (existing >= 0) {
+    loc_sum_[existing] += r.value;
+    loc_count_[existing] += 1;
+    loc_value_[existing] = loc_sum_[existing] / loc_count_[existing];
+    return;
+  }
+  loc_x_.push_back(r.x_m);
+  loc_y_.push_back(r.y_m);
+  loc_value_.push_back(r.value);
+  loc_sum_.push_back(r.value);
+  loc_count_.push_back(1);
+}
+
+Status OrdinaryKriging::AddAllWithModel(const std::vector<Reading>& readings,
+                                        const VariogramModel& model) {
+  std::string error;
+  if (!model.IsValid(&error)) return Status::InvalidArgument(error);
+  for (const Reading& r : readings) {
+    if (!std::isfinite(r.x_m) || !std::isfinite(r.y_m) || !std::isfinite(r.value)) {
+      return Status::InvalidArgument("a reading has a non-finite position or value");
+    }
+  }
+  // A rescale keeps the factor, so the readings must join it first.
+  if (IsRescaleOf(model)) {
+    for (const Reading& r : readings) BIONIC_RETURN_IF_ERROR(Add(r).status());
+    return SetModel(model);
+  }
+  // Appended in order and merged as Add would, so the recompute sees the same locations in the
+  // same order as after the Adds (it depends on nothing else).
+  for (const Reading& r : readings) StoreReading(r);
+  n_ = loc_x_.size();
+  const VariogramModel previous = model_;
+  model_ = model;
+  const Status status = Recompute();
+  if (!status.ok()) {
     model_ = previous;
     BIONIC_RETURN_IF_ERROR(Recompute());
   }

@@ -103,6 +103,10 @@ class OrdinaryKriging {
   StatusOr<AddResult> Add(const Reading& reading);
   // Replaces the variogram and recomputes everything.
   Status SetModel(const VariogramModel& model);
+  // Add of each reading then SetModel, with the maps computed once: the same maps, to the last
+  // bit, without the incremental updates that the recompute would discard. The readings are
+  // added even when the model is refused (the maps are then the previous model's).
+  Status AddAllWithModel(const std::vector<Reading>& readings, const VariogramModel& model);
   // Recomputes everything from the stored locations (what a fresh engine would compute).
   Status Recompute();
 
@@ -205,6 +209,8 @@ class OrdinaryKriging {
   void PermuteLocations(const std::vector<size_t>& order);
   Status Finalize();
   StatusOr<AddResult> AppendLocation(const Reading& reading);
+  // Merges a reading into its location or appends one, leaving the maps to a recompute.
+  void StoreReading(const Reading& reading);
   void RemoveLastLocation();
   Status RefreshValues();
   bool IsRescaleOf(const VariogramModel& model) const;

@@ -12,6 +12,7 @@
 #include "study/run_store.h"
 #include "study/study_report.h"
 #include "study/study_runner.h"
+#include "support/temp_dir.h"
 
 namespace bionic::study {
 namespace {
@@ -23,12 +24,6 @@ std::string Slurp(const fs::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("bionic_shard_" + name);
-  fs::remove_all(dir);
-  return dir;
 }
 
 StudyConfig TinyStudy(const std::string& out) {
@@ -106,7 +101,8 @@ TEST(Shard, SplitsEveryRunOnceAndEvenly) {
 }
 
 TEST(Shard, MergedShardsEqualOneProcess) {
-  const fs::path whole = TempDir("whole"), sharded = TempDir("sharded");
+  const fs::path whole = bionic::testing::TestTempDir("bionic_shard_whole"),
+                 sharded = bionic::testing::TestTempDir("bionic_shard_sharded");
   StudyConfig config = TinyStudy(whole.string());
   auto single = RunStudy(config, nullptr);
   ASSERT_TRUE(single.ok()) << single.status().ToString();
@@ -162,7 +158,7 @@ TEST(Shard, MergedShardsEqualOneProcess) {
 }
 
 TEST(Shard, ADifferentStudyIsRefusedBeforeMerging) {
-  const fs::path out = TempDir("fingerprint");
+  const fs::path out = bionic::testing::TestTempDir("bionic_shard_fingerprint");
   StudyConfig config = TinyStudy(out.string());
   config.maps = 1;
   ASSERT_TRUE(RunStudy(config, Shard{0, 2}, nullptr).ok());
@@ -179,7 +175,8 @@ TEST(Shard, ADifferentStudyIsRefusedBeforeMerging) {
 }
 
 TEST(DryRun, CountsRunsAndEstimatesTheirCostWithoutWriting) {
-  const fs::path out = TempDir("dry");
+  // A folder that does not exist yet: the dry run must not make it.
+  const fs::path out = bionic::testing::TestTempDir("bionic_shard_dry") / "study";
   StudyConfig config = TinyStudy(out.string());
   DryRunOptions options;
   options.sample_runs = 4;  // fewer than the 5 configurations: blocks of them

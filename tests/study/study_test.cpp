@@ -9,6 +9,7 @@
 #include "study/ablation.h"
 #include "study/study_report.h"
 #include "study/study_runner.h"
+#include "support/temp_dir.h"
 
 namespace bionic::study {
 namespace {
@@ -39,12 +40,6 @@ StudyConfig SmallStudy(const std::string& out) {
   config.jobs = 2;
   config.out_dir = out;
   return config;
-}
-
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("bionic_study_" + name);
-  fs::remove_all(dir);
-  return dir;
 }
 
 TEST(Simulation, MilestonesAndStartCells) {
@@ -117,7 +112,7 @@ TEST(Simulation, CountsWhatAgentsDoInEachOthersWay) {
 }
 
 TEST(Study, WritesRunsCurvesTablesPlotsAndReport) {
-  const fs::path out = TempDir("structure");
+  const fs::path out = bionic::testing::TestTempDir("bionic_study_structure");
   StudyConfig config = SmallStudy(out.string());
   config.dump_dir = (out / "dump").string();
   size_t reports = 0;
@@ -184,7 +179,8 @@ TEST(Study, WritesRunsCurvesTablesPlotsAndReport) {
 }
 
 TEST(Study, IsDeterministicAndResumes) {
-  const fs::path a = TempDir("first"), b = TempDir("second");
+  const fs::path a = bionic::testing::TestTempDir("bionic_study_first"),
+                 b = bionic::testing::TestTempDir("bionic_study_second");
   StudyConfig config = SmallStudy(a.string());
   ASSERT_TRUE(RunStudy(config, nullptr).ok());
   config.out_dir = b.string();
@@ -393,7 +389,7 @@ TEST(StudyConfig, KrigingPerStepEntersTheFingerprintOnlyWhereItCanChangeARun) {
 }
 
 TEST(Study, AblationWritesAClaimsTableAndReusesWhatAChangeCannotAlter) {
-  const fs::path out = TempDir("ablation");
+  const fs::path out = bionic::testing::TestTempDir("bionic_study_ablation");
   StudyConfig base = StudyConfig::PaperFirstReadings();
   base.maps = 2;
   base.width = 32;

@@ -40,6 +40,15 @@ double WorstRelative(const std::vector<double>& a, const std::vector<double>& b,
   return worst;
 }
 
+// The live maps against a fresh computation of all the readings with the model in use.
+void ExpectFreshMaps(const LiveKriging& live, const std::vector<Reading>& readings) {
+  auto fresh =
+      OrdinaryKriging::Create(Options().grid, live.model_in_use(), readings, Options().kriging);
+  ASSERT_TRUE(fresh.ok());
+  EXPECT_LE(WorstRelative(live.estimate(), (*fresh)->estimate(), 0.4), 1e-9);
+  EXPECT_LE(WorstRelative(live.variance(), (*fresh)->variance(), live.model_in_use().sill()), 1e-9);
+}
+
 TEST(LiveKriging, StartsAtTheThirdReadingWithAReportedPrior) {
   auto live = LiveKriging::Create(Options());
   ASSERT_TRUE(live.ok()) << live.status().ToString();
@@ -71,13 +80,7 @@ TEST(LiveKriging, IncrementalSessionEqualsFreshComputationWithTheModelInUse) {
   EXPECT_GT(fitted, 300);
   // The incremental path carried most readings: far fewer rebuilds than readings.
   EXPECT_LT((*live)->rebuilds(), 200u);
-  auto fresh =
-      OrdinaryKriging::Create(Options().grid, (*live)->model_in_use(), walk, Options().kriging);
-  ASSERT_TRUE(fresh.ok());
-  EXPECT_LE(WorstRelative((*live)->estimate(), (*fresh)->estimate(), 0.4), 1e-9);
-  EXPECT_LE(
-      WorstRelative((*live)->variance(), (*fresh)->variance(), (*live)->model_in_use().sill()),
-      1e-9);
+  ExpectFreshMaps(**live, walk);
 }
 
 TEST(LiveKriging, ZeroToleranceRebuildsOnEveryModelChange) {
@@ -138,13 +141,7 @@ TEST(LiveKriging, AStepOfReadingsIsFittedOnceAndEqualsAFreshComputation) {
   // At most one model change per step, however many readings it brought.
   EXPECT_LE((*live)->rebuilds(), rebuilt_steps);
   EXPECT_LE(rebuilt_steps, 50u);
-  auto fresh =
-      OrdinaryKriging::Create(Options().grid, (*live)->model_in_use(), walk, Options().kriging);
-  ASSERT_TRUE(fresh.ok());
-  EXPECT_LE(WorstRelative((*live)->estimate(), (*fresh)->estimate(), 0.4), 1e-9);
-  EXPECT_LE(
-      WorstRelative((*live)->variance(), (*fresh)->variance(), (*live)->model_in_use().sill()),
-      1e-9);
+  ExpectFreshMaps(**live, walk);
 }
 
 TEST(LiveKriging, OneReadingAtATimeAndInStepsOfOneAreTheSame) {

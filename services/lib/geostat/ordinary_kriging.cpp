@@ -721,6 +721,10 @@ Status OrdinaryKriging::SetModel(const VariogramModel& model) {
     Rescale(model);
     return Finalize();
   }
+  return RecomputeWith(model);
+}
+
+Status OrdinaryKriging::RecomputeWith(const VariogramModel& model) {
   const VariogramModel previous = model_;
   model_ = model;
   const Status status = Recompute();
@@ -766,14 +770,7 @@ Status OrdinaryKriging::AddAllWithModel(const std::vector<Reading>& readings,
   // same order as after the Adds (it depends on nothing else).
   for (const Reading& r : readings) StoreReading(r);
   n_ = loc_x_.size();
-  const VariogramModel previous = model_;
-  model_ = model;
-  const Status status = Recompute();
-  if (!status.ok()) {
-    model_ = previous;
-    BIONIC_RETURN_IF_ERROR(Recompute());
-  }
-  return status;
+  return RecomputeWith(model);
 }
 
 void OrdinaryKriging::RemoveLastLocation() {
@@ -800,12 +797,8 @@ StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::Add(const Reading& reading
   if (!std::isfinite(reading.x_m) || !std::isfinite(reading.y_m) || !std::isfinite(reading.value)) {
     return Status::InvalidArgument("a reading has a non-finite position or value");
   }
-  const int existing = FindLocation(reading.x_m, reading.y_m);
-  if (existing >= 0) {
-    ++readings_;
-    loc_sum_[existing] += reading.value;
-    loc_count_[existing] += 1;
-    loc_value_[existing] = loc_sum_[existing] / loc_count_[existing];
+  if (FindLocation(reading.x_m, reading.y_m) >= 0) {
+    StoreReading(reading);
     BIONIC_RETURN_IF_ERROR(RefreshValues());
     AddResult result;
     result.merged = true;

@@ -211,6 +211,8 @@ class OrdinaryKriging {
   StatusOr<AddResult> AppendLocation(const Reading& reading);
   // Merges a reading into its location or appends one, leaving the maps to a recompute.
   void StoreReading(const Reading& reading);
+  // Recomputes with `model`; when that fails, with the model in use again.
+  Status RecomputeWith(const VariogramModel& model);
   void RemoveLastLocation();
   Status RefreshValues();
   bool IsRescaleOf(const VariogramModel& model) const;

@@ -85,8 +85,7 @@ StatusOr<LiveUpdate> LiveKriging::Add(const Reading& reading) { return AddAll({r
 
 StatusOr<LiveUpdate> LiveKriging::AddAll(const std::vector<Reading>& readings) {
   for (const Reading& reading : readings) {
-    if (!std::isfinite(reading.x_m) || !std::isfinite(reading.y_m) ||
-        !std::isfinite(reading.value)) {
+    if (!reading.IsFinite()) {
       return Status::InvalidArgument("a reading has a non-finite position or value");
     }
   }

@@ -105,7 +105,7 @@ StatusOr<std::unique_ptr<OrdinaryKriging>> OrdinaryKriging::Create(
   if (readings.empty()) return Status::InvalidArgument("kriging needs at least one reading");
   std::unique_ptr<OrdinaryKriging> engine(new OrdinaryKriging(grid, model, options));
   for (const Reading& r : readings) {
-    if (!std::isfinite(r.x_m) || !std::isfinite(r.y_m) || !std::isfinite(r.value)) {
+    if (!r.IsFinite()) {
       return Status::InvalidArgument("a reading has a non-finite position or value");
     }
     engine->StoreReading(r);
@@ -757,7 +757,7 @@ Status OrdinaryKriging::AddAllWithModel(const std::vector<Reading>& readings,
   std::string error;
   if (!model.IsValid(&error)) return Status::InvalidArgument(error);
   for (const Reading& r : readings) {
-    if (!std::isfinite(r.x_m) || !std::isfinite(r.y_m) || !std::isfinite(r.value)) {
+    if (!r.IsFinite()) {
       return Status::InvalidArgument("a reading has a non-finite position or value");
     }
   }
@@ -794,7 +794,7 @@ void OrdinaryKriging::RemoveLastLocation() {
 }
 
 StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::Add(const Reading& reading) {
-  if (!std::isfinite(reading.x_m) || !std::isfinite(reading.y_m) || !std::isfinite(reading.value)) {
+  if (!reading.IsFinite()) {
     return Status::InvalidArgument("a reading has a non-finite position or value");
   }
   if (FindLocation(reading.x_m, reading.y_m) >= 0) {

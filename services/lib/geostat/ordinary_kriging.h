@@ -31,6 +31,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -75,6 +76,8 @@ struct Reading {
   double x_m;  // local frame, metres east
   double y_m;  // local frame, metres north
   double value;
+
+  bool IsFinite() const { return std::isfinite(x_m) && std::isfinite(y_m) && std::isfinite(value); }
 };
 
 struct TargetPoint {

@@ -51,10 +51,11 @@ class LiveKriging {
 
   StatusOr<LiveUpdate> Add(const Reading& reading);
   // Adds the readings of one time step (Algorithm 1: every agent samples, then the map is
-  // kriged once): each joins the maps incrementally, then the variogram is fitted once to all
-  // readings and the maps are rebuilt if that fit moved beyond the tolerance. With one reading
-  // this is Add. A reading the engine rejects is forgotten and its error returned; the readings
-  // before it stay in, the ones after it are not added.
+  // kriged once): the variogram is fitted once to all readings; if that fit moved beyond the
+  // tolerance, the readings join the maps in their one recompute with it, otherwise each joins
+  // them incrementally. With one reading this is Add. On the incremental path a reading the
+  // engine rejects is forgotten and its error returned; the readings before it stay in, the ones
+  // after it are not added. A step with a non-finite reading adds none of them.
   StatusOr<LiveUpdate> AddAll(const std::vector<Reading>& readings);
 
   bool ready() const { return engine_ != nullptr; }

@@ -151,6 +151,9 @@ TEST(Study, WritesRunsCurvesTablesPlotsAndReport) {
   const std::string report = Slurp(out / "report.md");
   EXPECT_NE(report.find("Table 1"), std::string::npos);
   EXPECT_NE(report.find("planar trend"), std::string::npos);
+  // Lockstep time: Algorithm 1 krigs once per step, and the report says so.
+  EXPECT_NE(report.find("refitted once per time step, with all of the step's readings"),
+            std::string::npos);
   EXPECT_NE(report.find("bootstrap 95 %"), std::string::npos);
   EXPECT_NE(report.find("Table 2 reversed"), std::string::npos);
   // Every test of Tables 2 and 3 in both directions by Welch, Student and paired tests.
@@ -376,7 +379,9 @@ TEST(StudyConfig, KrigingPerStepEntersTheFingerprintOnlyWhereItCanChangeARun) {
   // A file that does not name it gets the default.
   nlohmann::json unnamed = config.ToJson();
   unnamed.erase("lockstep_kriging");
-  EXPECT_EQ(StudyConfig::FromJson(unnamed)->simulation.lockstep_kriging, LockstepKriging::kPerStep);
+  auto defaulted = StudyConfig::FromJson(unnamed);
+  ASSERT_TRUE(defaulted.ok()) << defaulted.status().ToString();
+  EXPECT_EQ(defaulted->simulation.lockstep_kriging, LockstepKriging::kPerStep);
   unnamed["lockstep_kriging"] = "sometimes";
   EXPECT_FALSE(StudyConfig::FromJson(unnamed).ok());
   // One agent, or async time: a step is one reading, so the factorial's record is unchanged.

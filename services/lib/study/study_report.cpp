@@ -37,6 +37,16 @@ std::string Fixed(double v, int digits) {
   return buffer;
 }
 
+// When the variogram is refitted: Algorithm 1 krigs once per time step with all of the step's
+// readings; async time (and the old lockstep reading) refits after every reading.
+std::string KrigingCadence(const SimulationOptions& sim) {
+  if (sim.time == TimeModel::kAsync) return "after every reading";
+  if (sim.lockstep_kriging == LockstepKriging::kPerReading) {
+    return "after every reading (lockstep kriging \"reading\")";
+  }
+  return "once per time step, with all of the step's readings";
+}
+
 double Quantile(std::vector<double> v, double q) {
   return metrics::Percentile(std::move(v), q * 100);
 }
@@ -440,8 +450,9 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
      << " fractional Brownian fields (H = " << results.config.hurst << ", " << results.config.width
      << " × " << results.config.height << " cells, seed " << results.config.seed << ", transform "
      << results.config.map_transform << "). Budget: " << results.config.simulation.total_steps
-     << " steps over all agents. Kriging: spherical, refitted after every reading, maps rebuilt "
-        "when the fit moves by more than "
+     << " steps over all agents. Kriging: spherical, refitted "
+     << KrigingCadence(results.config.simulation)
+     << ", maps rebuilt when the fit moves by more than "
      << results.config.simulation.rebuild_tolerance * 100 << " %.\n\n";
   const SimulationOptions& sim = results.config.simulation;
   md << "Readings of the paper: field generator " << results.config.field_generator

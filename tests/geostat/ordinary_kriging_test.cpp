@@ -387,6 +387,88 @@ TEST(OrdinaryKriging, AddingReadingsWithAModelEqualsAddsThenSetModelToTheLastBit
   EXPECT_EQ((*engine)->readings(), 60u);
 }
 
+// Readings at the centres of distinct random cells, as the simulated agents take them.
+std::vector<Reading> CentreReadings(const GridSpec& grid, int n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<int> cells(static_cast<size_t>(grid.width) * grid.height);
+  for (size_t g = 0; g < cells.size(); ++g) cells[g] = static_cast<int>(g);
+  std::shuffle(cells.begin(), cells.end(), rng);
+  std::vector<Reading> out;
+  for (int i = 0; i < n; ++i) {
+    const double x = grid.CentreX(cells[i] % grid.width), y = grid.CentreY(cells[i] / grid.width);
+    out.push_back({x, y, std::sin(x / 7.0) + 0.5 * std::cos(y / 5.0)});
+  }
+  return out;
+}
+
+TEST(OrdinaryKriging, AddAllEqualsAddsOneAfterAnotherToTheLastBit) {
+  const GridSpec grid = Grid(30, 30);
+  const std::vector<Reading> centres = CentreReadings(grid, 70, 8);
+  const std::vector<Reading> first(centres.begin(), centres.begin() + 40);
+  // 21 new cell centres (more than one shared pass holds), then a reading merged into an old
+  // location and one merged into a reading of the step itself.
+  std::vector<Reading> step(centres.begin() + 40, centres.begin() + 61);
+  step.push_back(first[3]);
+  step.push_back(step[2]);
+  // An off-centre reading: after it every reading goes on its own (its box joins the sums).
+  std::vector<Reading> with_box = step;
+  with_box.insert(with_box.begin() + 5, {7.3, 11.9, 0.4});
+  VariogramModel exponential = Spherical(0.02, 1.0, 8.0);
+  exponential.type = ModelType::kExponential;  // no finite range: one at a time throughout
+  struct Case {
+    const char* name;
+    VariogramModel model;
+    std::vector<Reading> step;
+  };
+  for (const Case& c : {Case{"short range", Spherical(0.05, 2.0, 9.0), step},
+                        Case{"range beyond the field", Spherical(0.0, 1.0, 60.0), step},
+                        Case{"an off-centre reading", Spherical(0.05, 2.0, 9.0), with_box},
+                        Case{"exponential", exponential, step}}) {
+    auto stepwise = OrdinaryKriging::Create(grid, c.model, first, {});
+    auto at_once = OrdinaryKriging::Create(grid, c.model, first, {});
+    ASSERT_TRUE(stepwise.ok() && at_once.ok()) << c.name;
+    for (const Reading& r : c.step) ASSERT_TRUE((*stepwise)->Add(r).ok()) << c.name;
+    size_t added = 0;
+    auto result = (*at_once)->AddAll(c.step, &added);
+    ASSERT_TRUE(result.ok()) << c.name << ": " << result.status().ToString();
+    EXPECT_EQ(added, c.step.size()) << c.name;
+    EXPECT_TRUE(result->merged) << c.name;
+    EXPECT_EQ((*at_once)->estimate(), (*stepwise)->estimate()) << c.name;
+    EXPECT_EQ((*at_once)->variance(), (*stepwise)->variance()) << c.name;
+    EXPECT_EQ((*at_once)->locations(), (*stepwise)->locations()) << c.name;
+    EXPECT_EQ((*at_once)->readings(), (*stepwise)->readings()) << c.name;
+  }
+  // A repeated location without a nugget makes the factor singular: both rebuild it with
+  // jitter at that reading, and the readings after it go on from the rebuilt factor.
+  KrigingOptions keep;
+  keep.duplicates = DuplicatePolicy::kMeasurementError;
+  std::vector<Reading> repeated(centres.begin() + 40, centres.begin() + 46);
+  repeated.insert(repeated.begin() + 3, centres[42]);
+  auto stepwise = OrdinaryKriging::Create(grid, Spherical(0.0, 1.0, 9.0), first, keep);
+  auto at_once = OrdinaryKriging::Create(grid, Spherical(0.0, 1.0, 9.0), first, keep);
+  ASSERT_TRUE(stepwise.ok() && at_once.ok());
+  bool recomputed = false;
+  for (const Reading& r : repeated) {
+    auto one = (*stepwise)->Add(r);
+    ASSERT_TRUE(one.ok());
+    recomputed = recomputed || one->recomputed;
+  }
+  ASSERT_TRUE(recomputed);
+  size_t added = 0;
+  auto result = (*at_once)->AddAll(repeated, &added);
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  EXPECT_TRUE(result->recomputed);
+  EXPECT_EQ(added, repeated.size());
+  EXPECT_EQ((*at_once)->estimate(), (*stepwise)->estimate());
+  EXPECT_EQ((*at_once)->variance(), (*stepwise)->variance());
+  EXPECT_EQ((*at_once)->jitter(), (*stepwise)->jitter());
+  // A non-finite reading: none of the step is added.
+  const std::vector<double> before = (*at_once)->estimate();
+  EXPECT_FALSE((*at_once)->AddAll({centres[62], {1.5, 1.5, std::nan("")}}, &added).ok());
+  EXPECT_EQ(added, 0u);
+  EXPECT_EQ((*at_once)->estimate(), before);
+}
+
 TEST(OrdinaryKriging, RejectsNonFiniteInput) {
   const GridSpec grid = Grid(10, 10);
   auto bad = OrdinaryKriging::Create(grid, Spherical(0, 1, 5), {{1, 1, std::nan("")}}, {});

@@ -143,18 +143,19 @@ StatusOr<LiveUpdate> LiveKriging::AddAll(const std::vector<Reading>& readings) {
     update.ready = true;
     return update;
   }
-  for (size_t i = before; i < readings_.size(); ++i) {
-    auto added = engine_->Add(readings_[i]);
-    if (!added.ok()) {
-      // The engine kept its previous state; forget the reading (and the ones after it)
-      // everywhere else too.
-      readings_.resize(i);
-      RebuildEmpirical();
-      return added.status();
-    }
-    update.merged = update.merged || added->merged;
-    update.rebuilt = update.rebuilt || added->recomputed;
+  const std::vector<Reading> step(readings_.begin() + static_cast<std::ptrdiff_t>(before),
+                                  readings_.end());
+  size_t joined = 0;
+  auto added = engine_->AddAll(step, &joined);
+  if (!added.ok()) {
+    // The engine has the readings before the one it rejected; forget that one (and the ones
+    // after it) everywhere else too.
+    readings_.resize(before + joined);
+    RebuildEmpirical();
+    return added.status();
   }
+  update.merged = added->merged;
+  update.rebuilt = added->recomputed;
   update.ready = true;
   return update;
 }

@@ -51,6 +51,42 @@ void CovarianceOfDistances(const VariogramModel& m, const double* h, size_t coun
 
 // Scratch size for distance buffers.
 constexpr size_t kChunk = 512;
+// Locations appended together share one pass over the cells (AddAll), at most this many; the
+// pass goes over strips of about kSharedPassCells cells, so that its scratch stays small.
+constexpr size_t kSharedPassLocations = 16;
+constexpr size_t kSharedPassCells = 2048;
+
+// o_q[c] += a[q][0]·t0[c] + … + a[q][3]·t3[c] for c in [lo, hi) and four sums q, each term
+// added in turn (as one sum at a time would), with each cell's four table values loaded once.
+void FourSumsOfFour(size_t lo, size_t hi, const double* __restrict t0, const double* __restrict t1,
+                    const double* __restrict t2, const double* __restrict t3,
+                    const double (&a)[4][4], double* __restrict o0, double* __restrict o1,
+                    double* __restrict o2, double* __restrict o3) {
+  for (size_t c = lo; c < hi; ++c) {
+    const double x0 = t0[c], x1 = t1[c], x2 = t2[c], x3 = t3[c];
+    double v0 = o0[c], v1 = o1[c], v2 = o2[c], v3 = o3[c];
+    v0 += a[0][0] * x0;
+    v0 += a[0][1] * x1;
+    v0 += a[0][2] * x2;
+    v0 += a[0][3] * x3;
+    v1 += a[1][0] * x0;
+    v1 += a[1][1] * x1;
+    v1 += a[1][2] * x2;
+    v1 += a[1][3] * x3;
+    v2 += a[2][0] * x0;
+    v2 += a[2][1] * x1;
+    v2 += a[2][2] * x2;
+    v2 += a[2][3] * x3;
+    v3 += a[3][0] * x0;
+    v3 += a[3][1] * x1;
+    v3 += a[3][2] * x2;
+    v3 += a[3][3] * x3;
+    o0[c] = v0;
+    o1[c] = v1;
+    o2[c] = v2;
+    o3[c] = v3;
+  }
+}
 
 }  // namespace
 
@@ -333,6 +369,114 @@ void OrdinaryKriging::BuildKernels() {
   });
 }
 
+void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t m, size_t count,
+                                       int row_begin, int row_end, double* out,
+                                       size_t out_stride) const {
+  const size_t w = static_cast<size_t>(grid_.width);
+  const size_t stride = 2 * w - 1;
+  auto table_row = [&](const LocationKernel& k, int row) {
+    return &offset_table_[static_cast<size_t>(row - k.row + grid_.height - 1) * stride +
+                          (w - 1 - static_cast<size_t>(k.col))];
+  };
+  // Four locations share a pass over the cells all four reach; the cells only some of them reach
+  // get those one at a time. Every cell still receives each sum's terms one after another in
+  // location order, as with one pass per location, so the sums are the same to the last bit. A
+  // location whose coefficient in one of the sums is 0 adds +0 or −0 to it, which leaves every
+  // partial sum as it was (none is −0: they start at +0 and no sum of finite terms gives −0
+  // from a +0 start), so the m sums can share their batches.
+  const LocationKernel* k[4];
+  size_t batch[4];
+  double a[4];
+  auto apply = [&](size_t b, double* o, const double* t, size_t from, size_t to) {
+    const double ab = a[b];
+    for (size_t c = from; c < to; ++c) o[c] += ab * t[c];
+  };
+  auto flush = [&](size_t count_in_batch) {
+    int r0 = row_end, r1 = row_begin;
+    for (size_t b = 0; b < count_in_batch; ++b) {
+      k[b] = &kernels_[batch[b]];
+      r0 = std::min(r0, k[b]->row_begin);
+      r1 = std::max(r1, k[b]->row_end);
+    }
+    for (int row = std::max(row_begin, r0); row < std::min(row_end, r1); ++row) {
+      const double* t[4];
+      size_t lo = 0, hi = w;
+      bool all = count_in_batch == 4;
+      for (size_t b = 0; b < count_in_batch; ++b) {
+        t[b] = table_row(*k[b], row);
+        all = all && row >= k[b]->row_begin && row < k[b]->row_end;
+        lo = std::max(lo, static_cast<size_t>(k[b]->col_begin));
+        hi = std::min(hi, static_cast<size_t>(k[b]->col_end));
+      }
+      const size_t row_offset = static_cast<size_t>(row - row_begin) * w;
+      size_t j = 0;
+      if (all && lo < hi) {
+        // Four sums at a time: the four table values of a cell are loaded once for all four.
+        for (; j + 4 <= m; j += 4) {
+          double* o[4];
+          double a4[4][4];
+          for (size_t q = 0; q < 4; ++q) {
+            o[q] = out + (j + q) * out_stride + row_offset;
+            for (size_t b = 0; b < 4; ++b) a4[q][b] = coefficients[j + q][batch[b]];
+            for (size_t b = 0; b < 4; ++b) {
+              a[b] = a4[q][b];
+              apply(b, o[q], t[b], static_cast<size_t>(k[b]->col_begin), lo);
+            }
+          }
+          FourSumsOfFour(lo, hi, t[0], t[1], t[2], t[3], a4, o[0], o[1], o[2], o[3]);
+          for (size_t q = 0; q < 4; ++q) {
+            for (size_t b = 0; b < 4; ++b) {
+              a[b] = a4[q][b];
+              apply(b, o[q], t[b], hi, static_cast<size_t>(k[b]->col_end));
+            }
+          }
+        }
+      }
+      for (; j < m; ++j) {
+        double* o = out + j * out_stride + row_offset;
+        for (size_t b = 0; b < count_in_batch; ++b) a[b] = coefficients[j][batch[b]];
+        if (all && lo < hi) {
+          for (size_t b = 0; b < 4; ++b) {
+            apply(b, o, t[b], static_cast<size_t>(k[b]->col_begin), lo);
+          }
+          const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
+          const double *t0 = t[0], *t1 = t[1], *t2 = t[2], *t3 = t[3];
+          for (size_t c = lo; c < hi; ++c) {
+            double v = o[c];
+            v += a0 * t0[c];
+            v += a1 * t1[c];
+            v += a2 * t2[c];
+            v += a3 * t3[c];
+            o[c] = v;
+          }
+          for (size_t b = 0; b < 4; ++b) {
+            apply(b, o, t[b], hi, static_cast<size_t>(k[b]->col_end));
+          }
+          continue;
+        }
+        for (size_t b = 0; b < count_in_batch; ++b) {
+          if (row < k[b]->row_begin || row >= k[b]->row_end) continue;
+          apply(b, o, t[b], static_cast<size_t>(k[b]->col_begin),
+                static_cast<size_t>(k[b]->col_end));
+        }
+      }
+    }
+  };
+  size_t filled = 0;
+  for (size_t i = 0; i < count; ++i) {
+    if (kernels_[i].col < 0) continue;
+    bool needed = false;
+    for (size_t j = 0; j < m && !needed; ++j) needed = coefficients[j][i] != 0.0;
+    if (!needed) continue;
+    batch[filled++] = i;
+    if (filled == 4) {
+      flush(4);
+      filled = 0;
+    }
+  }
+  if (filled > 0) flush(filled);
+}
+
 void OrdinaryKriging::KernelSum(const double* coefficient, size_t count, int row_begin, int row_end,
                                 double* out, const double* append) {
   const size_t w = static_cast<size_t>(grid_.width);
@@ -370,65 +514,19 @@ void OrdinaryKriging::KernelSum(const double* coefficient, size_t count, int row
   // With a finite range each location updates only the cells within it instead: fewer cells
   // than four passes over the whole rows save once the range is under about half the field.
   const bool clip = std::isfinite(Support());
-  // Clipped, four locations also share a pass, over the cells all four reach; the cells only
-  // some of them reach get those one at a time. Every cell still receives the locations' terms
-  // one after another in location order, as with one pass per location, so the sums are the
-  // same to the last bit.
-  auto flush_clipped = [&](size_t count_in_batch) {
-    const LocationKernel* k[4];
-    double a[4];
-    int r0 = row_end, r1 = row_begin;
-    for (size_t b = 0; b < count_in_batch; ++b) {
-      k[b] = &kernels_[batch[b]];
-      a[b] = coefficient[batch[b]];
-      r0 = std::min(r0, k[b]->row_begin);
-      r1 = std::max(r1, k[b]->row_end);
-    }
-    auto apply = [&](size_t b, double* o, const double* t, size_t from, size_t to) {
-      const double ab = a[b];
-      for (size_t c = from; c < to; ++c) o[c] += ab * t[c];
-    };
-    for (int row = std::max(row_begin, r0); row < std::min(row_end, r1); ++row) {
-      double* o = out + static_cast<size_t>(row - row_begin) * w;
-      const double* t[4];
-      size_t lo = 0, hi = w;
-      bool all = count_in_batch == 4;
-      for (size_t b = 0; b < count_in_batch; ++b) {
-        t[b] = table_row(*k[b], row);
-        all = all && row >= k[b]->row_begin && row < k[b]->row_end;
-        lo = std::max(lo, static_cast<size_t>(k[b]->col_begin));
-        hi = std::min(hi, static_cast<size_t>(k[b]->col_end));
-      }
-      if (all && lo < hi) {
-        for (size_t b = 0; b < 4; ++b) apply(b, o, t[b], static_cast<size_t>(k[b]->col_begin), lo);
-        const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
-        const double *t0 = t[0], *t1 = t[1], *t2 = t[2], *t3 = t[3];
-        for (size_t c = lo; c < hi; ++c) {
-          double v = o[c];
-          v += a0 * t0[c];
-          v += a1 * t1[c];
-          v += a2 * t2[c];
-          v += a3 * t3[c];
-          o[c] = v;
-        }
-        for (size_t b = 0; b < 4; ++b) apply(b, o, t[b], hi, static_cast<size_t>(k[b]->col_end));
-        continue;
-      }
-      for (size_t b = 0; b < count_in_batch; ++b) {
-        if (row < k[b]->row_begin || row >= k[b]->row_end) continue;
-        apply(b, o, t[b], static_cast<size_t>(k[b]->col_begin), static_cast<size_t>(k[b]->col_end));
+  if (clip) {
+    CentreKernelSums(&coefficient, 1, count, row_begin, row_end, out, cells);
+  } else {
+    for (size_t i = 0; i < count; ++i) {
+      if (coefficient[i] == 0.0 || kernels_[i].col < 0) continue;
+      batch[filled++] = i;
+      if (filled == 4) {
+        flush(4);
+        filled = 0;
       }
     }
-  };
-  for (size_t i = 0; i < count; ++i) {
-    if (coefficient[i] == 0.0 || kernels_[i].col < 0) continue;
-    batch[filled++] = i;
-    if (filled == 4) {
-      clip ? flush_clipped(4) : flush(4);
-      filled = 0;
-    }
+    if (filled > 0) flush(filled);
   }
-  if (filled > 0) clip ? flush_clipped(filled) : flush(filled);
   // Off-centre locations: each adds its box of stored covariances, row by row. Without a finite
   // range every box is the whole grid, and four share one pass over the output, as above.
   size_t m = 0;
@@ -875,13 +973,7 @@ StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::AppendLocation(const Readi
     KernelRow(n, static_cast<int>(begin), static_cast<int>(end), k.data());
     KernelSum(y.data(), n, static_cast<int>(begin), static_cast<int>(end), r.data(),
               store ? k.data() : nullptr);
-    const size_t first = begin * w;
-    for (size_t t = 0; t < count; ++t) {
-      const double v = (k[t] - r[t]) / d;
-      q_[first + t] += v * v;
-      s1_[first + t] += u_new * v;
-      s2_[first + t] += w_new * v;
-    }
+    AccumulateNewLocation(begin * w, count, k.data(), r.data(), d, u_new, w_new);
   });
   if (store) kernels_.push_back(kernel);
   factor_.block(n, 0, 1, n) = l.transpose();
@@ -891,6 +983,135 @@ StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::AppendLocation(const Readi
   n_ = n + 1;
   BIONIC_RETURN_IF_ERROR(Finalize());
   return result;
+}
+
+// The new location's row of V = L⁻¹K is v = (k − Kᵀy) / d; q, s1 and s2 take its terms.
+void OrdinaryKriging::AccumulateNewLocation(size_t first, size_t count, const double* k,
+                                            const double* r, double d, double u_new, double w_new) {
+  for (size_t t = 0; t < count; ++t) {
+    const double v = (k[t] - r[t]) / d;
+    q_[first + t] += v * v;
+    s1_[first + t] += u_new * v;
+    s2_[first + t] += w_new * v;
+  }
+}
+
+StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::AddAll(const std::vector<Reading>& readings,
+                                                             size_t* added) {
+  *added = 0;
+  for (const Reading& r : readings) {
+    if (!r.IsFinite()) {
+      return Status::InvalidArgument("a reading has a non-finite position or value");
+    }
+  }
+  AddResult total;
+  std::vector<NewLocation> pending;
+  auto flush = [&]() -> Status {
+    if (pending.empty()) return Status::Ok();
+    AddNewLocationsToMaps(pending);
+    pending.clear();
+    return Finalize();
+  };
+  for (const Reading& reading : readings) {
+    int col, row;
+    const bool shares = std::isfinite(Support()) && boxes_.empty() &&
+                        AtCellCentre(reading.x_m, reading.y_m, &col, &row) &&
+                        FindLocation(reading.x_m, reading.y_m) < 0;
+    if (!shares) {
+      // Merged, off-centre or without a finite range: the reading is added on its own.
+      BIONIC_RETURN_IF_ERROR(flush());
+      auto one = Add(reading);
+      if (!one.ok()) return one.status();
+      total.merged = total.merged || one->merged;
+      total.recomputed = total.recomputed || one->recomputed;
+      ++*added;
+      continue;
+    }
+    // AppendLocation up to its pass over the cells, which waits for the others'.
+    const size_t n = n_;
+    ++readings_;
+    loc_x_.push_back(reading.x_m);
+    loc_y_.push_back(reading.y_m);
+    loc_value_.push_back(reading.value);
+    loc_sum_.push_back(reading.value);
+    loc_count_.push_back(1);
+    Eigen::VectorXd c(n);
+    for (size_t i = 0; i < n; ++i) c[i] = DataCovariance(i, n);
+    const auto lower = factor_.topLeftCorner(n, n).triangularView<Eigen::Lower>();
+    const Eigen::VectorXd l = lower.solve(c);
+    const double cpp = DataVariance();
+    const double d2 = cpp - l.squaredNorm();
+    if (!(d2 > cpp * 1e-12)) {
+      // As AppendLocation: the factor is rebuilt, and the maps of every location with it, so
+      // the waiting passes are not needed.
+      pending.clear();
+      n_ = n + 1;
+      const Status rebuilt = Recompute();
+      if (!rebuilt.ok()) {
+        RemoveLastLocation();
+        BIONIC_RETURN_IF_ERROR(Recompute());
+        return rebuilt;
+      }
+      total.recomputed = true;
+      ++*added;
+      continue;
+    }
+    NewLocation added_location;
+    added_location.index = n;
+    added_location.d = std::sqrt(d2);
+    added_location.u = (1.0 - l.dot(u_.head(n))) / added_location.d;
+    added_location.w = (reading.value - l.dot(w_.head(n))) / added_location.d;
+    added_location.y =
+        factor_.topLeftCorner(n, n).transpose().triangularView<Eigen::Upper>().solve(l);
+    EnsureCapacity(n + 1);
+    kernels_.push_back(KernelFor(reading.x_m, reading.y_m));
+    factor_.block(n, 0, 1, n) = l.transpose();
+    factor_(n, n) = added_location.d;
+    u_[n] = added_location.u;
+    w_[n] = added_location.w;
+    n_ = n + 1;
+    pending.push_back(std::move(added_location));
+    ++*added;
+    if (pending.size() == kSharedPassLocations) BIONIC_RETURN_IF_ERROR(flush());
+  }
+  BIONIC_RETURN_IF_ERROR(flush());
+  return total;
+}
+
+// What AppendLocation's pass over the cells does for each location, in their order, with the
+// kernel sums of all of them computed together: each table row is read once for all of them.
+void OrdinaryKriging::AddNewLocationsToMaps(const std::vector<NewLocation>& pending) {
+  const size_t m = pending.size();
+  const size_t count = n_;
+  // Location j's sum runs over the locations before it; the later ones take coefficient 0.
+  std::vector<std::vector<double>> coefficients(m, std::vector<double>(count, 0.0));
+  std::vector<const double*> rows(m);
+  for (size_t j = 0; j < m; ++j) {
+    std::copy(pending[j].y.data(), pending[j].y.data() + pending[j].y.size(),
+              coefficients[j].begin());
+    rows[j] = coefficients[j].data();
+  }
+  const size_t w = static_cast<size_t>(grid_.width);
+  const size_t strip = std::max<size_t>(1, kSharedPassCells / w);
+  ParallelFor(static_cast<size_t>(grid_.height), threads_, 8, [&](size_t begin, size_t end) {
+    // Per thread and reused; a strip of rows at a time keeps them small.
+    thread_local std::vector<double> r, k;
+    for (size_t row = begin; row < end; row += strip) {
+      const size_t last = std::min(end, row + strip);
+      const size_t cells = (last - row) * w;
+      r.assign(m * cells, 0.0);
+      k.resize(m * cells);
+      for (size_t j = 0; j < m; ++j) {
+        KernelRow(pending[j].index, static_cast<int>(row), static_cast<int>(last), &k[j * cells]);
+      }
+      CentreKernelSums(rows.data(), m, count, static_cast<int>(row), static_cast<int>(last),
+                       r.data(), cells);
+      for (size_t j = 0; j < m; ++j) {
+        AccumulateNewLocation(row * w, cells, &k[j * cells], &r[j * cells], pending[j].d,
+                              pending[j].u, pending[j].w);
+      }
+    }
+  });
 }
 
 Status OrdinaryKriging::Finalize() {

@@ -104,6 +104,12 @@ class OrdinaryKriging {
   };
   // Adds one reading and updates the maps incrementally. Rejects non-finite input.
   StatusOr<AddResult> Add(const Reading& reading);
+  // Add of each reading in turn, with the same maps to the last bit; the readings that append
+  // cell-centre locations under a model with a finite range (spherical) share one pass over
+  // the cells, which reads the offset table once for all of them instead of once each. A
+  // non-finite reading: none is added. `added`: how many of the readings are in the engine
+  // (all on success; on an error, the ones before the failing reading).
+  StatusOr<AddResult> AddAll(const std::vector<Reading>& readings, size_t* added);
   // Replaces the variogram and recomputes everything.
   Status SetModel(const VariogramModel& model);
   // Add of each reading then SetModel, with the maps computed once: the same maps, to the last
@@ -195,6 +201,10 @@ class OrdinaryKriging {
   // off-centre location (the newest box) during the same pass.
   void KernelSum(const double* coefficient, size_t count, int row_begin, int row_end, double* out,
                  const double* append);
+  // The cell-centre part of m kernel sums with a finite range: out[j · out_stride + g − first]
+  // += Σ_{i < count} coefficients[j][i] · c_g,i for the cells of grid rows [row_begin, row_end).
+  void CentreKernelSums(const double* const* coefficients, size_t m, size_t count, int row_begin,
+                        int row_end, double* out, size_t out_stride) const;
   // The covariances of the cells of grid rows [row_begin, row_end) (columns) with locations
   // [skip, n) (rows).
   void KernelBlock(int row_begin, int row_end, size_t skip, RowMatrix* block) const;
@@ -212,6 +222,18 @@ class OrdinaryKriging {
   void PermuteLocations(const std::vector<size_t>& order);
   Status Finalize();
   StatusOr<AddResult> AppendLocation(const Reading& reading);
+  // A location AddAll has put into the factor whose maps' update waits for the shared pass:
+  // its index, its factor diagonal d, its entries of u and w, and y = C⁻¹c (AppendLocation).
+  struct NewLocation {
+    size_t index = 0;
+    double d = 0.0, u = 0.0, w = 0.0;
+    Eigen::VectorXd y;
+  };
+  void AddNewLocationsToMaps(const std::vector<NewLocation>& pending);
+  // q, s1 and s2 of cells [first, first + count) take a new location's terms, from its
+  // covariances k with them and the kernel sum r = Kᵀy.
+  void AccumulateNewLocation(size_t first, size_t count, const double* k, const double* r, double d,
+                             double u_new, double w_new);
   // Merges a reading into its location or appends one, leaving the maps to a recompute.
   void StoreReading(const Reading& reading);
   // Recomputes with `model`; when that fails, with the model in use again.

@@ -381,9 +381,9 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
   // Four locations share a pass over the cells all four reach; the cells only some of them reach
   // get those one at a time. Every cell still receives each sum's terms one after another in
   // location order, as with one pass per location, so the sums are the same to the last bit. A
-  // location whose coefficient in one of the sums is 0 adds +0 or −0 to it, which leaves every
-  // partial sum as it was (none is −0: they start at +0 and no sum of finite terms gives −0
-  // from a +0 start), so the m sums can share their batches.
+  // location whose coefficient in one of the sums is 0 adds ±0 to that sum, which leaves a
+  // partial sum unchanged unless it is −0 (sums start at +0; only an underflow far below any
+  // covariance here gives −0), so the m sums can share their batches.
   const LocationKernel* k[4];
   size_t batch[4];
   double a[4];

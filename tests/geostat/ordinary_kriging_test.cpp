@@ -420,10 +420,12 @@ TEST(OrdinaryKriging, AddAllEqualsAddsOneAfterAnotherToTheLastBit) {
     VariogramModel model;
     std::vector<Reading> step;
   };
-  for (const Case& c : {Case{"short range", Spherical(0.05, 2.0, 9.0), step},
-                        Case{"range beyond the field", Spherical(0.0, 1.0, 60.0), step},
-                        Case{"an off-centre reading", Spherical(0.05, 2.0, 9.0), with_box},
-                        Case{"exponential", exponential, step}}) {
+  for (const Case& c :
+       {Case{"short range", Spherical(0.05, 2.0, 9.0), step},
+        Case{"range beyond the field", Spherical(0.0, 1.0, 60.0), step},
+        Case{"an off-centre reading", Spherical(0.05, 2.0, 9.0), with_box},
+        Case{"exponential", exponential, step},
+        Case{"one reading (the live service)", Spherical(0.05, 2.0, 9.0), {centres[65]}}}) {
     auto stepwise = OrdinaryKriging::Create(grid, c.model, first, {});
     auto at_once = OrdinaryKriging::Create(grid, c.model, first, {});
     ASSERT_TRUE(stepwise.ok() && at_once.ok()) << c.name;
@@ -432,7 +434,7 @@ TEST(OrdinaryKriging, AddAllEqualsAddsOneAfterAnotherToTheLastBit) {
     auto result = (*at_once)->AddAll(c.step, &added);
     ASSERT_TRUE(result.ok()) << c.name << ": " << result.status().ToString();
     EXPECT_EQ(added, c.step.size()) << c.name;
-    EXPECT_TRUE(result->merged) << c.name;
+    EXPECT_EQ(result->merged, c.step.size() > 1) << c.name;
     EXPECT_EQ((*at_once)->estimate(), (*stepwise)->estimate()) << c.name;
     EXPECT_EQ((*at_once)->variance(), (*stepwise)->variance()) << c.name;
     EXPECT_EQ((*at_once)->locations(), (*stepwise)->locations()) << c.name;

@@ -921,7 +921,7 @@ Status OrdinaryKriging::RefreshValues() {
   return Finalize();
 }
 
-StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::AppendLocation(const Reading& reading) {
+bool OrdinaryKriging::StartNewLocation(const Reading& reading, NewLocation* location) {
   const size_t n = n_;
   ++readings_;
   loc_x_.push_back(reading.x_m);
@@ -933,31 +933,51 @@ StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::AppendLocation(const Readi
   Eigen::VectorXd c(n);
   for (size_t i = 0; i < n; ++i) c[i] = DataCovariance(i, n);
   const auto lower = factor_.topLeftCorner(n, n).triangularView<Eigen::Lower>();
-  const Eigen::VectorXd l = lower.solve(c);
+  location->l = lower.solve(c);
   const double cpp = DataVariance();
-  const double d2 = cpp - l.squaredNorm();
+  const double d2 = cpp - location->l.squaredNorm();
+  // A new location that is (numerically) a combination of the old ones cannot be appended.
+  if (!(d2 > cpp * 1e-12)) return false;
+  location->index = n;
+  location->d = std::sqrt(d2);
+  location->u = (1.0 - location->l.dot(u_.head(n))) / location->d;
+  location->w = (reading.value - location->l.dot(w_.head(n))) / location->d;
+  // y = C⁻¹c: the weights that predict the new location's covariances from the old ones.
+  location->y =
+      factor_.topLeftCorner(n, n).transpose().triangularView<Eigen::Upper>().solve(location->l);
+  return true;
+}
+
+Status OrdinaryKriging::RecomputeWithNewLocation() {
+  n_ = loc_x_.size();
+  const Status rebuilt = Recompute();
+  if (!rebuilt.ok()) {
+    // Leave the engine as it was before this reading.
+    RemoveLastLocation();
+    BIONIC_RETURN_IF_ERROR(Recompute());
+  }
+  return rebuilt;
+}
+
+void OrdinaryKriging::CommitNewLocation(const NewLocation& location) {
+  const size_t n = location.index;
+  factor_.block(n, 0, 1, n) = location.l.transpose();
+  factor_(n, n) = location.d;
+  u_[n] = location.u;
+  w_[n] = location.w;
+  n_ = n + 1;
+}
+
+StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::AppendLocation(const Reading& reading) {
   AddResult result;
-  // A new location that is (numerically) a combination of the old ones cannot be appended:
-  // rebuild the factor, which escalates the jitter as needed.
-  if (!(d2 > cpp * 1e-12)) {
-    n_ = n + 1;
-    const Status rebuilt = Recompute();
-    if (!rebuilt.ok()) {
-      // Leave the engine as it was before this reading.
-      RemoveLastLocation();
-      BIONIC_RETURN_IF_ERROR(Recompute());
-      return rebuilt;
-    }
+  NewLocation added;
+  if (!StartNewLocation(reading, &added)) {
+    // Rebuild the factor, which escalates the jitter as needed.
+    BIONIC_RETURN_IF_ERROR(RecomputeWithNewLocation());
     result.recomputed = true;
     return result;
   }
-  const double d = std::sqrt(d2);
-  const double u_new = (1.0 - l.dot(u_.head(n))) / d;
-  const double w_new = (reading.value - l.dot(w_.head(n))) / d;
-  // y = C⁻¹c: the weights that predict the new location's covariances from the old ones.
-  const Eigen::VectorXd y =
-      factor_.topLeftCorner(n, n).transpose().triangularView<Eigen::Upper>().solve(l);
-
+  const size_t n = added.index;
   EnsureCapacity(n + 1);
   const LocationKernel kernel = KernelFor(reading.x_m, reading.y_m);
   const bool store = kernel.explicit_row >= 0;
@@ -971,16 +991,12 @@ StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::AppendLocation(const Readi
     r.resize(count);
     k.resize(count);
     KernelRow(n, static_cast<int>(begin), static_cast<int>(end), k.data());
-    KernelSum(y.data(), n, static_cast<int>(begin), static_cast<int>(end), r.data(),
+    KernelSum(added.y.data(), n, static_cast<int>(begin), static_cast<int>(end), r.data(),
               store ? k.data() : nullptr);
-    AccumulateNewLocation(begin * w, count, k.data(), r.data(), d, u_new, w_new);
+    AccumulateNewLocation(begin * w, count, k.data(), r.data(), added.d, added.u, added.w);
   });
   if (store) kernels_.push_back(kernel);
-  factor_.block(n, 0, 1, n) = l.transpose();
-  factor_(n, n) = d;
-  u_[n] = u_new;
-  w_[n] = w_new;
-  n_ = n + 1;
+  CommitNewLocation(added);
   BIONIC_RETURN_IF_ERROR(Finalize());
   return result;
 }
@@ -1028,48 +1044,19 @@ StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::AddAll(const std::vector<R
       continue;
     }
     // AppendLocation up to its pass over the cells, which waits for the others'.
-    const size_t n = n_;
-    ++readings_;
-    loc_x_.push_back(reading.x_m);
-    loc_y_.push_back(reading.y_m);
-    loc_value_.push_back(reading.value);
-    loc_sum_.push_back(reading.value);
-    loc_count_.push_back(1);
-    Eigen::VectorXd c(n);
-    for (size_t i = 0; i < n; ++i) c[i] = DataCovariance(i, n);
-    const auto lower = factor_.topLeftCorner(n, n).triangularView<Eigen::Lower>();
-    const Eigen::VectorXd l = lower.solve(c);
-    const double cpp = DataVariance();
-    const double d2 = cpp - l.squaredNorm();
-    if (!(d2 > cpp * 1e-12)) {
+    NewLocation added_location;
+    if (!StartNewLocation(reading, &added_location)) {
       // As AppendLocation: the factor is rebuilt, and the maps of every location with it, so
       // the waiting passes are not needed.
       pending.clear();
-      n_ = n + 1;
-      const Status rebuilt = Recompute();
-      if (!rebuilt.ok()) {
-        RemoveLastLocation();
-        BIONIC_RETURN_IF_ERROR(Recompute());
-        return rebuilt;
-      }
+      BIONIC_RETURN_IF_ERROR(RecomputeWithNewLocation());
       total.recomputed = true;
       ++*added;
       continue;
     }
-    NewLocation added_location;
-    added_location.index = n;
-    added_location.d = std::sqrt(d2);
-    added_location.u = (1.0 - l.dot(u_.head(n))) / added_location.d;
-    added_location.w = (reading.value - l.dot(w_.head(n))) / added_location.d;
-    added_location.y =
-        factor_.topLeftCorner(n, n).transpose().triangularView<Eigen::Upper>().solve(l);
-    EnsureCapacity(n + 1);
+    EnsureCapacity(added_location.index + 1);
     kernels_.push_back(KernelFor(reading.x_m, reading.y_m));
-    factor_.block(n, 0, 1, n) = l.transpose();
-    factor_(n, n) = added_location.d;
-    u_[n] = added_location.u;
-    w_[n] = added_location.w;
-    n_ = n + 1;
+    CommitNewLocation(added_location);
     pending.push_back(std::move(added_location));
     ++*added;
     if (pending.size() == kSharedPassLocations) BIONIC_RETURN_IF_ERROR(flush());

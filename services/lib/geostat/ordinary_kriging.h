@@ -222,13 +222,22 @@ class OrdinaryKriging {
   void PermuteLocations(const std::vector<size_t>& order);
   Status Finalize();
   StatusOr<AddResult> AppendLocation(const Reading& reading);
-  // A location AddAll has put into the factor whose maps' update waits for the shared pass:
-  // its index, its factor diagonal d, its entries of u and w, and y = C⁻¹c (AppendLocation).
+  // A location being appended: its index, its factor diagonal d, its entries of u and w, its
+  // row of L and y (AppendLocation). AddAll's wait for the shared pass over the cells.
   struct NewLocation {
     size_t index = 0;
     double d = 0.0, u = 0.0, w = 0.0;
-    Eigen::VectorXd y;
+    Eigen::VectorXd l, y;  // its row of L left of d, and C⁻¹c
   };
+  // Stores `reading` as a new location and computes its row of the factor (not yet written).
+  // False when the location is (numerically) a combination of the others and cannot be
+  // appended.
+  bool StartNewLocation(const Reading& reading, NewLocation* location);
+  // The location StartNewLocation could not append joins a rebuilt factor (with more jitter as
+  // needed); if even that fails, the engine is left as it was before the reading.
+  Status RecomputeWithNewLocation();
+  // Writes a started location's row into the factor (after EnsureCapacity).
+  void CommitNewLocation(const NewLocation& location);
   void AddNewLocationsToMaps(const std::vector<NewLocation>& pending);
   // q, s1 and s2 of cells [first, first + count) take a new location's terms, from its
   // covariances k with them and the kernel sum r = Kᵀy.

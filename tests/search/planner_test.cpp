@@ -156,6 +156,34 @@ TEST(Partition, OnAnOpenFieldTheWalkIsTheOctileDistance) {
   }
 }
 
+TEST(Partition, OnAnOpenFieldTheShortcutGivesTheSearchsOwnersTiesIncluded) {
+  // The open-field shortcut against the search itself: one blocked corner makes the partition
+  // search, and a corner cell is on no other cell's shortest walk, so every other cell must get
+  // the same owner. The seeds make exact ties (mirror images, two agents on one cell) and stand
+  // off their cell centres, so the start offsets and "ties to the lower group" both count.
+  const fields::ObstacleMask open = fields::ObstacleMask::None(41, 31);
+  fields::ObstacleMask corner = open;
+  corner.blocked[0] = 1;
+  std::vector<PartitionSeed> seeds;
+  for (const Cell& c : std::vector<Cell>{{10, 15}, {30, 15}, {20, 5}, {20, 25}, {33, 28}}) {
+    seeds.push_back(
+        PartitionSeed::AtCentre(c, std::string(1, static_cast<char>('a' + seeds.size()))));
+  }
+  PartitionSeed off = PartitionSeed::AtCentre({5, 3}, "off");
+  off.x += 0.31;
+  off.y -= 0.17;
+  seeds.push_back(off);
+  seeds.push_back(PartitionSeed::AtCentre({33, 28}, "shared"));
+  const std::vector<int> shortcut = PartitionCells(open, seeds, PartitionMetric::kWalking);
+  const std::vector<int> searched = PartitionCells(corner, seeds, PartitionMetric::kWalking);
+  for (size_t g = 1; g < open.blocked.size(); ++g) {
+    EXPECT_EQ(shortcut[g], searched[g]) << "cell " << g;
+  }
+  // (20, 15) is ten side steps from each of the first four: a four-way tie, which goes to the
+  // lowest group, the lowest cell index: (20, 5), the third seed.
+  EXPECT_EQ(shortcut[static_cast<size_t>(15) * 41 + 20], 2);
+}
+
 TEST(Partition, CellsNoAgentCanReachBelongToNobody) {
   fields::ObstacleMask mask = fields::ObstacleMask::None(10, 10);
   for (int c = 0; c < 10; ++c) mask.blocked[static_cast<size_t>(5) * 10 + c] = 1;  // cut in two

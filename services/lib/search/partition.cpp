@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <tuple>
@@ -66,30 +67,47 @@ int64_t StartOffset(const Group& g) {
 
 // On a field without obstacles the shortest walk between two cells is the octile distance, so
 // the partition needs no search: each cell takes the group with the least start offset plus
-// octile distance (ties to the lower group, as in the search). This is the study's usual case.
-std::vector<int> OpenFieldOwners(const fields::ObstacleMask& obstacles,
-                                 const std::vector<Group>& groups) {
+// octile distance (ties to the lower group, as in the search). This is the study's usual case,
+// planned for every agent at every step, so the loop is kept free of branches for the compiler
+// to vectorise, in `Int`: 32-bit lanes whenever every distance fits, twice as many per vector.
+// The arithmetic is exact in either type, so the owners are the same.
+template <typename Int>
+std::vector<int> OpenFieldOwnersIn(const fields::ObstacleMask& obstacles,
+                                   const std::vector<Group>& groups) {
   const int w = obstacles.width, h = obstacles.height;
-  std::vector<int> owner(obstacles.blocked.size(), -1);
-  std::vector<int64_t> best(obstacles.blocked.size(), std::numeric_limits<int64_t>::max());
+  std::vector<Int> owner(obstacles.blocked.size(), -1);
+  std::vector<Int> best(obstacles.blocked.size(), std::numeric_limits<Int>::max());
   for (size_t g = 0; g < groups.size(); ++g) {
-    const int64_t offset = StartOffset(groups[g]);
+    const Int offset = static_cast<Int>(StartOffset(groups[g]));
+    const Int group = static_cast<Int>(g);
     const Cell seed = groups[g].cell;
     for (int r = 0; r < h; ++r) {
-      const int64_t dr = std::abs(r - seed.row);
-      const size_t row = static_cast<size_t>(r) * w;
+      const Int dr = static_cast<Int>(std::abs(r - seed.row));
+      Int* __restrict best_row = &best[static_cast<size_t>(r) * w];
+      Int* __restrict owner_row = &owner[static_cast<size_t>(r) * w];
       for (int c = 0; c < w; ++c) {
-        const int64_t dc = std::abs(c - seed.col);
-        const int64_t d =
-            offset + std::max(dr, dc) * kSide + std::min(dr, dc) * (kDiagonal - kSide);
-        if (d < best[row + c]) {
-          best[row + c] = d;
-          owner[row + c] = static_cast<int>(g);
-        }
+        const Int dc = static_cast<Int>(std::abs(c - seed.col));
+        const Int d = offset + std::max(dr, dc) * static_cast<Int>(kSide) +
+                      std::min(dr, dc) * static_cast<Int>(kDiagonal - kSide);
+        const bool nearer = d < best_row[c];
+        best_row[c] = nearer ? d : best_row[c];
+        owner_row[c] = nearer ? group : owner_row[c];
       }
     }
   }
-  return owner;
+  return std::vector<int>(owner.begin(), owner.end());
+}
+
+std::vector<int> OpenFieldOwners(const fields::ObstacleMask& obstacles,
+                                 const std::vector<Group>& groups) {
+  // The longest start offset plus walk: half a side step, then a diagonal per cell.
+  const int64_t longest =
+      kSide + static_cast<int64_t>(std::max(obstacles.width, obstacles.height)) * kDiagonal;
+  if (longest < std::numeric_limits<int32_t>::max() &&
+      groups.size() < static_cast<size_t>(std::numeric_limits<int32_t>::max())) {
+    return OpenFieldOwnersIn<int32_t>(obstacles, groups);
+  }
+  return OpenFieldOwnersIn<int64_t>(obstacles, groups);
 }
 
 std::vector<int> WalkingOwners(const fields::ObstacleMask& obstacles,

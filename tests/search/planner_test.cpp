@@ -63,6 +63,39 @@ TEST(Score, TermsAreNormalisedAndWeighted) {
   EXPECT_DOUBLE_EQ(score[static_cast<size_t>(8) * 11 + 2], 1.0);
 }
 
+TEST(Score, ANormalisedMapGivenOnceScoresAsEachPlanNormalisingItself) {
+  fields::ObstacleMask mask = fields::ObstacleMask::None(13, 9);
+  mask.blocked[20] = 1;
+  const ScoreGeometry geometry(mask);
+  Maps maps = Flat(13, 9);
+  for (size_t g = 0; g < maps.estimate.size(); ++g) {
+    maps.estimate[g] = std::sin(0.37 * static_cast<double>(g));
+    maps.uncertainty[g] = 1.0 + std::cos(0.11 * static_cast<double>(g * g % 17));
+  }
+  const SbsWeights weights;  // every term weighted
+  std::vector<double> own, given;
+  ComputeScore(geometry, maps.view(), {4, 3}, Cell{9, 7}, weights, &own);
+  NormalisedMap normalised;
+  MapView view = maps.view();
+  normalised.Assign(mask, view);
+  view.normalised = &normalised;
+  ComputeScore(geometry, view, {4, 3}, Cell{9, 7}, weights, &given);
+  EXPECT_EQ(given, own);  // to the last bit
+  // It is what the score is made from: the plan does not normalise the map again.
+  NormalisedMap flat = normalised;
+  flat.estimate.assign(flat.estimate.size(), 0.5);
+  view.normalised = &flat;
+  ComputeScore(geometry, view, {4, 3}, Cell{9, 7}, weights, &given);
+  EXPECT_NE(given, own);
+  // One of another size (another grid's) is not used.
+  NormalisedMap other;
+  other.estimate.assign(4, 1.0);
+  other.uncertainty.assign(4, 1.0);
+  view.normalised = &other;
+  ComputeScore(geometry, view, {4, 3}, Cell{9, 7}, weights, &given);
+  EXPECT_EQ(given, own);
+}
+
 TEST(Partition, EuclideanGivesEveryFreeCellToItsNearestSeed) {
   fields::ObstacleMask mask = fields::ObstacleMask::None(20, 10);
   mask.blocked[5] = 1;

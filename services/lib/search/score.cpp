@@ -68,6 +68,11 @@ void NormaliseOverFree(const fields::ObstacleMask& obstacles, const std::vector<
   }
 }
 
+void NormalisedMap::Assign(const fields::ObstacleMask& obstacles, const MapView& map) {
+  NormaliseOverFree(obstacles, *map.estimate, &estimate);
+  NormaliseOverFree(obstacles, *map.uncertainty, &uncertainty);
+}
+
 ScoreGeometry::ScoreGeometry(const fields::ObstacleMask& obstacles)
     : obstacles_(obstacles), open_field_(obstacles.BlockedCount() == 0) {
   DistanceTerm(obstacles_, (obstacles_.width - 1) / 2.0, (obstacles_.height - 1) / 2.0,
@@ -125,9 +130,16 @@ void ComputeScore(const ScoreGeometry& geometry, const MapView& map, Cell agent,
   const size_t cells = obstacles.blocked.size();
   score->assign(cells, 0.0);
   // Per thread, so that a plan allocates nothing (study runs plan on several threads).
-  thread_local std::vector<double> ev, unc, closeness, goal;
-  NormaliseOverFree(obstacles, *map.estimate, &ev);
-  NormaliseOverFree(obstacles, *map.uncertainty, &unc);
+  thread_local NormalisedMap own;
+  thread_local std::vector<double> closeness, goal;
+  const NormalisedMap* normalised = map.normalised;
+  if (normalised == nullptr || normalised->estimate.size() != cells ||
+      normalised->uncertainty.size() != cells) {
+    own.Assign(obstacles, map);
+    normalised = &own;
+  }
+  const std::vector<double>& ev = normalised->estimate;
+  const std::vector<double>& unc = normalised->uncertainty;
   geometry.ClosenessTerm(agent, &closeness);
   if (current_goal) geometry.ClosenessTerm(*current_goal, &goal);
   const std::vector<double>& centre = geometry.centre_term();

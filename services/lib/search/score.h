@@ -27,9 +27,13 @@ struct SbsWeights {
 };
 
 // What the score is computed from: a map of the whole grid, row-major from row 0.
+struct NormalisedMap;
 struct MapView {
   const std::vector<double>* estimate = nullptr;
   const std::vector<double>* uncertainty = nullptr;  // kriging variance (≥ 0)
+  // Optional: both maps normalised over the free cells, made once when one map serves the plans
+  // of a whole team (a study's time step). Null: every plan normalises them itself.
+  const NormalisedMap* normalised = nullptr;
 };
 
 // Values in [0, 1] over the free cells: (v − min) / (max − min); 0 where all are equal.
@@ -39,6 +43,13 @@ std::vector<double> NormaliseOverFree(const fields::ObstacleMask& obstacles,
 // The same into `out`, reusing its storage (plans run every step: no allocation per plan).
 void NormaliseOverFree(const fields::ObstacleMask& obstacles, const std::vector<double>& values,
                        std::vector<double>* out);
+
+// A map's estimate and uncertainty, each normalised over the free cells (NormaliseOverFree).
+struct NormalisedMap {
+  std::vector<double> estimate, uncertainty;
+  // Normalises `map`'s two maps, reusing this object's storage.
+  void Assign(const fields::ObstacleMask& obstacles, const MapView& map);
+};
 
 // Precomputed geometry of a grid: the centre term.
 class ScoreGeometry {

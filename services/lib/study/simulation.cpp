@@ -324,6 +324,7 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
     constant_map.assign(static_cast<size_t>(w) * h, value_sum / sampled_cells.size());
     return &constant_map;
   };
+  search::NormalisedMap normalised_map;
   const auto map_view = [&] {
     search::MapView map;
     if ((*kriging)->ready()) {
@@ -416,7 +417,12 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
     reached_milestones(step, m.cumulative, *estimate);
     if (step == per_agent) break;
 
-    const search::MapView map = map_view();
+    search::MapView map = map_view();
+    // Every SBS agent scores this map: it is normalised once for all of them.
+    if (spec.strategy == search::Strategy::kSbs && spec.agents > 1) {
+      normalised_map.Assign(obstacles, map);
+      map.normalised = &normalised_map;
+    }
     // Agents plan one after the other and each sees the others' newest positions, goals and
     // routes (the step an agent has just taken is no longer ahead of it).
     for (int a = 0; a < spec.agents; ++a) {

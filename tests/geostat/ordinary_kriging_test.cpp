@@ -401,6 +401,29 @@ std::vector<Reading> CentreReadings(const GridSpec& grid, int n, uint32_t seed) 
   return out;
 }
 
+TEST(OrdinaryKriging, AReservedFactorGivesTheSameMapsAsOneThatGrows) {
+  const GridSpec grid = Grid(30, 30);
+  const std::vector<Reading> centres = CentreReadings(grid, 300, 8);
+  const std::vector<Reading> first(centres.begin(), centres.begin() + 10);
+  KrigingOptions reserved;
+  reserved.reserve_locations = 300;
+  auto growing = OrdinaryKriging::Create(grid, Spherical(0.05, 2.0, 9.0), first, {});
+  auto sized = OrdinaryKriging::Create(grid, Spherical(0.05, 2.0, 9.0), first, reserved);
+  ASSERT_TRUE(growing.ok() && sized.ok());
+  // Past the growing factor's first capacities (64, 96, 144, 216).
+  for (size_t i = 10; i < centres.size(); ++i) {
+    ASSERT_TRUE((*growing)->Add(centres[i]).ok());
+    ASSERT_TRUE((*sized)->Add(centres[i]).ok());
+  }
+  EXPECT_EQ((*sized)->estimate(), (*growing)->estimate());
+  EXPECT_EQ((*sized)->variance(), (*growing)->variance());
+  KrigingOptions too_many;
+  too_many.reserve_locations = KrigingOptions::kMaxReservedLocations + 1;
+  std::string error;
+  EXPECT_FALSE(too_many.IsValid(&error));
+  EXPECT_NE(error.find("reserve_locations"), std::string::npos);
+}
+
 TEST(OrdinaryKriging, AddAllEqualsAddsOneAfterAnotherToTheLastBit) {
   const GridSpec grid = Grid(30, 30);
   const std::vector<Reading> centres = CentreReadings(grid, 70, 8);

@@ -111,6 +111,11 @@ bool KrigingOptions::IsValid(std::string* error) const {
     *error = "KrigingOptions.block_cells must be ≥ 1";
     return false;
   }
+  if (reserve_locations > kMaxReservedLocations) {
+    *error =
+        "KrigingOptions.reserve_locations must be at most " + std::to_string(kMaxReservedLocations);
+    return false;
+  }
   return true;
 }
 
@@ -583,7 +588,8 @@ void OrdinaryKriging::KernelBlock(int row_begin, int row_end, size_t skip, RowMa
 
 void OrdinaryKriging::EnsureCapacity(size_t locations) {
   if (locations <= capacity_) return;
-  const size_t target = std::max<size_t>({locations, 64, capacity_ + capacity_ / 2});
+  const size_t target = std::max<size_t>(
+      {locations, 64, capacity_ + capacity_ / 2, capacity_ == 0 ? options_.reserve_locations : 0});
   Eigen::MatrixXd factor = Eigen::MatrixXd::Zero(target, target);
   Eigen::VectorXd u = Eigen::VectorXd::Zero(target), w = Eigen::VectorXd::Zero(target);
   if (capacity_ > 0) {

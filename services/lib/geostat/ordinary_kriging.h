@@ -68,6 +68,12 @@ struct KrigingOptions {
   // Cells per strip of whole grid rows in the full recompute (at least one row); a strip's
   // n × cells slice should stay in cache.
   int block_cells = 256;
+  // Locations the factor is sized for when it is first made, at most kMaxReservedLocations;
+  // 0: it starts small and grows by half as readings come. A caller that knows how many
+  // readings are coming (a study's step budget) saves regrowing and zeroing the n × n factor
+  // about ten times over.
+  size_t reserve_locations = 0;
+  static constexpr size_t kMaxReservedLocations = 16384;
 
   bool IsValid(std::string* error) const;
 };

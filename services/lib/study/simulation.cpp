@@ -245,6 +245,11 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   kriging_options.grid.height = h;
   kriging_options.grid.cell_size_m = 1.0;
   kriging_options.kriging.threads = 1;  // runs are parallel, each on one thread
+  // A run's readings are at most its budget, at as many distinct cells: the factor is sized for
+  // them once (up to 2048 locations, 32 MB; a larger budget grows it from there).
+  kriging_options.kriging.reserve_locations =
+      std::min<size_t>({static_cast<size_t>(per_agent) * static_cast<size_t>(spec.agents),
+                        static_cast<size_t>(w) * static_cast<size_t>(h), 2048});
   kriging_options.min_readings = options.min_readings;
   kriging_options.refit_every_reading = options.refit_every_reading;
   kriging_options.rebuild_tolerance = options.rebuild_tolerance;

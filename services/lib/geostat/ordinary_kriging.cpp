@@ -88,6 +88,34 @@ void FourSumsOfFour(size_t lo, size_t hi, const double* __restrict t0, const dou
   }
 }
 
+// o[c] += a[0]·t[0][c] + … + a[7]·t[7][c] for c in [lo, hi), each term added in turn (as one
+// location at a time would), with each cell's partial sum loaded and stored once for all eight.
+void OneSumOfEight(size_t lo, size_t hi, const double* const (&t)[8], const double (&a)[8],
+                   double* __restrict o) {
+  const double* __restrict t0 = t[0];
+  const double* __restrict t1 = t[1];
+  const double* __restrict t2 = t[2];
+  const double* __restrict t3 = t[3];
+  const double* __restrict t4 = t[4];
+  const double* __restrict t5 = t[5];
+  const double* __restrict t6 = t[6];
+  const double* __restrict t7 = t[7];
+  const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
+  const double a4 = a[4], a5 = a[5], a6 = a[6], a7 = a[7];
+  for (size_t c = lo; c < hi; ++c) {
+    double v = o[c];
+    v += a0 * t0[c];
+    v += a1 * t1[c];
+    v += a2 * t2[c];
+    v += a3 * t3[c];
+    v += a4 * t4[c];
+    v += a5 * t5[c];
+    v += a6 * t6[c];
+    v += a7 * t7[c];
+    o[c] = v;
+  }
+}
+
 }  // namespace
 
 bool KrigingOptions::IsValid(std::string* error) const {
@@ -388,13 +416,106 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
   // location order, as with one pass per location, so the sums are the same to the last bit. A
   // location whose coefficient in one of the sums is 0 adds ±0 to that sum, which leaves a
   // partial sum unchanged unless it is −0 (sums start at +0; only an underflow far below any
-  // covariance here gives −0), so the m sums can share their batches.
-  const LocationKernel* k[4];
-  size_t batch[4];
-  double a[4];
+  // covariance here gives −0), so the m sums can share their batches. With fewer than four sums
+  // (one agent's step, a rebuild's value sums) the batches hold eight locations, which all reach
+  // most rows at the study's ranges: a row they all reach takes the eight in one pass, which
+  // loads and stores its partial sums half as often; any other row goes as two batches of four.
+  const size_t batch_size = m < 4 ? 8 : 4;
+  const LocationKernel* k[8];
+  size_t batch[8];
+  double a[8];
   auto apply = [&](size_t b, double* o, const double* t, size_t from, size_t to) {
     const double ab = a[b];
     for (size_t c = from; c < to; ++c) o[c] += ab * t[c];
+  };
+  // One row for the batch's locations [f, f + count), count ≤ 4.
+  auto row_of_four = [&](size_t f, size_t count_in_batch, int row) {
+    const double* t[4];
+    size_t lo = 0, hi = w;
+    bool all = count_in_batch == 4;
+    for (size_t b = 0; b < count_in_batch; ++b) {
+      t[b] = table_row(*k[f + b], row);
+      all = all && row >= k[f + b]->row_begin && row < k[f + b]->row_end;
+      lo = std::max(lo, static_cast<size_t>(k[f + b]->col_begin));
+      hi = std::min(hi, static_cast<size_t>(k[f + b]->col_end));
+    }
+    const size_t row_offset = static_cast<size_t>(row - row_begin) * w;
+    size_t j = 0;
+    if (all && lo < hi) {
+      // Four sums at a time: the four table values of a cell are loaded once for all four.
+      for (; j + 4 <= m; j += 4) {
+        double* o[4];
+        double a4[4][4];
+        for (size_t q = 0; q < 4; ++q) {
+          o[q] = out + (j + q) * out_stride + row_offset;
+          for (size_t b = 0; b < 4; ++b) a4[q][b] = coefficients[j + q][batch[f + b]];
+          for (size_t b = 0; b < 4; ++b) {
+            a[b] = a4[q][b];
+            apply(b, o[q], t[b], static_cast<size_t>(k[f + b]->col_begin), lo);
+          }
+        }
+        FourSumsOfFour(lo, hi, t[0], t[1], t[2], t[3], a4, o[0], o[1], o[2], o[3]);
+        for (size_t q = 0; q < 4; ++q) {
+          for (size_t b = 0; b < 4; ++b) {
+            a[b] = a4[q][b];
+            apply(b, o[q], t[b], hi, static_cast<size_t>(k[f + b]->col_end));
+          }
+        }
+      }
+    }
+    for (; j < m; ++j) {
+      double* o = out + j * out_stride + row_offset;
+      for (size_t b = 0; b < count_in_batch; ++b) a[b] = coefficients[j][batch[f + b]];
+      if (all && lo < hi) {
+        for (size_t b = 0; b < 4; ++b) {
+          apply(b, o, t[b], static_cast<size_t>(k[f + b]->col_begin), lo);
+        }
+        const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
+        const double *t0 = t[0], *t1 = t[1], *t2 = t[2], *t3 = t[3];
+        for (size_t c = lo; c < hi; ++c) {
+          double v = o[c];
+          v += a0 * t0[c];
+          v += a1 * t1[c];
+          v += a2 * t2[c];
+          v += a3 * t3[c];
+          o[c] = v;
+        }
+        for (size_t b = 0; b < 4; ++b) {
+          apply(b, o, t[b], hi, static_cast<size_t>(k[f + b]->col_end));
+        }
+        continue;
+      }
+      for (size_t b = 0; b < count_in_batch; ++b) {
+        if (row < k[f + b]->row_begin || row >= k[f + b]->row_end) continue;
+        apply(b, o, t[b], static_cast<size_t>(k[f + b]->col_begin),
+              static_cast<size_t>(k[f + b]->col_end));
+      }
+    }
+  };
+  // One row for a batch of eight; false when not all eight reach it.
+  auto row_of_eight = [&](int row) {
+    const double* t[8];
+    size_t lo = 0, hi = w;
+    for (size_t b = 0; b < 8; ++b) {
+      if (row < k[b]->row_begin || row >= k[b]->row_end) return false;
+      t[b] = table_row(*k[b], row);
+      lo = std::max(lo, static_cast<size_t>(k[b]->col_begin));
+      hi = std::min(hi, static_cast<size_t>(k[b]->col_end));
+    }
+    if (lo >= hi) return false;
+    const size_t row_offset = static_cast<size_t>(row - row_begin) * w;
+    for (size_t j = 0; j < m; ++j) {
+      double* o = out + j * out_stride + row_offset;
+      for (size_t b = 0; b < 8; ++b) a[b] = coefficients[j][batch[b]];
+      for (size_t b = 0; b < 8; ++b) {
+        apply(b, o, t[b], static_cast<size_t>(k[b]->col_begin), lo);
+      }
+      OneSumOfEight(lo, hi, t, a, o);
+      for (size_t b = 0; b < 8; ++b) {
+        apply(b, o, t[b], hi, static_cast<size_t>(k[b]->col_end));
+      }
+    }
+    return true;
   };
   auto flush = [&](size_t count_in_batch) {
     int r0 = row_end, r1 = row_begin;
@@ -404,67 +525,9 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
       r1 = std::max(r1, k[b]->row_end);
     }
     for (int row = std::max(row_begin, r0); row < std::min(row_end, r1); ++row) {
-      const double* t[4];
-      size_t lo = 0, hi = w;
-      bool all = count_in_batch == 4;
-      for (size_t b = 0; b < count_in_batch; ++b) {
-        t[b] = table_row(*k[b], row);
-        all = all && row >= k[b]->row_begin && row < k[b]->row_end;
-        lo = std::max(lo, static_cast<size_t>(k[b]->col_begin));
-        hi = std::min(hi, static_cast<size_t>(k[b]->col_end));
-      }
-      const size_t row_offset = static_cast<size_t>(row - row_begin) * w;
-      size_t j = 0;
-      if (all && lo < hi) {
-        // Four sums at a time: the four table values of a cell are loaded once for all four.
-        for (; j + 4 <= m; j += 4) {
-          double* o[4];
-          double a4[4][4];
-          for (size_t q = 0; q < 4; ++q) {
-            o[q] = out + (j + q) * out_stride + row_offset;
-            for (size_t b = 0; b < 4; ++b) a4[q][b] = coefficients[j + q][batch[b]];
-            for (size_t b = 0; b < 4; ++b) {
-              a[b] = a4[q][b];
-              apply(b, o[q], t[b], static_cast<size_t>(k[b]->col_begin), lo);
-            }
-          }
-          FourSumsOfFour(lo, hi, t[0], t[1], t[2], t[3], a4, o[0], o[1], o[2], o[3]);
-          for (size_t q = 0; q < 4; ++q) {
-            for (size_t b = 0; b < 4; ++b) {
-              a[b] = a4[q][b];
-              apply(b, o[q], t[b], hi, static_cast<size_t>(k[b]->col_end));
-            }
-          }
-        }
-      }
-      for (; j < m; ++j) {
-        double* o = out + j * out_stride + row_offset;
-        for (size_t b = 0; b < count_in_batch; ++b) a[b] = coefficients[j][batch[b]];
-        if (all && lo < hi) {
-          for (size_t b = 0; b < 4; ++b) {
-            apply(b, o, t[b], static_cast<size_t>(k[b]->col_begin), lo);
-          }
-          const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
-          const double *t0 = t[0], *t1 = t[1], *t2 = t[2], *t3 = t[3];
-          for (size_t c = lo; c < hi; ++c) {
-            double v = o[c];
-            v += a0 * t0[c];
-            v += a1 * t1[c];
-            v += a2 * t2[c];
-            v += a3 * t3[c];
-            o[c] = v;
-          }
-          for (size_t b = 0; b < 4; ++b) {
-            apply(b, o, t[b], hi, static_cast<size_t>(k[b]->col_end));
-          }
-          continue;
-        }
-        for (size_t b = 0; b < count_in_batch; ++b) {
-          if (row < k[b]->row_begin || row >= k[b]->row_end) continue;
-          apply(b, o, t[b], static_cast<size_t>(k[b]->col_begin),
-                static_cast<size_t>(k[b]->col_end));
-        }
-      }
+      if (count_in_batch == 8 && row_of_eight(row)) continue;
+      row_of_four(0, std::min<size_t>(4, count_in_batch), row);
+      if (count_in_batch > 4) row_of_four(4, count_in_batch - 4, row);
     }
   };
   size_t filled = 0;
@@ -474,8 +537,8 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
     for (size_t j = 0; j < m && !needed; ++j) needed = coefficients[j][i] != 0.0;
     if (!needed) continue;
     batch[filled++] = i;
-    if (filled == 4) {
-      flush(4);
+    if (filled == batch_size) {
+      flush(batch_size);
       filled = 0;
     }
   }

@@ -88,30 +88,19 @@ void FourSumsOfFour(size_t lo, size_t hi, const double* __restrict t0, const dou
   }
 }
 
-// o[c] += a[0]·t[0][c] + … + a[7]·t[7][c] for c in [lo, hi), each term added in turn (as one
-// location at a time would), with each cell's partial sum loaded and stored once for all eight.
-void OneSumOfEight(size_t lo, size_t hi, const double* const (&t)[8], const double (&a)[8],
-                   double* __restrict o) {
-  const double* __restrict t0 = t[0];
-  const double* __restrict t1 = t[1];
-  const double* __restrict t2 = t[2];
-  const double* __restrict t3 = t[3];
-  const double* __restrict t4 = t[4];
-  const double* __restrict t5 = t[5];
-  const double* __restrict t6 = t[6];
-  const double* __restrict t7 = t[7];
-  const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
-  const double a4 = a[4], a5 = a[5], a6 = a[6], a7 = a[7];
+// o[c] += a[0]·t[0][c] + … + a[N−1]·t[N−1][c] for c in [lo, hi), each term added in turn (as
+// one location at a time would), with each cell's partial sum loaded and stored once for all N.
+template <size_t N>
+void OneSumOf(size_t lo, size_t hi, const double* const* t, const double* a, double* __restrict o) {
+  const double* __restrict ts[N];
+  double as[N];
+  for (size_t b = 0; b < N; ++b) {
+    ts[b] = t[b];
+    as[b] = a[b];
+  }
   for (size_t c = lo; c < hi; ++c) {
     double v = o[c];
-    v += a0 * t0[c];
-    v += a1 * t1[c];
-    v += a2 * t2[c];
-    v += a3 * t3[c];
-    v += a4 * t4[c];
-    v += a5 * t5[c];
-    v += a6 * t6[c];
-    v += a7 * t7[c];
+    for (size_t b = 0; b < N; ++b) v += as[b] * ts[b][c];
     o[c] = v;
   }
 }
@@ -470,16 +459,7 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
         for (size_t b = 0; b < 4; ++b) {
           apply(b, o, t[b], static_cast<size_t>(k[f + b]->col_begin), lo);
         }
-        const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
-        const double *t0 = t[0], *t1 = t[1], *t2 = t[2], *t3 = t[3];
-        for (size_t c = lo; c < hi; ++c) {
-          double v = o[c];
-          v += a0 * t0[c];
-          v += a1 * t1[c];
-          v += a2 * t2[c];
-          v += a3 * t3[c];
-          o[c] = v;
-        }
+        OneSumOf<4>(lo, hi, t, a, o);
         for (size_t b = 0; b < 4; ++b) {
           apply(b, o, t[b], hi, static_cast<size_t>(k[f + b]->col_end));
         }
@@ -510,7 +490,7 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
       for (size_t b = 0; b < 8; ++b) {
         apply(b, o, t[b], static_cast<size_t>(k[b]->col_begin), lo);
       }
-      OneSumOfEight(lo, hi, t, a, o);
+      OneSumOf<8>(lo, hi, t, a, o);
       for (size_t b = 0; b < 8; ++b) {
         apply(b, o, t[b], hi, static_cast<size_t>(k[b]->col_end));
       }

@@ -406,7 +406,8 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
   // location whose coefficient in one of the sums is 0 adds ±0 to that sum, which leaves a
   // partial sum unchanged unless it is −0 (sums start at +0; only an underflow far below any
   // covariance here gives −0), so the m sums can share their batches. With fewer than four sums
-  // (one agent's step, a rebuild's value sums) the batches hold eight locations, which all reach
+  // (a reading added alone, a merge's value sums, a step that appends fewer than four
+  // locations) the batches hold eight locations, which all reach
   // most rows at the study's ranges: a row they all reach takes the eight in one pass, which
   // loads and stores its partial sums half as often; any other row goes as two batches of four.
   const size_t batch_size = m < 4 ? 8 : 4;

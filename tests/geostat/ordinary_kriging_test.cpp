@@ -446,6 +446,9 @@ TEST(OrdinaryKriging, AddAllEqualsAddsOneAfterAnotherToTheLastBit) {
   for (const Case& c :
        {Case{"short range", Spherical(0.05, 2.0, 9.0), step},
         Case{"range beyond the field", Spherical(0.0, 1.0, 60.0), step},
+        // Central locations reach every column but not every row: a batch shares some rows and
+        // not others, and the one-sum and sixteen-sum batches share different rows.
+        Case{"range of two thirds of the field", Spherical(0.0, 1.0, 20.0), step},
         Case{"an off-centre reading", Spherical(0.05, 2.0, 9.0), with_box},
         Case{"exponential", exponential, step},
         Case{"one reading (the live service)", Spherical(0.05, 2.0, 9.0), {centres[65]}}}) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
@@ -410,6 +411,7 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
   // locations) the batches hold eight locations, which all reach
   // most rows at the study's ranges: a row they all reach takes the eight in one pass, which
   // loads and stores its partial sums half as often; any other row goes as two batches of four.
+  assert(m <= kSharedPassLocations);  // shared_rows' coefficient arrays
   const size_t batch_size = m < 4 ? 8 : 4;
   const LocationKernel* k[8];
   size_t batch[8];
@@ -498,14 +500,64 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
     }
     return true;
   };
+  // The rows a full batch all reach when its locations reach the same columns (at the study's
+  // ranges, every row and the whole width): the same passes as row_of_eight and row_of_four, in
+  // the same order, without what those redo for each row (gathering the coefficients, finding
+  // the columns, the edges, which are empty here). Setting up each row took about 40 % of a
+  // kernel sum's time at 100 cells a row.
+  auto shared_rows = [&](int rows_begin, int rows_end) {
+    const size_t lo = static_cast<size_t>(k[0]->col_begin);
+    const size_t hi = static_cast<size_t>(k[0]->col_end);
+    const double* t[8];
+    for (size_t b = 0; b < batch_size; ++b) t[b] = table_row(*k[b], rows_begin);
+    double coef[kSharedPassLocations][8];
+    for (size_t j = 0; j < m; ++j) {
+      for (size_t b = 0; b < batch_size; ++b) coef[j][b] = coefficients[j][batch[b]];
+    }
+    double quad[kSharedPassLocations / 4][4][4];
+    if (batch_size == 4) {
+      for (size_t j = 0; j + 4 <= m; j += 4) {
+        for (size_t q = 0; q < 4; ++q) {
+          for (size_t b = 0; b < 4; ++b) quad[j / 4][q][b] = coef[j + q][b];
+        }
+      }
+    }
+    for (int row = rows_begin; row < rows_end; ++row) {
+      double* o = out + static_cast<size_t>(row - row_begin) * w;
+      size_t j = 0;
+      if (batch_size == 8) {
+        for (; j < m; ++j) OneSumOf<8>(lo, hi, t, coef[j], o + j * out_stride);
+      } else {
+        for (; j + 4 <= m; j += 4) {
+          double* oq = o + j * out_stride;
+          FourSumsOfFour(lo, hi, t[0], t[1], t[2], t[3], quad[j / 4], oq, oq + out_stride,
+                         oq + 2 * out_stride, oq + 3 * out_stride);
+        }
+        for (; j < m; ++j) OneSumOf<4>(lo, hi, t, coef[j], o + j * out_stride);
+      }
+      for (size_t b = 0; b < batch_size; ++b) t[b] += stride;
+    }
+  };
   auto flush = [&](size_t count_in_batch) {
     int r0 = row_end, r1 = row_begin;
+    int shared_begin = row_begin, shared_end = row_end;
+    bool same_columns = true;
     for (size_t b = 0; b < count_in_batch; ++b) {
       k[b] = &kernels_[batch[b]];
       r0 = std::min(r0, k[b]->row_begin);
       r1 = std::max(r1, k[b]->row_end);
+      shared_begin = std::max(shared_begin, k[b]->row_begin);
+      shared_end = std::min(shared_end, k[b]->row_end);
+      same_columns =
+          same_columns && k[b]->col_begin == k[0]->col_begin && k[b]->col_end == k[0]->col_end;
     }
+    if (count_in_batch < batch_size || !same_columns || k[0]->col_begin >= k[0]->col_end) {
+      shared_end = shared_begin;
+    }
+    shared_end = std::max(shared_begin, shared_end);
+    if (shared_begin < shared_end) shared_rows(shared_begin, shared_end);
     for (int row = std::max(row_begin, r0); row < std::min(row_end, r1); ++row) {
+      if (row >= shared_begin && row < shared_end) continue;
       if (count_in_batch == 8 && row_of_eight(row)) continue;
       row_of_four(0, std::min<size_t>(4, count_in_batch), row);
       if (count_in_batch > 4) row_of_four(4, count_in_batch - 4, row);

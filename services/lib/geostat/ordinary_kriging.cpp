@@ -503,8 +503,8 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
   // The rows a full batch all reach when its locations reach the same columns (at the study's
   // ranges, every row and the whole width): the same passes as row_of_eight and row_of_four, in
   // the same order, without what those redo for each row (gathering the coefficients, finding
-  // the columns, the edges, which are empty here). Setting up each row took about 40 % of a
-  // kernel sum's time at 100 cells a row.
+  // the columns, the edges, which are empty here). At 100 cells a row that setup took a quarter
+  // of a one-sum kernel sum's time and nearly half of a four-sum one's.
   auto shared_rows = [&](int rows_begin, int rows_end) {
     const size_t lo = static_cast<size_t>(k[0]->col_begin);
     const size_t hi = static_cast<size_t>(k[0]->col_end);

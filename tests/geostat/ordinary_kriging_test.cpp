@@ -446,9 +446,6 @@ TEST(OrdinaryKriging, AddAllEqualsAddsOneAfterAnotherToTheLastBit) {
   for (const Case& c :
        {Case{"short range", Spherical(0.05, 2.0, 9.0), step},
         Case{"range beyond the field", Spherical(0.0, 1.0, 60.0), step},
-        // Central locations reach every column but not every row: a batch shares some rows and
-        // not others, and the one-sum and sixteen-sum batches share different rows.
-        Case{"range of two thirds of the field", Spherical(0.0, 1.0, 20.0), step},
         Case{"an off-centre reading", Spherical(0.05, 2.0, 9.0), with_box},
         Case{"exponential", exponential, step},
         Case{"one reading (the live service)", Spherical(0.05, 2.0, 9.0), {centres[65]}}}) {
@@ -495,6 +492,47 @@ TEST(OrdinaryKriging, AddAllEqualsAddsOneAfterAnotherToTheLastBit) {
   EXPECT_FALSE((*at_once)->AddAll({centres[62], {1.5, 1.5, std::nan("")}}, &added).ok());
   EXPECT_EQ(added, 0u);
   EXPECT_EQ((*at_once)->estimate(), before);
+}
+
+// A batch of locations that reach the same columns takes the rows they all reach in one loop
+// and its other rows one at a time. With a 20 m range on a 30 m field, cells in columns 10–19
+// reach every column, and one in row r < 10 reaches rows [0, r + 20): six such locations a row
+// make batches (of eight for one sum, of four for sixteen) that straddle two rows, so each shares
+// its rows but the last one or two.
+TEST(OrdinaryKriging, ABatchThatSharesSomeRowsAndNotOthersSumsAsAddsOneAfterAnother) {
+  const GridSpec grid = Grid(30, 30);
+  auto at = [&](int col, int row) {
+    const double x = grid.CentreX(col), y = grid.CentreY(row);
+    return Reading{x, y, std::sin(x / 7.0) + 0.5 * std::cos(y / 5.0)};
+  };
+  std::vector<Reading> first;
+  for (int row = 0; row < 6; ++row) {
+    for (int col = 11; col < 17; ++col) first.push_back(at(col, row));
+  }
+  // The step mirrors them at the top, where a location reaches rows [r − 19, 30).
+  std::vector<Reading> step;
+  for (int row = 29; row > 26; --row) {
+    for (int col = 11; col < 17; ++col) step.push_back(at(col, row));
+  }
+  const VariogramModel model = Spherical(0.0, 1.0, 20.0);
+  auto stepwise = OrdinaryKriging::Create(grid, model, first, {});
+  auto at_once = OrdinaryKriging::Create(grid, model, first, {});
+  ASSERT_TRUE(stepwise.ok() && at_once.ok());
+  for (const Reading& r : step) ASSERT_TRUE((*stepwise)->Add(r).ok());
+  size_t added = 0;
+  ASSERT_TRUE((*at_once)->AddAll(step, &added).ok());
+  EXPECT_EQ(added, step.size());
+  EXPECT_EQ((*at_once)->estimate(), (*stepwise)->estimate());
+  EXPECT_EQ((*at_once)->variance(), (*stepwise)->variance());
+  // And both are the maps a fresh computation gives (the banded recompute, not a kernel sum).
+  std::vector<Reading> all = first;
+  all.insert(all.end(), step.begin(), step.end());
+  auto fresh = OrdinaryKriging::Create(grid, model, all, {});
+  ASSERT_TRUE(fresh.ok());
+  for (size_t g = 0; g < grid.cells(); ++g) {
+    ASSERT_NEAR((*stepwise)->estimate()[g], (*fresh)->estimate()[g], 1e-9) << g;
+    ASSERT_NEAR((*stepwise)->variance()[g], (*fresh)->variance()[g], 1e-9) << g;
+  }
 }
 
 TEST(OrdinaryKriging, RejectsNonFiniteInput) {

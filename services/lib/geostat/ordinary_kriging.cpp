@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cassert>
 #include <cmath>
 #include <limits>
 
@@ -411,7 +410,6 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
   // locations) the batches hold eight locations, which all reach
   // most rows at the study's ranges: a row they all reach takes the eight in one pass, which
   // loads and stores its partial sums half as often; any other row goes as two batches of four.
-  assert(m <= kSharedPassLocations);  // shared_rows' coefficient arrays
   const size_t batch_size = m < 4 ? 8 : 4;
   const LocationKernel* k[8];
   size_t batch[8];
@@ -500,11 +498,12 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
     }
     return true;
   };
-  // The rows a full batch all reach when its locations reach the same columns (at the study's
-  // ranges, every row and the whole width): the same passes as row_of_eight and row_of_four, in
-  // the same order, without what those redo for each row (gathering the coefficients, finding
-  // the columns, the edges, which are empty here). At 100 cells a row that setup took a quarter
-  // of a one-sum kernel sum's time and nearly half of a four-sum one's.
+  // The rows a full batch all reach when its locations reach the same columns (once a fitted
+  // range exceeds the field, as it soon does on the study's fields, every row and the whole
+  // width): the same passes as row_of_eight and row_of_four, in the same order, without what
+  // those redo for each row (gathering the coefficients, finding the columns, the edges, which
+  // are empty here). At 100 cells a row that setup took a quarter of a one-sum kernel sum's time
+  // and nearly half of a four-sum one's.
   auto shared_rows = [&](int rows_begin, int rows_end) {
     const size_t lo = static_cast<size_t>(k[0]->col_begin);
     const size_t hi = static_cast<size_t>(k[0]->col_end);
@@ -523,6 +522,9 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
       }
     }
     for (int row = rows_begin; row < rows_end; ++row) {
+      if (row > rows_begin) {
+        for (size_t b = 0; b < batch_size; ++b) t[b] += stride;
+      }
       double* o = out + static_cast<size_t>(row - row_begin) * w;
       size_t j = 0;
       if (batch_size == 8) {
@@ -535,7 +537,6 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
         }
         for (; j < m; ++j) OneSumOf<4>(lo, hi, t, coef[j], o + j * out_stride);
       }
-      for (size_t b = 0; b < batch_size; ++b) t[b] += stride;
     }
   };
   auto flush = [&](size_t count_in_batch) {
@@ -551,7 +552,9 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
       same_columns =
           same_columns && k[b]->col_begin == k[0]->col_begin && k[b]->col_end == k[0]->col_end;
     }
-    if (count_in_batch < batch_size || !same_columns || k[0]->col_begin >= k[0]->col_end) {
+    // shared_rows' coefficient arrays hold kSharedPassLocations sums (AddAll's most).
+    if (count_in_batch < batch_size || !same_columns || k[0]->col_begin >= k[0]->col_end ||
+        m > kSharedPassLocations) {
       shared_end = shared_begin;
     }
     shared_end = std::max(shared_begin, shared_end);

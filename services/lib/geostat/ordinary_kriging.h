@@ -207,9 +207,8 @@ class OrdinaryKriging {
   // off-centre location (the newest box) during the same pass.
   void KernelSum(const double* coefficient, size_t count, int row_begin, int row_end, double* out,
                  const double* append);
-  // The cell-centre part of m ≤ 16 kernel sums (AddAll's shared pass takes at most 16) with a
-  // finite range: out[j · out_stride + g − first] += Σ_{i < count} coefficients[j][i] · c_g,i for
-  // the cells of grid rows [row_begin, row_end).
+  // The cell-centre part of m kernel sums with a finite range: out[j · out_stride + g − first]
+  // += Σ_{i < count} coefficients[j][i] · c_g,i for the cells of grid rows [row_begin, row_end).
   void CentreKernelSums(const double* const* coefficients, size_t m, size_t count, int row_begin,
                         int row_end, double* out, size_t out_stride) const;
   // The covariances of the cells of grid rows [row_begin, row_end) (columns) with locations

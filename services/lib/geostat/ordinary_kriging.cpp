@@ -407,9 +407,9 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
   // partial sum unchanged unless it is −0 (sums start at +0; only an underflow far below any
   // covariance here gives −0), so the m sums can share their batches. With fewer than four sums
   // (a reading added alone, a merge's value sums, a step that appends fewer than four
-  // locations) the batches hold eight locations, which all reach
-  // most rows at the study's ranges: a row they all reach takes the eight in one pass, which
-  // loads and stores its partial sums half as often; any other row goes as two batches of four.
+  // locations) the batches hold eight locations, which all reach most rows at the study's
+  // ranges: a row they all reach takes the eight in one pass, which loads and stores its partial
+  // sums half as often; any other row goes as two batches of four.
   const size_t batch_size = m < 4 ? 8 : 4;
   const LocationKernel* k[8];
   size_t batch[8];
@@ -502,8 +502,7 @@ void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t
   // range exceeds the field, as it soon does on the study's fields, every row and the whole
   // width): the same passes as row_of_eight and row_of_four, in the same order, without what
   // those redo for each row (gathering the coefficients, finding the columns, the edges, which
-  // are empty here). At 100 cells a row that setup took a quarter of a one-sum kernel sum's time
-  // and nearly half of a four-sum one's.
+  // are empty here). On rows of 100 cells that setup cost a large share of the pass itself.
   auto shared_rows = [&](int rows_begin, int rows_end) {
     const size_t lo = static_cast<size_t>(k[0]->col_begin);
     const size_t hi = static_cast<size_t>(k[0]->col_end);

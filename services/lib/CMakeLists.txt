@@ -31,6 +31,7 @@ target_link_libraries(bionic_fields PUBLIC bionic::core PRIVATE PkgConfig::FFTW3
 
 # The search strategies: SBS's score, A*, the spiral, the partition, one agent's next step.
 add_library(bionic_search STATIC search/astar.cpp search/score.cpp search/spiral.cpp
+  search/goal_weight.cpp search/start_rule.cpp
   search/partition.cpp search/planner.cpp)
 add_library(bionic::search ALIAS bionic_search)
 target_link_libraries(bionic_search PUBLIC bionic::fields nlohmann_json::nlohmann_json)
@@ -59,7 +60,7 @@ target_link_libraries(bionic_store PUBLIC bionic::dds bionic_session SQLite::SQL
 # The simulation study (bionic study).
 add_library(bionic_study STATIC study/simulation.cpp study/study_config.cpp study/run_store.cpp
   study/study_runner.cpp study/study_report.cpp study/svg_plot.cpp study/ablation.cpp
-  study/run_plan.cpp study/dry_run.cpp study/comparisons.cpp)
+  study/run_plan.cpp study/dry_run.cpp study/comparisons.cpp study/goal_weight_sweep.cpp)
 add_library(bionic::study ALIAS bionic_study)
 target_link_libraries(bionic_study PUBLIC bionic::search bionic::metrics bionic::geostat
   nlohmann_json::nlohmann_json)

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "study/study_config.h"
+#include "search/start_rule.h"
 
 namespace bionic::simagent {
 
@@ -49,35 +49,22 @@ StatusOr<std::unique_ptr<SimSwarm>> SimSwarm::Create(const session::SessionSpec&
   const double lo = std::isnan(options.truth_min) ? spec.value_min : options.truth_min;
   const double hi = std::isnan(options.truth_max) ? spec.value_max : options.truth_max;
   for (double v : field->values) swarm->truth_.push_back(lo + v * (hi - lo));
-  // Start on the free cells nearest the centre, like the study (and the paper's field start),
-  // or by another of the study's start rules.
-  const int w = spec.grid.width, h = spec.grid.height;
-  std::vector<size_t> order(spec.grid.cells());
-  if (options.start == "centre") {
-    for (size_t g = 0; g < order.size(); ++g) order[g] = g;
-    auto distance = [&](size_t g) {
-      return std::hypot(static_cast<double>(g % w) - w / 2, static_cast<double>(g / w) - h / 2);
-    };
-    std::stable_sort(order.begin(), order.end(),
-                     [&](size_t a, size_t b) { return distance(a) < distance(b); });
-  } else {
-    study::SimulationOptions rule;
-    BIONIC_RETURN_IF_ERROR(study::ParseStart(options.start, &rule));
-    auto cells = study::StartCellsFor(rule.start, rule.start_file, spec.obstacles, options.agents,
-                                      options.seed);
-    if (!cells.ok()) return cells.status();
-    order.clear();
-    for (const search::Cell& c : *cells) order.push_back(spec.grid.Index(c.col, c.row));
+  // Start by one of the study's start rules (the free cells nearest the centre by default,
+  // like the study and the paper's field start).
+  StatusOr<search::StartRule> rule = search::StartRule::Parse(options.start);
+  if (!rule.ok()) return rule.status();
+  StatusOr<std::vector<search::Cell>> cells =
+      search::StartCells(*rule, spec.obstacles, options.agents, options.seed);
+  if (!cells.ok()) return cells.status();
+  if (static_cast<int>(cells->size()) < options.agents) {
+    return Status::InvalidArgument("fewer free cells than agents");
   }
-  size_t next_cell = 0;
   for (int i = 0; i < options.agents; ++i) {
-    while (next_cell < order.size() && spec.obstacles.blocked[order[next_cell]]) ++next_cell;
-    if (next_cell >= order.size()) return Status::InvalidArgument("fewer free cells than agents");
-    const size_t g = order[next_cell++];
+    const search::Cell& c = (*cells)[static_cast<size_t>(i)];
     Agent a;
     a.id = options.agent_prefix + "-" + std::to_string(i + 1);
-    a.x = spec.grid.CentreX(static_cast<int>(g % w));
-    a.y = spec.grid.CentreY(static_cast<int>(g / w));
+    a.x = spec.grid.CentreX(c.col);
+    a.y = spec.grid.CentreY(c.row);
     a.random = Random(Random::Derive(options.seed, 1000 + static_cast<uint64_t>(i)));
     a.speed = options.speed_m_s * (1.0 + options.speed_spread * (2.0 * a.random.Uniform() - 1.0));
     a.timer = options.measure_s * a.random.Uniform();  // people do not start in lockstep

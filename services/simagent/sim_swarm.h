@@ -39,8 +39,9 @@ struct SimSwarmOptions {
   // Part of every measurement id, "<agent>-r<run_id>-<seq>", so that a restarted simulator's
   // readings are new readings, not conflicting copies of the first run's. Empty: "<agent>-<seq>".
   std::string run_id;
-  // Where the agents start, as in the study (study::StartRule): "centre" (the free cells
-  // nearest the centre), "spread", "edges", "random" (seeded) or "file:PATH" ("col,row" lines).
+  // Where the agents start, as in the study (search::StartRule): "centre" (the free cells
+  // nearest the centre), "spread", "edges", "random" (seeded), "ring[:R]" or "file:PATH"
+  // ("col,row" lines).
   std::string start = "centre";
 
   bool IsValid(std::string* error) const;

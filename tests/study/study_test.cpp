@@ -48,7 +48,7 @@ TEST(Simulation, MilestonesAndStartCells) {
   EXPECT_EQ(MilestoneStep(100, 800, 16), 50);
   EXPECT_EQ(MilestoneStep(50, 800, 8), 50);
   const fields::ObstacleMask mask = fields::ObstacleMask::None(100, 100);
-  const std::vector<search::Cell> cells = StartCells(mask, 16);
+  const std::vector<search::Cell> cells = search::CentreCells(mask, 16);
   ASSERT_EQ(cells.size(), 16u);
   EXPECT_EQ(cells.front(), (search::Cell{50, 50}));
   for (size_t i = 0; i < cells.size(); ++i) {
@@ -217,46 +217,6 @@ TEST(Study, IsDeterministicAndResumes) {
   EXPECT_EQ(other.status().code(), Status::Code::kFailedPrecondition);
 }
 
-TEST(Simulation, StartRulesGiveDistinctFreeCells) {
-  const fields::ObstacleMask open = fields::ObstacleMask::None(40, 30);
-  for (StartRule rule :
-       {StartRule::kCentre, StartRule::kSpread, StartRule::kEdges, StartRule::kRandom}) {
-    auto cells = StartCellsFor(rule, "", open, 8, 5);
-    ASSERT_TRUE(cells.ok()) << StartRuleName(rule);
-    ASSERT_EQ(cells->size(), 8u) << StartRuleName(rule);
-    for (size_t i = 0; i < cells->size(); ++i) {
-      for (size_t j = 0; j < i; ++j) EXPECT_NE((*cells)[i], (*cells)[j]) << StartRuleName(rule);
-    }
-  }
-  auto edges = StartCellsFor(StartRule::kEdges, "", open, 4, 1);
-  for (const search::Cell& c : *edges) {
-    EXPECT_TRUE(c.col == 0 || c.row == 0 || c.col == 39 || c.row == 29) << c.col << "," << c.row;
-  }
-  EXPECT_EQ(edges->front(), (search::Cell{20, 0}));
-  // Spread: one agent per tile of a 2 × 2 lattice.
-  auto spread = StartCellsFor(StartRule::kSpread, "", open, 4, 1);
-  EXPECT_EQ((*spread)[0], (search::Cell{9, 7}));
-  EXPECT_EQ((*spread)[3], (search::Cell{29, 22}));
-  // Random: seeded per map.
-  EXPECT_EQ(*StartCellsFor(StartRule::kRandom, "", open, 4, 9),
-            *StartCellsFor(StartRule::kRandom, "", open, 4, 9));
-  EXPECT_NE(*StartCellsFor(StartRule::kRandom, "", open, 4, 9),
-            *StartCellsFor(StartRule::kRandom, "", open, 4, 10));
-  // A file of cells; a blocked one moves to the nearest free cell.
-  const fs::path file = fs::path(::testing::TempDir()) / "bionic_starts.csv";
-  {
-    std::ofstream out(file);
-    out << "col,row\n3,4\n3,4\n10,20\n";
-  }
-  auto from_file = StartCellsFor(StartRule::kFile, file.string(), open, 3, 1);
-  ASSERT_TRUE(from_file.ok()) << from_file.status().ToString();
-  EXPECT_EQ((*from_file)[0], (search::Cell{3, 4}));
-  EXPECT_EQ(search::ChebyshevSteps((*from_file)[1], {3, 4}), 1);  // taken: the next nearest
-  EXPECT_EQ((*from_file)[2], (search::Cell{10, 20}));
-  EXPECT_FALSE(StartCellsFor(StartRule::kFile, file.string(), open, 4, 1).ok());  // too few
-  EXPECT_FALSE(StartCellsFor(StartRule::kFile, "/nonexistent.csv", open, 1, 1).ok());
-}
-
 TEST(Simulation, AsynchronousTimeKeepsTheBudgetAndRows) {
   StudyConfig config = SmallStudy("unused");
   auto truth = StudyMap(config, 0);
@@ -338,22 +298,34 @@ TEST(Simulation, OwnThresholdAndSquareSpiralChangeWhatTheyShould) {
 TEST(StudyConfig, SwitchesRoundTripAndOnlyNonDefaultsEnterTheFingerprint) {
   StudyConfig config = StudyConfig::PaperFirstReadings();
   const nlohmann::json plain = config.Fingerprint();
-  for (const char* key : {"field_generator", "ca_threshold", "spiral", "start", "time"}) {
+  for (const char* key :
+       {"field_generator", "ca_threshold", "spiral", "start", "time", "goal_weight", "ptp_route"}) {
     EXPECT_FALSE(plain.contains(key)) << key;
   }
   config.field_generator = "window";
   config.window_factor = 3;
   config.simulation.ca_threshold = metrics::CaThreshold::kOwn;
   config.simulation.spiral_whole_square = true;
-  ASSERT_TRUE(ParseStart("file:/tmp/starts.csv", &config.simulation).ok());
+  config.simulation.start = *search::StartRule::Parse("file:/tmp/starts.csv");
+  config.simulation.goal_weight = *search::GoalWeightRule::Parse("table:1=10,4=3");
+  config.simulation.ptp_route = search::PtpRoute::kLine;
   config.simulation.time = TimeModel::kAsync;
   config.simulation.speed_spread = 0.2;
   auto back = StudyConfig::FromJson(config.ToJson());
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   EXPECT_EQ(back->Fingerprint(), config.Fingerprint());
   EXPECT_EQ(back->FieldOptions().window_factor, 3);
-  EXPECT_EQ(back->simulation.start, StartRule::kFile);
-  EXPECT_EQ(back->simulation.start_file, "/tmp/starts.csv");
+  EXPECT_EQ(back->simulation.start.kind, search::StartKind::kFile);
+  EXPECT_EQ(back->simulation.start.file, "/tmp/starts.csv");
+  EXPECT_EQ(back->simulation.goal_weight.For(8), 3.0);
+  EXPECT_EQ(back->simulation.ptp_route, search::PtpRoute::kLine);
+  for (const char* key : {"start", "goal_weight", "ptp_route"}) {
+    EXPECT_TRUE(config.Fingerprint().contains(key)) << key;
+  }
+  // The rule sets no weight in a study whose every run has its own: it stays out.
+  StudyConfig factorial = config;
+  factorial.runs = StudyConfig::Factorial({1, 10}, 0.01);
+  EXPECT_FALSE(factorial.Fingerprint().contains("goal_weight"));
   EXPECT_EQ(back->simulation.speed_spread, 0.2);
   nlohmann::json bad = config.ToJson();
   bad["time"] = "sometimes";
@@ -402,7 +374,7 @@ TEST(Study, AblationWritesAClaimsTableAndReusesWhatAChangeCannotAlter) {
   base.simulation.total_steps = 64;
   base.jobs = 2;
   base.out_dir = out.string();
-  ASSERT_TRUE(RunAblation(base, false, nullptr).ok());
+  ASSERT_TRUE(RunAblation(base, AblationSet::kReadings, false, nullptr).ok());
   const std::string claims = Slurp(out / "claims.md");
   for (const AblationVariant& v : AblationVariants()) {
     EXPECT_NE(claims.find("| " + v.name + " |"), std::string::npos) << v.name;
@@ -427,7 +399,7 @@ TEST(Study, AblationWritesAClaimsTableAndReusesWhatAChangeCannotAlter) {
   // Resumable: a second invocation finds every run and writes the same table.
   const auto before =
       fs::last_write_time(out / "faithful" / "runs" / "sbs-n01-none" / "map_000.csv");
-  ASSERT_TRUE(RunAblation(base, false, nullptr).ok());
+  ASSERT_TRUE(RunAblation(base, AblationSet::kReadings, false, nullptr).ok());
   EXPECT_EQ(fs::last_write_time(out / "faithful" / "runs" / "sbs-n01-none" / "map_000.csv"),
             before);
   EXPECT_EQ(Slurp(out / "claims.md"), claims);
@@ -441,7 +413,7 @@ TEST(StudyConfig, PaperSetAndValidation) {
   EXPECT_EQ(paper.FieldOptions().window_factor, 4);
   EXPECT_EQ(paper.simulation.ca_threshold, metrics::CaThreshold::kOwn);
   EXPECT_TRUE(paper.simulation.spiral_whole_square);
-  EXPECT_EQ(paper.simulation.start, StartRule::kCentre);
+  EXPECT_EQ(paper.simulation.start.kind, search::StartKind::kCentre);
   EXPECT_EQ(paper.simulation.time, TimeModel::kLockstep);
   EXPECT_EQ(paper.simulation.rebuild_tolerance, 0.05);
   EXPECT_EQ(paper.runs.size(), StudyConfig::PaperFirstReadings().runs.size());

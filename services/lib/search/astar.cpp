@@ -23,6 +23,29 @@ int Neighbours(const fields::ObstacleMask& obstacles, Cell c, Cell out[8]) {
   return count;
 }
 
+PathResult StraightPath(const fields::ObstacleMask& obstacles, Cell start, Cell goal) {
+  PathResult result;
+  if (!obstacles.Free(start.col, start.row) || !obstacles.Free(goal.col, goal.row)) return result;
+  const int dc = goal.col - start.col, dr = goal.row - start.row;
+  const int steps = ChebyshevSteps(start, goal);
+  result.path.push_back(start);
+  for (int i = 1; i <= steps; ++i) {
+    const Cell next{start.col + static_cast<int>(std::lround(static_cast<double>(i) * dc / steps)),
+                    start.row + static_cast<int>(std::lround(static_cast<double>(i) * dr / steps))};
+    const Cell& here = result.path.back();
+    const bool diagonal = next.col != here.col && next.row != here.row;
+    if (!obstacles.Free(next.col, next.row) ||
+        (diagonal &&
+         (!obstacles.Free(next.col, here.row) || !obstacles.Free(here.col, next.row)))) {
+      return PathResult{};
+    }
+    result.path.push_back(next);
+  }
+  result.found = true;
+  result.cost = steps;
+  return result;
+}
+
 PathResult ShortestPath(const fields::ObstacleMask& obstacles,
                         const std::vector<double>& enter_cost, double min_enter_cost, Cell start,
                         Cell goal) {

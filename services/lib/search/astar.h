@@ -27,6 +27,13 @@ PathResult ShortestPath(const fields::ObstacleMask& obstacles,
                         const std::vector<double>& enter_cost, double min_enter_cost, Cell start,
                         Cell goal);
 
+// The digital straight line from `start` to `goal`: Chebyshev-distance steps, cell i at
+// start + round(i × offset / steps), so it never turns back (a uniform-cost A* has many
+// shortest paths, and replanned every step it can walk a diagonal back down after a corner).
+// Not found when a cell on it is blocked or a diagonal step cuts a wall's corner; costs are
+// counted as one per cell entered.
+PathResult StraightPath(const fields::ObstacleMask& obstacles, Cell start, Cell goal);
+
 // The 8-neighbours an agent can move to from `c`, in a fixed order.
 int Neighbours(const fields::ObstacleMask& obstacles, Cell c, Cell out[8]);
 

@@ -56,6 +56,14 @@ StatusOr<Strategy> ParseStrategy(const std::string& name) {
   return Status::InvalidArgument("unknown strategy '" + name + "' (" + known + ")");
 }
 
+const char* PtpRouteName(PtpRoute r) { return r == PtpRoute::kLine ? "line" : "astar"; }
+
+StatusOr<PtpRoute> ParsePtpRoute(const std::string& name) {
+  if (name == "astar") return PtpRoute::kAStar;
+  if (name == "line") return PtpRoute::kLine;
+  return Status::InvalidArgument("unknown PtP route '" + name + "' (astar, line)");
+}
+
 const char* PartitionScopeName(PartitionScope s) {
   return s == PartitionScope::kScores ? "scores" : "goal";
 }
@@ -424,13 +432,20 @@ AgentPlan Planner::PlanPtp(Context& c, AgentMemory* memory) const {
                     component_[index(*memory->goal)] == component_[c.here_index] &&
                     (c.others_goal.empty() || !c.others_goal[index(*memory->goal)]);
   if (!keep) memory->goal = ChooseGoal(c, previous, {});
-  PathResult path = ShortestPath(obstacles, uniform_cost_, 1.0, c.here, *memory->goal);
+  const auto route = [&](Cell goal) {
+    if (options_.ptp_route == PtpRoute::kLine) {
+      PathResult line = StraightPath(obstacles, c.here, goal);
+      if (line.found) return line;
+    }
+    return ShortestPath(obstacles, uniform_cost_, 1.0, c.here, goal);
+  };
+  PathResult path = route(*memory->goal);
   if (!path.found) {
     // Not reachable after all: choose again without it.
     std::vector<uint8_t> excluded(obstacles.blocked.size(), 0);
     excluded[index(*memory->goal)] = 1;
     memory->goal = ChooseGoal(c, previous, excluded);
-    path = ShortestPath(obstacles, uniform_cost_, 1.0, c.here, *memory->goal);
+    path = route(*memory->goal);
   }
   return StepAlong(c, *memory->goal, path.path);
 }

@@ -42,6 +42,14 @@ enum class PartitionScope {
   kGoal,
 };
 
+// How PtP walks to its goal.
+enum class PtpRoute {
+  kAStar,  // a shortest path by uniform-cost A*, replanned every step
+  kLine,   // the straight line (StraightPath), A* where the line is blocked: no revisits
+};
+const char* PtpRouteName(PtpRoute r);
+StatusOr<PtpRoute> ParsePtpRoute(const std::string& name);  // "astar" or "line"
+
 const char* PartitionScopeName(PartitionScope s);
 StatusOr<PartitionScope> ParsePartitionScope(const std::string& name);
 StatusOr<PartitionMetric> ParsePartitionMetric(const std::string& name);
@@ -95,6 +103,7 @@ struct PlannerOptions {
   // reaches the corners of the grid (true) or stops at the inscribed circle (false).
   int spiral_steps = 800;
   bool spiral_whole_square = false;
+  PtpRoute ptp_route = PtpRoute::kAStar;
   // Wander: probability of keeping the heading at each step (else turn 45° left or right).
   double wander_keep_heading = 0.7;
   TeamRules team;

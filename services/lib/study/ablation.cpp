@@ -36,7 +36,7 @@ const ConfigResults* Find(const StudyResults& results, search::Strategy strategy
                           const std::string& obstacles = "none") {
   for (const ConfigResults& c : results.configs) {
     if (c.spec.strategy == strategy && c.spec.agents == agents && c.spec.obstacles == obstacles &&
-        !c.spec.weights && !c.maps.empty()) {
+        !c.weight_variant && !c.maps.empty()) {
       return &c;
     }
   }
@@ -80,7 +80,70 @@ constexpr TestOptions kStudentReverse{TestKind::kStudent, true};
 
 }  // namespace
 
-std::vector<AblationVariant> AblationVariants() {
+StatusOr<AblationSet> ParseAblationSet(const std::string& name) {
+  if (name == "readings") return AblationSet::kReadings;
+  if (name == "team") return AblationSet::kTeam;
+  return Status::InvalidArgument("ablation set must be readings or team, not '" + name + "'");
+}
+
+StudyConfig AblationBase(AblationSet set) {
+  return set == AblationSet::kTeam ? StudyConfig::PaperTeamBase()
+                                   : StudyConfig::PaperFirstReadings();
+}
+
+namespace {
+
+// A start rule parsed from a name known to be valid.
+search::StartRule Start(const char* name) { return *search::StartRule::Parse(name); }
+search::GoalWeightRule GoalWeight(const char* name) { return *search::GoalWeightRule::Parse(name); }
+bool TeamOfSeveral(const RunSpec& r) {
+  return r.strategy != search::Strategy::kSpiral && r.agents > 1;
+}
+// The paper's rule already gives 10 below four agents.
+bool GoalWeightAboveTwo(const RunSpec& r) {
+  return r.strategy != search::Strategy::kSpiral && !r.weights && r.agents >= 4;
+}
+
+std::vector<AblationVariant> TeamVariants() {
+  auto start = [](const char* rule) {
+    return [rule](StudyConfig* c) { c->simulation.start = Start(rule); };
+  };
+  auto hurst = [](double h) { return [h](StudyConfig* c) { c->hurst = h; }; };
+  return {
+      {"base", "the base configuration", [](StudyConfig*) {}, Everything},
+      {"goal-fixed-10", "--goal-weight fixed:10",
+       [](StudyConfig* c) { c->simulation.goal_weight = GoalWeight("fixed:10"); },
+       GoalWeightAboveTwo},
+      {"goal-tuned", "--goal-weight tuned",
+       [](StudyConfig* c) { c->simulation.goal_weight = GoalWeight("tuned"); }, NotSpiral},
+      {"start-spread", "--start spread", start("spread"), TeamOfSeveral},
+      {"start-ring", "--start ring:15", start("ring:15"), TeamOfSeveral},
+      {"ring-fixed-10", "--start ring:15 --goal-weight fixed:10",
+       [](StudyConfig* c) {
+         c->simulation.start = Start("ring:15");
+         c->simulation.goal_weight = GoalWeight("fixed:10");
+       },
+       TeamOfSeveral},
+      // The sweep's table was tuned for this start.
+      {"ring-tuned", "--start ring:15 --goal-weight tuned",
+       [](StudyConfig* c) {
+         c->simulation.start = Start("ring:15");
+         c->simulation.goal_weight = GoalWeight("tuned");
+       },
+       NotSpiral},
+      {"ptp-line", "--ptp-route line",
+       [](StudyConfig* c) { c->simulation.ptp_route = search::PtpRoute::kLine; },
+       [](const RunSpec& r) { return r.strategy == search::Strategy::kPtp; }},
+      // Not readings of the paper (it says 0.7): how much its claims depend on the roughness.
+      {"hurst-0.5", "--hurst 0.5", hurst(0.5), Everything},
+      {"hurst-0.9", "--hurst 0.9", hurst(0.9), Everything},
+  };
+}
+
+}  // namespace
+
+std::vector<AblationVariant> AblationVariants(AblationSet set) {
+  if (set == AblationSet::kTeam) return TeamVariants();
   auto field = [](const char* generator) {
     return [generator](StudyConfig* c) { c->field_generator = generator; };
   };
@@ -94,9 +157,9 @@ std::vector<AblationVariant> AblationVariants() {
        [](StudyConfig* c) { c->simulation.spiral_whole_square = true; },
        [](const RunSpec& r) { return r.strategy == search::Strategy::kSpiral; }},
       {"start-spread", "--start spread",
-       [](StudyConfig* c) { c->simulation.start = StartRule::kSpread; }, NotSpiral},
-      {"start-edges", "--start edges",
-       [](StudyConfig* c) { c->simulation.start = StartRule::kEdges; }, NotSpiral},
+       [](StudyConfig* c) { c->simulation.start = Start("spread"); }, NotSpiral},
+      {"start-edges", "--start edges", [](StudyConfig* c) { c->simulation.start = Start("edges"); },
+       NotSpiral},
       {"time-async", "--time async", [](StudyConfig* c) { c->simulation.time = TimeModel::kAsync; },
        [](const RunSpec& r) { return r.agents > 1; }},
       {"kriging-per-reading", "--lockstep-kriging reading",
@@ -218,7 +281,7 @@ std::vector<Claim> PaperClaims() {
                       auto spread = [&](int t) {
                         double lo = INFINITY, hi = -INFINITY;
                         for (const ConfigResults& c : r.configs) {
-                          if (c.maps.empty() || c.spec.weights || c.spec.obstacles != "none")
+                          if (c.maps.empty() || c.weight_variant || c.spec.obstacles != "none")
                             continue;
                           const double v = Mean(r, &c, 0, t);
                           lo = std::min(lo, v), hi = std::max(hi, v);
@@ -344,9 +407,9 @@ std::string ClaimsMarkdown(const std::vector<std::string>& names,
   return md.str();
 }
 
-Status RunAblation(const StudyConfig& base, bool report_only,
+Status RunAblation(const StudyConfig& base, AblationSet set, bool report_only,
                    const std::function<void(const std::string&, const StudyProgress&)>& progress) {
-  const std::vector<AblationVariant> variants = AblationVariants();
+  const std::vector<AblationVariant> variants = AblationVariants(set);
   const StudyConfig base_config = VariantConfig(base, variants.front());
   std::vector<std::string> names, changes;
   std::vector<StudyResults> all;

@@ -23,8 +23,21 @@ struct AblationVariant {
   std::function<bool(const RunSpec&)> affects;
 };
 
+// Which readings an ablation varies.
+enum class AblationSet {
+  // The readings of the fields, CA, the spiral, time and kriging, from every reading at its
+  // first default (StudyConfig::PaperFirstReadings).
+  kReadings,
+  // The team's readings (current-goal weight, start, PtP's route) and the fields' roughness,
+  // from --paper's other readings with the paper's team readings (StudyConfig::PaperTeamBase).
+  kTeam,
+};
+StatusOr<AblationSet> ParseAblationSet(const std::string& name);  // "readings" or "team"
+// The configuration a set's variants change.
+StudyConfig AblationBase(AblationSet set);
+
 // The variants, the base first ("base": `base` unchanged).
-std::vector<AblationVariant> AblationVariants();
+std::vector<AblationVariant> AblationVariants(AblationSet set = AblationSet::kReadings);
 
 // The configuration of one variant: `base` with the change applied, in OUT/<name>.
 StudyConfig VariantConfig(const StudyConfig& base, const AblationVariant& variant);
@@ -47,7 +60,7 @@ std::vector<Claim> PaperClaims();
 
 // Runs every variant (what is missing of it) and writes each variant's report and
 // OUT/claims.md. `progress` receives each variant's name and progress.
-Status RunAblation(const StudyConfig& base, bool report_only,
+Status RunAblation(const StudyConfig& base, AblationSet set, bool report_only,
                    const std::function<void(const std::string&, const StudyProgress&)>& progress);
 
 // claims.md from the variants' results (in AblationVariants() order).

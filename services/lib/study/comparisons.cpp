@@ -15,7 +15,7 @@ const ConfigResults* Find(const StudyResults& results, search::Strategy strategy
                           const std::string& obstacles) {
   for (const ConfigResults& c : results.configs) {
     if (c.spec.strategy == strategy && c.spec.agents == agents && c.spec.obstacles == obstacles &&
-        !c.spec.weights && !c.maps.empty()) {
+        !c.weight_variant && !c.maps.empty()) {
       return &c;
     }
   }

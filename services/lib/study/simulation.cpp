@@ -5,10 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <numeric>
-
-#include <fstream>
-#include <sstream>
 
 #include "core/random.h"
 #include "geostat/live_kriging.h"
@@ -16,8 +12,8 @@
 
 namespace bionic::study {
 
-search::SbsWeights RunSpec::EffectiveWeights() const {
-  return weights ? *weights : search::SbsWeights::PaperDefaults(agents);
+search::SbsWeights RunSpec::EffectiveWeights(const search::GoalWeightRule& goal_weight) const {
+  return weights ? *weights : goal_weight.Weights(agents);
 }
 
 std::string RunSpec::Key() const {
@@ -37,22 +33,6 @@ std::string RunSpec::Key() const {
   return key;
 }
 
-const char* StartRuleName(StartRule s) {
-  switch (s) {
-    case StartRule::kCentre:
-      return "centre";
-    case StartRule::kSpread:
-      return "spread";
-    case StartRule::kEdges:
-      return "edges";
-    case StartRule::kRandom:
-      return "random";
-    case StartRule::kFile:
-      return "file";
-  }
-  return "centre";
-}
-
 const char* TimeModelName(TimeModel t) { return t == TimeModel::kAsync ? "async" : "lockstep"; }
 
 const char* LockstepKrigingName(LockstepKriging k) {
@@ -60,8 +40,8 @@ const char* LockstepKrigingName(LockstepKriging k) {
 }
 
 bool SimulationOptions::IsValid(std::string* error) const {
-  if (start == StartRule::kFile && start_file.empty()) {
-    *error = "SimulationOptions.start_file is needed with the file start rule";
+  if (start.kind == search::StartKind::kFile && start.file.empty()) {
+    *error = "SimulationOptions.start.file is needed with the file start rule";
     return false;
   }
   if (!(speed_spread >= 0.0 && speed_spread < 1.0)) {
@@ -92,124 +72,6 @@ int MilestoneStep(int percent, int total_steps, int agents) {
   return std::clamp(step, 1, per_agent);
 }
 
-std::vector<search::Cell> StartCells(const fields::ObstacleMask& obstacles, int agents) {
-  const int w = obstacles.width, h = obstacles.height;
-  std::vector<size_t> order(static_cast<size_t>(w) * h);
-  std::iota(order.begin(), order.end(), 0);
-  const double cx = w / 2, cy = h / 2;
-  auto distance = [&](size_t g) {
-    return std::hypot(static_cast<double>(g % w) - cx, static_cast<double>(g / w) - cy);
-  };
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return distance(a) < distance(b); });
-  std::vector<search::Cell> cells;
-  for (size_t g : order) {
-    if (static_cast<int>(cells.size()) == agents) break;
-    if (!obstacles.blocked[g]) cells.push_back({static_cast<int>(g % w), static_cast<int>(g / w)});
-  }
-  return cells;
-}
-
-namespace {
-
-// The free cell nearest (x, y) (cell units, centres at +0.5) that `taken` does not hold.
-std::optional<search::Cell> NearestFree(const fields::ObstacleMask& obstacles, double x, double y,
-                                        const std::vector<uint8_t>& taken) {
-  const int w = obstacles.width, h = obstacles.height;
-  double best = INFINITY;
-  std::optional<search::Cell> cell;
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) {
-      const size_t g = static_cast<size_t>(r) * w + c;
-      if (obstacles.blocked[g] || taken[g]) continue;
-      const double d = std::hypot(c + 0.5 - x, r + 0.5 - y);
-      if (d < best) best = d, cell = search::Cell{c, r};
-    }
-  }
-  return cell;
-}
-
-StatusOr<std::vector<std::pair<double, double>>> StartPoints(StartRule rule,
-                                                             const std::string& file, int w, int h,
-                                                             int agents, uint64_t seed) {
-  std::vector<std::pair<double, double>> points;
-  switch (rule) {
-    case StartRule::kCentre:
-      break;  // StartCells
-    case StartRule::kSpread: {
-      const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(agents))));
-      const int rows = (agents + cols - 1) / cols;
-      for (int i = 0; i < agents; ++i) {
-        points.emplace_back((i % cols + 0.5) * w / cols, (i / cols + 0.5) * h / rows);
-      }
-      break;
-    }
-    case StartRule::kEdges: {
-      // Walk the border (cell centres of the outermost ring) from the middle of row 0.
-      std::vector<std::pair<double, double>> ring;
-      for (int c = 0; c < w; ++c) ring.emplace_back(c + 0.5, 0.5);
-      for (int r = 1; r < h; ++r) ring.emplace_back(w - 0.5, r + 0.5);
-      for (int c = w - 2; c >= 0; --c) ring.emplace_back(c + 0.5, h - 0.5);
-      for (int r = h - 2; r >= 1; --r) ring.emplace_back(0.5, r + 0.5);
-      const size_t first = static_cast<size_t>(w / 2);
-      for (int i = 0; i < agents; ++i) {
-        const size_t k = first + static_cast<size_t>(i) * ring.size() / static_cast<size_t>(agents);
-        points.push_back(ring[k % ring.size()]);
-      }
-      break;
-    }
-    case StartRule::kRandom: {
-      Random random(Random::Derive(seed, 0x57A27));
-      for (int i = 0; i < agents; ++i) {
-        points.emplace_back(random.Below(static_cast<uint64_t>(w)) + 0.5,
-                            random.Below(static_cast<uint64_t>(h)) + 0.5);
-      }
-      break;
-    }
-    case StartRule::kFile: {
-      std::ifstream in(file);
-      if (!in) return Status::NotFound("cannot open start file " + file);
-      std::string line;
-      while (std::getline(in, line) && static_cast<int>(points.size()) < agents) {
-        std::istringstream s(line);
-        double c = 0, r = 0;
-        char comma = 0;
-        if (!(s >> c >> comma >> r) || comma != ',') continue;  // header or blank line
-        if (!(c >= 0 && c < w && r >= 0 && r < h)) {
-          return Status::InvalidArgument("start file " + file + ": cell " + line +
-                                         " is outside the field");
-        }
-        points.emplace_back(std::floor(c) + 0.5, std::floor(r) + 0.5);
-      }
-      if (static_cast<int>(points.size()) < agents) {
-        return Status::InvalidArgument("start file " + file + " names fewer cells than agents");
-      }
-      break;
-    }
-  }
-  return points;
-}
-
-}  // namespace
-
-StatusOr<std::vector<search::Cell>> StartCellsFor(StartRule rule, const std::string& file,
-                                                  const fields::ObstacleMask& obstacles, int agents,
-                                                  uint64_t seed) {
-  if (rule == StartRule::kCentre) return StartCells(obstacles, agents);
-  StatusOr<std::vector<std::pair<double, double>>> points =
-      StartPoints(rule, file, obstacles.width, obstacles.height, agents, seed);
-  if (!points.ok()) return points.status();
-  std::vector<uint8_t> taken(obstacles.blocked.size(), 0);
-  std::vector<search::Cell> cells;
-  for (const auto& [x, y] : *points) {
-    std::optional<search::Cell> c = NearestFree(obstacles, x, y, taken);
-    if (!c) break;
-    taken[static_cast<size_t>(c->row) * obstacles.width + c->col] = 1;
-    cells.push_back(*c);
-  }
-  return cells;
-}
-
 StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
                                 const fields::ObstacleMask& obstacles,
                                 const SimulationOptions& options, uint64_t seed,
@@ -232,7 +94,8 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   search::PlannerOptions planner_options;
   planner_options.obstacles = obstacles;
   planner_options.strategy = spec.strategy;
-  planner_options.weights = spec.EffectiveWeights();
+  planner_options.weights = spec.EffectiveWeights(options.goal_weight);
+  planner_options.ptp_route = options.ptp_route;
   planner_options.spiral_steps = per_agent;
   planner_options.spiral_whole_square = options.spiral_whole_square;
   planner_options.team = options.team;
@@ -257,10 +120,10 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   if (!kriging.ok()) return kriging.status();
 
   // The spiral starts at the centre whatever the rule: it is a spiral out from the centre.
-  const StartRule start_rule =
-      spec.strategy == search::Strategy::kSpiral ? StartRule::kCentre : options.start;
+  const search::StartRule start_rule =
+      spec.strategy == search::Strategy::kSpiral ? search::StartRule{} : options.start;
   StatusOr<std::vector<search::Cell>> start_cells =
-      StartCellsFor(start_rule, options.start_file, obstacles, spec.agents, seed);
+      search::StartCells(start_rule, obstacles, spec.agents, seed);
   if (!start_cells.ok()) return start_cells.status();
   const std::vector<search::Cell> starts = std::move(start_cells).value();
   if (static_cast<int>(starts.size()) < spec.agents) {

@@ -12,7 +12,9 @@
 #include "fields/fbm.h"
 #include "fields/obstacles.h"
 #include "metrics/map_metrics.h"
+#include "search/goal_weight.h"
 #include "search/planner.h"
+#include "search/start_rule.h"
 
 namespace bionic::study {
 
@@ -20,24 +22,14 @@ struct RunSpec {
   search::Strategy strategy = search::Strategy::kSbs;
   int agents = 1;
   std::string obstacles = "none";  // a named set or file:PATH
-  // Unset: the paper's weights for the agent count (SbsWeights::PaperDefaults).
+  // Unset: the paper's weights with the current-goal weight of the study's rule for the agent
+  // count (SimulationOptions::goal_weight).
   std::optional<search::SbsWeights> weights;
 
-  search::SbsWeights EffectiveWeights() const;
+  search::SbsWeights EffectiveWeights(const search::GoalWeightRule& goal_weight) const;
   // A stable name, e.g. "sbs-n04-none"; also the run's folder name.
   std::string Key() const;
 };
-
-// Where the agents start (the field experiment compared the centre, the edges and users'
-// choice; the simulation section does not say).
-enum class StartRule {
-  kCentre,  // the free cells nearest the centre, one per cell
-  kSpread,  // the centres of a ⌈√N⌉-column lattice of equal tiles over the field
-  kEdges,   // evenly along the border, from the middle of the first row
-  kRandom,  // distinct free cells drawn uniformly (seeded per map)
-  kFile,    // "col,row" lines of a CSV file (header optional); the first N are used
-};
-const char* StartRuleName(StartRule s);
 
 // How time passes for the agents.
 enum class TimeModel {
@@ -77,8 +69,10 @@ struct SimulationOptions {
   metrics::CaThreshold ca_threshold = metrics::CaThreshold::kTruth;
   // The spiral stops at the inscribed circle (false) or reaches the corners (true).
   bool spiral_whole_square = false;
-  StartRule start = StartRule::kCentre;
-  std::string start_file;  // with StartRule::kFile
+  search::StartRule start;  // where the team starts (the spiral always starts at the centre)
+  // SBS's (and PtP's) current-goal weight for the team size, where a run gives no weights.
+  search::GoalWeightRule goal_weight;
+  search::PtpRoute ptp_route = search::PtpRoute::kAStar;
   TimeModel time = TimeModel::kLockstep;
   LockstepKriging lockstep_kriging = LockstepKriging::kPerStep;
   double speed_spread = 0.3;  // with TimeModel::kAsync, as simagent's default
@@ -119,14 +113,6 @@ using MilestoneSink =
 
 // The step at which a milestone is reached: the first whose cumulative count is ≥ it.
 int MilestoneStep(int percent, int total_steps, int agents);
-
-// Agents start on the free cells nearest the centre, one per cell.
-std::vector<search::Cell> StartCells(const fields::ObstacleMask& obstacles, int agents);
-// Start cells by `rule`: distinct free cells, each the free cell nearest the rule's point.
-// `seed` draws kRandom; `file` is read for kFile.
-StatusOr<std::vector<search::Cell>> StartCellsFor(StartRule rule, const std::string& file,
-                                                  const fields::ObstacleMask& obstacles, int agents,
-                                                  uint64_t seed);
 
 StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
                                 const fields::ObstacleMask& obstacles,

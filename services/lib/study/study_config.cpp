@@ -41,8 +41,22 @@ Status ApplySwitches(const nlohmann::json& j, StudyConfig* config) {
     if (!square.ok()) return square.status();
     sim.spiral_whole_square = *square;
   }
-  if (j.contains("start"))
-    BIONIC_RETURN_IF_ERROR(ParseStart(j.at("start").get<std::string>(), &sim));
+  if (j.contains("start")) {
+    StatusOr<search::StartRule> start = search::StartRule::Parse(j.at("start").get<std::string>());
+    if (!start.ok()) return start.status();
+    sim.start = *start;
+  }
+  if (j.contains("goal_weight")) {
+    StatusOr<search::GoalWeightRule> rule =
+        search::GoalWeightRule::Parse(j.at("goal_weight").get<std::string>());
+    if (!rule.ok()) return rule.status();
+    sim.goal_weight = *rule;
+  }
+  if (j.contains("ptp_route")) {
+    StatusOr<search::PtpRoute> route = search::ParsePtpRoute(j.at("ptp_route").get<std::string>());
+    if (!route.ok()) return route.status();
+    sim.ptp_route = *route;
+  }
   if (j.contains("time")) {
     StatusOr<TimeModel> t = ParseTimeModel(j.at("time").get<std::string>());
     if (!t.ok()) return t.status();
@@ -77,30 +91,6 @@ StatusOr<LockstepKriging> ParseLockstepKriging(const std::string& name) {
   return Status::InvalidArgument("lockstep kriging must be step or reading, not '" + name + "'");
 }
 
-Status ParseStart(const std::string& name, SimulationOptions* options) {
-  options->start_file.clear();
-  if (name.rfind("file:", 0) == 0) {
-    options->start = StartRule::kFile;
-    options->start_file = name.substr(5);
-    if (options->start_file.empty()) return Status::InvalidArgument("start file: needs a path");
-    return Status::Ok();
-  }
-  for (StartRule r :
-       {StartRule::kCentre, StartRule::kSpread, StartRule::kEdges, StartRule::kRandom}) {
-    if (name == StartRuleName(r)) {
-      options->start = r;
-      return Status::Ok();
-    }
-  }
-  return Status::InvalidArgument("start must be centre, spread, edges, random or file:PATH, not '" +
-                                 name + "'");
-}
-
-std::string StartName(const SimulationOptions& options) {
-  return options.start == StartRule::kFile ? "file:" + options.start_file
-                                           : StartRuleName(options.start);
-}
-
 fields::FbmOptions StudyConfig::FieldOptions() const {
   fields::FbmOptions options;
   options.width = width;
@@ -113,6 +103,13 @@ fields::FbmOptions StudyConfig::FieldOptions() const {
 }
 
 StudyConfig StudyConfig::Paper() {
+  StudyConfig config = PaperTeamBase();
+  // The team's readings chosen from the team ablation (docs/study.md, "The readings of
+  // --paper").
+  return config;
+}
+
+StudyConfig StudyConfig::PaperTeamBase() {
   StudyConfig config = PaperFirstReadings();
   // The readings chosen from the ablation, each with the paper's sentence behind it in
   // docs/study.md ("The readings of --paper").
@@ -125,6 +122,7 @@ StudyConfig StudyConfig::Paper() {
 StudyConfig StudyConfig::PaperFirstReadings() {
   StudyConfig config;
   config.maps = 100;
+  config.simulation.goal_weight.kind = search::GoalWeightRule::Kind::kPaper;
   RunSpec spiral;
   spiral.strategy = search::Strategy::kSpiral;
   spiral.agents = 1;
@@ -220,7 +218,19 @@ nlohmann::json StudyConfig::Fingerprint() const {
     j["ca_threshold"] = metrics::CaThresholdName(simulation.ca_threshold);
   }
   if (simulation.spiral_whole_square) j["spiral"] = "square";
-  if (simulation.start != first.start) j["start"] = StartName(simulation);
+  if (simulation.start != first.start) j["start"] = simulation.start.Name();
+  // The paper's rule was the only one before the rule became a switch; it enters only where it
+  // sets a weight (an SBS or PtP run without weights of its own).
+  const bool rule_used = std::any_of(runs.begin(), runs.end(), [](const RunSpec& r) {
+    return !r.weights &&
+           (r.strategy == search::Strategy::kSbs || r.strategy == search::Strategy::kPtp);
+  });
+  if (rule_used && simulation.goal_weight.kind != search::GoalWeightRule::Kind::kPaper) {
+    j["goal_weight"] = simulation.goal_weight.Name();
+  }
+  if (simulation.ptp_route != first.ptp_route) {
+    j["ptp_route"] = search::PtpRouteName(simulation.ptp_route);
+  }
   if (simulation.time != first.time) {
     j["time"] = TimeModelName(simulation.time);
     j["speed_spread"] = simulation.speed_spread;
@@ -241,6 +251,7 @@ nlohmann::json StudyConfig::ToJson() const {
   nlohmann::json j = Fingerprint();
   // Always, unlike in the fingerprint (which leaves out the first reading).
   j["lockstep_kriging"] = LockstepKrigingName(simulation.lockstep_kriging);
+  j["goal_weight"] = simulation.goal_weight.Name();
   j["jobs"] = jobs;
   j["out"] = out_dir;
   if (!dump_dir.empty()) j["dump"] = dump_dir;
@@ -287,7 +298,7 @@ StatusOr<StudyConfig> StudyConfig::FromJson(const nlohmann::json& j) {
       spec.obstacles = r.value("obstacles", std::string("none"));
       if (r.contains("weights")) {
         spec.weights =
-            WeightsFromJson(r.at("weights"), search::SbsWeights::PaperDefaults(spec.agents));
+            WeightsFromJson(r.at("weights"), config.simulation.goal_weight.Weights(spec.agents));
       }
       config.runs.push_back(spec);
     }

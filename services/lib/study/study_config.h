@@ -34,6 +34,10 @@ struct StudyConfig {
   // The paper's full set: 100 maps; spiral; PtP and SBS at 1, 2, 4, 8, 16 agents; SBS at
   // 4 agents on each obstacle set; with the readings of the paper chosen in docs/study.md.
   static StudyConfig Paper();
+  // --paper's readings of the fields, CA and spiral with the team readings of the paper's text
+  // (its current-goal weights, a clump at the centre, PtP by A*): the base of
+  // `bionic study --ablation --ablation-set team`.
+  static StudyConfig PaperTeamBase();
   // The same set with every reading at its first default (the configuration of --paper before
   // the ablation): the base of `bionic study --ablation`.
   static StudyConfig PaperFirstReadings();
@@ -61,7 +65,5 @@ struct StudyConfig {
 StatusOr<bool> ParseSpiralCoverage(const std::string& name);  // true: whole square
 StatusOr<TimeModel> ParseTimeModel(const std::string& name);
 StatusOr<LockstepKriging> ParseLockstepKriging(const std::string& name);  // step or reading
-Status ParseStart(const std::string& name, SimulationOptions* options);   // also file:PATH
-std::string StartName(const SimulationOptions& options);
 
 }  // namespace bionic::study

@@ -133,7 +133,7 @@ std::string ComparisonPlot(const StudyResults& results, const std::vector<Curves
   if (metric < 5) chart.SetYRange(0.0, 1.05);
   size_t colour = 0;
   for (size_t i = 0; i < results.configs.size(); ++i) {
-    if (all[i].x.empty() || results.configs[i].spec.weights) continue;
+    if (all[i].x.empty() || results.configs[i].weight_variant) continue;
     chart.Line(all[i].x, all[i].stats[metric][metric < 5 ? 0 : 5], SeriesColour(colour),
                Label(results.configs[i].spec), colour >= 8);
     ++colour;
@@ -169,6 +169,14 @@ StatusOr<StudyResults> LoadResults(const StudyConfig& config) {
       }
     }
     results.configs.push_back(std::move(c));
+  }
+  for (ConfigResults& c : results.configs) {
+    for (const ConfigResults& other : results.configs) {
+      if (&other != &c && other.spec.strategy == c.spec.strategy &&
+          other.spec.agents == c.spec.agents && other.spec.obstacles == c.spec.obstacles) {
+        c.weight_variant = true;
+      }
+    }
   }
   return results;
 }
@@ -210,7 +218,7 @@ StatusOr<std::string> WriteFactorialRanking(const StudyResults& results, size_t 
   std::vector<Ranked> ranked;
   const size_t milestones = results.config.simulation.milestones_percent.size();
   for (const ConfigResults& c : results.configs) {
-    if (!c.spec.weights || c.runs.empty()) continue;
+    if (!c.weight_variant || c.runs.empty()) continue;
     Ranked r{&c, 0.0, {}, 0.0};
     for (size_t k = 0; k < milestones; ++k) {
       double sum = 0.0;
@@ -231,7 +239,8 @@ StatusOr<std::string> WriteFactorialRanking(const StudyResults& results, size_t 
   md << "| rank | expected value | uncertainty | centre | closeness | current goal | score | "
         "SSE at 100 % |\n|---|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < ranked.size(); ++i) {
-    const search::SbsWeights& w = *ranked[i].config->spec.weights;
+    const search::SbsWeights w =
+        ranked[i].config->spec.EffectiveWeights(results.config.simulation.goal_weight);
     csv << i + 1 << "," << w.expected_value << "," << w.uncertainty << "," << w.prefer_center << ","
         << w.prefer_closeness << "," << w.prefer_current_goal << "," << w.step_cost << ","
         << ranked[i].config->maps.size() << "," << ranked[i].score;
@@ -263,7 +272,7 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
     const std::string key = c.spec.Key();
     BIONIC_RETURN_IF_ERROR(
         WriteFileAtomically((out / "curves" / (key + ".csv")).string(), CurvesCsv(all.back())));
-    if (!c.spec.weights) {
+    if (!c.weight_variant) {
       BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "plots" / ("ca_" + key + ".svg")).string(),
                                                  CaPlot(Label(c.spec), all.back())));
       BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "plots" / ("sse_" + key + ".svg")).string(),
@@ -285,7 +294,7 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
   for (int m = 0; m < kMetricCount; ++m) t1md << "---|";
   t1md << "\n";
   for (const ConfigResults& c : results.configs) {
-    if (c.runs.empty() || c.spec.weights) continue;
+    if (c.runs.empty() || c.weight_variant) continue;
     for (size_t k = 0; k < milestones.size(); ++k) {
       t1md << "| " << Label(c.spec) << " | " << milestones[k] << "% |";
       for (int m = 0; m < kMetricCount; ++m) {
@@ -306,7 +315,7 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
   const char* event_names[] = {"duplicate_samples_pct", "revisits_pct", "shared_goals_per_run",
                                "detours_pct", "blocked_pct"};
   for (const ConfigResults& c : results.configs) {
-    if (c.runs.empty() || c.spec.weights) continue;
+    if (c.runs.empty() || c.weight_variant) continue;
     std::vector<std::vector<double>> per_map(5);
     for (const std::vector<StepMetrics>& run : c.runs) {
       double totals[5] = {0, 0, 0, 0, 0};
@@ -415,7 +424,7 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
   ci_md << "\n";
   uint64_t stream = 0;
   for (const ConfigResults& c : results.configs) {
-    if (c.runs.empty() || c.spec.weights) continue;
+    if (c.runs.empty() || c.weight_variant) continue;
     for (size_t k = 0; k < milestones.size(); ++k) {
       ci_md << "| " << Label(c.spec) << " | " << milestones[k] << "% |";
       for (int m = 0; m < kMetricCount; ++m) {
@@ -460,8 +469,9 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
              ? " (factor " + std::to_string(results.config.window_factor) + ")"
              : std::string())
      << ", CA threshold " << metrics::CaThresholdName(sim.ca_threshold) << ", spiral "
-     << (sim.spiral_whole_square ? "square" : "inscribed") << ", start " << StartName(sim)
-     << ", time " << TimeModelName(sim.time) << ".\n\n";
+     << (sim.spiral_whole_square ? "square" : "inscribed") << ", start " << sim.start.Name()
+     << ", current-goal weight " << sim.goal_weight.Name() << ", PtP route "
+     << search::PtpRouteName(sim.ptp_route) << ", time " << TimeModelName(sim.time) << ".\n\n";
   md << "Share of each field's variance in its planar trend (R² of the least-squares plane; "
         "per map in fields.csv): mean "
      << Fixed(trend.mean, 3) << ", sd " << Fixed(trend.sd, 3) << ", median "
@@ -501,7 +511,7 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
     md << "![" << MetricName(m) << "](plots/compare_" << MetricName(m) << ".svg)\n\n";
   }
   for (const ConfigResults& c : results.configs) {
-    if (c.runs.empty() || c.spec.weights) continue;
+    if (c.runs.empty() || c.weight_variant) continue;
     md << "### " << Label(c.spec) << " (" << c.maps.size() << " maps)\n\n"
        << "![CA](plots/ca_" << c.spec.Key() << ".svg) ![SSE](plots/sse_" << c.spec.Key()
        << ".svg)\n\n";

@@ -21,6 +21,11 @@ inline bool HigherIsBetter(int metric) { return metric < 5; }
 // One configuration's runs over the maps found on disk.
 struct ConfigResults {
   RunSpec spec;
+  // One of several weight combinations of the same strategy, agent count and obstacles (a
+  // factorial or a sweep): ranked, and left out of the paper's tables, which pair
+  // configurations by strategy and agent count. A study whose every configuration has the same
+  // weights (--weights) is a study like any other.
+  bool weight_variant = false;
   std::vector<int> maps;                       // map indices present
   std::vector<std::vector<StepMetrics>> runs;  // per map, per step
   // values[m][k]: metric m at milestone k (StudyConfig milestones), one value per map.

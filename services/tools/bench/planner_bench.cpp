@@ -61,7 +61,7 @@ Status RunPlannerBench(const PlannerBenchOptions& options, std::ostream& out) {
       auto planner = search::Planner::Create(planner_options);
       if (!planner.ok()) return planner.status();
       // As the study plans: each agent sees the others' positions, goals and routes.
-      search::Team team = search::TeamAt(study::StartCells(obstacles, agents));
+      search::Team team = search::TeamAt(search::CentreCells(obstacles, agents));
       std::vector<search::AgentMemory> memory(static_cast<size_t>(agents));
       std::vector<double> ms;
       for (int step = 0; step < options.steps; ++step) {

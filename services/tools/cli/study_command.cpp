@@ -11,6 +11,7 @@
 #include "cli/parse.h"
 #include "study/ablation.h"
 #include "study/dry_run.h"
+#include "study/goal_weight_sweep.h"
 #include "study/run_plan.h"
 #include "study/study_report.h"
 #include "study/study_runner.h"
@@ -23,6 +24,7 @@ struct StudyArgs {
   bool factorial = false;
   bool report_only = false;
   bool ablation = false;
+  std::string ablation_set = "readings";
   bool dry_run = false;
   std::string shard;  // "I/N"; empty: the whole study
   int sample = 16;
@@ -35,6 +37,7 @@ struct StudyArgs {
   std::string obstacles = "none";
   std::string weights;
   std::string levels = "0,0.1,1,10,100";
+  std::string goal_weight_sweep;  // weights; empty: no sweep
   double step_cost = 0.01;
   double rebuild_tolerance = 0.05;
   std::string partition = "walking";
@@ -48,6 +51,9 @@ struct StudyArgs {
   std::string ca_threshold = "truth";
   std::string spiral = "inscribed";
   std::string start = "centre";
+  std::string goal_weight = "tuned";
+  std::string ptp_route = "astar";
+  double hurst = 0.7;
   std::string time = "lockstep";
   std::string lockstep_kriging = "step";
   double speed_spread = 0.3;
@@ -78,9 +84,18 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
     if (!loaded.ok()) return loaded.status();
     config = *loaded;
   } else if (a.ablation) {
-    config = study::StudyConfig::PaperFirstReadings();
+    StatusOr<study::AblationSet> set = study::ParseAblationSet(a.ablation_set);
+    if (!set.ok()) return set.status().WithContext("--ablation-set");
+    config = study::AblationBase(*set);
   } else if (a.paper) {
     config = study::StudyConfig::Paper();
+  } else if (!a.goal_weight_sweep.empty()) {
+    StatusOr<std::vector<double>> weights =
+        ParseNumbers(a.goal_weight_sweep, "--goal-weight-sweep");
+    if (!weights.ok()) return weights.status();
+    StatusOr<std::vector<int>> agents = ParseIntList(a.agents, "--agents");
+    if (!agents.ok()) return agents.status();
+    config.runs = study::GoalWeightSweepRuns(*weights, *agents);
   } else if (a.factorial) {
     StatusOr<std::vector<double>> levels = ParseNumbers(a.levels, "--levels");
     if (!levels.ok()) return levels.status();
@@ -135,8 +150,21 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
     config.simulation.spiral_whole_square = *square;
   }
   if (given("--start")) {
-    BIONIC_RETURN_IF_ERROR(study::ParseStart(a.start, &config.simulation).WithContext("--start"));
+    StatusOr<search::StartRule> start = search::StartRule::Parse(a.start);
+    if (!start.ok()) return start.status().WithContext("--start");
+    config.simulation.start = *start;
   }
+  if (given("--goal-weight")) {
+    StatusOr<search::GoalWeightRule> rule = search::GoalWeightRule::Parse(a.goal_weight);
+    if (!rule.ok()) return rule.status().WithContext("--goal-weight");
+    config.simulation.goal_weight = *rule;
+  }
+  if (given("--ptp-route")) {
+    StatusOr<search::PtpRoute> route = search::ParsePtpRoute(a.ptp_route);
+    if (!route.ok()) return route.status().WithContext("--ptp-route");
+    config.simulation.ptp_route = *route;
+  }
+  if (given("--hurst")) config.hurst = a.hurst;
   if (given("--time")) {
     StatusOr<study::TimeModel> t = study::ParseTimeModel(a.time);
     if (!t.ok()) return t.status().WithContext("--time");
@@ -175,7 +203,10 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
   return config;
 }
 
-Status RunAblationCommand(const study::StudyConfig& config, bool report_only) {
+Status RunAblationCommand(const study::StudyConfig& config, const std::string& set_name,
+                          bool report_only) {
+  StatusOr<study::AblationSet> set = study::ParseAblationSet(set_name);
+  if (!set.ok()) return set.status().WithContext("--ablation-set");
   std::string current;
   auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
   auto progress = [&](const std::string& variant, const study::StudyProgress& p) {
@@ -186,11 +217,11 @@ Status RunAblationCommand(const study::StudyConfig& config, bool report_only) {
       last_line = now;
     }
   };
-  std::cerr << "bionic study --ablation: " << study::AblationVariants().size() << " variants × "
+  std::cerr << "bionic study --ablation: " << study::AblationVariants(*set).size() << " variants × "
             << config.runs.size() << " configurations × " << config.maps << " maps into "
             << config.out_dir << "\n";
   const auto start = std::chrono::steady_clock::now();
-  BIONIC_RETURN_IF_ERROR(study::RunAblation(config, report_only, progress));
+  BIONIC_RETURN_IF_ERROR(study::RunAblation(config, *set, report_only, progress));
   std::cerr << "bionic study --ablation: "
             << static_cast<long>(
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count())
@@ -206,7 +237,7 @@ constexpr int kExitIncomplete = 3;
 Status RunStudyCommand(const StudyArgs& args, const CLI::App& sub, int* exit_code) {
   StatusOr<study::StudyConfig> config = BuildConfig(args, sub);
   if (!config.ok()) return config.status();
-  if (args.ablation) return RunAblationCommand(*config, args.report_only);
+  if (args.ablation) return RunAblationCommand(*config, args.ablation_set, args.report_only);
   study::Shard shard;
   if (!args.shard.empty()) {
     StatusOr<study::Shard> parsed = study::ParseShard(args.shard);
@@ -263,9 +294,19 @@ Status RunStudyCommand(const StudyArgs& args, const CLI::App& sub, int* exit_cod
   StatusOr<study::StudyResults> results = study::LoadResults(*config);
   if (!results.ok()) return results.status();
   BIONIC_RETURN_IF_ERROR(study::WriteReport(*results, wall));
-  bool weighted = false;
-  for (const study::RunSpec& r : config->runs) weighted |= r.weights.has_value();
-  if (weighted) {
+  bool weight_variants = false;
+  for (const study::ConfigResults& c : results->configs) weight_variants |= c.weight_variant;
+  if (!args.goal_weight_sweep.empty()) {
+    StatusOr<std::vector<study::SweepChoice>> choices = study::WriteGoalWeightSweep(*results);
+    if (!choices.ok()) return choices.status();
+    std::cout << "best current-goal weight per team size (" << config->out_dir
+              << "/goal_weight_sweep.md):\n";
+    for (const study::SweepChoice& c : *choices) {
+      std::cout << "  N=" << c.agents << ": " << c.best_weight << " (score " << c.best_score
+                << ")\n";
+    }
+    std::cout << "as a rule: --goal-weight " << study::SweepRuleName(*choices) << "\n";
+  } else if (weight_variants) {
     StatusOr<std::string> ranking = study::WriteFactorialRanking(*results, 10);
     if (!ranking.ok()) return ranking.status();
     std::cout << "best weight combinations (" << config->out_dir << "/factorial.csv):\n"
@@ -299,6 +340,12 @@ void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
   sub->add_flag("--ablation", args->ablation,
                 "From --paper's set with the first readings, change one reading at a time (and "
                 "the combination judged most faithful); writes OUT/<variant>/ and OUT/claims.md");
+  sub->add_option(
+         "--ablation-set", args->ablation_set,
+         "With --ablation: readings (the fields, CA, spiral, time, kriging, from the first "
+         "readings) or team (current-goal weight, start, PtP route, roughness, from "
+         "--paper's other readings)")
+      ->capture_default_str();
   sub->add_option("--config", args->config_file, "Study configuration as JSON (see docs/study.md)");
   sub->add_option("--maps", args->maps, "Number of synthetic maps")->capture_default_str();
   sub->add_option("--seed", args->seed, "Seed of the maps")->capture_default_str();
@@ -313,6 +360,9 @@ void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
   sub->add_option("--weights", args->weights,
                   "SBS weights expected_value,uncertainty,prefer_center,prefer_closeness,"
                   "prefer_current_goal,step_cost (default: the paper's for each agent count)");
+  sub->add_option("--goal-weight-sweep", args->goal_weight_sweep,
+                  "Sweep SBS's current-goal weight: every --agents count with each of these "
+                  "weights; writes OUT/goal_weight_sweep.md with each team size's best weight");
   sub->add_option("--levels", args->levels, "Weight levels of --factorial")->capture_default_str();
   sub->add_option("--step-cost", args->step_cost, "Step cost of --factorial")
       ->capture_default_str();
@@ -352,7 +402,20 @@ void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
                   "Spiral coverage: inscribed (stops at the inscribed circle) or square (reaches "
                   "the corners)")
       ->capture_default_str();
-  sub->add_option("--start", args->start, "Start cells: centre, spread, edges, random, file:PATH")
+  sub->add_option("--start", args->start,
+                  std::string("Start cells: ") + search::StartRuleNames() +
+                      " (ring:R: N points on a circle of R cells around the centre)")
+      ->capture_default_str();
+  sub->add_option("--goal-weight", args->goal_weight,
+                  "SBS's current-goal weight by team size: tuned (the sweep's table, "
+                  "docs/study.md), paper (10 for 1–2 agents, 1 for 4+), fixed:W or "
+                  "table:N=W,N=W,…")
+      ->capture_default_str();
+  sub->add_option("--ptp-route", args->ptp_route,
+                  "PtP's way to its goal: astar (uniform-cost A*) or line (the straight line, A* "
+                  "where it is blocked)")
+      ->capture_default_str();
+  sub->add_option("--hurst", args->hurst, "Hurst exponent of the synthetic fields (0, 1)")
       ->capture_default_str();
   sub->add_option("--time", args->time,
                   "lockstep (Algorithm 1) or async (each agent at its own seeded speed)")

@@ -67,6 +67,8 @@ bionic_unit_test(metrics_test metrics/metrics_test.cpp)
 target_link_libraries(metrics_test PRIVATE bionic::metrics)
 bionic_unit_test(study_test study/study_test.cpp)
 target_link_libraries(study_test PRIVATE bionic::study)
+bionic_unit_test(team_readings_test study/team_readings_test.cpp)
+target_link_libraries(team_readings_test PRIVATE bionic::study)
 add_test(NAME study.independent_check
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study/independent_check_test.sh $<TARGET_FILE:bionic>)
 # Sharding, merging shards and the dry-run estimate

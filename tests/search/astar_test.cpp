@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 #include "core/random.h"
@@ -109,6 +110,36 @@ TEST(AStar, UnreachableGoalAndBlockedEndpoints) {
   const PathResult same = ShortestPath(mask, cost, 1.0, {1, 1}, {1, 1});
   ASSERT_TRUE(same.found);
   EXPECT_EQ(same.path.size(), 1u);
+}
+
+TEST(StraightPath, StepsOnTheDigitalLineAndNeverTurnsBack) {
+  const fields::ObstacleMask open = fields::ObstacleMask::None(20, 20);
+  const PathResult line = StraightPath(open, {2, 3}, {17, 9});
+  ASSERT_TRUE(line.found);
+  ASSERT_EQ(line.path.size(), 16u);  // Chebyshev distance 15, the start first
+  EXPECT_EQ(line.path.front(), (Cell{2, 3}));
+  EXPECT_EQ(line.path.back(), (Cell{17, 9}));
+  for (size_t i = 1; i < line.path.size(); ++i) {
+    EXPECT_EQ(ChebyshevSteps(line.path[i - 1], line.path[i]), 1);
+    EXPECT_GT(line.path[i].col, line.path[i - 1].col);  // monotone: it never walks back
+    EXPECT_GE(line.path[i].row, line.path[i - 1].row);
+    // Each cell is the one nearest the straight segment at its column.
+    const double exact = 3.0 + 6.0 * (line.path[i].col - 2) / 15.0;
+    EXPECT_LE(std::abs(line.path[i].row - exact), 0.5 + 1e-9);
+  }
+  EXPECT_EQ(line.cost, 15.0);
+  EXPECT_TRUE(StraightPath(open, {4, 4}, {4, 4}).found);
+}
+
+TEST(StraightPath, IsNotFoundThroughAWallOrAcrossItsCorner) {
+  fields::ObstacleMask mask = fields::ObstacleMask::None(10, 10);
+  mask.blocked[static_cast<size_t>(5) * 10 + 5] = 1;
+  EXPECT_FALSE(StraightPath(mask, {0, 5}, {9, 5}).found);  // through the wall
+  EXPECT_FALSE(StraightPath(mask, {4, 4}, {6, 6}).found);  // the diagonal passes (5, 5)
+  mask.blocked[static_cast<size_t>(5) * 10 + 5] = 0;
+  mask.blocked[static_cast<size_t>(5) * 10 + 4] = 1;
+  EXPECT_FALSE(StraightPath(mask, {4, 6}, {5, 5}).found);  // (4, 5) beside the diagonal
+  EXPECT_TRUE(StraightPath(mask, {6, 6}, {7, 7}).found);
 }
 
 }  // namespace

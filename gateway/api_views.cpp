@@ -65,6 +65,7 @@ api::Goal GoalView(const msg::GoalAssignment& g) {
   v.set_strategy(dds::StrategyName(g.strategy()));
   v.set_issued_unix_ms(g.issued_unix_ms());
   v.set_for_reading_id(ReadingIdOf(g.for_measurement_id(), g.agent_id()));
+  v.set_start_spot(g.start_spot());
   return v;
 }
 
@@ -82,6 +83,8 @@ api::Session SessionView(const SessionRecord& s, bool admin, const std::string& 
   v.set_ended_unix_ms(s.ended_ms);
   v.set_created_unix_ms(s.created_ms);
   v.set_max_gps_accuracy_m(s.request.max_gps_accuracy_m());
+  v.set_start(s.request.start());
+  v.set_start_team_size(s.request.start_team_size());
   *v.mutable_obstacles() = s.request.obstacles();
   v.set_grid_defined(s.spec.has_value());
   api::Grid* g = v.mutable_grid();

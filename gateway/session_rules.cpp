@@ -8,6 +8,7 @@
 #include "core/geo.h"
 #include "gateway/validation.h"
 #include "geostat/variogram_model.h"
+#include "search/goal_weight.h"
 #include "search/planner.h"
 
 namespace bionic::gateway {
@@ -29,6 +30,9 @@ StatusOr<CheckedSessionRequest> CheckSessionRequest(const api::CreateSessionRequ
   BIONIC_RETURN_IF_ERROR(search::ParseStrategy(r.strategy()).status());
   if (r.variogram_model().empty()) r.set_variogram_model("spherical");
   BIONIC_RETURN_IF_ERROR(geostat::ParseModelType(r.variogram_model()).status());
+  if (r.start_team_size() == 0) r.set_start_team_size(session::kDefaultStartTeamSize);
+  BIONIC_RETURN_IF_ERROR(session::CheckStart(
+      r.start(), static_cast<int>(std::min<uint32_t>(r.start_team_size(), 1u << 20)), "start"));
   if (r.max_gps_accuracy_m() == 0.0) r.set_max_gps_accuracy_m(25.0);
   if (!(r.max_gps_accuracy_m() > 0.0 && r.max_gps_accuracy_m() <= 1000.0)) {
     return Status::InvalidArgument("maxGpsAccuracyM must be in (0, 1000] metres");
@@ -105,13 +109,15 @@ StatusOr<msg::SessionConfig> MakeGridConfig(const std::string& session_id, int64
     spec.weights = {wt.expected_value(),   wt.uncertainty(),         wt.prefer_center(),
                     wt.prefer_closeness(), wt.prefer_current_goal(), wt.step_cost()};
   } else {
-    spec.weights = search::SbsWeights::PaperDefaults(1);
+    spec.weights = search::GoalWeightRule{}.Weights(1);
     spec.auto_goal_weight = true;
   }
   spec.value_min = r.value_min();
   spec.value_max = r.value_max();
   spec.reading_budget = r.reading_budget();
   spec.variogram_model = *geostat::ParseModelType(r.variogram_model());
+  spec.start = r.start();
+  spec.start_team_size = static_cast<int>(r.start_team_size());
   msg::SessionConfig config = session::ConfigFromSpec(spec);
   config.name(r.name());
   config.variable(r.variable());

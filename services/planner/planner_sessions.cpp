@@ -39,6 +39,12 @@ std::vector<AgentView> PlannerSessions::Agents(const std::string& session_id) co
   return out;
 }
 
+search::SbsWeights PlannerSessions::WeightsNow(const std::string& session_id) const {
+  auto found = sessions_.find(session_id);
+  if (found == sessions_.end()) return search::SbsWeights{};
+  return found->second.spec.WeightsFor(static_cast<int>(Agents(session_id).size()));
+}
+
 Status PlannerSessions::OnConfig(const msg::SessionConfig& config) {
   StatusOr<session::SessionSpec> spec = session::SpecFromConfig(config);
   if (!spec.ok()) {
@@ -94,10 +100,28 @@ search::Planner* PlannerSessions::PlannerFor(Session* s, int live_agents) {
   return slot.get();
 }
 
+std::optional<search::Cell> PlannerSessions::FreeStartSpot(const Session& s,
+                                                           const std::string& agent_id) const {
+  const std::optional<search::StartRule> rule = s.spec.StartSpots();
+  if (!rule) return std::nullopt;
+  // Seeded by the session, so a restarted planner lays out the same spots.
+  StatusOr<std::vector<search::Cell>> spots =
+      search::StartCells(*rule, s.spec.obstacles, s.spec.start_team_size,
+                         session::ShardOf(s.spec.session_id, 0xFFFFFFFFu));
+  if (!spots.ok()) return std::nullopt;
+  for (const search::Cell& spot : *spots) {
+    bool given = false;
+    for (const auto& [id, a] : s.agents) given |= id != agent_id && a.start_spot == spot;
+    if (!given) return spot;
+  }
+  return std::nullopt;
+}
+
 StatusOr<msg::GoalAssignment> PlannerSessions::PlanFor(Session* s, const std::string& agent_id,
                                                        Agent* agent,
                                                        const std::string& for_measurement,
-                                                       uint32_t for_seq, int64_t now_ms) {
+                                                       uint32_t for_seq, int64_t now_ms,
+                                                       std::optional<search::Cell> start_spot) {
   // Live agents in a fixed order, each with what the planner last told it; the planned one
   // plans from its own latest position.
   search::Team team;
@@ -125,8 +149,17 @@ StatusOr<msg::GoalAssignment> PlannerSessions::PlanFor(Session* s, const std::st
                        &proxy_variance);
     map = {&proxy_estimate, &proxy_variance};
   }
-  StatusOr<search::AgentPlan> plan = planner->Plan(self, team, map, &agent->memory);
-  if (!plan.ok()) return plan.status();
+  StatusOr<search::AgentPlan> plan = search::AgentPlan{};
+  if (start_spot) {
+    // The start spot is the first measurement: the waypoint and the goal.
+    plan->next = plan->goal = *start_spot;
+    plan->route = {*start_spot};
+    agent->memory.goal = *start_spot;
+    agent->start_spot = *start_spot;
+  } else {
+    plan = planner->Plan(self, team, map, &agent->memory);
+    if (!plan.ok()) return plan.status();
+  }
   agent->next = plan->next;
   agent->route.assign(plan->route.begin() + (plan->route.empty() ? 0 : 1), plan->route.end());
   msg::GoalAssignment goal;
@@ -155,6 +188,7 @@ StatusOr<msg::GoalAssignment> PlannerSessions::PlanFor(Session* s, const std::st
     goal.route().push_back(c);
   }
   goal.finished(s->spec.reading_budget > 0 && for_seq >= s->spec.reading_budget);
+  goal.start_spot(start_spot.has_value());
   Count("goals_issued");
   return goal;
 }
@@ -196,9 +230,11 @@ std::vector<msg::GoalAssignment> PlannerSessions::OnAgentState(const msg::AgentS
     Count("agents_joined");
     BIONIC_LOG(Info) << "session " << s.spec.session_id << ": agent " << state.agent_id()
                      << " joined at (" << a.cell.col << ", " << a.cell.row << ")";
-    // A first goal, so a new phone shows an arrow before its first reading.
+    // A first goal, so a new phone shows an arrow before its first reading: its start spot when
+    // the session has them, else a plan from where it stands.
     if (a.seq == 0) {
-      auto goal = PlanFor(&s, state.agent_id(), &a, "", 0, now_ms);
+      auto goal = PlanFor(&s, state.agent_id(), &a, "", 0, now_ms,
+                          a.readings == 0 ? FreeStartSpot(s, state.agent_id()) : std::nullopt);
       if (goal.ok()) goals.push_back(*goal);
     }
   }
@@ -238,6 +274,7 @@ void PlannerSessions::OnGoalSeen(const msg::GoalAssignment& goal) {
   a.seq = goal.seq();
   a.answered_agent_seq = std::max(a.answered_agent_seq, goal.for_agent_seq());
   a.memory.goal = search::Cell{goal.goal().col(), goal.goal().row()};
+  if (goal.start_spot()) a.start_spot = a.memory.goal;
   a.memory.steps = static_cast<int>(goal.seq());
   a.next = search::Cell{goal.waypoint().col(), goal.waypoint().row()};
   a.route.clear();

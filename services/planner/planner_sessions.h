@@ -3,7 +3,8 @@
 // last reading it answered), and the newest map. Agents are asynchronous: a map answers every
 // agent whose newest reading in it has not been answered yet, each planned from where that
 // reading was taken, one after another in agent-id order, each plan seeing the goals, next
-// cells and routes just given to the others, so that no two hold the same goal.
+// cells and routes just given to the others, so that no two hold the same goal. A session with
+// a start rule sends each person who joins to the next free spot of the rule first.
 #pragma once
 
 #include <map>
@@ -60,6 +61,9 @@ class PlannerSessions {
   std::vector<std::string> ExpireSilent(int64_t now_ms);
 
   std::vector<AgentView> Agents(const std::string& session_id) const;
+  // The weights the session's next plan uses: the current-goal weight follows the agents that
+  // take part now (SessionSpec::WeightsFor). Unknown session: the defaults.
+  search::SbsWeights WeightsNow(const std::string& session_id) const;
   std::vector<std::string> sessions() const;
   const std::map<std::string, uint64_t>& counters() const { return counters_; }
   // counters() and "live_agents" (over all sessions), for the heartbeat.
@@ -80,7 +84,8 @@ class PlannerSessions {
     uint64_t seq = 0;                 // goals issued
     uint32_t answered_agent_seq = 0;  // the newest reading answered
     uint32_t readings = 0;
-    uint32_t gone_at_seq = 0;  // its newest reading when it left
+    uint32_t gone_at_seq = 0;                // its newest reading when it left
+    std::optional<search::Cell> start_spot;  // the start spot it was given (SessionConfig.start)
   };
   struct Session {
     session::SessionSpec spec;
@@ -90,11 +95,16 @@ class PlannerSessions {
     uint64_t map_version = 0;
   };
 
+  // The first of the session's start spots that no other agent was given, if the session has
+  // start spots and one is left.
+  std::optional<search::Cell> FreeStartSpot(const Session& s, const std::string& agent_id) const;
   // Moves the agent to a position in metres (local frame); false when it is off the free cells.
   bool Place(const Session& s, double east_m, double north_m, Agent* agent);
+  // Plans the agent's next goal, or sends it to `start_spot` (its first goal) when given.
   StatusOr<msg::GoalAssignment> PlanFor(Session* s, const std::string& agent_id, Agent* agent,
                                         const std::string& for_measurement, uint32_t for_seq,
-                                        int64_t now_ms);
+                                        int64_t now_ms,
+                                        std::optional<search::Cell> start_spot = std::nullopt);
   search::Planner* PlannerFor(Session* s, int live_agents);
   void Count(const std::string& name) { ++counters_[name]; }
 

@@ -47,5 +47,11 @@ for start in centre edges spread; do
            END { exit bad }' "$work/analysis/$id.csv" || fail "$id.csv has a CA outside [0, 1] or a bad SSE"
 done
 
+# The comparison by start: one row per start label, each over its one session.
+for start in centre edges spread; do
+  sed -n '/^## By start/,/^!\[/p' "$md" | grep -q "^| $start | 1 |" ||
+    fail "the by-start table has no row for $start"
+done
+
 [ "$failures" -eq 0 ] && echo "analyze checks passed"
 exit "$failures"

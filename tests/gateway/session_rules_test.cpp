@@ -121,6 +121,39 @@ TEST(RegistrySessionRules, ARequestGetsItsDefaultsOrIsRefusedNamingTheField) {
             "valueMin must be below valueMax");
 }
 
+TEST(RegistrySessionRules, AStartRuleIsCheckedAndReachesTheSession) {
+  api::CreateSessionRequest ring = Centred(10, 15, 15);
+  ring.set_start("ring:5");
+  auto checked = CheckSessionRequest(ring, {});
+  ASSERT_TRUE(checked.ok()) << checked.status().ToString();
+  EXPECT_EQ(checked->request.start_team_size(), 4u);  // the paper's field team
+  const session::SessionSpec spec =
+      SpecOf(MakeGridConfig("s-1", 1000, checked->request, 40.7411, -74.1751, true));
+  EXPECT_EQ(spec.start, "ring:5");
+  EXPECT_EQ(spec.start_team_size, 4);
+  ASSERT_TRUE(spec.StartSpots().has_value());
+  EXPECT_EQ(spec.StartSpots()->ring_radius_cells, 5.0);
+  // No rule and users' choice lay out no spots; a path, a typo or too many people are refused.
+  for (const char* start : {"", "users"}) {
+    api::CreateSessionRequest r = Centred(10, 15, 15);
+    r.set_start(start);
+    auto ok = CheckSessionRequest(r, {});
+    ASSERT_TRUE(ok.ok()) << start;
+    EXPECT_FALSE(SpecOf(MakeGridConfig("s-1", 1000, ok->request, 40.7411, -74.1751, true))
+                     .StartSpots()
+                     .has_value());
+  }
+  for (const char* start : {"file:/etc/passwd", "middle", "ring:0", "Ring"}) {
+    api::CreateSessionRequest r = Centred(10, 15, 15);
+    r.set_start(start);
+    auto refused = CheckSessionRequest(r, {});
+    ASSERT_FALSE(refused.ok()) << start;
+    EXPECT_NE(refused.status().message().find("start"), std::string::npos);
+  }
+  ring.set_start_team_size(257);
+  EXPECT_FALSE(CheckSessionRequest(ring, {}).ok());
+}
+
 TEST(RegistrySessionRules, NamesCompareWithoutCaseAndSurroundingSpaces) {
   EXPECT_TRUE(SameName("ana ", "Ana"));
   EXPECT_TRUE(SameName("  BEN", "ben"));

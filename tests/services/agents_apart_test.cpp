@@ -1,8 +1,11 @@
-// Three people through the gateway's HTTP API, with the real kriging, planner and recorder
-// processes behind it on a private DDS domain (131): they report fixes within 3 m of each other,
-// then walk at the same time, each posting a reading where it was sent. Every reading must be
-// answered, no two people may hold the same goal, and none may measure a cell another has
-// measured (their first reading, where they stand together, excepted).
+// People through the gateway's HTTP API, with the real kriging, planner and recorder processes
+// behind it on a private DDS domain (131, 133):
+// - three report fixes within 3 m of each other, then walk at the same time, each posting a
+//   reading where it was sent. Every reading must be answered, no two people may hold the same
+//   goal, and none may measure a cell another has measured (their first reading, where they
+//   stand together, excepted);
+// - four join a session whose start rule is a ring: each is sent to its own spot on the ring
+//   before its first reading.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -63,33 +66,47 @@ json AwaitGoal(httplib::Client& client, const std::string& session, const Person
   return json();
 }
 
+// The recorder, kriging and planner as processes on `domain`, stopped when it goes.
+struct Services {
+  Services(int domain, const fs::path& dir) {
+    const std::vector<std::string> env = {"BIONIC_DOMAIN_ID=" + std::to_string(domain),
+                                          "BIONIC_DDS_LOCALHOST=1"};
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{BIONIC_EXE, "recorder", "--store",
+                                   (dir / "store.sqlite").string()},
+          std::vector<std::string>{BIONIC_EXE, "kriging", "--id", "kriging-apart"},
+          std::vector<std::string>{BIONIC_EXE, "planner", "--agent-timeout", "60"}}) {
+      processes.push_back(
+          std::make_unique<Subprocess>(args, env, (dir / (args[1] + ".log")).string()));
+      EXPECT_TRUE(processes.back()->started()) << args[1];
+    }
+  }
+  ~Services() {
+    for (auto& p : processes) p->Stop(SIGTERM, std::chrono::seconds(10));
+  }
+  std::vector<std::unique_ptr<Subprocess>> processes;
+};
+
+// Whether the gateway hears kriging, planner and recorder on DDS within a minute.
+bool Healthy(httplib::Client& admin) {
+  const auto healthy_by = Clock::now() + std::chrono::seconds(60);
+  while (Clock::now() < healthy_by) {
+    auto h = admin.Get("/healthz");
+    if (h && json::parse(h->body, nullptr, false).value("status", "") == "ok") return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
 TEST(AgentsApart, ThreePeopleFromOneSpotAreAnsweredAndNeverSentToTheSameCell) {
   const fs::path dir = testing::FreshDir("agents_apart");
-  const std::vector<std::string> env = {"BIONIC_DOMAIN_ID=" + std::to_string(kDomain),
-                                        "BIONIC_DDS_LOCALHOST=1"};
-  std::vector<std::unique_ptr<Subprocess>> services;
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{BIONIC_EXE, "recorder", "--store",
-                                 (dir / "store.sqlite").string()},
-        std::vector<std::string>{BIONIC_EXE, "kriging", "--id", "kriging-apart"},
-        std::vector<std::string>{BIONIC_EXE, "planner", "--agent-timeout", "60"}}) {
-    services.push_back(
-        std::make_unique<Subprocess>(args, env, (dir / (args[1] + ".log")).string()));
-    ASSERT_TRUE(services.back()->started()) << args[1];
-  }
+  Services services(kDomain, dir);
   testing::GatewayUnderTest gateway(kDomain, dir);
   ASSERT_GT(gateway.http_port(), 0);
   httplib::Client admin("127.0.0.1", gateway.http_port());
   admin.set_read_timeout(10, 0);
   // The services are heard on DDS before anyone walks.
-  const auto healthy_by = Clock::now() + std::chrono::seconds(60);
-  bool healthy = false;
-  while (!healthy && Clock::now() < healthy_by) {
-    auto h = admin.Get("/healthz");
-    healthy = h && json::parse(h->body, nullptr, false).value("status", "") == "ok";
-    if (!healthy) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  ASSERT_TRUE(healthy) << "kriging, planner and recorder were not heard within 60 s";
+  ASSERT_TRUE(Healthy(admin)) << "kriging, planner and recorder were not heard within 60 s";
 
   const json created = Post(admin, "/api/v1/sessions",
                             {{"name", "three at the laptop"},
@@ -179,7 +196,70 @@ TEST(AgentsApart, ThreePeopleFromOneSpotAreAnsweredAndNeverSentToTheSameCell) {
       }
     }
   }
-  for (auto& s : services) s->Stop(SIGTERM, std::chrono::seconds(10));
+}
+
+TEST(AgentsApart, FourPeopleUnderARingGetDistinctSpotsOnItBeforeTheirFirstReading) {
+  constexpr int kRingDomain = 133;
+  const fs::path dir = testing::FreshDir("agents_ring");
+  Services services(kRingDomain, dir);
+  testing::GatewayUnderTest gateway(kRingDomain, dir);
+  ASSERT_GT(gateway.http_port(), 0);
+  httplib::Client admin("127.0.0.1", gateway.http_port());
+  admin.set_read_timeout(10, 0);
+  ASSERT_TRUE(Healthy(admin)) << "kriging, planner and recorder were not heard within 60 s";
+
+  // 15 × 15 cells of 10 m centred on the first person; the ring: 5 cells around the centre.
+  const json created = Post(admin, "/api/v1/sessions",
+                            {{"name", "four on a ring"},
+                             {"centreOnFirstAgent", true},
+                             {"cellSizeM", 10},
+                             {"widthCells", 15},
+                             {"heightCells", 15},
+                             {"start", "ring:5"}},
+                            "admin-secret");
+  const std::string session = created["session"]["sessionId"];
+  EXPECT_EQ(created["session"].value("start", ""), "ring:5");
+  EXPECT_EQ(created["session"].value("startTeamSize", 0), 4);
+  const std::string join = created["joinToken"];
+  std::vector<Person> people(4);
+  std::set<std::pair<int, int>> spots;
+  for (int i = 0; i < 4; ++i) {
+    const json joined = Post(admin, "/api/v1/sessions/" + session + "/agents",
+                             {{"displayName", "walker " + std::to_string(i)}}, join);
+    people[i].agent = joined["agentId"];
+    people[i].token = joined["agentToken"];
+    // Everyone stands by the laptop, at the centre, and has taken no reading.
+    Post(admin, "/api/v1/sessions/" + session + "/agents/" + people[i].agent + "/state",
+         {{"fix", Fix(people[i])}, {"stampUnixMs", std::to_string(NowUnixMs())}}, people[i].token);
+    const json first = AwaitGoal(admin, session, people[i], "", std::chrono::seconds(15));
+    ASSERT_FALSE(first.is_null()) << people[i].agent << " got no first goal";
+    EXPECT_TRUE(first.value("startSpot", false)) << first.dump();
+    EXPECT_EQ(first.value("forReadingId", "x"), "");
+    const int col = first["goal"].value("col", -1), row = first["goal"].value("row", -1);
+    EXPECT_EQ(first["waypoint"].value("col", -2), col);
+    EXPECT_EQ(first["waypoint"].value("row", -2), row);
+    // On the ring: 5 cells from the centre cell (7, 7), at a quarter turn from the last.
+    EXPECT_NEAR(std::hypot(col - 7.0, row - 7.0), 5.0, 0.75) << col << "," << row;
+    spots.insert({col, row});
+  }
+  EXPECT_EQ(spots.size(), 4u) << "two people were sent to one start spot";
+  EXPECT_EQ(spots, (std::set<std::pair<int, int>>{{12, 7}, {7, 12}, {2, 7}, {7, 2}}));
+  // At the spot, the first reading is answered by the planner, no longer with a start spot.
+  Person& p = people[0];
+  const json goal = AwaitGoal(admin, session, p, "", std::chrono::seconds(1));
+  p.lat = goal["waypointLatDeg"];
+  p.lon = goal["waypointLonDeg"];
+  const json response = Post(admin, "/api/v1/sessions/" + session + "/measurements",
+                             {{"readingId", "first"},
+                              {"takenUnixMs", std::to_string(NowUnixMs())},
+                              {"fix", Fix(p)},
+                              {"value", 0.3},
+                              {"source", "manual"}},
+                             p.token);
+  EXPECT_TRUE(response.value("accepted", false)) << response.dump();
+  const json next = AwaitGoal(admin, session, p, "first", std::chrono::seconds(15));
+  ASSERT_FALSE(next.is_null()) << "the first reading was never answered";
+  EXPECT_FALSE(next.value("startSpot", true));
 }
 
 }  // namespace

@@ -3,10 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 
 #include "kriging/kriging_sessions.h"
+#include "search/goal_weight.h"
 #include "services/test_session.h"
 
 namespace bionic::planner {
@@ -269,6 +272,95 @@ TEST(PlannerSessions, ABudgetFinishesTheAgent) {
       0);
   ASSERT_EQ(second.size(), 1u);
   EXPECT_TRUE(second[0].finished());
+}
+
+TEST(PlannerSessionsTeam, FourActiveAgentsPlanWithTheTunedTablesWeight) {
+  PlannerSessions planner({});
+  const session::SessionSpec spec = TestSpec("s1");
+  ASSERT_TRUE(spec.auto_goal_weight);
+  ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
+  for (const char* agent : {"a", "b", "c", "d"}) planner.OnAgentState(State(spec, agent, 3, 3), 0);
+  ASSERT_EQ(planner.Agents("s1").size(), 4u);
+  const search::GoalWeightRule tuned;
+  EXPECT_EQ(planner.WeightsNow("s1").prefer_current_goal, tuned.For(4));
+  // The tuned table, not the paper's 10 / 1 (which would give 1 here).
+  EXPECT_NE(tuned.For(4), search::GoalWeightRule::Parse("paper")->For(4));
+  // Keyed by the agents that take part now: one leaves, the weight for three applies.
+  planner.OnAgentGone("s1", "d");
+  EXPECT_EQ(planner.WeightsNow("s1").prefer_current_goal, tuned.For(3));
+  // A session that fixes its weights keeps them whatever the team.
+  session::SessionSpec fixed = TestSpec("s2");
+  fixed.auto_goal_weight = false;
+  fixed.weights.prefer_current_goal = 7.0;
+  ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(fixed)).ok());
+  for (const char* agent : {"a", "b", "c", "d"}) planner.OnAgentState(State(fixed, agent, 3, 3), 0);
+  EXPECT_EQ(planner.WeightsNow("s2").prefer_current_goal, 7.0);
+}
+
+TEST(PlannerSessionsTeam, EachAgentThatJoinsIsSentToItsOwnStartSpotFirst) {
+  session::SessionSpec spec = TestSpec("s1");
+  spec.start = "ring:6";
+  ASSERT_TRUE(session::SpecFromConfig(session::ConfigFromSpec(spec)).ok());
+  PlannerSessions planner({});
+  ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
+  const auto spots = search::StartCells(*spec.StartSpots(), spec.obstacles, 4, 0);
+  ASSERT_TRUE(spots.ok());
+  std::set<std::pair<int, int>> given;
+  // Four people at the centre: each first goal is a spot of the ring, none given twice.
+  for (const char* agent : {"a", "b", "c", "d"}) {
+    const auto goals = planner.OnAgentState(State(spec, agent, 10, 10), 0);
+    ASSERT_EQ(goals.size(), 1u) << agent;
+    const msg::GoalAssignment& g = goals[0];
+    EXPECT_TRUE(g.start_spot()) << agent;
+    EXPECT_EQ(g.waypoint().col(), g.goal().col());
+    EXPECT_EQ(g.waypoint().row(), g.goal().row());
+    const search::Cell cell{g.goal().col(), g.goal().row()};
+    EXPECT_NE(std::find(spots->begin(), spots->end(), cell), spots->end())
+        << agent << " at " << cell.col << "," << cell.row;
+    EXPECT_NEAR(std::hypot(cell.col - 10.0, cell.row - 10.0), 6.0, 0.75);
+    given.insert({cell.col, cell.row});
+  }
+  EXPECT_EQ(given.size(), 4u);
+  // A fifth person finds every spot given: the planner plans from where it stands.
+  const auto fifth = planner.OnAgentState(State(spec, "e", 10, 10), 0);
+  ASSERT_EQ(fifth.size(), 1u);
+  EXPECT_FALSE(fifth[0].start_spot());
+  EXPECT_LE(std::abs(fifth[0].waypoint().col() - 10), 1);
+  // A restarted planner learns the spots from the goals it sees and gives the others.
+  PlannerSessions after({});
+  ASSERT_TRUE(after.OnConfig(session::ConfigFromSpec(spec)).ok());
+  PlannerSessions before({});
+  ASSERT_TRUE(before.OnConfig(session::ConfigFromSpec(spec)).ok());
+  const auto a_goal = before.OnAgentState(State(spec, "a", 10, 10), 0);
+  ASSERT_EQ(a_goal.size(), 1u);
+  after.OnGoalSeen(a_goal[0]);
+  const auto b_goal = after.OnAgentState(State(spec, "b", 10, 10), 0);
+  ASSERT_EQ(b_goal.size(), 1u);
+  EXPECT_TRUE(b_goal[0].start_spot());
+  EXPECT_FALSE(b_goal[0].goal().col() == a_goal[0].goal().col() &&
+               b_goal[0].goal().row() == a_goal[0].goal().row());
+  // Without a start rule (or with users' choice) nobody gets a start spot.
+  for (const char* start : {"", "users"}) {
+    session::SessionSpec plain = TestSpec(std::string("p") + start);
+    plain.start = start;
+    PlannerSessions free_start({});
+    ASSERT_TRUE(free_start.OnConfig(session::ConfigFromSpec(plain)).ok());
+    const auto goals = free_start.OnAgentState(State(plain, "a", 10, 10), 0);
+    ASSERT_EQ(goals.size(), 1u);
+    EXPECT_FALSE(goals[0].start_spot()) << start;
+  }
+}
+
+TEST(PlannerSessionsTeam, ABadStartRuleIsRefusedInTheConfig) {
+  for (const char* start : {"middle", "ring:", "ring:-1", "file:/etc/passwd"}) {
+    session::SessionSpec spec = TestSpec("s1");
+    spec.start = start;
+    EXPECT_FALSE(session::SpecFromConfig(session::ConfigFromSpec(spec)).ok()) << start;
+  }
+  session::SessionSpec spec = TestSpec("s1");
+  spec.start = "ring";
+  spec.start_team_size = session::kMaxStartTeamSize + 1;
+  EXPECT_FALSE(session::SpecFromConfig(session::ConfigFromSpec(spec)).ok());
 }
 
 }  // namespace

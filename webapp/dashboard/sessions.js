@@ -3,7 +3,8 @@
 
 import { Api } from '../lib/api.js';
 import * as proto from '../lib/proto.js';
-import { buildCreateSessionRequest, VARIABLES } from '../lib/validate.js';
+import { buildCreateSessionRequest, VARIABLES, isStartRule } from '../lib/validate.js';
+import { startRuleText } from '../lib/dashboard-state.js';
 
 const $ = (id) => document.getElementById(id);
 export const KEY_ADMIN = 'bionic.dashboard.adminToken';
@@ -30,7 +31,7 @@ export function startSessions(store, { open }) {
     select.replaceChildren(...sessions.map((s) => {
       const o = document.createElement('option');
       o.value = s.sessionId;
-      o.textContent = `${s.name || s.sessionId} · ${s.readings} readings · ${new Date(s.createdUnixMs).toLocaleString()}${s.endedUnixMs ? ' · ended' : ''}`;
+      o.textContent = `${s.name || s.sessionId} · ${s.readings} readings · ${new Date(s.createdUnixMs).toLocaleString()}${s.start ? ` · ${startRuleText(s)}` : ''}${s.endedUnixMs ? ' · ended' : ''}`;
       return o;
     }));
     const wanted = new URLSearchParams(location.hash.slice(1)).get('session');
@@ -64,12 +65,20 @@ export function startSessions(store, { open }) {
     form.elements.heightCells.disabled = placement === 'shape';
   }
 
+  // The number of people is asked only for a start rule, which lays out spots for them.
+  function applyStart() {
+    const rule = isStartRule(form.elements.start.value);
+    $('start-team-label').hidden = !rule;
+    form.elements.startTeamSize.disabled = !rule;
+  }
+
   function showCreate(visible) {
     form.hidden = !visible;
     if (visible) {
       if (!form.elements.name.value) form.elements.name.value = `Session ${new Date().toLocaleString()}`;
       if (!form.elements.unit.value) applyVariableDefaults();
       applyPlacement();
+      applyStart();
       form.elements.name.focus();
     }
   }
@@ -91,6 +100,7 @@ export function startSessions(store, { open }) {
       : 'Choose a GeoJSON or KML file.';
   });
   form.elements.variable.addEventListener('change', applyVariableDefaults);
+  form.elements.start.addEventListener('change', applyStart);
   for (const r of form.querySelectorAll('input[name=placement]')) r.addEventListener('change', applyPlacement);
 
   form.addEventListener('submit', async (event) => {
@@ -99,7 +109,7 @@ export function startSessions(store, { open }) {
     if (values.variable === 'custom') values.variable = values.customVariable ?? '';
     values.fieldGeojson = store.state.fieldText;
     const { request, errors } = buildCreateSessionRequest(values);
-    for (const input of form.querySelectorAll('input')) input.classList.toggle('invalid', Boolean(errors[input.name]));
+    for (const input of form.querySelectorAll('input, select')) input.classList.toggle('invalid', Boolean(errors[input.name]));
     if (errors.variable) form.elements.customVariable?.classList.add('invalid');
     $('field-file').classList.toggle('invalid', Boolean(errors.fieldFile));
     if (!request) {

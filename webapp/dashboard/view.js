@@ -6,7 +6,7 @@ import { gridMetres } from '../lib/geo.js';
 import { drawField, agentColour, minEstimateSpan, showLegend } from '../lib/map-view.js';
 import { unmappedFigure, variogramText } from '../lib/progress.js';
 import { DEFAULT_STATE_POLICY } from '../lib/policy.js';
-import { sessionToken } from '../lib/dashboard-state.js';
+import { sessionToken, startRuleText, nextCellOf } from '../lib/dashboard-state.js';
 
 const $ = (id) => document.getElementById(id);
 // The readings table shows the newest; the export has them all.
@@ -53,7 +53,7 @@ function phoneStatus(a, ended) {
 
 function renderSession(st, s) {
   $('s-name').textContent = s.name || s.sessionId;
-  $('s-desc').textContent = `${s.sessionId} · ${s.variable}${s.unit ? ` (${s.unit})` : ''} from ${s.valueMin} to ${s.valueMax} · strategy ${s.strategy} · GPS ±${s.maxGpsAccuracyM} m or better${s.readingBudget ? ` · ${s.readingBudget} readings each` : ''}`;
+  $('s-desc').textContent = `${s.sessionId} · ${s.variable}${s.unit ? ` (${s.unit})` : ''} from ${s.valueMin} to ${s.valueMax} · strategy ${s.strategy}${s.start ? ` · ${startRuleText(s, { people: true })}` : ''} · GPS ±${s.maxGpsAccuracyM} m or better${s.readingBudget ? ` · ${s.readingBudget} readings each` : ''}`;
   $('s-grid').textContent = s.grid
     ? `Grid ${s.grid.widthCells} × ${s.grid.heightCells} cells of ${s.grid.cellSizeM} m; south-west corner ${s.grid.originLatDeg.toFixed(6)}, ${s.grid.originLonDeg.toFixed(6)}`
     : 'The grid is placed on the first phone\'s first GPS fix.';
@@ -103,7 +103,15 @@ function renderTables(st, s, ids) {
     const linkCell = document.createElement('span');
     linkCell.className = `pill ${status.kind}`;
     linkCell.textContent = status.text;
-    const next = status.gone || s.endedUnixMs ? '–' : a.goal ? (a.goal.finished ? 'done' : cellText(a.goal.waypoint)) : '–';
+    const goal = nextCellOf(a.goal, { gone: status.gone || Boolean(s.endedUnixMs) });
+    const next = document.createElement('span');
+    next.textContent = goal.text;
+    if (goal.startSpot) {
+      const tag = document.createElement('span');
+      tag.className = 'pill start-spot';
+      tag.textContent = 'start spot';
+      next.append(' ', tag);
+    }
     const tr = row([name, linkCell, ago(a.lastSeenUnixMs), a.fix ? `${a.fix.accuracyM.toFixed(1)} m` : '–',
       cellText(a.fix ? a.cell : null), String(a.readings), next],
     `${status.gone ? 'inactive' : ''}${st.selected === a.agentId ? ' selected' : ''}`);

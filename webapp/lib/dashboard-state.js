@@ -161,3 +161,27 @@ export class DashboardStore extends Store {
 export function sessionToken(state) {
   return state.adminToken || state.token;
 }
+
+/**
+ * A session's start rule in a few words for the session list and its description, '' when the
+ * planner gives the first goals: "start: ring", "start: users' choice"; with `people`, the team
+ * a rule's spots are laid out for: "start: ring, spots for 4".
+ */
+export function startRuleText(session, { people = false } = {}) {
+  const start = session?.start ?? '';
+  if (!start) return '';
+  if (start === 'users') return 'start: users\' choice';
+  const team = people && session.startTeamSize > 0 ? `, spots for ${session.startTeamSize}` : '';
+  return `start: ${start}${team}`;
+}
+
+/**
+ * What the people table says of a person's goal → {text, startSpot}: '–' without one (or for a
+ * person who is gone, in a session that ended), 'done' after their budget, else the next cell
+ * "col, row"; `startSpot` when that goal is their start spot (the session's start rule).
+ */
+export function nextCellOf(goal, { gone = false } = {}) {
+  if (gone || !goal) return { text: '–', startSpot: false };
+  if (goal.finished) return { text: 'done', startSpot: false };
+  return { text: `${goal.waypoint.col}, ${goal.waypoint.row}`, startSpot: Boolean(goal.startSpot) };
+}

@@ -92,6 +92,9 @@ export class StatePolicy {
  * goal (`lastReading.goalSeq` is the goal that was current when it was taken): online the answer
  * is a moment away, offline the person may walk on along the route or wait.
  *
+ * A goal that is the person's start spot (`goal.startSpot`, a session with a start rule) says
+ * so: "Walk to your start spot", then "You are at your start spot: take the first reading".
+ *
  * @param {object} o
  * @param {object|null} o.goal normalised Goal (proto.js)
  * @param {{inside: boolean, col: number, row: number}|null} o.here the phone's cell
@@ -120,8 +123,15 @@ export function fieldPrompt({ goal, here, link, lastReading, gate, geoError = ''
       ? { state: 'first', text: 'Take a first reading where you stand', arrow: null }
       : { state: 'blocked', text: gate.message || 'Waiting for a GPS fix…', arrow: null };
   }
-  if (inCell(goal.waypoint)) return { state: 'go', text: 'You are there: take the reading', arrow: null };
-  return { state: 'walk', text: 'Walk where the arrow points', arrow: 'waypoint' };
+  // A start spot (the session's start rule) is the person's first goal: its waypoint is the spot.
+  if (inCell(goal.waypoint)) {
+    return goal.startSpot
+      ? { state: 'go', text: 'You are at your start spot: take the first reading', arrow: null }
+      : { state: 'go', text: 'You are there: take the reading', arrow: null };
+  }
+  return goal.startSpot
+    ? { state: 'walk', text: 'Walk to your start spot', arrow: 'waypoint' }
+    : { state: 'walk', text: 'Walk where the arrow points', arrow: 'waypoint' };
 }
 
 /** The first cell of the goal's route after its waypoint, or null. */

@@ -46,6 +46,10 @@ export function session(s) {
     agents: num(s.agents),
     readings: num(s.readings),
     endedUnixMs: num(s.endedUnixMs),
+    // '' (the planner's first goal), 'users' (people choose) or a start rule: 'centre', 'edges',
+    // 'random', 'spread', 'ring', 'ring:R'; the gateway fills in startTeamSize (4) for a rule.
+    start: s.start ?? '',
+    startTeamSize: num(s.startTeamSize),
   };
 }
 
@@ -61,6 +65,8 @@ export function goal(g) {
     strategy: g.strategy ?? '',
     issuedUnixMs: num(g.issuedUnixMs),
     forReadingId: g.forReadingId ?? '',
+    // The person's start spot (the session's start rule): walk there for the first reading.
+    startSpot: Boolean(g.startSpot),
     waypointPos: null,
     goalPos: null,
   };

@@ -66,6 +66,22 @@ export const VARIABLES = {
 
 export const STRATEGIES = ['sbs', 'ptp', 'spiral', 'wander'];
 
+// Where people start (CreateSessionRequest.start): '' the planner's first goal, 'users' people
+// choose (only recorded), or a start rule whose spots are each person's first goal. The gateway
+// also takes 'ring:R' (R in cells, > 0). A rule lays out spots for 1 to START_TEAM_MAX people
+// (the gateway's default: 4, the paper's field team).
+export const START_TEAM_MAX = 256;
+
+/** True when `start` is a start rule (spots laid out for the team), not '' or 'users'. */
+export function isStartRule(start) {
+  const t = String(start ?? '');
+  if (['centre', 'edges', 'random', 'spread', 'ring'].includes(t)) return true;
+  const m = /^ring:(.+)$/.exec(t);
+  if (!m || !/^(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?$/.test(m[1])) return false;
+  const r = Number(m[1]);
+  return r > 0 && r <= 1e5;
+}
+
 /**
  * The dashboard's "new session" form → {request, errors}. `form` holds strings as read from
  * the inputs; `errors` maps a field name to a message, and `request` (a CreateSessionRequest)
@@ -119,6 +135,16 @@ export function buildCreateSessionRequest(form) {
   const strategy = String(form.strategy ?? 'sbs');
   if (!STRATEGIES.includes(strategy)) errors.strategy = `The strategy is one of ${STRATEGIES.join(', ')}.`;
 
+  const start = String(form.start ?? '').trim();
+  const startRule = isStartRule(start);
+  if (start !== '' && start !== 'users' && !startRule) {
+    errors.start = 'The start is none, users\' choice, centre, edges, random, spread, ring or ring:R (R in cells).';
+  }
+  // Only a rule lays out spots; empty is the gateway's default (4 people).
+  const teamText = String(form.startTeamSize ?? '').trim();
+  const startTeamSize = startRule && teamText !== ''
+    ? integer('startTeamSize', 'The number of people', 1, START_TEAM_MAX) : 0;
+
   const maxGpsAccuracyM = number('maxGpsAccuracyM', 'The GPS accuracy limit');
   if (!errors.maxGpsAccuracyM && !(maxGpsAccuracyM > 0 && maxGpsAccuracyM <= 1000)) {
     errors.maxGpsAccuracyM = 'The GPS accuracy limit must be above 0 and at most 1000 m.';
@@ -151,6 +177,8 @@ export function buildCreateSessionRequest(form) {
 
   const request = { name, variable, unit, valueMin, valueMax, strategy, maxGpsAccuracyM };
   if (readingBudget > 0) request.readingBudget = readingBudget;
+  if (start !== '') request.start = start;
+  if (startTeamSize > 0) request.startTeamSize = startTeamSize;
   if (placement === 'fixed') {
     request.grid = { originLatDeg, originLonDeg, cellSizeM, widthCells, heightCells };
   } else if (placement === 'shape') {

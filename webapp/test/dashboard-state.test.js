@@ -1,6 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { DashboardStore, initialDashboardState, sessionToken } from '../lib/dashboard-state.js';
+import { DashboardStore, initialDashboardState, sessionToken, startRuleText, nextCellOf } from '../lib/dashboard-state.js';
+import * as proto from '../lib/proto.js';
 import { StateCell } from '../lib/state-cell.js';
 import { mapStale } from '../lib/api.js';
 
@@ -111,4 +112,24 @@ test('the create form is offered once; the admin token is trimmed; the field fil
   assert.equal(store.state.fieldText, '{"type":"FeatureCollection"}');
   assert.equal(store.sessionsListed(null), false);
   assert.equal(store.agentsListed(undefined), false);
+});
+
+test('the session list and description name the start rule only when set', () => {
+  assert.equal(startRuleText(proto.session({ sessionId: 's1' })), '');
+  assert.equal(startRuleText(null), '');
+  assert.equal(startRuleText(proto.session({ start: 'ring', startTeamSize: 4 })), 'start: ring');
+  assert.equal(startRuleText(proto.session({ start: 'ring', startTeamSize: 4 }), { people: true }), 'start: ring, spots for 4');
+  assert.equal(startRuleText(proto.session({ start: 'ring:15', startTeamSize: 6 }), { people: true }), 'start: ring:15, spots for 6');
+  assert.equal(startRuleText(proto.session({ start: 'centre' }), { people: true }), 'start: centre', 'no team size sent');
+  assert.equal(startRuleText(proto.session({ start: 'users', startTeamSize: 4 }), { people: true }), 'start: users\' choice',
+    'users\' choice lays out no spots');
+});
+
+test('the people table: next cell, "start spot" beside a start spot, nothing for the gone', () => {
+  const spot = proto.goal({ seq: '1', waypoint: { col: 7, row: 3 }, startSpot: true });
+  assert.deepEqual(nextCellOf(spot), { text: '7, 3', startSpot: true });
+  assert.deepEqual(nextCellOf(proto.goal({ seq: '2', waypoint: { col: 8, row: 3 } })), { text: '8, 3', startSpot: false });
+  assert.deepEqual(nextCellOf(spot, { gone: true }), { text: '–', startSpot: false }, 'gone, or the session ended');
+  assert.deepEqual(nextCellOf(null), { text: '–', startSpot: false });
+  assert.deepEqual(nextCellOf({ ...spot, finished: true }), { text: 'done', startSpot: false });
 });

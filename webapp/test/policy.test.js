@@ -70,3 +70,28 @@ test('the headline says why nothing can be done: location refused, no goal yet, 
   assert.equal(fieldPrompt({ goal: null, here: null, link: 'live', lastReading: null, gate: { ok: false, message: 'You are outside the field' } }).text, 'You are outside the field');
   assert.equal(fieldPrompt({ goal: null, here: null, link: 'live', lastReading: null, gate: { ok: true }, ended: true }).state, 'ended');
 });
+
+test('a start spot says so: walk to it, then take the first reading there', async () => {
+  const { fieldPrompt } = await import('../lib/policy.js');
+  const spot = { seq: 1, finished: false, startSpot: true, waypoint: { col: 7, row: 7 }, goal: { col: 7, row: 7 }, route: [{ col: 7, row: 7 }] };
+  const ok = { ok: true, message: '' };
+  const base = { goal: spot, here: { inside: true, col: 2, row: 3 }, link: 'live', lastReading: null, gate: ok };
+  assert.deepEqual(fieldPrompt(base), { state: 'walk', text: 'Walk to your start spot', arrow: 'waypoint' });
+  assert.deepEqual(fieldPrompt({ ...base, here: null }), { state: 'walk', text: 'Walk to your start spot', arrow: 'waypoint' }, 'no cell yet');
+  assert.deepEqual(fieldPrompt({ ...base, here: { inside: false, col: 7, row: 7 } }).text, 'Walk to your start spot', 'off the grid is not in the cell');
+  assert.deepEqual(fieldPrompt({ ...base, here: { inside: true, col: 7, row: 7 } }),
+    { state: 'go', text: 'You are at your start spot: take the first reading', arrow: null });
+  // The rest is as for any goal: saved after the reading, ended, done, refused location.
+  const read = { goalSeq: 1, cell: { col: 7, row: 7 } };
+  assert.deepEqual(fieldPrompt({ ...base, here: { inside: true, col: 7, row: 7 }, lastReading: read }),
+    { state: 'saved', text: 'Saved — next target coming', arrow: null });
+  assert.equal(fieldPrompt({ ...base, ended: true }).state, 'ended');
+  assert.equal(fieldPrompt({ ...base, goal: { ...spot, finished: true } }).state, 'done');
+  assert.equal(fieldPrompt({ ...base, hasFix: false, geoError: 'No GPS' }).text, 'No GPS');
+  // The next goal, not a start spot, is an ordinary one.
+  const next = { ...spot, seq: 2, startSpot: false, waypoint: { col: 8, row: 7 } };
+  assert.deepEqual(fieldPrompt({ ...base, goal: next, here: { inside: true, col: 7, row: 7 }, lastReading: read }),
+    { state: 'walk', text: 'Walk where the arrow points', arrow: 'waypoint' });
+  assert.equal(fieldPrompt({ ...base, goal: next, here: { inside: true, col: 8, row: 7 }, lastReading: read }).text,
+    'You are there: take the reading');
+});

@@ -22,6 +22,16 @@ test('a session with omitted defaults', () => {
   assert.deepEqual(g.obstacles, [{ col: 2, row: 0 }]);
 });
 
+test('a session\'s start rule and team size: echoed when set, "" and 0 when omitted', () => {
+  const none = session({ sessionId: 's-1' });
+  assert.equal(none.start, '');
+  assert.equal(none.startTeamSize, 0);
+  const ring = session({ sessionId: 's-2', start: 'ring:15', startTeamSize: 6 });
+  assert.equal(ring.start, 'ring:15');
+  assert.equal(ring.startTeamSize, 6);
+  assert.equal(session({ start: 'users', startTeamSize: '4' }).startTeamSize, 4, 'a uint32 sent as a string is a number');
+});
+
 test('goals: cells default to 0, seq is a number, positions only when sent', () => {
   const a = goal({ seq: '18', waypoint: { row: 7 }, waypointLatDeg: 40.76, waypointLonDeg: -74.17, route: [{}, { col: 1 }] });
   assert.equal(a.seq, 18);
@@ -34,6 +44,13 @@ test('goals: cells default to 0, seq is a number, positions only when sent', () 
   assert.equal(newerGoal(b, a), a);
   assert.equal(newerGoal(null, b), b);
   assert.equal(newerGoal(a, null), a);
+});
+
+test('goals: startSpot is a boolean, false when omitted', () => {
+  assert.equal(goal({ seq: '1' }).startSpot, false);
+  assert.equal(goal({ seq: '1', startSpot: true }).startSpot, true);
+  assert.equal(goal({ seq: '2', startSpot: false }).startSpot, false);
+  assert.equal(agentList({ agents: [{ agentId: 'a1', goal: { seq: '1', startSpot: true } }] })[0].goal.startSpot, true);
 });
 
 test('map summaries, maps, agents and readings', () => {

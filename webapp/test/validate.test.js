@@ -2,7 +2,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   displayNameError, parseManualValue, makeReadingId, isReadingId, parseJoinFragment,
-  buildCreateSessionRequest, formatFingerprint,
+  buildCreateSessionRequest, formatFingerprint, isStartRule,
 } from '../lib/validate.js';
 
 test('display names: 1 to 32 printable characters', () => {
@@ -91,6 +91,48 @@ test('the form refuses what the gateway refuses, naming each field', () => {
     assert.deepEqual(Object.keys(errors), [field], JSON.stringify(change));
   }
   assert.deepEqual(buildCreateSessionRequest({ ...form, cellSizeM: '0.5', widthCells: '1000' }).errors, {});
+});
+
+test('a start rule and its team size are sent only when set', () => {
+  const plain = buildCreateSessionRequest({ ...form, start: '', startTeamSize: '4' }).request;
+  assert.equal('start' in plain, false, 'none: the planner decides, as before');
+  assert.equal('startTeamSize' in plain, false);
+  assert.equal('start' in buildCreateSessionRequest(form).request, false, 'a form without the field');
+  const users = buildCreateSessionRequest({ ...form, start: 'users', startTeamSize: '9' }).request;
+  assert.equal(users.start, 'users');
+  assert.equal('startTeamSize' in users, false, 'users\' choice lays out no spots');
+  const ring = buildCreateSessionRequest({ ...form, start: 'ring', startTeamSize: '6' });
+  assert.deepEqual(ring.errors, {});
+  assert.equal(ring.request.start, 'ring');
+  assert.equal(ring.request.startTeamSize, 6);
+  const dflt = buildCreateSessionRequest({ ...form, start: 'centre', startTeamSize: '' }).request;
+  assert.equal(dflt.start, 'centre');
+  assert.equal('startTeamSize' in dflt, false, 'empty: the gateway\'s default of 4');
+  assert.equal(buildCreateSessionRequest({ ...form, start: 'edges', startTeamSize: '1' }).request.startTeamSize, 1);
+  assert.equal(buildCreateSessionRequest({ ...form, start: 'spread', startTeamSize: '256' }).request.startTeamSize, 256);
+  assert.equal(buildCreateSessionRequest({ ...form, start: 'ring:15', startTeamSize: '4' }).request.start, 'ring:15');
+});
+
+test('the start refuses what the gateway refuses', () => {
+  const cases = [
+    [{ start: 'middle' }, 'start'], [{ start: 'file:starts.csv' }, 'start'], [{ start: 'ring:' }, 'start'],
+    [{ start: 'ring:0' }, 'start'], [{ start: 'ring:-3' }, 'start'], [{ start: 'ring:x' }, 'start'],
+    [{ start: 'Centre' }, 'start'],
+    [{ start: 'ring', startTeamSize: '0' }, 'startTeamSize'], [{ start: 'random', startTeamSize: '257' }, 'startTeamSize'],
+    [{ start: 'centre', startTeamSize: '2.5' }, 'startTeamSize'], [{ start: 'centre', startTeamSize: 'four' }, 'startTeamSize'],
+  ];
+  for (const [change, field] of cases) {
+    const { request, errors } = buildCreateSessionRequest({ ...form, ...change });
+    assert.equal(request, null, JSON.stringify(change));
+    assert.deepEqual(Object.keys(errors), [field], JSON.stringify(change));
+  }
+  assert.deepEqual(buildCreateSessionRequest({ ...form, start: 'users', startTeamSize: '0' }).errors, {},
+    'the team size is not asked without a rule');
+});
+
+test('start rules: the five names and ring:R', () => {
+  for (const rule of ['centre', 'edges', 'random', 'spread', 'ring', 'ring:15', 'ring:2.5']) assert.ok(isStartRule(rule), rule);
+  for (const other of ['', 'users', 'ring:', 'ring:0', 'ring:1e6', 'ring:15x', 'file:a.csv', undefined]) assert.ok(!isStartRule(other), String(other));
 });
 
 test('fingerprints are shown as byte pairs; anything but 32 bytes is treated as absent', () => {

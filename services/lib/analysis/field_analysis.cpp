@@ -25,6 +25,7 @@ namespace {
 struct SessionReadings {
   std::string id;
   std::vector<geostat::Reading> readings;  // in the reference frame, in recorded order
+  std::string start;                       // the start rule the session recorded ("" if none)
 };
 
 // Ordinary Kriging of `readings` on `grid` with a variogram fitted to them.
@@ -60,6 +61,34 @@ std::string Fixed(double v, int digits) {
   return buffer;
 }
 
+// A session's start label: the one given, else the rule it recorded ("users": users' choice).
+std::string StartLabel(const std::map<std::string, std::string>& given, const SessionReadings& s) {
+  const auto label = given.find(s.id);
+  if (label != given.end()) return label->second;
+  if (s.start == "users") return "users' choice";
+  return s.start.empty() ? "-" : s.start;
+}
+
+// The last readings' scores averaged over the sessions of each start label: the paper's
+// comparison of field variants (centre, edges, users' choice, wandering).
+std::string ByStartTable(const std::map<std::string, std::vector<metrics::MapScore>>& by_start) {
+  std::ostringstream md;
+  md << "\n## By start\n\nMean over the sessions of each start, at their last reading.\n\n"
+        "| start | sessions | CA50 | CA75 | CA90 | CA95 | CA99 | SSE |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& [label, scores] : by_start) {
+    metrics::MapScore mean;
+    for (const metrics::MapScore& s : scores) {
+      for (size_t k = 0; k < mean.ca.size(); ++k) mean.ca[k] += s.ca[k] / scores.size();
+      mean.sse += s.sse / scores.size();
+    }
+    md << "| " << label << " | " << scores.size();
+    for (double ca : mean.ca) md << " | " << Fixed(ca, 3);
+    md << " | " << Fixed(mean.sse, 4) << " |\n";
+  }
+  return md.str();
+}
+
 }  // namespace
 
 Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
@@ -82,7 +111,7 @@ Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
     const LocalFrame frame = reference->frame();
     auto rows = store->Readings(id);
     if (!rows.ok()) return rows.status();
-    SessionReadings s{id, {}};
+    SessionReadings s{id, {}, spec->start};
     for (const store::ReadingRow& row : *rows) {
       const msg::Measurement& m = row.reading;
       double x, y;
@@ -134,6 +163,7 @@ Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
   study::SvgChart sse(std::string("SSE against the ") + truth_name + " ground truth",
                       "reading number", "SSE");
   std::map<std::string, std::string> starts(options.starts.begin(), options.starts.end());
+  std::map<std::string, std::vector<metrics::MapScore>> by_start;
   std::ostringstream report, after;
   report << "# Field analysis\n\nPooled ground truth: Ordinary Kriging of " << pooled.size()
          << " readings of " << sessions.size() << " sessions with " << fit.model.ToString()
@@ -201,16 +231,18 @@ Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
       sse_values.push_back(score.sse);
     }
     BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / (s.id + ".csv")).string(), csv.str()));
-    ca90.Line(xs, ca90_values, study::SeriesColour(k), s.id);
-    sse.Line(xs, sse_values, study::SeriesColour(k), s.id);
-    const auto label = starts.find(s.id);
-    report << "| " << s.id << " | " << (label == starts.end() ? "-" : label->second) << " | "
-           << Fixed(grid.cell_size_m, 1) << " m | " << truth_used << " | " << s.readings.size();
+    const std::string label = StartLabel(starts, s);
+    ca90.Line(xs, ca90_values, study::SeriesColour(k), s.id + " (" + label + ")");
+    sse.Line(xs, sse_values, study::SeriesColour(k), s.id + " (" + label + ")");
+    by_start[label].push_back(score);
+    report << "| " << s.id << " | " << label << " | " << Fixed(grid.cell_size_m, 1) << " m | "
+           << truth_used << " | " << s.readings.size();
     for (double ca : score.ca) report << " | " << Fixed(ca, 3);
     report << " | " << Fixed(score.sse, 4) << " |\n";
   }
   BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / "ca90.svg").string(), ca90.Render()));
   BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / "sse.svg").string(), sse.Render()));
+  report << ByStartTable(by_start);
   report << "\n![CA90](ca90.svg) ![SSE](sse.svg)\n\n![ground truth](ground_truth.png)\n"
          << after.str();
   BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / "report.md").string(), report.str()));

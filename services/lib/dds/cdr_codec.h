@@ -21,17 +21,31 @@ std::vector<uint8_t> ToCdr(const T& message) {
   return std::vector<uint8_t>(payload.data, payload.data + payload.length);
 }
 
+// Zero bytes appended to a stored message that ends too early: enough for the fields a type
+// has gained at its end since the message was stored (strings, numbers, booleans), each of
+// which then decodes as empty, 0 or false.
+inline constexpr uint32_t kCdrTrailingFieldsPadding = 64;
+
+// The message `bytes` hold. A message stored before its type gained trailing fields (the IDL
+// grows only at the end of a struct) decodes with those fields at their zero values, so a store
+// written by an earlier version stays readable.
 template <typename T>
 StatusOr<T> FromCdr(const std::vector<uint8_t>& bytes) {
   typename TopicTraits<T>::PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(bytes.size()));
-  std::copy(bytes.begin(), bytes.end(), payload.data);
-  payload.length = static_cast<uint32_t>(bytes.size());
+  const auto decode = [&](uint32_t padding, T* message) {
+    const uint32_t length = static_cast<uint32_t>(bytes.size()) + padding;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(length);
+    std::copy(bytes.begin(), bytes.end(), payload.data);
+    std::fill(payload.data + bytes.size(), payload.data + length, 0);
+    payload.length = length;
+    return type.deserialize(&payload, message);
+  };
   T message;
-  if (bytes.empty() || !type.deserialize(&payload, &message)) {
-    return Status::DataLoss("a stored message could not be decoded");
-  }
-  return message;
+  if (bytes.empty()) return Status::DataLoss("a stored message could not be decoded");
+  if (decode(0, &message)) return message;
+  message = T();
+  if (decode(kCdrTrailingFieldsPadding, &message)) return message;
+  return Status::DataLoss("a stored message could not be decoded");
 }
 
 }  // namespace bionic::dds

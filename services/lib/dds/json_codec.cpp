@@ -58,7 +58,9 @@ nlohmann::json ToJson(const msg::SessionConfig& m) {
             {"step_cost", w.step_cost()}}},
           {"reading_budget", m.reading_budget()},
           {"obstacle_cells", blocked},
-          {"variogram_model", m.variogram_model()}};
+          {"variogram_model", m.variogram_model()},
+          {"start", m.start()},
+          {"start_team_size", m.start_team_size()}};
 }
 
 nlohmann::json ToJson(const msg::Measurement& m) {
@@ -145,7 +147,8 @@ nlohmann::json ToJson(const msg::GoalAssignment& m) {
           {"goal_lat_deg", m.goal_lat_deg()},
           {"goal_lon_deg", m.goal_lon_deg()},
           {"route", route},
-          {"finished", m.finished()}};
+          {"finished", m.finished()},
+          {"start_spot", m.start_spot()}};
 }
 
 nlohmann::json ToJson(const msg::ServiceStatus& m) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "search/goal_weight.h"
+
 namespace bionic::session {
 
 // The IDL's enum and core/strategies.h list the strategies in the same order: the wire value
@@ -16,9 +18,32 @@ static_assert(kStrategyCount == static_cast<int>(msg::STRATEGY_WANDER) + 1,
 
 search::SbsWeights SessionSpec::WeightsFor(int live_agents) const {
   search::SbsWeights w = weights;
-  if (auto_goal_weight)
-    w.prefer_current_goal = search::SbsWeights::PaperDefaults(live_agents).prefer_current_goal;
+  // The live planner keys the sweep's table by the agents that take part now.
+  if (auto_goal_weight) w.prefer_current_goal = search::GoalWeightRule{}.For(live_agents);
   return w;
+}
+
+std::optional<search::StartRule> SessionSpec::StartSpots() const {
+  if (start.empty() || start == "users") return std::nullopt;
+  StatusOr<search::StartRule> rule = search::StartRule::Parse(start);
+  if (!rule.ok()) return std::nullopt;  // SpecFromConfig refused it
+  return *rule;
+}
+
+Status CheckStart(const std::string& start, int team_size, const std::string& field) {
+  if (start.empty() || start == "users") return Status::Ok();
+  StatusOr<search::StartRule> rule = search::StartRule::Parse(start);
+  if (!rule.ok() || rule->kind == search::StartKind::kFile) {
+    return Status::InvalidArgument(field +
+                                   " must be empty, users, centre, edges, random, spread, ring or "
+                                   "ring:R (R in cells), not '" +
+                                   start + "'");
+  }
+  if (team_size < 1 || team_size > kMaxStartTeamSize) {
+    return Status::InvalidArgument(field + " lays out spots for 1 to " +
+                                   std::to_string(kMaxStartTeamSize) + " people");
+  }
+  return Status::Ok();
 }
 
 LatLon SessionSpec::CellCentre(int col, int row) const {
@@ -85,6 +110,10 @@ StatusOr<SessionSpec> SpecFromConfig(const msg::SessionConfig& c) {
   StatusOr<geostat::ModelType> type = geostat::ParseModelType(model);
   if (!type.ok()) return type.status();
   s.variogram_model = *type;
+  s.start_team_size =
+      c.start_team_size() == 0 ? kDefaultStartTeamSize : static_cast<int>(c.start_team_size());
+  BIONIC_RETURN_IF_ERROR(CheckStart(c.start(), s.start_team_size, "start"));
+  s.start = c.start();
   return s;
 }
 
@@ -112,6 +141,8 @@ msg::SessionConfig ConfigFromSpec(const SessionSpec& s) {
   c.weights(w);
   c.reading_budget(s.reading_budget);
   c.variogram_model(geostat::ModelName(s.variogram_model));
+  c.start(s.start);
+  c.start_team_size(static_cast<uint32_t>(s.start_team_size));
   if (s.obstacles.BlockedCount() > 0) {
     std::vector<uint8_t> bytes(s.obstacles.blocked.begin(), s.obstacles.blocked.end());
     c.obstacles(bytes);

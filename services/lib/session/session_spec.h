@@ -15,6 +15,7 @@
 #include "fields/obstacles.h"
 #include "geostat/variogram_model.h"
 #include "search/planner.h"
+#include "search/start_rule.h"
 
 namespace bionic::session {
 
@@ -23,6 +24,10 @@ inline constexpr size_t kMaxIdLength = 64;
 // A gateway measurement id is "<agent id>:<the phone's reading id>" (64 + 1 + 128).
 inline constexpr size_t kMaxMeasurementIdLength = 200;
 inline constexpr int kMaxGridCells = 1000;  // per side
+// Start spots are laid out for this many people unless the session says otherwise (the paper's
+// field team), and for at most kMaxStartTeamSize.
+inline constexpr int kDefaultStartTeamSize = 4;
+inline constexpr int kMaxStartTeamSize = 256;
 
 struct SessionSpec {
   std::string session_id;
@@ -41,13 +46,24 @@ struct SessionSpec {
   double value_max = 1.0;
   uint32_t reading_budget = 0;
   geostat::ModelType variogram_model = geostat::ModelType::kSpherical;
+  // Where each person starts (SessionConfig.start): "" (the planner's first goal), "users"
+  // (people choose) or a start rule whose spots for `start_team_size` people are the first
+  // goals, in the order people join.
+  std::string start;
+  int start_team_size = kDefaultStartTeamSize;
 
   LocalFrame frame() const { return LocalFrame(origin_lat_deg, origin_lon_deg, origin_height_m); }
   // The weights to plan with when `live_agents` take part.
   search::SbsWeights WeightsFor(int live_agents) const;
+  // The start rule whose spots are the first goals, when `start` names one.
+  std::optional<search::StartRule> StartSpots() const;
   // WGS84 of a cell's centre.
   LatLon CellCentre(int col, int row) const;
 };
+
+// Checks a session's start ("", "users" or a start rule other than a file); the message names
+// `field`.
+Status CheckStart(const std::string& start, int team_size, const std::string& field);
 
 // Checks a SessionConfig; the message names the field and the rule.
 StatusOr<SessionSpec> SpecFromConfig(const msg::SessionConfig& config);

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "core/csv.h"
@@ -385,6 +386,10 @@ TEST(Study, AblationWritesAClaimsTableAndReusesWhatAChangeCannotAlter) {
   }
   EXPECT_GE(PaperClaims().size(), 10u);
   EXPECT_NE(claims.find("| reproduced |"), std::string::npos);
+  // Means come with their bootstrap intervals.
+  const size_t c4 = claims.find("| C4 ");
+  ASSERT_NE(c4, std::string::npos);
+  EXPECT_NE(claims.substr(c4, claims.find('\n', c4) - c4).find(" ["), std::string::npos);
   // The square spiral cannot alter SBS: its runs are the base's; the spiral's are not.
   EXPECT_EQ(Slurp(out / "spiral-square" / "runs" / "sbs-n04-none" / "map_001.csv"),
             Slurp(out / "base" / "runs" / "sbs-n04-none" / "map_001.csv"));
@@ -403,6 +408,27 @@ TEST(Study, AblationWritesAClaimsTableAndReusesWhatAChangeCannotAlter) {
   EXPECT_EQ(fs::last_write_time(out / "faithful" / "runs" / "sbs-n01-none" / "map_000.csv"),
             before);
   EXPECT_EQ(Slurp(out / "claims.md"), claims);
+}
+
+TEST(Study, TheTeamAblationVariesTheTeamsReadingsFromThePapersOnes) {
+  const StudyConfig base = AblationBase(AblationSet::kTeam);
+  EXPECT_EQ(base.simulation.goal_weight.kind, search::GoalWeightRule::Kind::kPaper);
+  EXPECT_EQ(base.simulation.start.kind, search::StartKind::kCentre);
+  EXPECT_EQ(base.field_generator, StudyConfig::Paper().field_generator);
+  std::map<std::string, StudyConfig> variants;
+  for (const AblationVariant& v : AblationVariants(AblationSet::kTeam)) {
+    variants.emplace(v.name, VariantConfig(base, v));
+  }
+  ASSERT_TRUE(variants.count("ring-tuned") && variants.count("ptp-line") &&
+              variants.count("hurst-0.5") && variants.count("start-spread"));
+  EXPECT_EQ(variants.at("ring-tuned").simulation.start.Name(), "ring:15");
+  EXPECT_EQ(variants.at("ring-tuned").simulation.goal_weight.Name(), "tuned");
+  EXPECT_EQ(variants.at("ptp-line").simulation.ptp_route, search::PtpRoute::kLine);
+  EXPECT_EQ(variants.at("hurst-0.5").hurst, 0.5);
+  for (const auto& [name, config] : variants) {
+    EXPECT_EQ(config.out_dir, (fs::path(base.out_dir) / name).string());
+    if (name != "base") EXPECT_NE(config.Fingerprint(), base.Fingerprint()) << name;
+  }
 }
 
 TEST(StudyConfig, PaperSetAndValidation) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/random.h"
 #include "metrics/hypothesis.h"
 #include "study/comparisons.h"
 #include "study/run_store.h"
@@ -53,6 +54,23 @@ double Mean(const StudyResults& results, const ConfigResults* c, int metric, int
   const size_t k = MilestoneIndex(results, percent);
   if (!c || k >= results.config.simulation.milestones_percent.size()) return NAN;
   return metrics::Summarise(c->milestone_values[metric][k]).mean;
+}
+
+// "9.3 [7.1, 11.8]": the mean of metric `metric` at milestone `percent` with its bootstrap 95 %
+// interval (2000 resamples of the maps, seeded by the study's seed, the configuration, the
+// metric and the milestone, so a claims table is the same bytes every time it is made).
+std::string MeanAndInterval(const StudyResults& results, const ConfigResults* c, int metric,
+                            int percent, int digits) {
+  const size_t k = MilestoneIndex(results, percent);
+  if (!c || k >= results.config.simulation.milestones_percent.size()) return "?";
+  const std::vector<double>& v = c->milestone_values[metric][k];
+  const uint64_t stream = static_cast<uint64_t>(c->spec.agents) * 7919 +
+                          static_cast<uint64_t>(c->spec.strategy) * 104729 +
+                          static_cast<uint64_t>(metric) * 31 + static_cast<uint64_t>(percent);
+  const metrics::Interval ci =
+      metrics::BootstrapMeanInterval(v, 0.95, 2000, Random::Derive(results.config.seed, stream));
+  return Num(metrics::Summarise(v).mean, digits) + " [" + Num(ci.low, digits) + ", " +
+         Num(ci.high, digits) + "]";
 }
 
 // Mean of a metric's curve at the step whose cumulative count is the first ≥ `cumulative`.
@@ -245,14 +263,14 @@ std::vector<Claim> PaperClaims() {
   claims.push_back({"C4", "More agents improve SBS slightly (SSE at T = 100 %: N = 8 below N = 1)",
                     "§SBS with multiple agents: \"improved slightly with an increasing number\"",
                     [](const StudyResults& r) {
-                      std::string figure = "SSE T100 N1/2/4/8:";
+                      std::string figure = "SSE T100 [95 % CI] N1/2/4/8:";
                       double v[4];
                       int i = 0;
                       for (int n : {1, 2, 4, 8}) {
                         v[i] = Mean(r, Find(r, S::kSbs, n), 5, 100);
                         if (std::isnan(v[i])) return Unknown("missing SBS runs");
                         figure += ' ';
-                        figure += Num(v[i], 1);
+                        figure += MeanAndInterval(r, Find(r, S::kSbs, n), 5, 100, 1);
                         ++i;
                       }
                       return ClaimCell{v[3] < v[0], true, figure};
@@ -268,14 +286,16 @@ std::vector<Claim> PaperClaims() {
                                            std::to_string(Rejections(rows, 50)) + "/" +
                                            std::to_string(late)};
                     }});
-  claims.push_back(
-      {"C6", "SBS with 16 agents worse than with 8 early (burn-in)", "§SBS with multiple agents",
-       [](const StudyResults& r) {
-         const double s16 = Mean(r, Find(r, S::kSbs, 16), 5, 25);
-         const double s8 = Mean(r, Find(r, S::kSbs, 8), 5, 25);
-         if (std::isnan(s16) || std::isnan(s8)) return Unknown("missing N = 8, 16");
-         return ClaimCell{s16 > s8, true, "SSE T25 N16 " + Num(s16, 1) + " vs N8 " + Num(s8, 1)};
-       }});
+  claims.push_back({"C6", "SBS with 16 agents worse than with 8 early (burn-in)",
+                    "§SBS with multiple agents", [](const StudyResults& r) {
+                      const double s16 = Mean(r, Find(r, S::kSbs, 16), 5, 25);
+                      const double s8 = Mean(r, Find(r, S::kSbs, 8), 5, 25);
+                      if (std::isnan(s16) || std::isnan(s8)) return Unknown("missing N = 8, 16");
+                      return ClaimCell{
+                          s16 > s8, true,
+                          "SSE T25 N16 " + MeanAndInterval(r, Find(r, S::kSbs, 16), 5, 25, 1) +
+                              " vs N8 " + MeanAndInterval(r, Find(r, S::kSbs, 8), 5, 25, 1)};
+                    }});
   claims.push_back({"C7", "All methods similar at CA50, especially at T = 100 %",
                     "§Analysis, first-glance comparison", [](const StudyResults& r) {
                       auto spread = [&](int t) {
@@ -366,6 +386,17 @@ std::vector<Claim> PaperClaims() {
          return ClaimCell{
              sp < sbs && sp < ptp, true,
              "CA99 spiral " + Num(sp, 3) + ", SBS " + Num(sbs, 3) + ", PtP " + Num(ptp, 3)};
+       }});
+  claims.push_back(
+      {"C13", "A team beats one person: SBS's SSE at T = 100 % with 16 agents below one agent's",
+       "Abstract: \"superlinear map reconstruction relative to the number of search agents\"",
+       [](const StudyResults& r) {
+         const double s16 = Mean(r, Find(r, S::kSbs, 16), 5, 100);
+         const double s1 = Mean(r, Find(r, S::kSbs, 1), 5, 100);
+         if (std::isnan(s16) || std::isnan(s1)) return Unknown("missing N = 1, 16");
+         return ClaimCell{s16 < s1, true,
+                          "SSE T100 N16 " + MeanAndInterval(r, Find(r, S::kSbs, 16), 5, 100, 1) +
+                              " vs N1 " + MeanAndInterval(r, Find(r, S::kSbs, 1), 5, 100, 1)};
        }});
   return claims;
 }

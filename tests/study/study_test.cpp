@@ -323,6 +323,11 @@ TEST(StudyConfig, SwitchesRoundTripAndOnlyNonDefaultsEnterTheFingerprint) {
   for (const char* key : {"start", "goal_weight", "ptp_route"}) {
     EXPECT_TRUE(config.Fingerprint().contains(key)) << key;
   }
+  // "tuned" is recorded with the table this build holds, so a study run with another table is
+  // not resumed as the same study.
+  config.simulation.goal_weight = search::GoalWeightRule{};
+  EXPECT_EQ(config.Fingerprint().value("goal_weight", ""), "tuned");
+  EXPECT_EQ(config.Fingerprint().value("goal_weight_table", "").rfind("table:1=", 0), 0u);
   // The rule sets no weight in a study whose every run has its own: it stays out.
   StudyConfig factorial = config;
   factorial.runs = StudyConfig::Factorial({1, 10}, 0.01);
@@ -421,7 +426,7 @@ TEST(Study, TheTeamAblationVariesTheTeamsReadingsFromThePapersOnes) {
   }
   ASSERT_TRUE(variants.count("ring-tuned") && variants.count("ptp-line") &&
               variants.count("hurst-0.5") && variants.count("start-spread"));
-  EXPECT_EQ(variants.at("ring-tuned").simulation.start.Name(), "ring:15");
+  EXPECT_EQ(variants.at("ring-tuned").simulation.start.Name(), "ring:20");
   EXPECT_EQ(variants.at("ring-tuned").simulation.goal_weight.Name(), "tuned");
   EXPECT_EQ(variants.at("ptp-line").simulation.ptp_route, search::PtpRoute::kLine);
   EXPECT_EQ(variants.at("hurst-0.5").hurst, 0.5);
@@ -439,7 +444,9 @@ TEST(StudyConfig, PaperSetAndValidation) {
   EXPECT_EQ(paper.FieldOptions().window_factor, 4);
   EXPECT_EQ(paper.simulation.ca_threshold, metrics::CaThreshold::kOwn);
   EXPECT_TRUE(paper.simulation.spiral_whole_square);
-  EXPECT_EQ(paper.simulation.start.kind, search::StartKind::kCentre);
+  EXPECT_EQ(paper.simulation.start.Name(), "ring:20");
+  EXPECT_EQ(paper.simulation.goal_weight.kind, search::GoalWeightRule::Kind::kTuned);
+  EXPECT_EQ(paper.simulation.ptp_route, search::PtpRoute::kLine);
   EXPECT_EQ(paper.simulation.time, TimeModel::kLockstep);
   EXPECT_EQ(paper.simulation.rebuild_tolerance, 0.05);
   EXPECT_EQ(paper.runs.size(), StudyConfig::PaperFirstReadings().runs.size());

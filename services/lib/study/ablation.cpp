@@ -135,17 +135,17 @@ std::vector<AblationVariant> TeamVariants() {
       {"goal-tuned", "--goal-weight tuned",
        [](StudyConfig* c) { c->simulation.goal_weight = GoalWeight("tuned"); }, NotSpiral},
       {"start-spread", "--start spread", start("spread"), TeamOfSeveral},
-      {"start-ring", "--start ring:15", start("ring:15"), TeamOfSeveral},
-      {"ring-fixed-10", "--start ring:15 --goal-weight fixed:10",
+      {"start-ring", "--start ring:20", start("ring:20"), TeamOfSeveral},
+      {"ring-fixed-10", "--start ring:20 --goal-weight fixed:10",
        [](StudyConfig* c) {
-         c->simulation.start = Start("ring:15");
+         c->simulation.start = Start("ring:20");
          c->simulation.goal_weight = GoalWeight("fixed:10");
        },
        TeamOfSeveral},
       // The sweep's table was tuned for this start.
-      {"ring-tuned", "--start ring:15 --goal-weight tuned",
+      {"ring-tuned", "--start ring:20 --goal-weight tuned",
        [](StudyConfig* c) {
-         c->simulation.start = Start("ring:15");
+         c->simulation.start = Start("ring:20");
          c->simulation.goal_weight = GoalWeight("tuned");
        },
        NotSpiral},

@@ -104,8 +104,13 @@ fields::FbmOptions StudyConfig::FieldOptions() const {
 
 StudyConfig StudyConfig::Paper() {
   StudyConfig config = PaperTeamBase();
-  // The team's readings chosen from the team ablation (docs/study.md, "The readings of
-  // --paper").
+  // The team's readings chosen from the team ablation, each with the paper's sentence behind it
+  // in docs/study.md ("The readings of --paper"): the team starts together around the centre
+  // without a clump, the current-goal weight is the sweep's for that start, and PtP walks the
+  // straight shortest path.
+  config.simulation.start = *search::StartRule::Parse("ring:20");
+  config.simulation.goal_weight = search::GoalWeightRule{};
+  config.simulation.ptp_route = search::PtpRoute::kLine;
   return config;
 }
 
@@ -227,6 +232,13 @@ nlohmann::json StudyConfig::Fingerprint() const {
   });
   if (rule_used && simulation.goal_weight.kind != search::GoalWeightRule::Kind::kPaper) {
     j["goal_weight"] = simulation.goal_weight.Name();
+    // "tuned" names whatever table this build holds: its values are part of the study.
+    if (simulation.goal_weight.kind == search::GoalWeightRule::Kind::kTuned) {
+      search::GoalWeightRule table;
+      table.kind = search::GoalWeightRule::Kind::kTable;
+      table.table = search::TunedGoalWeights();
+      j["goal_weight_table"] = table.Name();
+    }
   }
   if (simulation.ptp_route != first.ptp_route) {
     j["ptp_route"] = search::PtpRouteName(simulation.ptp_route);

@@ -333,7 +333,8 @@ void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
   sub->add_flag("--paper", args->paper,
                 "The paper's full set: 100 maps; spiral; PtP and SBS at 1, 2, 4, 8, 16 agents; "
                 "SBS at 4 agents on each obstacle set; windowed fields, own-percentile CA, "
-                "square spiral (docs/study.md)");
+                "square spiral, a ring start of 20 cells, the tuned current-goal weight, PtP "
+                "along straight lines (docs/study.md)");
   sub->add_flag("--factorial", args->factorial,
                 "Parameter selection: SBS, 1 agent, S-curve maps, every combination of --levels "
                 "for the five score weights");

@@ -11,6 +11,7 @@
 #include "kriging/kriging_sessions.h"
 #include "services/test_session.h"
 #include "store/export.h"
+#include "support/file_contents.h"
 
 namespace bionic::store {
 namespace {
@@ -27,12 +28,7 @@ std::string TempStore(const std::string& name) {
   return path.string();
 }
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::Slurp;
 
 TEST(SessionStore, StoresEachThingOnceAndReadsItBackExactly) {
   auto store = SessionStore::Open(TempStore("roundtrip"));

@@ -12,6 +12,7 @@
 #include "study/run_store.h"
 #include "study/study_report.h"
 #include "study/study_runner.h"
+#include "support/file_contents.h"
 #include "support/temp_dir.h"
 
 namespace bionic::study {
@@ -19,12 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::Slurp;
 
 StudyConfig TinyStudy(const std::string& out) {
   StudyConfig config;

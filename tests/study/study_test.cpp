@@ -10,6 +10,7 @@
 #include "study/ablation.h"
 #include "study/study_report.h"
 #include "study/study_runner.h"
+#include "support/file_contents.h"
 #include "support/temp_dir.h"
 
 namespace bionic::study {
@@ -17,12 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::Slurp;
 
 StudyConfig SmallStudy(const std::string& out) {
   StudyConfig config;

@@ -52,6 +52,10 @@ TEST(TeamReadings, AStudyWithItsOwnWeightsHasThePapersTables) {
   EXPECT_NE(report.find("| SBS N=2 | 100% |"), std::string::npos) << report;
   EXPECT_NE(report.find("| N=2 | T=25% |"), std::string::npos);       // Table 2
   EXPECT_NE(report.find("| N=2 vs 1 | T=25% |"), std::string::npos);  // Table 3
+  // The paper's claims for this study: those without 4, 8 or 16 agents are unknown ("?").
+  EXPECT_NE(report.find("## Claims of the paper's Results"), std::string::npos);
+  EXPECT_NE(report.find("| C8 PtP never"), std::string::npos);
+  EXPECT_NE(report.find("| C13 "), std::string::npos);
   auto table1 = ReadCsvFile((out / "table1.csv").string());
   ASSERT_TRUE(table1.ok());
   EXPECT_EQ(table1->rows.size(), 4u * 3 * kMetricCount + 4 * 5);  // means, then team events

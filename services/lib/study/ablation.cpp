@@ -404,7 +404,6 @@ std::vector<Claim> PaperClaims() {
 std::string ClaimsMarkdown(const std::vector<std::string>& names,
                            const std::vector<std::string>& changes,
                            const std::vector<StudyResults>& results) {
-  const std::vector<Claim> claims = PaperClaims();
   std::ostringstream md;
   md << "# Claims of the paper's Results, per reading\n\n";
   if (!results.empty()) {
@@ -417,7 +416,15 @@ std::string ClaimsMarkdown(const std::vector<std::string>& names,
   md << "| variant | change |\n|---|---|\n";
   for (size_t v = 0; v < names.size(); ++v)
     md << "| " << names[v] << " | `" << changes[v] << "` |\n";
-  md << "\n| claim | paper |";
+  md << "\n" << ClaimsTable(names, results);
+  return md.str();
+}
+
+std::string ClaimsTable(const std::vector<std::string>& names,
+                        const std::vector<StudyResults>& results) {
+  const std::vector<Claim> claims = PaperClaims();
+  std::ostringstream md;
+  md << "| claim | paper |";
   for (const std::string& n : names) md << " " << n << " |";
   md << "\n|---|---|";
   for (size_t v = 0; v < names.size(); ++v) md << "---|";

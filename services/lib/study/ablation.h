@@ -63,6 +63,11 @@ std::vector<Claim> PaperClaims();
 Status RunAblation(const StudyConfig& base, AblationSet set, bool report_only,
                    const std::function<void(const std::string&, const StudyProgress&)>& progress);
 
+// The claims (rows) against the studies (columns, named `names`): ✓, ✗ or ? and the figure that
+// decides each, and a last row counting the ✓.
+std::string ClaimsTable(const std::vector<std::string>& names,
+                        const std::vector<StudyResults>& results);
+
 // claims.md from the variants' results (in AblationVariants() order).
 std::string ClaimsMarkdown(const std::vector<std::string>& variant_names,
                            const std::vector<std::string>& changes,

@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/random.h"
 #include "metrics/hypothesis.h"
+#include "study/ablation.h"
 #include "study/comparisons.h"
 #include "study/run_store.h"
 #include "study/study_runner.h"
@@ -506,6 +507,11 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
   md << "## Table 1 with bootstrap 95 % intervals of the means\n\n"
      << "2000 resamples of the maps, percentile intervals, seeded by the study's seed.\n\n"
      << ci_md.str() << "\n";
+  // The paper's claims for this study alone (the ablation puts several studies side by side).
+  md << "## Claims of the paper's Results\n\n"
+     << "One-sided Student's t, Benjamini–Hochberg at α = 0.05 over each table; ✓ reproduced, ✗ "
+        "not, ? runs missing (`bionic study --ablation` puts several readings side by side).\n\n"
+     << ClaimsTable({"this study"}, {results}) << "\n";
   md << "## Plots\n\n";
   for (int m : {2, 4, 5}) {
     md << "![" << MetricName(m) << "](plots/compare_" << MetricName(m) << ".svg)\n\n";

@@ -78,6 +78,8 @@ bionic_unit_test(study_shard_test study/shard_test.cpp)
 target_link_libraries(study_shard_test PRIVATE bionic::study)
 add_test(NAME cli.study_shards COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study/shard_cli_test.sh $<TARGET_FILE:bionic>)
 set_tests_properties(cli.study_shards PROPERTIES TIMEOUT 300)
+add_test(NAME cli.study_team_flags
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/study_team_flags_test.sh $<TARGET_FILE:bionic>)
 # The same study as a Slurm array job on a single-node Slurm started by the test (as root; its
 # own munge key, ports and state; skipped with the reason when Slurm cannot start)
 add_test(NAME study.slurm_array COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study/slurm_study_test.sh

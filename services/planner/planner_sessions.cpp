@@ -60,6 +60,14 @@ Status PlannerSessions::OnConfig(const msg::SessionConfig& config) {
                                 s.spec.obstacles.blocked != spec->obstacles.blocked;
   s.spec = *spec;
   s.planners.clear();
+  s.start_spots.clear();
+  if (const std::optional<search::StartRule> rule = s.spec.StartSpots()) {
+    // Seeded by the session, so a restarted planner lays out the same spots.
+    StatusOr<std::vector<search::Cell>> spots =
+        search::StartCells(*rule, s.spec.obstacles, s.spec.start_team_size,
+                           session::ShardOf(s.spec.session_id, 0xFFFFFFFFu));
+    if (spots.ok()) s.start_spots = std::move(spots).value();
+  }
   if (geometry_changed) {
     s.estimate.clear();
     s.variance.clear();
@@ -102,14 +110,7 @@ search::Planner* PlannerSessions::PlannerFor(Session* s, int live_agents) {
 
 std::optional<search::Cell> PlannerSessions::FreeStartSpot(const Session& s,
                                                            const std::string& agent_id) const {
-  const std::optional<search::StartRule> rule = s.spec.StartSpots();
-  if (!rule) return std::nullopt;
-  // Seeded by the session, so a restarted planner lays out the same spots.
-  StatusOr<std::vector<search::Cell>> spots =
-      search::StartCells(*rule, s.spec.obstacles, s.spec.start_team_size,
-                         session::ShardOf(s.spec.session_id, 0xFFFFFFFFu));
-  if (!spots.ok()) return std::nullopt;
-  for (const search::Cell& spot : *spots) {
+  for (const search::Cell& spot : s.start_spots) {
     bool given = false;
     for (const auto& [id, a] : s.agents) given |= id != agent_id && a.start_spot == spot;
     if (!given) return spot;

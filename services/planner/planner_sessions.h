@@ -93,6 +93,9 @@ class PlannerSessions {
     std::map<std::string, Agent> agents;
     std::vector<double> estimate, variance;
     uint64_t map_version = 0;
+    // The start rule's spots (SessionConfig.start), laid out once per configuration: each costs
+    // a pass over the grid.
+    std::vector<search::Cell> start_spots;
   };
 
   // The first of the session's start spots that no other agent was given, if the session has

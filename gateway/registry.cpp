@@ -446,7 +446,9 @@ StatusOr<api::AgentStateResponse> Registry::PostState(const std::string& id,
   AgentRecord* agent = nullptr;
   BIONIC_RETURN_IF_ERROR(FindAgent(id, agent_id, &s, &agent));
   if (s->ended_ms != 0) return Status::FailedPrecondition(kSessionEndedMessage);
-  if (!s->spec) {
+  // Only a fix within the session's GPS limit places a centred grid: a coarse first fix (a
+  // phone's first, from the network) would put the field hundreds of metres off.
+  if (!s->spec && request.fix().accuracy_m() <= s->request.max_gps_accuracy_m()) {
     BIONIC_RETURN_IF_ERROR(
         DefineCentredGrid(s, request.fix().lat_deg(), request.fix().lon_deg(), out));
   }
@@ -456,7 +458,8 @@ StatusOr<api::AgentStateResponse> Registry::PostState(const std::string& id,
   a.last_seen_ms = now_ms;
   a.left = false;
   const msg::AgentState state = StateMessage(*s, a, now_ms);
-  out->states.push_back(state);
+  // Without a grid nobody plans for the session yet: the state stays here until one exists.
+  if (s->spec) out->states.push_back(state);
   api::AgentStateResponse response;
   response.set_in_field(state.position().col() >= 0);
   if (response.in_field())

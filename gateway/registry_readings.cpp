@@ -43,12 +43,13 @@ StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
   BIONIC_RETURN_IF_ERROR(BelowBound(ReadingCount(), options_.max_readings,
                                     &Status::FailedPrecondition,
                                     "the gateway holds the most readings it can"));
+  // A reading with a coarse fix is refused before it could place a centred grid.
+  BIONIC_RETURN_IF_ERROR(CheckAccuracy(r.fix(), s->request.max_gps_accuracy_m()));
   if (!s->spec) {
     BIONIC_RETURN_IF_ERROR(DefineCentredGrid(s, r.fix().lat_deg(), r.fix().lon_deg(), out));
   }
   session::SessionSpec spec = *s->spec;
   spec.active = true;  // checked above: an ended session still takes what was taken before
-  BIONIC_RETURN_IF_ERROR(CheckAccuracy(r.fix(), s->request.max_gps_accuracy_m()));
   // Numbered once it is taken (Reserve below).
   msg::Measurement m = MeasurementMessage(id, agent_id, r, /*agent_seq=*/0, now_ms, spec);
   int col = -1, row = -1;

@@ -77,6 +77,55 @@ struct Fixture {
   uint64_t seen = 0;
 };
 
+TEST(Registry, OnlyAFixWithinTheGpsLimitPlacesACentredGrid) {
+  Fixture f;
+  api::CreateSessionRequest centred;
+  centred.set_centre_on_first_agent(true);
+  centred.set_cell_size_m(10);
+  centred.set_width_cells(15);
+  centred.set_height_cells(15);
+  centred.set_max_gps_accuracy_m(10);
+  Outbox out;
+  auto created = f.registry->CreateSession(centred, kStart, &out);
+  ASSERT_TRUE(created.ok()) << created.status().ToString();
+  f.session = created->session().session_id();
+  const std::string ana = f.Join("Ana", kStart);
+  // The phone's first fix, 900 m from the field and 900 m uncertain.
+  api::AgentStateRequest coarse;
+  *coarse.mutable_fix() = f.Fix();
+  coarse.mutable_fix()->set_lat_deg(f.Fix().lat_deg() + 0.0081);
+  coarse.mutable_fix()->set_accuracy_m(900);
+  out = Outbox();
+  auto answered = f.registry->PostState(f.session, ana, coarse, kStart + 100, &out);
+  ASSERT_TRUE(answered.ok()) << answered.status().ToString();
+  EXPECT_FALSE(answered->session().grid_defined());
+  EXPECT_FALSE(answered->in_field());
+  EXPECT_TRUE(out.configs.empty());
+  EXPECT_TRUE(out.states.empty());
+  // A reading with it is refused and places nothing either.
+  api::MeasurementRequest reading;
+  reading.set_reading_id("r-1");
+  reading.set_taken_unix_ms(kStart + 150);
+  *reading.mutable_fix() = coarse.fix();
+  reading.set_value(0.3);
+  EXPECT_EQ(
+      f.registry->PostMeasurement(f.session, ana, reading, kStart + 200, &out).status().code(),
+      Status::Code::kOutOfRange);
+  EXPECT_FALSE(f.registry->GetSession(f.session, false)->grid_defined());
+  // The first good fix places the grid around the person.
+  api::AgentStateRequest good;
+  *good.mutable_fix() = f.Fix();
+  good.mutable_fix()->set_accuracy_m(4);
+  out = Outbox();
+  answered = f.registry->PostState(f.session, ana, good, kStart + 300, &out);
+  ASSERT_TRUE(answered.ok());
+  EXPECT_TRUE(answered->session().grid_defined());
+  ASSERT_EQ(out.configs.size(), 1u);
+  EXPECT_TRUE(answered->in_field());
+  EXPECT_EQ(answered->cell().col(), 7);
+  EXPECT_EQ(answered->cell().row(), 7);
+}
+
 TEST(Registry, AJoinIsAnnouncedAtOnceAndMovesAtMostOnceASecond) {
   Fixture f;
   f.DashboardEvents();

@@ -8,6 +8,7 @@
 
 #include "dds/json_codec.h"
 #include "gateway/progress.h"
+#include "gateway/session_rules.h"
 
 namespace bionic::gateway {
 
@@ -223,7 +224,8 @@ msg::Measurement MeasurementMessage(const std::string& session_id, const std::st
   m.measurement_id(agent_id + ":" + r.reading_id());
   m.agent_id(agent_id);
   m.agent_seq(agent_seq);
-  m.taken_unix_ms(r.taken_unix_ms());
+  m.taken_unix_ms(TakenOnGatewayClock(r, now_ms));
+  m.phone_taken_unix_ms(r.sent_unix_ms() != 0 ? r.taken_unix_ms() : 0);
   m.published_unix_ms(now_ms);
   m.fix().lat_deg(r.fix().lat_deg());
   m.fix().lon_deg(r.fix().lon_deg());

@@ -144,11 +144,26 @@ bool SameName(const std::string& a, const std::string& b) {
   return trimmed(a) == trimmed(b);
 }
 
+int64_t TakenOnGatewayClock(const api::MeasurementRequest& r, int64_t now_ms) {
+  if (r.sent_unix_ms() == 0) return r.taken_unix_ms();
+  return r.taken_unix_ms() - (r.sent_unix_ms() - now_ms);
+}
+
 Status CheckReadingRequest(const api::MeasurementRequest& r, int64_t now_ms,
                            const ReadingRules& rules) {
   BIONIC_RETURN_IF_ERROR(CheckId(r.reading_id(), "readingId", kMaxReadingIdLength));
   BIONIC_RETURN_IF_ERROR(CheckFix(r.fix()));
-  BIONIC_RETURN_IF_ERROR(CheckTimestamp(r.taken_unix_ms(), now_ms, rules.max_age_ms,
+  if (r.sent_unix_ms() != 0) {
+    if (r.taken_unix_ms() <= 0) {
+      return Status::InvalidArgument("takenUnixMs is required (Unix milliseconds)");
+    }
+    if (r.sent_unix_ms() < now_ms - kMaxPhoneClockOffsetMs ||
+        r.sent_unix_ms() > now_ms + kMaxPhoneClockOffsetMs) {
+      return Status::InvalidArgument(
+          "sentUnixMs is more than a year from the laptop's clock; set the phone's date");
+    }
+  }
+  BIONIC_RETURN_IF_ERROR(CheckTimestamp(TakenOnGatewayClock(r, now_ms), now_ms, rules.max_age_ms,
                                         rules.max_ahead_ms, "takenUnixMs"));
   if (!std::isfinite(r.value())) return Status::InvalidArgument("value must be a finite number");
   BIONIC_RETURN_IF_ERROR(CheckSensor(r.sensor()));

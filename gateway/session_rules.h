@@ -49,10 +49,16 @@ struct ReadingRules {
   int64_t max_age_ms = 7LL * 24 * 3600 * 1000;
   int64_t max_ahead_ms = 10LL * 60 * 1000;
 };
-// A reading's own fields, before any session state is looked at: its id, fix, time, value,
-// sensor channels and source.
+// A reading's own fields, before any session state is looked at: its id, fix, time (on the
+// laptop's clock, TakenOnGatewayClock), value, sensor channels and source.
 Status CheckReadingRequest(const api::MeasurementRequest& r, int64_t now_ms,
                            const ReadingRules& rules);
+// The phone's clock may be off by any amount this side of a year: a reading whose post says when
+// it was sent (sentUnixMs) is moved by the phone's offset from the laptop's clock at that post.
+inline constexpr int64_t kMaxPhoneClockOffsetMs = 366LL * 24 * 3600 * 1000;
+// When the reading was taken on the laptop's clock: takenUnixMs − (sentUnixMs − now), or
+// takenUnixMs when the post does not say when it was sent.
+int64_t TakenOnGatewayClock(const api::MeasurementRequest& r, int64_t now_ms);
 // OutOfRange when the fix is less accurate than the session takes.
 Status CheckAccuracy(const api::Fix& fix, double max_accuracy_m);
 // How the session layer's verdict on a reading reads to the phone (Ok for kNone).

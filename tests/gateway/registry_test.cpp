@@ -126,6 +126,57 @@ TEST(Registry, OnlyAFixWithinTheGpsLimitPlacesACentredGrid) {
   EXPECT_EQ(answered->cell().row(), 7);
 }
 
+TEST(Registry, APhoneWhoseClockIsAnHourFastLosesNoReading) {
+  Fixture f;
+  const std::string ana = f.Join("Ana", kStart);
+  constexpr int64_t kHour = 3'600'000;
+  Outbox out;
+  for (int i = 0; i < 5; ++i) {
+    const int64_t now = kStart + 10'000 * (i + 1);
+    api::MeasurementRequest reading;
+    reading.set_reading_id("r-" + std::to_string(i));
+    // Taken 4 s before it was sent, both on the phone's clock, an hour ahead of the laptop's.
+    reading.set_taken_unix_ms(now + kHour - 4'000);
+    reading.set_sent_unix_ms(now + kHour);
+    *reading.mutable_fix() = f.Fix();
+    reading.set_value(0.3);
+    auto posted = f.registry->PostMeasurement(f.session, ana, reading, now, &out);
+    ASSERT_TRUE(posted.ok()) << posted.status().ToString();
+    EXPECT_TRUE(posted->response.accepted());
+  }
+  auto stored = f.registry->AllReadings(f.session);
+  ASSERT_TRUE(stored.ok());
+  ASSERT_EQ(stored->size(), 5u);
+  for (size_t i = 0; i < stored->size(); ++i) {
+    const int64_t now = kStart + 10'000 * static_cast<int64_t>(i + 1);
+    EXPECT_EQ((*stored)[i].taken_unix_ms(), now - 4'000);  // on the laptop's clock
+    EXPECT_EQ((*stored)[i].phone_taken_unix_ms(), now + kHour - 4'000);
+    EXPECT_EQ((*stored)[i].published_unix_ms(), now);
+  }
+  // A retry with another sending time is the same reading, stored once.
+  api::MeasurementRequest retry;
+  retry.set_reading_id("r-0");
+  retry.set_taken_unix_ms(kStart + 10'000 + kHour - 4'000);
+  retry.set_sent_unix_ms(kStart + 90'000 + kHour);
+  *retry.mutable_fix() = f.Fix();
+  retry.set_value(0.3);
+  auto again = f.registry->PostMeasurement(f.session, ana, retry, kStart + 90'000, &out);
+  ASSERT_TRUE(again.ok()) << again.status().ToString();
+  EXPECT_TRUE(again->response.duplicate());
+  // Without the sending time the laptop cannot tell a fast clock from a reading of the future.
+  api::MeasurementRequest unsent = retry;
+  unsent.set_reading_id("r-9");
+  unsent.clear_sent_unix_ms();
+  EXPECT_EQ(
+      f.registry->PostMeasurement(f.session, ana, unsent, kStart + 90'000, &out).status().code(),
+      Status::Code::kOutOfRange);
+  // A clock more than a year off is refused, naming the field.
+  unsent.set_sent_unix_ms(kStart + 400LL * 24 * kHour);
+  auto far = f.registry->PostMeasurement(f.session, ana, unsent, kStart + 90'000, &out);
+  ASSERT_FALSE(far.ok());
+  EXPECT_NE(far.status().message().find("sentUnixMs"), std::string::npos);
+}
+
 TEST(Registry, AJoinIsAnnouncedAtOnceAndMovesAtMostOnceASecond) {
   Fixture f;
   f.DashboardEvents();

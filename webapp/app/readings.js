@@ -2,7 +2,7 @@
 // and body, and the outbox that keeps it until the gateway acknowledges it (lib/outbox.js).
 
 import { Api, sessionPath } from '../lib/api.js';
-import { Outbox, webStorage, memoryStorage } from '../lib/outbox.js';
+import { Outbox, webStorage, memoryStorage, withSentTime } from '../lib/outbox.js';
 import * as proto from '../lib/proto.js';
 import { parseManualValue, makeReadingId } from '../lib/validate.js';
 import { measurementFromReading, adviceFor } from '../lib/sensor-protocol.js';
@@ -29,7 +29,7 @@ export function startOutbox(store, { link, onChange }) {
     storage: kept,
     send: async (item) => {
       try {
-        const r = await new Api({ token: item.token }).request('POST', item.url, { bodyText: item.body });
+        const r = await new Api({ token: item.token }).request('POST', item.url, { bodyText: withSentTime(item.body, Date.now()) });
         link.reachable(r.status < 500);
         return r;
       } catch (error) {

@@ -34,6 +34,23 @@ function emptyState() {
   return { version: OUTBOX_VERSION, items: [], sent: [], failures: 0, retryAtMs: 0 };
 }
 
+/**
+ * A queued reading's body as it is sent now: with `sentUnixMs`, the phone's clock at this
+ * attempt, from which the gateway learns how far the phone's clock is off and keeps the
+ * reading's time on the laptop's clock (a phone whose clock is wrong loses nothing). A body that
+ * is not a JSON object is sent as it is.
+ */
+export function withSentTime(bodyText, nowMs) {
+  let body;
+  try {
+    body = JSON.parse(bodyText);
+  } catch {
+    return bodyText;
+  }
+  if (body === null || typeof body !== 'object' || Array.isArray(body)) return bodyText;
+  return JSON.stringify({ ...body, sentUnixMs: String(Math.trunc(nowMs)) });
+}
+
 /** Storage adapter over Web Storage (localStorage), under one key. */
 export function webStorage(key, storage = globalThis.localStorage) {
   return {

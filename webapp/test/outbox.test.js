@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Outbox, classifyStatus, memoryStorage, webStorage, SENT_HISTORY } from '../lib/outbox.js';
+import { Outbox, classifyStatus, memoryStorage, webStorage, SENT_HISTORY, withSentTime } from '../lib/outbox.js';
 import { FakeClock, settle } from './fake-clock.js';
 
 // A scripted gateway: each call answers with the next entry ('net' = network failure).
@@ -224,4 +224,18 @@ test('webStorage persists JSON under one key; a storage failure keeps the readin
   broken.outbox.add(reading(2));
   assert.deepEqual(errors, ['QuotaExceededError']);
   assert.equal(broken.outbox.pending().length, 1);
+});
+
+test('each attempt says when it was sent, so the gateway can correct a wrong phone clock', () => {
+  const body = JSON.stringify({ readingId: 'r-1', takenUnixMs: '1765760000000', value: 0.3 });
+  const sent = JSON.parse(withSentTime(body, 1765763600123.7));
+  assert.equal(sent.sentUnixMs, '1765763600123');
+  assert.equal(sent.takenUnixMs, '1765760000000');
+  assert.equal(sent.readingId, 'r-1');
+  // A later attempt says its own time; the stored body is not changed.
+  assert.equal(JSON.parse(withSentTime(body, 1765763700000)).sentUnixMs, '1765763700000');
+  assert.equal(JSON.parse(body).sentUnixMs, undefined);
+  // What is not a JSON object goes out as it is.
+  assert.equal(withSentTime('not json', 1), 'not json');
+  assert.equal(withSentTime('[1,2]', 1), '[1,2]');
 });

@@ -69,6 +69,7 @@ nlohmann::json ToJson(const msg::Measurement& m) {
           {"agent_id", m.agent_id()},
           {"agent_seq", m.agent_seq()},
           {"taken_unix_ms", m.taken_unix_ms()},
+          {"phone_taken_unix_ms", m.phone_taken_unix_ms()},
           {"published_unix_ms", m.published_unix_ms()},
           {"fix", Fix(m.fix())},
           {"position", Position(m.position())},

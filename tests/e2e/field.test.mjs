@@ -109,6 +109,15 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
       }
     }
 
+    // A person standing outside the field has no cell in the people table (it said "0, 0").
+    const outsider = await h.newPhone(browser, { position: at(-60, 15) });
+    await h.joinPhone(outsider, base, joinHash, 'Ben');
+    await dashboard.waitForFunction(() => [...document.getElementById('agents').tBodies[0].rows]
+      .some((tr) => tr.cells[0].textContent.includes('Ben') && tr.cells[4].textContent === 'outside'));
+    const cells = await dashboard.evaluate(() => [...document.getElementById('agents').tBodies[0].rows]
+      .map((tr) => tr.cells[4].textContent));
+    assert.ok(!cells.includes('0, 0'), `nobody stands in cell 0, 0 (${cells.join(' | ')})`);
+
     // The dashboard's map masks the pond and the cut-off corner.
     const map = await h.waitFor('the kriged map of five readings', async () => {
       const m = await h.api(base, 'GET', `/api/v1/sessions/${sessionId}/map`);

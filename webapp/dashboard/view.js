@@ -113,7 +113,7 @@ function renderTables(st, s, ids) {
       next.append(' ', tag);
     }
     const tr = row([name, linkCell, ago(a.lastSeenUnixMs), a.fix ? `${a.fix.accuracyM.toFixed(1)} m` : '–',
-      cellText(a.fix ? a.cell : null), String(a.readings), next],
+      a.fix ? (a.cell ? cellText(a.cell) : 'outside') : '', String(a.readings), next],
     `${status.gone ? 'inactive' : ''}${st.selected === a.agentId ? ' selected' : ''}`);
     tr.dataset.agentId = a.agentId;
     tr.dataset.link = status.code;

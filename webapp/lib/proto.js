@@ -148,7 +148,8 @@ export function agentInfo(a) {
     joinedUnixMs: num(a.joinedUnixMs),
     lastSeenUnixMs: num(a.lastSeenUnixMs),
     fix: fix(a.fix),
-    cell: cell(a.cell),
+    // The API omits the cell of a person outside the field: null, not (0, 0).
+    cell: a.cell ? cell(a.cell) : null,
     readings: num(a.readings),
     goal: goal(a.goal),
     active: Boolean(a.active),

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { num, session, goal, newerGoal, mapSummary, agentList, readingList, map } from '../lib/proto.js';
+import { num, session, goal, newerGoal, mapSummary, agentList, agentInfo, readingList, map } from '../lib/proto.js';
 
 test('num: proto3 JSON numbers, 64-bit strings, NaN, defaults', () => {
   assert.equal(num('1765760000000'), 1765760000000);
@@ -66,4 +66,12 @@ test('map summaries, maps, agents and readings', () => {
   const r = readingList({ readings: [{ readingId: 'x', index: '3', sensor: { sensorId: 'S', vwcM3m3: 0.2 } }], nextAfter: '3' });
   assert.equal(r.nextAfter, 3);
   assert.deepEqual(r.readings[0].sensor, { vwcM3m3: 0.2, temperatureC: null, ecUsCm: null, sensorId: 'S' });
+});
+
+test('a person outside the field has no cell, not (0, 0)', () => {
+  const outside = agentInfo({ agentId: 'a1', fix: { latDeg: 40.7, lonDeg: -74.1, accuracyM: 4 } });
+  assert.equal(outside.cell, null);
+  assert.notEqual(outside.fix, null);
+  const inside = agentInfo({ agentId: 'a2', cell: { col: 0, row: 3 } });
+  assert.deepEqual(inside.cell, { col: 0, row: 3 });
 });

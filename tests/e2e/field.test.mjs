@@ -204,6 +204,8 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
     assert.match(await dashboard.textContent('#s-state'), /^Ended at /);
     assert.equal(await dashboard.isHidden('#qr-box'), true, 'no QR code of an ended session');
     await dashboard.waitForFunction(() => / · ended$/.test(document.querySelector('#session-select option').textContent));
+    // The progress badge says so too (it said "live": the event stream still was).
+    await dashboard.waitForFunction(() => document.getElementById('link').textContent === 'ended');
     await page.waitForFunction(() => document.getElementById('prompt').dataset.state === 'ended');
     assert.equal((await h.phoneView(page)).promptText, 'This session has ended. Thank you!');
     assert.equal(await page.isDisabled('#btn-manual'), true);

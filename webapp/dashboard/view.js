@@ -6,7 +6,7 @@ import { gridMetres } from '../lib/geo.js';
 import { drawField, agentColour, minEstimateSpan, showLegend } from '../lib/map-view.js';
 import { unmappedFigure, variogramText } from '../lib/progress.js';
 import { DEFAULT_STATE_POLICY } from '../lib/policy.js';
-import { sessionToken, startRuleText, nextCellOf } from '../lib/dashboard-state.js';
+import { sessionToken, startRuleText, nextCellOf, progressBadge } from '../lib/dashboard-state.js';
 
 const $ = (id) => document.getElementById(id);
 // The readings table shows the newest; the export has them all.
@@ -79,8 +79,9 @@ function renderSession(st, s) {
 }
 
 function renderProgress(st, s) {
-  $('link').textContent = st.link;
-  $('link').className = `pill ${st.link === 'live' ? 'ok' : st.link === 'offline' ? 'bad' : 'warn'}`;
+  const badge = progressBadge(st.link, s);
+  $('link').textContent = badge.text;
+  $('link').className = `pill ${badge.kind}`;
   const sum = st.summary;
   $('p-readings').textContent = String(Math.max(st.lastIndex, s.readings));
   $('p-version').textContent = sum ? String(sum.version) : '–';

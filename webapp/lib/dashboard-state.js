@@ -185,3 +185,13 @@ export function nextCellOf(goal, { gone = false } = {}) {
   if (goal.finished) return { text: 'done', startSpot: false };
   return { text: `${goal.waypoint.col}, ${goal.waypoint.row}`, startSpot: Boolean(goal.startSpot) };
 }
+
+/**
+ * The progress box's badge → {text, kind}: the event stream's link ('live', 'offline',
+ * 'connecting'), or 'ended' once the session has ended (its stream may still be live, but
+ * nothing more will come).
+ */
+export function progressBadge(link, session) {
+  if (session?.endedUnixMs) return { text: 'ended', kind: '' };
+  return { text: link, kind: link === 'live' ? 'ok' : link === 'offline' ? 'bad' : 'warn' };
+}

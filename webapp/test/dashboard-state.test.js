@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { DashboardStore, initialDashboardState, sessionToken, startRuleText, nextCellOf } from '../lib/dashboard-state.js';
+import { DashboardStore, initialDashboardState, sessionToken, startRuleText, nextCellOf, progressBadge } from '../lib/dashboard-state.js';
 import * as proto from '../lib/proto.js';
 import { StateCell } from '../lib/state-cell.js';
 import { mapStale } from '../lib/api.js';
@@ -132,4 +132,11 @@ test('the people table: next cell, "start spot" beside a start spot, nothing for
   assert.deepEqual(nextCellOf(spot, { gone: true }), { text: '–', startSpot: false }, 'gone, or the session ended');
   assert.deepEqual(nextCellOf(null), { text: '–', startSpot: false });
   assert.deepEqual(nextCellOf({ ...spot, finished: true }), { text: 'done', startSpot: false });
+});
+
+test('the progress badge says "ended" once the session has ended, whatever the stream', () => {
+  assert.deepEqual(progressBadge('live', { endedUnixMs: 0 }), { text: 'live', kind: 'ok' });
+  assert.deepEqual(progressBadge('offline', { endedUnixMs: 0 }), { text: 'offline', kind: 'bad' });
+  assert.deepEqual(progressBadge('connecting', null), { text: 'connecting', kind: 'warn' });
+  assert.deepEqual(progressBadge('live', { endedUnixMs: 1765760000000 }), { text: 'ended', kind: '' });
 });

@@ -21,6 +21,7 @@
 #include "gateway/gateway_store.h"
 #include "gateway/http_api.h"
 #include "gateway/registry.h"
+#include "session/session_spec.h"
 
 namespace bionic::gateway {
 
@@ -44,8 +45,9 @@ struct GatewayOptions {
   // A request's head (idle keep-alive time included) must arrive within this, and its body
   // and answer within this again; event streams are exempt once open.
   int request_timeout_ms = 10000;
-  int agent_silence_s = 120;  // a phone silent this long leaves the partition
-  double rate_per_s = 10.0;   // requests per agent per second (burst rate_burst)
+  // A phone silent this long leaves the partition (the planner's own timeout, by default).
+  int agent_silence_s = static_cast<int>(session::kAgentSilenceTimeoutMs / 1000);
+  double rate_per_s = 10.0;  // requests per agent per second (burst rate_burst)
   double rate_burst = 20.0;
   // Called once both listeners are bound (with the ports chosen when 0 was asked for).
   std::function<void(int http_port, int https_port)> on_listening;

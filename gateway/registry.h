@@ -46,11 +46,12 @@ struct RegistryOptions {
   std::string join_key;
   double rate_per_s = 10.0;  // per agent
   double rate_burst = 20.0;
-  int64_t agent_active_ms = 120000;  // "active" on the dashboard: seen this recently
+  // "active" on the dashboard: seen this recently; after it, "gone", when the planner drops it.
+  int64_t agent_active_ms = session::kAgentSilenceTimeoutMs;
   int64_t max_reading_age_ms = 7LL * 24 * 3600 * 1000;
   int64_t max_reading_ahead_ms = 10LL * 60 * 1000;
   // An agent that has not posted for this long is announced as having left.
-  int64_t agent_silence_ms = 120000;
+  int64_t agent_silence_ms = session::kAgentSilenceTimeoutMs;
   // The dashboard's "agents" event (every agent, so it grows with the team) is sent at most
   // this often per session for positions and readings; a join is sent at once.
   int64_t agents_event_interval_ms = 1000;

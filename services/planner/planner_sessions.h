@@ -27,7 +27,7 @@ struct PlannerServiceOptions {
   // An agent with no news for this long leaves the partition, ms. Simulated agents report
   // every second and phones every few; a process that dies is noticed sooner, by DDS
   // liveliness.
-  int64_t agent_timeout_ms = 60000;
+  int64_t agent_timeout_ms = session::kAgentSilenceTimeoutMs;
   // Route cells sent to the agent (for display), the waypoint first.
   size_t route_preview = 64;
   // How agents are kept apart (the study uses the same rules).

@@ -177,6 +177,28 @@ TEST(Registry, APhoneWhoseClockIsAnHourFastLosesNoReading) {
   EXPECT_NE(far.status().message().find("sentUnixMs"), std::string::npos);
 }
 
+TEST(Registry, APhoneIsGoneWhenThePlannerDropsItNotLater) {
+  // One figure for the dashboard's "gone", the gateway's leaving and the planner's timeout.
+  const RegistryOptions options;
+  EXPECT_EQ(options.agent_active_ms, session::kAgentSilenceTimeoutMs);
+  EXPECT_EQ(options.agent_silence_ms, session::kAgentSilenceTimeoutMs);
+  Fixture f;
+  const std::string ana = f.Join("Ana", kStart);
+  api::AgentStateRequest state;
+  *state.mutable_fix() = f.Fix();
+  Outbox out;
+  ASSERT_TRUE(f.registry->PostState(f.session, ana, state, kStart, &out).ok());
+  const auto active = [&](int64_t now) {
+    return f.registry->Agents(f.session, now)->agents(0).active();
+  };
+  EXPECT_TRUE(active(kStart + session::kAgentSilenceTimeoutMs));
+  EXPECT_FALSE(active(kStart + session::kAgentSilenceTimeoutMs + 1));
+  out = Outbox();
+  f.registry->ExpireSilentAgents(kStart + session::kAgentSilenceTimeoutMs + 1, &out);
+  ASSERT_EQ(out.states.size(), 1u);
+  EXPECT_EQ(out.states[0].status(), msg::AGENT_LEFT);
+}
+
 TEST(Registry, AJoinIsAnnouncedAtOnceAndMovesAtMostOnceASecond) {
   Fixture f;
   f.DashboardEvents();

@@ -297,6 +297,10 @@ TEST(PlannerSessionsTeam, FourActiveAgentsPlanWithTheTunedTablesWeight) {
   EXPECT_EQ(planner.WeightsNow("s2").prefer_current_goal, 7.0);
 }
 
+TEST(PlannerSessionsTeam, ASilentAgentLeavesWhenTheDashboardSaysGone) {
+  EXPECT_EQ(PlannerServiceOptions{}.agent_timeout_ms, session::kAgentSilenceTimeoutMs);
+}
+
 TEST(PlannerSessionsTeam, EachAgentThatJoinsIsSentToItsOwnStartSpotFirst) {
   session::SessionSpec spec = TestSpec("s1");
   spec.start = "ring:6";

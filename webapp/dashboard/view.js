@@ -12,7 +12,7 @@ const $ = (id) => document.getElementById(id);
 // The readings table shows the newest; the export has them all.
 const READINGS_SHOWN = 500;
 // A phone posts its position at least every 10 s (policy.js): one that has not been heard for
-// 2.5 of those is offline on the dashboard; after the gateway's two minutes it is gone.
+// 2.5 of those is offline on the dashboard; after the gateway's minute it is gone.
 const PHONE_OFFLINE_MS = 2.5 * DEFAULT_STATE_POLICY.maxIntervalMs;
 
 function ago(ms) {
@@ -40,7 +40,8 @@ function row(cells, className = '') {
 
 /**
  * A phone's link as the dashboard sees it: from when it was last heard (positions come at
- * least every 10 s), and the gateway's verdict that it left (silent two minutes).
+ * least every 10 s), and the gateway's verdict that it left (silent a minute, when the planner
+ * drops it too).
  */
 function phoneStatus(a, ended) {
   const age = a.lastSeenUnixMs ? Date.now() - a.lastSeenUnixMs : Infinity;

@@ -24,6 +24,9 @@ inline constexpr size_t kMaxIdLength = 64;
 // A gateway measurement id is "<agent id>:<the phone's reading id>" (64 + 1 + 128).
 inline constexpr size_t kMaxMeasurementIdLength = 200;
 inline constexpr int kMaxGridCells = 1000;  // per side
+// An agent silent this long has left: the planner drops it from the partition and the
+// dashboard shows it "gone" (one figure, so that the two agree).
+inline constexpr int64_t kAgentSilenceTimeoutMs = 60000;
 // Start spots are laid out for this many people unless the session says otherwise (the paper's
 // field team), and for at most kMaxStartTeamSize.
 inline constexpr int kDefaultStartTeamSize = 4;

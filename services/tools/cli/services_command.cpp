@@ -11,6 +11,7 @@
 #include "kriging/kriging_node.h"
 #include "planner/planner_node.h"
 #include "recorder/recorder_node.h"
+#include "session/session_spec.h"
 #include "simagent/simagent_node.h"
 
 namespace bionic::cli {
@@ -80,7 +81,8 @@ void RegisterServiceCommands(CLI::App& app, CommandContext& context) {
   {
     auto flags = std::make_shared<DdsFlags>();
     auto options = std::make_shared<planner::PlannerNodeOptions>();
-    auto timeout_s = std::make_shared<double>(60.0);
+    auto timeout_s =
+        std::make_shared<double>(static_cast<double>(session::kAgentSilenceTimeoutMs) / 1000.0);
     CLI::App* sub = app.add_subcommand(
         "planner", "Service: answers each reading with the agent's next waypoint and goal");
     AddDdsFlags(sub, flags.get());

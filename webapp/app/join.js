@@ -4,6 +4,7 @@
 
 import { Api, sessionPath } from '../lib/api.js';
 import * as proto from '../lib/proto.js';
+import { formatTime } from '../lib/format.js';
 import { displayNameError, parseJoinFragment } from '../lib/validate.js';
 import { KEY_AGENT, KEY_LAST_NAME, KEY_LAST_SESSION, KEY_SESSION, KEY_TRACK, KEY_LAST_READING, load, save, forget } from './storage.js';
 
@@ -30,7 +31,7 @@ export function startJoin(store, { onField }) {
       $('join-session').textContent = s.name || sessionId;
       if (s.endedUnixMs) {
         // An old QR code: say so before anyone types a name.
-        $('join-error').textContent = `This session ended at ${new Date(s.endedUnixMs).toLocaleTimeString()}. Ask for the QR code of the current one.`;
+        $('join-error').textContent = `This session ended at ${formatTime(s.endedUnixMs)}. Ask for the QR code of the current one.`;
         $('join-button').disabled = true;
       }
     } catch (error) {

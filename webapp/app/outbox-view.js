@@ -1,11 +1,11 @@
 // The outbox panel: what waits to be sent, what was refused (with Dismiss), the last ten sent.
 
-import { formatValue } from './readings.js';
+import { formatValue, formatTime } from '../lib/format.js';
 
 const $ = (id) => document.getElementById(id);
 
 function describeTime(ms) {
-  return new Date(ms).toLocaleTimeString([], { hour: '2-digit', minute: '2-digit', second: '2-digit' });
+  return formatTime(ms);
 }
 
 export function renderOutbox(s, snap, outbox) {

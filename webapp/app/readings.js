@@ -9,14 +9,9 @@ import { measurementFromReading, adviceFor } from '../lib/sensor-protocol.js';
 import { cellOf } from '../lib/geo.js';
 import { reportedFix, gateOf } from '../lib/phone-state.js';
 import { KEY_OUTBOX, storage, nextSeq } from './storage.js';
+import { formatValue, unitText } from '../lib/format.js';
 
 const $ = (id) => document.getElementById(id);
-
-/** A value with the session's unit, to three decimals below 10. */
-export function formatValue(v, unit = '') {
-  const digits = Math.abs(v) < 10 ? 3 : 1;
-  return `${v.toFixed(digits)}${unit ? ` ${unit}` : ''}`;
-}
 
 export function startOutbox(store, { link, onChange }) {
   const format = (v) => formatValue(v, store.state.session?.unit);
@@ -92,7 +87,7 @@ export function startReadings(store, { outbox, sensor }) {
     manualFix = reportedFix(store.state);
     manualTakenMs = Date.now();
     const s = store.state.session;
-    $('manual-label').textContent = `${s.variable || 'Value'}${s.unit ? ` (${s.unit})` : ''}, from ${s.valueMin} to ${s.valueMax}`;
+    $('manual-label').textContent = `${s.variable || 'Value'}${s.unit ? ` (${unitText(s.unit)})` : ''}, from ${s.valueMin} to ${s.valueMax}`;
     $('manual-value').value = '';
     $('manual-error').textContent = '';
     $('manual').showModal();

@@ -5,6 +5,7 @@ import { Api } from '../lib/api.js';
 import * as proto from '../lib/proto.js';
 import { buildCreateSessionRequest, VARIABLES, isStartRule } from '../lib/validate.js';
 import { startRuleText } from '../lib/dashboard-state.js';
+import { formatDateTime } from '../lib/format.js';
 
 const $ = (id) => document.getElementById(id);
 export const KEY_ADMIN = 'bionic.dashboard.adminToken';
@@ -31,7 +32,7 @@ export function startSessions(store, { open }) {
     select.replaceChildren(...sessions.map((s) => {
       const o = document.createElement('option');
       o.value = s.sessionId;
-      o.textContent = `${s.name || s.sessionId} · ${s.readings} readings · ${new Date(s.createdUnixMs).toLocaleString()}${s.start ? ` · ${startRuleText(s)}` : ''}${s.endedUnixMs ? ' · ended' : ''}`;
+      o.textContent = `${s.name || s.sessionId} · ${s.readings} readings · ${formatDateTime(s.createdUnixMs)}${s.start ? ` · ${startRuleText(s)}` : ''}${s.endedUnixMs ? ' · ended' : ''}`;
       return o;
     }));
     const wanted = new URLSearchParams(location.hash.slice(1)).get('session');
@@ -75,7 +76,7 @@ export function startSessions(store, { open }) {
   function showCreate(visible) {
     form.hidden = !visible;
     if (visible) {
-      if (!form.elements.name.value) form.elements.name.value = `Session ${new Date().toLocaleString()}`;
+      if (!form.elements.name.value) form.elements.name.value = `Session ${formatDateTime(Date.now())}`;
       if (!form.elements.unit.value) applyVariableDefaults();
       applyPlacement();
       applyStart();

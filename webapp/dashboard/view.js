@@ -7,6 +7,7 @@ import { drawField, agentColour, minEstimateSpan, showLegend } from '../lib/map-
 import { unmappedFigure, variogramText } from '../lib/progress.js';
 import { DEFAULT_STATE_POLICY } from '../lib/policy.js';
 import { sessionToken, startRuleText, nextCellOf, progressBadge } from '../lib/dashboard-state.js';
+import { formatTime, formatValue, unitText } from '../lib/format.js';
 
 const $ = (id) => document.getElementById(id);
 // The readings table shows the newest; the export has them all.
@@ -20,7 +21,7 @@ function ago(ms) {
   const s = Math.max(0, Math.round((Date.now() - ms) / 1000));
   if (s < 60) return `${s} s ago`;
   if (s < 3600) return `${Math.floor(s / 60)} min ago`;
-  return new Date(ms).toLocaleTimeString();
+  return formatTime(ms);
 }
 
 function cellText(c) {
@@ -54,7 +55,7 @@ function phoneStatus(a, ended) {
 
 function renderSession(st, s) {
   $('s-name').textContent = s.name || s.sessionId;
-  $('s-desc').textContent = `${s.sessionId} · ${s.variable}${s.unit ? ` (${s.unit})` : ''} from ${s.valueMin} to ${s.valueMax} · strategy ${s.strategy}${s.start ? ` · ${startRuleText(s, { people: true })}` : ''} · GPS ±${s.maxGpsAccuracyM} m or better${s.readingBudget ? ` · ${s.readingBudget} readings each` : ''}`;
+  $('s-desc').textContent = `${s.sessionId} · ${s.variable}${s.unit ? ` (${unitText(s.unit)})` : ''} from ${s.valueMin} to ${s.valueMax} · strategy ${s.strategy}${s.start ? ` · ${startRuleText(s, { people: true })}` : ''} · GPS ±${s.maxGpsAccuracyM} m or better${s.readingBudget ? ` · ${s.readingBudget} readings each` : ''}`;
   $('s-grid').textContent = s.grid
     ? `Grid ${s.grid.widthCells} × ${s.grid.heightCells} cells of ${s.grid.cellSizeM} m; south-west corner ${s.grid.originLatDeg.toFixed(6)}, ${s.grid.originLonDeg.toFixed(6)}`
     : 'The grid is placed on the first phone\'s first GPS fix.';
@@ -68,7 +69,7 @@ function renderSession(st, s) {
   $('export-tif').hidden = !st.map;
   const ended = Boolean(s.endedUnixMs);
   $('s-state').hidden = !ended;
-  $('s-state').textContent = ended ? `Ended at ${new Date(s.endedUnixMs).toLocaleTimeString()}: no more goals or joins` : '';
+  $('s-state').textContent = ended ? `Ended at ${formatTime(s.endedUnixMs)}: no more goals or joins` : '';
   $('s-state').className = 'pill warn';
   $('btn-end').hidden = ended;
   if (ended) $('end-confirm').hidden = true;
@@ -125,8 +126,8 @@ function renderTables(st, s, ids) {
   const names = new Map(st.agents.map((a) => [a.agentId, a.displayName]));
   const newest = [...st.readings.values()].sort((a, b) => b.index - a.index).slice(0, READINGS_SHOWN);
   $('readings').tBodies[0].replaceChildren(...newest.map((r) => {
-    const tr = row([String(r.index), new Date(r.takenUnixMs).toLocaleTimeString(), names.get(r.agentId) ?? r.agentId,
-      cellText(r.cell), `${r.value}`, r.source, r.sensor?.sensorId ?? '', r.fix ? `${r.fix.accuracyM.toFixed(1)} m` : '']);
+    const tr = row([String(r.index), formatTime(r.takenUnixMs), names.get(r.agentId) ?? r.agentId,
+      cellText(r.cell), formatValue(r.value), r.source, r.sensor?.sensorId ?? '', r.fix ? `${r.fix.accuracyM.toFixed(1)} m` : '']);
     tr.dataset.readingId = r.readingId;
     return tr;
   }));

@@ -53,6 +53,18 @@ test('two phones walk to their goals, read the simulated sensor, and the dashboa
     const fp = await dashboard.waitForFunction(() => document.getElementById('fingerprint').dataset.present === 'yes');
     assert.ok(fp);
     const health = (await h.api(base, 'GET', '/healthz')).body;
+    // It may wrap only after a colon: 31 break opportunities, and no byte pair on two lines.
+    const wrapping = await dashboard.evaluate(() => {
+      const el = document.getElementById('fingerprint');
+      const pairs = [...el.childNodes].filter((n) => n.nodeType === Node.TEXT_NODE);
+      const split = pairs.filter((n) => {
+        const range = document.createRange();
+        range.selectNodeContents(n);
+        return range.getClientRects().length > 1;
+      });
+      return { breaks: el.querySelectorAll('wbr').length, pairs: pairs.length, split: split.length };
+    });
+    assert.deepEqual(wrapping, { breaks: 31, pairs: 32, split: 0 });
     assert.equal(await dashboard.textContent('#fingerprint'), await servedFingerprint(gateway.httpsPort),
       'the dashboard shows the fingerprint of the certificate phones are served');
     assert.equal(await dashboard.textContent('#fingerprint'),

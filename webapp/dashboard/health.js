@@ -20,8 +20,13 @@ export async function pollHealth() {
       problems,
     ].filter(Boolean).join(' · ');
     const fp = formatFingerprint(h.certificateSha256);
-    $('fingerprint').textContent = fp
-      || 'The gateway did not report its certificate fingerprint. Read it from the gateway\'s start-up output before the phones accept the certificate.';
+    if (fp) {
+      // A line may break after a colon, never inside a byte pair (<wbr> is not copied).
+      $('fingerprint').replaceChildren(...fp.split(':').flatMap((pair, i, all) =>
+        (i + 1 < all.length ? [`${pair}:`, document.createElement('wbr')] : [pair])));
+    } else {
+      $('fingerprint').textContent = 'The gateway did not report its certificate fingerprint. Read it from the gateway\'s start-up output before the phones accept the certificate.';
+    }
     $('fingerprint').dataset.present = fp ? 'yes' : 'no';
   } catch {
     $('health').textContent = 'gateway unreachable';

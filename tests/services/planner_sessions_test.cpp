@@ -356,7 +356,10 @@ TEST(PlannerSessionsTeam, EachAgentThatJoinsIsSentToItsOwnStartSpotFirst) {
 }
 
 TEST(PlannerSessionsTeam, ABadStartRuleIsRefusedInTheConfig) {
-  for (const char* start : {"middle", "ring:", "ring:-1", "file:/etc/passwd"}) {
+  const std::string long_ring = "ring:5." + std::string(80, '0');  // a valid radius, too long
+  for (const std::string& start :
+       {std::string("middle"), std::string("ring:"), std::string("ring:-1"),
+        std::string("file:/etc/passwd"), long_ring}) {
     session::SessionSpec spec = TestSpec("s1");
     spec.start = start;
     EXPECT_FALSE(session::SpecFromConfig(session::ConfigFromSpec(spec)).ok()) << start;

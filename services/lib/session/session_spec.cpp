@@ -33,7 +33,7 @@ std::optional<search::StartRule> SessionSpec::StartSpots() const {
 Status CheckStart(const std::string& start, int team_size, const std::string& field) {
   if (start.empty() || start == "users") return Status::Ok();
   StatusOr<search::StartRule> rule = search::StartRule::Parse(start);
-  if (!rule.ok() || rule->kind == search::StartKind::kFile) {
+  if (start.size() > kMaxIdLength || !rule.ok() || rule->kind == search::StartKind::kFile) {
     return Status::InvalidArgument(field +
                                    " must be empty, users, centre, edges, random, spread, ring or "
                                    "ring:R (R in cells), not '" +

@@ -428,7 +428,9 @@ TEST(Study, TheTeamAblationVariesTheTeamsReadingsFromThePapersOnes) {
   EXPECT_EQ(variants.at("hurst-0.5").hurst, 0.5);
   for (const auto& [name, config] : variants) {
     EXPECT_EQ(config.out_dir, (fs::path(base.out_dir) / name).string());
-    if (name != "base") EXPECT_NE(config.Fingerprint(), base.Fingerprint()) << name;
+    if (name != "base") {
+      EXPECT_NE(config.Fingerprint(), base.Fingerprint()) << name;
+    }
   }
 }
 

@@ -14,6 +14,7 @@
 #include "metrics/map_metrics.h"
 #include "session/session_spec.h"
 #include "store/session_store.h"
+#include "study/study_report.h"
 #include "study/svg_plot.h"
 
 namespace bionic::analysis {
@@ -55,11 +56,7 @@ Status WriteMap(const fs::path& base, const GridSpec& grid, const std::vector<do
   return WriteFileAtomically(base.string() + ".png", *png);
 }
 
-std::string Fixed(double v, int digits) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
-  return buffer;
-}
+using study::Fixed;
 
 // A session's start label: the one given, else the rule it recorded ("users": users' choice).
 std::string StartLabel(const std::map<std::string, std::string>& given, const SessionReadings& s) {

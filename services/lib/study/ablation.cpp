@@ -21,18 +21,6 @@ namespace {
 bool Everything(const RunSpec&) { return true; }
 bool NotSpiral(const RunSpec& r) { return r.strategy != search::Strategy::kSpiral; }
 
-std::string Num(double v, int digits) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
-  return buffer;
-}
-
-std::string P(double p) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, p < 1e-3 ? "%.1e" : "%.3f", p);
-  return buffer;
-}
-
 const ConfigResults* Find(const StudyResults& results, search::Strategy strategy, int agents,
                           const std::string& obstacles = "none") {
   for (const ConfigResults& c : results.configs) {
@@ -69,8 +57,8 @@ std::string MeanAndInterval(const StudyResults& results, const ConfigResults* c,
                           static_cast<uint64_t>(metric) * 31 + static_cast<uint64_t>(percent);
   const metrics::Interval ci =
       metrics::BootstrapMeanInterval(v, 0.95, 2000, Random::Derive(results.config.seed, stream));
-  return Num(metrics::Summarise(v).mean, digits) + " [" + Num(ci.low, digits) + ", " +
-         Num(ci.high, digits) + "]";
+  return Fixed(metrics::Summarise(v).mean, digits) + " [" + Fixed(ci.low, digits) + ", " +
+         Fixed(ci.high, digits) + "]";
 }
 
 // Mean of a metric's curve at the step whose cumulative count is the first ≥ `cumulative`.
@@ -225,8 +213,8 @@ std::vector<Claim> PaperClaims() {
          cell.known = true;
          cell.reproduced =
              rows[0].p_value < 0.05 && rows[1].p_value < 0.05 && rows[2].p_value >= 0.05;
-         cell.figure =
-             "p = " + P(rows[0].p_value) + " / " + P(rows[1].p_value) + " / " + P(rows[2].p_value);
+         cell.figure = "p = " + FormatPValue(rows[0].p_value) + " / " +
+                       FormatPValue(rows[1].p_value) + " / " + FormatPValue(rows[2].p_value);
          return cell;
        }});
   claims.push_back({"C2",
@@ -243,7 +231,7 @@ std::vector<Claim> PaperClaims() {
                           const double ratio = ptp > 0 ? sbs / ptp : (sbs > 0 ? INFINITY : 1.0);
                           at_least_two += ratio >= 2.0;
                           figure += ' ';
-                          figure += std::isinf(ratio) ? std::string("∞") : Num(ratio, 2);
+                          figure += std::isinf(ratio) ? std::string("∞") : Fixed(ratio, 2);
                         }
                       }
                       if (known < 4) return Unknown("missing N = 4 or 8 runs");
@@ -311,8 +299,8 @@ std::vector<Claim> PaperClaims() {
                       const double early = spread(25), late = spread(100);
                       if (std::isnan(late)) return Unknown("no runs");
                       return ClaimCell{late <= 0.10 && late <= early, true,
-                                       "(max − min)/max of mean CA50: T25 " + Num(early, 3) +
-                                           ", T100 " + Num(late, 3)};
+                                       "(max − min)/max of mean CA50: T25 " + Fixed(early, 3) +
+                                           ", T100 " + Fixed(late, 3)};
                     }});
   claims.push_back(
       {"C8", "PtP never significantly better than SBS (Table 2 reversed)",
@@ -352,8 +340,8 @@ std::vector<Claim> PaperClaims() {
                       const double ptp = ratio(S::kPtp), sbs = ratio(S::kSbs);
                       if (std::isnan(ptp) || std::isnan(sbs)) return Unknown("missing N = 1 runs");
                       return ClaimCell{ptp < 0.5 && sbs >= 0.5, true,
-                                       "second-half / first-half CA99 gain: PtP " + Num(ptp, 2) +
-                                           ", SBS " + Num(sbs, 2)};
+                                       "second-half / first-half CA99 gain: PtP " + Fixed(ptp, 2) +
+                                           ", SBS " + Fixed(sbs, 2)};
                     }});
   claims.push_back({"C11",
                     "Obstacles cost little (SBS, N = 4: every set within 15 % on SSE at T = 100 %)",
@@ -370,7 +358,7 @@ std::vector<Claim> PaperClaims() {
                         const double change = (v - none) / none;
                         all &= change <= 0.15;
                         figure.append(" ").append(o).append(change >= 0 ? " +" : " ");
-                        figure.append(Num(100 * change, 0)).append(" %");
+                        figure.append(Fixed(100 * change, 0)).append(" %");
                       }
                       if (known == 0) return Unknown("missing obstacle runs");
                       return ClaimCell{all, true, figure};
@@ -385,7 +373,7 @@ std::vector<Claim> PaperClaims() {
          if (std::isnan(sp) || std::isnan(sbs) || std::isnan(ptp)) return Unknown("missing N = 1");
          return ClaimCell{
              sp < sbs && sp < ptp, true,
-             "CA99 spiral " + Num(sp, 3) + ", SBS " + Num(sbs, 3) + ", PtP " + Num(ptp, 3)};
+             "CA99 spiral " + Fixed(sp, 3) + ", SBS " + Fixed(sbs, 3) + ", PtP " + Fixed(ptp, 3)};
        }});
   claims.push_back(
       {"C13", "A team beats one person: SBS's SSE at T = 100 % with 16 agents below one agent's",

@@ -19,14 +19,6 @@ namespace fs = std::filesystem;
 constexpr int kSseMetric = 5;
 constexpr int kReportedMetrics[] = {5, 2, 4};  // SSE, CA90, CA99
 
-std::string Fixed(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 std::vector<RunSpec> GoalWeightSweepRuns(const std::vector<double>& weights,

@@ -30,13 +30,13 @@ double MetricValue(const metrics::MapScore& score, int metric) {
   return metric < 5 ? score.ca[static_cast<size_t>(metric)] : score.sse;
 }
 
-namespace {
-
 std::string Fixed(double v, int digits) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
   return buffer;
 }
+
+namespace {
 
 // When the variogram is refitted: Algorithm 1 krigs once per time step with all of the step's
 // readings; async time (and the old lockstep reading) refits after every reading.

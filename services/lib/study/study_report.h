@@ -17,6 +17,8 @@ inline constexpr int kMetricCount = 6;
 const char* MetricName(int metric);
 double MetricValue(const metrics::MapScore& score, int metric);
 inline bool HigherIsBetter(int metric) { return metric < 5; }
+// `v` with `digits` decimals ("%.*f"), as the tables and reports print figures.
+std::string Fixed(double v, int digits);
 
 // One configuration's runs over the maps found on disk.
 struct ConfigResults {

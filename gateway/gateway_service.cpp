@@ -57,6 +57,25 @@ Status DdsPublisher::Publish(const Outbox& out) {
   for (const msg::Measurement& m : out.readings) {
     BIONIC_RETURN_IF_ERROR(writers_.readings->Write(m));
   }
+  // Instances this writer never wrote (a simulated agent's reading, an agent that never sent a
+  // fix) are refused by DDS, and there is nothing to release for them.
+  for (const RetiredSession& r : out.retired) {
+    msg::SessionConfig config;
+    config.session_id(r.session_id);
+    (void)writers_.configs->Unregister(config);
+    msg::Measurement reading;
+    reading.session_id(r.session_id);
+    for (const std::string& id : r.measurement_ids) {
+      reading.measurement_id(id);
+      (void)writers_.readings->Unregister(reading);
+    }
+    msg::AgentState state;
+    state.session_id(r.session_id);
+    for (const std::string& id : r.agent_ids) {
+      state.agent_id(id);
+      (void)writers_.states->Unregister(state);
+    }
+  }
   return Status::Ok();
 }
 
@@ -342,7 +361,8 @@ msg::ServiceStatus GatewayService::Heartbeat(int64_t now_ms) const {
 void GatewayService::ExpireSilentAgents(int64_t now_ms) {
   Outbox leaving;
   registry_->ExpireSilentAgents(now_ms, &leaving);
-  if (leaving.states.empty()) return;
+  registry_->ArchiveEndedSessions(now_ms, &leaving);
+  if (leaving.states.empty() && leaving.retired.empty()) return;
   if (const Status s = publisher_.Publish(leaving); !s.ok())
     BIONIC_LOG(Warning) << "announcing agents that left: " << s.ToString();
 }

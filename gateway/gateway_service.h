@@ -101,7 +101,8 @@ class GatewayService {
   void Turn(int64_t now_ms);
   // What `bionic status` shows of the gateway: each bound's use and maximum, and its problems.
   msg::ServiceStatus Heartbeat(int64_t now_ms) const;
-  // Phones silent for agent_silence_s leave (published at once).
+  // Phones silent for agent_silence_s leave (published at once), and ended sessions past
+  // their residency are archived (Registry::ArchiveEndedSessions).
   void ExpireSilentAgents(int64_t now_ms);
   // Closes the event streams and stops both listeners (once).
   void Stop();

@@ -22,6 +22,7 @@ CREATE TABLE IF NOT EXISTS journal (
   agent_id TEXT NOT NULL, content_hash TEXT NOT NULL, acknowledged INTEGER NOT NULL DEFAULT 0,
   cdr BLOB NOT NULL, UNIQUE (session_id, measurement_id));
 CREATE TABLE IF NOT EXISTS session_ends (session_id TEXT PRIMARY KEY, ended_unix_ms INTEGER);
+CREATE TABLE IF NOT EXISTS final_maps (session_id TEXT PRIMARY KEY, version INTEGER, cdr BLOB);
 )sql";
 
 }  // namespace
@@ -183,12 +184,14 @@ Status GatewayStore::MarkAcknowledged(
   return db_.Exec("COMMIT");
 }
 
-StatusOr<std::vector<StoredSession>> GatewayStore::Sessions() {
+StatusOr<std::vector<StoredSession>> GatewayStore::SelectSessions(const std::string& where,
+                                                                  const std::string& session_id) {
   std::lock_guard<std::mutex> db(sync_->db);
   auto stmt = db_.Prepare(
-      "SELECT session_id, join_token, created_unix_ms, request_json, config_cdr FROM sessions "
-      "ORDER BY created_unix_ms");
+      "SELECT session_id, join_token, created_unix_ms, request_json, config_cdr FROM sessions " +
+      where + " ORDER BY created_unix_ms");
   if (!stmt.ok()) return stmt.status();
+  if (!session_id.empty()) stmt->Bind(1, session_id);
   std::vector<StoredSession> out;
   Status status;
   while (stmt->Step(&status)) {
@@ -205,12 +208,23 @@ StatusOr<std::vector<StoredSession>> GatewayStore::Sessions() {
   return out;
 }
 
-StatusOr<std::vector<StoredAgent>> GatewayStore::Agents() {
+StatusOr<std::vector<StoredSession>> GatewayStore::Sessions() { return SelectSessions("", ""); }
+
+StatusOr<std::optional<StoredSession>> GatewayStore::Session(const std::string& session_id) {
+  auto found = SelectSessions("WHERE session_id = ?", session_id);
+  if (!found.ok()) return found.status();
+  if (found->empty()) return std::optional<StoredSession>();
+  return std::optional<StoredSession>(std::move(found->front()));
+}
+
+StatusOr<std::vector<StoredAgent>> GatewayStore::SelectAgents(const std::string& where,
+                                                              const std::string& session_id) {
   std::lock_guard<std::mutex> db(sync_->db);
-  auto stmt = db_.Prepare(
-      "SELECT session_id, agent_id, token, display_name, joined_unix_ms FROM agents ORDER BY "
-      "joined_unix_ms");
+  auto stmt =
+      db_.Prepare("SELECT session_id, agent_id, token, display_name, joined_unix_ms FROM agents " +
+                  where + " ORDER BY joined_unix_ms");
   if (!stmt.ok()) return stmt.status();
+  if (!session_id.empty()) stmt->Bind(1, session_id);
   std::vector<StoredAgent> out;
   Status status;
   while (stmt->Step(&status)) {
@@ -220,10 +234,37 @@ StatusOr<std::vector<StoredAgent>> GatewayStore::Agents() {
   return out;
 }
 
-StatusOr<std::vector<JournalEntry>> GatewayStore::JournalEntries() {
+StatusOr<std::vector<StoredAgent>> GatewayStore::Agents() { return SelectAgents("", ""); }
+
+StatusOr<std::vector<StoredAgent>> GatewayStore::AgentsOf(const std::string& session_id) {
+  return SelectAgents("WHERE session_id = ?", session_id);
+}
+
+StatusOr<std::vector<JournalEntry>> GatewayStore::JournalEntries(
+    const std::function<bool(const std::string&, bool)>& wanted) {
   std::lock_guard<std::mutex> db(sync_->db);
-  auto stmt = db_.Prepare("SELECT cdr, content_hash, acknowledged FROM journal ORDER BY seq");
+  auto stmt =
+      db_.Prepare("SELECT session_id, acknowledged, cdr, content_hash FROM journal ORDER BY seq");
   if (!stmt.ok()) return stmt.status();
+  std::vector<JournalEntry> out;
+  Status status;
+  while (stmt->Step(&status)) {
+    const bool acknowledged = stmt->Int(1) != 0;
+    if (wanted && !wanted(stmt->Text(0), acknowledged)) continue;
+    auto m = dds::FromCdr<msg::Measurement>(stmt->Bytes(2));
+    if (!m.ok()) return m.status();
+    out.push_back({*m, stmt->Text(3), acknowledged});
+  }
+  if (!status.ok()) return status;
+  return out;
+}
+
+StatusOr<std::vector<JournalEntry>> GatewayStore::JournalOf(const std::string& session_id) {
+  std::lock_guard<std::mutex> db(sync_->db);
+  auto stmt = db_.Prepare(
+      "SELECT cdr, content_hash, acknowledged FROM journal WHERE session_id = ? ORDER BY seq");
+  if (!stmt.ok()) return stmt.status();
+  stmt->Bind(1, session_id);
   std::vector<JournalEntry> out;
   Status status;
   while (stmt->Step(&status)) {
@@ -232,6 +273,24 @@ StatusOr<std::vector<JournalEntry>> GatewayStore::JournalEntries() {
     out.push_back({*m, stmt->Text(1), stmt->Int(2) != 0});
   }
   if (!status.ok()) return status;
+  return out;
+}
+
+StatusOr<std::map<std::string, StoredCounts>> GatewayStore::CountsBySession() {
+  std::lock_guard<std::mutex> db(sync_->db);
+  std::map<std::string, StoredCounts> out;
+  for (const bool readings : {true, false}) {
+    auto stmt =
+        db_.Prepare(readings ? "SELECT session_id, COUNT(*) FROM journal GROUP BY session_id"
+                             : "SELECT session_id, COUNT(*) FROM agents GROUP BY session_id");
+    if (!stmt.ok()) return stmt.status();
+    Status status;
+    while (stmt->Step(&status)) {
+      StoredCounts& c = out[stmt->Text(0)];
+      (readings ? c.readings : c.agents) = static_cast<uint32_t>(stmt->Int(1));
+    }
+    if (!status.ok()) return status;
+  }
   return out;
 }
 
@@ -244,6 +303,61 @@ StatusOr<int64_t> GatewayStore::PendingCount() {
   if (stmt->Step(&status)) n = stmt->Int(0);
   if (!status.ok()) return status;
   return n;
+}
+
+StatusOr<int64_t> GatewayStore::PendingCount(const std::string& session_id) {
+  std::lock_guard<std::mutex> db(sync_->db);
+  auto stmt = db_.Prepare("SELECT COUNT(*) FROM journal WHERE session_id = ? AND acknowledged = 0");
+  if (!stmt.ok()) return stmt.status();
+  stmt->Bind(1, session_id);
+  Status status;
+  int64_t n = 0;
+  if (stmt->Step(&status)) n = stmt->Int(0);
+  if (!status.ok()) return status;
+  return n;
+}
+
+Status GatewayStore::PutFinalMap(const msg::MapEstimate& map) {
+  std::lock_guard<std::mutex> db(sync_->db);
+  auto stmt = db_.Prepare(
+      "INSERT INTO final_maps (session_id, version, cdr) VALUES (?, ?, ?) ON CONFLICT "
+      "(session_id) DO UPDATE SET version = excluded.version, cdr = excluded.cdr WHERE "
+      "excluded.version > final_maps.version");
+  if (!stmt.ok()) return stmt.status();
+  const std::vector<uint8_t> cdr = dds::ToCdr(map);
+  stmt->Bind(1, map.session_id()).Bind(2, static_cast<int64_t>(map.version()));
+  stmt->BindBlob(3, cdr.data(), cdr.size());
+  return stmt->Run();
+}
+
+StatusOr<std::optional<msg::MapEstimate>> GatewayStore::FinalMap(const std::string& session_id) {
+  std::lock_guard<std::mutex> db(sync_->db);
+  auto stmt = db_.Prepare("SELECT cdr FROM final_maps WHERE session_id = ?");
+  if (!stmt.ok()) return stmt.status();
+  stmt->Bind(1, session_id);
+  Status status;
+  std::optional<msg::MapEstimate> out;
+  if (stmt->Step(&status)) {
+    auto map = dds::FromCdr<msg::MapEstimate>(stmt->Bytes(0));
+    if (!map.ok()) return map.status();
+    out = *map;
+  }
+  if (!status.ok()) return status;
+  return out;
+}
+
+Status GatewayStore::DeleteSession(const std::string& session_id) {
+  std::lock_guard<std::mutex> db(sync_->db);
+  BIONIC_RETURN_IF_ERROR(db_.Exec("BEGIN IMMEDIATE"));
+  for (const char* table : {"journal", "agents", "session_ends", "final_maps", "sessions"}) {
+    auto stmt = db_.Prepare(std::string("DELETE FROM ") + table + " WHERE session_id = ?");
+    Status status = stmt.ok() ? stmt->Bind(1, session_id).Run() : stmt.status();
+    if (!status.ok()) {
+      (void)db_.Exec("ROLLBACK");
+      return status;
+    }
+  }
+  return db_.Exec("COMMIT");
 }
 
 }  // namespace bionic::gateway

@@ -6,12 +6,15 @@
 
 #include <condition_variable>
 #include <deque>
+#include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <bionic/msg/MapEstimate.h>
 #include <bionic/msg/Measurement.h>
 #include <bionic/msg/SessionConfig.h>
 
@@ -41,6 +44,12 @@ struct JournalEntry {
   bool acknowledged = false;  // the recorder has it
 };
 
+// How much of a session the store holds, for listing an archived session without loading it.
+struct StoredCounts {
+  uint32_t readings = 0;
+  uint32_t agents = 0;
+};
+
 class GatewayStore {
  public:
   static StatusOr<GatewayStore> Open(const std::string& path);
@@ -63,9 +72,23 @@ class GatewayStore {
   Status MarkAcknowledged(const std::vector<std::pair<std::string, std::string>>& session_and_ids);
 
   StatusOr<std::vector<StoredSession>> Sessions();
+  StatusOr<std::optional<StoredSession>> Session(const std::string& session_id);
   StatusOr<std::vector<StoredAgent>> Agents();
-  StatusOr<std::vector<JournalEntry>> JournalEntries();
+  StatusOr<std::vector<StoredAgent>> AgentsOf(const std::string& session_id);
+  // The journal in the order it was written. `wanted` (session id, acknowledged) picks the
+  // entries to decode: a restart skips the archived sessions' readings without reading them.
+  StatusOr<std::vector<JournalEntry>> JournalEntries(
+      const std::function<bool(const std::string&, bool)>& wanted = nullptr);
+  StatusOr<std::vector<JournalEntry>> JournalOf(const std::string& session_id);
+  StatusOr<std::map<std::string, StoredCounts>> CountsBySession();
   StatusOr<int64_t> PendingCount();
+  StatusOr<int64_t> PendingCount(const std::string& session_id);
+
+  // The newest map of an ended session, kept so that its GeoTIFF export outlives the services.
+  Status PutFinalMap(const msg::MapEstimate& map);
+  StatusOr<std::optional<msg::MapEstimate>> FinalMap(const std::string& session_id);
+  // Everything the gateway keeps of the session: its row, agents, journal, end and map.
+  Status DeleteSession(const std::string& session_id);
 
  private:
   struct Writer;  // a Journal call waiting for its batch
@@ -76,6 +99,10 @@ class GatewayStore {
   };
   explicit GatewayStore(store::Database db) : db_(std::move(db)), sync_(std::make_unique<Sync>()) {}
   StatusOr<bool> InsertJournal(const msg::Measurement& m, const std::string& content_hash);
+  StatusOr<std::vector<StoredSession>> SelectSessions(const std::string& where,
+                                                      const std::string& session_id);
+  StatusOr<std::vector<StoredAgent>> SelectAgents(const std::string& where,
+                                                  const std::string& session_id);
 
   store::Database db_;
   std::unique_ptr<Sync> sync_;  // behind a pointer: the store stays movable

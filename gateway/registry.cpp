@@ -1,6 +1,7 @@
 // The registry's sessions and agents: loading them, who a token is, creating and ending
 // sessions, joining, positions, revocation and the dashboard's "agents" events. Readings, maps,
-// goals and health are in registry_readings.cpp.
+// goals and health are in registry_readings.cpp; the season (the list, archiving, deleting) in
+// registry_archive.cpp.
 #include "gateway/registry.h"
 
 #include <algorithm>
@@ -41,10 +42,40 @@ StatusOr<std::unique_ptr<Registry>> Registry::Create(GatewayStore* store, EventH
 // same tokens and republishes, first, every reading the recorder has not confirmed, then the
 // confirmed ones of active sessions (for a recorder whose store was restored from a backup).
 // An ended session's confirmed readings are the recorder's to keep.
+//
+// Archived sessions (ended_resident_ms, max_resident_ended) get only their summary: a restart
+// with a season of them reads no more than their rows and counts, and publishes none of them,
+// bar readings the recorder never confirmed.
 Status Registry::Load(Outbox* recovered) {
   auto sessions = store_->Sessions();
   if (!sessions.ok()) return sessions.status();
+  auto ends = store_->SessionEnds();
+  if (!ends.ok()) return ends.status();
+  const std::set<std::string> archived = ArchivedAtStart(*ends);
+  std::map<std::string, StoredCounts> counts;
+  if (!archived.empty()) {
+    auto counted = store_->CountsBySession();
+    if (!counted.ok()) return counted.status();
+    counts = std::move(counted).value();
+  }
+  std::map<std::string, int64_t> ended_at(ends->begin(), ends->end());
   for (const StoredSession& stored : *sessions) {
+    if (archived.count(stored.session_id)) {
+      SessionRecord s;
+      s.id = stored.session_id;
+      s.join_stored = stored.join_token;
+      s.join_token = JoinTokens::Derive(options_.join_key, s.id, s.join_stored);
+      s.join_hash = TokenHash(s.join_token);
+      s.created_ms = stored.created_unix_ms;
+      s.ended_ms = ended_at[s.id];
+      BIONIC_RETURN_IF_ERROR(FromApiJson(stored.request_json, &s.request));
+      if (stored.config) {
+        auto spec = session::SpecFromConfig(*stored.config);
+        if (spec.ok()) s.spec = *spec;
+      }
+      archived_[s.id] = ArchiveOf(s, counts[s.id]);
+      continue;
+    }
     SessionRecord& s = sessions_[stored.session_id];
     s.id = stored.session_id;
     s.join_stored = stored.join_token;
@@ -80,18 +111,22 @@ Status Registry::Load(Outbox* recovered) {
     }
     if (!a.revoked) s->agent_of_token[a.token_hash] = a.agent_id;
   }
-  auto ends = store_->SessionEnds();
-  if (!ends.ok()) return ends.status();
   for (const auto& [id, ended_ms] : *ends) {
     if (SessionRecord* s = Find(id)) s->ended_ms = ended_ms;
   }
-  auto journal = store_->JournalEntries();
+  auto journal = store_->JournalEntries([&archived](const std::string& id, bool acknowledged) {
+    return !acknowledged || !archived.count(id);
+  });
   if (!journal.ok()) return journal.status();
   std::vector<msg::Measurement> confirmed;
   for (const JournalEntry& entry : *journal) {
     const msg::Measurement& m = entry.reading;
     SessionRecord* s = Find(m.session_id());
-    if (s == nullptr) continue;
+    if (s == nullptr) {
+      // An archived session's reading the recorder never confirmed: it still goes to it.
+      if (!entry.acknowledged && archived.count(m.session_id())) recovered->readings.push_back(m);
+      continue;
+    }
     auto agent = s->agents.find(m.agent_id());
     if (agent != s->agents.end()) {
       // "Last seen" and the position survive a restart: the newest reading is the best record
@@ -131,7 +166,7 @@ const SessionRecord* Registry::Find(const std::string& id) const {
 Status Registry::FindAgent(const std::string& id, const std::string& agent_id,
                            SessionRecord** session, AgentRecord** agent) {
   *session = Find(id);
-  if (*session == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (*session == nullptr) return Missing(id);
   auto found = (*session)->agents.find(agent_id);
   if (found == (*session)->agents.end()) return Status::NotFound("no agent '" + agent_id + "'");
   *agent = &found->second;
@@ -142,7 +177,19 @@ StatusOr<Caller> Registry::Authorize(const std::string& session_id, const std::s
                                      bool loopback) const {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!session_id.empty() && Find(session_id) == nullptr) {
-    return Status::NotFound("no session '" + session_id + "'");
+    const ArchivedSession* archived = FindArchived(session_id);
+    if (archived == nullptr) return Status::NotFound("no session '" + session_id + "'");
+    // Only the admin and the join token (exports) reach an archived session; its agents'
+    // tokens are no longer held, and all they could do is refused for an ended session.
+    const std::string hash = token.empty() ? "" : TokenHash(token);
+    if (!hash.empty() && ConstantTimeEquals(hash, archived->join_hash)) {
+      return Caller{Role::kJoin, ""};
+    }
+    if ((!admin_hash_.empty() && ConstantTimeEquals(hash, admin_hash_)) ||
+        (loopback && !laptop_hash_.empty() && ConstantTimeEquals(hash, laptop_hash_))) {
+      return Caller{Role::kAdmin, ""};
+    }
+    return Status::FailedPrecondition(kSessionEndedMessage);
   }
   // A session's own token says who is calling, from the laptop too (phones tested on loopback
   // are still agents); without one, the laptop is the admin.
@@ -169,7 +216,14 @@ StatusOr<Caller> Registry::Authorize(const std::string& session_id, const std::s
     }
   }
   // A token that was sent but is unknown is refused even from the laptop.
-  if (!token.empty()) return Status::Unauthenticated("unknown token");
+  if (!token.empty()) {
+    // The pages recognise the refusal by its first words; the rest says what to do.
+    return Status::Unauthenticated(
+        loopback ? "unknown token: not this gateway's laptop key (each start of `bionic up` "
+                   "makes a new one): open the dashboard link it printed last"
+                 : "unknown token: the laptop does not know this link (it is from an older "
+                   "session, or the laptop's data was reset): scan the session's QR code again");
+  }
   // Any process of any user on the laptop, and any page in its browser, can reach loopback:
   // being there is not enough.
   if (loopback) {
@@ -186,13 +240,13 @@ StatusOr<api::CreateSessionResponse> Registry::CreateSession(
   if (!checked.ok()) return checked.status();
   const api::CreateSessionRequest& r = checked->request;
   std::lock_guard<std::mutex> lock(mutex_);
-  BIONIC_RETURN_IF_ERROR(BelowBound(sessions_.size(), options_.max_sessions,
-                                    &Status::ResourceExhausted,
-                                    "the gateway holds the most sessions it can"));
+  BIONIC_RETURN_IF_ERROR(
+      BelowBound(ActiveCount(), options_.max_sessions, &Status::ResourceExhausted,
+                 "the gateway runs the most sessions it can at once; end one to start another"));
   std::string id;
   do {
     id = "s-" + RandomToken(3);
-  } while (sessions_.count(id));
+  } while (sessions_.count(id) || archived_.count(id));
   SessionRecord& s = sessions_[id];
   s.id = id;
   s.join_stored = JoinTokens::NewStored();
@@ -266,36 +320,30 @@ api::AgentList Registry::AgentList(const SessionRecord& s, int64_t now_ms) const
   return AgentListView(s, now_ms, options_.agent_active_ms);
 }
 
-api::SessionList Registry::ListSessions() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<const SessionRecord*> list;
-  for (const auto& [id, s] : sessions_) list.push_back(&s);
-  std::sort(list.begin(), list.end(), [](const SessionRecord* a, const SessionRecord* b) {
-    return a->created_ms > b->created_ms;
-  });
-  api::SessionList out;
-  for (const SessionRecord* s : list) *out.add_sessions() = SessionView(*s, true);
-  return out;
-}
-
 StatusOr<api::Session> Registry::GetSession(const std::string& id, bool admin) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const SessionRecord* s = Find(id);
-  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (s == nullptr) {
+    if (const ArchivedSession* archived = FindArchived(id)) return archived->view;
+    return Missing(id);
+  }
   return SessionView(*s, admin);
 }
 
 StatusOr<std::string> Registry::JoinUrl(const std::string& id) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const SessionRecord* s = Find(id);
-  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (s == nullptr) return Missing(id);
   return JoinUrlOf(options_.public_base_url, id, s->join_token);
 }
 
 StatusOr<api::Session> Registry::EndSession(const std::string& id, int64_t now_ms, Outbox* out) {
   std::lock_guard<std::mutex> lock(mutex_);
   SessionRecord* s = Find(id);
-  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (s == nullptr) {
+    if (const ArchivedSession* archived = FindArchived(id)) return archived->view;
+    return Missing(id);
+  }
   if (s->ended_ms != 0) return SessionView(*s, true);
   const Status stored = store_->PutSessionEnd(id, now_ms);
   if (!stored.ok()) return Status::Unavailable("cannot store the end: " + stored.message());
@@ -311,23 +359,37 @@ StatusOr<api::Session> Registry::EndSession(const std::string& id, int64_t now_m
       BIONIC_LOG(Error) << "storing session " << id << ": " << persisted.ToString();
     out->configs.push_back(s->config);
   }
+  if (s->map) {
+    // The GeoTIFF export outlives the services' memory of the session.
+    const Status kept = store_->PutFinalMap(*s->map);
+    if (!kept.ok())
+      BIONIC_LOG(Warning) << "storing session " << id << "'s map: " << kept.ToString();
+  }
   BIONIC_LOG(Info) << "session " << id << " ended";
   PublishEvent(id, "session", "", false, SessionView(*s, false));
   PublishAgents(*s, now_ms, /*at_once=*/true);
-  return SessionView(*s, true);
+  const api::Session view = SessionView(*s, true);
+  ArchiveLocked(now_ms, out);
+  return view;
 }
 
 StatusOr<int64_t> Registry::EndedAt(const std::string& id) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const SessionRecord* s = Find(id);
-  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (s == nullptr) {
+    if (const ArchivedSession* archived = FindArchived(id)) return archived->view.ended_unix_ms();
+    return Missing(id);
+  }
   return s->ended_ms;
 }
 
 StatusOr<Registry::ExportInfo> Registry::ExportInfoOf(const std::string& id) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const SessionRecord* s = Find(id);
-  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (s == nullptr) {
+    if (FindArchived(id) != nullptr) return StoredExportInfo(id);
+    return Missing(id);
+  }
   ExportInfo info;
   info.name = s->request.name();
   info.variable = s->request.variable();
@@ -343,7 +405,7 @@ StatusOr<api::JoinResponse> Registry::Join(const std::string& id, const api::Joi
   BIONIC_RETURN_IF_ERROR(CheckText(request.display_name(), "displayName", kMaxDisplayNameChars));
   std::lock_guard<std::mutex> lock(mutex_);
   SessionRecord* s = Find(id);
-  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (s == nullptr) return Missing(id);
   if (s->ended_ms != 0) return Status::FailedPrecondition(kSessionEndedMessage);
   // Two people with one name cannot be told apart on the map or in the export.
   for (const auto& [aid, other] : s->agents) {
@@ -407,7 +469,7 @@ Status Registry::RevokeAgent(const std::string& id, const std::string& agent_id,
 StatusOr<api::CreateSessionResponse> Registry::RotateJoinToken(const std::string& id) {
   std::lock_guard<std::mutex> lock(mutex_);
   SessionRecord* s = Find(id);
-  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (s == nullptr) return Missing(id);
   const std::string join_stored = JoinTokens::NewStored();
   const std::string token = JoinTokens::Derive(options_.join_key, id, join_stored);
   const Status stored = store_->SetJoinToken(id, join_stored);
@@ -473,7 +535,7 @@ StatusOr<api::AgentStateResponse> Registry::PostState(const std::string& id,
 StatusOr<api::AgentList> Registry::Agents(const std::string& id, int64_t now_ms) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const SessionRecord* s = Find(id);
-  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (s == nullptr) return Missing(id);
   return AgentList(*s, now_ms);
 }
 

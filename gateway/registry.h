@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -59,7 +60,16 @@ struct RegistryOptions {
   // Bounds (docs/api.md, "Limits"). Each stays below the DDS history that carries it
   // (dds/qos.h), so that what the gateway accepted can always be published, also after a
   // restart, with room left for simulated sessions and agents on the same domain.
-  int max_sessions = 64;             // SessionConfig holds dds::kMaxSessions (256)
+  // Active sessions; ended ones do not count. With max_resident_ended below, SessionConfig
+  // holds dds::kMaxSessions (256).
+  int max_sessions = 64;
+  // An ended session stays whole (in memory and on DDS: readings taken before the end are
+  // still taken, a service that starts late still hears of the end) for ended_resident_ms, and
+  // for at most the newest max_resident_ended of them; then, once the recorder has all of its
+  // readings, it is archived: it leaves DDS and memory, and stays listed, exported and
+  // deletable from the store. A reading older than max_reading_age_ms is refused anyway.
+  int max_resident_ended = 64;
+  int64_t ended_resident_ms = 7LL * 24 * 3600 * 1000;
   int max_agents_per_session = 256;  // dds::kMaxAgentsPerSession
   int max_agents = 2048;             // AgentState holds dds::kMaxAgentInstances (4096)
   int max_readings_per_session = 20000;
@@ -86,10 +96,18 @@ struct Caller {
 };
 
 // What a handler must publish on DDS after a call.
+// A session leaving DDS: the instances the gateway's writers unregister.
+struct RetiredSession {
+  std::string session_id;
+  std::vector<std::string> measurement_ids;
+  std::vector<std::string> agent_ids;
+};
+
 struct Outbox {
   std::vector<msg::SessionConfig> configs;
   std::vector<msg::AgentState> states;
   std::vector<msg::Measurement> readings;
+  std::vector<RetiredSession> retired;
 };
 
 struct MeasurementOutcome {
@@ -116,6 +134,16 @@ class Registry {
   // taken after `now_ms` are refused from then on, the SessionConfig goes out inactive (the
   // planner stops, the recorder marks it), and the streams hear the ended session.
   StatusOr<api::Session> EndSession(const std::string& session_id, int64_t now_ms, Outbox* out);
+  // Archives the ended sessions past their residency (RegistryOptions::max_resident_ended,
+  // ended_resident_ms) whose readings the recorder has all; `out->retired` says what leaves
+  // DDS. Call now and then; EndSession calls it too.
+  void ArchiveEndedSessions(int64_t now_ms, Outbox* out);
+  // Removes an ended session from the gateway: its store rows, and DDS if still there.
+  // `confirm` must repeat the id. FailedPrecondition while it runs or while the recorder lacks
+  // some of its readings (nothing the phones were told was accepted is dropped by a delete).
+  Status DeleteSession(const std::string& session_id, const std::string& confirm, Outbox* out);
+  // True while the session runs (NotFound for no such session).
+  StatusOr<bool> IsActive(const std::string& session_id) const;
   // When the session ended, 0 while it runs (NotFound for no such session).
   StatusOr<int64_t> EndedAt(const std::string& session_id) const;
   // What the gateway knows of a session for exports: name, variable, unit, people's names.
@@ -184,6 +212,20 @@ class Registry {
   // A centred session's grid from its first fix, stored before anything uses it: a grid that
   // is not on disk would be replaced by another one after a restart.
   Status DefineCentredGrid(SessionRecord* s, double lat_deg, double lon_deg, Outbox* out);
+  // NotFound for an unknown id; the ended-session refusal for an archived one.
+  Status Missing(const std::string& id) const;
+  const ArchivedSession* FindArchived(const std::string& id) const;
+  ArchivedSession ArchiveOf(const SessionRecord& s, const StoredCounts& counts) const;
+  // Which stored ended sessions start archived: all but the newest resident ones.
+  std::set<std::string> ArchivedAtStart(
+      const std::vector<std::pair<std::string, int64_t>>& ends) const;
+  // What an archived session's exports read.
+  StatusOr<std::vector<msg::Measurement>> StoredReadings(const std::string& id) const;
+  StatusOr<ExportInfo> StoredExportInfo(const std::string& id) const;
+  void ArchiveLocked(int64_t now_ms, Outbox* out);
+  // Takes a resident session out of memory; `out->retired` takes it off DDS.
+  void Retire(const std::string& id, Outbox* out);
+  size_t ActiveCount() const;
   size_t AgentCount() const;
   size_t ReadingCount() const;
   api::Session SessionView(const SessionRecord& s, bool admin) const;
@@ -203,7 +245,8 @@ class Registry {
   EventHub* hub_;
   RegistryOptions options_;
   mutable std::mutex mutex_;
-  std::map<std::string, SessionRecord> sessions_;
+  std::map<std::string, SessionRecord> sessions_;  // active, and ended but resident
+  std::map<std::string, ArchivedSession> archived_;
   RateLimiter agent_requests_;  // by "<session>/<agent>", for agents that exist
   RateLimiter joins_;           // by session: its one join token is shared by the team
   std::map<std::string, int64_t> services_seen_;

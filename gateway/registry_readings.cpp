@@ -19,7 +19,6 @@ StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
   SessionRecord* s = nullptr;
   AgentRecord* agent = nullptr;
   BIONIC_RETURN_IF_ERROR(FindAgent(id, agent_id, &s, &agent));
-  AgentRecord& a = *agent;
   const std::string measurement_id = agent_id + ":" + r.reading_id();
   const std::string hash = ReadingAdmission::ContentHash(r);
   auto earlier = s->admission.Check(measurement_id, r.reading_id(), hash);
@@ -30,7 +29,7 @@ StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
     outcome.response.set_duplicate(true);
     outcome.response.set_reading_id(r.reading_id());
     outcome.response.set_agent_seq((*earlier)->agent_seq);
-    if (a.goal) *outcome.response.mutable_goal() = GoalView(*a.goal);
+    if (agent->goal) *outcome.response.mutable_goal() = GoalView(*agent->goal);
     return outcome;
   }
   // A reading taken before the end (waiting in an outbox) is still taken; a later one is not.
@@ -59,17 +58,34 @@ StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
   m.position().row(row);
   m.agent_seq(s->admission.Reserve(measurement_id, agent_id));
   // Journal first: once the phone hears "accepted", the reading survives anything. Without the
-  // lock, so that phones posting at the same moment share one disk sync. (Sessions and agents
-  // are never removed, so `s` and `a` stay valid.)
+  // lock, so that phones posting at the same moment share one disk sync.
   lock.unlock();
   auto journaled = store_->Journal(m, hash);
   lock.lock();
+  // An ended session can be archived (or deleted) meanwhile: find it again.
+  s = Find(id);
+  agent = nullptr;
+  if (s != nullptr) {
+    auto found = s->agents.find(agent_id);
+    if (found != s->agents.end()) agent = &found->second;
+  }
   if (!journaled.ok()) {
-    s->admission.Abort(measurement_id, agent_id, m.agent_seq());
+    if (s != nullptr) s->admission.Abort(measurement_id, agent_id, m.agent_seq());
     journal_problem_ = "the journal cannot be written: " + journaled.status().message();
     return Status::Unavailable("journal: " + journaled.status().message());
   }
   journal_problem_.clear();
+  if (agent == nullptr) {
+    // On disk, so accepted; it goes to the recorder, and the archive has it from the journal.
+    out->readings.push_back(m);
+    MeasurementOutcome outcome;
+    outcome.created = true;
+    outcome.response.set_accepted(true);
+    outcome.response.set_reading_id(r.reading_id());
+    outcome.response.set_agent_seq(m.agent_seq());
+    return outcome;
+  }
+  AgentRecord& a = *agent;
   s->admission.Commit(measurement_id, agent_id, hash, m.agent_seq());
   a.last_seen_ms = now_ms;
   a.fix = r.fix();
@@ -97,12 +113,19 @@ StatusOr<api::ReadingList> Registry::Readings(const std::string& id, uint64_t af
                                               size_t limit) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const SessionRecord* s = Find(id);
-  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  std::vector<msg::Measurement> stored;
+  if (s == nullptr) {
+    if (FindArchived(id) == nullptr) return Missing(id);
+    auto readings = StoredReadings(id);
+    if (!readings.ok()) return readings.status();
+    stored = std::move(readings).value();
+  }
+  const std::vector<msg::Measurement>& readings = s == nullptr ? stored : s->readings;
   api::ReadingList list;
   uint64_t index = after;
-  for (size_t i = after;
-       i < s->readings.size() && static_cast<size_t>(list.readings_size()) < limit; ++i) {
-    *list.add_readings() = ReadingView(s->readings[i], i + 1);
+  for (size_t i = after; i < readings.size() && static_cast<size_t>(list.readings_size()) < limit;
+       ++i) {
+    *list.add_readings() = ReadingView(readings[i], i + 1);
     index = i + 1;
   }
   list.set_next_after(index);
@@ -112,14 +135,23 @@ StatusOr<api::ReadingList> Registry::Readings(const std::string& id, uint64_t af
 StatusOr<std::vector<msg::Measurement>> Registry::AllReadings(const std::string& id) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const SessionRecord* s = Find(id);
-  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (s == nullptr) {
+    if (FindArchived(id) != nullptr) return StoredReadings(id);
+    return Missing(id);
+  }
   return s->readings;
 }
 
 void Registry::OnReading(const msg::Measurement& m, bool from_recorder) {
   std::lock_guard<std::mutex> lock(mutex_);
   SessionRecord* s = Find(m.session_id());
-  if (s == nullptr) return;
+  if (s == nullptr) {
+    // A journaled reading of an archived session, republished at the start, has now arrived.
+    if (from_recorder && FindArchived(m.session_id()) != nullptr) {
+      acknowledged_.emplace_back(m.session_id(), m.measurement_id());
+    }
+    return;
+  }
   if (from_recorder && s->agents.count(m.agent_id())) {
     acknowledged_.emplace_back(m.session_id(), m.measurement_id());
   }
@@ -152,6 +184,12 @@ void Registry::OnMap(const msg::MapEstimate& map) {
   if (map.estimate().size() != s->spec->grid.cells()) return;
   s->map = map;
   s->map_summary = MapSummaryOf(*s->spec, map, s->readings);
+  if (s->ended_ms != 0) {
+    // A reading taken before the end arrived late: the export keeps the newest map.
+    const Status kept = store_->PutFinalMap(map);
+    if (!kept.ok())
+      BIONIC_LOG(Warning) << "storing session " << s->id << "'s map: " << kept.ToString();
+  }
   PublishEvent(s->id, "map", "", false, s->map_summary);
 }
 
@@ -169,7 +207,7 @@ void Registry::OnGoal(const msg::GoalAssignment& goal) {
 StatusOr<api::Goal> Registry::GetGoal(const std::string& id, const std::string& agent_id) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const SessionRecord* s = Find(id);
-  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
+  if (s == nullptr) return Missing(id);
   auto a = s->agents.find(agent_id);
   if (a == s->agents.end()) return Status::NotFound("no agent '" + agent_id + "'");
   if (!a->second.goal) return Status::NotFound("no goal yet");
@@ -179,9 +217,13 @@ StatusOr<api::Goal> Registry::GetGoal(const std::string& id, const std::string& 
 StatusOr<msg::MapEstimate> Registry::LatestMap(const std::string& id) const {
   std::lock_guard<std::mutex> lock(mutex_);
   const SessionRecord* s = Find(id);
-  if (s == nullptr) return Status::NotFound("no session '" + id + "'");
-  if (!s->map) return Status::NotFound("no map yet");
-  return *s->map;
+  if (s == nullptr && FindArchived(id) == nullptr) return Missing(id);
+  if (s != nullptr && s->map) return *s->map;
+  // An ended session's map outlives the services' memory of it.
+  auto kept = store_->FinalMap(id);
+  if (!kept.ok()) return kept.status();
+  if (!kept->has_value()) return Status::NotFound("no map yet");
+  return **kept;
 }
 
 std::vector<Event> Registry::Snapshot(const std::string& id, const std::string& agent_id,
@@ -219,14 +261,14 @@ api::Health Registry::Health(int64_t now_ms, const std::vector<api::Limit>& extr
   api::Health h;
   h.set_version("0.1.0");
   h.set_uptime_s((now_ms - started_ms_) / 1000);
-  h.set_sessions(static_cast<uint32_t>(sessions_.size()));
+  h.set_sessions(static_cast<uint32_t>(ActiveCount()));
   auto limit = [&h](const std::string& name, uint64_t used, uint64_t max) {
     api::Limit* l = h.add_limits();
     l->set_name(name);
     l->set_used(static_cast<uint32_t>(used));
     l->set_max(static_cast<uint32_t>(max));
   };
-  limit("sessions", sessions_.size(), options_.max_sessions);
+  limit("sessions", ActiveCount(), options_.max_sessions);
   limit("agents", AgentCount(), options_.max_agents);
   limit("readings", ReadingCount(), options_.max_readings);
   size_t fullest = 0;

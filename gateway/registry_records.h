@@ -48,4 +48,11 @@ struct SessionRecord {
   bool agents_changed = false;  // since then
 };
 
+// An ended session past its residency (RegistryOptions::ended_resident_ms): only what the
+// session list shows stays in memory, and everything else is read from the store when asked.
+struct ArchivedSession {
+  std::string id, join_hash;
+  ::bionic::api::v1::Session view;  // as SessionView shows it, without obstacles or join URL
+};
+
 }  // namespace bionic::gateway

@@ -114,6 +114,13 @@ target_link_libraries(agents_apart_test PRIVATE bionic_gateway bionic_services)
 target_compile_definitions(agents_apart_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
 add_dependencies(agents_apart_test bionic)
 
+# A season of sessions: seventy ended, a restart, an old one exported and deleted (DDS domain
+# 151), with kriging, planner and recorder processes.
+bionic_unit_test(season_test services/season_test.cpp)
+target_link_libraries(season_test PRIVATE bionic_gateway bionic_services)
+target_compile_definitions(season_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
+add_dependencies(season_test bionic)
+
 # Three hosts as network namespaces, a Discovery Server, a host lost and back (needs root;
 # skips otherwise). Its own process and network namespaces, so no domain id is shared.
 add_executable(multi_host_test services/multi_host_test.cpp)
@@ -126,7 +133,8 @@ gtest_discover_tests(multi_host_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 150
 # The gateway's HTTP API (in-process, DDS domains 121–126) and its registry on its own
 bionic_unit_test(gateway_api_test gateway/gateway_api_test.cpp)
 target_link_libraries(gateway_api_test PRIVATE bionic_gateway)
-bionic_unit_test(gateway_logic_test gateway/registry_test.cpp gateway/gateway_store_test.cpp
+bionic_unit_test(gateway_logic_test gateway/registry_test.cpp gateway/registry_archive_test.cpp
+  gateway/gateway_store_test.cpp
   gateway/field_shape_test.cpp gateway/event_hub_test.cpp gateway/session_rules_test.cpp
   gateway/api_views_test.cpp gateway/reading_admission_test.cpp gateway/rate_limiter_test.cpp
   gateway/tokens_test.cpp)

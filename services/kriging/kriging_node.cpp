@@ -23,8 +23,17 @@ Status RunKrigingNode(dds::Participant& participant, const KrigingNodeOptions& o
   pump.On<msg::ServiceStatus>([&](auto& s) {
     if (s.meta.valid_data && !pump.FromOwnWriter(s.meta)) kriging.OnHeartbeat(s.data, NowUnixMs());
   });
+  dds::InstanceTracker<std::string> sessions_seen;
   pump.On<msg::SessionConfig>([&](auto& s) {
-    if (s.meta.valid_data) kriging.OnConfig(s.data, NowUnixMs());
+    if (s.meta.valid_data) {
+      sessions_seen.Seen(s.meta, s.data.session_id());
+      kriging.OnConfig(s.data, NowUnixMs());
+    } else if (auto gone = dds::SessionDisposed(sessions_seen, s.meta)) {
+      kriging.OnSessionGone(*gone);
+      msg::MapEstimate key;
+      key.session_id(*gone);
+      (void)maps->Unregister(key);  // refused when this instance never served it
+    }
   });
   pump.On<msg::MapEstimate>([&](auto& s) {
     if (s.meta.valid_data && !pump.FromOwnWriter(s.meta)) kriging.OnMapSeen(s.data);

@@ -46,6 +46,8 @@ class KrigingService {
   // A map of another instance.
   void OnMapSeen(const msg::MapEstimate& map);
   void OnMeasurement(const msg::Measurement& m, int64_t now_ms);
+  // The session left DDS (dds::SessionDisposed): forgotten; the node unregisters its map.
+  void OnSessionGone(const std::string& session_id) { sessions_.Forget(session_id); }
 
   // After a turn's samples, with the number of writers of readings matched now: settles,
   // takes and hands over sessions, and returns the maps to publish.

@@ -255,6 +255,17 @@ Outcome KrigingSessions::OnMeasurement(const msg::Measurement& m, int64_t now_ms
   return Accept(&found->second, m, rejection);
 }
 
+void KrigingSessions::Forget(const std::string& session_id) {
+  sessions_.erase(session_id);
+  seen_versions_.erase(session_id);
+  seen_counts_.erase(session_id);
+  auto pending = pending_.find(session_id);
+  if (pending != pending_.end()) {
+    counters_["pending"] -= pending->second.readings.size();
+    pending_.erase(pending);
+  }
+}
+
 void KrigingSessions::ExpirePending(int64_t now_ms) {
   for (auto it = pending_.begin(); it != pending_.end();) {
     auto& readings = it->second.readings;

@@ -105,6 +105,8 @@ class KrigingSessions {
   // Every kept session, for the heartbeat.
   std::vector<Claim> Claims() const;
   std::vector<std::string> known_sessions() const;
+  // The session left DDS (archived or deleted): everything kept of it goes.
+  void Forget(const std::string& session_id);
   // Pending readings whose session never appeared; call now and then.
   void ExpirePending(int64_t now_ms);
 

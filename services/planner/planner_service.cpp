@@ -1,5 +1,7 @@
 #include "planner/planner_service.h"
 
+#include <algorithm>
+
 #include "core/log.h"
 #include "dds/service_status.h"
 
@@ -25,6 +27,15 @@ PlannerService::PlannerService(const PlannerNodeOptions& options, Clock::time_po
 
 void PlannerService::OnConfig(const msg::SessionConfig& config) {
   if (const Status s = sessions_.OnConfig(config); !s.ok()) BIONIC_LOG(Warning) << s.ToString();
+}
+
+std::vector<std::string> PlannerService::OnSessionGone(const std::string& session_id) {
+  const auto of_session = [&](const auto& m) { return m.session_id() == session_id; };
+  held_states_.erase(std::remove_if(held_states_.begin(), held_states_.end(), of_session),
+                     held_states_.end());
+  held_maps_.erase(std::remove_if(held_maps_.begin(), held_maps_.end(), of_session),
+                   held_maps_.end());
+  return sessions_.Forget(session_id);
 }
 
 void PlannerService::OnGoalSeen(const msg::GoalAssignment& goal, Clock::time_point now) {

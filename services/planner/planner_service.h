@@ -41,6 +41,9 @@ class PlannerService {
   // disposed or its writer died, and it leaves the partition.
   void OnAgentState(dds::Received<msg::AgentState>& sample);
   void OnMap(msg::MapEstimate map);
+  // The session left DDS (dds::SessionDisposed): forgotten, with what was held for it.
+  // Returns its agents, whose goal instances the node unregisters.
+  std::vector<std::string> OnSessionGone(const std::string& session_id);
   // Writers of AgentState whose liveliness lapsed: every agent they spoke for leaves.
   void OnLostWriters(const std::vector<std::string>& writers);
   // Once settled, answers what was held, in arrival order; expires silent agents.

@@ -75,6 +75,15 @@ Status PlannerSessions::OnConfig(const msg::SessionConfig& config) {
   return Status::Ok();
 }
 
+std::vector<std::string> PlannerSessions::Forget(const std::string& session_id) {
+  std::vector<std::string> agents;
+  auto found = sessions_.find(session_id);
+  if (found == sessions_.end()) return agents;
+  for (const auto& [id, agent] : found->second.agents) agents.push_back(id);
+  sessions_.erase(found);
+  return agents;
+}
+
 bool PlannerSessions::Place(const Session& s, double east_m, double north_m, Agent* agent) {
   int col, row;
   if (!std::isfinite(east_m) || !std::isfinite(north_m) ||

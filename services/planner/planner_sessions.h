@@ -60,6 +60,10 @@ class PlannerSessions {
   // Agents silent for longer than the timeout leave; returns "session/agent" of each.
   std::vector<std::string> ExpireSilent(int64_t now_ms);
 
+  // The session left DDS (archived or deleted): forgotten. Returns its agents, whose goal
+  // instances the node unregisters.
+  std::vector<std::string> Forget(const std::string& session_id);
+
   std::vector<AgentView> Agents(const std::string& session_id) const;
   // The weights the session's next plan uses: the current-goal weight follows the agents that
   // take part now (SessionSpec::WeightsFor). Unknown session: the defaults.

@@ -184,6 +184,19 @@ StatusOr<Recorder::StoredState> Recorder::ActiveSessions() {
   return state;
 }
 
+StatusOr<Recorder::Mirrored> Recorder::MirroredOf(const std::string& session_id) {
+  Mirrored out;
+  auto rows = db_->Readings(session_id);
+  if (!rows.ok()) return rows.status();
+  for (const store::ReadingRow& row : *rows) {
+    out.measurement_ids.push_back(row.reading.measurement_id());
+  }
+  auto goals = db_->LatestGoals(session_id);
+  if (!goals.ok()) return goals.status();
+  for (const msg::GoalAssignment& g : *goals) out.goal_agents.push_back(g.agent_id());
+  return out;
+}
+
 void Recorder::MirrorFailed(const char* topic, const Status& status) {
   Failed("mirror_errors", std::string("mirroring a ") + topic, status);
 }

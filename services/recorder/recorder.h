@@ -73,6 +73,14 @@ class Recorder {
     return Status::Ok();
   }
 
+  // What the recorder's writers may hold of a session (its readings, its agents' goals), to
+  // unregister once the session leaves DDS: the store keeps it, the writers need not.
+  struct Mirrored {
+    std::vector<std::string> measurement_ids;
+    std::vector<std::string> goal_agents;
+  };
+  StatusOr<Mirrored> MirroredOf(const std::string& session_id);
+
   // The node could not mirror a stored sample: counted ("mirror_errors") and kept.
   void MirrorFailed(const char* topic, const Status& status);
 

@@ -17,11 +17,46 @@ Status RunRecorderNode(dds::Participant& participant, const RecorderOptions& opt
   Recorder recorder(&*db);
   dds::ServicePump pump(participant);
   auto* status = pump.MakeWriter<msg::ServiceStatus>();
+  dds::Writer<msg::SessionConfig>* configs = nullptr;
+  dds::Writer<msg::Measurement>* readings = nullptr;
+  dds::Writer<msg::MapEstimate>* maps = nullptr;
+  dds::Writer<msg::GoalAssignment>* goals = nullptr;
+  dds::InstanceTracker<std::string> sessions_seen;
+  // A session that left DDS leaves the mirrors too; the store keeps it.
+  const auto unmirror = [&](const std::string& session_id) {
+    auto mirrored = recorder.MirroredOf(session_id);
+    if (!mirrored.ok()) {
+      recorder.MirrorFailed("SessionConfig", mirrored.status());
+      return;
+    }
+    msg::SessionConfig config;
+    config.session_id(session_id);
+    (void)configs->Unregister(config);  // each refused when it was never mirrored
+    msg::MapEstimate map;
+    map.session_id(session_id);
+    (void)maps->Unregister(map);
+    msg::Measurement reading;
+    reading.session_id(session_id);
+    for (const std::string& id : mirrored->measurement_ids) {
+      reading.measurement_id(id);
+      (void)readings->Unregister(reading);
+    }
+    msg::GoalAssignment goal;
+    goal.session_id(session_id);
+    for (const std::string& agent : mirrored->goal_agents) {
+      goal.agent_id(agent);
+      (void)goals->Unregister(goal);
+    }
+  };
   // A topic: recorded, and mirrored (when the recorder says so) onto a writer of its own.
   const auto record = [&]<typename T>(std::type_identity<T>, bool mirrored) {
     dds::Writer<T>* mirror = mirrored ? pump.MakeWriter<T>() : nullptr;
     pump.On<T>(
         [&, mirror](dds::Received<T>& s) {
+          if constexpr (std::is_same_v<T, msg::SessionConfig>) {
+            if (s.meta.valid_data) sessions_seen.Seen(s.meta, s.data.session_id());
+            if (auto gone = dds::SessionDisposed(sessions_seen, s.meta)) unmirror(*gone);
+          }
           // Its own writers' samples were republished or mirrored: stored already.
           if (!s.meta.valid_data || pump.FromOwnWriter(s.meta)) return;
           const SampleOrigin from{s.meta.writer_guid, s.meta.source_unix_ns,
@@ -33,11 +68,11 @@ Status RunRecorderNode(dds::Participant& participant, const RecorderOptions& opt
         dds::ReaderRole::kArchive);
     return mirror;
   };
-  auto* configs = record(std::type_identity<msg::SessionConfig>{}, true);
-  auto* readings = record(std::type_identity<msg::Measurement>{}, true);
+  configs = record(std::type_identity<msg::SessionConfig>{}, true);
+  readings = record(std::type_identity<msg::Measurement>{}, true);
   record(std::type_identity<msg::AgentState>{}, false);
-  auto* maps = record(std::type_identity<msg::MapEstimate>{}, true);
-  auto* goals = record(std::type_identity<msg::GoalAssignment>{}, true);
+  maps = record(std::type_identity<msg::MapEstimate>{}, true);
+  goals = record(std::type_identity<msg::GoalAssignment>{}, true);
   record(std::type_identity<msg::ServiceStatus>{}, false);
   if (!pump.status().ok()) return pump.status();
   if (options.republish)

@@ -108,6 +108,9 @@ struct Api {
   httplib::Result Get(const std::string& path, const std::string& token = "") {
     return client.Get(path.c_str(), Auth(token));
   }
+  httplib::Result Delete(const std::string& path, const std::string& token = "") {
+    return client.Delete(path.c_str(), Auth(token));
+  }
   httplib::Headers Auth(const std::string& token) const {
     const std::string& used = token.empty() ? laptop_key : token;
     if (used.empty()) return {};

@@ -131,6 +131,13 @@ class Writer {
         writer_->dispose(const_cast<T*>(&key_sample), eprosima::fastdds::dds::HANDLE_NIL),
         "dispose");
   }
+  // This writer is done with the sample's instance: readers see it disposed, and once they
+  // acknowledge that, the writer's history lets go of it (late joiners no longer get it).
+  Status Unregister(const T& key_sample) {
+    return RetcodeToStatus(writer_->unregister_instance(const_cast<T*>(&key_sample),
+                                                        eprosima::fastdds::dds::HANDLE_NIL),
+                           "unregister_instance");
+  }
   // Tells readers this writer is alive (topics with MANUAL_BY_TOPIC liveliness; a write also
   // does).
   Status AssertLiveliness() {

@@ -181,6 +181,8 @@ class InstanceTracker {
     if (found == key_of_instance_.end()) return std::nullopt;
     return found->second;
   }
+  // The instance is gone for good (disposed): its key is no longer needed.
+  void Forget(const SampleMeta& meta) { key_of_instance_.erase(meta.instance); }
   // Every key `writer_guid` spoke for; it is forgotten.
   std::set<Key> TakeWriter(const std::string& writer_guid) {
     auto found = keys_of_writer_.find(writer_guid);
@@ -194,5 +196,17 @@ class InstanceTracker {
   std::map<std::array<uint8_t, 16>, Key> key_of_instance_;
   std::map<std::string, std::set<Key>> keys_of_writer_;
 };
+
+// The session a SessionConfig notification without data took off DDS: its publisher archived
+// or deleted it (a writer that merely went away does not dispose). Services then let go of
+// what they hold of it and unregister what they published for it, so a season of sessions
+// does not fill their writers' histories. `seen` holds the sessions' instances.
+inline std::optional<std::string> SessionDisposed(InstanceTracker<std::string>& seen,
+                                                  const SampleMeta& meta) {
+  if (meta.valid_data || !meta.disposed) return std::nullopt;
+  std::optional<std::string> id = seen.Of(meta);
+  seen.Forget(meta);
+  return id;
+}
 
 }  // namespace bionic::dds

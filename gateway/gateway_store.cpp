@@ -22,6 +22,7 @@ CREATE TABLE IF NOT EXISTS journal (
   agent_id TEXT NOT NULL, content_hash TEXT NOT NULL, acknowledged INTEGER NOT NULL DEFAULT 0,
   cdr BLOB NOT NULL, UNIQUE (session_id, measurement_id));
 CREATE TABLE IF NOT EXISTS session_ends (session_id TEXT PRIMARY KEY, ended_unix_ms INTEGER);
+CREATE INDEX IF NOT EXISTS journal_unconfirmed ON journal (seq) WHERE acknowledged = 0;
 CREATE TABLE IF NOT EXISTS final_maps (session_id TEXT PRIMARY KEY, version INTEGER, cdr BLOB);
 )sql";
 
@@ -240,31 +241,13 @@ StatusOr<std::vector<StoredAgent>> GatewayStore::AgentsOf(const std::string& ses
   return SelectAgents("WHERE session_id = ?", session_id);
 }
 
-StatusOr<std::vector<JournalEntry>> GatewayStore::JournalEntries(
-    const std::function<bool(const std::string&, bool)>& wanted) {
+StatusOr<std::vector<JournalEntry>> GatewayStore::SelectJournal(const std::string& where,
+                                                                const std::string& session_id) {
   std::lock_guard<std::mutex> db(sync_->db);
   auto stmt =
-      db_.Prepare("SELECT session_id, acknowledged, cdr, content_hash FROM journal ORDER BY seq");
+      db_.Prepare("SELECT cdr, content_hash, acknowledged FROM journal " + where + " ORDER BY seq");
   if (!stmt.ok()) return stmt.status();
-  std::vector<JournalEntry> out;
-  Status status;
-  while (stmt->Step(&status)) {
-    const bool acknowledged = stmt->Int(1) != 0;
-    if (wanted && !wanted(stmt->Text(0), acknowledged)) continue;
-    auto m = dds::FromCdr<msg::Measurement>(stmt->Bytes(2));
-    if (!m.ok()) return m.status();
-    out.push_back({*m, stmt->Text(3), acknowledged});
-  }
-  if (!status.ok()) return status;
-  return out;
-}
-
-StatusOr<std::vector<JournalEntry>> GatewayStore::JournalOf(const std::string& session_id) {
-  std::lock_guard<std::mutex> db(sync_->db);
-  auto stmt = db_.Prepare(
-      "SELECT cdr, content_hash, acknowledged FROM journal WHERE session_id = ? ORDER BY seq");
-  if (!stmt.ok()) return stmt.status();
-  stmt->Bind(1, session_id);
+  if (!session_id.empty()) stmt->Bind(1, session_id);
   std::vector<JournalEntry> out;
   Status status;
   while (stmt->Step(&status)) {
@@ -274,6 +257,16 @@ StatusOr<std::vector<JournalEntry>> GatewayStore::JournalOf(const std::string& s
   }
   if (!status.ok()) return status;
   return out;
+}
+
+StatusOr<std::vector<JournalEntry>> GatewayStore::JournalEntries() { return SelectJournal("", ""); }
+
+StatusOr<std::vector<JournalEntry>> GatewayStore::JournalOf(const std::string& session_id) {
+  return SelectJournal("WHERE session_id = ?", session_id);
+}
+
+StatusOr<std::vector<JournalEntry>> GatewayStore::UnconfirmedJournal() {
+  return SelectJournal("WHERE acknowledged = 0", "");
 }
 
 StatusOr<std::map<std::string, StoredCounts>> GatewayStore::CountsBySession() {

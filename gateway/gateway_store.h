@@ -6,7 +6,6 @@
 
 #include <condition_variable>
 #include <deque>
-#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -75,11 +74,11 @@ class GatewayStore {
   StatusOr<std::optional<StoredSession>> Session(const std::string& session_id);
   StatusOr<std::vector<StoredAgent>> Agents();
   StatusOr<std::vector<StoredAgent>> AgentsOf(const std::string& session_id);
-  // The journal in the order it was written. `wanted` (session id, acknowledged) picks the
-  // entries to decode: a restart skips the archived sessions' readings without reading them.
-  StatusOr<std::vector<JournalEntry>> JournalEntries(
-      const std::function<bool(const std::string&, bool)>& wanted = nullptr);
+  // The journal in the order it was written: all of it, one session's, or what the recorder
+  // has not confirmed (indexed: a restart reads that and its resident sessions' only).
+  StatusOr<std::vector<JournalEntry>> JournalEntries();
   StatusOr<std::vector<JournalEntry>> JournalOf(const std::string& session_id);
+  StatusOr<std::vector<JournalEntry>> UnconfirmedJournal();
   StatusOr<std::map<std::string, StoredCounts>> CountsBySession();
   StatusOr<int64_t> PendingCount();
   StatusOr<int64_t> PendingCount(const std::string& session_id);
@@ -103,6 +102,8 @@ class GatewayStore {
                                                       const std::string& session_id);
   StatusOr<std::vector<StoredAgent>> SelectAgents(const std::string& where,
                                                   const std::string& session_id);
+  StatusOr<std::vector<JournalEntry>> SelectJournal(const std::string& where,
+                                                    const std::string& session_id);
 
   store::Database db_;
   std::unique_ptr<Sync> sync_;  // behind a pointer: the store stays movable

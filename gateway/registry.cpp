@@ -114,12 +114,22 @@ Status Registry::Load(Outbox* recovered) {
   for (const auto& [id, ended_ms] : *ends) {
     if (SessionRecord* s = Find(id)) s->ended_ms = ended_ms;
   }
-  auto journal = store_->JournalEntries([&archived](const std::string& id, bool acknowledged) {
-    return !acknowledged || !archived.count(id);
-  });
-  if (!journal.ok()) return journal.status();
+  // The resident sessions' readings, then what the recorder lacks of the archived ones.
+  std::vector<JournalEntry> journal;
+  for (const auto& [id, s] : sessions_) {
+    auto entries = store_->JournalOf(id);
+    if (!entries.ok()) return entries.status();
+    for (JournalEntry& e : *entries) journal.push_back(std::move(e));
+  }
+  if (!archived.empty()) {
+    auto unconfirmed = store_->UnconfirmedJournal();
+    if (!unconfirmed.ok()) return unconfirmed.status();
+    for (JournalEntry& e : *unconfirmed) {
+      if (archived.count(e.reading.session_id())) journal.push_back(std::move(e));
+    }
+  }
   std::vector<msg::Measurement> confirmed;
-  for (const JournalEntry& entry : *journal) {
+  for (const JournalEntry& entry : journal) {
     const msg::Measurement& m = entry.reading;
     SessionRecord* s = Find(m.session_id());
     if (s == nullptr) {

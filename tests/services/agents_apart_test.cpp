@@ -8,15 +8,13 @@
 //   before its first reading.
 #include <gtest/gtest.h>
 
-#include <signal.h>
-
 #include <barrier>
 #include <chrono>
 #include <cmath>
 #include <set>
 
-#include "core/subprocess.h"
 #include "support/gateway_under_test.h"
+#include "support/services_under_test.h"
 
 namespace bionic {
 namespace {
@@ -66,27 +64,6 @@ json AwaitGoal(httplib::Client& client, const std::string& session, const Person
   return json();
 }
 
-// The recorder, kriging and planner as processes on `domain`, stopped when it goes.
-struct Services {
-  Services(int domain, const fs::path& dir) {
-    const std::vector<std::string> env = {"BIONIC_DOMAIN_ID=" + std::to_string(domain),
-                                          "BIONIC_DDS_LOCALHOST=1"};
-    for (const std::vector<std::string>& args :
-         {std::vector<std::string>{BIONIC_EXE, "recorder", "--store",
-                                   (dir / "store.sqlite").string()},
-          std::vector<std::string>{BIONIC_EXE, "kriging", "--id", "kriging-apart"},
-          std::vector<std::string>{BIONIC_EXE, "planner", "--agent-timeout", "60"}}) {
-      processes.push_back(
-          std::make_unique<Subprocess>(args, env, (dir / (args[1] + ".log")).string()));
-      EXPECT_TRUE(processes.back()->started()) << args[1];
-    }
-  }
-  ~Services() {
-    for (auto& p : processes) p->Stop(SIGTERM, std::chrono::seconds(10));
-  }
-  std::vector<std::unique_ptr<Subprocess>> processes;
-};
-
 // Whether the gateway hears kriging, planner and recorder on DDS within a minute.
 bool Healthy(httplib::Client& admin) {
   const auto healthy_by = Clock::now() + std::chrono::seconds(60);
@@ -100,7 +77,7 @@ bool Healthy(httplib::Client& admin) {
 
 TEST(AgentsApart, ThreePeopleFromOneSpotAreAnsweredAndNeverSentToTheSameCell) {
   const fs::path dir = testing::FreshDir("agents_apart");
-  Services services(kDomain, dir);
+  testing::ServicesUnderTest services(kDomain, dir, "kriging-apart", {"--agent-timeout", "60"});
   testing::GatewayUnderTest gateway(kDomain, dir);
   ASSERT_GT(gateway.http_port(), 0);
   httplib::Client admin("127.0.0.1", gateway.http_port());
@@ -201,7 +178,7 @@ TEST(AgentsApart, ThreePeopleFromOneSpotAreAnsweredAndNeverSentToTheSameCell) {
 TEST(AgentsApart, FourPeopleUnderARingGetDistinctSpotsOnItBeforeTheirFirstReading) {
   constexpr int kRingDomain = 133;
   const fs::path dir = testing::FreshDir("agents_ring");
-  Services services(kRingDomain, dir);
+  testing::ServicesUnderTest services(kRingDomain, dir, "kriging-apart", {"--agent-timeout", "60"});
   testing::GatewayUnderTest gateway(kRingDomain, dir);
   ASSERT_GT(gateway.http_port(), 0);
   httplib::Client admin("127.0.0.1", gateway.http_port());

@@ -5,18 +5,16 @@
 // SessionConfig gets none of them, from the gateway or from the recorder's mirror.
 #include <gtest/gtest.h>
 
-#include <signal.h>
-
 #include <chrono>
 #include <map>
 #include <set>
 
-#include "core/subprocess.h"
 #include "dds/participant.h"
 #include "gateway/registry.h"
 #include "store/sqlite.h"
 #include "support/dds_test_options.h"
 #include "support/gateway_under_test.h"
+#include "support/services_under_test.h"
 
 namespace bionic {
 namespace {
@@ -29,26 +27,6 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kDomain = 151;
 constexpr int kEnded = 70;
-
-struct Services {
-  Services(int domain, const fs::path& dir) {
-    const std::vector<std::string> env = {"BIONIC_DOMAIN_ID=" + std::to_string(domain),
-                                          "BIONIC_DDS_LOCALHOST=1"};
-    for (const std::vector<std::string>& args :
-         {std::vector<std::string>{BIONIC_EXE, "recorder", "--store",
-                                   (dir / "store.sqlite").string()},
-          std::vector<std::string>{BIONIC_EXE, "kriging", "--id", "kriging-season"},
-          std::vector<std::string>{BIONIC_EXE, "planner"}}) {
-      processes.push_back(
-          std::make_unique<Subprocess>(args, env, (dir / (args[1] + ".log")).string()));
-      EXPECT_TRUE(processes.back()->started()) << args[1];
-    }
-  }
-  ~Services() {
-    for (auto& p : processes) p->Stop(SIGTERM, std::chrono::seconds(10));
-  }
-  std::vector<std::unique_ptr<Subprocess>> processes;
-};
 
 // Polls `probe` until it holds or `deadline` passes.
 template <typename Probe>
@@ -115,7 +93,7 @@ std::set<std::string> LateConfigIds(size_t expected) {
 
 TEST(Season, SeventyEndedSessionsThenARestartIsHealthyAndAnOldOneStillExports) {
   const fs::path dir = testing::FreshDir("season");
-  Services services(kDomain, dir);
+  testing::ServicesUnderTest services(kDomain, dir, "kriging-season");
   std::string old_id, old_agent, old_agent_token, active_id;
   std::vector<std::string> ended_order;
   {

@@ -5,6 +5,7 @@
 #include "bench/kriging_bench.h"
 #include "bench/latency_bench.h"
 #include "bench/planner_bench.h"
+#include "bench/season_bench.h"
 #include "cli/command.h"
 #include "cli/parse.h"
 
@@ -123,6 +124,27 @@ void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
       status = bench::RunPlannerBench(*planner, std::cout);
     }
     context.exit_code = ReportStatus("bench planner", status);
+  });
+
+  auto season = std::make_shared<bench::SeasonBenchOptions>();
+  auto season_ended = std::make_shared<std::string>("1000");
+  CLI::App* s = bench->add_subcommand(
+      "season", "The gateway's restart with a season of ended sessions in its store, and none");
+  s->add_option("--ended", *season_ended,
+                "Ended sessions in the store, one run each (after one with none)")
+      ->capture_default_str();
+  s->add_option("--readings", season->readings, "Readings per session")->capture_default_str();
+  s->add_option("--repeats", season->repeats, "Restarts timed per run (the median is shown)")
+      ->capture_default_str();
+  s->add_option("--dir", season->dir, "Where the stores are built")->capture_default_str();
+  s->callback([season, season_ended, &context] {
+    StatusOr<std::vector<int>> e = ParseIntList(*season_ended, "--ended");
+    Status status = e.status();
+    if (status.ok()) {
+      season->ended = *e;
+      status = bench::RunSeasonBench(*season, std::cout);
+    }
+    context.exit_code = ReportStatus("bench season", status);
   });
 }
 

@@ -184,10 +184,12 @@ StatusOr<FieldGrid> GridFromFieldShape(const std::string& document, double cell_
   }
   FieldGrid grid;
   grid.cell_size_m = cell_size_m;
-  // A millimetre over a whole cell is not a cell: GIS tools and this frame differ by that much
-  // on a boundary drawn to a round size, which must not gain a row of obstacles.
-  grid.width = std::max(2, static_cast<int>(std::ceil(max_e / cell_size_m - 1e-3)));
-  grid.height = std::max(2, static_cast<int>(std::ceil(max_n / cell_size_m - 1e-3)));
+  // A cell is in the field when its centre is: a column or row whose centres lie beyond the
+  // boundary's extent (121 m with 10 m cells: a 13th column centred at 125 m) would be all
+  // obstacle, so the grid ends at the last centre inside the extent. The half cell also absorbs
+  // the millimetres by which GIS tools and this frame differ on a boundary of a round size.
+  grid.width = std::max(2, static_cast<int>(std::ceil(max_e / cell_size_m - 0.5)));
+  grid.height = std::max(2, static_cast<int>(std::ceil(max_n / cell_size_m - 0.5)));
   if (grid.width > options.max_cells_per_side || grid.height > options.max_cells_per_side) {
     char buffer[200];
     std::snprintf(buffer, sizeof buffer,

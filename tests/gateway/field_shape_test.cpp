@@ -82,6 +82,24 @@ TEST(FieldShape, BoundaryAndNoGoAreaBecomeTheGridAndItsObstacles) {
   EXPECT_EQ(blocked.size(), 9u + corner);
 }
 
+TEST(FieldShape, AFieldASliverOverWholeCellsGainsNoColumnOfObstacles) {
+  // The trial's 121 m × 80 m field with 10 m cells: 12 × 8 cells, none of them obstacles (a
+  // 13th column would be centred at 125 m, outside the field).
+  const std::string doc =
+      Collection({Feature("boundary", Ring({{0, 0}, {121, 0}, {121, 80}, {0, 80}}))});
+  auto grid = GridFromFieldShape(doc, 10.0);
+  ASSERT_TRUE(grid.ok()) << grid.status().ToString();
+  EXPECT_EQ(grid->width, 12);
+  EXPECT_EQ(grid->height, 8);
+  EXPECT_TRUE(grid->obstacles.empty()) << grid->obstacles.size() << " obstacle cells";
+  // Past half a cell the centre is inside: 126 m makes 13 columns, all free.
+  auto wider = GridFromFieldShape(
+      Collection({Feature("boundary", Ring({{0, 0}, {126, 0}, {126, 80}, {0, 80}}))}), 10.0);
+  ASSERT_TRUE(wider.ok());
+  EXPECT_EQ(wider->width, 13);
+  EXPECT_TRUE(wider->obstacles.empty());
+}
+
 TEST(FieldShape, ASinglePolygonWithoutRoleIsTheBoundaryAndKmlWorksToo) {
   const std::string one = Collection(
       {R"({"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":)" +

@@ -168,6 +168,15 @@ std::vector<std::string> LocalIpv4Addresses() {
   return out;
 }
 
+std::string JoinHostWarning(const std::string& public_host, const std::vector<std::string>& ips,
+                            const std::string& host_name) {
+  if (!public_host.empty() || !ips.empty()) return "";
+  return "the laptop has no network address but loopback, so the join link and QR code name it '" +
+         host_name +
+         "', which phones usually cannot look up: join the laptop to the phones' Wi-Fi or "
+         "hotspot and restart `bionic up`, or start it with --public-host <address>";
+}
+
 std::string HostName() {
   char host[256] = "localhost";
   gethostname(host, sizeof host - 1);

@@ -27,4 +27,10 @@ StatusOr<Certificate> LoadOrCreateCertificate(const std::string& dir,
 std::vector<std::string> LocalIpv4Addresses();
 std::string HostName();
 
+// What the laptop's page should warn about the join link's host, empty when nothing: with no
+// LAN address (and no --public-host) the link names the laptop by its host name, which phones
+// on a hotspot or a plain Wi-Fi cannot look up. `ips`: LocalIpv4Addresses().
+std::string JoinHostWarning(const std::string& public_host, const std::vector<std::string>& ips,
+                            const std::string& host_name);
+
 }  // namespace bionic::gateway

@@ -245,10 +245,10 @@ Status GatewayService::MakeListeners(const Certificate& certificate) {
 Status GatewayService::MakeRegistry(const Certificate& certificate, int http_port, int https_port) {
   RegistryOptions& r = registry_options_;
   std::string host = options_.public_host;
-  if (host.empty()) {
-    const std::vector<std::string> ips = LocalIpv4Addresses();
-    host = ips.empty() ? HostName() : ips.front();
-  }
+  const std::vector<std::string> ips = LocalIpv4Addresses();
+  if (host.empty()) host = ips.empty() ? HostName() : ips.front();
+  if (https_) r.join_host_warning = JoinHostWarning(options_.public_host, ips, HostName());
+  if (!r.join_host_warning.empty()) BIONIC_LOG(Warning) << r.join_host_warning;
   r.public_base_url = https_ ? "https://" + host + ":" + std::to_string(https_port)
                              : "http://127.0.0.1:" + std::to_string(http_port);
   r.admin_token = options_.admin_token.empty() ? RandomToken(16) : options_.admin_token;

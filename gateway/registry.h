@@ -42,6 +42,8 @@ struct RegistryOptions {
   // Authorization for everything on the loopback listener only: what `bionic up` hands the
   // laptop's dashboard (secrets.h). Empty: the loopback listener has no admin but the token.
   std::string laptop_key;
+  // Shown as a health warning (not a problem: the gateway works, phones may not reach it).
+  std::string join_host_warning;
   // Every session's join token is derived from this key (secrets.h), so the store holds none.
   // Required.
   std::string join_key;

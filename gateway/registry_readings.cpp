@@ -297,6 +297,7 @@ api::Health Registry::Health(int64_t now_ms, const std::vector<api::Limit>& extr
   auto pending = store_->PendingCount();
   if (pending.ok()) h.set_journal_pending(static_cast<uint32_t>(*pending));
   h.set_status(h.problems_size() == 0 ? "ok" : "degraded");
+  if (!options_.join_host_warning.empty()) h.add_warnings(options_.join_host_warning);
   h.set_certificate_sha256(certificate_sha256_);
   return h;
 }

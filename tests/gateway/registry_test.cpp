@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "gateway/certificate.h"
 #include "gateway/event_hub.h"
 #include "gateway/gateway_store.h"
 #include "support/temp_dir.h"
@@ -443,6 +444,31 @@ TEST(Registry, AReadingSentTwiceIsStoredOnceAndAConflictingOneIsRefused) {
   ASSERT_TRUE(list.ok());
   ASSERT_EQ(list->readings_size(), 1);
   EXPECT_DOUBLE_EQ(list->readings(0).value(), 0.21);
+}
+
+TEST(Registry, AJoinLinkPhonesMayNotReachIsAWarningNotAProblem) {
+  EXPECT_EQ(JoinHostWarning("", {"192.168.43.10"}, "vm"), "");
+  EXPECT_EQ(JoinHostWarning("field-laptop.local", {}, "vm"), "");
+  const std::string warning = JoinHostWarning("", {}, "vm");
+  EXPECT_NE(warning.find("'vm'"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("--public-host"), std::string::npos) << warning;
+
+  const fs::path dir = testing::TestTempDir("bionic_registry_warning");
+  auto store = GatewayStore::Open((dir / "gateway.sqlite").string());
+  ASSERT_TRUE(store.ok());
+  EventHub hub(0);
+  RegistryOptions options = TestOptions();
+  options.join_host_warning = warning;
+  Outbox recovered;
+  auto registry = Registry::Create(&*store, &hub, options, &recovered);
+  ASSERT_TRUE(registry.ok());
+  for (const char* kind : {"kriging", "planner", "recorder"})
+    (*registry)->OnServiceSeen(kind, kStart);
+  const api::Health health = (*registry)->Health(kStart + 1000);
+  EXPECT_EQ(health.status(), "ok");
+  EXPECT_EQ(health.problems_size(), 0);
+  ASSERT_EQ(health.warnings_size(), 1);
+  EXPECT_EQ(health.warnings(0), warning);
 }
 
 }  // namespace

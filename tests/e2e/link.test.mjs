@@ -1,9 +1,9 @@
 // The phone's link chip follows evidence, and the "there" state asks for one reading per goal.
 // The phone reaches the gateway through a relay that can swallow every packet without a reset
 // (walking out of Wi-Fi range): the chip must turn Offline within the heartbeat window and back
-// to Live when packets flow again, a reading taken meanwhile says "Saved — walk on to the next
-// cell, or wait" and is delivered after, and the dashboard shows that phone offline and live
-// again. Readings are typed by hand. Domain 182.
+// to Live when packets flow again, a reading taken meanwhile says how many readings wait and to
+// walk on to a new cell, and is delivered after, and the dashboard shows that phone offline and
+// live again. Readings are typed by hand. Domain 182.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -82,7 +82,7 @@ test('a swallowed-packet drop turns the chip Offline and back; one reading per g
     const offlineReading = await h.typeReading(page, '0.25');
     await page.waitForFunction(() => document.getElementById('prompt').dataset.state === 'saved-offline');
     view = await h.phoneView(page);
-    assert.equal(view.promptText, 'Saved — walk on to the next cell, or wait');
+    assert.equal(view.promptText, '1 reading waits for the laptop — walk on to a new cell');
     assert.match(view.notice, /saved — waiting for the laptop/);
     assert.equal(await page.isVisible('#offline-note'), true);
     assert.equal(view.pending.length, 1);

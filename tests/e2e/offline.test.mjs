@@ -2,7 +2,13 @@
 // survives a reload), the gateway comes back on the same data directory, and every reading is
 // stored exactly once, also when the phone never heard the answer to a reading that was
 // stored. Readings are typed by hand (no Bluetooth: the manual path). The session is centred
-// on the phone's first fix. Domain 181.
+// on the phone's first fix.
+//
+// Then a walk through a 90 s outage: a person follows the arrow and reads wherever it leads,
+// and it never leads back, nor into the pond; every reading arrives once the laptop is back.
+// The page's clock is Playwright's, moved on 10 s after each reading, so the outage lasts 90 s
+// for the page without the test waiting for them. The session then ends, and the next one's
+// join link opened in the same tab joins it. Domain 181, one scenario after the other.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -186,6 +192,146 @@ test('readings taken while the gateway is down are stored exactly once after it 
     for (const id of expected) {
       assert.equal(exportedIds.filter((e) => e.endsWith(id)).length, 1, `${id} once in the export`);
     }
+    assert.deepEqual(phone.errors, []);
+    failed = false;
+  } finally {
+    if (browser) await browser.close();
+    for (const p of [gateway, ...services.reverse()].filter(Boolean)) {
+      await p.stop();
+      if (failed) console.log(`--- ${p.name} (last lines)\n${p.output.slice(-25).join('\n')}`);
+    }
+    scratch.remove();
+  }
+});
+
+// A 80 m × 60 m field with a 20 m × 20 m pond: cells 3–4 × 2–3 are obstacles.
+const WALK_ORIGIN = { latDeg: 52.2297, lonDeg: 21.0122 };
+const WALK_CELL_M = 10;
+const walkAt = (eastM, northM) => h.fromLocal(WALK_ORIGIN, { eastM, northM });
+const walkRing = (points) => {
+  const r = points.map(([e, n]) => { const p = walkAt(e, n); return [p.lonDeg, p.latDeg]; });
+  return [[...r, r[0]]];
+};
+const WALK_FIELD = {
+  type: 'FeatureCollection',
+  features: [
+    { type: 'Feature', properties: { role: 'boundary' }, geometry: { type: 'Polygon', coordinates: walkRing([[0, 0], [80, 0], [80, 60], [0, 60]]) } },
+    { type: 'Feature', properties: { role: 'nogo', name: 'pond' }, geometry: { type: 'Polygon', coordinates: walkRing([[30, 20], [50, 20], [50, 40], [30, 40]]) } },
+  ],
+};
+const OUTAGE_MS = 90000;
+const OFFLINE_READINGS = 9;
+const cellKey = (c) => `${c.col ?? 0},${c.row ?? 0}`;
+
+test('offline for 90 s, the arrow leads only to new cells, every reading is stored once after; a new link in the same tab joins', { timeout: 150000 }, async (t) => {
+  h.checkPrerequisites();
+  const scratch = h.scratchDir('offline-walk');
+  const dataDir = `${scratch.dir}/gateway`;
+  const services = h.startServices({ domain: DOMAIN, store: `${scratch.dir}/store.sqlite` });
+  let gateway = null;
+  let browser = null;
+  let failed = true;
+  try {
+    gateway = await h.startGateway({ domain: DOMAIN, dataDir });
+    const { base, httpPort, httpsPort } = gateway;
+    await h.waitHealthy(base);
+    const created = await h.api(base, 'POST', '/api/v1/sessions', {
+      name: 'e2e offline walk', variable: 'vwc', unit: 'm3/m3', valueMin: 0, valueMax: 0.7,
+      cellSizeM: WALK_CELL_M, fieldGeojson: JSON.stringify(WALK_FIELD), maxGpsAccuracyM: 25,
+    });
+    assert.equal(created.status, 201, JSON.stringify(created.body));
+    const sessionId = created.body.session.sessionId;
+    const session = (await h.api(base, 'GET', `/api/v1/sessions/${sessionId}`)).body;
+    assert.deepEqual([session.grid.widthCells, session.grid.heightCells], [8, 6]);
+    const obstacles = new Set(session.obstacles.map(cellKey));
+    for (const c of ['3,2', '4,2', '3,3', '4,3']) assert.ok(obstacles.has(c), `pond cell ${c} is an obstacle`);
+    const centreOf = (c) => h.fromLocal({ latDeg: session.grid.originLatDeg, lonDeg: session.grid.originLonDeg },
+      { eastM: (c.col + 0.5) * WALK_CELL_M, northM: (c.row + 0.5) * WALK_CELL_M });
+
+    browser = await h.launchBrowser();
+    const phone = await h.newPhone(browser, { position: centreOf({ col: 1, row: 1 }) });
+    const { page } = phone;
+    // The page's timers and Date from here on are Playwright's: they run at the normal pace
+    // until the test moves them on.
+    await page.clock.install();
+    await phone.setHeading(90);
+    const agent = await h.joinPhone(phone, base, new URL(created.body.joinUrl).hash, 'Walker');
+
+    // One reading online; the planner answers with a goal and its route.
+    const first = await h.typeReading(page, '0.20');
+    const goal = await h.waitFor('the goal for the first reading', async () => {
+      const r = await h.api(base, 'GET', `/api/v1/sessions/${sessionId}/agents/${agent.agentId}/goal`, undefined, agent.agentToken);
+      return r.status === 200 && r.body.forReadingId === first ? r.body : null;
+    });
+    await h.waitFor('the phone to show the goal', async () => (await h.phoneView(page)).prompt === 'walk');
+    t.diagnostic(`goal ${goal.seq}: waypoint ${cellKey(goal.waypoint)}, route ${(goal.route ?? []).map(cellKey).join(' ')}`);
+
+    // --- The laptop goes away for 90 s -------------------------------------------------------
+    await gateway.stop();
+    await page.waitForFunction(() => document.getElementById('st-link').textContent === 'Offline');
+    const measured = new Set([cellKey({ col: 1, row: 1 })]);
+    const walked = [];
+    const arrowCell = () => page.evaluate(() => {
+      const a = document.getElementById('arrow');
+      const state = document.getElementById('prompt').dataset.state;
+      if (a.hasAttribute('hidden') || !['walk', 'saved-offline'].includes(state)) return null;
+      return { col: Number(a.dataset.col), row: Number(a.dataset.row) };
+    });
+    for (let i = 1; i <= OFFLINE_READINGS; i++) {
+      const cell = await h.waitFor(`the arrow before offline reading ${i}`, arrowCell);
+      assert.ok(!measured.has(cellKey(cell)), `reading ${i}: the arrow leads back to ${cellKey(cell)}, measured already (${[...measured].join(' ')})`);
+      assert.ok(!obstacles.has(cellKey(cell)), `reading ${i}: the arrow leads into obstacle ${cellKey(cell)}`);
+      if (i === 1) assert.equal(cellKey(cell), cellKey(goal.waypoint), 'first the planner\'s waypoint');
+      await phone.moveTo(centreOf(cell));
+      await page.waitForFunction(() => document.getElementById('prompt').dataset.state === 'go');
+      const id = await h.typeReading(page, (0.21 + i / 100).toFixed(2));
+      walked.push({ id, cell });
+      measured.add(cellKey(cell));
+      await page.clock.fastForward(OUTAGE_MS / OFFLINE_READINGS);
+      // The headline counts what waits for the laptop.
+      const counted = i === 1 ? '1 reading waits for the laptop' : `${i} readings wait for the laptop`;
+      await h.waitFor(`the headline to say "${counted}"`, async () => (await h.phoneView(page)).promptText.startsWith(counted));
+      assert.equal((await h.phoneView(page)).link, 'Offline');
+    }
+    t.diagnostic(`walked offline: ${walked.map((w) => cellKey(w.cell)).join(' → ')}`);
+    const route = [goal.waypoint, ...(goal.route ?? [])].map(cellKey).filter((c, i, all) => all.indexOf(c) === i && c !== '1,1');
+    assert.deepEqual(walked.slice(0, Math.min(route.length, 3)).map((w) => cellKey(w.cell)), route.slice(0, 3), 'the rest of the route first');
+    let view = await h.phoneView(page);
+    assert.deepEqual(view.pending.map((i) => i.readingId), walked.map((w) => w.id));
+    await h.shot(page, 'phone-offline-walk');
+
+    // --- The laptop is back --------------------------------------------------------------------
+    gateway = await h.startGateway({ domain: DOMAIN, dataDir, httpPort, httpsPort });
+    await page.waitForFunction(() => document.getElementById('st-link').textContent === 'Live', null, { timeout: 60000 });
+    await h.waitFor('the outbox to empty by itself', async () => (await h.phoneView(page)).pending.length === 0, { timeoutMs: 60000 });
+    view = await h.phoneView(page);
+    assert.deepEqual(view.rejected, [], 'nothing refused');
+
+    const stored = await h.allReadings(gateway.base, sessionId);
+    assert.deepEqual(stored.map((r) => r.readingId), [first, ...walked.map((w) => w.id)], 'each reading once, in the order taken');
+    const offlineCells = stored.slice(1).map((r) => cellKey(r.cell ?? {}));
+    assert.equal(new Set(offlineCells).size, OFFLINE_READINGS, `no two offline readings in one cell: ${offlineCells.join(' ')}`);
+    assert.deepEqual(offlineCells, walked.map((w) => cellKey(w.cell)), 'each where the arrow led');
+    assert.ok(!offlineCells.includes('1,1'), 'not back where the walk began');
+
+    // --- The next session's link, opened in the same tab --------------------------------------
+    // The session ends; the tab shows it ended. Opening the next session's join link there
+    // changes only the fragment, and the page joins the new session without a manual reload.
+    assert.equal((await h.api(base, 'POST', `/api/v1/sessions/${sessionId}/end`, {})).status, 200);
+    await page.waitForFunction(() => document.getElementById('prompt').dataset.state === 'ended');
+    const next = await h.api(base, 'POST', '/api/v1/sessions', {
+      name: 'e2e offline walk, next', variable: 'vwc', unit: 'm3/m3', valueMin: 0, valueMax: 0.7,
+      cellSizeM: WALK_CELL_M, fieldGeojson: JSON.stringify(WALK_FIELD), maxGpsAccuracyM: 25,
+    });
+    assert.equal(next.status, 201, JSON.stringify(next.body));
+    await page.evaluate((hash) => { location.hash = hash; }, new URL(next.body.joinUrl).hash);
+    await page.waitForFunction(() => !document.getElementById('join').hidden
+      && document.getElementById('join-session').textContent === 'e2e offline walk, next');
+    // A link whose token the laptop does not know (an old QR code, a laptop started afresh)
+    // says what happened and what to do.
+    await page.evaluate((sid) => { location.hash = `s=${sid}&t=not-a-token`; }, next.body.session.sessionId);
+    await page.waitForFunction(() => /does not know this join link/.test(document.getElementById('join-error').textContent));
+    assert.match(await page.textContent('#join-error'), /restarted with new data, or the link is old\. Open the newest join link from the laptop, or scan its QR code again/);
     assert.deepEqual(phone.errors, []);
     failed = false;
   } finally {

@@ -4,9 +4,12 @@
 // map are drawn by outbox-view.js and map-panel.js.
 
 import { distanceAndBearing, arrowAngleDeg, cellCentre } from '../lib/geo.js';
-import { fieldPrompt, nextRouteCell } from '../lib/policy.js';
+import { fieldPrompt } from '../lib/policy.js';
 import { unmappedFigure } from '../lib/progress.js';
 import { gateOf, hereCell } from '../lib/phone-state.js';
+import { compassText } from '../lib/compass.js';
+import { offlineWalk } from '../lib/walk-offline.js';
+import { formatCount, formatMetres } from '../lib/walk-text.js';
 import { renderOutbox } from './outbox-view.js';
 import { renderMap } from './map-panel.js';
 
@@ -18,9 +21,23 @@ function setChip(id, text, kind) {
   el.className = `chip${kind ? ` ${kind}` : ''}`;
 }
 
+// Offline, where the arrow leads (walk-offline.js) and how many readings wait. It depends on the
+// outbox, the goal, the people and the fix, never on the heading: it is worked out on each full
+// render (every change but a compass event, and every change of the outbox), and the arrow's
+// renders on compass events use the last one.
+let walk = { target: null, waiting: 0 };
+
+function updateWalk(s, snap) {
+  walk = s.link === 'offline' && !s.ended
+    ? offlineWalk(s, snap)
+    : { target: null, waiting: snap.items.filter((i) => i.state === 'pending').length };
+}
+
 /** What the headline says and where the arrow points (policy.js fieldPrompt). */
 function currentPrompt(s) {
   return fieldPrompt({
+    waiting: walk.waiting,
+    walk: walk.target?.cell ?? null,
     goal: s.goal,
     here: hereCell(s),
     link: s.link,
@@ -32,11 +49,11 @@ function currentPrompt(s) {
   });
 }
 
-/** The part that follows the compass, cheap enough for every orientation event. */
+/** The part that follows the compass, cheap enough for every orientation event; → the prompt. */
 function renderArrow(s) {
   const fix = s.fix;
-  if (s.heading !== null) setChip('st-compass', `Compass ${Math.round(s.heading) % 360}°`, s.compassNote ? 'warn' : 'ok');
-  else setChip('st-compass', s.compass === 'none' ? 'No compass' : 'Compass …', 'warn');
+  if (s.heading !== null) setChip('st-compass', `Compass ${formatCount(Math.round(s.heading) % 360)}°`, s.compassNote ? 'warn' : 'ok');
+  else setChip('st-compass', s.compass === 'waiting' ? 'Compass …' : 'No compass', 'warn');
 
   const p = currentPrompt(s);
   const prompt = $('prompt');
@@ -45,7 +62,8 @@ function renderArrow(s) {
   prompt.textContent = p.text;
   prompt.dataset.state = p.state;
 
-  const targetCell = p.arrow === 'waypoint' ? s.goal.waypoint : p.arrow === 'next' ? nextRouteCell(s.goal) : null;
+  const targetCell = p.arrow === 'waypoint' ? s.goal.waypoint : p.arrow === 'walk' ? p.target : null;
+  const compassLine = compassText({ heading: s.heading, compass: s.compass, note: s.compassNote });
   const target = p.arrow === 'waypoint' && s.goal.waypointPos
     ? s.goal.waypointPos
     : targetCell && s.session?.grid ? cellCentre(s.session.grid, targetCell) : null;
@@ -60,29 +78,33 @@ function renderArrow(s) {
     arrow.dataset.angle = angle.toFixed(1);
     arrow.dataset.bearing = bearingDeg.toFixed(1);
     arrow.dataset.distance = distanceM.toFixed(1);
-    $('distance').textContent = `${distanceM < 10 ? distanceM.toFixed(1) : Math.round(distanceM)} m`;
-    $('target').textContent = `to cell ${targetCell.col}, ${targetCell.row}` +
-      (heading === null ? ' · no compass: the arrow is north-up' : '') +
-      (s.compassNote ? ` · ${s.compassNote}` : '');
+    arrow.dataset.col = String(targetCell.col);
+    arrow.dataset.row = String(targetCell.row);
+    $('distance').textContent = formatMetres(distanceM);
+    $('target').textContent = `to cell ${targetCell.col}, ${targetCell.row}${compassLine ? ` · ${compassLine}` : ''}`;
   } else {
     // No arrow at all where there is nowhere to walk: the headline says what to do.
     arrow.setAttribute('hidden', '');
     delete arrow.dataset.angle;
     delete arrow.dataset.bearing;
     delete arrow.dataset.distance;
+    delete arrow.dataset.col;
+    delete arrow.dataset.row;
     $('distance').textContent = '';
-    $('target').textContent = p.state === 'go' && s.goal
-      ? `cell ${s.goal.waypoint.col}, ${s.goal.waypoint.row}: push the sensor into the soil, then Get Reading`
-      : s.compassNote;
+    const there = p.state === 'go' ? (p.target ?? s.goal?.waypoint) : null;
+    $('target').textContent = there
+      ? `cell ${there.col}, ${there.row}: push the sensor into the soil, then Get Reading`
+      : s.compass === 'refused' && s.heading === null ? compassLine : s.compassNote;
   }
+  return p;
 }
 
 function renderMetrics(s, snap) {
   const sum = s.summary;
-  $('m-mine').textContent = String(snap.sent.filter((x) => x.summary?.sessionId === s.sessionId).length);
-  $('m-count').textContent = sum ? String(sum.measurementCount) : '–';
-  $('m-version').textContent = sum ? String(sum.version) : '–';
-  $('m-cells').textContent = sum ? String(sum.cellsSampled) : '–';
+  $('m-mine').textContent = formatCount(snap.sent.filter((x) => x.summary?.sessionId === s.sessionId).length);
+  $('m-count').textContent = sum ? formatCount(sum.measurementCount) : '–';
+  $('m-version').textContent = sum ? formatCount(sum.version) : '–';
+  $('m-cells').textContent = sum ? formatCount(sum.cellsSampled) : '–';
   const unmapped = unmappedFigure(sum);
   $('m-unmapped').textContent = unmapped.value;
   $('m-explain').textContent = unmapped.explain;
@@ -94,17 +116,18 @@ function render(s, outbox, hasSensor) {
 
   if (s.geoError && !fix) setChip('st-gps', 'GPS: none', 'bad');
   else if (!fix) setChip('st-gps', 'GPS …', 'warn');
-  else setChip('st-gps', `GPS ±${Math.round(fix.accuracyM)} m`, s.session && fix.accuracyM > s.session.maxGpsAccuracyM ? 'bad' : 'ok');
+  else setChip('st-gps', `GPS ±${formatCount(Math.round(fix.accuracyM))} m`, s.session && fix.accuracyM > s.session.maxGpsAccuracyM ? 'bad' : 'ok');
   setChip('st-link', { live: 'Live', offline: 'Offline', connecting: 'Connecting' }[s.link],
     s.link === 'live' ? 'ok' : s.link === 'offline' ? 'bad' : 'warn');
   const snap = outbox.snapshot();
   const pending = snap.items.filter((i) => i.state === 'pending');
   const rejected = snap.items.filter((i) => i.state === 'rejected');
-  setChip('st-outbox', `Outbox ${pending.length}${rejected.length ? ` · ${rejected.length} refused` : ''}`,
+  setChip('st-outbox', `Outbox ${formatCount(pending.length)}${rejected.length ? ` · ${formatCount(rejected.length)} refused` : ''}`,
     rejected.length ? 'bad' : pending.length ? 'warn' : 'ok');
   $('offline-note').hidden = !(s.link === 'offline' && pending.length > 0);
 
-  renderArrow(s);
+  updateWalk(s, snap);
+  const shown = renderArrow(s);
 
   const readButton = $('btn-read');
   readButton.disabled = !g.ok || s.busy || s.ended;
@@ -120,7 +143,7 @@ function render(s, outbox, hasSensor) {
 
   const sensorButton = $('btn-sensor');
   if (hasSensor) {
-    sensorButton.textContent = { connected: 'Sensor ✓', connecting: 'Connecting…', error: 'Sensor !', disconnected: 'Sensor' }[s.sensorStatus] ?? 'Sensor';
+    sensorButton.textContent = { connected: 'Sensor ✓', connecting: 'Connecting…', error: 'Sensor !', disconnected: 'Sensor', forgotten: 'Reconnect' }[s.sensorStatus] ?? 'Sensor';
     sensorButton.classList.toggle('connected', s.sensorStatus === 'connected');
   }
   $('me-sensor').textContent = s.sensorDetail || (s.sensorStatus === 'none' ? 'none' : s.sensorStatus);
@@ -128,7 +151,7 @@ function render(s, outbox, hasSensor) {
 
   renderMetrics(s, snap);
   renderOutbox(s, snap, outbox);
-  renderMap(s, snap);
+  renderMap(s, snap, shown.target ?? null);
 }
 
 /**

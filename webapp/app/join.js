@@ -1,12 +1,14 @@
 // Getting onto the field screen: the secure-context check, the QR link's fragment, the join
-// form, rejoining as the remembered agent, and leaving. Everything after the field screen opens
-// is the other modules' business: `onField(api)` is called once, with the agent's Api.
+// form, rejoining as the remembered agent, a new join link opened in the same tab, and leaving.
+// Everything after the field screen opens is the other modules' business: `onField(api)` is
+// called once, with the agent's Api.
 
 import { Api, sessionPath } from '../lib/api.js';
 import * as proto from '../lib/proto.js';
 import { formatTime } from '../lib/format.js';
 import { displayNameError, parseJoinFragment } from '../lib/validate.js';
-import { KEY_AGENT, KEY_LAST_NAME, KEY_LAST_SESSION, KEY_SESSION, KEY_TRACK, KEY_LAST_READING, load, save, forget } from './storage.js';
+import { joinLinkChange, tokenRefusedText } from '../lib/phone-state.js';
+import { KEY_AGENT, KEY_LAST_NAME, KEY_LAST_SESSION, KEY_SESSION, KEY_TRACK, KEY_LAST_READING, KEY_TAKEN, load, save, forget } from './storage.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -35,8 +37,12 @@ export function startJoin(store, { onField }) {
         $('join-button').disabled = true;
       }
     } catch (error) {
-      if (error.status === 401 || error.status === 403 || error.status === 404) {
-        $('join-error').textContent = `This link does not open a session (${error.message}). Scan the QR code again.`;
+      if (error.status === 401 || error.status === 403) {
+        $('join-error').textContent = tokenRefusedText('join', error.status, error.message);
+        $('join-button').disabled = true;
+      } else if (error.status === 404) {
+        $('join-error').textContent = `This link's session is not on this laptop (${error.message}). Open the newest join link from the laptop, or scan its QR code again.`;
+        $('join-button').disabled = true;
       }
     }
   }
@@ -50,13 +56,14 @@ export function startJoin(store, { onField }) {
       session = proto.session(await api.get(sessionPath(sessionId)));
     } catch (error) {
       if (error.status === 401 || error.status === 403) {
-        // The gateway no longer knows this agent (a new data directory): join again.
+        // The gateway no longer knows this agent (a new data directory): join again, with the
+        // link's token if the laptop still knows that (showJoin says when it does not).
         store.forgotten();
         if (joinToken) {
-          showJoin();
           $('join-error').textContent = 'The laptop no longer knows this phone; join again.';
+          showJoin();
         } else {
-          welcome('The laptop no longer knows this phone. Scan the QR code again.');
+          welcome(tokenRefusedText('agent', error.status, error.message));
         }
         return;
       }
@@ -72,6 +79,7 @@ export function startJoin(store, { onField }) {
       session,
       track: load(KEY_TRACK(sessionId, agent.agentId), []) ?? [],
       lastReading: load(KEY_LAST_READING(sessionId, agent.agentId), null),
+      taken: load(KEY_TAKEN(sessionId, agent.agentId), []) ?? [],
     });
     $('me-name').textContent = agent.displayName ?? '';
     $('me-agent').textContent = agent.agentId;
@@ -94,9 +102,9 @@ export function startJoin(store, { onField }) {
       store.sessionUpdated(proto.session(r.session));
       await openField();
     } catch (error) {
-      $('join-error').textContent = error.status
-        ? `The laptop refused: ${error.message}`
-        : 'The laptop does not answer. Check that this phone is on the field network.';
+      if (error.status === 401 || error.status === 403) $('join-error').textContent = tokenRefusedText('join', error.status, error.message);
+      else if (error.status) $('join-error').textContent = `The laptop refused: ${error.message}`;
+      else $('join-error').textContent = 'The laptop does not answer. Check that this phone is on the field network.';
     } finally {
       $('join-button').disabled = false;
     }
@@ -115,6 +123,15 @@ export function startJoin(store, { onField }) {
     show('insecure');
     return;
   }
+  // A join link opened in this tab changes only the fragment: the browser loads nothing. The
+  // field's parts (position posts, event stream, outbox) are bound to the session they started
+  // for, so the page loads itself again and starts on the new link (the outbox is kept).
+  window.addEventListener('hashchange', () => {
+    const { sessionId: current, joinToken: token, agent } = store.state;
+    if (joinLinkChange({ sessionId: current, joinToken: token, joined: Boolean(agent) }, location.hash).action === 'open') {
+      location.reload();
+    }
+  });
   const fragment = parseJoinFragment(location.hash);
   store.opened({ sessionId: fragment.sessionId || load(KEY_LAST_SESSION, '') || '', joinToken: fragment.joinToken ?? '' });
   const { sessionId, joinToken } = store.state;

@@ -6,7 +6,8 @@ import { drawField, agentColour, minEstimateSpan, showLegend } from '../lib/map-
 
 const $ = (id) => document.getElementById(id);
 
-export function renderMap(s, snap) {
+/** `walkCell`: offline, the cell the arrow leads to (walk-offline.js), shown instead of the goal. */
+export function renderMap(s, snap, walkCell = null) {
   const session = s.session;
   const canvas = $('map');
   if (!session?.grid) {
@@ -24,7 +25,9 @@ export function renderMap(s, snap) {
   // Others' next cells; people who are gone get no goals and show none.
   const goals = s.agents.filter((a) => a.goal && a.active && !a.goal.finished && a.agentId !== me)
     .map((a) => ({ colour: agentColour(a.agentId, ids), waypoint: a.goal.waypoint }));
-  if (s.goal && !s.goal.finished && !s.ended) {
+  if (walkCell && !s.ended) {
+    goals.push({ colour: '#d62020', waypoint: walkCell, selected: true });
+  } else if (s.goal && !s.goal.finished && !s.ended) {
     goals.push({ colour: '#d62020', waypoint: s.goal.waypoint, goal: s.goal.goal, route: [s.goal.waypoint, ...s.goal.route], selected: true });
   }
   const mine = [...snap.sent.map((x) => x.summary), ...snap.items.map((x) => x.summary)]

@@ -1,6 +1,7 @@
 // The outbox panel: what waits to be sent, what was refused (with Dismiss), the last ten sent.
 
 import { formatValue, formatTime } from '../lib/format.js';
+import { formatCount } from '../lib/walk-text.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -16,7 +17,7 @@ export function renderOutbox(s, snap, outbox) {
   const pending = snap.items.filter((i) => i.state === 'pending');
   $('outbox-summary').textContent = pending.length === 0
     ? 'Every reading has reached the laptop.'
-    : `${pending.length} waiting to be sent${snap.retryAtMs > Date.now() ? `; next try at ${describeTime(snap.retryAtMs)}` : ''}.`;
+    : `${formatCount(pending.length)} waiting to be sent${snap.retryAtMs > Date.now() ? `; next try at ${describeTime(snap.retryAtMs)}` : ''}.`;
   $('btn-retry').hidden = pending.length === 0;
   for (const item of snap.items) {
     const li = document.createElement('li');
@@ -35,7 +36,7 @@ export function renderOutbox(s, snap, outbox) {
     } else if (item.attempts > 0) {
       const why = document.createElement('div');
       why.className = 'small';
-      why.textContent = `${item.attempts} tries; last: ${item.lastError}`;
+      why.textContent = `${formatCount(item.attempts)} ${item.attempts === 1 ? 'try' : 'tries'}; last: ${item.lastError}`;
       li.append(why);
     }
     list.append(li);

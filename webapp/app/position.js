@@ -46,7 +46,8 @@ export function startCompass(store) {
   const ask = async () => {
     try {
       const answer = await DeviceOrientationEvent.requestPermission();
-      store.compassAnswered({ granted: answer === 'granted', reason: 'compass refused: the arrow shows north-up' });
+      // compass.js compassText says the rest (north-up, a reload asks again), once.
+      store.compassAnswered({ granted: answer === 'granted', reason: 'compass refused' });
     } catch (error) {
       store.compassAnswered({ granted: false, reason: `compass unavailable (${error.message})` });
     }

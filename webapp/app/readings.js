@@ -7,9 +7,10 @@ import * as proto from '../lib/proto.js';
 import { parseManualValue, makeReadingId } from '../lib/validate.js';
 import { measurementFromReading, adviceFor } from '../lib/sensor-protocol.js';
 import { cellOf } from '../lib/geo.js';
-import { reportedFix, gateOf } from '../lib/phone-state.js';
+import { reportedFix, gateOf, readingPath } from '../lib/phone-state.js';
 import { KEY_OUTBOX, storage, nextSeq } from './storage.js';
 import { formatValue, unitText } from '../lib/format.js';
+import { formatNumber } from '../lib/walk-text.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -38,7 +39,10 @@ export function startOutbox(store, { link, onChange }) {
       store.readingAcknowledged(item.readingId, `Reading ${format(item.summary.value)} reached the laptop ✓`);
       if (body.goal && item.url.includes(`/${encodeURIComponent(store.state.sessionId)}/`)) store.goalReceived(proto.goal(body.goal));
     },
-    onReject: (item) => store.noticed(`A reading was refused: ${item.lastError}`, true),
+    onReject: (item) => {
+      store.readingRefused(item.readingId);
+      store.noticed(`A reading was refused: ${item.lastError}. It stays in the outbox below, marked refused.`, true);
+    },
     onError: (error) => store.noticed(`Could not store the outbox: ${error.message}`, true),
   });
   outbox.start();
@@ -47,8 +51,13 @@ export function startOutbox(store, { link, onChange }) {
   return outbox;
 }
 
+/**
+ * Get Reading and Type value. `sensor` is sensor.js's {ble, connect}, or null without Web
+ * Bluetooth.
+ */
 export function startReadings(store, { outbox, sensor }) {
   const format = (v) => formatValue(v, store.state.session?.unit);
+  const ble = sensor?.ble ?? null;
 
   function queueReading({ value, source, sensorMsg, fix, takenUnixMs }) {
     const { sessionId, agent, link, goal } = store.state;
@@ -78,7 +87,8 @@ export function startReadings(store, { outbox, sensor }) {
   let manualFix = null;
   let manualTakenMs = 0;
 
-  function openManual() {
+  /** The box to type a value; `reconnect`: Get Reading found the sensor forgotten by a reload. */
+  function openManual(reconnect = false) {
     const g = gateOf(store.state);
     if (!g.ok) {
       store.noticed(g.message, true);
@@ -87,7 +97,12 @@ export function startReadings(store, { outbox, sensor }) {
     manualFix = reportedFix(store.state);
     manualTakenMs = Date.now();
     const s = store.state.session;
-    $('manual-label').textContent = `${s.variable || 'Value'}${s.unit ? ` (${unitText(s.unit)})` : ''}, from ${s.valueMin} to ${s.valueMax}`;
+    $('manual-why').hidden = !reconnect;
+    $('manual-why').textContent = reconnect
+      ? 'The sensor is not connected: the browser forgets it when the page is loaded again (Web Bluetooth keeps no device across a reload). Connect it again, or type the value.'
+      : '';
+    $('manual-connect').hidden = !reconnect;
+    $('manual-label').textContent = `${s.variable || 'Value'}${s.unit ? ` (${unitText(s.unit)})` : ''}, from ${formatNumber(s.valueMin)} to ${formatNumber(s.valueMax)}`;
     $('manual-value').value = '';
     $('manual-error').textContent = '';
     $('manual').showModal();
@@ -96,19 +111,20 @@ export function startReadings(store, { outbox, sensor }) {
 
   $('btn-read').addEventListener('click', async () => {
     if (!gateOf(store.state).ok || store.state.busy) return;
-    if (!sensor?.connected && !sensor?.device) {
-      openManual();
+    const path = readingPath(store.state, { sensorChosen: Boolean(ble?.connected || ble?.device) });
+    if (path !== 'sensor') {
+      openManual(path === 'reconnect');
       return;
     }
     const fix = reportedFix(store.state);
     const takenUnixMs = Date.now();
     if (!store.sensorReadStarted()) return;
     try {
-      const response = await sensor.read();
+      const response = await ble.read();
       const s = store.state.session;
       const { value, sensor: sensorMsg } = measurementFromReading(response, s.variable);
       if (value < s.valueMin || value > s.valueMax) {
-        store.noticed(`The sensor read ${format(value)}, outside this session's range ${s.valueMin}–${s.valueMax}. Check the sensor or type the value.`, true);
+        store.noticed(`The sensor read ${format(value)}, outside this session's range ${formatNumber(s.valueMin)}–${formatNumber(s.valueMax)}. Check the sensor or type the value.`, true);
         return;
       }
       queueReading({ value, source: 'ble', sensorMsg, fix, takenUnixMs });
@@ -119,8 +135,13 @@ export function startReadings(store, { outbox, sensor }) {
     }
   });
 
-  $('btn-manual').addEventListener('click', openManual);
+  $('btn-manual').addEventListener('click', () => openManual(false));
   $('manual-cancel').addEventListener('click', () => $('manual').close());
+  // From the tap on it: the browser opens its chooser only from a gesture.
+  $('manual-connect').addEventListener('click', () => {
+    $('manual').close();
+    sensor?.connect();
+  });
   $('manual-form').addEventListener('submit', (event) => {
     event.preventDefault();
     const parsed = parseManualValue($('manual-value').value, store.state.session);

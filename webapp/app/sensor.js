@@ -1,8 +1,14 @@
 // The Sensor button: choosing the Bluetooth sensor (ble.js) and reporting its connection into
-// the store. Returns the BleSensor, or null in a browser without Web Bluetooth.
+// the store. Returns {ble, connect} (the BleSensor, and the chooser to open from a tap), or null
+// in a browser without Web Bluetooth.
+//
+// Web Bluetooth keeps no device across a page load: after a reload the sensor must be chosen
+// again. The name of the last one connected is kept, so the page can say so instead of quietly
+// falling back to typed values.
 
 import { sensorMeasures } from '../lib/sensor-protocol.js';
 import { BleSensor, bluetoothAvailable } from './ble.js';
+import { KEY_SENSOR, load, save } from './storage.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -14,11 +20,21 @@ export function startSensor(store) {
     store.sensorChanged('none', 'this browser has no Web Bluetooth (iOS never has): type the values');
     return null;
   }
-  const sensor = new BleSensor({ onStatus: (status, detail) => store.sensorChanged(status, detail) });
-  button.addEventListener('click', async () => {
+  const ble = new BleSensor({
+    onStatus: (status, detail) => {
+      store.sensorChanged(status, detail);
+      if (status === 'connected') save(KEY_SENSOR, detail || 'the sensor');
+    },
+  });
+  const remembered = load(KEY_SENSOR, '');
+  if (typeof remembered === 'string' && remembered) {
+    store.sensorChanged('forgotten', `${remembered}: connect it again (the browser forgets it at a reload)`);
+  }
+  /** Opens the browser's chooser; call it from a tap (the browser refuses it otherwise). */
+  async function connect() {
     if (store.state.sensorStatus === 'connecting') return;
     try {
-      await sensor.choose();
+      await ble.choose();
       const { session } = store.state;
       if (session && !sensorMeasures(session.variable)) {
         store.noticed(`The sensor does not measure '${session.variable}': type the values for this session.`, true);
@@ -29,6 +45,7 @@ export function startSensor(store) {
       if (error.name === 'NotFoundError') store.noticed('No sensor chosen.');
       else store.noticed(`Sensor: ${error.message}`, true);
     }
-  });
-  return sensor;
+  }
+  button.addEventListener('click', connect);
+  return { ble, connect };
 }

@@ -12,6 +12,12 @@ export const KEY_OUTBOX = 'bionic.outbox';
 // The newest reading taken and the goal current then: no second prompt in that cell until the
 // planner answers, also across a reload.
 export const KEY_LAST_READING = (sid, aid) => `bionic.lastReading.${sid}.${aid}`;
+// The cells of this phone's readings (phone-state.js `taken`): offline, the arrow never leads
+// back to one, also after a reload.
+export const KEY_TAKEN = (sid, aid) => `bionic.taken.${sid}.${aid}`;
+// The name of the Bluetooth sensor last connected on this phone: the browser forgets the device
+// itself at a reload, and the page then says that it must be connected again.
+export const KEY_SENSOR = 'bionic.sensor';
 // The last session seen, so a reload while the gateway is busy (503) still knows the grid and
 // the accuracy limit, and readings can be taken into the outbox.
 export const KEY_SESSION = (sid) => `bionic.session.${sid}`;
@@ -60,7 +66,7 @@ export function nextSeq(sessionId, agentId) {
   return seq;
 }
 
-/** Saves the agent, the session, the track and the last reading whenever they change. */
+/** Saves the agent, the session, the track, the last reading and its cells whenever they change. */
 export function persist(store) {
   return store.subscribe((s, prev) => {
     const sid = s.sessionId;
@@ -74,5 +80,6 @@ export function persist(store) {
     const aid = s.agent.agentId;
     if (s.track !== prev.track) save(KEY_TRACK(sid, aid), s.track);
     if (s.lastReading && s.lastReading !== prev.lastReading) save(KEY_LAST_READING(sid, aid), s.lastReading);
+    if (s.taken !== prev.taken) save(KEY_TAKEN(sid, aid), s.taken);
   });
 }

@@ -6,7 +6,7 @@ import { sessionPath, fetchNewestMap, mapStale } from '../lib/api.js';
 import { EventStream } from '../lib/events.js';
 import { StatePolicy } from '../lib/policy.js';
 import * as proto from '../lib/proto.js';
-import { reportedFix } from '../lib/phone-state.js';
+import { reportedFix, tokenRefusedText } from '../lib/phone-state.js';
 
 // A map announced as newer than what /map returns is fetched again, but only a few times:
 // the next `map` event fetches anyway.
@@ -39,7 +39,7 @@ export function startSync(store, { api, link }) {
         store.inFieldReported(r.body.inField);
       } else if (r.status === 401 || r.status === 403) {
         link.reachable(true);
-        store.noticed(`The laptop refused this phone's position: ${r.body.error ?? r.status}`, true);
+        store.noticed(tokenRefusedText('agent', r.status, r.body.error), true);
       } else {
         link.reachable(r.status < 500);
       }

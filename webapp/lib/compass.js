@@ -40,3 +40,24 @@ export function compassPlan(win) {
   if ('ondeviceorientation' in win) return { events: ['deviceorientation'], needsPermission };
   return { events: [], needsPermission: false };
 }
+
+/**
+ * The one line under the arrow about the compass, or '' when there is nothing to say:
+ *  - a heading: only its note (calibrate), if any;
+ *  - no heading: why the arrow is drawn north-up, said once. A refusal of the orientation
+ *    permission is kept until the page is loaded again (iOS asks only once per page load), so the
+ *    line says that a reload asks again.
+ *
+ * @param {object} o
+ * @param {number|null} o.heading
+ * @param {'none'|'waiting'|'refused'} o.compass phone-state.js
+ * @param {string} [o.note] the store's compassNote (a calibration hint, a tap to allow, an error)
+ */
+export function compassText({ heading, compass, note = '' }) {
+  if (heading !== null && heading !== undefined) return note;
+  if (compass === 'refused') {
+    return `${note || 'compass refused'}: the arrow is north-up; reload the page to be asked again`;
+  }
+  if (compass === 'none') return 'no compass: the arrow is north-up';
+  return note ? `${note}; until then the arrow is north-up` : 'no compass heading yet: the arrow is north-up';
+}

@@ -6,11 +6,18 @@
 //    item leaves the outbox;
 //  - a retry sends the very same bytes under the same readingId, so a reading whose answer was
 //    lost is stored once (the gateway answers the retry 200-duplicate);
-//  - 429, 408 and 5xx and network failures are transient: the outbox waits with exponential
-//    backoff and tries again, oldest reading first, so readings arrive in the order taken;
-//  - any other 4xx is a permanent refusal (outside the field, bad accuracy, reused id …): the
-//    item is kept, marked rejected with the gateway's message, and never sent again; the
-//    person sees it and can dismiss it.
+//  - network failures, 5xx, 408, 425 and 429 say nothing about the reading: the outbox waits
+//    with exponential backoff and tries again, oldest reading first, so readings arrive in the
+//    order taken;
+//  - a refusal of this one reading that a retry or a corrected clock may change (it is being
+//    stored at this moment; its time is too far from the laptop's clock; the session or the
+//    gateway is full until the laptop makes room) holds only that reading: it stays waiting, with
+//    the gateway's words, and is tried again with its own backoff while the others go on;
+//  - any other 4xx is a refusal no retry can change (malformed, outside the field, accuracy or
+//    value out of range, an id reused with other content, a token the laptop does not know or
+//    revoked, taken after the session ended…): the item is kept, marked rejected with the
+//    gateway's message, and never sent again; the person sees it and can dismiss it.
+//    A reading is never dropped by the outbox itself.
 //
 // Storage is read before and written after every change rather than cached, so two tabs of
 // the same agent work on one list instead of overwriting each other's.
@@ -22,12 +29,31 @@ export const OUTBOX_VERSION = 1;
 // correctness (the gateway has them), only to show the person what left.
 export const SENT_HISTORY = 50;
 
-/** What to do after an HTTP status: 'ack', 'retry' or 'reject'. */
-export function classifyStatus(status) {
+// The gateway's words (gateway/validation.cpp, reading_admission.cpp, registry_readings.cpp)
+// for refusals of one reading that may change: the phone's clock (sentUnixMs is sent anew with
+// each attempt, so a corrected clock changes the answer), the reading being stored by an
+// earlier attempt at this moment, and a session or gateway holding the most readings it can.
+const HOLD_MESSAGES = [
+  /clock/i,                         // "…ahead of the laptop's clock…", "…from the laptop's clock; set the phone's date"
+  /phone's (time|date)/i,
+  /takenUnixMs is more than \d+ days old/i,
+  /being stored at this moment/i,   // "…; send it again shortly"
+  /send it again/i,
+  /holds the most readings it can/i,
+];
+const HOLD_STATUSES = new Set([400, 409, 422]);
+
+/**
+ * What to do after an answer → 'ack' (stored), 'retry' (wait, then try the outbox again: the
+ * laptop is busy, away or limits the rate), 'hold' (this reading waits and is tried again; the
+ * others go on) or 'reject' (no retry can change it). `message` is the gateway's `error`.
+ */
+export function classifyStatus(status, message = '') {
   if (status >= 200 && status < 300) return 'ack';
-  if (status === 429 || status === 408) return 'retry';
-  if (status >= 400 && status < 500) return 'reject';
-  return 'retry';
+  if (status === 408 || status === 425 || status === 429 || status >= 500 || status < 200) return 'retry';
+  if (HOLD_STATUSES.has(status) && HOLD_MESSAGES.some((re) => re.test(String(message ?? '')))) return 'hold';
+  if (status >= 400) return 'reject';
+  return 'retry';  // a 3xx: not an answer about the reading
 }
 
 function emptyState() {
@@ -198,11 +224,12 @@ export class Outbox {
     this.timer = null;
   }
 
-  /** The gateway is reachable again (or the person asked): forget the backoff, send now. */
+  /** The gateway is reachable again (or the person asked): forget the backoffs, send now. */
   retryNow() {
     this._mutate((state) => {
       state.failures = 0;
       state.retryAtMs = 0;
+      for (const i of state.items) delete i.holdUntilMs;
     });
     return this.flush();
   }
@@ -234,25 +261,35 @@ export class Outbox {
     return this.flushing;
   }
 
+  /** The backoff after `failures` tries, or the gateway's Retry-After when that is longer. */
+  _delay(failures, response) {
+    const delay = Backoff.delayFor(failures, this.backoffOptions, this.random);
+    const retryAfterMs = Number(response?.retryAfterS) * 1000;
+    return Number.isFinite(retryAfterMs) && retryAfterMs > delay ? retryAfterMs : delay;
+  }
+
   _scheduleNext() {
     const state = this._load();
-    if (!state.items.some((i) => i.state === 'pending')) return;
-    this._schedule(state.retryAtMs - this.now());
+    const pending = state.items.filter((i) => i.state === 'pending');
+    if (pending.length === 0) return;
+    const next = Math.min(...pending.map((i) => Math.max(state.retryAtMs, i.holdUntilMs ?? 0)));
+    this._schedule(next - this.now());
   }
 
   async _flushLoop() {
     let sent = 0;
     for (;;) {
       const state = this._load();
-      const item = state.items.find((i) => i.state === 'pending');
-      if (!item || this.now() < state.retryAtMs) return sent;
+      const startedMs = this.now();
+      const item = state.items.find((i) => i.state === 'pending' && !((i.holdUntilMs ?? 0) > startedMs));
+      if (!item || startedMs < state.retryAtMs) return sent;
 
       let outcome;
       let response = null;
       let error = '';
       try {
         response = await this.send(item);
-        outcome = classifyStatus(response.status);
+        outcome = classifyStatus(response.status, response.body?.error);
         if (outcome !== 'ack') error = response.body?.error ?? `HTTP ${response.status}`;
       } catch (e) {
         outcome = 'retry';
@@ -283,12 +320,17 @@ export class Outbox {
           s.retryAtMs = 0;
         } else if (outcome === 'reject') {
           if (current) current.state = 'rejected';
+        } else if (outcome === 'hold') {
+          // The laptop answered: the link is fine, only this reading waits.
+          s.failures = 0;
+          s.retryAtMs = 0;
+          if (current) {
+            current.holds = (current.holds ?? 0) + 1;
+            current.holdUntilMs = now + this._delay(current.holds, response);
+          }
         } else {
           s.failures += 1;
-          let delay = Backoff.delayFor(s.failures, this.backoffOptions, this.random);
-          const retryAfterMs = Number(response?.retryAfterS) * 1000;
-          if (Number.isFinite(retryAfterMs) && retryAfterMs > delay) delay = retryAfterMs;
-          s.retryAtMs = now + delay;
+          s.retryAtMs = now + this._delay(s.failures, response);
         }
       });
 
@@ -297,7 +339,7 @@ export class Outbox {
         this.onAck(item, response.body ?? {});
       } else if (outcome === 'reject') {
         if (current) this.onReject(current);
-      } else {
+      } else if (outcome === 'retry') {
         return sent;
       }
     }

@@ -23,15 +23,21 @@ import { distanceAndBearing, cellOf } from './geo.js';
 import { newerGoal } from './proto.js';
 import { readingGate } from './policy.js';
 import { Store, commit } from './state-cell.js';
+import { parseJoinFragment } from './validate.js';
 
 export const LINK_STATES = Object.freeze(['connecting', 'live', 'offline']);
 export const MAP_LAYERS = Object.freeze(['estimate', 'variance']);
-export const SENSOR_STATES = Object.freeze(['none', 'connecting', 'connected', 'disconnected', 'error']);
+// 'forgotten': a sensor was connected before the page was loaded again; Web Bluetooth keeps no
+// device across a reload, so it must be chosen again.
+export const SENSOR_STATES = Object.freeze(['none', 'connecting', 'connected', 'disconnected', 'error', 'forgotten']);
 
 // The track is for the person's own orientation on the map; 2000 points at one per metre
 // moved is 2 km of walking, more than a session, and about 60 KB of storage.
 export const TRACK_MAX_POINTS = 2000;
 export const TRACK_MIN_STEP_M = 1;
+// The cells of this phone's readings, so that offline it never leads back to one; a phone takes
+// a few hundred readings in a session, and the newest are the ones near it.
+export const TAKEN_MAX = 5000;
 
 export const SESSION_ENDED_NOTICE = 'The laptop ended this session. Readings taken before the end are kept.';
 
@@ -46,7 +52,7 @@ export function initialState() {
     geoError: '',
     track: Object.freeze([]),  // [{latDeg, lonDeg, t}], the newest last
     heading: null,          // degrees clockwise from true north, or null: no compass event yet
-    compass: 'none',        // 'none' (no orientation events) | 'waiting' (events expected)
+    compass: 'none',        // 'none' (no orientation events) | 'waiting' (events expected) | 'refused' (permission refused)
     compassNote: '',
     goal: null,             // proto.goal(), the newest by seq
     inField: null,          // the gateway's word on the last position posted
@@ -56,6 +62,7 @@ export function initialState() {
     layer: 'estimate',
     link: 'connecting',     // LinkMonitor's verdict
     lastReading: null,      // {goalSeq, cell, readingId} of the newest reading taken here
+    taken: Object.freeze([]),  // [{readingId, col, row}] of this phone's readings in the field, sent or waiting
     busy: false,            // the sensor is being read
     sensorStatus: 'none',
     sensorDetail: '',
@@ -108,13 +115,18 @@ export class PhoneStore extends Store {
    * does not answer) and what this phone kept of its own: its track and last reading. A session
    * that had already ended is shown as ended without a notice: nothing happened just now.
    */
-  fieldOpened({ session, track = [], lastReading = null }) {
+  fieldOpened({ session, track = [], lastReading = null, taken = [] }) {
     if (!this.state.agent) throw new Error('fieldOpened: not joined');
     const kept = Array.isArray(track) ? track.filter((p) => p && finite(p.latDeg) && finite(p.lonDeg)).slice(-TRACK_MAX_POINTS) : [];
+    const cells = Array.isArray(taken)
+      ? taken.filter((t) => t && Number.isInteger(t.col) && Number.isInteger(t.row)).slice(-TAKEN_MAX)
+        .map((t) => Object.freeze({ readingId: String(t.readingId ?? ''), col: t.col, row: t.row }))
+      : [];
     return this.#apply('fieldOpened', {
       session: session ?? this.state.session,
       track: Object.freeze(kept),
       lastReading: lastReading ?? null,
+      taken: Object.freeze(cells),
       ended: this.state.ended || Boolean((session ?? this.state.session)?.endedUnixMs),
     });
   }
@@ -167,11 +179,14 @@ export class PhoneStore extends Store {
     return this.#apply('compassPlanned', { compass: available ? 'waiting' : 'none', compassNote: note });
   }
 
-  /** The answer to the orientation permission; a refusal matters only while there is no heading. */
+  /**
+   * The answer to the orientation permission; a refusal matters only while there is no heading,
+   * and stands until the page is loaded again (compass.js compassText says so).
+   */
   compassAnswered({ granted, reason = '' }) {
-    if (granted) return this.#apply('compassAnswered', { compassNote: '' });
+    if (granted) return this.#apply('compassAnswered', { compass: 'waiting', compassNote: '' });
     if (this.state.heading !== null) return false;
-    return this.#apply('compassAnswered', { compassNote: reason });
+    return this.#apply('compassAnswered', { compass: 'refused', compassNote: reason });
   }
 
   /** A heading from an orientation event, with the calibration note ('' when it is fine). */
@@ -226,9 +241,22 @@ export class PhoneStore extends Store {
     if (!this.state.agent) throw new Error('readingQueued: not joined');
     if (typeof readingId !== 'string' || !readingId) throw new TypeError('readingQueued: a reading needs its id');
     const lastReading = Object.freeze({ goalSeq, cell: cell ? { col: cell.col, row: cell.row } : null, readingId });
-    return this.#apply('readingQueued', {
-      lastReading, notice: notice ?? '', noticeIsError: false, noticeReadingId: readingId,
-    });
+    const changes = { lastReading, notice: notice ?? '', noticeIsError: false, noticeReadingId: readingId };
+    if (cell && Number.isInteger(cell.col) && Number.isInteger(cell.row)) {
+      const taken = [...this.state.taken, Object.freeze({ readingId, col: cell.col, row: cell.row })];
+      changes.taken = Object.freeze(taken.slice(-TAKEN_MAX));
+    }
+    return this.#apply('readingQueued', changes);
+  }
+
+  /**
+   * The gateway refused a reading for good (the outbox keeps it, marked refused): it measured
+   * nothing, so its cell counts as not measured again unless another reading was taken there.
+   */
+  readingRefused(readingId) {
+    const taken = this.state.taken.filter((t) => t.readingId !== readingId);
+    if (taken.length === this.state.taken.length) return false;
+    return this.#apply('readingRefused', { taken: Object.freeze(taken) });
   }
 
   /** The gateway acknowledged a reading: the notice about it, if still shown, says so. */
@@ -250,7 +278,7 @@ export class PhoneStore extends Store {
     return this.#apply('sensorReadFinished', { busy: false });
   }
 
-  /** The Bluetooth sensor's connection: 'none' | 'connecting' | 'connected' | 'disconnected' | 'error'. */
+  /** The Bluetooth sensor's connection: 'none' | 'connecting' | 'connected' | 'disconnected' | 'error' | 'forgotten'. */
   sensorChanged(status, detail = '') {
     if (!SENSOR_STATES.includes(status)) throw new RangeError(`sensorChanged: unknown sensor state '${status}'`);
     return this.#apply('sensorChanged', { sensorStatus: status, sensorDetail: detail ?? '' });
@@ -294,4 +322,46 @@ export function gateOf(state) {
 /** The cell of the current fix, or null without a fix or a grid. */
 export function hereCell(state) {
   return state.fix && state.session?.grid ? cellOf(state.session.grid, state.fix) : null;
+}
+
+/**
+ * What Get Reading does now → 'sensor' (read the connected or chosen sensor), 'reconnect' (a
+ * sensor was in use before the page was loaded again and the browser forgot it: say so, with the
+ * button to connect it at hand, beside the box to type the value) or 'manual' (no sensor: the box
+ * to type the value).
+ */
+export function readingPath(state, { sensorChosen = false } = {}) {
+  if (sensorChosen) return 'sensor';
+  return state.sensorStatus === 'forgotten' ? 'reconnect' : 'manual';
+}
+
+/**
+ * What a join link opened in this tab means → {action, sessionId, joinToken}: 'open' (load the
+ * page for it: another session, or a new join token for a session this phone has not joined) or
+ * 'ignore' (no join link, or the one already open). The page's start and every `hashchange` ask
+ * it, so a new link opened in a tab that shows an ended session joins without a manual reload
+ * (only the fragment changes, so the browser loads nothing by itself).
+ *
+ * @param {{sessionId: string, joinToken: string, joined: boolean}} current what the page shows
+ * @param {string} hash location.hash
+ */
+export function joinLinkChange(current, hash) {
+  const { sessionId, joinToken } = parseJoinFragment(hash);
+  if (!sessionId) return { action: 'ignore', sessionId: '', joinToken: '' };
+  const differs = sessionId !== (current?.sessionId ?? '')
+    || (joinToken !== '' && joinToken !== (current?.joinToken ?? '') && !current?.joined);
+  return { action: differs ? 'open' : 'ignore', sessionId, joinToken };
+}
+
+/**
+ * What to tell the person when the laptop refuses this phone's token (401 unknown, 403 another
+ * session's): a laptop started afresh (a new data directory) knows none of the old links and
+ * phones, and an old QR code's link was replaced. `kind` is 'join' (the link's token) or 'agent'
+ * (this phone's own, remembered from the join).
+ */
+export function tokenRefusedText(kind, status, error = '') {
+  const why = error ? ` (${error})` : status ? ` (${status})` : '';
+  const what = kind === 'join' ? 'this join link' : 'this phone';
+  return `The laptop does not know ${what}${why}: it was restarted with new data, or the link is old. `
+    + 'Open the newest join link from the laptop, or scan its QR code again.';
 }

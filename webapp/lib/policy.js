@@ -1,6 +1,7 @@
 // When the phone may take a reading, and when it posts its position.
 
 import { cellOf, distanceAndBearing, sameCell } from './geo.js';
+import { formatCount, formatNumber, waitingText } from './walk-text.js';
 
 /**
  * Whether Get Reading is allowed now → {ok, code, message}. It refuses what the gateway
@@ -16,7 +17,7 @@ export function readingGate({ session, fix }) {
     return {
       ok: false,
       code: 'accuracy',
-      message: `GPS accuracy is ±${Math.round(fix.accuracyM)} m; this session needs ±${limit} m or better. Wait in the open until it improves.`,
+      message: `GPS accuracy is ±${formatCount(Math.round(fix.accuracyM))} m; this session needs ±${formatNumber(limit, 1)} m or better. Wait in the open until it improves.`,
     };
   }
   if (!session.grid) {
@@ -85,12 +86,15 @@ export class StatePolicy {
 
 /**
  * The headline of the phone and where its arrow points, from what the page knows → {state,
- * text, arrow}: `arrow` is 'waypoint' (the planner's next cell), 'next' (the cell after it on
- * the route, while a reading waits for the laptop) or null (no arrow at all).
+ * text, arrow, target?}: `arrow` is 'waypoint' (the planner's next cell), 'walk' (offline, the
+ * cell `target` chosen by walk-offline.js) or null (no arrow at all).
  *
  * After a reading the page does not ask for another one until the planner answers with a newer
  * goal (`lastReading.goalSeq` is the goal that was current when it was taken): online the answer
- * is a moment away, offline the person may walk on along the route or wait.
+ * is a moment away. Offline it may be minutes away, and the phone leads on by itself (`walk`,
+ * walk-offline.js offlineWalk): on along the rest of the route, then to the nearest new cell of
+ * the person's own part of the field, never back to a cell already measured. While the laptop
+ * cannot be reached the headline says how many readings wait for it.
  *
  * A goal that is the person's start spot (`goal.startSpot`, a session with a start rule) says
  * so: "Walk to your start spot", then "You are at your start spot: take the first reading".
@@ -104,38 +108,37 @@ export class StatePolicy {
  * @param {string} [o.geoError] why there is no GPS position
  * @param {boolean} [o.hasFix]
  * @param {boolean} [o.ended] the session has ended
+ * @param {number} [o.waiting] readings in the outbox not yet sent
+ * @param {{col, row}|null} [o.walk] offline, the next new cell (walk-offline.js offlineTarget)
  */
-export function fieldPrompt({ goal, here, link, lastReading, gate, geoError = '', hasFix = true, ended = false }) {
+export function fieldPrompt({ goal, here, link, lastReading, gate, geoError = '', hasFix = true, ended = false, waiting = 0, walk = null }) {
   if (ended) return { state: 'ended', text: 'This session has ended. Thank you!', arrow: null };
   if (goal?.finished) return { state: 'done', text: 'Your readings are done. Thank you!', arrow: null };
   if (!hasFix && geoError) return { state: 'blocked', text: geoError, arrow: null };
   const inCell = (c) => Boolean(here?.inside && c && sameCell(here, c));
+  const offline = link === 'offline';
+  const waits = offline ? waitingText(waiting) : '';
+  const withWaits = (text) => (waits ? `${text} · ${waits}` : text);
   if (lastReading && (!goal || goal.seq <= lastReading.goalSeq)) {
-    if (link !== 'offline') return { state: 'saved', text: 'Saved — next target coming', arrow: null };
-    const readInWaypoint = goal && lastReading.cell && sameCell(lastReading.cell, goal.waypoint);
-    let arrow = null;
-    if (goal && !readInWaypoint) arrow = 'waypoint';
-    else if (goal && nextRouteCell(goal)) arrow = 'next';
-    return { state: 'saved-offline', text: 'Saved — walk on to the next cell, or wait', arrow };
+    if (!offline) return { state: 'saved', text: 'Saved — next target coming', arrow: null };
+    if (!walk) {
+      return { state: 'saved-offline', text: `${waits || 'Saved'} — no new cell is left near you: wait for the laptop`, arrow: null };
+    }
+    if (inCell(walk)) return { state: 'go', text: withWaits('You are there: take the reading'), arrow: null, target: walk };
+    return { state: 'saved-offline', text: `${waits || 'Saved'} — walk on to a new cell`, arrow: 'walk', target: walk };
   }
   if (!goal) {
     return gate.ok
-      ? { state: 'first', text: 'Take a first reading where you stand', arrow: null }
+      ? { state: 'first', text: withWaits('Take a first reading where you stand'), arrow: null }
       : { state: 'blocked', text: gate.message || 'Waiting for a GPS fix…', arrow: null };
   }
   // A start spot (the session's start rule) is the person's first goal: its waypoint is the spot.
   if (inCell(goal.waypoint)) {
     return goal.startSpot
-      ? { state: 'go', text: 'You are at your start spot: take the first reading', arrow: null }
-      : { state: 'go', text: 'You are there: take the reading', arrow: null };
+      ? { state: 'go', text: withWaits('You are at your start spot: take the first reading'), arrow: null }
+      : { state: 'go', text: withWaits('You are there: take the reading'), arrow: null };
   }
   return goal.startSpot
-    ? { state: 'walk', text: 'Walk to your start spot', arrow: 'waypoint' }
-    : { state: 'walk', text: 'Walk where the arrow points', arrow: 'waypoint' };
-}
-
-/** The first cell of the goal's route after its waypoint, or null. */
-export function nextRouteCell(goal) {
-  const route = goal?.route ?? [];
-  return route.find((c) => !sameCell(c, goal.waypoint)) ?? null;
+    ? { state: 'walk', text: withWaits('Walk to your start spot'), arrow: 'waypoint' }
+    : { state: 'walk', text: withWaits('Walk where the arrow points'), arrow: 'waypoint' };
 }

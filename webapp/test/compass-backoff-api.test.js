@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { headingFromEvent, compassPlan } from '../lib/compass.js';
+import { headingFromEvent, compassPlan, compassText } from '../lib/compass.js';
 import { Backoff } from '../lib/backoff.js';
 import { Api, sessionPath } from '../lib/api.js';
 
@@ -27,6 +27,22 @@ test('compass plan by browser', () => {
   assert.deepEqual(compassPlan({ DeviceOrientationEvent: function () {}, ondeviceorientation: null }),
     { events: ['deviceorientation'], needsPermission: false }, 'Firefox');
   assert.deepEqual(compassPlan({}), { events: [], needsPermission: false });
+});
+
+test('the compass line says why the arrow is north-up once, and that a reload asks again after a refusal', () => {
+  const refused = compassText({ heading: null, compass: 'refused', note: 'compass refused' });
+  assert.equal(refused, 'compass refused: the arrow is north-up; reload the page to be asked again');
+  assert.equal(refused.match(/north-up/g).length, 1, 'said once');
+  assert.equal(compassText({ heading: null, compass: 'refused', note: 'compass unavailable (NotAllowedError)' }),
+    'compass unavailable (NotAllowedError): the arrow is north-up; reload the page to be asked again');
+  assert.equal(compassText({ heading: null, compass: 'refused' }), 'compass refused: the arrow is north-up; reload the page to be asked again');
+  assert.equal(compassText({ heading: null, compass: 'none', note: '' }), 'no compass: the arrow is north-up');
+  assert.equal(compassText({ heading: null, compass: 'waiting', note: 'tap anywhere to allow the compass' }),
+    'tap anywhere to allow the compass; until then the arrow is north-up');
+  assert.equal(compassText({ heading: null, compass: 'waiting' }), 'no compass heading yet: the arrow is north-up');
+  assert.equal(compassText({ heading: 12, compass: 'refused', note: '' }), '', 'a heading: nothing to say');
+  assert.equal(compassText({ heading: 0, compass: 'waiting', note: 'calibrate: move the phone in a figure of eight' }),
+    'calibrate: move the phone in a figure of eight');
 });
 
 test('backoff doubles to its cap and jitter only shortens', () => {

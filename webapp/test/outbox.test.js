@@ -36,11 +36,89 @@ const reading = (n) => ({
   summary: { value: n / 10 },
 });
 
-test('classifyStatus: 2xx ack, 429/408/5xx retry, other 4xx reject', () => {
+test('classifyStatus: 2xx ack; 408/425/429/5xx retry the outbox; no reading is refused for a reason a retry changes', () => {
   assert.equal(classifyStatus(201), 'ack');
   assert.equal(classifyStatus(200), 'ack');
-  for (const s of [429, 408, 500, 502, 503, 0]) assert.equal(classifyStatus(s), 'retry', String(s));
-  for (const s of [400, 401, 403, 404, 409, 413, 422]) assert.equal(classifyStatus(s), 'reject', String(s));
+  for (const s of [408, 425, 429, 500, 502, 503, 504, 0]) assert.equal(classifyStatus(s), 'retry', String(s));
+  assert.equal(classifyStatus(503, 'readingId a1-000003-beef is being stored at this moment; send it again shortly'), 'retry');
+  // The gateway's words (gateway/validation.cpp, reading_admission.cpp, registry_readings.cpp)
+  // for refusals of this one reading that a retry or a corrected clock changes: held.
+  const held = [
+    [422, 'takenUnixMs is ahead of the laptop\'s clock by more than 10 minutes; check the phone\'s time'],
+    [422, 'takenUnixMs is more than 7 days old'],
+    [400, 'sentUnixMs is more than a year from the laptop\'s clock; set the phone\'s date'],
+    [409, 'readingId a1-000003-beef is being stored at this moment; send it again shortly'],
+    [422, 'this session holds the most readings it can (20000)'],
+    [422, 'the gateway holds the most readings it can (400000)'],
+  ];
+  for (const [status, message] of held) assert.equal(classifyStatus(status, message), 'hold', `${status} ${message}`);
+  // Refusals no retry can change: kept, marked refused, shown.
+  const refused = [
+    [400, 'malformed JSON: unexpected end of input'],
+    [400, 'takenUnixMs is required (Unix milliseconds)'],
+    [400, 'fix.latDeg must be a latitude between -90 and 90'],
+    [400, 'source must be "ble" or "manual"'],
+    [401, 'unknown token'],
+    [403, 'this token belongs to another session'],
+    [403, 'readings are posted with an agent token'],
+    [404, 'no agent \'a9\''],
+    [409, 'readingId a1-000003-beef was sent before with other content'],
+    [410, 'the session has ended'],
+    [413, 'the body is larger than 16384 bytes'],
+    [422, 'value must be between 0 and 0.7 m3/m3'],
+    [422, 'the position is outside the session\'s field'],
+    [422, 'the position is in an obstacle cell'],
+    [422, 'GPS accuracy 40.0 m is worse than this session allows (25.0 m); wait for a better fix'],
+    [422, 'sensor.vwcM3m3 is the sensor\'s error value -9999'],
+    [422, ''],
+  ];
+  for (const [status, message] of refused) assert.equal(classifyStatus(status, message), 'reject', `${status} ${message}`);
+});
+
+test('a reading held for its clock waits with its own backoff while the next ones go; it is never dropped', async () => {
+  const clockRefusal = { status: 422, body: { error: 'takenUnixMs is ahead of the laptop\'s clock by more than 10 minutes; check the phone\'s time' } };
+  const { outbox, gw, clock, rejects } = makeOutbox({ script: [clockRefusal, 201, clockRefusal, clockRefusal, 201] });
+  outbox.start();
+  outbox.add(reading(1));
+  outbox.add(reading(2));
+  await settle();
+  assert.deepEqual(gw.calls.map((c) => c.readingId), [1, 2].map((n) => reading(n).readingId), 'the next reading is not held back');
+  let held = outbox.pending();
+  assert.deepEqual(held.map((i) => i.readingId), [reading(1).readingId]);
+  assert.match(held[0].lastError, /clock/, 'the gateway\'s words are kept for the person');
+  assert.equal(held[0].lastStatus, 422);
+  assert.equal(rejects.length, 0);
+  assert.equal(outbox.snapshot().failures, 0, 'the laptop answered: no outage backoff');
+  await clock.advance(999);
+  assert.equal(gw.calls.length, 2);
+  await clock.advance(1);
+  assert.equal(gw.calls.length, 3, 'tried again after its own 1 s');
+  await clock.advance(2000);
+  assert.equal(gw.calls.length, 4, 'then after 2 s');
+  // "Send now" (or the link coming back) does not wait for the hold.
+  await outbox.retryNow();
+  await settle();
+  assert.equal(gw.calls.length, 5);
+  assert.equal(outbox.pending().length, 0, 'stored once the clock is right');
+  assert.equal(outbox.snapshot().sent[0].readingId, reading(1).readingId);
+  assert.ok(gw.calls.filter((c) => c.readingId === reading(1).readingId).every((c) => c.body === gw.calls[0].body), 'the same bytes each time');
+});
+
+test('a held reading survives a reload and is sent by the new page', async () => {
+  const storage = memoryStorage();
+  const full = { status: 422, body: { error: 'this session holds the most readings it can (20000)' } };
+  const first = makeOutbox({ storage, script: [full] });
+  first.outbox.start();
+  first.outbox.add(reading(1));
+  await settle();
+  first.outbox.stop();
+  assert.equal(first.outbox.pending().length, 1);
+  const second = makeOutbox({ storage, clock: first.clock, script: [201] });
+  second.outbox.start();
+  await settle();
+  await first.clock.advance(1000);
+  assert.equal(second.outbox.pending().length, 0);
+  assert.equal(second.gw.calls.length, 1);
 });
 
 test('a reading is sent at once and leaves the outbox on 201', async () => {
@@ -101,7 +179,7 @@ test('the backoff is capped and a long outage does not overflow it', async () =>
   assert.ok(s.retryAtMs - clock.now() <= 30000, 'capped at 30 s');
 });
 
-test('4xx other than 429 is a permanent rejection: kept, shown, never resent; the queue moves on', async () => {
+test('a refusal no retry can change is permanent: kept, shown, never resent; the queue moves on', async () => {
   const { outbox, gw, clock, rejects } = makeOutbox({
     script: [{ status: 422, body: { error: 'fix.accuracyM 40 is worse than the session allows (25 m)' } }, 201],
   });

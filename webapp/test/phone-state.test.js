@@ -1,8 +1,8 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  PhoneStore, initialState, reportedFix, gateOf, hereCell,
-  TRACK_MAX_POINTS, SESSION_ENDED_NOTICE,
+  PhoneStore, initialState, reportedFix, gateOf, hereCell, readingPath, joinLinkChange, tokenRefusedText,
+  TRACK_MAX_POINTS, TAKEN_MAX, SESSION_ENDED_NOTICE,
 } from '../lib/phone-state.js';
 import { fromLocal, normaliseGrid } from '../lib/geo.js';
 import { mapStale } from '../lib/api.js';
@@ -155,8 +155,10 @@ test('compass: the plan, the heading, and a refusal that matters only without a 
   assert.equal(store.state.compass, 'waiting');
   store.compassAnswered({ granted: false, reason: 'compass refused' });
   assert.equal(store.state.compassNote, 'compass refused');
+  assert.equal(store.state.compass, 'refused', 'until the page is loaded again');
   store.compassAnswered({ granted: true });
   assert.equal(store.state.compassNote, '');
+  assert.equal(store.state.compass, 'waiting');
   assert.equal(store.headingChanged(NaN), false);
   store.headingChanged(123.4, 'calibrate');
   assert.deepEqual([store.state.heading, store.state.compassNote], [123.4, 'calibrate']);
@@ -232,6 +234,57 @@ test('a reading queued becomes the last reading and the notice speaks of it unti
   const fresh = new PhoneStore();
   fresh.opened({ sessionId: 's1' });
   assert.throws(() => fresh.readingQueued({ readingId: 'x-1' }), /not joined/);
+});
+
+test('the cells of the readings taken: kept across a reload, a refused one forgotten, bounded', () => {
+  const { store } = onField({ taken: [{ readingId: 'a1-1', col: 1, row: 1 }, { col: 'x', row: 2 }, null] });
+  assert.deepEqual(store.state.taken, [{ readingId: 'a1-1', col: 1, row: 1 }], 'what was stored, valid cells only');
+  store.readingQueued({ readingId: 'a1-2', goalSeq: 1, cell: { col: 2, row: 1, inside: true } });
+  store.readingQueued({ readingId: 'a1-3', goalSeq: 1, cell: null });
+  assert.deepEqual(store.state.taken.map((t) => t.readingId), ['a1-1', 'a1-2'], 'a reading off the grid has no cell');
+  assert.equal(store.readingRefused('a1-2'), true);
+  assert.deepEqual(store.state.taken.map((t) => t.readingId), ['a1-1']);
+  assert.equal(store.readingRefused('a1-9'), false, 'not one of them: nothing changes');
+  const many = Array.from({ length: TAKEN_MAX + 5 }, (_, i) => ({ readingId: `r${i}`, col: i % 15, row: 0 }));
+  const { store: full } = onField({ taken: many });
+  assert.equal(full.state.taken.length, TAKEN_MAX);
+  assert.equal(full.state.taken[0].readingId, 'r5', 'the newest kept');
+});
+
+test('Get Reading: the sensor when one is chosen, the typed value otherwise, and a word when a reload forgot the sensor', () => {
+  const { store } = onField();
+  assert.equal(readingPath(store.state, { sensorChosen: true }), 'sensor');
+  assert.equal(readingPath(store.state), 'manual', 'no sensor ever: the box to type the value');
+  store.sensorChanged('forgotten', 'METER-TER12-7: connect it again');
+  assert.equal(readingPath(store.state), 'reconnect');
+  assert.equal(readingPath(store.state, { sensorChosen: true }), 'sensor');
+  store.sensorChanged('connected', 'METER-TER12-7');
+  assert.equal(readingPath(store.state, { sensorChosen: true }), 'sensor');
+  store.sensorChanged('disconnected', 'METER-TER12-7');
+  assert.equal(readingPath(store.state), 'manual', 'chosen, then left: Get Reading reconnects (the sensor is chosen)');
+});
+
+test('a join link opened in the same tab: another session or a new token opens it, the same link or none does nothing', () => {
+  const shown = { sessionId: 's-old', joinToken: 'jt-old', joined: true };
+  assert.deepEqual(joinLinkChange(shown, '#s=s-new&t=jt-new'), { action: 'open', sessionId: 's-new', joinToken: 'jt-new' },
+    'the newest link of a laptop started afresh');
+  assert.equal(joinLinkChange(shown, '#s=s-old&t=jt-old').action, 'ignore', 'the link already open');
+  assert.equal(joinLinkChange(shown, '#s=s-old&t=jt-rotated').action, 'ignore', 'joined: the phone\'s own token stands');
+  assert.equal(joinLinkChange({ ...shown, joined: false }, '#s=s-old&t=jt-rotated').action, 'open', 'not joined: the new token is the way in');
+  assert.equal(joinLinkChange({ ...shown, joined: false }, '#s=s-old').action, 'ignore', 'no token: nothing new');
+  assert.equal(joinLinkChange(shown, '').action, 'ignore', 'Leave clears the fragment');
+  assert.equal(joinLinkChange(shown, '#laptop=abc').action, 'ignore', 'not a join link');
+  assert.equal(joinLinkChange({ sessionId: '', joinToken: '', joined: false }, '#s=s1&t=jt').action, 'open', 'the welcome screen');
+  assert.equal(joinLinkChange(null, '#s=s1&t=jt').action, 'open');
+});
+
+test('a refused token says the laptop restarted or the link is old, and what to do', () => {
+  const join = tokenRefusedText('join', 401, 'unknown token');
+  assert.match(join, /^The laptop does not know this join link \(unknown token\)/);
+  assert.match(join, /restarted with new data, or the link is old/);
+  assert.match(join, /Open the newest join link from the laptop, or scan its QR code again\.$/);
+  assert.match(tokenRefusedText('agent', 403, 'this token belongs to another session'), /^The laptop does not know this phone \(this token belongs to another session\)/);
+  assert.match(tokenRefusedText('agent', 401), /^The laptop does not know this phone \(401\): /);
 });
 
 test('one sensor read at a time', () => {

@@ -52,13 +52,51 @@ test('the there-state: no arrow in the target cell, no second prompt until a new
   // A reading in the cell: saved, and no new "take the reading" while goal 4 stands.
   const read = { goalSeq: 4, cell: { col: 2, row: 3 } };
   assert.deepEqual(fieldPrompt({ ...base, lastReading: read }), { state: 'saved', text: 'Saved — next target coming', arrow: null });
-  // Offline: walk on along the route (the cell after the waypoint), or wait.
-  assert.deepEqual(fieldPrompt({ ...base, lastReading: read, link: 'offline' }),
-    { state: 'saved-offline', text: 'Saved — walk on to the next cell, or wait', arrow: 'next' });
   // The planner's answer: a newer goal, even in the same cell, asks again.
   assert.equal(fieldPrompt({ ...base, goal: { ...goal, seq: 5 }, lastReading: read }).state, 'go');
-  // A reading elsewhere, offline: the arrow still leads to the waypoint.
-  assert.equal(fieldPrompt({ ...base, here: { inside: true, col: 0, row: 0 }, lastReading: { goalSeq: 4, cell: { col: 0, row: 0 } }, link: 'offline' }).arrow, 'waypoint');
+});
+
+test('offline after a reading: the arrow leads to the walk\'s new cell and the headline counts what waits', async () => {
+  const { fieldPrompt } = await import('../lib/policy.js');
+  const goal = { seq: 4, finished: false, waypoint: { col: 2, row: 3 }, route: [{ col: 2, row: 3 }, { col: 3, row: 3 }] };
+  const ok = { ok: true, message: '' };
+  const read = { goalSeq: 4, cell: { col: 2, row: 3 } };
+  const base = { goal, here: { inside: true, col: 2, row: 3 }, link: 'offline', lastReading: read, gate: ok };
+  assert.deepEqual(fieldPrompt({ ...base, waiting: 3, walk: { col: 3, row: 3 } }),
+    { state: 'saved-offline', text: '3 readings wait for the laptop — walk on to a new cell', arrow: 'walk', target: { col: 3, row: 3 } });
+  assert.equal(fieldPrompt({ ...base, waiting: 1, walk: { col: 3, row: 3 } }).text, '1 reading waits for the laptop — walk on to a new cell');
+  assert.equal(fieldPrompt({ ...base, waiting: 0, walk: { col: 3, row: 3 } }).text, 'Saved — walk on to a new cell',
+    'sent just before the link went: nothing waits');
+  // Standing in the new cell: take the reading there.
+  assert.deepEqual(fieldPrompt({ ...base, here: { inside: true, col: 3, row: 3 }, waiting: 2, walk: { col: 3, row: 3 } }),
+    { state: 'go', text: 'You are there: take the reading · 2 readings wait for the laptop', arrow: null, target: { col: 3, row: 3 } });
+  // Nothing new is left near the person: no arrow, wait.
+  assert.deepEqual(fieldPrompt({ ...base, waiting: 2, walk: null }),
+    { state: 'saved-offline', text: '2 readings wait for the laptop — no new cell is left near you: wait for the laptop', arrow: null });
+  // The walk never points at the waypoint just because the reading was taken elsewhere: it is
+  // whatever cell walk-offline.js chose.
+  const elsewhere = fieldPrompt({ ...base, here: { inside: true, col: 0, row: 0 }, lastReading: { goalSeq: 4, cell: { col: 0, row: 0 } }, waiting: 1, walk: { col: 1, row: 0 } });
+  assert.deepEqual([elsewhere.arrow, elsewhere.target], ['walk', { col: 1, row: 0 }]);
+  // Online the count is not news (the outbox chip has it); offline the walk to the planner's
+  // waypoint says it too.
+  assert.equal(fieldPrompt({ ...base, link: 'live', waiting: 2 }).text, 'Saved — next target coming');
+  assert.equal(fieldPrompt({ ...base, lastReading: null, here: { inside: true, col: 0, row: 0 }, waiting: 2 }).text,
+    'Walk where the arrow points · 2 readings wait for the laptop');
+  assert.equal(fieldPrompt({ ...base, lastReading: null, here: { inside: true, col: 0, row: 0 }, link: 'live', waiting: 2 }).text,
+    'Walk where the arrow points');
+});
+
+test('the counts follow the browser\'s language', async () => {
+  const { waitingText, formatCount, formatMetres, formatNumber } = await import('../lib/walk-text.js');
+  assert.equal(waitingText(0), '');
+  assert.equal(waitingText(1, 'en'), '1 reading waits for the laptop');
+  assert.equal(waitingText(12, 'en'), '12 readings wait for the laptop');
+  assert.equal(waitingText(1234, 'de'), '1.234 readings wait for the laptop');
+  assert.equal(formatCount(1234, 'en'), '1,234');
+  assert.equal(formatMetres(4.25, 'de'), '4,3 m');
+  assert.equal(formatMetres(37.4, 'en'), '37 m');
+  assert.equal(formatNumber(0.7, 3, 'fr'), '0,7');
+  assert.equal(formatNumber(-40, 3, 'en'), '-40');
 });
 
 test('the headline says why nothing can be done: location refused, no goal yet, ended', async () => {

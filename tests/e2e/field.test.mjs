@@ -61,6 +61,14 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
     await dashboard.check('input[name=placement][value=shape]');
     await dashboard.setInputFiles('#field-file', { name: 'meadow.geojson', mimeType: 'application/geo+json', buffer: Buffer.from(JSON.stringify(FIELD)) });
     await dashboard.waitForFunction(() => document.getElementById('field-summary').textContent.startsWith('meadow.geojson'));
+    // Before creating, the form shows the size the boundary gives, not its 15 × 15 default.
+    const preview = await dashboard.evaluate(() => ({
+      width: document.querySelector('input[name=widthCells]').value,
+      height: document.querySelector('input[name=heightCells]').value,
+      summary: document.getElementById('field-summary').textContent,
+    }));
+    assert.deepEqual([preview.width, preview.height], ['12', '10'], preview.summary);
+    assert.match(preview.summary, /120 m × 100 m, so 12 × 10 cells of 10 m/);
     await dashboard.click('#btn-create');
     await dashboard.waitForFunction(() => document.getElementById('join-url').textContent.includes('/app/#s='));
     const joinHash = new URL(await dashboard.textContent('#join-url')).hash;
@@ -204,6 +212,20 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
     assert.match(await dashboard.textContent('#s-state'), /^Ended at /);
     assert.equal(await dashboard.isHidden('#qr-box'), true, 'no QR code of an ended session');
     await dashboard.waitForFunction(() => / · ended$/.test(document.querySelector('#session-select option').textContent));
+    // It is listed with the ended sessions, with its exports; Delete… asks first, and "Keep it"
+    // keeps it.
+    await dashboard.waitForSelector('#ended:not([hidden]) #ended-list tbody tr');
+    const endedRow = await dashboard.evaluate(() => {
+      const tr = document.querySelector('#ended-list tbody tr');
+      return { name: tr.cells[0].textContent, readings: tr.cells[3].textContent, links: [...tr.querySelectorAll('a')].map((a) => a.dataset.kind) };
+    });
+    assert.deepEqual(endedRow, { name: 'e2e field shape', readings: String(values.length), links: ['csv', 'geojson', 'tif'] });
+    await dashboard.click('#ended-list [data-action=delete]');
+    await dashboard.waitForFunction(() => /for good\?/.test(document.querySelector('#ended-list .confirm-row')?.textContent ?? ''));
+    assert.equal(await dashboard.evaluate(() => document.activeElement.dataset.action), 'delete-no', 'the safe answer has the focus');
+    await dashboard.click('#ended-list [data-action=delete-no]');
+    await dashboard.waitForFunction(() => !document.querySelector('#ended-list .confirm-row'));
+    assert.equal((await h.api(base, 'GET', `/api/v1/sessions/${sessionId}`)).status, 200, 'kept');
     // The progress badge says so too (it said "live": the event stream still was).
     await dashboard.waitForFunction(() => document.getElementById('link').textContent === 'ended');
     await page.waitForFunction(() => document.getElementById('prompt').dataset.state === 'ended');

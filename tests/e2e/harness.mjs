@@ -152,10 +152,30 @@ export async function startGateway({ domain, dataDir, httpPort = 0, httpsPort = 
   child.httpPort = Number(http[1]);
   child.httpsPort = Number(https[1]);
   child.base = `http://127.0.0.1:${child.httpPort}`;
+  child.startOptions = { domain, dataDir, adminToken };
   // The gateway wrote it before it listened; the tests call as the laptop with it.
   child.laptopKey = readFileSync(path.join(dataDir, 'laptop.key'), 'utf8').trim();
   laptopKeys.set(child.base, child.laptopKey);
   return child;
+}
+
+/**
+ * Stops `gateway` and starts it again on the same data folder and the same ports, so that pages
+ * open on it stay on the same origin. With `newLaptopKey`, its laptop.key is removed first, as
+ * `bionic up` does at each start: the gateway makes a new one, and api() calls with that from
+ * then on. Resolves with the new gateway (the old one has exited).
+ */
+export async function restartGateway(gateway, { newLaptopKey = false } = {}) {
+  await gateway.stop();
+  const { domain, dataDir, adminToken } = gateway.startOptions;
+  if (newLaptopKey) rmSync(path.join(dataDir, 'laptop.key'), { force: true });
+  // The old process's connections may hold the ports a moment longer: try again until it binds
+  // (waitFor names the last failure if it never does).
+  return waitFor(`the gateway to listen again on ${gateway.httpPort} and ${gateway.httpsPort}`, async () => {
+    const next = await startGateway({ domain, dataDir, httpPort: gateway.httpPort, httpsPort: gateway.httpsPort, adminToken });
+    if (next.base !== gateway.base) throw new Error(`the gateway came back on ${next.base}, not ${gateway.base}`);
+    return next;
+  }, { timeoutMs: 30000, intervalMs: 200 });
 }
 
 // base → the laptop key of the gateway there: api() calls as the laptop unless given a token.

@@ -1,12 +1,15 @@
 // Following one session live: its event stream (session, map, agents, readings, heartbeats),
 // the catch-up fetches after a gap or a reconnection, the map, ending the session, and the
 // clicks that choose the layer or the person shown. Each answer is a transition of the store.
+// A key the gateway refuses stops the stream (it would only be refused again, every 30 s);
+// reconnect() follows the same session afresh with the key the page has now.
 
 import { Api, sessionPath, fetchNewestMap, mapStale } from '../lib/api.js';
 import { EventStream } from '../lib/events.js';
 import { LinkMonitor } from '../lib/link-status.js';
 import * as proto from '../lib/proto.js';
 import { sessionToken } from '../lib/dashboard-state.js';
+import { isKeyRefused } from '../lib/dashboard-key.js';
 
 const $ = (id) => document.getElementById(id);
 const AGENTS_REFRESH_MS = 500;
@@ -21,19 +24,26 @@ export function startLive(store, { onEnded }) {
   let fetchingReadings = false;
   let mapFetching = false;
 
+  /** Whether a failed request was the gateway refusing the page's key (it then says so). */
+  function refused(error) {
+    if (!isKeyRefused(error?.status, { error: error?.message })) return false;
+    store.laptopKeyRefused();
+    return true;
+  }
+
   async function refreshSession() {
     try {
       store.sessionUpdated(proto.session(await sessionApi().get(sessionPath(store.state.sessionId))));
     } catch (error) {
-      $('s-desc').textContent = `Could not load the session: ${error.message}`;
+      if (!refused(error)) $('s-desc').textContent = `Could not load the session: ${error.message}`;
     }
   }
 
   async function refreshAgents() {
     try {
       store.agentsListed(proto.agentList(await sessionApi().get(sessionPath(store.state.sessionId, 'agents'))));
-    } catch {
-      // the next `agents` event brings them
+    } catch (error) {
+      refused(error);  // else the next `agents` event brings them
     }
   }
 
@@ -57,8 +67,8 @@ export function startLive(store, { onEnded }) {
         store.readingsListed(sid, list);
         if (sid !== store.state.sessionId || list.readings.length < READINGS_PAGE) break;
       }
-    } catch {
-      // the stream's next reconnection tries again
+    } catch (error) {
+      refused(error);  // else the stream's next reconnection tries again
     } finally {
       fetchingReadings = false;
     }
@@ -103,6 +113,9 @@ export function startLive(store, { onEnded }) {
     $('session-select').value = sessionId;
 
     await refreshSession();
+    // Meanwhile another session was opened, or the key was refused: no stream for this one.
+    if (store.state.sessionId !== sessionId || store.state.keyRefused) return;
+    if (stream) stream.stop();
     const token = sessionToken(store.state);
     stream = new EventStream({
       url: `${sessionPath(sessionId, 'events')}${token ? `?token=${encodeURIComponent(token)}` : ''}`,
@@ -116,11 +129,31 @@ export function startLive(store, { onEnded }) {
           fetchReadings();
           refreshAgents();
         }
+        // The browser gave up on the stream: an EventSource does not tell why, a request does
+        // (a gateway restarted with a new laptop key answers 401 "unknown token").
+        if (status === 'retrying') refreshSession();
       },
     });
     stream.start();
     fetchMap();
   }
+
+  /** Follows the session again from the start, with the page's key as it is now. */
+  function reconnect() {
+    const sid = store.state.sessionId;
+    if (sid) return open(sid);
+    return Promise.resolve();
+  }
+
+  // A refused key is refused again on every retry: stop until a new key comes (reconnect()).
+  // A session that is followed no more (deleted) has nothing to stream.
+  store.subscribe((st, prev) => {
+    if (!stream || !((st.keyRefused && !prev.keyRefused) || (!st.sessionId && prev.sessionId))) return;
+    const stopping = stream;
+    stream = null;
+    // After this transition has told everyone: stopping reports the stream's status, a change.
+    queueMicrotask(() => stopping.stop());
+  });
 
   for (const radio of document.querySelectorAll('input[name=layer]')) {
     radio.addEventListener('change', () => store.layerChosen(radio.value));
@@ -138,7 +171,8 @@ export function startLive(store, { onEnded }) {
       $('end-error').textContent = '';
       onEnded();
     } catch (error) {
-      $('end-error').textContent = error.status ? `The gateway refused: ${error.message}` : 'The gateway does not answer.';
+      if (refused(error)) $('end-error').textContent = '';
+      else $('end-error').textContent = error.status ? `The gateway refused: ${error.message}` : 'The gateway does not answer.';
     } finally {
       $('btn-end-yes').disabled = false;
     }
@@ -151,5 +185,5 @@ export function startLive(store, { onEnded }) {
 
   /** The link as the monitor sees it now: a missed heartbeat is news without any event. */
   const updateLink = () => store.linkChanged(link.status());
-  return { open, updateLink };
+  return { open, reconnect, updateLink };
 }

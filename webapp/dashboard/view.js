@@ -1,12 +1,15 @@
-// The dashboard's session panel, drawn from the store's state: the session's description and
-// exports, the QR code, the progress figures, the people table, the readings table and the map.
+// The dashboard drawn from the store's state: the header's health pill and the banner of a
+// refused key, and the session panel — the session's description and exports, the QR code,
+// the progress figures, the people table, the readings table and the map. The ended sessions'
+// list is ended.js's.
 
 import { sessionPath } from '../lib/api.js';
 import { gridMetres } from '../lib/geo.js';
 import { drawField, agentColour, minEstimateSpan, showLegend } from '../lib/map-view.js';
 import { unmappedFigure, variogramText } from '../lib/progress.js';
 import { DEFAULT_STATE_POLICY } from '../lib/policy.js';
-import { sessionToken, startRuleText, nextCellOf, progressBadge } from '../lib/dashboard-state.js';
+import { sessionToken, startRuleText, nextCellOf, progressBadge, sdScaleOf } from '../lib/dashboard-state.js';
+import { headerStatus, healthWarning, KEY_REFUSED_TEXT } from '../lib/dashboard-key.js';
 import { formatTime, formatValue, unitText } from '../lib/format.js';
 
 const $ = (id) => document.getElementById(id);
@@ -42,11 +45,13 @@ function row(cells, className = '') {
 /**
  * A phone's link as the dashboard sees it: from when it was last heard (positions come at
  * least every 10 s), and the gateway's verdict that it left (silent a minute, when the planner
- * drops it too).
+ * drops it too). While the gateway refuses the page's key the page hears nothing, which says
+ * nothing of the phones.
  */
-function phoneStatus(a, ended) {
+function phoneStatus(a, ended, keyRefused = false) {
   const age = a.lastSeenUnixMs ? Date.now() - a.lastSeenUnixMs : Infinity;
   if (ended) return { code: 'ended', text: 'ended', kind: '', gone: true };
+  if (keyRefused) return { code: 'unknown', text: 'not known', kind: '', gone: !a.active };
   if (!a.lastSeenUnixMs) return { code: 'never', text: 'never seen', kind: 'warn', gone: true };
   if (!a.active) return { code: 'gone', text: 'gone', kind: '', gone: true };
   if (age <= PHONE_OFFLINE_MS) return { code: 'live', text: 'live', kind: 'ok', gone: false };
@@ -81,7 +86,7 @@ function renderSession(st, s) {
 }
 
 function renderProgress(st, s) {
-  const badge = progressBadge(st.link, s);
+  const badge = progressBadge(st.link, s, { keyRefused: st.keyRefused });
   $('link').textContent = badge.text;
   $('link').className = `pill ${badge.kind}`;
   const sum = st.summary;
@@ -102,7 +107,7 @@ function renderTables(st, s, ids) {
     swatch.style.background = agentColour(a.agentId, ids);
     const name = document.createElement('span');
     name.append(swatch, a.displayName);
-    const status = phoneStatus(a, Boolean(s.endedUnixMs));
+    const status = phoneStatus(a, Boolean(s.endedUnixMs), st.keyRefused);
     const linkCell = document.createElement('span');
     linkCell.className = `pill ${status.kind}`;
     linkCell.textContent = status.text;
@@ -151,12 +156,28 @@ function renderMap(st, s, ids) {
   }));
   const readings = [...st.readings.values()].filter((r) => r.fix).map((r) => toM(r.fix));
   const canvas = $('map');
-  drawField(canvas.getContext('2d'), { grid: s.grid, map: st.map, layer: st.layer, minSpan: minEstimateSpan(s), obstacles: s.obstacles, readings, agents, goals });
-  showLegend({ canvas, bar: $('legend-bar'), lo: $('legend-lo'), hi: $('legend-hi'), caption: $('map-caption') }, st.map, st.layer, s);
+  const sdScale = sdScaleOf(st);
+  drawField(canvas.getContext('2d'), { grid: s.grid, map: st.map, layer: st.layer, minSpan: minEstimateSpan(s), sdScale, obstacles: s.obstacles, readings, agents, goals });
+  showLegend({ canvas, bar: $('legend-bar'), lo: $('legend-lo'), hi: $('legend-hi'), caption: $('map-caption') }, st.map, st.layer, s, { sdScale });
 }
 
-/** Draws the session panel from the state (nothing before a session is loaded). */
+/** The header's health pill and the banner of a refused key: one verdict, not two. */
+function renderHeader(st) {
+  const h = headerStatus(st.health, { keyRefused: st.keyRefused });
+  $('health').textContent = h.text;
+  $('health').className = `pill ${h.kind}`;
+  $('health-detail').textContent = h.detail;
+  $('key-refused').hidden = !st.keyRefused;
+  $('key-refused').textContent = st.keyRefused ? KEY_REFUSED_TEXT : '';
+  const warning = healthWarning(st.health);
+  $('health-warning').hidden = !warning;
+  $('health-warning').textContent = warning ? `Phones may not reach the laptop: ${warning}` : '';
+}
+
+/** Draws the page from the state (the session panel only while a session is followed). */
 export function render(st) {
+  renderHeader(st);
+  $('session').hidden = !st.sessionId;
   const s = st.session;
   if (!s) return;
   const ids = st.agents.map((a) => a.agentId);

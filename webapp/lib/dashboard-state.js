@@ -6,9 +6,15 @@
 // What the dashboard follows is one session at a time: sessionOpened starts afresh (no map,
 // agents or readings of the previous one), and answers that arrive late for a session no longer
 // open are ignored (readingsListed, sessionUpdated and mapReceived take the session id).
+//
+// Around it: the laptop key (a new link opened in the tab replaces it; the gateway refusing it
+// is remembered, for the page to say so instead of "offline"), the gateway's health, and the
+// list's ended sessions with the confirmation step of deleting one.
 
 import { Store, commit } from './state-cell.js';
 import { parseJoinFragment } from './validate.js';
+import { uncertaintyScale } from './map-view.js';
+import { KEY_REFUSED_BADGE } from './dashboard-key.js';
 
 export const LINK_STATES = Object.freeze(['connecting', 'live', 'offline']);
 export const MAP_LAYERS = Object.freeze(['estimate', 'variance']);
@@ -32,6 +38,12 @@ export function initialDashboardState(adminToken = '') {
     layer: 'estimate',
     link: 'connecting',
     selected: '',                  // the person whose goal and route the map shows
+    keyRefused: false,             // the gateway answered "unknown token" to adminToken
+    health: undefined,             // the last /healthz answer; undefined before the first, null when none came
+    showAllEnded: false,           // the list shows every ended session, not only the newest
+    deleting: null,                // {sessionId, step: 'confirm' | 'sending'} while a delete is asked
+    deleteNote: null,              // {sessionId, ok, text}: how the last delete went
+    uncertaintyScales: Object.freeze({}), // sessionId → the uncertainty scale kept (map-view.js)
   });
 }
 
@@ -50,15 +62,101 @@ export class DashboardStore extends Store {
     return commit(this, name, changes);
   }
 
-  /** An admin token typed in (or '' to use the laptop key no more). */
+  /** An admin token typed in (or '' to use the laptop key no more); it is not known to be refused. */
   adminTokenSet(token) {
-    return this.#apply('adminTokenSet', { adminToken: String(token ?? '').trim() });
+    return this.#apply('adminTokenSet', { adminToken: String(token ?? '').trim(), keyRefused: false });
+  }
+
+  /**
+   * A dashboard link opened in this tab brought a laptop key. → true when it is another key than
+   * the page's (the page then reconnects with it); the same key again changes nothing — a key
+   * the gateway refused stays refused.
+   */
+  laptopKeyOpened(key) {
+    const k = String(key ?? '').trim();
+    if (!k || k === this.state.adminToken) return false;
+    return this.#apply('laptopKeyOpened', { adminToken: k, keyRefused: false });
+  }
+
+  /**
+   * The gateway answered the page's key with 401 "unknown token" (dashboard-key.js): it was
+   * restarted with a new one. Without a key of its own the page was using a join token, and
+   * that refusal is another matter.
+   */
+  laptopKeyRefused() {
+    if (!this.state.adminToken) return false;
+    return this.#apply('laptopKeyRefused', { keyRefused: true });
+  }
+
+  /** The gateway's /healthz answer, or null when it did not answer. */
+  healthReceived(health) {
+    return this.#apply('healthReceived', { health: health ?? null });
   }
 
   /** The gateway's session list. */
   sessionsListed(sessions) {
     if (!Array.isArray(sessions)) return false;
-    return this.#apply('sessionsListed', { sessions: Object.freeze([...sessions]) });
+    const { deleting } = this.state;
+    // A session deleted elsewhere meanwhile has nothing left to confirm.
+    const stillThere = !deleting || sessions.some((s) => s.sessionId === deleting.sessionId);
+    return this.#apply('sessionsListed', { sessions: Object.freeze([...sessions]), deleting: stillThere ? deleting : null });
+  }
+
+  /** "Show all" / "show the newest" of the ended sessions. */
+  endedListToggled() {
+    return this.#apply('endedListToggled', { showAllEnded: !this.state.showAllEnded });
+  }
+
+  /**
+   * Delete… pressed for a session: asks for the confirmation first. Only an ended session in
+   * the list may be deleted (the gateway refuses an active one); anything else is ignored.
+   */
+  deleteAsked(sessionId) {
+    const s = this.state.sessions.find((x) => x.sessionId === sessionId);
+    if (!s || !s.endedUnixMs || this.state.deleting?.step === 'sending') return false;
+    return this.#apply('deleteAsked', { deleting: Object.freeze({ sessionId, step: 'confirm' }), deleteNote: null });
+  }
+
+  /** The confirmation declined. */
+  deleteCancelled() {
+    if (this.state.deleting?.step !== 'confirm') return false;
+    return this.#apply('deleteCancelled', { deleting: null });
+  }
+
+  /**
+   * The confirmation given: the DELETE goes out. → false (send nothing) unless this session's
+   * confirmation was the one asked, and not already sent (a double click).
+   */
+  deleteSent(sessionId) {
+    const d = this.state.deleting;
+    if (!d || d.sessionId !== sessionId || d.step !== 'confirm') return false;
+    return this.#apply('deleteSent', { deleting: Object.freeze({ sessionId, step: 'sending' }) });
+  }
+
+  /**
+   * The DELETE's answer as dashboard-sessions.js deleteOutcome() reads it, {ok, text}. When it
+   * is gone (deleted, or unknown to the gateway already) it leaves the list, and the page stops
+   * following it if it did; the list is then fetched again.
+   */
+  deleteAnswered(sessionId, outcome) {
+    const d = this.state.deleting;
+    if (!d || d.sessionId !== sessionId || d.step !== 'sending') return false;
+    const changes = { deleting: null, deleteNote: Object.freeze({ sessionId, ok: Boolean(outcome?.ok), text: String(outcome?.text ?? '') }) };
+    if (outcome?.ok) {
+      changes.sessions = Object.freeze(this.state.sessions.filter((s) => s.sessionId !== sessionId));
+      const { [sessionId]: _, ...scales } = this.state.uncertaintyScales;
+      changes.uncertaintyScales = Object.freeze(scales);
+      if (this.state.sessionId === sessionId) Object.assign(changes, this.#closed());
+    }
+    return this.#apply('deleteAnswered', changes);
+  }
+
+  /** Following no session any more (its panel empties). */
+  #closed() {
+    return {
+      sessionId: '', session: null, token: '', joinUrl: '', summary: null, map: null,
+      agents: Object.freeze([]), readings: new Map(), lastIndex: 0, selected: '', link: 'connecting',
+    };
   }
 
   /** The create form is offered for an empty list only once (the list refreshes every 5 s). */
@@ -113,7 +211,14 @@ export class DashboardStore extends Store {
   /** A map fetched for `sessionId`; one for another session or older than the shown is ignored. */
   mapReceived(sessionId, map) {
     if (!map || sessionId !== this.state.sessionId || (this.state.map && map.version < this.state.map.version)) return false;
-    return this.#apply('mapReceived', { map });
+    const { session, uncertaintyScales } = this.state;
+    const span = session ? session.valueMax - session.valueMin : 0;
+    const scale = uncertaintyScale(uncertaintyScales[sessionId] ?? 0, map, { obstacles: session?.obstacles ?? [], maxSd: span > 0 ? span : Infinity });
+    return this.#apply('mapReceived', {
+      map,
+      uncertaintyScales: scale === (uncertaintyScales[sessionId] ?? 0) ? uncertaintyScales
+        : Object.freeze({ ...uncertaintyScales, [sessionId]: scale }),
+    });
   }
 
   /**
@@ -157,6 +262,14 @@ export class DashboardStore extends Store {
   }
 }
 
+/**
+ * The uncertainty scale kept for the session followed (0 before its first kriged map): the same
+ * colour is the same deviation in each of its maps, also after the page reconnects.
+ */
+export function sdScaleOf(state) {
+  return state.uncertaintyScales[state.sessionId] ?? 0;
+}
+
 /** The token for session-scoped reads: the admin token (valid for everything), else the join token. */
 export function sessionToken(state) {
   return state.adminToken || state.token;
@@ -189,9 +302,11 @@ export function nextCellOf(goal, { gone = false } = {}) {
 /**
  * The progress box's badge → {text, kind}: the event stream's link ('live', 'offline',
  * 'connecting'), or 'ended' once the session has ended (its stream may still be live, but
- * nothing more will come).
+ * nothing more will come), or — while the gateway refuses the page's key — that a new key is
+ * needed: the gateway is there, so "offline" would send people looking at the network.
  */
-export function progressBadge(link, session) {
+export function progressBadge(link, session, { keyRefused = false } = {}) {
+  if (keyRefused) return { text: KEY_REFUSED_BADGE, kind: 'bad' };
   if (session?.endedUnixMs) return { text: 'ended', kind: '' };
   return { text: link, kind: link === 'live' ? 'ok' : link === 'offline' ? 'bad' : 'warn' };
 }

@@ -4,6 +4,8 @@
 // The pure parts (colour scales, the layer as RGBA pixels, metres ↔ pixels) are exported for
 // the unit tests; drawField() is the only function that touches a canvas.
 
+import { browserLocales, formatSignificant, unitText } from './format.js';
+
 // Viridis (estimate: perceptually uniform, readable by colour-blind people) and magma
 // (uncertainty: bright = unknown), sampled at 9 stops from matplotlib's tables.
 export const SCALES = {
@@ -32,26 +34,59 @@ export function legendGradient(layer) {
 }
 
 /**
- * The value range a layer is coloured over: [lo, hi]. The estimate uses its own range, for
- * contrast, but never narrower than `minSpan` (in the variable's unit): a map of one reading is
- * flat up to rounding noise, and stretching 1e-15 over the whole scale would paint noise as
- * stark purple and yellow. The page passes a fraction of the session's value range.
+ * The value range a layer is coloured over: [lo, hi], over the field's own cells: obstacle
+ * cells (outside the boundary, no-go areas) are drawn grey and must not stretch the range; the
+ * kriging there is an extrapolation nobody will measure.
+ *
+ * The estimate uses its own range, for contrast, but never narrower than `minSpan` (in the
+ * variable's unit): a map of one reading is flat up to rounding noise, and stretching 1e-15
+ * over the whole scale would paint noise as stark purple and yellow. The page passes a
+ * fraction of the session's value range.
+ *
+ * The uncertainty layer is the kriging standard deviation, in the variable's unit, from 0 to
+ * `sdScale` when one is given (a scale kept for the session, uncertaintyScale(): the same
+ * colour is the same uncertainty in every map, so a map of 20 readings looks more uncertain
+ * than one of 134), else to the map's own maximum. A provisional map's "variance" is a distance
+ * to the nearest reading, not a deviation: it always uses its own range.
  */
-export function layerRange(map, layer, minSpan = 0) {
+export function layerRange(map, layer, minSpan = 0, { obstacles = [], sdScale = 0 } = {}) {
+  const free = obstacles.length ? freeValues(map, layer === 'variance' ? map.variance : map.estimate, obstacles) : null;
   if (layer === 'variance') {
-    // The uncertainty layer is the kriging standard deviation, in the variable's unit.
-    const v = Number.isFinite(map.varianceMax) && map.varianceMax > 0 ? map.varianceMax : finiteMax(map.variance);
+    if (sdScale > 0 && !map.provisional) return [0, sdScale];
+    const v = free ? finiteMax(free)
+      : Number.isFinite(map.varianceMax) && map.varianceMax > 0 ? map.varianceMax : finiteMax(map.variance);
     return [0, v > 0 ? Math.sqrt(v) : 1];
   }
   let lo = map.estimateMin;
   let hi = map.estimateMax;
-  if (!Number.isFinite(lo) || !Number.isFinite(hi)) [lo, hi] = finiteRange(map.estimate);
+  if (free || !Number.isFinite(lo) || !Number.isFinite(hi)) [lo, hi] = finiteRange(free ?? map.estimate);
   const span = Math.max(minSpan, 1e-9 * Math.max(1, Math.abs(lo), Math.abs(hi)));
   if (hi - lo < span) {
     const mid = (lo + hi) / 2;
     return [mid - span / 2, mid + span / 2];
   }
   return [lo, hi];
+}
+
+/**
+ * The uncertainty scale of a session (the standard deviation at the top of the colour scale),
+ * given the one kept so far (0 before any) and a newly received map. It is set by the first
+ * kriged map: the larger of the prior deviation √(nugget + psill) of its variogram (what
+ * "nothing known here" means) and the largest deviation over the field's cells, and from then
+ * on only grows, when a map's largest deviation exceeds it (a fitted variogram with a larger
+ * sill), so that colours never exaggerate what later readings removed. Provisional maps leave it
+ * as it is (their layer is not a deviation). `maxSd` caps it (the session's value range: no
+ * deviation means more than that).
+ */
+export function uncertaintyScale(previous, map, { obstacles = [], maxSd = Infinity } = {}) {
+  const kept = previous > 0 ? previous : 0;
+  if (!map || map.provisional || !map.variance) return kept;
+  const v = map.variogram ?? {};
+  const sill = (Number(v.nugget) || 0) + (Number(v.psill) || 0);
+  const largest = finiteMax(obstacles.length ? freeValues(map, map.variance, obstacles) : map.variance);
+  const candidate = Math.max(sill > 0 ? Math.sqrt(sill) : 0, largest > 0 ? Math.sqrt(largest) : 0);
+  const scale = Math.max(kept, Math.min(maxSd > 0 ? maxSd : Infinity, candidate));
+  return scale > 0 ? scale : kept;
 }
 
 /** The narrowest estimate range worth a colour scale: 1 % of the session's value range. */
@@ -62,20 +97,23 @@ export function minEstimateSpan(session) {
 
 /**
  * The legend's range labels and the caption under the map, for `map` (null before the first
- * one) shown as `layer` of the session's `variable`.
+ * one) shown as `layer` of the session's `variable`; numbers in the browser's language.
+ * `options` as for layerRange (obstacles, sdScale), and `locales` for the number format.
  */
-export function legendLabels(map, layer, minSpan, variable, unit = '') {
+export function legendLabels(map, layer, minSpan, variable, unit = '', { obstacles = [], sdScale = 0, locales = browserLocales() } = {}) {
   if (!map) return { lo: '', hi: '', caption: 'No map yet: it appears after the first three readings.' };
-  const [lo, hi] = layerRange(map, layer, minSpan);
-  const u = unit ? ` ${unit}` : '';
+  const [lo, hi] = layerRange(map, layer, minSpan, { obstacles, sdScale });
+  const unitShown = unitText(unit);
+  const u = unitShown ? ` ${unitShown}` : '';
+  const fixed = layer === 'variance' && sdScale > 0 && !map.provisional;
   const what = layer === 'variance'
-    ? `Uncertainty: ± kriging standard deviation of ${variable}${unit ? ` in ${unit}` : ''}`
-    : `Estimated ${variable}${unit ? ` in ${unit}` : ''}`;
+    ? `Uncertainty: ± kriging standard deviation of ${variable}${unitShown ? ` in ${unitShown}` : ''}${fixed ? ', on a scale kept for the session' : ''}`
+    : `Estimated ${variable}${unitShown ? ` in ${unitShown}` : ''}`;
   const provisional = map.provisional ? ' · provisional (kriging starts at 3 readings)' : '';
   const sign = layer === 'variance' ? '±' : '';
   return {
-    lo: `${sign}${lo.toPrecision(3)}${u}`,
-    hi: `${sign}${hi.toPrecision(3)}${u}`,
+    lo: `${sign}${formatSignificant(lo, 3, locales)}${u}`,
+    hi: `${sign}${formatSignificant(hi, 3, locales)}${u}`,
     caption: `${what} · version ${map.version} · ${map.measurementCount} readings${provisional}`,
   };
 }
@@ -83,15 +121,28 @@ export function legendLabels(map, layer, minSpan, variable, unit = '') {
 /**
  * Puts the map's legend into the page's elements {canvas, bar, lo, hi, caption} (the phone page
  * and the dashboard share that markup): the layer's gradient, its range labels and the caption;
- * the canvas carries the map's version (data-map-version) for whoever waits for a new map.
+ * the canvas carries the map's version (data-map-version) for whoever waits for a new map, and
+ * the legend's top (data-legend-hi, a plain number). The session's obstacles stay out of the
+ * range; `sdScale` is the session's uncertainty scale, when the page keeps one.
  */
-export function showLegend({ canvas, bar, lo, hi, caption }, map, layer, session) {
+export function showLegend({ canvas, bar, lo, hi, caption }, map, layer, session, { sdScale = 0 } = {}) {
   canvas.dataset.mapVersion = String(map?.version ?? 0);
   bar.style.background = legendGradient(layer);
-  const legend = legendLabels(map, layer, minEstimateSpan(session), session.variable, session.unit);
+  const obstacles = session.obstacles ?? [];
+  const legend = legendLabels(map, layer, minEstimateSpan(session), session.variable, session.unit, { obstacles, sdScale });
+  canvas.dataset.legendHi = map ? String(layerRange(map, layer, minEstimateSpan(session), { obstacles, sdScale })[1]) : '';
   lo.textContent = legend.lo;
   hi.textContent = legend.hi;
   caption.textContent = legend.caption;
+}
+
+/** The values of the cells that are not obstacles. */
+function freeValues(map, values, obstacles) {
+  const w = map.widthCells;
+  const blocked = new Set(obstacles.map((o) => o.row * w + o.col));
+  const out = [];
+  for (let i = 0; i < values.length; i++) if (!blocked.has(i)) out.push(values[i]);
+  return out;
 }
 
 function finiteMax(values) {
@@ -118,11 +169,11 @@ export const OBSTACLE_RGBA = [90, 90, 90, 255];
  * A layer as RGBA pixels, one per cell, north up: image row 0 is grid row height−1.
  * Cells without a finite value (obstacles, no data) are grey.
  */
-export function layerPixels(map, layer, obstacles = [], minSpan = 0) {
+export function layerPixels(map, layer, obstacles = [], minSpan = 0, { sdScale = 0 } = {}) {
   const w = map.widthCells;
   const h = map.heightCells;
   const values = layer === 'variance' ? map.variance.map((x) => Math.sqrt(Math.max(0, x))) : map.estimate;
-  const [lo, hi] = layerRange(map, layer, minSpan);
+  const [lo, hi] = layerRange(map, layer, minSpan, { obstacles, sdScale });
   const stops = SCALES[layer];
   const out = new Uint8ClampedArray(w * h * 4);
   const blocked = new Set(obstacles.map((o) => o.row * w + o.col));
@@ -260,6 +311,7 @@ export const MAP_MARGINS = Object.freeze({ left: 30, right: 10, top: 10, bottom:
  * @param {object|null} v.map normalised Map (proto.js), or null before the first map
  * @param {'estimate'|'variance'} v.layer ('variance' is drawn as the standard deviation)
  * @param {number} [v.minSpan] narrowest estimate range (layerRange)
+ * @param {number} [v.sdScale] the session's uncertainty scale (uncertaintyScale), 0 for none
  * @param {Array<{col,row}>} [v.obstacles]
  * @param {Array<{eastM,northM}>} [v.track] the phone's own path
  * @param {Array<{eastM,northM}>} [v.readings] where readings were taken
@@ -279,7 +331,7 @@ export function drawField(ctx, v) {
   ctx.fillRect(t.x0, t.y0, w * t.cellPx, h * t.cellPx);
 
   if (v.map && v.map.widthCells === w && v.map.heightCells === h) {
-    const pixels = layerPixels(v.map, v.layer, v.obstacles ?? [], v.minSpan ?? 0);
+    const pixels = layerPixels(v.map, v.layer, v.obstacles ?? [], v.minSpan ?? 0, { sdScale: v.sdScale ?? 0 });
     const tile = (typeof OffscreenCanvas !== 'undefined')
       ? new OffscreenCanvas(w, h)
       : Object.assign(document.createElement('canvas'), { width: w, height: h });

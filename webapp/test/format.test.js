@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { unitText, formatValue, formatTime, formatDateTime } from '../lib/format.js';
+import { unitText, formatValue, formatTime, formatDateTime, formatCount, formatSignificant } from '../lib/format.js';
 
 test('units read with superscript powers', () => {
   assert.equal(unitText('m3/m3'), 'm³/m³');
@@ -28,4 +28,23 @@ test('dates and times follow the browser\'s language', () => {
   assert.notEqual(de, us);
   assert.match(formatTime(ms, 'de-DE'), /^\d\d:05:09$/);
   assert.match(formatTime(ms, 'en-US'), /05:09 [AP]M$/);
+});
+
+test('counts and significant digits in the browser\'s language; formatters are reused', () => {
+  assert.equal(formatCount(1234, 'de-DE'), '1.234');
+  assert.equal(formatCount(1234, 'en'), '1,234');
+  assert.equal(formatSignificant(0.017, 3, 'de-DE'), '0,0170');
+  assert.equal(formatSignificant(4, 3, 'en'), '4.00');
+  assert.equal(formatSignificant(12345, 3, 'en'), '12300', 'no grouping in a legend');
+  assert.equal(formatSignificant(NaN, 3, 'en'), 'NaN');
+  // A table of hundreds of values must not build hundreds of formatters.
+  const made = [];
+  const Real = Intl.NumberFormat;
+  Intl.NumberFormat = function NumberFormat(...args) { made.push(args); return new Real(...args); };
+  try {
+    for (let i = 0; i < 100; i++) formatValue(i / 1000, '', 'fr-FR');
+  } finally {
+    Intl.NumberFormat = Real;
+  }
+  assert.ok(made.length <= 1, `${made.length} formatters for 100 values`);
 });

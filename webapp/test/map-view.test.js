@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { colourAt, SCALES, layerPixels, layerRange, minEstimateSpan, fieldTransform, NO_DATA_RGBA, OBSTACLE_RGBA, agentColour, AGENT_COLOURS, legendGradient, legendLabels, showLegend, tickStep, scaleBarMetres, placeLabels } from '../lib/map-view.js';
+import { colourAt, SCALES, layerPixels, layerRange, uncertaintyScale, minEstimateSpan, fieldTransform, NO_DATA_RGBA, OBSTACLE_RGBA, agentColour, AGENT_COLOURS, legendGradient, legendLabels, showLegend, tickStep, scaleBarMetres, placeLabels } from '../lib/map-view.js';
 import { map as parseMap } from '../lib/proto.js';
 
 test('colour scales: ends, midpoint interpolation, clamping', () => {
@@ -71,14 +71,17 @@ test('agents keep their colour by position in the list', () => {
 test('the legend names the layer, the version and the readings, or says there is no map', () => {
   assert.deepEqual(legendLabels(null, 'estimate', 0, 'vwc'),
     { lo: '', hi: '', caption: 'No map yet: it appears after the first three readings.' });
-  const shown = legendLabels({ ...m, version: 7, measurementCount: 12 }, 'estimate', 0, 'vwc');
+  const shown = legendLabels({ ...m, version: 7, measurementCount: 12 }, 'estimate', 0, 'vwc', '', { locales: 'en' });
   assert.deepEqual([shown.lo, shown.hi], ['0.00', '4.00']);
   assert.equal(shown.caption, 'Estimated vwc · version 7 · 12 readings');
-  const early = legendLabels({ ...m, version: 1, measurementCount: 1, provisional: true }, 'variance', 0, 'vwc', 'm3/m3');
-  assert.match(early.caption, /^Uncertainty: ± kriging standard deviation of vwc in m3\/m3 · version 1 · 1 readings · provisional/);
-  assert.deepEqual([early.lo, early.hi], ['±0.00 m3/m3', '±1.00 m3/m3'], 'the legend names the unit');
-  const withUnit = legendLabels({ ...m, version: 7, measurementCount: 12 }, 'estimate', 0, 'vwc', 'm3/m3');
-  assert.equal(withUnit.hi, '4.00 m3/m3');
+  const early = legendLabels({ ...m, version: 1, measurementCount: 1, provisional: true }, 'variance', 0, 'vwc', 'm3/m3', { locales: 'en' });
+  assert.match(early.caption, /^Uncertainty: ± kriging standard deviation of vwc in m³\/m³ · version 1 · 1 readings · provisional/);
+  assert.deepEqual([early.lo, early.hi], ['±0.00 m³/m³', '±1.00 m³/m³'], 'the legend names the unit');
+  const withUnit = legendLabels({ ...m, version: 7, measurementCount: 12 }, 'estimate', 0, 'vwc', 'm3/m3', { locales: 'en' });
+  assert.equal(withUnit.hi, '4.00 m³/m³');
+  const german = legendLabels({ ...m, version: 7, measurementCount: 12 }, 'variance', 0, 'vwc', 'm3/m3', { locales: 'de-DE', sdScale: 0.017 });
+  assert.deepEqual([german.lo, german.hi], ['±0,00 m³/m³', '±0,0170 m³/m³'], 'numbers in the browser\'s language');
+  assert.match(german.caption, /on a scale kept for the session/);
 });
 
 test('axis numbers thin out on small cells; the scale bar is a round length', () => {
@@ -121,4 +124,61 @@ test('showLegend fills the legend elements and marks the canvas with the map ver
   assert.equal(els.canvas.dataset.mapVersion, '0');
   assert.equal(els.bar.style.background, legendGradient('variance'));
   assert.match(els.caption.textContent, /^No map yet/);
+});
+
+// A 4 × 1 field whose east cell is an obstacle (outside the boundary): kriging extrapolates
+// there, with a deviation larger than anywhere in the field.
+const withObstacle = parseMap({
+  version: '9', widthCells: 4, heightCells: 1, cellSizeM: 10,
+  estimate: [0.20, 0.25, 0.30, 0.9], variance: [0.0001, 0.000289, 0.0002, 0.000676],
+  estimateMin: 0.20, estimateMax: 0.9, varianceMax: 0.000676,
+  variogram: { model: 'spherical', nugget: 0.00002, psill: 0.00023, rangeM: 60 },
+});
+const obstacle = [{ col: 3, row: 0 }];
+
+test('obstacle cells stay out of both layers\' ranges and the legend', () => {
+  const [, sdHi] = layerRange(withObstacle, 'variance', 0, { obstacles: obstacle });
+  assert.ok(Math.abs(sdHi - 0.017) < 1e-12, `±0.017 is the field's largest deviation, not ±0.026 (${sdHi})`);
+  assert.ok(Math.abs(layerRange(withObstacle, 'variance')[1] - 0.026) < 1e-12, 'without the obstacles, the map\'s maximum');
+  assert.deepEqual(layerRange(withObstacle, 'estimate', 0, { obstacles: obstacle }), [0.20, 0.30]);
+  const legend = legendLabels(withObstacle, 'variance', 0, 'vwc', 'm3/m3', { obstacles: obstacle, locales: 'en' });
+  assert.equal(legend.hi, '±0.0170 m³/m³');
+  // The field's most uncertain cell is the top of the scale.
+  const px = layerPixels(withObstacle, 'variance', obstacle);
+  assert.deepEqual([...px.slice(4, 8)], [...SCALES.variance.at(-1), 255]);
+  assert.deepEqual([...px.slice(12, 16)], OBSTACLE_RGBA);
+});
+
+test('the uncertainty scale is kept for the session: fewer readings look more uncertain', () => {
+  const mapOf = (sd, { count, provisional = false, nugget = 0.00002, psill = 0.00028 } = {}) => parseMap({
+    version: String(count), measurementCount: count, widthCells: 2, heightCells: 1, provisional,
+    estimate: [0.2, 0.3], variance: sd.map((x) => x * x), variogram: { model: 'spherical', nugget, psill, rangeM: 60 },
+  });
+  // A provisional map's layer is a distance, not a deviation: no scale from it.
+  assert.equal(uncertaintyScale(0, mapOf([3, 5], { count: 2, provisional: true })), 0);
+  // The first kriged map: the prior deviation √(nugget + psill) = √0.0003 ≈ 0.0173, or the
+  // field's largest deviation when that is larger.
+  const first = mapOf([0.010, 0.015], { count: 20 });
+  const scale = uncertaintyScale(0, first);
+  assert.ok(Math.abs(scale - Math.sqrt(0.0003)) < 1e-12);
+  assert.ok(Math.abs(uncertaintyScale(0, mapOf([0.010, 0.03], { count: 20 })) - 0.03) < 1e-12);
+  // Later maps keep it: 134 readings are drawn darker than 20, where a rescaled map looked the same.
+  const later = mapOf([0.004, 0.006], { count: 134 });
+  assert.equal(uncertaintyScale(scale, later), scale);
+  const hiOf = (map, sdScale) => layerRange(map, 'variance', 0, { sdScale })[1];
+  assert.equal(hiOf(later, scale), scale);
+  const brightest = (map, sdScale) => layerPixels(map, 'variance', [], 0, { sdScale }).slice(4, 7);
+  assert.deepEqual([...brightest(first, 0)], [...brightest(later, 0)], 'rescaled each time, both maps look equally uncertain');
+  const lum = ([r, g, b]) => r + g + b;
+  assert.ok(lum(brightest(later, scale)) < lum(brightest(first, scale)), 'on the session\'s scale, 134 readings look less uncertain');
+  // It only grows: a map more uncertain than the scale (a fitted variogram with a larger sill).
+  assert.ok(Math.abs(uncertaintyScale(scale, mapOf([0.01, 0.05], { count: 30 })) - 0.05) < 1e-12);
+  assert.equal(uncertaintyScale(scale, null), scale);
+  // A degenerate prior (psill 1 when the first readings were all equal) is capped by the range.
+  assert.equal(uncertaintyScale(0, mapOf([0.5, 0.9], { count: 3, nugget: 0, psill: 1 }), { maxSd: 0.7 }), 0.7);
+  // Obstacles do not set it either (the prior here is √0.00025 ≈ 0.0158, the field's largest 0.017).
+  const obstacleScale = uncertaintyScale(0, withObstacle, { obstacles: obstacle });
+  assert.ok(Math.abs(obstacleScale - 0.017) < 1e-12, `${obstacleScale}`);
+  // A provisional map keeps its own range whatever the session's scale.
+  assert.deepEqual(layerRange(mapOf([3, 5], { count: 2, provisional: true }), 'variance', 0, { sdScale: scale }), [0, 5]);
 });

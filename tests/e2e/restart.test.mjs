@@ -161,6 +161,14 @@ test('a dashboard open across a gateway restart with a new key recovers when the
     await peopleShow('the reading taken after the new link');
     await dashboard.waitForFunction(() => document.getElementById('readings').tBodies[0].rows.length === 5);
     await h.shot(dashboard, 'restart-after');
+
+    // The ended session, deleted with the new key: asked first, then gone from the gateway
+    // and from the list.
+    const oldId = old.body.session.sessionId;
+    await dashboard.click(`#ended-list tr[data-session-id="${oldId}"] [data-action=delete]`);
+    await dashboard.click('#ended-list [data-action=delete-yes]');
+    await dashboard.waitForFunction((id) => !document.querySelector(`#ended-list tr[data-session-id="${id}"]`), oldId, { timeout: 30000 });
+    assert.equal((await h.api(base, 'GET', `/api/v1/sessions/${oldId}`)).status, 404, 'deleted on the gateway');
     assert.deepEqual(dashboardErrors, []);
     failed = false;
   } finally {

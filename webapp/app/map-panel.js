@@ -2,9 +2,12 @@
 // other people and their next cells, and this phone's goal and route (lib/map-view.js draws).
 
 import { gridMetres } from '../lib/geo.js';
-import { drawField, agentColour, minEstimateSpan, showLegend } from '../lib/map-view.js';
+import { drawField, agentColour, minEstimateSpan, showLegend, uncertaintyScale } from '../lib/map-view.js';
 
 const $ = (id) => document.getElementById(id);
+// One uncertainty scale per session (map-view.js uncertaintyScale), so that a map of few
+// readings looks more uncertain than a later one instead of each filling the colour range.
+const sdScales = new Map();
 
 /** `walkCell`: offline, the cell the arrow leads to (walk-offline.js), shown instead of the goal. */
 export function renderMap(s, snap, walkCell = null) {
@@ -30,6 +33,12 @@ export function renderMap(s, snap, walkCell = null) {
   } else if (s.goal && !s.goal.finished && !s.ended) {
     goals.push({ colour: '#d62020', waypoint: s.goal.waypoint, goal: s.goal.goal, route: [s.goal.waypoint, ...s.goal.route], selected: true });
   }
+  const span = session.valueMax - session.valueMin;
+  const sdScale = uncertaintyScale(sdScales.get(s.sessionId) ?? 0, s.map, {
+    obstacles: session.obstacles ?? [],
+    maxSd: span > 0 ? span : Infinity,
+  });
+  sdScales.set(s.sessionId, sdScale);
   const mine = [...snap.sent.map((x) => x.summary), ...snap.items.map((x) => x.summary)]
     .filter((x) => x && x.sessionId === s.sessionId && typeof x.latDeg === 'number').map(toM);
   drawField(canvas.getContext('2d'), {
@@ -37,11 +46,12 @@ export function renderMap(s, snap, walkCell = null) {
     map: s.map,
     layer: s.layer,
     minSpan: minEstimateSpan(session),
+    sdScale,
     obstacles: session.obstacles,
     track: s.track.map(toM),
     readings: mine,
     agents,
     goals,
   });
-  showLegend({ canvas, bar: $('legend-bar'), lo: $('legend-lo'), hi: $('legend-hi'), caption: $('map-caption') }, s.map, s.layer, session);
+  showLegend({ canvas, bar: $('legend-bar'), lo: $('legend-lo'), hi: $('legend-hi'), caption: $('map-caption') }, s.map, s.layer, session, { sdScale });
 }

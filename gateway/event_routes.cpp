@@ -18,15 +18,27 @@ void RegisterEventRoutes(httplib::Server& server, Registry& registry, EventHub& 
     const std::string id = req.matches[1];
     auto caller = Require(registry, req, id, Role::kJoin);
     if (!caller.ok()) return SendError(res, caller.status());
+    auto ended = registry.EndedAt(id);
+    if (ended.ok() && *ended != 0) {
+      // Nothing more happens on an ended session: 204 tells an EventSource to stop trying.
+      res.status = 204;
+      return;
+    }
     struct Stream {
       StreamFilter filter;
       uint64_t after = 0;
       bool started = false;
       std::shared_ptr<void> slot;  // in StreamCounter, until httplib drops the provider
+      std::string token;           // what it was opened with: checked again on every wake
+      bool loopback = false;
+      Caller caller;
     };
     auto stream = std::make_shared<Stream>();
     stream->filter.session_id = id;
     stream->filter.agent_id = caller->role == Role::kAgent ? caller->agent_id : "";
+    stream->token = TokenOf(req);
+    stream->loopback = Loopback(req);
+    stream->caller = *caller;
     auto slot = streams->Acquire(id, stream->filter.agent_id);
     if (!slot.ok()) {
       res.set_header("Retry-After", "10");
@@ -63,11 +75,26 @@ void RegisterEventRoutes(httplib::Server& server, Registry& registry, EventHub& 
       bool gap = false;
       std::vector<Event> events =
           hub.Next(stream->filter, stream->after, std::chrono::milliseconds(heartbeat), &gap);
+      // A revoked agent, a replaced join token: the stream ends with the access (the registry
+      // wakes every stream of the session when it changes, kAccessEvent).
+      auto still = registry.Authorize(stream->filter.session_id, stream->token, stream->loopback);
+      if (!still.ok() || still->role != stream->caller.role ||
+          still->agent_id != stream->caller.agent_id) {
+        return false;
+      }
       if (gap) return snapshot();
+      bool ended = false;
       for (const Event& e : events) {
+        stream->after = e.id;
+        if (e.type == kAccessEvent) continue;
         const std::string text = FormatEvent(e);
         if (!sink.write(text.data(), text.size())) return false;
-        stream->after = e.id;
+        ended = ended || e.type == "session";
+      }
+      // The session's end was the last thing to tell.
+      if (ended) {
+        auto at = registry.EndedAt(stream->filter.session_id);
+        if (!at.ok() || *at != 0) return false;
       }
       if (events.empty()) {
         // A named event, not a comment: EventSource hides comments from the page, and the

@@ -284,7 +284,7 @@ Status GatewayService::MakeRegistry(const Certificate& certificate, int http_por
 void GatewayService::Serve(int http_port, int https_port) {
   HttpApiOptions http_api, https_api;
   http_api.webapp_dir = webapp_dir_;
-  http_api.streams = std::make_shared<StreamCounter>(512, 4, 32);
+  http_api.streams = std::make_shared<StreamCounter>(512, 4, 32, 192);
   http_api.all_guards = {https_guard_.get(), http_guard_.get()};
   if (!https_) http_api.all_guards = {http_guard_.get()};
   https_api = http_api;

@@ -35,6 +35,12 @@ StatusOr<std::shared_ptr<void>> StreamCounter::Acquire(const std::string& sessio
     return Status::Unavailable("the gateway has the most event streams it serves (" +
                                std::to_string(max_total_) + "); try again shortly");
   }
+  int& session_used = by_session_[session_id];
+  if (session_used >= per_session_total_) {
+    return Status::ResourceExhausted("this session has the most event streams it may hold (" +
+                                     std::to_string(per_session_total_) +
+                                     "); close other pages of it");
+  }
   const int limit = agent_id.empty() ? per_session_ : per_agent_;
   int& used = by_key_[key];
   if (used >= limit) {
@@ -45,15 +51,19 @@ StatusOr<std::shared_ptr<void>> StreamCounter::Acquire(const std::string& sessio
                   "); close another page"));
   }
   ++used;
+  ++session_used;
   ++open_;
   // The handle is held by the stream's content provider, which httplib destroys with the
   // response: the slot is freed however the stream ends.
-  return std::shared_ptr<void>(nullptr, [this, key](void*) { Release(key); });
+  return std::shared_ptr<void>(nullptr,
+                               [this, session_id, key](void*) { Release(session_id, key); });
 }
 
-void StreamCounter::Release(const std::string& key) {
+void StreamCounter::Release(const std::string& session_id, const std::string& key) {
   std::lock_guard<std::mutex> lock(mutex_);
   --open_;
+  auto session = by_session_.find(session_id);
+  if (session != by_session_.end() && --session->second <= 0) by_session_.erase(session);
   auto found = by_key_.find(key);
   if (found != by_key_.end() && --found->second <= 0) by_key_.erase(found);
 }
@@ -149,6 +159,9 @@ const char* ContentType(const std::string& path) {
 
 void SendError(httplib::Response& res, const Status& status) {
   res.status = IsSessionEnded(status) ? 410 : HttpStatusFor(status);
+  // Every 429 says when to try again; where waiting a second is not enough, the caller's own
+  // header stays.
+  if (res.status == 429 && !res.has_header("Retry-After")) res.set_header("Retry-After", "1");
   api::Error error;
   error.set_error(status.message());
   res.set_content(ToApiJson(error), "application/json");
@@ -158,8 +171,6 @@ void SendJson(httplib::Response& res, const google::protobuf::Message& message, 
   res.status = code;
   res.set_content(ToApiJson(message), "application/json");
 }
-
-namespace {
 
 // The laptop's own listener: plain HTTP, from loopback. The HTTPS listener is the phones', also
 // when a phone is tested from the laptop.
@@ -176,6 +187,8 @@ std::string TokenOf(const httplib::Request& req) {
   if (auth.rfind("Bearer ", 0) == 0) return auth.substr(7);
   return req.method == "GET" ? req.get_param_value("token") : "";
 }
+
+namespace {
 
 std::string HostOnly(const std::string& host_header) {
   if (!host_header.empty() && host_header[0] == '[') {
@@ -260,7 +273,8 @@ StatusOr<Request> ParseBody(const httplib::Request& req,
 
 void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
                     Publisher& publisher, const HttpApiOptions& options) {
-  auto streams = options.streams ? options.streams : std::make_shared<StreamCounter>(512, 4, 32);
+  auto streams =
+      options.streams ? options.streams : std::make_shared<StreamCounter>(512, 4, 32, 192);
   auto requests = std::make_shared<AddressRateLimiter>(
       RateOptions{options.ip_rate_per_s, options.ip_rate_burst});
   auto failures = std::make_shared<AddressRateLimiter>(
@@ -307,6 +321,27 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
       return refuse(Status::ResourceExhausted("the body is larger than " +
                                               std::to_string(max_body) + " bytes"),
                     413);
+    }
+    if (req.has_header("Transfer-Encoding")) {
+      // cpp-httplib bounds a body by its Content-Length only: a chunked one would be read whole.
+      if (guard != nullptr) guard->CloseAfterResponse();
+      return refuse(Status::InvalidArgument("send the body with a Content-Length (at most " +
+                                            std::to_string(max_body) + " bytes), not in chunks"),
+                    411);
+    }
+    // cpp-httplib builds a Range answer in memory, a part per range, however many overlap (and
+    // applies the ranges it parsed to whatever is answered, an error too): a few kilobytes of
+    // header would make megabytes of answer. The API and the health answer whole; a page may
+    // be asked for one range. The request object is httplib's own, not const: dropping the
+    // parsed ranges here is how it answers whole.
+    if (!req.ranges.empty()) {
+      const bool whole = req.path.rfind("/api/", 0) == 0 || req.path == "/healthz";
+      const bool many = req.ranges.size() > 1 || req.get_header_value_count("Range") > 1;
+      if (whole || many) const_cast<httplib::Request&>(req).ranges.clear();
+      if (!whole && many) {
+        res.set_header("Accept-Ranges", "bytes");
+        return refuse(Status::InvalidArgument("one range at most"), 416);
+      }
     }
     const std::string ip = req.remote_addr;
     const int64_t now = NowUnixMs();

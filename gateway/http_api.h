@@ -30,8 +30,13 @@ class Publisher {
 // agent and `per_session_dashboards` join/admin streams per session.
 class StreamCounter {
  public:
-  StreamCounter(int max_total, int per_agent, int per_session_dashboards)
-      : max_total_(max_total), per_agent_(per_agent), per_session_(per_session_dashboards) {}
+  // `per_session_total`: all streams of one session (its people's and its dashboards'), so that
+  // whoever holds one join token cannot take the streams of every other session.
+  StreamCounter(int max_total, int per_agent, int per_session_dashboards, int per_session_total)
+      : max_total_(max_total),
+        per_agent_(per_agent),
+        per_session_(per_session_dashboards),
+        per_session_total_(per_session_total) {}
   // A slot held while the returned handle lives, or ResourceExhausted.
   StatusOr<std::shared_ptr<void>> Acquire(const std::string& session_id,
                                           const std::string& agent_id);
@@ -39,11 +44,12 @@ class StreamCounter {
   int max_total() const { return max_total_; }
 
  private:
-  void Release(const std::string& key);
-  const int max_total_, per_agent_, per_session_;
+  void Release(const std::string& session_id, const std::string& key);
+  const int max_total_, per_agent_, per_session_, per_session_total_;
   mutable std::mutex mutex_;
   int open_ = 0;
   std::map<std::string, int> by_key_;  // "session/agent" or "session/" for dashboards
+  std::map<std::string, int> by_session_;
 };
 
 struct HttpApiOptions {
@@ -61,7 +67,7 @@ struct HttpApiOptions {
   // Event streams held open at once, in total and per agent (an agent token) or per session
   // for dashboards (join or admin). Each holds a connection thread (connection_guard.h).
   // Shared by both listeners; made with the defaults (512 in total, 4 per agent, 32 dashboard
-  // streams per session) when not given.
+  // streams per session, 192 per session in all) when not given.
   std::shared_ptr<StreamCounter> streams;
   // Requests per second from one address other than 127.0.0.1 (burst), and failed
   // authentications per second (burst) before that address gets 429.
@@ -91,6 +97,10 @@ int HttpStatusFor(const Status& status);
 // a message as JSON, and who the caller is for a session with at least `role`
 // (admin > agent > join).
 void SendError(httplib::Response& res, const Status& status);
+// The caller's token (Authorization: Bearer, or `?token=` on GET), and whether it calls on the
+// laptop's own listener (plain HTTP from loopback).
+std::string TokenOf(const httplib::Request& req);
+bool Loopback(const httplib::Request& req);
 void SendJson(httplib::Response& res, const google::protobuf::Message& message, int code = 200);
 StatusOr<Caller> Require(Registry& registry, const httplib::Request& req,
                          const std::string& session_id, Role role);

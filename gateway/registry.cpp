@@ -61,19 +61,9 @@ Status Registry::Load(Outbox* recovered) {
   std::map<std::string, int64_t> ended_at(ends->begin(), ends->end());
   for (const StoredSession& stored : *sessions) {
     if (archived.count(stored.session_id)) {
-      SessionRecord s;
-      s.id = stored.session_id;
-      s.join_stored = stored.join_token;
-      s.join_token = JoinTokens::Derive(options_.join_key, s.id, s.join_stored);
-      s.join_hash = TokenHash(s.join_token);
-      s.created_ms = stored.created_unix_ms;
-      s.ended_ms = ended_at[s.id];
-      BIONIC_RETURN_IF_ERROR(FromApiJson(stored.request_json, &s.request));
-      if (stored.config) {
-        auto spec = session::SpecFromConfig(*stored.config);
-        if (spec.ok()) s.spec = *spec;
-      }
-      archived_[s.id] = ArchiveOf(s, counts[s.id]);
+      auto a = ArchiveOfStored(stored, ended_at[stored.session_id], counts[stored.session_id]);
+      if (!a.ok()) return a.status();
+      archived_[stored.session_id] = std::move(a).value();
       continue;
     }
     SessionRecord& s = sessions_[stored.session_id];
@@ -424,7 +414,10 @@ StatusOr<api::JoinResponse> Registry::Join(const std::string& id, const api::Joi
                                    "' is taken in this session; add an initial or a number");
     }
   }
-  BIONIC_RETURN_IF_ERROR(BelowBound(s->agents.size(), options_.max_agents_per_session,
+  // A revoked agent's slot is free again (its record stays: its id is never given twice).
+  size_t taking_part = 0;
+  for (const auto& [aid, other] : s->agents) taking_part += other.revoked ? 0 : 1;
+  BIONIC_RETURN_IF_ERROR(BelowBound(taking_part, options_.max_agents_per_session,
                                     &Status::ResourceExhausted,
                                     "this session has the most agents it can take"));
   BIONIC_RETURN_IF_ERROR(BelowBound(AgentCount(), options_.max_agents, &Status::ResourceExhausted,
@@ -472,6 +465,7 @@ Status Registry::RevokeAgent(const std::string& id, const std::string& agent_id,
   a.left = true;
   out->states.push_back(StateMessage(*s, a, now_ms));
   BIONIC_LOG(Info) << "session " << id << ": " << agent_id << "'s token revoked";
+  PublishEvent(id, kAccessEvent, "", false, api::Error());
   PublishAgents(*s, now_ms, /*at_once=*/true);
   return Status::Ok();
 }
@@ -488,6 +482,7 @@ StatusOr<api::CreateSessionResponse> Registry::RotateJoinToken(const std::string
   s->join_token = token;
   s->join_hash = TokenHash(token);
   BIONIC_LOG(Info) << "session " << id << ": join token replaced";
+  PublishEvent(id, kAccessEvent, "", false, api::Error());
   api::CreateSessionResponse response;
   *response.mutable_session() = SessionView(*s, true);
   response.set_join_url(JoinUrlOf(options_.public_base_url, id, token));

@@ -84,6 +84,10 @@ struct RegistryOptions {
 
 enum class Role { kAdmin, kJoin, kAgent };
 
+// The hub event that wakes every stream of a session when who may follow it changed (an agent
+// revoked, the join token replaced): each checks its token again. Never sent to a client.
+inline constexpr const char* kAccessEvent = "access";
+
 // What joins, positions and late readings of an ended session are told (HTTP 410).
 inline constexpr const char* kSessionEndedMessage =
     "this session has ended: the laptop closed it (readings taken before the end are kept)";
@@ -218,6 +222,8 @@ class Registry {
   Status Missing(const std::string& id) const;
   const ArchivedSession* FindArchived(const std::string& id) const;
   ArchivedSession ArchiveOf(const SessionRecord& s, const StoredCounts& counts) const;
+  StatusOr<ArchivedSession> ArchiveOfStored(const StoredSession& stored, int64_t ended_ms,
+                                            const StoredCounts& counts) const;
   // Which stored ended sessions start archived: all but the newest resident ones.
   std::set<std::string> ArchivedAtStart(
       const std::vector<std::pair<std::string, int64_t>>& ends) const;

@@ -30,6 +30,23 @@ ArchivedSession Registry::ArchiveOf(const SessionRecord& s, const StoredCounts& 
   return a;
 }
 
+StatusOr<ArchivedSession> Registry::ArchiveOfStored(const StoredSession& stored, int64_t ended_ms,
+                                                    const StoredCounts& counts) const {
+  SessionRecord s;
+  s.id = stored.session_id;
+  s.join_stored = stored.join_token;
+  s.join_token = JoinTokens::Derive(options_.join_key, s.id, s.join_stored);
+  s.join_hash = TokenHash(s.join_token);
+  s.created_ms = stored.created_unix_ms;
+  s.ended_ms = ended_ms;
+  BIONIC_RETURN_IF_ERROR(FromApiJson(stored.request_json, &s.request));
+  if (stored.config) {
+    auto spec = session::SpecFromConfig(*stored.config);
+    if (spec.ok()) s.spec = *spec;
+  }
+  return ArchiveOf(s, counts);
+}
+
 std::set<std::string> Registry::ArchivedAtStart(
     const std::vector<std::pair<std::string, int64_t>>& ends) const {
   std::vector<std::pair<int64_t, std::string>> newest_first;

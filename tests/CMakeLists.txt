@@ -142,6 +142,7 @@ target_link_libraries(gateway_logic_test PRIVATE bionic_gateway)
 # The gateway against a hostile client: bounds, starvation, origins, disk faults (issue 13;
 # in-process, DDS domains 135–145, attackers on other 127.0.0.0/8 addresses)
 bionic_unit_test(gateway_hostile_test gateway/hostile_bounds_test.cpp gateway/hostile_input_test.cpp
+  gateway/hostile_round_two_test.cpp
   gateway/hostile_faults_test.cpp)
 target_link_libraries(gateway_hostile_test PRIVATE bionic_gateway bionic_recorder)
 

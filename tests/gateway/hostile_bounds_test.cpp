@@ -187,16 +187,20 @@ TEST(HostileClient, ThreeHundredEventStreamsDoNotBlockPosts) {
   ASSERT_GT(gateway->https_port(), 0);
   const int port = gateway->https_port();
   Api api(gateway->http_port());
-  const Session s = CreateWithAgents(api, 75);
+  // Two sessions: one may hold at most 192 streams (StreamCounter's share per session).
+  const Session s = CreateWithAgents(api, 48);
+  const Session other = CreateWithAgents(api, 27);
   std::atomic<int> open{0};
   std::vector<std::thread> streams;
   for (int i = 0; i < 300; ++i) {
-    const std::string token = s.agents[static_cast<size_t>(i / 4)].second;
-    streams.emplace_back([&, token] {
+    const Session& of = i < 192 ? s : other;
+    const std::string token = of.agents[static_cast<size_t>((i < 192 ? i : i - 192) / 4)].second;
+    const std::string id = of.id;
+    streams.emplace_back([&, token, id] {
       auto client = Phone(port);
       client->set_read_timeout(60, 0);
       bool counted = false;
-      client->Get(("/api/v1/sessions/" + s.id + "/events").c_str(),
+      client->Get(("/api/v1/sessions/" + id + "/events").c_str(),
                   {{"Authorization", "Bearer " + token}}, [&](const char*, size_t) {
                     if (!counted) ++open;
                     counted = true;

@@ -471,5 +471,40 @@ TEST(Registry, AJoinLinkPhonesMayNotReachIsAWarningNotAProblem) {
   EXPECT_EQ(health.warnings(0), warning);
 }
 
+TEST(Registry, ARevokedAgentFreesItsSlotAndItsIdIsNotGivenAgain) {
+  const fs::path dir = testing::TestTempDir("bionic_registry_slots");
+  auto store = GatewayStore::Open((dir / "gateway.sqlite").string());
+  ASSERT_TRUE(store.ok());
+  EventHub hub(0);
+  RegistryOptions options = TestOptions();
+  options.max_agents_per_session = 2;
+  Outbox recovered;
+  auto registry = Registry::Create(&*store, &hub, options, &recovered);
+  ASSERT_TRUE(registry.ok());
+  api::CreateSessionRequest request;
+  request.mutable_grid()->set_origin_lat_deg(40.7643);
+  request.mutable_grid()->set_origin_lon_deg(-74.1712);
+  request.mutable_grid()->set_cell_size_m(10);
+  request.mutable_grid()->set_width_cells(10);
+  request.mutable_grid()->set_height_cells(10);
+  Outbox out;
+  auto created = (*registry)->CreateSession(request, kStart, &out);
+  ASSERT_TRUE(created.ok());
+  const std::string id = created->session().session_id();
+  const auto join = [&](const std::string& name) {
+    api::JoinRequest r;
+    r.set_display_name(name);
+    return (*registry)->Join(id, r, kStart + 1);
+  };
+  auto ana = join("Ana");
+  ASSERT_TRUE(ana.ok());
+  ASSERT_TRUE(join("Ben").ok());
+  EXPECT_EQ(join("Cleo").status().code(), Status::Code::kResourceExhausted);
+  ASSERT_TRUE((*registry)->RevokeAgent(id, ana->agent_id(), kStart + 2, &out).ok());
+  auto cleo = join("Cleo");
+  ASSERT_TRUE(cleo.ok()) << cleo.status().ToString();
+  EXPECT_NE(cleo->agent_id(), ana->agent_id());
+}
+
 }  // namespace
 }  // namespace bionic::gateway

@@ -30,7 +30,7 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
     if (s.meta.valid_data) gateway->OnReading(s.data, !pump.FromOwnWriter(s.meta));
   });
   pump.On<msg::ServiceStatus>([&](auto& s) {
-    if (s.meta.valid_data) gateway->OnServiceSeen(s.data.kind(), NowUnixMs());
+    if (s.meta.valid_data) gateway->OnServiceSeen(s.data, NowUnixMs());
   });
   if (!pump.status().ok()) return pump.status();
   auto started = GatewayService::Start(options, writers, out);

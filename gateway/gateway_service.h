@@ -93,8 +93,8 @@ class GatewayService {
   void OnReading(const msg::Measurement& m, bool from_recorder) {
     registry_->OnReading(m, from_recorder);
   }
-  void OnServiceSeen(const std::string& kind, int64_t now_ms) {
-    registry_->OnServiceSeen(kind, now_ms);
+  void OnServiceSeen(const msg::ServiceStatus& status, int64_t now_ms) {
+    registry_->OnServiceSeen(status, now_ms);
   }
   // After a turn's samples: the recorder's confirmations, the held-back "agents" events, a page
   // of the journal's republishing, and the phones' presence.

@@ -1,8 +1,5 @@
 #include "gateway/gateway_store.h"
 
-#include <sys/stat.h>
-
-#include <cerrno>
 #include <cstring>
 
 #include "dds/cdr_codec.h"
@@ -29,17 +26,9 @@ CREATE TABLE IF NOT EXISTS final_maps (session_id TEXT PRIMARY KEY, version INTE
 }  // namespace
 
 StatusOr<GatewayStore> GatewayStore::Open(const std::string& path) {
-  // The file holds join tokens and the journal: created owner-only, and tightened if an older
-  // gateway left it (or its WAL and shared-memory files) readable by others.
-  const mode_t previous = ::umask(077);
-  auto db = store::Database::Open(path);
-  ::umask(previous);
+  // The file holds join tokens and the journal.
+  auto db = store::Database::OpenOwnerOnly(path);
   if (!db.ok()) return db.status().WithContext(path);
-  for (const std::string& file : {path, path + "-wal", path + "-shm"}) {
-    if (::chmod(file.c_str(), 0600) != 0 && errno != ENOENT) {
-      return Status::Unavailable("cannot make " + file + " owner-only: " + std::strerror(errno));
-    }
-  }
   const Status schema = db->Exec(kSchema);
   if (!schema.ok()) return schema.WithContext(path);
   return GatewayStore(std::move(db).value());

@@ -15,6 +15,7 @@
 #include "gateway/connection_guard.h"
 #include "gateway/event_hub.h"
 #include "gateway/registry.h"
+#include "gateway/stream_counter.h"
 
 namespace bionic::gateway {
 
@@ -24,32 +25,6 @@ class Publisher {
  public:
   virtual ~Publisher() = default;
   virtual Status Publish(const Outbox& outbox) = 0;
-};
-
-// Open event streams, counted across both listeners: at most `max_total`, `per_agent` per
-// agent and `per_session_dashboards` join/admin streams per session.
-class StreamCounter {
- public:
-  // `per_session_total`: all streams of one session (its people's and its dashboards'), so that
-  // whoever holds one join token cannot take the streams of every other session.
-  StreamCounter(int max_total, int per_agent, int per_session_dashboards, int per_session_total)
-      : max_total_(max_total),
-        per_agent_(per_agent),
-        per_session_(per_session_dashboards),
-        per_session_total_(per_session_total) {}
-  // A slot held while the returned handle lives, or ResourceExhausted.
-  StatusOr<std::shared_ptr<void>> Acquire(const std::string& session_id,
-                                          const std::string& agent_id);
-  int open() const;
-  int max_total() const { return max_total_; }
-
- private:
-  void Release(const std::string& session_id, const std::string& key);
-  const int max_total_, per_agent_, per_session_, per_session_total_;
-  mutable std::mutex mutex_;
-  int open_ = 0;
-  std::map<std::string, int> by_key_;  // "session/agent" or "session/" for dashboards
-  std::map<std::string, int> by_session_;
 };
 
 struct HttpApiOptions {

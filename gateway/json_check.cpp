@@ -1,9 +1,70 @@
 #include "gateway/json_check.h"
 
 #include <cctype>
+#include <cstdint>
+#include <cstdlib>
 
 namespace bionic::gateway {
 namespace {
+
+void AppendUtf8(uint32_t c, std::string* out) {
+  if (c < 0x80) {
+    out->push_back(static_cast<char>(c));
+  } else if (c < 0x800) {
+    out->push_back(static_cast<char>(0xC0 | (c >> 6)));
+    out->push_back(static_cast<char>(0x80 | (c & 0x3F)));
+  } else if (c < 0x10000) {
+    out->push_back(static_cast<char>(0xE0 | (c >> 12)));
+    out->push_back(static_cast<char>(0x80 | ((c >> 6) & 0x3F)));
+    out->push_back(static_cast<char>(0x80 | (c & 0x3F)));
+  } else {
+    out->push_back(static_cast<char>(0xF0 | (c >> 18)));
+    out->push_back(static_cast<char>(0x80 | ((c >> 12) & 0x3F)));
+    out->push_back(static_cast<char>(0x80 | ((c >> 6) & 0x3F)));
+    out->push_back(static_cast<char>(0x80 | (c & 0x3F)));
+  }
+}
+
+// The name protobuf's JSON parser maps a key to: its escapes decoded, and a proto field name
+// ("reading_id") in its JSON form ("readingId"), since the parser takes both. Two keys that
+// map to one field are the same key: the later one would win unseen.
+std::string FieldKey(const std::string& raw) {
+  std::string decoded;
+  for (size_t i = 0; i < raw.size(); ++i) {
+    if (raw[i] != '\\' || i + 1 >= raw.size()) {
+      decoded.push_back(raw[i]);
+      continue;
+    }
+    const char e = raw[++i];
+    if (e == 'u' && i + 4 < raw.size()) {
+      uint32_t c = std::strtoul(raw.substr(i + 1, 4).c_str(), nullptr, 16);
+      i += 4;
+      if (c >= 0xD800 && c < 0xDC00 && i + 6 < raw.size() && raw.compare(i + 1, 2, "\\u") == 0) {
+        const uint32_t low = std::strtoul(raw.substr(i + 3, 4).c_str(), nullptr, 16);
+        if (low >= 0xDC00 && low < 0xE000) {
+          c = 0x10000 + ((c - 0xD800) << 10) + (low - 0xDC00);
+          i += 6;
+        }
+      }
+      AppendUtf8(c, &decoded);
+      continue;
+    }
+    const std::string from = "bfnrt", to = "\b\f\n\r\t";
+    const size_t k = from.find(e);
+    decoded.push_back(k == std::string::npos ? e : to[k]);
+  }
+  std::string key;
+  bool upper = false;
+  for (const char c : decoded) {
+    if (c == '_') {
+      upper = true;
+      continue;
+    }
+    key.push_back(upper ? static_cast<char>(std::toupper(static_cast<unsigned char>(c))) : c);
+    upper = false;
+  }
+  return key;
+}
 
 class Scanner {
  public:
@@ -33,8 +94,7 @@ class Scanner {
     i_ += w.size();
     return true;
   }
-  // A string's raw text between the quotes (escapes kept: keys are compared as written, and
-  // "a" and "\u0061" count as different, which can only refuse more).
+  // A string's raw text between the quotes (escapes kept; FieldKey decodes a key).
   Status String(std::string* out) {
     if (i_ >= s_.size() || s_[i_] != '"') return Error("expected a string");
     const size_t start = ++i_;
@@ -84,8 +144,9 @@ class Scanner {
     }
     while (true) {
       SkipSpace();
-      std::string key;
-      BIONIC_RETURN_IF_ERROR(String(&key));
+      std::string raw;
+      BIONIC_RETURN_IF_ERROR(String(&raw));
+      const std::string key = FieldKey(raw);
       if (!keys.insert(key).second) {
         return Status::InvalidArgument("the body names \"" + (path.empty() ? "" : path + ".") +
                                        key + "\" twice");

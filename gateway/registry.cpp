@@ -176,9 +176,16 @@ Status Registry::FindAgent(const std::string& id, const std::string& agent_id,
 StatusOr<Caller> Registry::Authorize(const std::string& session_id, const std::string& token,
                                      bool loopback) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!session_id.empty() && Find(session_id) == nullptr) {
+  // Only the admin learns that a session does not exist; anyone else is answered as for one
+  // that does (a missing or unknown token: 401), so that ids cannot be probed.
+  const bool unknown =
+      !session_id.empty() && Find(session_id) == nullptr && FindArchived(session_id) == nullptr;
+  const auto admin = [&]() -> StatusOr<Caller> {
+    if (unknown) return Status::NotFound("no session '" + session_id + "'");
+    return Caller{Role::kAdmin, ""};
+  };
+  if (!session_id.empty() && !unknown && Find(session_id) == nullptr) {
     const ArchivedSession* archived = FindArchived(session_id);
-    if (archived == nullptr) return Status::NotFound("no session '" + session_id + "'");
     // Only the admin and the join token (exports) reach an archived session; its agents'
     // tokens are no longer held, and all they could do is refused for an ended session.
     const std::string hash = token.empty() ? "" : TokenHash(token);
@@ -196,18 +203,16 @@ StatusOr<Caller> Registry::Authorize(const std::string& session_id, const std::s
   // Tokens are compared as hashes: the store keeps no agent token, and a lookup by hash tells
   // an attacker nothing about how close a guess was.
   const std::string hash = token.empty() ? "" : TokenHash(token);
-  if (!session_id.empty() && !token.empty()) {
+  if (!session_id.empty() && !unknown && !token.empty()) {
     const SessionRecord& s = *Find(session_id);
     if (ConstantTimeEquals(hash, s.join_hash)) return Caller{Role::kJoin, ""};
     auto agent = s.agent_of_token.find(hash);
     if (agent != s.agent_of_token.end()) return Caller{Role::kAgent, agent->second};
   }
-  if (!admin_hash_.empty() && ConstantTimeEquals(hash, admin_hash_)) {
-    return Caller{Role::kAdmin, ""};
-  }
+  if (!admin_hash_.empty() && ConstantTimeEquals(hash, admin_hash_)) return admin();
   // The laptop key is good only where the laptop's own pages and tools call from.
   if (loopback && !laptop_hash_.empty() && ConstantTimeEquals(hash, laptop_hash_)) {
-    return Caller{Role::kAdmin, ""};
+    return admin();
   }
   for (const auto& [id, other] : sessions_) {
     if (!token.empty() &&

@@ -21,6 +21,7 @@
 #include <bionic/msg/GoalAssignment.h>
 #include <bionic/msg/MapEstimate.h>
 #include <bionic/msg/Measurement.h>
+#include <bionic/msg/ServiceStatus.h>
 #include <bionic/msg/SessionConfig.h>
 
 #include "gateway/api_views.h"
@@ -201,7 +202,9 @@ class Registry {
   void OnReading(const msg::Measurement& m, bool from_recorder);
   // Marks the journal entries the recorder has confirmed since the last call, in one write.
   void FlushAcknowledgments();
-  void OnServiceSeen(const std::string& kind, int64_t now_ms);
+  // A service's heartbeat: it is alive, and a recorder that cannot write its store is a
+  // problem of the system's health until it can again.
+  void OnServiceSeen(const msg::ServiceStatus& status, int64_t now_ms);
   // Agents silent for too long: AgentState LEFT to publish.
   void ExpireSilentAgents(int64_t now_ms, Outbox* out);
   // Sends the "agents" events that were held back by agents_event_interval_ms; call often.
@@ -258,6 +261,7 @@ class Registry {
   RateLimiter agent_requests_;  // by "<session>/<agent>", for agents that exist
   RateLimiter joins_;           // by session: its one join token is shared by the team
   std::map<std::string, int64_t> services_seen_;
+  std::map<std::string, std::string> service_problems_;            // by service id
   std::vector<std::pair<std::string, std::string>> acknowledged_;  // (session, measurement id)
   std::string certificate_sha256_;
   std::string admin_hash_;

@@ -246,9 +246,20 @@ std::vector<Event> Registry::Snapshot(const std::string& id, const std::string& 
   return events;
 }
 
-void Registry::OnServiceSeen(const std::string& kind, int64_t now_ms) {
+void Registry::OnServiceSeen(const msg::ServiceStatus& status, int64_t now_ms) {
   std::lock_guard<std::mutex> lock(mutex_);
-  services_seen_[kind] = now_ms;
+  services_seen_[status.kind()] = now_ms;
+  bool failing = false;
+  for (const msg::Counter& c : status.counters()) {
+    failing = failing || (c.name() == "store_failing" && c.value() != 0);
+  }
+  if (failing) {
+    service_problems_[status.service_id()] =
+        status.service_id() + " cannot write its store (" + status.detail() +
+        "): readings are kept in the gateway's journal until it can";
+  } else {
+    service_problems_.erase(status.service_id());
+  }
 }
 
 void Registry::set_recovery_problem(const std::string& problem) {
@@ -283,6 +294,7 @@ api::Health Registry::Health(int64_t now_ms, const std::vector<api::Limit>& extr
   }
   if (!journal_problem_.empty()) h.add_problems(journal_problem_);
   if (!recovery_problem_.empty()) h.add_problems(recovery_problem_);
+  for (const auto& [id, problem] : service_problems_) h.add_problems(problem);
   if (readings_dropped_ > 0) {
     h.add_problems(std::to_string(readings_dropped_) +
                    " readings from DDS were not kept: their session had the most readings it "

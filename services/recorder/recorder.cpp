@@ -16,7 +16,9 @@ Status RecorderOptions::Check() const {
 
 msg::ServiceStatus Recorder::Heartbeat(const std::string& service_id,
                                        const std::string& store_path) const {
-  return dds::MakeServiceStatus(service_id, "recorder", {}, counters_,
+  std::map<std::string, uint64_t> counters = counters_;
+  counters["store_failing"] = store_failing_ ? 1 : 0;
+  return dds::MakeServiceStatus(service_id, "recorder", {}, counters,
                                 store_path + (problem_.empty() ? "" : "; ") + problem_);
 }
 namespace {
@@ -205,12 +207,18 @@ Status Recorder::Flush() {
   if (!in_transaction_) return Status::Ok();
   in_transaction_ = false;
   const Status committed = db_->Commit();
-  if (!committed.ok()) Failed("store_errors", "committing", committed);
+  if (!committed.ok()) {
+    Failed("store_errors", "committing", committed);
+  } else if (!failed_in_transaction_) {
+    store_failing_ = false;  // a whole batch went in: the store takes writes again
+  }
+  failed_in_transaction_ = false;
   return committed;
 }
 
 void Recorder::Failed(const char* counter, const std::string& what, const Status& status) {
   ++counters_[counter];
+  if (std::string(counter) == "store_errors") store_failing_ = failed_in_transaction_ = true;
   const std::string problem = what + ": " + status.ToString();
   // Once per kind of failure, not once per sample: a full disk fails every one of them.
   const bool news = status.ToString() != last_status_;

@@ -91,7 +91,8 @@ class Recorder {
   const std::map<std::string, uint64_t>& counters() const { return counters_; }
   // The newest failure ("" while there was none), for the heartbeat's detail.
   const std::string& problem() const { return problem_; }
-  // The heartbeat: the counters, and the store's path with the newest problem as its detail.
+  // The heartbeat: the counters, "store_failing" (1 from a failed store write until a commit
+  // succeeds), and the store's path with the newest problem as its detail.
   msg::ServiceStatus Heartbeat(const std::string& service_id, const std::string& store_path) const;
 
  private:
@@ -104,6 +105,8 @@ class Recorder {
   std::map<std::string, uint64_t> counters_;
   std::string problem_;
   std::string last_status_;  // of problem_, to log each kind of failure once
+  bool store_failing_ = false;
+  bool failed_in_transaction_ = false;  // a store write of the open batch failed
 };
 
 }  // namespace bionic::recorder

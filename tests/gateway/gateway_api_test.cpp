@@ -182,7 +182,8 @@ TEST(GatewayApi, BadInputIsAnsweredWithItsStatusAndStoresNothing) {
   cases.push_back({"future timestamp", 422, api.Post(readings, future, j.token)});
   cases.push_back({"conflicting retry", 409, api.Post(readings, Reading("ok", 0.4), j.token)});
   cases.push_back({"too large", 413, api.PostRaw(readings, std::string(20000, ' '), j.token)});
-  cases.push_back({"unknown session", 404,
+  // Only the admin learns that a session does not exist; a token of another session is told so.
+  cases.push_back({"unknown session", 403,
                    api.Post("/api/v1/sessions/s-nope/measurements", Reading("x8", 0.3), j.token)});
   cases.push_back(
       {"bad display name", 400,

@@ -179,5 +179,61 @@ TEST(HostileRoundTwo, OneSessionCannotTakeEveryStreamAndEvery429SaysWhenToRetry)
   EXPECT_EQ(limited, 1) << "the join burst was never reached";
 }
 
+TEST(HostileRoundTwo, AKeyTwiceIsCaughtEscapedOrByItsProtoName) {
+  for (const char* body :
+       {R"({"value": 1, "valu\u0065": 2})", R"({"readingId": "a", "reading_id": "b"})",
+        R"({"fix": {"latDeg": 1, "lat_deg": 2}})"}) {
+    auto scanned = ScanJson(body, 8);
+    EXPECT_FALSE(scanned.ok()) << body;
+    if (!scanned.ok()) {
+      EXPECT_NE(scanned.status().message().find("twice"), std::string::npos);
+    }
+  }
+  // A proto name alone is the field it names, and counts as present.
+  auto proto = ScanJson(R"({"reading_id": "a", "fix": {"accuracy_m": 3}})", 8);
+  ASSERT_TRUE(proto.ok());
+  EXPECT_TRUE(RequireFields(*proto, {"readingId", "fix.accuracyM"}).ok());
+  auto surrogate = ScanJson(R"({"\ud83d\ude00": 1, "😀": 2})", 8);
+  EXPECT_FALSE(surrogate.ok());
+}
+
+TEST(HostileRoundTwo, AFixWithoutAccuracyIsRefusedAndAnUnknownSessionLooksLikeAnyOther) {
+  const fs::path dir = FreshDir("hostile_accuracy");
+  GatewayUnderTest gateway(156, dir);
+  ASSERT_GT(gateway.http_port(), 0);
+  Api api(gateway.http_port());
+  const Session s = CreateWithAgents(api, 1);
+  const std::string token = s.agents[0].second, agent = s.agents[0].first;
+  json reading = Reading("r-1", 0.3);
+  reading["fix"].erase("accuracyM");
+  auto posted = api.Post("/api/v1/sessions/" + s.id + "/measurements", reading, token);
+  EXPECT_EQ(posted->status, 400) << posted->body;
+  EXPECT_NE(posted->body.find("fix.accuracyM is required"), std::string::npos) << posted->body;
+  json state = {{"fix", {{"latDeg", 40.7644}, {"lonDeg", -74.1711}}}};
+  auto moved = api.Post("/api/v1/sessions/" + s.id + "/agents/" + agent + "/state", state, token);
+  EXPECT_EQ(moved->status, 400) << moved->body;
+  // Without a token (from another host), an id that exists and one that does not answer alike.
+  const auto no_token = [&](const std::string& id) {
+    return RawRequest("127.0.0.2", gateway.http_port(),
+                      Head("GET /api/v1/sessions/" + id + "/agents HTTP/1.1", ""));
+  };
+  const std::string existing = no_token(s.id), missing = no_token("s-000000");
+  EXPECT_EQ(StatusOf(existing), 401) << existing.substr(0, 200);
+  EXPECT_EQ(StatusOf(missing), 401) << missing.substr(0, 200);
+  EXPECT_EQ(existing.substr(existing.find("\r\n\r\n")), missing.substr(missing.find("\r\n\r\n")));
+  // The laptop learns that it does not exist.
+  EXPECT_EQ(api.Get("/api/v1/sessions/s-000000")->status, 404);
+}
+
+TEST(HostileRoundTwo, TheRecordersStoreIsOwnerOnly) {
+  const fs::path dir = FreshDir("hostile_store_mode");
+  const std::string path = (dir / "store.sqlite").string();
+  auto store = store::SessionStore::Open(path);
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  struct stat st {};
+  ASSERT_EQ(::stat(path.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+}
+
 }  // namespace
 }  // namespace bionic::gateway

@@ -446,7 +446,7 @@ TEST(Registry, AReadingSentTwiceIsStoredOnceAndAConflictingOneIsRefused) {
   EXPECT_DOUBLE_EQ(list->readings(0).value(), 0.21);
 }
 
-TEST(Registry, AJoinLinkPhonesMayNotReachIsAWarningNotAProblem) {
+TEST(Registry, AJoinLinkPhonesMayNotReachIsAWarningAndAStoreThatFailsAProblem) {
   EXPECT_EQ(JoinHostWarning("", {"192.168.43.10"}, "vm"), "");
   EXPECT_EQ(JoinHostWarning("field-laptop.local", {}, "vm"), "");
   const std::string warning = JoinHostWarning("", {}, "vm");
@@ -462,12 +462,29 @@ TEST(Registry, AJoinLinkPhonesMayNotReachIsAWarningNotAProblem) {
   Outbox recovered;
   auto registry = Registry::Create(&*store, &hub, options, &recovered);
   ASSERT_TRUE(registry.ok());
-  for (const char* kind : {"kriging", "planner", "recorder"})
-    (*registry)->OnServiceSeen(kind, kStart);
+  msg::ServiceStatus status;
+  for (const char* kind : {"kriging", "planner", "recorder"}) {
+    status.kind(kind);
+    status.service_id(std::string(kind) + "-1");
+    (*registry)->OnServiceSeen(status, kStart);
+  }
   const api::Health health = (*registry)->Health(kStart + 1000);
   EXPECT_EQ(health.status(), "ok");
   EXPECT_EQ(health.problems_size(), 0);
   ASSERT_EQ(health.warnings_size(), 1);
+  // A recorder that cannot write its store degrades the health until it writes again.
+  status.counters({msg::Counter()});
+  status.counters()[0].name("store_failing");
+  status.counters()[0].value(1);
+  status.detail("store.sqlite; committing: attempt to write a readonly database");
+  (*registry)->OnServiceSeen(status, kStart + 1500);
+  const api::Health failing = (*registry)->Health(kStart + 2000);
+  EXPECT_EQ(failing.status(), "degraded");
+  ASSERT_EQ(failing.problems_size(), 1);
+  EXPECT_NE(failing.problems(0).find("cannot write its store"), std::string::npos);
+  status.counters()[0].value(0);
+  (*registry)->OnServiceSeen(status, kStart + 2500);
+  EXPECT_EQ((*registry)->Health(kStart + 3000).status(), "ok");
   EXPECT_EQ(health.warnings(0), warning);
 }
 

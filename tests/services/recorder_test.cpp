@@ -84,6 +84,18 @@ TEST(Recorder, AFailedStoreOrMirrorIsCountedAndReported) {
   recorder.MirrorFailed("Measurement", Status::Unavailable("writer history full"));
   EXPECT_EQ(recorder.counters().at("mirror_errors"), 1u);
   EXPECT_NE(recorder.problem().find("writer history full"), std::string::npos);
+  // The heartbeat says the store is failing (the gateway's health is degraded by it) until a
+  // whole batch is written again.
+  const auto failing = [&recorder] {
+    for (const msg::Counter& c : recorder.Heartbeat("recorder-1", "store.sqlite").counters()) {
+      if (c.name() == "store_failing") return c.value() != 0;
+    }
+    return false;
+  };
+  EXPECT_TRUE(failing());
+  recorder.Record(Reading("r-ok"), SampleOrigin{"gateway.1", 1, 2});
+  ASSERT_TRUE(recorder.Flush().ok());
+  EXPECT_FALSE(failing());
 }
 
 TEST(Recorder, ActiveSessionsAreWhatARestartRepublishes) {

@@ -62,7 +62,8 @@ StatusOr<std::vector<T>> DecodeRows(StatusOr<Statement> stmt, int column) {
 }  // namespace
 
 StatusOr<SessionStore> SessionStore::Open(const std::string& path, bool read_only) {
-  StatusOr<Database> db = Database::Open(path, read_only);
+  // The store holds every person's trail: owner-only, like the gateway's.
+  StatusOr<Database> db = read_only ? Database::Open(path, true) : Database::OpenOwnerOnly(path);
   if (!db.ok()) return db.status();
   SessionStore store(std::move(db).value());
   if (!read_only) BIONIC_RETURN_IF_ERROR(store.CreateSchema());

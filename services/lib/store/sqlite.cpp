@@ -1,5 +1,8 @@
 #include "store/sqlite.h"
 
+#include <sys/stat.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstring>
 
@@ -82,6 +85,19 @@ std::vector<uint8_t> Statement::Bytes(int column) const {
   const auto* blob = static_cast<const uint8_t*>(sqlite3_column_blob(stmt_, column));
   const int bytes = sqlite3_column_bytes(stmt_, column);
   return blob == nullptr ? std::vector<uint8_t>() : std::vector<uint8_t>(blob, blob + bytes);
+}
+
+StatusOr<Database> Database::OpenOwnerOnly(const std::string& path) {
+  const mode_t previous = ::umask(077);
+  auto db = Open(path);
+  ::umask(previous);
+  if (!db.ok()) return db.status();
+  for (const std::string& file : {path, path + "-wal", path + "-shm"}) {
+    if (::chmod(file.c_str(), 0600) != 0 && errno != ENOENT) {
+      return Status::Unavailable("cannot make " + file + " owner-only: " + std::strerror(errno));
+    }
+  }
+  return db;
 }
 
 StatusOr<Database> Database::Open(const std::string& path, bool read_only, int busy_timeout_ms) {

@@ -47,6 +47,10 @@ class Database {
  public:
   // Opens (creating when missing) with WAL journaling; `busy_timeout_ms` lets several
   // processes (recorder, export, analyze) share the file.
+  // Opened writable, created owner-only, and its WAL and shared-memory files tightened to 0600
+  // if an older version left them readable by others: for files that hold tokens or people's
+  // movement trails.
+  static StatusOr<Database> OpenOwnerOnly(const std::string& path);
   static StatusOr<Database> Open(const std::string& path, bool read_only = false,
                                  int busy_timeout_ms = 5000);
   ~Database();

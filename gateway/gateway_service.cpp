@@ -355,7 +355,9 @@ msg::ServiceStatus GatewayService::Heartbeat(int64_t now_ms) const {
     counters[name + "Cut"] = c.cut_slow + c.cut_large;
   }
   for (const std::string& p : health.problems()) detail += (detail.empty() ? "" : "; ") + p;
-  return dds::MakeServiceStatus(status_id_, "gateway", {}, counters, detail);
+  msg::ServiceStatus status = dds::MakeServiceStatus(status_id_, "gateway", {}, counters, detail);
+  status.claims(registry_->MapClaims());
+  return status;
 }
 
 void GatewayService::ExpireSilentAgents(int64_t now_ms) {

@@ -205,6 +205,10 @@ class Registry {
   // A service's heartbeat: it is alive, and a recorder that cannot write its store is a
   // problem of the system's health until it can again.
   void OnServiceSeen(const msg::ServiceStatus& status, int64_t now_ms);
+  // The newest map held of each resident session (not owned: the gateway publishes no maps),
+  // for the heartbeat, so that a kriging service restarted after its store missed maps
+  // numbers above what the gateway holds (KrigingSessions::OnMapSeen).
+  std::vector<msg::SessionClaim> MapClaims() const;
   // Agents silent for too long: AgentState LEFT to publish.
   void ExpireSilentAgents(int64_t now_ms, Outbox* out);
   // Sends the "agents" events that were held back by agents_event_interval_ms; call often.

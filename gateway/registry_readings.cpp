@@ -246,6 +246,21 @@ std::vector<Event> Registry::Snapshot(const std::string& id, const std::string& 
   return events;
 }
 
+std::vector<msg::SessionClaim> Registry::MapClaims() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<msg::SessionClaim> claims;
+  for (const auto& [id, s] : sessions_) {
+    if (!s.map) continue;
+    msg::SessionClaim c;
+    c.session_id(id);
+    c.owned(false);
+    c.map_version(s.map->version());
+    c.measurement_count(s.map->measurement_count());
+    claims.push_back(c);
+  }
+  return claims;
+}
+
 void Registry::OnServiceSeen(const msg::ServiceStatus& status, int64_t now_ms) {
   std::lock_guard<std::mutex> lock(mutex_);
   services_seen_[status.kind()] = now_ms;

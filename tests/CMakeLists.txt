@@ -121,6 +121,12 @@ target_link_libraries(season_test PRIVATE bionic_gateway bionic_services)
 target_compile_definitions(season_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
 add_dependencies(season_test bionic)
 
+# The map catches up after the recorder and then kriging are killed mid-burst (DDS domain 157).
+bionic_unit_test(map_catch_up_test services/map_catch_up_test.cpp)
+target_link_libraries(map_catch_up_test PRIVATE bionic_gateway bionic_services)
+target_compile_definitions(map_catch_up_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
+add_dependencies(map_catch_up_test bionic)
+
 # Three hosts as network namespaces, a Discovery Server, a host lost and back (needs root;
 # skips otherwise). Its own process and network namespaces, so no domain id is shared.
 add_executable(multi_host_test services/multi_host_test.cpp)

@@ -160,8 +160,13 @@ void KrigingSessions::OnMapSeen(const std::string& session_id, uint64_t version,
   seen_count = std::max(seen_count, measurement_count);
   auto found = sessions_.find(session_id);
   if (found == sessions_.end()) return;
-  found->second.version = std::max(found->second.version, version);
-  found->second.known_count = std::max(found->second.known_count, measurement_count);
+  Session& s = found->second;
+  if (s.served && s.published_version > 0 && version > s.published_version &&
+      measurement_count < s.accepted.size()) {
+    s.republish = s.dirty = true;
+  }
+  s.version = std::max(s.version, version);
+  s.known_count = std::max(s.known_count, measurement_count);
 }
 
 bool KrigingSessions::Acquire(const std::string& session_id, uint64_t version_floor,
@@ -286,6 +291,7 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, int64_t now_ms) {
   msg::MapEstimate map;
   map.session_id(s->spec.session_id);
   map.version(++s->version);
+  s->published_version = s->version;
   map.measurement_count(static_cast<uint32_t>(s->accepted.size()));
   map.computed_unix_ms(now_ms);
   map.width_cells(static_cast<uint32_t>(s->spec.grid.width));
@@ -366,8 +372,8 @@ std::vector<msg::MapEstimate> KrigingSessions::Flush(
     s.dirty = false;
     // A map counting no more readings than one already out adds nothing (a restart or a
     // takeover that has nothing new yet), and one counting fewer would step back.
-    if (s.accepted.size() <= s.known_count && !s.grid_changed) continue;
-    s.grid_changed = false;
+    if (s.accepted.size() <= s.known_count && !s.grid_changed && !s.republish) continue;
+    s.grid_changed = s.republish = false;
     s.known_count = static_cast<uint32_t>(s.accepted.size());
     maps.push_back(MakeMap(&s, now_ms));
     Count("maps_published");

@@ -80,9 +80,11 @@ class KrigingSessions {
   // `rejection` is set when the outcome is kRejected.
   Outcome OnMeasurement(const msg::Measurement& m, int64_t now_ms,
                         session::Rejection* rejection = nullptr);
-  // A map seen on the topic (from an earlier incarnation, another instance, the recorder), so
-  // that versions keep rising across restarts and takeovers, and so that no map is published
-  // that counts no more readings than one already out (`measurement_count`).
+  // A map seen on the topic (from an earlier incarnation, another instance, the recorder) or
+  // held by a reader (the gateway's heartbeat claims), so that versions keep rising across
+  // restarts and takeovers, and so that no map is published that counts no more readings than
+  // one already out (`measurement_count`). A served session whose newest map was outnumbered
+  // by one counting fewer readings publishes again.
   void OnMapSeen(const std::string& session_id, uint64_t version, uint32_t measurement_count = 0);
   // kRendezvous: start serving a kept session (false if it is not known yet). Every kept
   // reading is kriged at the next Flush; versions continue above `version_floor`, and a map is
@@ -133,7 +135,12 @@ class KrigingSessions {
     bool served = false;
     // Readings in the newest map of this session known to be out (ours or another's).
     uint32_t known_count = 0;
-    bool grid_changed = false;  // publish even without new readings
+    bool grid_changed = false;       // publish even without new readings
+    uint64_t published_version = 0;  // of the newest map this instance published
+    // A reader holds a map of a higher version but fewer readings than ours (numbered by an
+    // earlier incarnation that no store kept): ours was dropped as older, so it goes out again,
+    // numbered above that one.
+    bool republish = false;
   };
   struct Pending {
     std::vector<std::pair<int64_t, msg::Measurement>> readings;

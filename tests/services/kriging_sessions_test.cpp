@@ -126,6 +126,31 @@ TEST(KrigingSessions, ShardsSplitSessionsAndVersionsContinue) {
   EXPECT_EQ(restarted.Flush(0).front().version(), 42u);
 }
 
+TEST(KrigingSessions, AMapOutnumberedByAReaderWithFewerReadingsGoesOutAgainAboveIt) {
+  // A restarted instance numbered its maps from the recorder's last stored one (v2), below the
+  // map the gateway holds (v7, 3 readings, from the instance before): the gateway dropped ours.
+  KrigingSessions sessions({});
+  const session::SessionSpec spec = TestSpec("s1");
+  ASSERT_TRUE(sessions.OnConfig(session::ConfigFromSpec(spec), 0).ok());
+  sessions.OnMapSeen("s1", 2, 2);
+  for (uint32_t k = 1; k <= 5; ++k) {
+    ASSERT_EQ(sessions.OnMeasurement(TestReading(spec, "a", k, k, 1, 0.1 * k), 0),
+              Outcome::kAccepted);
+  }
+  auto first = sessions.Flush(0);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0].version(), 3u);
+  sessions.OnMapSeen("s1", 7, 3);  // the gateway's heartbeat: it holds v7 of 3 readings
+  auto again = sessions.Flush(0);
+  ASSERT_EQ(again.size(), 1u) << "the map was not published again";
+  EXPECT_EQ(again[0].version(), 8u);
+  EXPECT_EQ(again[0].measurement_count(), 5u);
+  // Once the reader holds ours, or one with as many readings, nothing goes out again.
+  sessions.OnMapSeen("s1", 8, 5);
+  sessions.OnMapSeen("s1", 6, 3);
+  EXPECT_TRUE(sessions.Flush(0).empty());
+}
+
 TEST(KrigingSessions, AChangedGridReKrigsEveryReading) {
   KrigingSessions sessions({});
   session::SessionSpec spec = TestSpec("s1");

@@ -3,12 +3,14 @@ add_library(bionic_gateway STATIC certificate.cpp gateway_store.cpp event_hub.cp
   json_check.cpp stream_counter.cpp registry.cpp registry_archive.cpp registry_readings.cpp session_rules.cpp api_views.cpp
   reading_admission.cpp rate_limiter.cpp tokens.cpp qr_svg.cpp http_api.cpp connection_guard.cpp
   socket_stats.cpp gateway_node.cpp gateway_service.cpp field_shape.cpp geotiff_export.cpp
-  session_routes.cpp map_routes.cpp event_routes.cpp progress.cpp secrets.cpp)
+  session_routes.cpp map_routes.cpp event_routes.cpp progress.cpp secrets.cpp display_name.cpp)
 # GDAL/OGR (with GEOS inside) reads field shapes and writes the GeoTIFF export.
 find_package(GDAL CONFIG REQUIRED)
+# ICU normalises people's names (NFC) and tells names that only look alike (UTS #39).
+find_package(ICU REQUIRED COMPONENTS uc i18n)
 target_include_directories(bionic_gateway PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(bionic_gateway PUBLIC bionic_session bionic_store bionic::dds bionic::search
   bionic::api_proto PkgConfig::HTTPLIB
-  OpenSSL::SSL OpenSSL::Crypto PkgConfig::QRENCODE GDAL::GDAL)
+  OpenSSL::SSL OpenSSL::Crypto PkgConfig::QRENCODE GDAL::GDAL ICU::uc ICU::i18n)
 # Where the pages are when running from the source tree; images pass --webapp.
 target_compile_definitions(bionic_gateway PRIVATE BIONIC_WEBAPP_DIR="${PROJECT_SOURCE_DIR}/webapp")

@@ -8,6 +8,7 @@
 #include <chrono>
 
 #include "core/log.h"
+#include "gateway/display_name.h"
 #include "gateway/session_rules.h"
 #include "gateway/validation.h"
 
@@ -388,35 +389,21 @@ StatusOr<int64_t> Registry::EndedAt(const std::string& id) const {
   return s->ended_ms;
 }
 
-StatusOr<Registry::ExportInfo> Registry::ExportInfoOf(const std::string& id) const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  const SessionRecord* s = Find(id);
-  if (s == nullptr) {
-    if (FindArchived(id) != nullptr) return StoredExportInfo(id);
-    return Missing(id);
-  }
-  ExportInfo info;
-  info.name = s->request.name();
-  info.variable = s->request.variable();
-  info.unit = s->request.unit();
-  info.created_ms = s->created_ms;
-  for (const auto& [aid, a] : s->agents) info.display_names[aid] = a.display_name;
-  info.spec = s->spec;
-  return info;
-}
-
 StatusOr<api::JoinResponse> Registry::Join(const std::string& id, const api::JoinRequest& request,
                                            int64_t now_ms) {
-  BIONIC_RETURN_IF_ERROR(CheckText(request.display_name(), "displayName", kMaxDisplayNameChars));
+  auto name = NormalizeDisplayName(request.display_name(), "displayName", kMaxDisplayNameChars);
+  if (!name.ok()) return name.status();
+  const std::string key = NameKey(*name);
   std::lock_guard<std::mutex> lock(mutex_);
   SessionRecord* s = Find(id);
   if (s == nullptr) return Missing(id);
   if (s->ended_ms != 0) return Status::FailedPrecondition(kSessionEndedMessage);
   // Two people with one name cannot be told apart on the map or in the export.
   for (const auto& [aid, other] : s->agents) {
-    if (SameName(other.display_name, request.display_name())) {
-      return Status::AlreadyExists("the name '" + request.display_name() +
-                                   "' is taken in this session; add an initial or a number");
+    if (NameKey(other.display_name) == key) {
+      return Status::AlreadyExists("the name '" + *name +
+                                   "' is taken in this session (or one that looks like it); add "
+                                   "an initial or a number");
     }
   }
   // A revoked agent's slot is free again (its record stays: its id is never given twice).
@@ -436,7 +423,7 @@ StatusOr<api::JoinResponse> Registry::Join(const std::string& id, const api::Joi
   a.agent_id += std::to_string(s->agents.size() + 1);
   const std::string token = RandomToken(32);
   a.token_hash = TokenHash(token);
-  a.display_name = request.display_name();
+  a.display_name = *name;
   a.joined_ms = now_ms;
   const Status stored = store_->PutAgent(
       {id, a.agent_id, StoredAgentToken::OfHash(a.token_hash), a.display_name, now_ms});

@@ -1,6 +1,6 @@
 // The registry's sessions over a season: the list of all of them, archiving the ended ones
-// (out of memory and DDS, still in the store), what an archived session shows and exports,
-// and deleting an ended session.
+// (out of memory and DDS, still in the store), what a session (archived or not) shows and
+// exports, and deleting an ended session.
 #include <algorithm>
 
 #include "core/log.h"
@@ -96,6 +96,23 @@ StatusOr<std::vector<msg::Measurement>> Registry::StoredReadings(const std::stri
   readings.reserve(journal->size());
   for (JournalEntry& entry : *journal) readings.push_back(std::move(entry.reading));
   return readings;
+}
+
+StatusOr<Registry::ExportInfo> Registry::ExportInfoOf(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const SessionRecord* s = Find(id);
+  if (s == nullptr) {
+    if (FindArchived(id) != nullptr) return StoredExportInfo(id);
+    return Missing(id);
+  }
+  ExportInfo info;
+  info.name = s->request.name();
+  info.variable = s->request.variable();
+  info.unit = s->request.unit();
+  info.created_ms = s->created_ms;
+  for (const auto& [aid, a] : s->agents) info.display_names[aid] = a.display_name;
+  info.spec = s->spec;
+  return info;
 }
 
 StatusOr<Registry::ExportInfo> Registry::StoredExportInfo(const std::string& id) const {

@@ -133,17 +133,6 @@ Status BelowBound(size_t used, int max, Status (*refuse)(std::string), const std
   return refuse(what + " (" + std::to_string(max) + ")");
 }
 
-bool SameName(const std::string& a, const std::string& b) {
-  auto trimmed = [](const std::string& s) {
-    const size_t first = s.find_first_not_of(' ');
-    if (first == std::string::npos) return std::string();
-    std::string t = s.substr(first, s.find_last_not_of(' ') - first + 1);
-    std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
-    return t;
-  };
-  return trimmed(a) == trimmed(b);
-}
-
 int64_t TakenOnGatewayClock(const api::MeasurementRequest& r, int64_t now_ms) {
   if (r.sent_unix_ms() == 0) return r.taken_unix_ms();
   return r.taken_unix_ms() - (r.sent_unix_ms() - now_ms);

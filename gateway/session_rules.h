@@ -42,9 +42,6 @@ StatusOr<msg::SessionConfig> MakeGridConfig(const std::string& session_id, int64
 // ("Limits"), each named with its number.
 Status BelowBound(size_t used, int max, Status (*refuse)(std::string), const std::string& what);
 
-// Names compare without case and surrounding spaces: "ana " and "Ana" are one person to a reader.
-bool SameName(const std::string& a, const std::string& b);
-
 struct ReadingRules {
   int64_t max_age_ms = 7LL * 24 * 3600 * 1000;
   int64_t max_ahead_ms = 10LL * 60 * 1000;

@@ -1,6 +1,7 @@
 // The session rules on their own: defaults and refusals of a creation request, the grid a
 // session gets (fixed at its origin, or centred on the first agent), and a reading's own checks.
 #include "gateway/session_rules.h"
+#include "gateway/display_name.h"
 
 #include <gtest/gtest.h>
 
@@ -154,11 +155,24 @@ TEST(RegistrySessionRules, AStartRuleIsCheckedAndReachesTheSession) {
   EXPECT_FALSE(CheckSessionRequest(ring, {}).ok());
 }
 
-TEST(RegistrySessionRules, NamesCompareWithoutCaseAndSurroundingSpaces) {
-  EXPECT_TRUE(SameName("ana ", "Ana"));
-  EXPECT_TRUE(SameName("  BEN", "ben"));
-  EXPECT_FALSE(SameName("Ana", "Anna"));
-  EXPECT_FALSE(SameName("Ana B", "AnaB"));
+TEST(RegistrySessionRules, NamesAreNfcTrimmedAndCompareWithoutCaseOrLookAlikes) {
+  const auto name = [](const std::string& raw) {
+    auto n = NormalizeDisplayName(raw, "displayName", 32);
+    return n.ok() ? *n : "refused: " + n.status().message();
+  };
+  // NFC: "Zoë" typed with a combining diaeresis is the precomposed one.
+  EXPECT_EQ(name("Zoe\xCC\x88"), "Zo\xC3\xAB");
+  EXPECT_EQ(name("  Ana\xC2\xA0"), "Ana");  // a trailing no-break space is trimmed
+  EXPECT_EQ(name("Jos\xC3\xA9 \xE6\x9D\x8E"), "Jos\xC3\xA9 \xE6\x9D\x8E");  // Latin with Han
+  for (const char* refused : {"   ", "\xC2\xA0\xE3\x80\x80", "\xD0\x90na", "\xCE\x91lex"}) {
+    EXPECT_EQ(name(refused).rfind("refused: ", 0), 0u) << refused;
+  }
+  EXPECT_EQ(NameKey(*NormalizeDisplayName("ANA", "n", 32)), NameKey("ana"));
+  EXPECT_EQ(NameKey("Zo\xC3\xAB"), NameKey(*NormalizeDisplayName("zoe\xCC\x88", "n", 32)));
+  EXPECT_NE(NameKey("Ana"), NameKey("Anna"));
+  EXPECT_NE(NameKey("Ana B"), NameKey("AnaB"));
+  // A name that only looks like another (here digit one and letter l) is the same name.
+  EXPECT_EQ(NameKey("Pau1"), NameKey("Paul"));
 }
 
 TEST(RegistrySessionRules, AReadingIsCheckedOnItsOwnFields) {

@@ -127,6 +127,12 @@ target_link_libraries(map_catch_up_test PRIVATE bionic_gateway bionic_services)
 target_compile_definitions(map_catch_up_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
 add_dependencies(map_catch_up_test bionic)
 
+# The largest grid at 3 readings a second for a minute, no service exiting (DDS domain 158).
+bionic_unit_test(limit_grid_test services/limit_grid_test.cpp)
+target_link_libraries(limit_grid_test PRIVATE bionic_gateway bionic_services)
+target_compile_definitions(limit_grid_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
+add_dependencies(limit_grid_test bionic)
+
 # Three hosts as network namespaces, a Discovery Server, a host lost and back (needs root;
 # skips otherwise). Its own process and network namespaces, so no domain id is shared.
 add_executable(multi_host_test services/multi_host_test.cpp)

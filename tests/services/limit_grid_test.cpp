@@ -1,0 +1,88 @@
+// The largest grid the gateway accepts, carried by the whole system: the real recorder,
+// kriging and planner on a private DDS domain (158), three people posting 3 readings a second
+// for a minute on a grid at RegistryOptions::max_grid_cells. A map of it is a sample of several
+// megabytes after every reading; no service may exit, and the maps must keep up.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "gateway/registry.h"
+#include "support/gateway_under_test.h"
+#include "support/services_under_test.h"
+
+namespace bionic {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::Api;
+using testing::Body;
+using testing::ServicesUnderTest;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kDomain = 158;
+
+TEST(LimitGrid, ThreeReadingsASecondForAMinuteAtTheCellLimitStopNoService) {
+  const fs::path dir = testing::FreshDir("limit_grid");
+  ServicesUnderTest services(kDomain, dir, "kriging-limit");
+  testing::GatewayUnderTest gateway(kDomain, dir);
+  ASSERT_GT(gateway.http_port(), 0);
+  Api api(gateway.http_port());
+  const auto healthy_by = Clock::now() + std::chrono::seconds(60);
+  while (Body(api.Get("/healthz")).value("status", "") != "ok" && Clock::now() < healthy_by) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  // The widest square grid within the limit.
+  const int64_t cells = gateway::RegistryOptions{}.max_grid_cells;
+  const int side = static_cast<int>(std::sqrt(static_cast<double>(cells)));
+  auto created = api.Post("/api/v1/sessions", {{"name", "limit"},
+                                               {"grid",
+                                                {{"originLatDeg", 40.7643},
+                                                 {"originLonDeg", -74.1712},
+                                                 {"cellSizeM", 2},
+                                                 {"widthCells", side},
+                                                 {"heightCells", side}}}});
+  ASSERT_EQ(created->status, 201) << created->body;
+  const std::string id = Body(created)["session"]["sessionId"];
+  std::vector<std::string> tokens;
+  for (const char* name : {"Ana", "Ben", "Cleo"}) {
+    auto joined = api.Post("/api/v1/sessions/" + id + "/agents", {{"displayName", name}});
+    ASSERT_EQ(joined->status, 201) << joined->body;
+    tokens.push_back(Body(joined)["agentToken"]);
+  }
+  // 3 a second for 60 s, paced (this is the load, not a wait for a condition).
+  constexpr int kReadings = 180;
+  const auto start = Clock::now();
+  for (int i = 0; i < kReadings; ++i) {
+    std::this_thread::sleep_until(start + std::chrono::milliseconds(333 * i));
+    // Spread over the field, about 10 m apart: every reading a new place.
+    const double north = 10.0 * (i % 30) + 5, east = 10.0 * (i / 30) + 5;
+    const json fix = testing::Fix(40.7643 + north / 111'030.0, -74.1712 + east / 84'360.0, 3.0);
+    auto r = api.Post("/api/v1/sessions/" + id + "/measurements",
+                      testing::Reading(std::string("r").append(std::to_string(i)), 0.2, fix),
+                      tokens[static_cast<size_t>(i) % tokens.size()]);
+    ASSERT_TRUE(r) << "the gateway stopped answering at reading " << i;
+    ASSERT_EQ(r->status, 201) << r->body;
+    for (size_t p = 0; p < services.processes.size(); ++p) {
+      ASSERT_TRUE(services.processes[p]->running())
+          << "service " << p << " exited at reading " << i << " (logs in " << dir << ")";
+    }
+  }
+  // The maps catch up with every reading.
+  const auto until = Clock::now() + std::chrono::seconds(120);
+  int count = -1;
+  while (count != kReadings && Clock::now() < until) {
+    auto map = api.Get("/api/v1/sessions/" + id + "/map");
+    if (map && map->status == 200) count = json::parse(map->body).value("measurementCount", -1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  EXPECT_EQ(count, kReadings);
+  for (size_t p = 0; p < services.processes.size(); ++p) {
+    EXPECT_TRUE(services.processes[p]->running()) << "service " << p << " exited";
+  }
+  EXPECT_EQ(api.Get("/healthz")->status, 200);
+}
+
+}  // namespace
+}  // namespace bionic

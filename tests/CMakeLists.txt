@@ -12,6 +12,15 @@ function(bionic_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+# A test of people through an in-process gateway with the real services behind it as processes
+# of the `bionic` executable (tests/support/services_under_test.h).
+function(bionic_system_test name)
+  bionic_unit_test(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE bionic_gateway bionic_services)
+  target_compile_definitions(${name} PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
+  add_dependencies(${name} bionic)
+endfunction()
+
 bionic_test(dds_slice_test dds/dds_slice_test.cpp)
 
 add_test(NAME cli.usage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_usage_test.sh $<TARGET_FILE:bionic>)
@@ -109,29 +118,17 @@ add_dependencies(live_system_test bionic)
 
 # People through the gateway, with kriging, planner and recorder processes: three answered
 # and kept apart; four sent to their start spots on a ring (DDS domains 131, 133)
-bionic_unit_test(agents_apart_test services/agents_apart_test.cpp)
-target_link_libraries(agents_apart_test PRIVATE bionic_gateway bionic_services)
-target_compile_definitions(agents_apart_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
-add_dependencies(agents_apart_test bionic)
+bionic_system_test(agents_apart_test services/agents_apart_test.cpp)
 
 # A season of sessions: seventy ended, a restart, an old one exported and deleted (DDS domain
 # 151), with kriging, planner and recorder processes.
-bionic_unit_test(season_test services/season_test.cpp)
-target_link_libraries(season_test PRIVATE bionic_gateway bionic_services)
-target_compile_definitions(season_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
-add_dependencies(season_test bionic)
+bionic_system_test(season_test services/season_test.cpp)
 
 # The map catches up after the recorder and then kriging are killed mid-burst (DDS domain 157).
-bionic_unit_test(map_catch_up_test services/map_catch_up_test.cpp)
-target_link_libraries(map_catch_up_test PRIVATE bionic_gateway bionic_services)
-target_compile_definitions(map_catch_up_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
-add_dependencies(map_catch_up_test bionic)
+bionic_system_test(map_catch_up_test services/map_catch_up_test.cpp)
 
 # The largest grid at 3 readings a second for a minute, no service exiting (DDS domain 158).
-bionic_unit_test(limit_grid_test services/limit_grid_test.cpp)
-target_link_libraries(limit_grid_test PRIVATE bionic_gateway bionic_services)
-target_compile_definitions(limit_grid_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
-add_dependencies(limit_grid_test bionic)
+bionic_system_test(limit_grid_test services/limit_grid_test.cpp)
 
 # Three hosts as network namespaces, a Discovery Server, a host lost and back (needs root;
 # skips otherwise). Its own process and network namespaces, so no domain id is shared.

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "gateway/registry.h"
+#include "support/eventually.h"
 #include "support/gateway_under_test.h"
 #include "support/services_under_test.h"
 
@@ -18,6 +19,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::Api;
 using testing::Body;
+using testing::Eventually;
 using testing::ServicesUnderTest;
 using Clock = std::chrono::steady_clock;
 
@@ -29,10 +31,7 @@ TEST(LimitGrid, ThreeReadingsASecondForAMinuteAtTheCellLimitStopNoService) {
   testing::GatewayUnderTest gateway(kDomain, dir);
   ASSERT_GT(gateway.http_port(), 0);
   Api api(gateway.http_port());
-  const auto healthy_by = Clock::now() + std::chrono::seconds(60);
-  while (Body(api.Get("/healthz")).value("status", "") != "ok" && Clock::now() < healthy_by) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
+  ASSERT_TRUE(Eventually([&] { return Body(api.Get("/healthz")).value("status", "") == "ok"; }));
   // The widest square grid within the limit.
   const int64_t cells = gateway::RegistryOptions{}.max_grid_cells;
   const int side = static_cast<int>(std::sqrt(static_cast<double>(cells)));
@@ -70,14 +69,15 @@ TEST(LimitGrid, ThreeReadingsASecondForAMinuteAtTheCellLimitStopNoService) {
     }
   }
   // The maps catch up with every reading.
-  const auto until = Clock::now() + std::chrono::seconds(120);
   int count = -1;
-  while (count != kReadings && Clock::now() < until) {
-    auto map = api.Get("/api/v1/sessions/" + id + "/map");
-    if (map && map->status == 200) count = json::parse(map->body).value("measurementCount", -1);
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  EXPECT_EQ(count, kReadings);
+  EXPECT_TRUE(Eventually(
+      [&] {
+        auto map = api.Get("/api/v1/sessions/" + id + "/map");
+        if (map && map->status == 200) count = json::parse(map->body).value("measurementCount", -1);
+        return count == kReadings;
+      },
+      std::chrono::seconds(120)))
+      << "the maps reached " << count << " of " << kReadings << " readings";
   for (size_t p = 0; p < services.processes.size(); ++p) {
     EXPECT_TRUE(services.processes[p]->running()) << "service " << p << " exited";
   }

@@ -6,6 +6,7 @@
 
 #include <chrono>
 
+#include "support/eventually.h"
 #include "support/gateway_under_test.h"
 #include "support/services_under_test.h"
 
@@ -16,20 +17,10 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::Api;
 using testing::Body;
+using testing::Eventually;
 using testing::ServicesUnderTest;
-using Clock = std::chrono::steady_clock;
 
 constexpr int kDomain = 157;
-
-template <typename Probe>
-bool Eventually(Probe probe, std::chrono::seconds deadline) {
-  const auto until = Clock::now() + deadline;
-  while (Clock::now() < until) {
-    if (probe()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  return false;
-}
 
 int MapCount(Api& api, const std::string& id) {
   auto r = api.Get("/api/v1/sessions/" + id + "/map");

@@ -13,6 +13,7 @@
 #include "gateway/registry.h"
 #include "store/sqlite.h"
 #include "support/dds_test_options.h"
+#include "support/eventually.h"
 #include "support/gateway_under_test.h"
 #include "support/services_under_test.h"
 
@@ -23,21 +24,11 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::Api;
 using testing::Body;
+using testing::Eventually;
 using Clock = std::chrono::steady_clock;
 
 constexpr int kDomain = 151;
 constexpr int kEnded = 70;
-
-// Polls `probe` until it holds or `deadline` passes.
-template <typename Probe>
-bool Eventually(Probe probe, std::chrono::seconds deadline = std::chrono::seconds(60)) {
-  const auto until = Clock::now() + deadline;
-  while (Clock::now() < until) {
-    if (probe()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  return false;
-}
 
 json Health(Api& api) {
   auto h = api.Get("/healthz");

@@ -219,6 +219,7 @@ StatusOr<msg::MapEstimate> Registry::LatestMap(const std::string& id) const {
   const SessionRecord* s = Find(id);
   if (s == nullptr && FindArchived(id) == nullptr) return Missing(id);
   if (s != nullptr && s->map) return *s->map;
+  if (s != nullptr && s->ended_ms == 0) return Status::NotFound("no map yet");
   // An ended session's map outlives the services' memory of it.
   auto kept = store_->FinalMap(id);
   if (!kept.ok()) return kept.status();

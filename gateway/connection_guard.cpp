@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -170,6 +171,7 @@ bool ConnectionGuard::Serve(int sock, bool tls, const std::function<bool()>& ser
       c->ip = ip;
       c->since = std::chrono::steady_clock::now();
       c->bytes_at_start = c->watch_fd >= 0 ? TcpBytesReceived(c->watch_fd) : 0;
+      c->tls = tls;
       ++per_ip_[ip];
       open_[c] = std::move(connection);
       stats_.open = static_cast<int>(open_.size());
@@ -197,6 +199,21 @@ void ConnectionGuard::OnRequestHead() {
   std::lock_guard<std::mutex> lock(mutex_);
   c->phase = Phase::kHandling;
   c->since = std::chrono::steady_clock::now();
+}
+
+bool ConnectionGuard::ReadAhead(uint64_t request_bytes) {
+  auto* c = static_cast<Connection*>(current_connection);
+  if (c == nullptr || c->tls || c->watch_fd < 0) return false;
+  int waiting = 0;
+  if (::ioctl(c->watch_fd, FIONREAD, &waiting) != 0) return false;
+  const uint64_t received = TcpBytesReceived(c->watch_fd);
+  if (received == 0) return false;  // the kernel cannot say
+  std::lock_guard<std::mutex> lock(mutex_);
+  c->requested += request_bytes;
+  // The kernel counts from the connection's first byte, which may have come before it was
+  // admitted.
+  const uint64_t read = received - static_cast<uint64_t>(waiting);
+  return read > c->requested;
 }
 
 void ConnectionGuard::OnResponseDone() {

@@ -65,6 +65,13 @@ class ConnectionGuard {
   // Phases of the calling thread's connection, from the server's hooks. The request's head
   // has been read: the body and handler get their own timeout.
   void OnRequestHead();
+  // Whether the client sent more than this request, of `request_bytes` (head and body), on a
+  // plain connection: pipelined requests, which cpp-httplib 0.11 reads ahead and then drops
+  // (each request gets a fresh stream and its read-ahead is lost). The caller then answers this
+  // one with Connection: close (CloseAfterResponse), which tells the client that the rest were
+  // not taken. Measured from the kernel's byte counts: what the socket received less what still
+  // waits in it is what httplib read. TLS connections keep their read-ahead in OpenSSL.
+  bool ReadAhead(uint64_t request_bytes);
   // The answer has been written: the next request's head (or idle time) starts.
   void OnResponseDone();
   // The handler streams events from now on: no timeout or byte bound.
@@ -83,6 +90,8 @@ class ConnectionGuard {
     Phase phase = Phase::kHead;
     std::chrono::steady_clock::time_point since;
     uint64_t bytes_at_start = 0;
+    bool tls = false;
+    uint64_t requested = 0;  // bytes of the requests answered or being answered
     bool cut = false;
     bool close_after = false;
   };

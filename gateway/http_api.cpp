@@ -96,6 +96,24 @@ StatusOr<std::string> StaticFilePath(const std::string& root, const std::string&
 
 namespace {
 
+// The bytes of `req` as a client sends it in the usual form (one space after each header's
+// colon): its head and its Content-Length. Unusual spacing only makes ReadAhead close a
+// connection it need not have.
+uint64_t RequestBytes(const httplib::Request& req) {
+  uint64_t bytes = req.method.size() + 1 + req.target.size() + 1 + req.version.size() + 2 + 2;
+  for (const auto& [name, value] : req.headers) {
+    // httplib adds these itself; the client did not send them.
+    if (name == "REMOTE_ADDR" || name == "REMOTE_PORT" || name == "LOCAL_ADDR" ||
+        name == "LOCAL_PORT") {
+      continue;
+    }
+    bytes += name.size() + 2 + value.size() + 2;
+  }
+  const std::string length = req.get_header_value("Content-Length");
+  if (!length.empty() && length.size() <= 12) bytes += std::strtoull(length.c_str(), nullptr, 10);
+  return bytes;
+}
+
 const char* ContentType(const std::string& path) {
   const std::string ext = fs::path(path).extension().string();
   if (ext == ".html") return "text/html; charset=utf-8";
@@ -255,7 +273,13 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
   const size_t max_headers = options.max_headers, max_body = options.max_body_bytes;
   const std::string scheme = options.https ? "https://" : "http://";
   server.set_pre_routing_handler([=](const httplib::Request& req, httplib::Response& res) {
-    if (guard != nullptr) guard->OnRequestHead();
+    if (guard != nullptr) {
+      guard->OnRequestHead();
+      if (guard->ReadAhead(RequestBytes(req))) {
+        res.set_header("Connection", "close");
+        guard->CloseAfterResponse();
+      }
+    }
     auto refuse = [&](const Status& status, int code = 0) {
       SendError(res, status);
       if (code != 0) res.status = code;

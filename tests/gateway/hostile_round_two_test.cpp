@@ -235,5 +235,36 @@ TEST(HostileRoundTwo, TheRecordersStoreIsOwnerOnly) {
   EXPECT_EQ(st.st_mode & 0777, 0600u);
 }
 
+TEST(HostileRoundTwo, PipelinedRequestsAreRefusedInTheOpenAndKeptAliveOnesServed) {
+  const fs::path dir = FreshDir("hostile_pipelining");
+  GatewayUnderTest gateway(159, dir);
+  ASSERT_GT(gateway.http_port(), 0);
+  const std::string one = "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  // Three requests in one write. httplib 0.11 would answer the first and drop the others
+  // silently: the first answer now says Connection: close, and the connection closes, which
+  // tells the client the rest were not taken (RFC 9112, section 9.3.2).
+  const std::string answer = RawRequest("127.0.0.1", gateway.http_port(), one + one + one);
+  EXPECT_EQ(StatusOf(answer), 200) << answer.substr(0, 200);
+  EXPECT_NE(answer.find("Connection: close"), std::string::npos) << answer.substr(0, 400);
+  // One after another on one kept-alive connection: each answered, none refused.
+  const int fd = ConnectFrom("127.0.0.1", gateway.http_port());
+  ASSERT_GE(fd, 0);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(SendAll(fd, one));
+    std::string head;
+    char buffer[4096];
+    while (head.find("\r\n\r\n") == std::string::npos || head.find("}") == std::string::npos) {
+      pollfd p{fd, POLLIN, 0};
+      ASSERT_GT(::poll(&p, 1, 10000), 0) << "no answer to request " << i;
+      const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+      ASSERT_GT(n, 0) << "closed before request " << i << " was answered";
+      head.append(buffer, static_cast<size_t>(n));
+    }
+    EXPECT_EQ(StatusOf(head), 200);
+    EXPECT_EQ(head.find("Connection: close"), std::string::npos) << "request " << i;
+  }
+  ::close(fd);
+}
+
 }  // namespace
 }  // namespace bionic::gateway

@@ -172,6 +172,9 @@ void Registry::ArchiveLocked(int64_t now_ms, Outbox* out) {
     // from: the session stays and is tried again at the next call.
     auto pending = store_->PendingCount(s.id);
     if (!pending.ok() || *pending > 0) continue;
+    // The map leaves memory here, and the GeoTIFF export reads it from the store from then on:
+    // stored at the end already, unless that write failed. Until it is stored, the session stays.
+    if (s.map && !store_->PutFinalMap(*s.map).ok()) continue;
     archived_[s.id] = ArchiveOf(
         s, {static_cast<uint32_t>(s.readings.size()), static_cast<uint32_t>(s.agents.size())});
     BIONIC_LOG(Info) << "session " << s.id << " archived (" << s.readings.size() << " readings)";

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "dds/json_codec.h"
+#include "dds/strategy_field.h"
 #include "gateway/progress.h"
 #include "gateway/session_rules.h"
 
@@ -63,7 +64,7 @@ api::Goal GoalView(const msg::GoalAssignment& g) {
   v.set_goal_lon_deg(g.goal_lon_deg());
   for (const msg::GridCell& c : g.route()) *v.add_route() = CellOf(c.col(), c.row());
   v.set_finished(g.finished());
-  v.set_strategy(dds::StrategyName(g.strategy()));
+  v.set_strategy(dds::StrategyOf(g));
   v.set_issued_unix_ms(g.issued_unix_ms());
   v.set_for_reading_id(ReadingIdOf(g.for_measurement_id(), g.agent_id()));
   v.set_start_spot(g.start_spot());

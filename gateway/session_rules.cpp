@@ -10,6 +10,7 @@
 #include "geostat/variogram_model.h"
 #include "search/goal_weight.h"
 #include "search/planner.h"
+#include "search/strategy.h"
 
 namespace bionic::gateway {
 
@@ -26,8 +27,8 @@ StatusOr<CheckedSessionRequest> CheckSessionRequest(const api::CreateSessionRequ
       !(r.value_min() < r.value_max())) {
     return Status::InvalidArgument("valueMin must be below valueMax");
   }
-  if (r.strategy().empty()) r.set_strategy("sbs");
-  BIONIC_RETURN_IF_ERROR(search::ParseStrategy(r.strategy()).status());
+  if (r.strategy().empty()) r.set_strategy(search::kDefaultStrategy);
+  BIONIC_RETURN_IF_ERROR(search::LookUpStrategy(r.strategy()).status());
   if (r.variogram_model().empty()) r.set_variogram_model("spherical");
   BIONIC_RETURN_IF_ERROR(geostat::ParseModelType(r.variogram_model()).status());
   if (r.start_team_size() == 0) r.set_start_team_size(session::kDefaultStartTeamSize);
@@ -103,7 +104,7 @@ StatusOr<msg::SessionConfig> MakeGridConfig(const std::string& session_id, int64
   for (const api::Cell& c : r.obstacles()) {
     spec.obstacles.blocked[static_cast<size_t>(c.row()) * w + c.col()] = 1;
   }
-  spec.strategy = *search::ParseStrategy(r.strategy());
+  spec.strategy = r.strategy();
   if (r.has_weights()) {
     const api::Weights& wt = r.weights();
     spec.weights = {wt.expected_value(),   wt.uncertainty(),         wt.prefer_center(),

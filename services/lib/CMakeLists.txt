@@ -32,7 +32,10 @@ target_link_libraries(bionic_fields PUBLIC bionic::core PRIVATE PkgConfig::FFTW3
 # The search strategies: SBS's score, A*, the spiral, the partition, one agent's next step.
 add_library(bionic_search STATIC search/astar.cpp search/score.cpp search/spiral.cpp
   search/goal_weight.cpp search/start_rule.cpp
-  search/partition.cpp search/planner.cpp)
+  search/partition.cpp search/planner.cpp search/planning_tools.cpp
+  search/strategy_registry.cpp
+  search/strategies/sbs.cpp search/strategies/ptp.cpp search/strategies/spiral.cpp
+  search/strategies/wander.cpp)
 add_library(bionic::search ALIAS bionic_search)
 target_link_libraries(bionic_search PUBLIC bionic::fields nlohmann_json::nlohmann_json)
 
@@ -44,14 +47,14 @@ target_include_directories(bionic_metrics SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 
 # The DDS layer: participant, topics and their QoS, the service loop, heartbeats.
 add_library(bionic_dds STATIC dds/dds_options.cpp dds/topics.cpp dds/qos.cpp dds/participant.cpp
-  dds/json_codec.cpp dds/service_status.cpp)
+  dds/json_codec.cpp dds/service_status.cpp dds/strategy_field.cpp)
 add_library(bionic::dds ALIAS bionic_dds)
 target_link_libraries(bionic_dds PUBLIC bionic::core bionic::dds_types fastrtps fastcdr
   nlohmann_json::nlohmann_json)
 
 # The session model: a SessionConfig as the grid, frame, obstacles and settings the libraries take.
 add_library(bionic_session STATIC session/session_spec.cpp)
-target_link_libraries(bionic_session PUBLIC bionic::search bionic::geostat bionic::dds_types)
+target_link_libraries(bionic_session PUBLIC bionic::search bionic::geostat bionic::dds)
 
 # The SQLite store of sessions, readings, maps and goals, and its exports.
 add_library(bionic_store STATIC store/sqlite.cpp store/session_store.cpp store/export.cpp)

@@ -5,6 +5,7 @@
 
 #include "core/log.h"
 #include "core/random.h"
+#include "dds/strategy_field.h"
 #include "geostat/proxy_maps.h"
 
 namespace bionic::planner {
@@ -106,6 +107,7 @@ search::Planner* PlannerSessions::PlannerFor(Session* s, int live_agents) {
     options.weights = weights;
     options.spiral_steps = s->spec.reading_budget > 0 ? static_cast<int>(s->spec.reading_budget)
                                                       : static_cast<int>(s->spec.grid.cells() / 12);
+    options.steps_per_agent = static_cast<int>(s->spec.reading_budget);
     options.team = options_.team;
     auto planner = search::Planner::Create(options);
     if (!planner.ok()) {
@@ -180,7 +182,7 @@ StatusOr<msg::GoalAssignment> PlannerSessions::PlanFor(Session* s, const std::st
   goal.for_measurement_id(for_measurement);
   goal.for_agent_seq(for_seq);
   goal.issued_unix_ms(now_ms);
-  goal.strategy(session::ConfigFromSpec(s->spec).strategy());
+  dds::SetStrategy(s->spec.strategy, &goal);
   const LatLon waypoint = s->spec.CellCentre(plan->next.col, plan->next.row);
   goal.waypoint().col(plan->next.col);
   goal.waypoint().row(plan->next.row);

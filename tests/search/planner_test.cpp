@@ -23,7 +23,7 @@ Maps Flat(int w, int h) {
   return {std::vector<double>(w * h, 0.5), std::vector<double>(w * h, 0.0)};
 }
 
-PlannerOptions Options(Strategy s, int w = 30, int h = 30) {
+PlannerOptions Options(const std::string& s, int w = 30, int h = 30) {
   PlannerOptions o;
   o.obstacles = fields::ObstacleMask::None(w, h);
   o.strategy = s;
@@ -97,7 +97,7 @@ TEST(Score, ANormalisedMapGivenOnceScoresAsEachPlanNormalisingItself) {
 }
 
 // Plans every agent of a team once, in order, each seeing the goals given before it.
-std::vector<AgentPlan> PlanTeamOnce(const Planner& planner, Team* team, const Maps& maps,
+std::vector<AgentPlan> PlanTeamOnce(Planner& planner, Team* team, const Maps& maps,
                                     std::vector<AgentMemory>* memory) {
   std::vector<AgentPlan> plans;
   for (size_t a = 0; a < team->size(); ++a) {
@@ -113,7 +113,7 @@ std::vector<AgentPlan> PlanTeamOnce(const Planner& planner, Team* team, const Ma
 
 TEST(Team, SixteenAgentsOnOneCellGetSixteenRegionsAndSixteenGoals) {
   for (const std::string obstacles : {"none", "blocks"}) {
-    PlannerOptions o = Options(Strategy::kSbs, 100, 100);
+    PlannerOptions o = Options("sbs", 100, 100);
     if (obstacles == "blocks") {
       StatusOr<fields::ObstacleMask> mask = fields::NamedObstacles("blocks", 100, 100);
       ASSERT_TRUE(mask.ok());
@@ -159,7 +159,7 @@ TEST(Team, SixteenAgentsOnOneCellGetSixteenRegionsAndSixteenGoals) {
 }
 
 TEST(Team, TwoAgentsInOneCellAreSentToDifferentSides) {
-  auto planner = Planner::Create(Options(Strategy::kSbs, 30, 30));
+  auto planner = Planner::Create(Options("sbs", 30, 30));
   ASSERT_TRUE(planner.ok());
   // Uncertainty grows away from where they stand: each goes to the far end of its own side.
   Maps maps = Flat(30, 30);
@@ -190,7 +190,7 @@ TEST(Team, NoTwoAgentsHoldTheSameGoalAndGoalsNearOthersArePenalised) {
   Team team = TeamAt({{15, 20}, {28, 2}});
   team[1].goal = Cell{18, 20};
   for (double penalty : {0.0, 10.0}) {
-    PlannerOptions o = Options(Strategy::kSbs);
+    PlannerOptions o = Options("sbs");
     o.team.separation_penalty = penalty;
     auto planner = Planner::Create(o);
     ASSERT_TRUE(planner.ok());
@@ -209,7 +209,7 @@ TEST(Team, NoTwoAgentsHoldTheSameGoalAndGoalsNearOthersArePenalised) {
 }
 
 TEST(Team, TheNextCellAvoidsCellsOthersHold) {
-  auto planner = Planner::Create(Options(Strategy::kSbs));
+  auto planner = Planner::Create(Options("sbs"));
   ASSERT_TRUE(planner.ok());
   Maps maps = Flat(30, 30);
   maps.uncertainty[static_cast<size_t>(5) * 30 + 25] = 10.0;  // due east of agent 0
@@ -247,7 +247,7 @@ TEST(Team, TheNextCellAvoidsCellsOthersHold) {
   EXPECT_NE(stands->next, wanted);
   // Boxed in: every neighbour is held, so it steps where one stands and says so.
   fields::ObstacleMask tiny = fields::ObstacleMask::None(3, 3);
-  PlannerOptions small = Options(Strategy::kSbs, 3, 3);
+  PlannerOptions small = Options("sbs", 3, 3);
   auto boxed_planner = Planner::Create(small);
   ASSERT_TRUE(boxed_planner.ok());
   Maps flat = Flat(3, 3);
@@ -275,7 +275,7 @@ TEST(Team, RoutesStayInTheAgentsRegionWhenThePartitionBindsTheScores) {
   const Team team = TeamAt({{2, 2}, {30, 10}});
   std::vector<PartitionSeed> seeds = {team[0].seed, team[1].seed};
   for (PartitionScope scope : {PartitionScope::kScores, PartitionScope::kGoal}) {
-    PlannerOptions o = Options(Strategy::kSbs, 40, 20);
+    PlannerOptions o = Options("sbs", 40, 20);
     o.team.partition_scope = scope;
     auto planner = Planner::Create(o);
     ASSERT_TRUE(planner.ok());
@@ -293,7 +293,7 @@ TEST(Team, RoutesStayInTheAgentsRegionWhenThePartitionBindsTheScores) {
 }
 
 TEST(Ptp, AnUnreachableGoalIsNeverChosen) {
-  PlannerOptions o = Options(Strategy::kPtp);
+  PlannerOptions o = Options("ptp");
   for (int c = 0; c < 30; ++c) o.obstacles.blocked[static_cast<size_t>(15) * 30 + c] = 1;
   auto planner = Planner::Create(o);
   ASSERT_TRUE(planner.ok());
@@ -309,7 +309,7 @@ TEST(Ptp, AnUnreachableGoalIsNeverChosen) {
 
 TEST(Ptp, AGoalOffTheGridIsReplaced) {
   // A goal restored from a malformed sample after a restart: never indexed, chosen anew.
-  auto planner = Planner::Create(Options(Strategy::kPtp));
+  auto planner = Planner::Create(Options("ptp"));
   ASSERT_TRUE(planner.ok());
   Maps maps = Flat(30, 30);
   maps.uncertainty[static_cast<size_t>(20) * 30 + 20] = 10.0;
@@ -329,7 +329,7 @@ TEST(Ptp, ChoosesGoalsWithTheCurrentGoalTermUnlessTurnedOff) {
   maps.uncertainty[static_cast<size_t>(12) * 30 + 12] = 9.0;   // near (10, 10)
   maps.uncertainty[static_cast<size_t>(28) * 30 + 28] = 10.0;  // far
   for (bool term : {true, false}) {
-    PlannerOptions o = Options(Strategy::kPtp);
+    PlannerOptions o = Options("ptp");
     o.team.ptp_current_goal_term = term;
     o.weights = SbsWeights{0, 10, 0, 0, 10, 0.01};
     auto planner = Planner::Create(o);
@@ -343,7 +343,7 @@ TEST(Ptp, ChoosesGoalsWithTheCurrentGoalTermUnlessTurnedOff) {
 }
 
 TEST(Sbs, GoalIsTheBestCellOfTheAgentsOwnRegion) {
-  auto planner = Planner::Create(Options(Strategy::kSbs));
+  auto planner = Planner::Create(Options("sbs"));
   ASSERT_TRUE(planner.ok());
   Maps maps = Flat(30, 30);
   maps.uncertainty[static_cast<size_t>(25) * 30 + 28] = 9.0;  // in agent 1's half
@@ -361,7 +361,7 @@ TEST(Sbs, GoalIsTheBestCellOfTheAgentsOwnRegion) {
 
 TEST(Sbs, PlanningOneAgentNeedsNoMoveFromTheOthers) {
   // Asynchronous agents: agent 2 plans repeatedly while the others stand still.
-  auto planner = Planner::Create(Options(Strategy::kSbs));
+  auto planner = Planner::Create(Options("sbs"));
   ASSERT_TRUE(planner.ok());
   Maps maps = Flat(30, 30);
   for (size_t g = 0; g < maps.uncertainty.size(); ++g) maps.uncertainty[g] = (g * 37 % 101) / 100.0;
@@ -377,7 +377,7 @@ TEST(Sbs, PlanningOneAgentNeedsNoMoveFromTheOthers) {
 }
 
 TEST(Sbs, NeverRoutesThroughObstacles) {
-  PlannerOptions o = Options(Strategy::kSbs);
+  PlannerOptions o = Options("sbs");
   for (int r = 0; r < 25; ++r) o.obstacles.blocked[static_cast<size_t>(r) * 30 + 15] = 1;
   auto planner = Planner::Create(o);
   ASSERT_TRUE(planner.ok());
@@ -396,7 +396,7 @@ TEST(Sbs, NeverRoutesThroughObstacles) {
 }
 
 TEST(Ptp, KeepsItsGoalUntilReached) {
-  auto planner = Planner::Create(Options(Strategy::kPtp));
+  auto planner = Planner::Create(Options("ptp"));
   ASSERT_TRUE(planner.ok());
   Maps maps = Flat(30, 30);
   maps.uncertainty[static_cast<size_t>(20) * 30 + 20] = 10.0;
@@ -438,7 +438,7 @@ TEST(Spiral, StartsAtTheCentreMovesOneCellPerStepAndCoversTheDomain) {
 }
 
 TEST(Planner, IsDeterministic) {
-  for (Strategy s : {Strategy::kSbs, Strategy::kPtp, Strategy::kSpiral, Strategy::kWander}) {
+  for (const char* s : {"sbs", "ptp", "spiral", "wander"}) {
     auto a = Planner::Create(Options(s));
     auto b = Planner::Create(Options(s));
     ASSERT_TRUE(a.ok() && b.ok());
@@ -451,7 +451,7 @@ TEST(Planner, IsDeterministic) {
       auto x = (*a)->Plan(0, pa, maps.view(), &ma);
       auto y = (*b)->Plan(0, pb, maps.view(), &mb);
       ASSERT_TRUE(x.ok() && y.ok());
-      ASSERT_EQ(x->next, y->next) << StrategyName(s);
+      ASSERT_EQ(x->next, y->next) << s;
       pa[0] = x->next;
       pb[0] = y->next;
     }
@@ -459,7 +459,7 @@ TEST(Planner, IsDeterministic) {
 }
 
 TEST(Planner, RejectsBadInput) {
-  PlannerOptions o = Options(Strategy::kSbs);
+  PlannerOptions o = Options("sbs");
   auto planner = Planner::Create(o);
   ASSERT_TRUE(planner.ok());
   Maps small = Flat(10, 10);
@@ -476,7 +476,7 @@ TEST(Planner, RejectsBadInput) {
   o.team.separation_cells = 3;
   o.weights.uncertainty = -1;
   EXPECT_FALSE(Planner::Create(o).ok());
-  EXPECT_FALSE(ParseStrategy("zigzag").ok());
+  EXPECT_FALSE(LookUpStrategy("zigzag").ok());
 }
 
 }  // namespace

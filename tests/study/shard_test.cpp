@@ -29,9 +29,7 @@ StudyConfig TinyStudy(const std::string& out) {
   config.width = 30;
   config.height = 30;
   config.simulation.total_steps = 40;
-  config.runs = StudyConfig::CrossProduct(
-      {search::Strategy::kSpiral, search::Strategy::kPtp, search::Strategy::kSbs}, {1, 2},
-      {"none"});
+  config.runs = StudyConfig::CrossProduct({"spiral", "ptp", "sbs"}, {1, 2}, {"none"});
   config.jobs = 2;
   config.out_dir = out;
   return config;

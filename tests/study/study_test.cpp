@@ -27,9 +27,7 @@ StudyConfig SmallStudy(const std::string& out) {
   config.width = 40;
   config.height = 40;
   config.simulation.total_steps = 60;
-  config.runs = StudyConfig::CrossProduct({search::Strategy::kSpiral, search::Strategy::kPtp,
-                                           search::Strategy::kSbs, search::Strategy::kWander},
-                                          {1, 2}, {"none"});
+  config.runs = StudyConfig::CrossProduct({"spiral", "ptp", "sbs", "wander"}, {1, 2}, {"none"});
   RunSpec obstacles;
   obstacles.agents = 2;
   obstacles.obstacles = "blocks";
@@ -80,8 +78,7 @@ TEST(Simulation, CountsWhatAgentsDoInEachOthersWay) {
   ASSERT_TRUE(truth.ok());
   SimulationOptions options;
   options.total_steps = 200;
-  for (search::Strategy strategy :
-       {search::Strategy::kSbs, search::Strategy::kPtp, search::Strategy::kWander}) {
+  for (const std::string strategy : {"sbs", "ptp", "wander"}) {
     RunSpec spec;
     spec.strategy = strategy;
     spec.agents = 4;
@@ -96,14 +93,13 @@ TEST(Simulation, CountsWhatAgentsDoInEachOthersWay) {
       total.blocked += s.events.blocked;
     }
     // Every sample is a new cell, a duplicate of another agent's or a revisit of its own.
-    EXPECT_EQ(result->distinct_cells + total.duplicate_samples + total.revisits, 200)
-        << search::StrategyName(strategy);
-    if (strategy == search::Strategy::kWander) {
+    EXPECT_EQ(result->distinct_cells + total.duplicate_samples + total.revisits, 200) << strategy;
+    if (strategy == "wander") {
       // Uninformed walkers on a small field cross each other's tracks.
       EXPECT_GT(total.duplicate_samples + total.revisits, 0);
     } else {
-      EXPECT_EQ(total.shared_goals, 0) << search::StrategyName(strategy);
-      EXPECT_EQ(total.blocked, 0) << search::StrategyName(strategy);
+      EXPECT_EQ(total.shared_goals, 0) << strategy;
+      EXPECT_EQ(total.blocked, 0) << strategy;
     }
   }
 }
@@ -279,7 +275,7 @@ TEST(Simulation, OwnThresholdAndSquareSpiralChangeWhatTheyShould) {
   SimulationOptions options;
   options.total_steps = 100;
   RunSpec spiral;
-  spiral.strategy = search::Strategy::kSpiral;
+  spiral.strategy = "spiral";
   auto inscribed = SimulateRun(spiral, *truth, open, options, 1, {});
   options.spiral_whole_square = true;
   auto square = SimulateRun(spiral, *truth, open, options, 1, {});

@@ -36,8 +36,7 @@ StudyConfig Small(const fs::path& out, std::vector<RunSpec> runs) {
 
 TEST(TeamReadings, AStudyWithItsOwnWeightsHasThePapersTables) {
   const fs::path out = bionic::testing::TestTempDir("bionic_weighted_study");
-  std::vector<RunSpec> runs =
-      StudyConfig::CrossProduct({search::Strategy::kPtp, search::Strategy::kSbs}, {1, 2}, {"none"});
+  std::vector<RunSpec> runs = StudyConfig::CrossProduct({"ptp", "sbs"}, {1, 2}, {"none"});
   for (RunSpec& r : runs) r.weights = search::SbsWeights{1, 10, 0.1, 0.1, 10, 0.01};
   const StudyConfig config = Small(out, runs);
   ASSERT_TRUE(RunStudy(config, nullptr).ok());
@@ -107,7 +106,7 @@ int PtpRevisits(search::PtpRoute route) {
   auto truth = fields::FractionalBrownianField(fbm, 11);
   EXPECT_TRUE(truth.ok());
   RunSpec ptp;
-  ptp.strategy = search::Strategy::kPtp;
+  ptp.strategy = "ptp";
   auto run = SimulateRun(ptp, *truth, fields::ObstacleMask::None(30, 30), options, 11, {});
   EXPECT_TRUE(run.ok()) << run.status().ToString();
   int revisits = 0;

@@ -1,6 +1,6 @@
 #include "dds/json_codec.h"
 
-#include "core/strategies.h"
+#include "dds/strategy_field.h"
 
 #include <cmath>
 
@@ -27,8 +27,6 @@ nlohmann::json CellJson(const msg::GridCell& c) { return {{"col", c.col()}, {"ro
 
 }  // namespace
 
-const char* StrategyName(msg::Strategy s) { return StrategyNameAt(static_cast<int>(s)); }
-
 nlohmann::json ToJson(const msg::SessionConfig& m) {
   const msg::SbsWeights& w = m.weights();
   size_t blocked = 0;
@@ -48,7 +46,7 @@ nlohmann::json ToJson(const msg::SessionConfig& m) {
           {"unit", m.unit()},
           {"value_min", m.value_min()},
           {"value_max", m.value_max()},
-          {"strategy", StrategyName(m.strategy())},
+          {"strategy", StrategyOf(m)},
           {"weights",
            {{"expected_value", w.expected_value()},
             {"uncertainty", w.uncertainty()},
@@ -140,7 +138,7 @@ nlohmann::json ToJson(const msg::GoalAssignment& m) {
           {"map_version", m.map_version()},
           {"for_measurement_id", m.for_measurement_id()},
           {"issued_unix_ms", m.issued_unix_ms()},
-          {"strategy", StrategyName(m.strategy())},
+          {"strategy", StrategyOf(m)},
           {"waypoint", CellJson(m.waypoint())},
           {"waypoint_lat_deg", m.waypoint_lat_deg()},
           {"waypoint_lon_deg", m.waypoint_lon_deg()},

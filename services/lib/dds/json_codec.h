@@ -16,6 +16,4 @@ nlohmann::json ToJson(const msg::MapEstimate& m, bool with_layers = false);
 nlohmann::json ToJson(const msg::GoalAssignment& m);
 nlohmann::json ToJson(const msg::ServiceStatus& m);
 
-const char* StrategyName(msg::Strategy s);
-
 }  // namespace bionic::dds

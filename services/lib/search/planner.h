@@ -14,23 +14,13 @@
 
 #include "core/random.h"
 #include "core/status.h"
-#include "core/strategies.h"
 #include "fields/obstacles.h"
 #include "search/cell.h"
 #include "search/partition.h"
 #include "search/score.h"
+#include "search/strategy.h"
 
 namespace bionic::search {
-
-// kSbs, kPtp, kSpiral, kWander (core/strategies.h has what each is).
-enum class Strategy {
-#define BIONIC_STRATEGY_ENUM(constant, idl, name) k##constant,
-  BIONIC_STRATEGIES(BIONIC_STRATEGY_ENUM)
-#undef BIONIC_STRATEGY_ENUM
-};
-
-const char* StrategyName(Strategy s);
-StatusOr<Strategy> ParseStrategy(const std::string& name);
 
 // Where the partition restricts an agent (SBS; PtP restricts only its goal, as the paper says).
 enum class PartitionScope {
@@ -95,7 +85,13 @@ struct TeamRules {
 
 struct PlannerOptions {
   fields::ObstacleMask obstacles;
-  Strategy strategy = Strategy::kSbs;
+  // A registered strategy's name (strategy.h); not an external one.
+  std::string strategy = kDefaultStrategy;
+  // The strategy's own options, a JSON object its StrategyInfo::make reads.
+  nlohmann::json strategy_options = nlohmann::json::object();
+  // Plans one agent makes in all (the study's steps per agent, a session's reading budget);
+  // 0: not known. Strategies that lay out a whole survey size it by this.
+  int steps_per_agent = 0;
   SbsWeights weights;
   // 1/score is taken with the normalised score floored here, so the worst cell costs 1000.
   double min_normalised_score = 1e-3;
@@ -118,6 +114,7 @@ struct AgentMemory {
   int heading = 0;           // wander: one of 8 directions
   uint64_t seed = 1;         // wander: per-agent random stream
   std::unique_ptr<Random> random;
+  std::unique_ptr<StrategyState> state;  // whatever else the agent's strategy keeps
 };
 
 struct AgentPlan {
@@ -131,46 +128,32 @@ struct AgentPlan {
   bool blocked = false;
 };
 
+struct PlanningGrid;
+
 class Planner {
  public:
   static StatusOr<std::unique_ptr<Planner>> Create(const PlannerOptions& options);
+  ~Planner();
 
   // Plans agent `self` (an index into `team`, which holds every live agent). `map` is the latest
   // kriging map, or geostat::ProxyMaps before one exists. The entry of `self` gives only its
-  // position; its goal is in `memory`.
-  StatusOr<AgentPlan> Plan(size_t self, const Team& team, const MapView& map,
-                           AgentMemory* memory) const;
+  // position; its goal is in `memory`. One planner serves one run or session: calls do not
+  // overlap.
+  StatusOr<AgentPlan> Plan(size_t self, const Team& team, const MapView& map, AgentMemory* memory);
   // The same for agents at their cells' centres with no goals known (TeamAt).
   StatusOr<AgentPlan> Plan(size_t self, const std::vector<Cell>& positions, const MapView& map,
-                           AgentMemory* memory) const;
+                           AgentMemory* memory);
 
-  const PlannerOptions& options() const { return options_; }
-  const ScoreGeometry& geometry() const { return geometry_; }
+  const PlannerOptions& options() const;
+  const StrategyInfo& strategy() const { return *info_; }
 
  private:
-  explicit Planner(const PlannerOptions& options);
-  // What one plan works on: the agent's score, its region and the cells the others hold.
-  struct Context;
-  Context Prepare(size_t self, const Team& team, const MapView& map) const;
-  // Divides the field among the team into context.owner, once per plan and only when needed.
-  void Partition(Context& context) const;
-  AgentPlan PlanSbs(Context& context, AgentMemory* memory) const;
-  AgentPlan PlanPtp(Context& context, AgentMemory* memory) const;
-  AgentPlan PlanSpiral(Cell here, AgentMemory* memory) const;
-  AgentPlan PlanWander(Cell here, AgentMemory* memory) const;
-  // The best cell for a goal (see PlannerOptions), after the cells in `excluded` (a mask).
-  Cell ChooseGoal(Context& context, const std::optional<Cell>& current_goal,
-                  const std::vector<uint8_t>& excluded) const;
-  // A step that always moves: toward the route's next cell, or to the best-scoring neighbour
-  // when the agent already stands on its goal, and never onto a cell another agent holds
-  // while another neighbour is free.
-  AgentPlan StepAlong(const Context& context, Cell goal, const std::vector<Cell>& path) const;
+  Planner(std::unique_ptr<PlanningGrid> grid, const StrategyInfo* info,
+          std::unique_ptr<Strategy> strategy);
 
-  PlannerOptions options_;
-  ScoreGeometry geometry_;
-  std::vector<Cell> spiral_;
-  std::vector<double> uniform_cost_;
-  std::vector<int> component_;  // connected component of every free cell (−1: blocked)
+  std::unique_ptr<PlanningGrid> grid_;
+  const StrategyInfo* info_;
+  std::unique_ptr<Strategy> strategy_;
 };
 
 }  // namespace bionic::search

@@ -2,19 +2,11 @@
 
 #include <cmath>
 
+#include "dds/strategy_field.h"
 #include "search/goal_weight.h"
+#include "search/strategy.h"
 
 namespace bionic::session {
-
-// The IDL's enum and core/strategies.h list the strategies in the same order: the wire value
-// is the position in the list.
-#define BIONIC_STRATEGY_MATCHES_IDL(constant, idl, name)           \
-  static_assert(static_cast<int>(search::Strategy::k##constant) == \
-                static_cast<int>(msg::STRATEGY_##idl));
-BIONIC_STRATEGIES(BIONIC_STRATEGY_MATCHES_IDL)
-#undef BIONIC_STRATEGY_MATCHES_IDL
-static_assert(kStrategyCount == static_cast<int>(msg::STRATEGY_WANDER) + 1,
-              "a strategy of the IDL is missing from core/strategies.h");
 
 search::SbsWeights SessionSpec::WeightsFor(int live_agents) const {
   search::SbsWeights w = weights;
@@ -87,11 +79,9 @@ StatusOr<SessionSpec> SpecFromConfig(const msg::SessionConfig& c) {
       return Status::InvalidArgument("obstacles block every cell");
     }
   }
-  const int strategy = static_cast<int>(c.strategy());
-  if (strategy < 0 || strategy >= kStrategyCount) {
-    return Status::InvalidArgument("unknown strategy " + std::to_string(strategy));
-  }
-  s.strategy = static_cast<search::Strategy>(strategy);
+  StatusOr<const search::StrategyInfo*> strategy = search::LookUpStrategy(dds::StrategyOf(c));
+  if (!strategy.ok()) return strategy.status();
+  s.strategy = (*strategy)->name;
   const msg::SbsWeights& w = c.weights();
   s.weights = {w.expected_value(),   w.uncertainty(),         w.prefer_center(),
                w.prefer_closeness(), w.prefer_current_goal(), w.step_cost()};
@@ -130,7 +120,7 @@ msg::SessionConfig ConfigFromSpec(const SessionSpec& s) {
   c.height_cells(static_cast<uint32_t>(s.grid.height));
   c.value_min(s.value_min);
   c.value_max(s.value_max);
-  c.strategy(static_cast<msg::Strategy>(static_cast<int>(s.strategy)));
+  dds::SetStrategy(s.strategy, &c);
   msg::SbsWeights w;
   w.expected_value(s.weights.expected_value);
   w.uncertainty(s.weights.uncertainty);

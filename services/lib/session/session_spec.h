@@ -42,7 +42,7 @@ struct SessionSpec {
   double origin_lon_deg = 0.0;
   double origin_height_m = 0.0;
   fields::ObstacleMask obstacles;
-  search::Strategy strategy = search::Strategy::kSbs;
+  std::string strategy = search::kDefaultStrategy;  // registered (search/strategy.h)
   search::SbsWeights weights;
   bool auto_goal_weight = false;  // prefer_current_goal follows the live agent count
   double value_min = 0.0;

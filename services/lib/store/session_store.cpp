@@ -2,6 +2,7 @@
 
 #include "dds/cdr_codec.h"
 #include "dds/json_codec.h"
+#include "dds/strategy_field.h"
 
 namespace bionic::store {
 namespace {
@@ -101,7 +102,7 @@ StatusOr<bool> SessionStore::PutSession(const msg::SessionConfig& c) {
   stmt->Bind(6, c.origin_lon_deg()).Bind(7, c.cell_size_m());
   stmt->Bind(8, static_cast<int64_t>(c.width_cells()));
   stmt->Bind(9, static_cast<int64_t>(c.height_cells())).Bind(10, c.variable()).Bind(11, c.unit());
-  stmt->Bind(12, std::string(dds::StrategyName(c.strategy())));
+  stmt->Bind(12, dds::StrategyOf(c));
   stmt->Bind(13, static_cast<int64_t>(c.created_unix_ms())).BindBlob(14, cdr.data(), cdr.size());
   BIONIC_RETURN_IF_ERROR(stmt->Run());
   return Changed(db_);
@@ -142,7 +143,7 @@ StatusOr<bool> SessionStore::PutGoal(const msg::GoalAssignment& g) {
   stmt->Bind(1, g.session_id()).Bind(2, g.agent_id()).Bind(3, static_cast<int64_t>(g.seq()));
   stmt->Bind(4, static_cast<int64_t>(g.map_version())).Bind(5, g.for_measurement_id());
   stmt->Bind(6, static_cast<int64_t>(g.issued_unix_ms()));
-  stmt->Bind(7, std::string(dds::StrategyName(g.strategy())));
+  stmt->Bind(7, dds::StrategyOf(g));
   stmt->Bind(8, static_cast<int64_t>(g.waypoint().col()));
   stmt->Bind(9, static_cast<int64_t>(g.waypoint().row()));
   stmt->Bind(10, static_cast<int64_t>(g.goal().col()));

@@ -10,6 +10,7 @@
 #include "core/random.h"
 #include "metrics/hypothesis.h"
 #include "study/comparisons.h"
+#include "study/paper_strategies.h"
 #include "study/run_store.h"
 
 namespace bionic::study {
@@ -19,9 +20,9 @@ namespace fs = std::filesystem;
 namespace {
 
 bool Everything(const RunSpec&) { return true; }
-bool NotSpiral(const RunSpec& r) { return r.strategy != search::Strategy::kSpiral; }
+bool NotSpiral(const RunSpec& r) { return r.strategy != paper::kSpiral; }
 
-const ConfigResults* Find(const StudyResults& results, search::Strategy strategy, int agents,
+const ConfigResults* Find(const StudyResults& results, const std::string& strategy, int agents,
                           const std::string& obstacles = "none") {
   for (const ConfigResults& c : results.configs) {
     if (c.spec.strategy == strategy && c.spec.agents == agents && c.spec.obstacles == obstacles &&
@@ -53,7 +54,7 @@ std::string MeanAndInterval(const StudyResults& results, const ConfigResults* c,
   if (!c || k >= results.config.simulation.milestones_percent.size()) return "?";
   const std::vector<double>& v = c->milestone_values[metric][k];
   const uint64_t stream = static_cast<uint64_t>(c->spec.agents) * 7919 +
-                          static_cast<uint64_t>(c->spec.strategy) * 104729 +
+                          static_cast<uint64_t>(search::StrategyIndex(c->spec.strategy)) * 104729 +
                           static_cast<uint64_t>(metric) * 31 + static_cast<uint64_t>(percent);
   const metrics::Interval ci =
       metrics::BootstrapMeanInterval(v, 0.95, 2000, Random::Derive(results.config.seed, stream));
@@ -102,12 +103,10 @@ namespace {
 // A start rule parsed from a name known to be valid.
 search::StartRule Start(const char* name) { return *search::StartRule::Parse(name); }
 search::GoalWeightRule GoalWeight(const char* name) { return *search::GoalWeightRule::Parse(name); }
-bool TeamOfSeveral(const RunSpec& r) {
-  return r.strategy != search::Strategy::kSpiral && r.agents > 1;
-}
+bool TeamOfSeveral(const RunSpec& r) { return r.strategy != paper::kSpiral && r.agents > 1; }
 // The paper's rule already gives 10 below four agents.
 bool GoalWeightAboveTwo(const RunSpec& r) {
-  return r.strategy != search::Strategy::kSpiral && !r.weights && r.agents >= 4;
+  return r.strategy != paper::kSpiral && !r.weights && r.agents >= 4;
 }
 
 std::vector<AblationVariant> TeamVariants() {
@@ -139,7 +138,7 @@ std::vector<AblationVariant> TeamVariants() {
        NotSpiral},
       {"ptp-line", "--ptp-route line",
        [](StudyConfig* c) { c->simulation.ptp_route = search::PtpRoute::kLine; },
-       [](const RunSpec& r) { return r.strategy == search::Strategy::kPtp; }},
+       [](const RunSpec& r) { return r.strategy == paper::kPtp; }},
       // Not readings of the paper (it says 0.7): how much its claims depend on the roughness.
       {"hurst-0.5", "--hurst 0.5", hurst(0.5), Everything},
       {"hurst-0.9", "--hurst 0.9", hurst(0.9), Everything},
@@ -161,7 +160,7 @@ std::vector<AblationVariant> AblationVariants(AblationSet set) {
        [](StudyConfig* c) { c->simulation.ca_threshold = metrics::CaThreshold::kOwn; }, Everything},
       {"spiral-square", "--spiral square",
        [](StudyConfig* c) { c->simulation.spiral_whole_square = true; },
-       [](const RunSpec& r) { return r.strategy == search::Strategy::kSpiral; }},
+       [](const RunSpec& r) { return r.strategy == paper::kSpiral; }},
       {"start-spread", "--start spread",
        [](StudyConfig* c) { c->simulation.start = Start("spread"); }, NotSpiral},
       {"start-edges", "--start edges", [](StudyConfig* c) { c->simulation.start = Start("edges"); },
@@ -177,7 +176,7 @@ std::vector<AblationVariant> AblationVariants(AblationSet set) {
        [](StudyConfig* c) { c->simulation.rebuild_tolerance = 0.01; }, Everything},
       {"ptp-no-goal-term", "--ptp-goal no-current-goal",
        [](StudyConfig* c) { c->simulation.team.ptp_current_goal_term = false; },
-       [](const RunSpec& r) { return r.strategy == search::Strategy::kPtp; }},
+       [](const RunSpec& r) { return r.strategy == paper::kPtp; }},
       // Judged before the results: the listing the paper adapted, the threshold its random
       // baselines need, the spiral that "completes a search of the domain", Algorithm 1's
       // lockstep time from the centre, and the map kept close to a fresh kriging every step.
@@ -202,7 +201,6 @@ StudyConfig VariantConfig(const StudyConfig& base, const AblationVariant& varian
 }
 
 std::vector<Claim> PaperClaims() {
-  using S = search::Strategy;
   std::vector<Claim> claims;
   claims.push_back(
       {"C1", "Aggregate SSE: SBS ≥ 10 % better than PtP at T = 25 % and 50 %, not at 100 %",
@@ -224,8 +222,8 @@ std::vector<Claim> PaperClaims() {
                       int at_least_two = 0, known = 0;
                       for (int n : {4, 8}) {
                         for (int t : {25, 50}) {
-                          const double sbs = Mean(r, Find(r, S::kSbs, n), 4, t);
-                          const double ptp = Mean(r, Find(r, S::kPtp, n), 4, t);
+                          const double sbs = Mean(r, Find(r, paper::kSbs, n), 4, t);
+                          const double ptp = Mean(r, Find(r, paper::kPtp, n), 4, t);
                           if (std::isnan(sbs) || std::isnan(ptp)) continue;
                           ++known;
                           const double ratio = ptp > 0 ? sbs / ptp : (sbs > 0 ? INFINITY : 1.0);
@@ -255,10 +253,10 @@ std::vector<Claim> PaperClaims() {
                       double v[4];
                       int i = 0;
                       for (int n : {1, 2, 4, 8}) {
-                        v[i] = Mean(r, Find(r, S::kSbs, n), 5, 100);
+                        v[i] = Mean(r, Find(r, paper::kSbs, n), 5, 100);
                         if (std::isnan(v[i])) return Unknown("missing SBS runs");
                         figure += ' ';
-                        figure += MeanAndInterval(r, Find(r, S::kSbs, n), 5, 100, 1);
+                        figure += MeanAndInterval(r, Find(r, paper::kSbs, n), 5, 100, 1);
                         ++i;
                       }
                       return ClaimCell{v[3] < v[0], true, figure};
@@ -276,13 +274,13 @@ std::vector<Claim> PaperClaims() {
                     }});
   claims.push_back({"C6", "SBS with 16 agents worse than with 8 early (burn-in)",
                     "§SBS with multiple agents", [](const StudyResults& r) {
-                      const double s16 = Mean(r, Find(r, S::kSbs, 16), 5, 25);
-                      const double s8 = Mean(r, Find(r, S::kSbs, 8), 5, 25);
+                      const double s16 = Mean(r, Find(r, paper::kSbs, 16), 5, 25);
+                      const double s8 = Mean(r, Find(r, paper::kSbs, 8), 5, 25);
                       if (std::isnan(s16) || std::isnan(s8)) return Unknown("missing N = 8, 16");
                       return ClaimCell{
                           s16 > s8, true,
-                          "SSE T25 N16 " + MeanAndInterval(r, Find(r, S::kSbs, 16), 5, 25, 1) +
-                              " vs N8 " + MeanAndInterval(r, Find(r, S::kSbs, 8), 5, 25, 1)};
+                          "SSE T25 N16 " + MeanAndInterval(r, Find(r, paper::kSbs, 16), 5, 25, 1) +
+                              " vs N8 " + MeanAndInterval(r, Find(r, paper::kSbs, 8), 5, 25, 1)};
                     }});
   claims.push_back({"C7", "All methods similar at CA50, especially at T = 100 %",
                     "§Analysis, first-glance comparison", [](const StudyResults& r) {
@@ -329,7 +327,7 @@ std::vector<Claim> PaperClaims() {
   claims.push_back({"C10", "One agent: PtP's CA99 plateaus after T = 400, SBS's does not",
                     "§SBS with one agent", [](const StudyResults& r) {
                       // No gain at all in the first half counts as a plateau (ratio 0).
-                      auto ratio = [&](S s) {
+                      auto ratio = [&](const char* s) {
                         const ConfigResults* c = Find(r, s, 1);
                         const int budget = r.config.simulation.total_steps;
                         const double first = CurveMean(c, 4, 1), half = CurveMean(c, 4, budget / 2),
@@ -337,7 +335,7 @@ std::vector<Claim> PaperClaims() {
                         if (std::isnan(first)) return static_cast<double>(NAN);
                         return (half - first) > 1e-9 ? (end - half) / (half - first) : 0.0;
                       };
-                      const double ptp = ratio(S::kPtp), sbs = ratio(S::kSbs);
+                      const double ptp = ratio(paper::kPtp), sbs = ratio(paper::kSbs);
                       if (std::isnan(ptp) || std::isnan(sbs)) return Unknown("missing N = 1 runs");
                       return ClaimCell{ptp < 0.5 && sbs >= 0.5, true,
                                        "second-half / first-half CA99 gain: PtP " + Fixed(ptp, 2) +
@@ -346,13 +344,13 @@ std::vector<Claim> PaperClaims() {
   claims.push_back({"C11",
                     "Obstacles cost little (SBS, N = 4: every set within 15 % on SSE at T = 100 %)",
                     "§Performance with obstacles", [](const StudyResults& r) {
-                      const double none = Mean(r, Find(r, S::kSbs, 4), 5, 100);
+                      const double none = Mean(r, Find(r, paper::kSbs, 4), 5, 100);
                       if (std::isnan(none)) return Unknown("missing SBS N = 4");
                       std::string figure = "SSE change:";
                       bool all = true;
                       int known = 0;
                       for (const char* o : {"edge_block", "blocks", "corridor"}) {
-                        const double v = Mean(r, Find(r, S::kSbs, 4, o), 5, 100);
+                        const double v = Mean(r, Find(r, paper::kSbs, 4, o), 5, 100);
                         if (std::isnan(v)) continue;
                         ++known;
                         const double change = (v - none) / none;
@@ -367,9 +365,9 @@ std::vector<Claim> PaperClaims() {
       {"C12",
        "The spiral struggles at high thresholds (CA99 at T = 100 % below SBS and PtP, N = 1)",
        "§Naive spiral", [](const StudyResults& r) {
-         const double sp = Mean(r, Find(r, S::kSpiral, 1), 4, 100);
-         const double sbs = Mean(r, Find(r, S::kSbs, 1), 4, 100);
-         const double ptp = Mean(r, Find(r, S::kPtp, 1), 4, 100);
+         const double sp = Mean(r, Find(r, paper::kSpiral, 1), 4, 100);
+         const double sbs = Mean(r, Find(r, paper::kSbs, 1), 4, 100);
+         const double ptp = Mean(r, Find(r, paper::kPtp, 1), 4, 100);
          if (std::isnan(sp) || std::isnan(sbs) || std::isnan(ptp)) return Unknown("missing N = 1");
          return ClaimCell{
              sp < sbs && sp < ptp, true,
@@ -379,12 +377,13 @@ std::vector<Claim> PaperClaims() {
       {"C13", "A team beats one person: SBS's SSE at T = 100 % with 16 agents below one agent's",
        "Abstract: \"superlinear map reconstruction relative to the number of search agents\"",
        [](const StudyResults& r) {
-         const double s16 = Mean(r, Find(r, S::kSbs, 16), 5, 100);
-         const double s1 = Mean(r, Find(r, S::kSbs, 1), 5, 100);
+         const double s16 = Mean(r, Find(r, paper::kSbs, 16), 5, 100);
+         const double s1 = Mean(r, Find(r, paper::kSbs, 1), 5, 100);
          if (std::isnan(s16) || std::isnan(s1)) return Unknown("missing N = 1, 16");
          return ClaimCell{s16 < s1, true,
-                          "SSE T100 N16 " + MeanAndInterval(r, Find(r, S::kSbs, 16), 5, 100, 1) +
-                              " vs N1 " + MeanAndInterval(r, Find(r, S::kSbs, 1), 5, 100, 1)};
+                          "SSE T100 N16 " +
+                              MeanAndInterval(r, Find(r, paper::kSbs, 16), 5, 100, 1) + " vs N1 " +
+                              MeanAndInterval(r, Find(r, paper::kSbs, 1), 5, 100, 1)};
        }});
   return claims;
 }

@@ -7,11 +7,12 @@
 #include <tuple>
 
 #include "metrics/hypothesis.h"
+#include "study/paper_strategies.h"
 
 namespace bionic::study {
 namespace {
 
-const ConfigResults* Find(const StudyResults& results, search::Strategy strategy, int agents,
+const ConfigResults* Find(const StudyResults& results, const std::string& strategy, int agents,
                           const std::string& obstacles) {
   for (const ConfigResults& c : results.configs) {
     if (c.spec.strategy == strategy && c.spec.agents == agents && c.spec.obstacles == obstacles &&
@@ -135,8 +136,8 @@ std::vector<TestRow> SbsVersusPtp(const StudyResults& results, double margin, do
                                   TestOptions options) {
   std::vector<std::tuple<std::string, const ConfigResults*, const ConfigResults*>> pairs;
   for (int n : {1, 2, 4, 8, 16, 32}) {
-    const ConfigResults* sbs = Find(results, search::Strategy::kSbs, n, "none");
-    const ConfigResults* ptp = Find(results, search::Strategy::kPtp, n, "none");
+    const ConfigResults* sbs = Find(results, paper::kSbs, n, "none");
+    const ConfigResults* ptp = Find(results, paper::kPtp, n, "none");
     if (sbs && ptp) pairs.emplace_back("N=" + std::to_string(n), sbs, ptp);
   }
   return CompareConfigs(results, pairs, margin, alpha, options);
@@ -146,8 +147,8 @@ std::vector<TestRow> AgentsVersusHalf(const StudyResults& results, double margin
                                       TestOptions options) {
   std::vector<std::tuple<std::string, const ConfigResults*, const ConfigResults*>> pairs;
   for (int n : {2, 4, 8, 16, 32}) {
-    const ConfigResults* more = Find(results, search::Strategy::kSbs, n, "none");
-    const ConfigResults* half = Find(results, search::Strategy::kSbs, n / 2, "none");
+    const ConfigResults* more = Find(results, paper::kSbs, n, "none");
+    const ConfigResults* half = Find(results, paper::kSbs, n / 2, "none");
     if (more && half) {
       pairs.emplace_back("N=" + std::to_string(n) + " vs " + std::to_string(n / 2), more, half);
     }
@@ -176,8 +177,8 @@ std::vector<AggregateRow> AggregateSseTest(const StudyResults& results, double m
     size_t n_s = 0, n_p = 0, groups = 0;
     std::vector<double> paired_s, paired_p;
     for (int n : {1, 2, 4, 8, 16}) {
-      const ConfigResults* sbs = Find(results, search::Strategy::kSbs, n, "none");
-      const ConfigResults* ptp = Find(results, search::Strategy::kPtp, n, "none");
+      const ConfigResults* sbs = Find(results, paper::kSbs, n, "none");
+      const ConfigResults* ptp = Find(results, paper::kPtp, n, "none");
       if (!sbs || !ptp) continue;
       const metrics::SampleSummary a = metrics::Summarise(sbs->milestone_values[5][k]);
       const metrics::SampleSummary b = metrics::Summarise(ptp->milestone_values[5][k]);

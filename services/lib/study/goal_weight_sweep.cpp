@@ -10,6 +10,7 @@
 #include "core/atomic_file.h"
 #include "core/random.h"
 #include "metrics/hypothesis.h"
+#include "study/paper_strategies.h"
 
 namespace bionic::study {
 namespace {
@@ -27,7 +28,7 @@ std::vector<RunSpec> GoalWeightSweepRuns(const std::vector<double>& weights,
   for (int n : agents) {
     for (double w : weights) {
       RunSpec r;
-      r.strategy = search::Strategy::kSbs;
+      r.strategy = paper::kSbs;
       r.agents = n;
       search::SbsWeights sbs;
       sbs.prefer_current_goal = w;
@@ -43,8 +44,7 @@ StatusOr<std::vector<SweepChoice>> WriteGoalWeightSweep(const StudyResults& resu
   // Team size → the configurations of each weight.
   std::map<int, std::vector<const ConfigResults*>> by_agents;
   for (const ConfigResults& c : results.configs) {
-    if (c.spec.strategy != search::Strategy::kSbs || c.spec.obstacles != "none" || c.maps.empty())
-      continue;
+    if (c.spec.strategy != paper::kSbs || c.spec.obstacles != "none" || c.maps.empty()) continue;
     by_agents[c.spec.agents].push_back(&c);
   }
   const auto weight_of = [&](const ConfigResults* c) {

@@ -18,8 +18,7 @@ search::SbsWeights RunSpec::EffectiveWeights(const search::GoalWeightRule& goal_
 
 std::string RunSpec::Key() const {
   char buffer[128];
-  std::snprintf(buffer, sizeof buffer, "%s-n%02d-%s", search::StrategyName(strategy), agents,
-                obstacles.c_str());
+  std::snprintf(buffer, sizeof buffer, "%s-n%02d-%s", strategy.c_str(), agents, obstacles.c_str());
   std::string key = buffer;
   for (char& c : key) {
     if (c == '/' || c == ':' || c == ' ') c = '_';
@@ -81,8 +80,15 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   if (spec.agents < 1 || spec.agents > options.total_steps) {
     return Status::InvalidArgument("a run needs between 1 and total_steps agents");
   }
-  if (spec.strategy == search::Strategy::kSpiral && spec.agents != 1) {
-    return Status::InvalidArgument("the spiral baseline is a single-agent strategy");
+  StatusOr<const search::StrategyInfo*> info = search::LookUpStrategy(spec.strategy);
+  if (!info.ok()) return info.status();
+  const search::StrategyInfo& strategy = **info;
+  if (strategy.external) {
+    return Status::InvalidArgument("strategy " + spec.strategy +
+                                   " is planned outside the project and cannot run in the study");
+  }
+  if (strategy.single_agent && spec.agents != 1) {
+    return Status::InvalidArgument("strategy " + spec.strategy + " runs with one agent only");
   }
   if (truth.width != obstacles.width || truth.height != obstacles.height) {
     return Status::InvalidArgument("the field and the obstacle mask differ in size");
@@ -97,6 +103,9 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   planner_options.weights = spec.EffectiveWeights(options.goal_weight);
   planner_options.ptp_route = options.ptp_route;
   planner_options.spiral_steps = per_agent;
+  planner_options.steps_per_agent = per_agent;
+  planner_options.strategy_options =
+      options.strategy_options.value(spec.strategy, nlohmann::json::object());
   planner_options.spiral_whole_square = options.spiral_whole_square;
   planner_options.team = options.team;
   auto planner = search::Planner::Create(planner_options);
@@ -121,7 +130,7 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
 
   // The spiral starts at the centre whatever the rule: it is a spiral out from the centre.
   const search::StartRule start_rule =
-      spec.strategy == search::Strategy::kSpiral ? search::StartRule{} : options.start;
+      strategy.starts_at_centre ? search::StartRule{} : options.start;
   StatusOr<std::vector<search::Cell>> start_cells =
       search::StartCells(start_rule, obstacles, spec.agents, seed);
   if (!start_cells.ok()) return start_cells.status();
@@ -286,8 +295,8 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
     if (step == per_agent) break;
 
     search::MapView map = map_view();
-    // Every SBS agent scores this map: it is normalised once for all of them.
-    if (spec.strategy == search::Strategy::kSbs && spec.agents > 1) {
+    // Every agent scores this map: it is normalised once for all of them.
+    if (strategy.uses_weights && spec.agents > 1) {
       normalised_map.Assign(obstacles, map);
       map.normalised = &normalised_map;
     }

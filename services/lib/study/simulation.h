@@ -19,7 +19,7 @@
 namespace bionic::study {
 
 struct RunSpec {
-  search::Strategy strategy = search::Strategy::kSbs;
+  std::string strategy = search::kDefaultStrategy;  // a registered strategy
   int agents = 1;
   std::string obstacles = "none";  // a named set or file:PATH
   // Unset: the paper's weights with the current-goal weight of the study's rule for the agent
@@ -56,6 +56,9 @@ const char* LockstepKrigingName(LockstepKriging k);
 struct SimulationOptions {
   // Steps over all agents (the paper: 800, 8 % of a 100 × 100 map): N agents take B/N each.
   int total_steps = 800;
+  // Options of strategies by name ({"coverage": {...}}), passed to the planner as
+  // PlannerOptions::strategy_options; a strategy without an entry takes its defaults.
+  nlohmann::json strategy_options = nlohmann::json::object();
   // Kriging: refit after each reading, rebuild the maps when the fit moves by more than this.
   double rebuild_tolerance = 0.05;
   bool refit_every_reading = true;

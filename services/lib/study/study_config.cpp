@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <fstream>
 
+#include "study/paper_strategies.h"
+
 namespace bionic::study {
 namespace {
 
@@ -129,10 +131,10 @@ StudyConfig StudyConfig::PaperFirstReadings() {
   config.maps = 100;
   config.simulation.goal_weight.kind = search::GoalWeightRule::Kind::kPaper;
   RunSpec spiral;
-  spiral.strategy = search::Strategy::kSpiral;
+  spiral.strategy = paper::kSpiral;
   spiral.agents = 1;
   config.runs.push_back(spiral);
-  for (search::Strategy s : {search::Strategy::kPtp, search::Strategy::kSbs}) {
+  for (const char* s : {paper::kPtp, paper::kSbs}) {
     for (int n : {1, 2, 4, 8, 16}) {
       RunSpec r;
       r.strategy = s;
@@ -142,7 +144,7 @@ StudyConfig StudyConfig::PaperFirstReadings() {
   }
   for (const char* obstacles : {"edge_block", "blocks", "corridor"}) {
     RunSpec r;
-    r.strategy = search::Strategy::kSbs;
+    r.strategy = paper::kSbs;
     r.agents = 4;
     r.obstacles = obstacles;
     config.runs.push_back(r);
@@ -150,13 +152,14 @@ StudyConfig StudyConfig::PaperFirstReadings() {
   return config;
 }
 
-std::vector<RunSpec> StudyConfig::CrossProduct(const std::vector<search::Strategy>& strategies,
+std::vector<RunSpec> StudyConfig::CrossProduct(const std::vector<std::string>& strategies,
                                                const std::vector<int>& agents,
                                                const std::vector<std::string>& obstacles) {
   std::vector<RunSpec> runs;
-  for (search::Strategy s : strategies) {
+  for (const std::string& s : strategies) {
+    const search::StrategyInfo* info = search::FindStrategy(s);
     for (int n : agents) {
-      if (s == search::Strategy::kSpiral && n != 1) continue;
+      if (info != nullptr && info->single_agent && n != 1) continue;
       for (const std::string& o : obstacles) {
         RunSpec r;
         r.strategy = s;
@@ -177,7 +180,7 @@ std::vector<RunSpec> StudyConfig::Factorial(const std::vector<double>& levels, d
         for (double close : levels)
           for (double goal : levels) {
             RunSpec r;
-            r.strategy = search::Strategy::kSbs;
+            r.strategy = paper::kSbs;
             r.agents = 1;
             search::SbsWeights w;
             w.expected_value = ev;
@@ -195,9 +198,7 @@ std::vector<RunSpec> StudyConfig::Factorial(const std::vector<double>& levels, d
 nlohmann::json StudyConfig::Fingerprint() const {
   nlohmann::json runs_json = nlohmann::json::array();
   for (const RunSpec& r : runs) {
-    nlohmann::json j = {{"strategy", search::StrategyName(r.strategy)},
-                        {"agents", r.agents},
-                        {"obstacles", r.obstacles}};
+    nlohmann::json j = {{"strategy", r.strategy}, {"agents", r.agents}, {"obstacles", r.obstacles}};
     if (r.weights) j["weights"] = WeightsToJson(*r.weights);
     runs_json.push_back(j);
   }
@@ -227,8 +228,8 @@ nlohmann::json StudyConfig::Fingerprint() const {
   // The paper's rule was the only one before the rule became a switch; it enters only where it
   // sets a weight (an SBS or PtP run without weights of its own).
   const bool rule_used = std::any_of(runs.begin(), runs.end(), [](const RunSpec& r) {
-    return !r.weights &&
-           (r.strategy == search::Strategy::kSbs || r.strategy == search::Strategy::kPtp);
+    const search::StrategyInfo* info = search::FindStrategy(r.strategy);
+    return !r.weights && info != nullptr && info->uses_weights;
   });
   if (rule_used && simulation.goal_weight.kind != search::GoalWeightRule::Kind::kPaper) {
     j["goal_weight"] = simulation.goal_weight.Name();
@@ -302,10 +303,8 @@ StatusOr<StudyConfig> StudyConfig::FromJson(const nlohmann::json& j) {
     }
     for (const nlohmann::json& r : j.at("runs")) {
       RunSpec spec;
-      StatusOr<search::Strategy> strategy =
-          search::ParseStrategy(r.value("strategy", std::string("sbs")));
-      if (!strategy.ok()) return strategy.status();
-      spec.strategy = *strategy;
+      spec.strategy = r.value("strategy", std::string(search::kDefaultStrategy));
+      BIONIC_RETURN_IF_ERROR(search::LookUpStrategy(spec.strategy).status());
       spec.agents = r.value("agents", 1);
       spec.obstacles = r.value("obstacles", std::string("none"));
       if (r.contains("weights")) {
@@ -366,8 +365,14 @@ bool StudyConfig::IsValid(std::string* error) const {
       *error = "study agents must be between 1 and the step budget";
       return false;
     }
-    if (r.strategy == search::Strategy::kSpiral && r.agents != 1) {
-      *error = "the spiral baseline runs with one agent only";
+    const search::StrategyInfo* info = search::FindStrategy(r.strategy);
+    if (info == nullptr || info->external) {
+      *error = "study strategy '" + r.strategy + "' is not one the study can run (" +
+               search::StrategyNameList() + ", not external ones)";
+      return false;
+    }
+    if (info->single_agent && r.agents != 1) {
+      *error = "strategy " + r.strategy + " runs with one agent only";
       return false;
     }
     if (r.weights && !r.weights->IsValid(error)) return false;

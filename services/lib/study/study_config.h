@@ -44,7 +44,7 @@ struct StudyConfig {
   // The FbmOptions of the study's fields.
   fields::FbmOptions FieldOptions() const;
   // Every strategy × agent count × obstacle set; the spiral only with one agent.
-  static std::vector<RunSpec> CrossProduct(const std::vector<search::Strategy>& strategies,
+  static std::vector<RunSpec> CrossProduct(const std::vector<std::string>& strategies,
                                            const std::vector<int>& agents,
                                            const std::vector<std::string>& obstacles);
   // The parameter-selection factorial: SBS, one agent, every combination of `levels` for the

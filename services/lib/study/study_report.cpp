@@ -53,11 +53,8 @@ double Quantile(std::vector<double> v, double q) {
 }
 
 std::string Label(const RunSpec& spec) {
-  std::string label = std::string(search::StrategyName(spec.strategy));
-  for (char& ch : label) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  if (label == "PTP") label = "PtP";
-  if (label == "SPIRAL") label = "Spiral";
-  if (label == "WANDER") label = "Wander";
+  const search::StrategyInfo* info = search::FindStrategy(spec.strategy);
+  std::string label = info != nullptr ? info->label : spec.strategy;
   label += " N=" + std::to_string(spec.agents);
   if (spec.obstacles != "none") label += " " + spec.obstacles;
   return label;

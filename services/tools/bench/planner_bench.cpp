@@ -48,15 +48,18 @@ Status RunPlannerBench(const PlannerBenchOptions& options, std::ostream& out) {
   std::snprintf(line, sizeof line, "planner: %d x %d cells, %d steps, %d readings behind the map\n",
                 n, n, options.steps, options.sampled);
   out << line;
-  out << "strategy  agents   plans   mean ms   p50 ms   p95 ms\n";
-  for (search::Strategy strategy : {search::Strategy::kSbs, search::Strategy::kPtp}) {
+  out << "strategy      agents   plans   mean ms   p50 ms   p95 ms\n";
+  for (const search::StrategyInfo* strategy : search::Strategies()) {
+    if (strategy->external) continue;
     for (int agents : options.agents) {
+      if (strategy->single_agent && agents > 1) continue;
       if (agents < 1 || agents > n * n / 4) {
         return Status::InvalidArgument("bench planner: agent counts must be in [1, cells / 4]");
       }
       search::PlannerOptions planner_options;
       planner_options.obstacles = obstacles;
-      planner_options.strategy = strategy;
+      planner_options.strategy = strategy->name;
+      planner_options.steps_per_agent = options.steps;
       planner_options.weights = search::SbsWeights::PaperDefaults(agents);
       auto planner = search::Planner::Create(planner_options);
       if (!planner.ok()) return planner.status();
@@ -77,9 +80,8 @@ Status RunPlannerBench(const PlannerBenchOptions& options, std::ostream& out) {
       }
       double sum = 0.0;
       for (double v : ms) sum += v;
-      std::snprintf(line, sizeof line, "%-8s  %6d  %6zu  %8.3f  %7.3f  %7.3f\n",
-                    search::StrategyName(strategy), agents, ms.size(),
-                    sum / static_cast<double>(ms.size()), Percentile(ms, 0.5),
+      std::snprintf(line, sizeof line, "%-12s  %6d  %6zu  %8.3f  %7.3f  %7.3f\n", strategy->name,
+                    agents, ms.size(), sum / static_cast<double>(ms.size()), Percentile(ms, 0.5),
                     Percentile(ms, 0.95));
       out << line;
     }

@@ -104,11 +104,10 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
   } else {
     StatusOr<std::vector<std::string>> names = ParseNameList(a.strategies, "--strategies");
     if (!names.ok()) return names.status();
-    std::vector<search::Strategy> strategies;
+    std::vector<std::string> strategies;
     for (const std::string& n : *names) {
-      StatusOr<search::Strategy> s = search::ParseStrategy(n);
-      if (!s.ok()) return s.status();
-      strategies.push_back(*s);
+      BIONIC_RETURN_IF_ERROR(search::LookUpStrategy(n).status());
+      strategies.push_back(n);
     }
     StatusOr<std::vector<int>> agents = ParseIntList(a.agents, "--agents");
     if (!agents.ok()) return agents.status();

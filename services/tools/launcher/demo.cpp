@@ -99,9 +99,8 @@ Status RunDemo(const DemoOptions& options, std::ostream& out) {
   spec.grid.width = spec.grid.height = options.grid_cells;
   spec.grid.cell_size_m = options.cell_size_m;
   spec.obstacles = fields::ObstacleMask::None(options.grid_cells, options.grid_cells);
-  StatusOr<search::Strategy> strategy = search::ParseStrategy(options.strategy);
-  if (!strategy.ok()) return strategy.status();
-  spec.strategy = *strategy;
+  BIONIC_RETURN_IF_ERROR(search::LookUpStrategy(options.strategy).status());
+  spec.strategy = options.strategy;
   spec.weights = search::SbsWeights::PaperDefaults(options.agents);
   spec.auto_goal_weight = true;
   spec.value_min = 0.0;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/status.h"
+#include "search/strategy.h"
 
 namespace bionic::launcher {
 
@@ -17,7 +18,7 @@ struct DemoOptions {
   double time_scale = 8.0;   // simulated seconds per wall second
   std::string store_path;    // empty: DefaultStorePath()
   int domain_id = -1;        // -1: BIONIC_DOMAIN_ID, else one derived from the process id
-  std::string strategy = "sbs";
+  std::string strategy = search::kDefaultStrategy;
   // Where the simulated people start (SimSwarmOptions::start): centre, spread, edges, random.
   std::string start = "centre";
   // The field: 30 × 30 cells of 5 m (a 150 m square, the paper's field size), at the paper's

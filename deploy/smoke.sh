@@ -247,7 +247,7 @@ say "stored: $(count readings "$session") readings, $(count map_versions "$sessi
   json version <<<"$map") ($(json measurementCount <<<"$map") readings)"
 
 # --- a phone's calls: join, state, readings over HTTP; the goal and the map come back --------
-created="$(laptop -X POST --data '{"name": "smoke phone", "strategy": "sbs",
+created="$(laptop -X POST --data '{"name": "smoke phone",
   "grid": {"originLatDeg": 40.7643, "originLonDeg": -74.1712, "cellSizeM": 10,
            "widthCells": 20, "heightCells": 20}}' "$gateway/api/v1/sessions")" ||
   fail "POST /api/v1/sessions: $created"

@@ -10,6 +10,7 @@
 #include "dds/strategy_field.h"
 #include "gateway/progress.h"
 #include "gateway/session_rules.h"
+#include "search/strategy.h"
 
 namespace bionic::gateway {
 
@@ -50,6 +51,21 @@ std::string ReadingIdOf(const std::string& measurement_id, const std::string& ag
 std::string JoinUrlOf(const std::string& base, const std::string& session_id,
                       const std::string& join_token) {
   return base + "/app/#s=" + session_id + "&t=" + join_token;
+}
+
+api::StrategyList StrategyListView() {
+  api::StrategyList list;
+  for (const search::StrategyInfo* info : search::Strategies()) {
+    api::Strategy* s = list.add_strategies();
+    s->set_name(info->name);
+    s->set_label(info->label);
+    s->set_summary(info->summary);
+    s->set_uses_map(info->uses_map);
+    s->set_single_agent(info->single_agent);
+    s->set_external(info->external);
+  }
+  list.set_default_strategy(search::kDefaultStrategy);
+  return list;
 }
 
 api::Goal GoalView(const msg::GoalAssignment& g) {

@@ -35,6 +35,8 @@ std::string JoinUrlOf(const std::string& base, const std::string& session_id,
                       const std::string& join_token);
 
 api::Goal GoalView(const msg::GoalAssignment& g);
+// Every registered strategy (search/strategy.h), in the registry's order.
+api::StrategyList StrategyListView();
 // `admin` adds the join URL (under `base`).
 api::Session SessionView(const SessionRecord& s, bool admin, const std::string& base);
 // `active_ms`: an agent seen this recently (and not gone) is shown active.

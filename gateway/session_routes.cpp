@@ -24,6 +24,10 @@ store::ReadingsContext ContextOf(const Registry::ExportInfo& info) {
 }  // namespace
 
 void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publisher& publisher) {
+  // What a session can be planned by: the dashboard's menu. The same for everyone, so open.
+  server.Get("/api/v1/strategies", [](const httplib::Request&, httplib::Response& res) {
+    SendJson(res, StrategyListView());
+  });
   server.Post(R"(/api/v1/sessions/([^/]+)/end)",
               [&](const httplib::Request& req, httplib::Response& res) {
                 const std::string id = req.matches[1];

@@ -38,6 +38,9 @@ add_test(NAME layout.dependency_rule
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${PROJECT_SOURCE_DIR})
 # No source file over 600 lines unless its top says why (architecture.md).
 add_test(NAME layout.file_length COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/file_length.sh ${PROJECT_SOURCE_DIR})
+# A strategy is named only in its own file: the rest takes names from the registry.
+add_test(NAME layout.strategy_names
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/search/strategy_names_test.sh ${PROJECT_SOURCE_DIR})
 
 # Geostatistics
 function(bionic_unit_test name)
@@ -70,6 +73,8 @@ bionic_unit_test(astar_test search/astar_test.cpp)
 target_link_libraries(astar_test PRIVATE bionic::search)
 bionic_unit_test(planner_test search/planner_test.cpp)
 target_link_libraries(planner_test PRIVATE bionic::search)
+bionic_unit_test(strategy_registry_test search/strategy_registry_test.cpp)
+target_link_libraries(strategy_registry_test PRIVATE bionic::search)
 bionic_unit_test(partition_test search/partition_test.cpp)
 target_link_libraries(partition_test PRIVATE bionic::search)
 bionic_unit_test(start_rule_test search/start_rule_test.cpp)

@@ -29,13 +29,17 @@ add_library(bionic_fields STATIC fields/fbm.cpp fields/obstacles.cpp)
 add_library(bionic::fields ALIAS bionic_fields)
 target_link_libraries(bionic_fields PUBLIC bionic::core PRIVATE PkgConfig::FFTW3)
 
-# The search strategies: SBS's score, A*, the spiral, the partition, one agent's next step.
+# The search library: the strategy interface, its registry and shared planning rules, SBS's
+# score, A*, the spiral, the partition; then the strategies, one line each (docs/extending.md).
 add_library(bionic_search STATIC search/astar.cpp search/score.cpp search/spiral.cpp
   search/goal_weight.cpp search/start_rule.cpp
   search/partition.cpp search/planner.cpp search/planning_tools.cpp
   search/strategy_registry.cpp
-  search/strategies/sbs.cpp search/strategies/ptp.cpp search/strategies/spiral.cpp
-  search/strategies/wander.cpp)
+  search/strategies/sbs.cpp
+  search/strategies/ptp.cpp
+  search/strategies/spiral.cpp
+  search/strategies/wander.cpp
+)
 add_library(bionic::search ALIAS bionic_search)
 target_link_libraries(bionic_search PUBLIC bionic::fields nlohmann_json::nlohmann_json)
 

@@ -99,7 +99,11 @@ bool PlannerSessions::Place(const Session& s, double east_m, double north_m, Age
 
 search::Planner* PlannerSessions::PlannerFor(Session* s, int live_agents) {
   const search::SbsWeights weights = s->spec.WeightsFor(live_agents);
-  auto& slot = s->planners[weights.prefer_current_goal];
+  // One planner per current-goal weight for strategies that use it; one in all for the others,
+  // which keep what they have laid out (a survey design) while the team changes.
+  const search::StrategyInfo* info = search::FindStrategy(s->spec.strategy);
+  auto& slot =
+      s->planners[info != nullptr && info->uses_weights ? weights.prefer_current_goal : 0.0];
   if (!slot) {
     search::PlannerOptions options;
     options.obstacles = s->spec.obstacles;

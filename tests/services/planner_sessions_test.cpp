@@ -10,6 +10,7 @@
 
 #include "kriging/kriging_sessions.h"
 #include "search/goal_weight.h"
+#include "search/strategy.h"
 #include "services/test_session.h"
 
 namespace bionic::planner {
@@ -272,6 +273,44 @@ TEST(PlannerSessions, ABudgetFinishesTheAgent) {
       0);
   ASSERT_EQ(second.size(), 1u);
   EXPECT_TRUE(second[0].finished());
+}
+
+// Every strategy the planner runs plans a live session: each reading is answered once, by a
+// step from where it was taken, and the goal names the session's strategy.
+TEST(PlannerSessions, EveryRegisteredStrategyAnswersLiveReadings) {
+  for (const search::StrategyInfo* info : search::Strategies()) {
+    if (info->external) continue;
+    SCOPED_TRACE(info->name);
+    session::SessionSpec spec = TestSpec(std::string("s-") + info->name);
+    spec.strategy = info->name;
+    spec.reading_budget = 30;
+    PlannerSessions planner({});
+    ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
+    std::vector<std::string> agents = {"a"};
+    if (!info->single_agent) agents.push_back("b");
+    std::map<std::string, search::Cell> at = {{"a", {3, 3}}, {"b", {16, 16}}};
+    for (const std::string& agent : agents) {
+      const auto first = planner.OnAgentState(State(spec, agent, at[agent].col, at[agent].row), 0);
+      ASSERT_EQ(first.size(), 1u);
+      EXPECT_EQ(first[0].strategy(), info->name);
+    }
+    std::vector<msg::Measurement> readings;
+    for (uint32_t seq = 1; seq <= 6; ++seq) {
+      for (const std::string& agent : agents) {
+        readings.push_back(TestReading(spec, agent, seq, at[agent].col, at[agent].row,
+                                       0.05 * seq + (agent == "a" ? 0.0 : 0.02)));
+      }
+      const auto goals = planner.OnMap(MapFor(spec, readings, seq), 0);
+      ASSERT_EQ(goals.size(), agents.size());
+      for (const auto& g : goals) {
+        EXPECT_EQ(g.strategy(), info->name);
+        EXPECT_EQ(g.for_agent_seq(), seq);
+        const search::Cell next{g.waypoint().col(), g.waypoint().row()};
+        EXPECT_LE(search::ChebyshevSteps(next, at[g.agent_id()]), 1);
+        at[g.agent_id()] = next;
+      }
+    }
+  }
 }
 
 TEST(PlannerSessionsTeam, FourActiveAgentsPlanWithTheTunedTablesWeight) {

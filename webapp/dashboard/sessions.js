@@ -1,7 +1,8 @@
 // The session list (the header's choice: active sessions first, then the newest ended ones),
 // the admin token box and the form that creates a session, with the grid a field file will
-// give. Opening one to follow it live is live.js's `open`, passed in; a key typed in the box
-// goes to `useKey` (dashboard.js), which reconnects everything with it.
+// give and the strategies the gateway offers. Opening one to follow it live is live.js's
+// `open`, passed in; a key typed in the box goes to `useKey` (dashboard.js), which reconnects
+// everything with it.
 
 import { Api } from '../lib/api.js';
 import * as proto from '../lib/proto.js';
@@ -10,6 +11,7 @@ import { formatCount, formatDateTime } from '../lib/format.js';
 import { isKeyRefused } from '../lib/dashboard-key.js';
 import { sessionGroups, sessionToOpen, sessionOptionText } from '../lib/dashboard-sessions.js';
 import { fieldGridPreview } from '../lib/dashboard-field.js';
+import { STRATEGIES_PATH, parseStrategyList, strategyNames, strategyOptions } from '../lib/dashboard-strategies.js';
 
 const $ = (id) => document.getElementById(id);
 export const KEY_ADMIN = 'bionic.dashboard.adminToken';
@@ -18,6 +20,34 @@ export function startSessions(store, { open, useKey }) {
   const adminApi = () => new Api({ token: store.state.adminToken });
   const form = $('create');
   let listShown = '';
+  let strategies = null;  // the parsed GET /api/v1/strategies, once it answered
+  let loadingStrategies = false;
+
+  /**
+   * The strategy list, fetched until it once arrives (at start, and again when the form is
+   * shown after a failure). Without it the select keeps its one empty option: the gateway then
+   * chooses, and checks any name, so a failure here needs no message of its own.
+   */
+  async function loadStrategies() {
+    if (strategies || loadingStrategies) return;
+    loadingStrategies = true;
+    try {
+      strategies = parseStrategyList(await new Api().get(STRATEGIES_PATH));
+    } catch {
+      strategies = null;
+    } finally {
+      loadingStrategies = false;
+    }
+    showStrategies();
+  }
+
+  function showStrategies() {
+    const select = form.elements.strategy;
+    const options = strategyOptions(strategies, { current: select.value });
+    select.replaceChildren(...options.map(({ value, text, selected }) =>
+      Object.assign(document.createElement('option'), { value, textContent: text })));
+    select.value = options.find((o) => o.selected)?.value ?? '';
+  }
 
   async function loadSessions() {
     const r = await adminApi().request('GET', '/api/v1/sessions').catch(() => null);
@@ -129,6 +159,7 @@ export function startSessions(store, { open, useKey }) {
       if (!form.elements.unit.value) applyVariableDefaults();
       applyPlacement();
       applyStart();
+      loadStrategies();
       form.elements.name.focus();
     }
   }
@@ -146,13 +177,14 @@ export function startSessions(store, { open, useKey }) {
   form.elements.variable.addEventListener('change', applyVariableDefaults);
   form.elements.start.addEventListener('change', applyStart);
   for (const r of form.querySelectorAll('input[name=placement]')) r.addEventListener('change', applyPlacement);
+  loadStrategies();
 
   form.addEventListener('submit', async (event) => {
     event.preventDefault();
     const values = Object.fromEntries(new FormData(form).entries());
     if (values.variable === 'custom') values.variable = values.customVariable ?? '';
     values.fieldGeojson = store.state.fieldText;
-    const { request, errors } = buildCreateSessionRequest(values);
+    const { request, errors } = buildCreateSessionRequest(values, { strategies: strategyNames(strategies) });
     for (const input of form.querySelectorAll('input, select')) input.classList.toggle('invalid', Boolean(errors[input.name]));
     if (errors.variable) form.elements.customVariable?.classList.add('invalid');
     $('field-file').classList.toggle('invalid', Boolean(errors.fieldFile));

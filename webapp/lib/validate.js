@@ -64,8 +64,6 @@ export const VARIABLES = {
   ec: { unit: 'µS/cm', valueMin: 0, valueMax: 20000, label: 'Bulk electrical conductivity' },
 };
 
-export const STRATEGIES = ['sbs', 'ptp', 'spiral', 'wander'];
-
 // Where people start (CreateSessionRequest.start): '' the planner's first goal, 'users' people
 // choose (only recorded), or a start rule whose spots are each person's first goal. The gateway
 // also takes 'ring:R' (R in cells, > 0). A rule lays out spots for 1 to START_TEAM_MAX people
@@ -82,15 +80,17 @@ export function isStartRule(start) {
   return r > 0 && r <= 1e5;
 }
 
-/**
- * The dashboard's "new session" form → {request, errors}. `form` holds strings as read from
- * the inputs; `errors` maps a field name to a message, and `request` (a CreateSessionRequest)
- * is null when any error exists.
- */
 // The gateway takes request bodies up to 16 KB; the other fields need well under 1 KB.
 export const FIELD_FILE_MAX_CHARS = 15 * 1024;
 
-export function buildCreateSessionRequest(form) {
+/**
+ * The dashboard's "new session" form → {request, errors}. `form` holds strings as read from
+ * the inputs; `errors` maps a field name to a message, and `request` (a CreateSessionRequest)
+ * is null when any error exists. `strategies` are the names GET /api/v1/strategies gave: only
+ * the gateway knows them, so without that list (it could not be loaded) any strategy is sent
+ * and the gateway's 400 says what is wrong. An empty strategy is left out: the gateway's default.
+ */
+export function buildCreateSessionRequest(form, { strategies = [] } = {}) {
   const errors = {};
   const number = (field, label) => {
     const t = String(form[field] ?? '').trim();
@@ -132,8 +132,11 @@ export function buildCreateSessionRequest(form) {
   const widthCells = placement === 'shape' ? 0 : integer('widthCells', 'The width', 2, 1000);
   const heightCells = placement === 'shape' ? 0 : integer('heightCells', 'The height', 2, 1000);
 
-  const strategy = String(form.strategy ?? 'sbs');
-  if (!STRATEGIES.includes(strategy)) errors.strategy = `The strategy is one of ${STRATEGIES.join(', ')}.`;
+  const strategy = String(form.strategy ?? '').trim();
+  const known = Array.isArray(strategies) ? strategies : [];
+  if (strategy !== '' && known.length > 0 && !known.includes(strategy)) {
+    errors.strategy = `The strategy is one of ${known.join(', ')}.`;
+  }
 
   const start = String(form.start ?? '').trim();
   const startRule = isStartRule(start);
@@ -175,7 +178,8 @@ export function buildCreateSessionRequest(form) {
 
   if (Object.keys(errors).length > 0) return { request: null, errors };
 
-  const request = { name, variable, unit, valueMin, valueMax, strategy, maxGpsAccuracyM };
+  const request = { name, variable, unit, valueMin, valueMax, maxGpsAccuracyM };
+  if (strategy !== '') request.strategy = strategy;
   if (readingBudget > 0) request.readingBudget = readingBudget;
   if (start !== '') request.start = start;
   if (startTeamSize > 0) request.startTeamSize = startTeamSize;

@@ -80,7 +80,7 @@ test('the form refuses what the gateway refuses, naming each field', () => {
     [{ valueMin: '1', valueMax: '1' }, 'valueMax'], [{ valueMin: 'a' }, 'valueMin'],
     [{ cellSizeM: '0.4' }, 'cellSizeM'], [{ cellSizeM: '1001' }, 'cellSizeM'],
     [{ widthCells: '1' }, 'widthCells'], [{ heightCells: '1001' }, 'heightCells'], [{ widthCells: '2.5' }, 'widthCells'],
-    [{ strategy: 'greedy' }, 'strategy'], [{ maxGpsAccuracyM: '0' }, 'maxGpsAccuracyM'],
+    [{ maxGpsAccuracyM: '0' }, 'maxGpsAccuracyM'],
     [{ variable: 'soil moisture' }, 'variable'], [{ readingBudget: '-1' }, 'readingBudget'],
     [{ placement: 'fixed', originLatDeg: '91', originLonDeg: '0' }, 'originLatDeg'],
     [{ placement: 'fixed', originLatDeg: '0', originLonDeg: '' }, 'originLonDeg'],
@@ -91,6 +91,42 @@ test('the form refuses what the gateway refuses, naming each field', () => {
     assert.deepEqual(Object.keys(errors), [field], JSON.stringify(change));
   }
   assert.deepEqual(buildCreateSessionRequest({ ...form, cellSizeM: '0.5', widthCells: '1000' }).errors, {});
+});
+
+// As GET /api/v1/strategies may give them; the form knows no names of its own.
+const strategies = ['sbs', 'ptp', 'spiral', 'wander', 'coverage', 'max-variance', 'external'];
+
+test('with the gateway\'s list, a strategy it does not name is a form error listing its names', () => {
+  const { request, errors } = buildCreateSessionRequest({ ...form, strategy: 'greedy' }, { strategies });
+  assert.equal(request, null);
+  assert.deepEqual(Object.keys(errors), ['strategy']);
+  assert.match(errors.strategy, /sbs, ptp, spiral, wander, coverage, max-variance, external/);
+  for (const name of strategies) {
+    const r = buildCreateSessionRequest({ ...form, strategy: name }, { strategies });
+    assert.deepEqual(r.errors, {}, name);
+    assert.equal(r.request.strategy, name);
+  }
+  // A name that appeared in the gateway is taken without any change here.
+  assert.equal(buildCreateSessionRequest({ ...form, strategy: 'newest' }, { strategies: ['newest'] }).request.strategy, 'newest');
+  assert.match(buildCreateSessionRequest({ ...form, strategy: 'sbs' }, { strategies: ['newest'] }).errors.strategy, /one of newest\./);
+});
+
+test('without the list (it could not be loaded) the strategy goes to the gateway to judge', () => {
+  for (const options of [undefined, {}, { strategies: [] }, { strategies: null }]) {
+    const { request, errors } = buildCreateSessionRequest({ ...form, strategy: 'greedy' }, options);
+    assert.deepEqual(errors, {}, JSON.stringify(options));
+    assert.equal(request.strategy, 'greedy');
+  }
+});
+
+test('an empty strategy is left out, so the gateway chooses its default', () => {
+  for (const strategy of ['', '  ', undefined]) {
+    for (const options of [{ strategies }, {}]) {
+      const { request, errors } = buildCreateSessionRequest({ ...form, strategy }, options);
+      assert.deepEqual(errors, {});
+      assert.equal('strategy' in request, false, JSON.stringify({ strategy, options }));
+    }
+  }
 });
 
 test('a start rule and its team size are sent only when set', () => {

@@ -30,6 +30,19 @@ search::SbsWeights WeightsFromJson(const nlohmann::json& j, search::SbsWeights w
 // The readings of the paper that are switches: JSON keys and their parsers.
 Status ApplySwitches(const nlohmann::json& j, StudyConfig* config) {
   SimulationOptions& sim = config->simulation;
+  if (j.contains("strategy_options")) {
+    const nlohmann::json& o = j.at("strategy_options");
+    if (!o.is_object()) {
+      return Status::InvalidArgument("strategy_options must map strategy names to objects");
+    }
+    for (const auto& [name, options] : o.items()) {
+      BIONIC_RETURN_IF_ERROR(search::LookUpStrategy(name).status());
+      if (!options.is_object()) {
+        return Status::InvalidArgument("strategy_options." + name + " must be an object");
+      }
+    }
+    sim.strategy_options = o;
+  }
   config->field_generator = j.value("field_generator", config->field_generator);
   config->window_factor = j.value("window_factor", config->window_factor);
   if (j.contains("ca_threshold")) {
@@ -224,6 +237,7 @@ nlohmann::json StudyConfig::Fingerprint() const {
     j["ca_threshold"] = metrics::CaThresholdName(simulation.ca_threshold);
   }
   if (simulation.spiral_whole_square) j["spiral"] = "square";
+  if (!simulation.strategy_options.empty()) j["strategy_options"] = simulation.strategy_options;
   if (simulation.start != first.start) j["start"] = simulation.start.Name();
   // The paper's rule was the only one before the rule became a switch; it enters only where it
   // sets a weight (an SBS or PtP run without weights of its own).

@@ -24,7 +24,7 @@ void RegisterLaunchCommands(CLI::App& app, CommandContext& context) {
     sub->add_option("--start", options->start,
                     "Where the simulated people start: centre, spread, edges or random")
         ->capture_default_str();
-    sub->add_option("--strategy", options->strategy, "sbs, ptp, spiral or wander")
+    sub->add_option("--strategy", options->strategy, search::StrategyNameList())
         ->capture_default_str();
     sub->add_option("--store", options->store_path, "SQLite store (default: the data directory)");
     sub->add_option("--domain", options->domain_id, "DDS domain (default: a private one)");

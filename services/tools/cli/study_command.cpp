@@ -2,6 +2,7 @@
 // plots and a report.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 
 #include "cli/command.h"
 #include "cli/parse.h"
+#include "search/strategy.h"
 #include "study/ablation.h"
 #include "study/dry_run.h"
 #include "study/goal_weight_sweep.h"
@@ -34,6 +36,7 @@ struct StudyArgs {
   int steps = 800;
   std::string agents = "1,2,4,8,16";
   std::string strategies = "spiral,ptp,sbs";
+  std::string with;  // strategies added to a preset's runs
   std::string obstacles = "none";
   std::string weights;
   std::string levels = "0,0.1,1,10,100";
@@ -129,6 +132,18 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
   }
   // Flags given explicitly override the preset or the file.
   auto given = [&](const char* name) { return sub.get_option(name)->count() > 0; };
+  if (given("--with")) {
+    StatusOr<std::vector<std::string>> names = ParseNameList(a.with, "--with");
+    if (!names.ok()) return names.status();
+    StatusOr<std::vector<int>> agents = ParseIntList(a.agents, "--agents");
+    if (!agents.ok()) return agents.status();
+    for (const std::string& n : *names) BIONIC_RETURN_IF_ERROR(search::LookUpStrategy(n).status());
+    for (const study::RunSpec& r : study::StudyConfig::CrossProduct(*names, *agents, {"none"})) {
+      const bool there = std::any_of(config.runs.begin(), config.runs.end(),
+                                     [&](const study::RunSpec& x) { return x.Key() == r.Key(); });
+      if (!there) config.runs.push_back(r);
+    }
+  }
   // Without a file or --paper the defaults of the flags apply too.
   const bool from_flags = a.config_file.empty() && !a.paper && !a.ablation;
   if (given("--maps") || from_flags) config.maps = a.maps;
@@ -352,8 +367,11 @@ void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
   sub->add_option("--steps", args->steps, "Step budget over all agents (N agents take B/N each)")
       ->capture_default_str();
   sub->add_option("--agents", args->agents, "Agent counts")->capture_default_str();
-  sub->add_option("--strategies", args->strategies, "spiral, ptp, sbs, wander")
+  sub->add_option("--strategies", args->strategies, "Strategies: " + search::StrategyNameList())
       ->capture_default_str();
+  sub->add_option("--with", args->with,
+                  "Add these strategies, at each --agents count on the open field, to the runs "
+                  "of --paper, --config or the other flags (e.g. coverage,max-variance)");
   sub->add_option("--obstacles", args->obstacles,
                   "Obstacle sets: none, edge_block, blocks, corridor, file:PATH")
       ->capture_default_str();

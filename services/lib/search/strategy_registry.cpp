@@ -8,7 +8,8 @@ namespace bionic::search {
   X(kSbsStrategy)                       \
   X(kPtpStrategy)                       \
   X(kSpiralStrategy)                    \
-  X(kWanderStrategy)
+  X(kWanderStrategy)                    \
+  X(kMaxVarianceStrategy)
 
 #define BIONIC_DECLARE_STRATEGY(info) extern const StrategyInfo info;
 BIONIC_REGISTERED_STRATEGIES(BIONIC_DECLARE_STRATEGY)

@@ -9,7 +9,8 @@ namespace bionic::search {
   X(kPtpStrategy)                       \
   X(kSpiralStrategy)                    \
   X(kWanderStrategy)                    \
-  X(kMaxVarianceStrategy)
+  X(kMaxVarianceStrategy)               \
+  X(kCoverageStrategy)
 
 #define BIONIC_DECLARE_STRATEGY(info) extern const StrategyInfo info;
 BIONIC_REGISTERED_STRATEGIES(BIONIC_DECLARE_STRATEGY)

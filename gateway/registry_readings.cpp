@@ -2,6 +2,7 @@
 // reading, the readings list, the recorder's confirmations, maps, goals, the streams' first
 // events and the gateway's health.
 #include <algorithm>
+#include <cmath>
 
 #include "core/log.h"
 #include "gateway/registry.h"
@@ -198,10 +199,34 @@ void Registry::OnGoal(const msg::GoalAssignment& goal) {
   SessionRecord* s = Find(goal.session_id());
   if (s == nullptr) return;
   auto a = s->agents.find(goal.agent_id());
-  if (a == s->agents.end()) return;
+  if (a == s->agents.end() || !s->spec) return;
   if (a->second.goal && goal.seq() <= a->second.goal->seq()) return;
-  a->second.goal = goal;
-  PublishEvent(s->id, "goal", goal.agent_id(), false, GoalView(goal));
+  // Goals may come from a planner outside the project (docs/extending.md): one that sends a
+  // phone off the grid is dropped, and a cell without its WGS84 centre gets it here.
+  const session::SessionSpec& spec = *s->spec;
+  const auto inside = [&](const msg::GridCell& c) {
+    return c.col() >= 0 && c.row() >= 0 && c.col() < spec.grid.width && c.row() < spec.grid.height;
+  };
+  if (!inside(goal.waypoint()) || !inside(goal.goal())) {
+    BIONIC_LOG(Warning) << "session " << s->id << ": a goal for " << goal.agent_id()
+                        << " outside the grid was dropped";
+    return;
+  }
+  msg::GoalAssignment kept = goal;
+  const auto centre = [&](const msg::GridCell& c, double* lat, double* lon) {
+    if (std::isfinite(*lat) && std::isfinite(*lon) && !(*lat == 0.0 && *lon == 0.0)) return;
+    const LatLon at = spec.CellCentre(c.col(), c.row());
+    *lat = at.lat_deg;
+    *lon = at.lon_deg;
+  };
+  centre(kept.waypoint(), &kept.waypoint_lat_deg(), &kept.waypoint_lon_deg());
+  centre(kept.goal(), &kept.goal_lat_deg(), &kept.goal_lon_deg());
+  auto& route = kept.route();
+  route.erase(std::remove_if(route.begin(), route.end(),
+                             [&](const msg::GridCell& c) { return !inside(c); }),
+              route.end());
+  a->second.goal = kept;
+  PublishEvent(s->id, "goal", goal.agent_id(), false, GoalView(kept));
 }
 
 StatusOr<api::Goal> Registry::GetGoal(const std::string& id, const std::string& agent_id) const {

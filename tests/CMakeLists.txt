@@ -139,6 +139,13 @@ bionic_system_test(map_catch_up_test services/map_catch_up_test.cpp)
 # The largest grid at 3 readings a second for a minute, no service exiting (DDS domain 158).
 bionic_system_test(limit_grid_test services/limit_grid_test.cpp)
 
+# A session planned by the Cyclone DDS example outside the project, beside the project's own
+# services, through the gateway's HTTP API (DDS domain 160).
+bionic_system_test(external_planner_test services/external_planner_test.cpp)
+target_compile_definitions(external_planner_test
+  PRIVATE BIONIC_EXTERNAL_PLANNER="$<TARGET_FILE:bionic-external-planner>")
+add_dependencies(external_planner_test bionic-external-planner)
+
 # Three hosts as network namespaces, a Discovery Server, a host lost and back (needs root;
 # skips otherwise). Its own process and network namespaces, so no domain id is shared.
 add_executable(multi_host_test services/multi_host_test.cpp)

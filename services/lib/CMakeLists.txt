@@ -41,6 +41,7 @@ add_library(bionic_search STATIC search/astar.cpp search/score.cpp search/spiral
   search/strategies/wander.cpp
   search/strategies/max_variance.cpp
   search/strategies/coverage.cpp search/strategies/coverage_design.cpp
+  search/strategies/external.cpp
 )
 add_library(bionic::search ALIAS bionic_search)
 target_link_libraries(bionic_search PUBLIC bionic::fields nlohmann_json::nlohmann_json)

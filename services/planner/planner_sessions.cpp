@@ -52,6 +52,13 @@ Status PlannerSessions::OnConfig(const msg::SessionConfig& config) {
     Count("rejected_config");
     return spec.status().WithContext("session " + config.session_id());
   }
+  if (search::FindStrategy(spec->strategy)->external) {
+    // Planned by another DDS participant (docs/extending.md): this planner stays silent.
+    planned_elsewhere_.insert(spec->session_id);
+    sessions_.erase(spec->session_id);
+    return Status::Ok();
+  }
+  planned_elsewhere_.erase(spec->session_id);
   Session& s = sessions_[spec->session_id];
   if (s.spec.session_id == spec->session_id && spec->revision < s.spec.revision) {
     return Status::Ok();
@@ -78,6 +85,7 @@ Status PlannerSessions::OnConfig(const msg::SessionConfig& config) {
 
 std::vector<std::string> PlannerSessions::Forget(const std::string& session_id) {
   std::vector<std::string> agents;
+  planned_elsewhere_.erase(session_id);
   auto found = sessions_.find(session_id);
   if (found == sessions_.end()) return agents;
   for (const auto& [id, agent] : found->second.agents) agents.push_back(id);
@@ -214,7 +222,7 @@ std::vector<msg::GoalAssignment> PlannerSessions::OnAgentState(const msg::AgentS
   std::vector<msg::GoalAssignment> goals;
   auto found = sessions_.find(state.session_id());
   if (found == sessions_.end()) {
-    Count("agent_state_unknown_session");
+    if (!planned_elsewhere_.count(state.session_id())) Count("agent_state_unknown_session");
     return goals;
   }
   Session& s = found->second;
@@ -304,7 +312,7 @@ std::vector<msg::GoalAssignment> PlannerSessions::OnMap(const msg::MapEstimate& 
   std::vector<msg::GoalAssignment> goals;
   auto found = sessions_.find(map.session_id());
   if (found == sessions_.end()) {
-    Count("map_unknown_session");
+    if (!planned_elsewhere_.count(map.session_id())) Count("map_unknown_session");
     return goals;
   }
   Session& s = found->second;

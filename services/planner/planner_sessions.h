@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -117,6 +118,8 @@ class PlannerSessions {
 
   PlannerServiceOptions options_;
   std::map<std::string, Session> sessions_;
+  // Sessions whose strategy is external: another participant plans them.
+  std::set<std::string> planned_elsewhere_;
   std::map<std::string, uint64_t> counters_;
 };
 

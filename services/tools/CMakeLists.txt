@@ -30,3 +30,6 @@ target_link_libraries(bionic PRIVATE bionic::dds bionic::api_proto bionic::geost
   CLI11::CLI11
   nlohmann_json::nlohmann_json)
 set_target_properties(bionic PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The example of a planner outside the project (docs/extending.md), on Cyclone DDS.
+add_subdirectory(external_planner)

@@ -523,5 +523,35 @@ TEST(Registry, ARevokedAgentFreesItsSlotAndItsIdIsNotGivenAgain) {
   EXPECT_NE(cleo->agent_id(), ana->agent_id());
 }
 
+// Goals may come from a planner outside the project: one off the grid never reaches the phone,
+// and a cell sent without its WGS84 centre gets it.
+TEST(Registry, AGoalOffTheGridIsDroppedAndOneWithoutCoordinatesGetsTheCellCentre) {
+  Fixture f;
+  const std::string agent = f.Join("Ana", kStart);
+  msg::GoalAssignment goal;
+  goal.session_id(f.session);
+  goal.agent_id(agent);
+  goal.seq(5);
+  goal.waypoint().col(3);
+  goal.waypoint().row(4);
+  goal.goal().col(10);  // one past the 10-cell grid
+  goal.goal().row(4);
+  f.registry->OnGoal(goal);
+  EXPECT_FALSE(f.registry->GetGoal(f.session, agent).ok());
+  goal.goal().col(9);
+  goal.route().push_back(goal.waypoint());
+  msg::GridCell outside;
+  outside.col(-1);
+  outside.row(4);
+  goal.route().push_back(outside);
+  f.registry->OnGoal(goal);
+  auto kept = f.registry->GetGoal(f.session, agent);
+  ASSERT_TRUE(kept.ok()) << kept.status().ToString();
+  EXPECT_NEAR(kept->waypoint_lat_deg(), 40.7643 + 45.0 / 111030.0, 2e-6);  // 4.5 cells north
+  EXPECT_NEAR(kept->waypoint_lon_deg(), -74.1712 + 35.0 / 84390.0, 2e-6);  // 3.5 cells east
+  EXPECT_GT(kept->goal_lon_deg(), kept->waypoint_lon_deg());
+  EXPECT_EQ(kept->route_size(), 1);  // the cell off the grid left out
+}
+
 }  // namespace
 }  // namespace bionic::gateway

@@ -313,6 +313,25 @@ TEST(PlannerSessions, EveryRegisteredStrategyAnswersLiveReadings) {
   }
 }
 
+// A session planned outside the project: this planner answers nothing and counts nothing for
+// it, and takes it up again if its strategy changes back.
+TEST(PlannerSessions, AnExternalSessionIsLeftToItsPlanner) {
+  PlannerSessions planner({});
+  session::SessionSpec spec = TestSpec("s-ext");
+  spec.strategy = "external";
+  ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
+  EXPECT_TRUE(planner.OnAgentState(State(spec, "a", 3, 3), 0).empty());
+  EXPECT_TRUE(planner.OnMap(MapFor(spec, {TestReading(spec, "a", 1, 3, 3, 0.2)}), 0).empty());
+  for (const auto& [name, count] : planner.counters()) {
+    EXPECT_EQ(name.find("unknown_session"), std::string::npos) << name << " " << count;
+    EXPECT_NE(name, "planning_errors");
+  }
+  spec.strategy = "sbs";
+  spec.revision = 2;
+  ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
+  EXPECT_EQ(planner.OnAgentState(State(spec, "a", 3, 3), 0).size(), 1u);
+}
+
 TEST(PlannerSessionsTeam, FourActiveAgentsPlanWithTheTunedTablesWeight) {
   PlannerSessions planner({});
   const session::SessionSpec spec = TestSpec("s1");

@@ -10,7 +10,8 @@ namespace bionic::search {
   X(kSpiralStrategy)                    \
   X(kWanderStrategy)                    \
   X(kMaxVarianceStrategy)               \
-  X(kCoverageStrategy)
+  X(kCoverageStrategy)                  \
+  X(kExternalStrategy)
 
 #define BIONIC_DECLARE_STRATEGY(info) extern const StrategyInfo info;
 BIONIC_REGISTERED_STRATEGIES(BIONIC_DECLARE_STRATEGY)

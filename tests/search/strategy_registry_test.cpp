@@ -51,7 +51,8 @@ TEST(StrategyRegistry, AnUnknownNameIsRefusedWithTheKnownOnes) {
 }
 
 // Every strategy the planner runs, on a field with a wall: each plan is one step (or none) to
-// a free cell, its goal is a free cell, and it never fails on a valid team and map.
+// a free cell, its goal is a free cell, and it never fails on a valid team and map, even with
+// goals restored off the grid or on the wall.
 TEST(StrategyContract, EveryPlanIsAStepToAFreeCell) {
   const int w = 24, h = 20;
   fields::ObstacleMask obstacles = fields::ObstacleMask::None(w, h);
@@ -78,6 +79,9 @@ TEST(StrategyContract, EveryPlanIsAStepToAFreeCell) {
     Team team = TeamAt(starts);
     std::vector<AgentMemory> memory(agents);
     for (int a = 0; a < agents; ++a) memory[a].seed = 7 + a;
+    // Goals restored from a malformed sample: off the grid, and on the wall.
+    memory[0].goal = Cell{-5, 99};
+    if (agents > 1) memory[1].goal = Cell{11, 5};
     for (int step = 0; step < 60; ++step) {
       for (int a = 0; a < agents; ++a) {
         const Cell here = team[a].seed.cell;

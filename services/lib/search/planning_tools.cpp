@@ -105,6 +105,11 @@ bool PlanningTools::Reachable(size_t index) const {
   return grid_->component[index] >= 0 && grid_->component[index] == grid_->component[here_index_];
 }
 
+bool PlanningTools::CanKeep(const std::optional<Cell>& goal) const {
+  return goal && *goal != here_ && obstacles().Free(goal->col, goal->row) &&
+         Reachable(Index(*goal)) && !OthersGoal(Index(*goal));
+}
+
 double PlanningTools::SeparationPenalty(size_t index) const {
   const int reach = options().team.separation_cells;
   if (claim_distance_.empty() || claim_distance_[index] >= reach) return 0.0;

@@ -48,6 +48,10 @@ class PlanningTools {
   bool OthersGoal(size_t index) const;
   // The agent can walk from where it stands to the free cell.
   bool Reachable(size_t index) const;
+  // A goal the agent may keep walking to: set, not where it stands, a free cell of the grid it
+  // can walk to, and nobody else's (a goal restored after a restart or from a malformed sample
+  // may be none of these).
+  bool CanKeep(const std::optional<Cell>& goal) const;
   // The score lost by a cell near another agent's goal, next cell or route (TeamRules).
   double SeparationPenalty(size_t index) const;
   // The agent index that owns each cell under the team's partition (TeamRules), computed on

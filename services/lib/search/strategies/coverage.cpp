@@ -92,11 +92,7 @@ class Coverage : public Strategy {
     // The tour is done and budget is left: fill the largest gap, the cell of the agent's region
     // farthest from every cell the team has stood on, kept until reached.
     const fields::ObstacleMask& obstacles = tools.obstacles();
-    const bool keep = memory->goal && *memory->goal != tools.here() &&
-                      !stood_[tools.Index(*memory->goal)] &&
-                      tools.Reachable(tools.Index(*memory->goal)) &&
-                      !tools.OthersGoal(tools.Index(*memory->goal));
-    if (!keep) {
+    if (!tools.CanKeep(memory->goal) || stood_[tools.Index(*memory->goal)]) {
       GapDistances(obstacles);
       memory->goal = tools.BestCell(gap_, {}).value_or(tools.here());
     }

@@ -16,10 +16,7 @@ class MaxVariance : public Strategy {
     const fields::ObstacleMask& obstacles = tools.obstacles();
     // The goal is kept until reached, unless another agent has come to hold it or it cannot be
     // walked to (a goal restored after a restart, a changed grid).
-    if (memory->goal && *memory->goal != tools.here() &&
-        obstacles.Free(memory->goal->col, memory->goal->row) &&
-        tools.Reachable(tools.Index(*memory->goal)) &&
-        !tools.OthersGoal(tools.Index(*memory->goal))) {
+    if (tools.CanKeep(memory->goal)) {
       return tools.StepAlong(*memory->goal, tools.WalkingRoute(*memory->goal).path);
     }
     const std::vector<double>* normalised =

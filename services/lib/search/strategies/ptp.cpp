@@ -16,11 +16,7 @@ class Ptp : public Strategy {
     // The goal is kept until reached, unless another agent has come to hold it (goals restored
     // after a restart), it lies where this agent cannot walk, or it is off the free cells (a
     // goal restored from a malformed sample).
-    const bool keep = memory->goal && *memory->goal != tools.here() &&
-                      obstacles.Free(memory->goal->col, memory->goal->row) &&
-                      tools.Reachable(tools.Index(*memory->goal)) &&
-                      !tools.OthersGoal(tools.Index(*memory->goal));
-    if (!keep) memory->goal = tools.ChooseGoal(previous, {});
+    if (!tools.CanKeep(memory->goal)) memory->goal = tools.ChooseGoal(previous, {});
     const auto route = [&](Cell goal) {
       if (options.ptp_route == PtpRoute::kLine) {
         PathResult line = StraightPath(obstacles, tools.here(), goal);

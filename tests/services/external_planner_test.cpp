@@ -64,6 +64,9 @@ TEST(ExternalPlanner, ACycloneDdsProgramPlansTheSessionAndPhonesSeeNoDifference)
   ASSERT_TRUE(watcher.ok());
   auto goals_on_wire = (*watcher)->CreateReader<msg::GoalAssignment>(dds::ReaderRole::kArchive);
   ASSERT_TRUE(goals_on_wire.ok());
+  // The planner's, the recorder's mirror and the example's writers: matched before any goal, so
+  // that none is missed (the example keeps only each person's newest for late joiners).
+  ASSERT_TRUE((*goals_on_wire)->WaitForMatched(3, dds::Millis(60000)));
 
   testing::GatewayUnderTest gateway(kDomain, dir);
   ASSERT_GT(gateway.http_port(), 0);

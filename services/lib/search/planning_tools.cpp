@@ -135,17 +135,25 @@ std::optional<size_t> PlanningTools::Best(const std::vector<double>& value,
                                           const std::vector<uint8_t>& excluded, bool own_region) {
   const fields::ObstacleMask& mask = obstacles();
   const std::vector<int>& owner = Regions();
+  const std::vector<int>& component = grid_->component;
+  const int here_component = component[here_index_];
+  const int self = static_cast<int>(self_);
+  const int reach = options().team.separation_cells;
+  const double penalty = options().team.separation_penalty;
   // The agent has just measured where it stands, so that cell is never its goal: choosing it
   // would make the agent step off and straight back. Nor is a cell another agent holds, or one
-  // it cannot walk to.
+  // it cannot walk to. (The loop runs over every cell at every plan: it stays plain.)
   std::optional<size_t> best;
   double best_value = -std::numeric_limits<double>::infinity();
   for (size_t g = 0; g < value.size(); ++g) {
-    if (mask.blocked[g] || g == here_index_ || !Reachable(g)) continue;
-    if (OthersGoal(g)) continue;
+    if (mask.blocked[g] || g == here_index_ || component[g] != here_component) continue;
+    if (!others_goal_.empty() && others_goal_[g]) continue;
     if (!excluded.empty() && excluded[g]) continue;
-    if (own_region && !owner.empty() && owner[g] != static_cast<int>(self_)) continue;
-    const double v = value[g] - SeparationPenalty(g);
+    if (own_region && !owner.empty() && owner[g] != self) continue;
+    double v = value[g];
+    if (!claim_distance_.empty() && claim_distance_[g] < reach) {
+      v -= penalty * (1.0 - static_cast<double>(claim_distance_[g]) / reach);
+    }
     if (v > best_value) {
       best_value = v;
       best = g;

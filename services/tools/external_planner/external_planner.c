@@ -24,7 +24,7 @@
 #include "Measurement.h"
 #include "SessionConfig.h"
 
-enum { kMaxSessions = 64, kMaxAgents = 256, kMaxId = 64, kBatch = 64 };
+enum { kMaxSessions = 64, kMaxAgents = 256, kMaxId = 64, kBatch = 64, kGoalsKept = 1024 };
 
 struct agent {
   char id[kMaxId + 1];
@@ -319,7 +319,13 @@ int main(int argc, char** argv) {
       reader_of(participant, &bionic_msg_Measurement_desc, "bionic/Measurement");
   const dds_entity_t goal_topic = dds_create_topic(participant, &bionic_msg_GoalAssignment_desc,
                                                    "bionic/GoalAssignment", NULL, NULL);
-  dds_qos_t* qos = topic_qos(1);
+  /* Each person's goals are kept, so a reader that matches late (a restarted recorder) still
+     gets every one; readers of the project keep only the newest. */
+  dds_qos_t* qos = topic_qos(kGoalsKept);
+  /* Cyclone gives late joiners what the durability service keeps (1 by default), not the
+     writer's history. */
+  dds_qset_durability_service(qos, 0, DDS_HISTORY_KEEP_LAST, kGoalsKept, DDS_LENGTH_UNLIMITED,
+                              DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   const dds_entity_t goals = dds_create_writer(participant, goal_topic, qos, NULL);
   dds_delete_qos(qos);
   if (configs < 0 || states < 0 || readings < 0 || goals < 0) {

@@ -179,6 +179,19 @@ TEST(CoverageStrategy, BudgetLeftAfterTheTourFillsTheGaps) {
   EXPECT_LE(FarthestGap(options.obstacles, walked.path[0]), 6);
 }
 
+// More people than a quarter of the free cells: the design is capped at that quarter, and
+// everyone still gets a step to a free cell.
+TEST(CoverageStrategy, ATeamLargerThanItsFieldStillPlans) {
+  const std::vector<double> flat(16, 0.5), zero(16, 0.0);
+  const Walked walked = Walk(Coverage(4, 4, 10), {{0, 0}, {1, 0}, {2, 0}, {3, 0}, {0, 3}, {3, 3}},
+                             10, {&flat, &zero});
+  ASSERT_EQ(walked.path.size(), 6u);
+  for (const Cells& path : walked.path) {
+    ASSERT_EQ(path.size(), 11u);
+    for (size_t k = 1; k < path.size(); ++k) EXPECT_LE(ChebyshevSteps(path[k - 1], path[k]), 1);
+  }
+}
+
 TEST(CoverageStrategy, BadOptionsAreRefusedByName) {
   for (const nlohmann::json& bad :
        {nlohmann::json{{"pionts", 5}}, nlohmann::json{{"points", -1}},

@@ -118,9 +118,11 @@ class Coverage : public Strategy {
     } else {
       n = static_cast<double>(free_cells) / (options_.spacing_cells * options_.spacing_cells);
     }
-    const double most = std::min<double>(kMaxPoints, static_cast<double>(free_cells) / 4.0);
-    return static_cast<int>(
-        std::clamp(std::floor(n), static_cast<double>(agents), std::max(most, 1.0)));
+    // At least one point per agent, at most a quarter of the free cells (and kMaxPoints); a
+    // team larger than that gets the quarter.
+    const double most = std::max(1.0, std::min<double>(kMaxPoints, free_cells / 4.0));
+    const double least = std::min(static_cast<double>(agents), most);
+    return static_cast<int>(std::clamp(std::floor(n), least, most));
   }
 
   // The design over the free cells, once; its points not yet visited go to the agents by the

@@ -149,6 +149,13 @@ TEST(Study, WritesRunsCurvesTablesPlotsAndReport) {
             std::string::npos);
   EXPECT_NE(report.find("bootstrap 95 %"), std::string::npos);
   EXPECT_NE(report.find("Table 2 reversed"), std::string::npos);
+  // Any other strategy of the study is tested against SBS as PtP is, both ways.
+  EXPECT_NE(report.find("Table 2 against Wander"), std::string::npos);
+  for (const char* file : {"table2_wander.csv", "table2_wander_reverse.csv"}) {
+    auto against = ReadCsvFile((out / file).string());
+    ASSERT_TRUE(against.ok()) << file;
+    EXPECT_EQ(against->rows.size(), 2u * 3 * 6) << file;  // N = 1, 2 × milestones × metrics
+  }
   // Every test of Tables 2 and 3 in both directions by Welch, Student and paired tests.
   auto all_tests = ReadCsvFile((out / "tests_all.csv").string());
   ASSERT_TRUE(all_tests.ok());

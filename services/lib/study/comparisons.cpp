@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "metrics/hypothesis.h"
+#include "search/strategy.h"
 #include "study/paper_strategies.h"
 
 namespace bionic::study {
@@ -134,13 +135,28 @@ std::string TestTableCsv(const std::vector<TestRow>& rows) {
 
 std::vector<TestRow> SbsVersusPtp(const StudyResults& results, double margin, double alpha,
                                   TestOptions options) {
+  return SbsVersus(results, paper::kPtp, margin, alpha, options);
+}
+
+std::vector<TestRow> SbsVersus(const StudyResults& results, const std::string& other, double margin,
+                               double alpha, TestOptions options) {
   std::vector<std::tuple<std::string, const ConfigResults*, const ConfigResults*>> pairs;
   for (int n : {1, 2, 4, 8, 16, 32}) {
     const ConfigResults* sbs = Find(results, paper::kSbs, n, "none");
-    const ConfigResults* ptp = Find(results, paper::kPtp, n, "none");
-    if (sbs && ptp) pairs.emplace_back("N=" + std::to_string(n), sbs, ptp);
+    const ConfigResults* them = Find(results, other, n, "none");
+    if (sbs && them) pairs.emplace_back("N=" + std::to_string(n), sbs, them);
   }
   return CompareConfigs(results, pairs, margin, alpha, options);
+}
+
+std::vector<std::string> OtherStrategies(const StudyResults& results) {
+  std::vector<std::string> others;
+  for (const search::StrategyInfo* info : search::Strategies()) {
+    const std::string name = info->name;
+    if (name == paper::kSbs || name == paper::kPtp || name == paper::kSpiral) continue;
+    if (!SbsVersus(results, name, 0.10, 0.05).empty()) others.push_back(name);
+  }
+  return others;
 }
 
 std::vector<TestRow> AgentsVersusHalf(const StudyResults& results, double margin, double alpha,

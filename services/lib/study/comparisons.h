@@ -36,6 +36,13 @@ struct TestOptions {
 // Table 2: "SBS beats PtP by at least `margin`", per agent count, milestone and metric.
 std::vector<TestRow> SbsVersusPtp(const StudyResults& results, double margin, double alpha,
                                   TestOptions options = {});
+// The same test of SBS against any other strategy of the study (by its registered name), on the
+// open field at every agent count both ran; reverse: the other beats SBS.
+std::vector<TestRow> SbsVersus(const StudyResults& results, const std::string& other, double margin,
+                               double alpha, TestOptions options = {});
+// The strategies of the study, other than SBS, PtP and the spiral, that ran on the open field at
+// an agent count SBS also ran at: the ones SbsVersus can compare, in the registry's order.
+std::vector<std::string> OtherStrategies(const StudyResults& results);
 // Table 3: "SBS at N agents beats SBS at N/2 by at least `margin`".
 std::vector<TestRow> AgentsVersusHalf(const StudyResults& results, double margin, double alpha,
                                       TestOptions options = {});

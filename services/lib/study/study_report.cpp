@@ -490,6 +490,24 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
      << TestTableMarkdown(results, t2) << "\n";
   md << "## Table 3: p-values for \"SBS at N agents outperforms SBS at N/2 by at least 5 %\"\n\n"
      << TestTableMarkdown(results, t3) << "\n";
+  // Any other strategy of the study (coverage, max-variance, one of your own) against SBS, as
+  // Table 2 tests PtP, in both directions.
+  for (const std::string& other : OtherStrategies(results)) {
+    const search::StrategyInfo* info = search::FindStrategy(other);
+    const std::string label = info != nullptr ? info->label : other;
+    const std::vector<TestRow> beats = SbsVersus(results, other, 0.10, 0.05);
+    const std::vector<TestRow> beaten =
+        SbsVersus(results, other, 0.10, 0.05, {TestKind::kWelch, true});
+    BIONIC_RETURN_IF_ERROR(
+        WriteFileAtomically((out / ("table2_" + other + ".csv")).string(), TestTableCsv(beats)));
+    BIONIC_RETURN_IF_ERROR(WriteFileAtomically(
+        (out / ("table2_" + other + "_reverse.csv")).string(), TestTableCsv(beaten)));
+    md << "## Table 2 against " << label << ": p-values for \"SBS outperforms " << label
+       << " by at least 10 %\"\n\n"
+       << TestTableMarkdown(results, beats) << "\n"
+       << "And the reverse, \"" << label << " outperforms SBS by at least 10 %\":\n\n"
+       << TestTableMarkdown(results, beaten) << "\n";
+  }
   md << "## Aggregate SSE test (SBS vs PtP, all agent counts, 10 % margin)\n\n"
      << "p of H1 \"SBS's SSE at least 10 % below PtP's\" by Welch's, Student's and the paired "
         "test, and of the reverse (PtP's 10 % below SBS's, Student's).\n\n"

@@ -13,6 +13,9 @@
 namespace bionic::study {
 namespace {
 
+// The agent counts the tables compare at (those a study ran).
+constexpr int kAgentCounts[] = {1, 2, 4, 8, 16, 32};
+
 const ConfigResults* Find(const StudyResults& results, const std::string& strategy, int agents,
                           const std::string& obstacles) {
   for (const ConfigResults& c : results.configs) {
@@ -141,7 +144,7 @@ std::vector<TestRow> SbsVersusPtp(const StudyResults& results, double margin, do
 std::vector<TestRow> SbsVersus(const StudyResults& results, const std::string& other, double margin,
                                double alpha, TestOptions options) {
   std::vector<std::tuple<std::string, const ConfigResults*, const ConfigResults*>> pairs;
-  for (int n : {1, 2, 4, 8, 16, 32}) {
+  for (int n : kAgentCounts) {
     const ConfigResults* sbs = Find(results, paper::kSbs, n, "none");
     const ConfigResults* them = Find(results, other, n, "none");
     if (sbs && them) pairs.emplace_back("N=" + std::to_string(n), sbs, them);
@@ -154,7 +157,12 @@ std::vector<std::string> OtherStrategies(const StudyResults& results) {
   for (const search::StrategyInfo* info : search::Strategies()) {
     const std::string name = info->name;
     if (name == paper::kSbs || name == paper::kPtp || name == paper::kSpiral) continue;
-    if (!SbsVersus(results, name, 0.10, 0.05).empty()) others.push_back(name);
+    for (int n : kAgentCounts) {
+      if (Find(results, paper::kSbs, n, "none") && Find(results, name, n, "none")) {
+        others.push_back(name);
+        break;
+      }
+    }
   }
   return others;
 }

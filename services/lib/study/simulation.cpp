@@ -295,7 +295,8 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
     if (step == per_agent) break;
 
     search::MapView map = map_view();
-    // Every agent scores this map: it is normalised once for all of them.
+    // Every agent of a strategy that scores by the SBS weights scores this map: it is
+    // normalised once for all of them.
     if (strategy.uses_weights && spec.agents > 1) {
       normalised_map.Assign(obstacles, map);
       map.normalised = &normalised_map;

@@ -15,7 +15,7 @@ set_target_properties(bionic_firmware_core PROPERTIES CXX_STANDARD 17)
 target_compile_options(bionic_firmware_core PRIVATE -fno-exceptions -fno-rtti)
 
 # The simulated TEROS-12 and the stdin/stdout phone, shared by the simulator and the tests.
-add_library(bionic_firmware_sim STATIC sim/simulated_teros12.cpp sim/stdio_link.cpp
+add_library(bionic_firmware_sim STATIC sim/simulated_sensor.cpp sim/stdio_link.cpp
                                        sim/sim_config.cpp sim/sim_runner.cpp)
 add_library(bionic::firmware_sim ALIAS bionic_firmware_sim)
 target_link_libraries(bionic_firmware_sim PUBLIC bionic::firmware_core CLI11::CLI11)

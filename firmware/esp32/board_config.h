@@ -4,6 +4,9 @@
 
 namespace bionic::firmware::board {
 
+// The probe on the SDI-12 bus: a name of kSensorProfileNames (sensor_core/sensor_profiles.h).
+constexpr const char* kSensorProfile = "teros12";
+
 // GPIO wired to the TEROS-12's orange data wire (docs/firmware.md). GPIO 4 of the
 // ESP32-S3-DevKitC-1 is not a strapping pin (0, 3, 45, 46), not USB (19, 20) and not used by
 // flash or PSRAM (26–37).

@@ -22,7 +22,8 @@ void setup() {
   using namespace bionic::firmware;
   Serial.begin(board::kSerialBaud);
 
-  static const SensorNodeOptions options{};  // the documented defaults, address 0
+  static SensorNodeOptions options{};  // the documented defaults, address 0
+  options.profile.name = board::kSensorProfile;
   if (Status status = options.Validate(); !status.ok()) {
     // A node that cannot run says so on the serial log instead of advertising as if it could.
     for (;;) {

@@ -12,6 +12,11 @@ void JsonWriter::BeforeValue() {
     after_key_ = false;
     return;
   }
+  if (depth_ > 0 && is_array_[depth_ - 1]) {
+    if (has_member_[depth_ - 1]) out_ += ',';
+    has_member_[depth_ - 1] = true;
+    return;
+  }
   // A value directly inside an object must follow a key; only the top level takes bare values.
   assert(depth_ == 0);
 }
@@ -20,19 +25,36 @@ JsonWriter& JsonWriter::BeginObject() {
   BeforeValue();
   assert(depth_ < kMaxDepth);
   out_ += '{';
+  is_array_[depth_] = false;
   has_member_[depth_++] = false;
   return *this;
 }
 
 JsonWriter& JsonWriter::EndObject() {
-  assert(depth_ > 0 && !after_key_);
+  assert(depth_ > 0 && !after_key_ && !is_array_[depth_ - 1]);
   --depth_;
   out_ += '}';
   return *this;
 }
 
+JsonWriter& JsonWriter::BeginArray() {
+  BeforeValue();
+  assert(depth_ < kMaxDepth);
+  out_ += '[';
+  is_array_[depth_] = true;
+  has_member_[depth_++] = false;
+  return *this;
+}
+
+JsonWriter& JsonWriter::EndArray() {
+  assert(depth_ > 0 && is_array_[depth_ - 1]);
+  --depth_;
+  out_ += ']';
+  return *this;
+}
+
 JsonWriter& JsonWriter::Key(std::string_view key) {
-  assert(depth_ > 0 && !after_key_);
+  assert(depth_ > 0 && !after_key_ && !is_array_[depth_ - 1]);
   if (has_member_[depth_ - 1]) out_ += ',';
   has_member_[depth_ - 1] = true;
   AppendQuoted(key);

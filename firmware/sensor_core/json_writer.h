@@ -15,6 +15,8 @@ class JsonWriter {
  public:
   JsonWriter& BeginObject();
   JsonWriter& EndObject();
+  JsonWriter& BeginArray();
+  JsonWriter& EndArray();
   JsonWriter& Key(std::string_view key);
   JsonWriter& String(std::string_view value);
   JsonWriter& Int(int64_t value);
@@ -27,7 +29,7 @@ class JsonWriter {
   const std::string& str() const { return out_; }
 
  private:
-  // Nesting deeper than this is a bug in a formatter (responses nest two levels).
+  // Nesting deeper than this is a bug in a formatter (responses nest three levels).
   static constexpr size_t kMaxDepth = 8;
 
   void BeforeValue();
@@ -36,6 +38,7 @@ class JsonWriter {
   std::string out_;
   size_t depth_ = 0;
   bool has_member_[kMaxDepth] = {};
+  bool is_array_[kMaxDepth] = {};
   bool after_key_ = false;
 };
 

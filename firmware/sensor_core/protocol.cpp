@@ -73,15 +73,6 @@ std::string FinishLine(JsonWriter& json) {
   return line;
 }
 
-void WriteChannel(JsonWriter& json, const char* key, const Channel& channel, int decimals) {
-  json.Key(key);
-  if (channel.status == ChannelStatus::kOk) {
-    json.Fixed(channel.value, decimals);
-  } else {
-    json.Null();
-  }
-}
-
 }  // namespace
 
 const char* VerbName(Verb verb) {
@@ -144,7 +135,8 @@ std::string SensorId(const Identification& identification) {
   return sensor_id;
 }
 
-std::string FormatInfo(std::string_view id, char address, const Identification& identification) {
+std::string FormatInfo(std::string_view id, char address, const Identification& identification,
+                       const SensorProfile& profile) {
   JsonWriter json;
   BeginResponse(json, true, "info", id);
   json.Key("address").String(std::string_view(&address, 1));
@@ -154,32 +146,52 @@ std::string FormatInfo(std::string_view id, char address, const Identification& 
   json.Key("model_version").String(identification.model_version);
   json.Key("serial").String(identification.serial);
   json.Key("sensor_id").String(SensorId(identification));
+  json.Key("profile").String(profile.name());
+  json.Key("channels").BeginArray();
+  for (size_t i = 0; i < profile.channel_count(); ++i) {
+    const ChannelSpec& spec = profile.channel(i);
+    json.BeginObject();
+    json.Key("name").String(spec.name);
+    json.Key("unit").String(spec.unit);
+    json.Key("min").Fixed(spec.min, spec.decimals);
+    json.Key("max").Fixed(spec.max, spec.decimals);
+    json.EndObject();
+  }
+  json.EndArray();
   return FinishLine(json);
 }
 
-std::string FormatReading(std::string_view id, const ReadingReport& report) {
-  const Teros12Reading& reading = report.reading;
+std::string FormatReading(std::string_view id, const ReadingReport& report,
+                          const SensorProfile& profile) {
+  const ProfileReading& reading = report.reading;
+  assert(reading.channel_count == profile.channel_count());
   JsonWriter json;
   BeginResponse(json, true, "reading", id);
   json.Key("seq").Int(report.seq);
   json.Key("sensor_id").String(report.sensor_id);
   json.Key("address").String(std::string_view(&report.address, 1));
-  // Decimals follow the sensor's resolution: 0.001 m³/m³, 0.1 °C, 1 µS/cm.
-  WriteChannel(json, "vwc_m3m3", reading.vwc_m3m3, 3);
-  WriteChannel(json, "temperature_c", reading.temperature_c, 1);
-  WriteChannel(json, "ec_us_cm", reading.ec_us_cm, 0);
+  profile.WriteFieldsBeforeChannels(json, reading);
+  json.Key("channels").BeginObject();
+  for (size_t i = 0; i < reading.channel_count; ++i) {
+    json.Key(profile.channel(i).name);
+    if (reading.channels[i].status == ChannelStatus::kOk) {
+      json.Fixed(reading.channels[i].value, profile.channel(i).decimals);
+    } else {
+      json.Null();
+    }
+  }
+  json.EndObject();
   json.Key("status").BeginObject();
-  json.Key("vwc").String(ChannelStatusName(reading.vwc_m3m3.status));
-  json.Key("temperature").String(ChannelStatusName(reading.temperature_c.status));
-  json.Key("ec").String(ChannelStatusName(reading.ec_us_cm.status));
+  for (size_t i = 0; i < reading.channel_count; ++i) {
+    json.Key(profile.channel(i).name).String(ChannelStatusName(reading.channels[i].status));
+  }
   json.EndObject();
   json.Key("raw").BeginObject();
-  json.Key("counts").Fixed(reading.raw_counts.value, reading.raw_counts.decimals);
-  json.Key("temperature_c")
-      .Fixed(reading.raw_temperature_c.value, reading.raw_temperature_c.decimals);
-  json.Key("ec_us_cm").Fixed(reading.raw_ec_us_cm.value, reading.raw_ec_us_cm.decimals);
+  for (size_t i = 0; i < reading.raw_count; ++i) {
+    json.Key(profile.raw_name(i)).Fixed(reading.raw[i].value, reading.raw[i].decimals);
+  }
   json.EndObject();
-  json.Key("calibration").String("mineral");
+  profile.WriteFieldsAfterRaw(json, reading);
   json.Key("crc").Bool(report.crc_checked);
   json.Key("retries").Int(report.retries);
   json.Key("duration_ms").Int(report.duration_ms);

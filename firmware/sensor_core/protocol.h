@@ -8,7 +8,7 @@
 
 #include "sensor_core/result.h"
 #include "sensor_core/sdi12_response.h"
-#include "sensor_core/teros12.h"
+#include "sensor_core/sensor_profile.h"
 
 namespace bionic::firmware {
 
@@ -46,18 +46,23 @@ std::string FormatPong(std::string_view id, const PongReport& report);
 // stores as a reading's sensor_id.
 std::string SensorId(const Identification& identification);
 
-std::string FormatInfo(std::string_view id, char address, const Identification& identification);
+// The identification, then the profile's name and its channels (name, unit, range).
+std::string FormatInfo(std::string_view id, char address, const Identification& identification,
+                       const SensorProfile& profile);
 
 struct ReadingReport {
   uint32_t seq = 0;
   std::string sensor_id;
   char address = '0';
-  Teros12Reading reading;
+  ProfileReading reading;  // converted by the profile FormatReading is given
   bool crc_checked = false;
   uint32_t retries = 0;
   uint32_t duration_ms = 0;
 };
-std::string FormatReading(std::string_view id, const ReadingReport& report);
+// `channels` (name → value, null unless ok) and `status` (name → status) for every profile,
+// `raw` with the profile's names, and whatever fields the profile adds around them.
+std::string FormatReading(std::string_view id, const ReadingReport& report,
+                          const SensorProfile& profile);
 
 // `request` is the verb when it was recognised; `status` must not be ok.
 std::string FormatError(std::string_view id, std::optional<Verb> request, const Status& status);

@@ -32,7 +32,8 @@ struct Sdi12Options {
   // Tries per command. Retries ride over a collision with the sensor's power-up string or a
   // glitch on the line; SDI-12 recorders conventionally try three times.
   uint8_t max_attempts = 3;
-  // Values the measurement must announce; 0 accepts any count. TEROS-12 sends 3.
+  // Values the measurement must announce; 0 accepts any count. A SensorNode sets it from its
+  // sensor profile (TEROS-12: 3).
   uint8_t expected_value_count = 3;
 
   // kInvalidOptions naming the field when a value is out of its range.

@@ -9,15 +9,23 @@ namespace {
 // smaller buffer only means more iterations.
 constexpr size_t kReceiveChunkBytes = 64;
 
+Sdi12Options ReaderOptions(const Sdi12Options& options, const SensorProfile& profile) {
+  Sdi12Options reader_options = options;
+  reader_options.expected_value_count = profile.value_count();
+  return reader_options;
+}
+
+// The precondition checked before the profile is dereferenced in the member initialisers.
+std::unique_ptr<SensorProfile> ProfileOf(const SensorNodeOptions& options) {
+  assert(options.Validate().ok());
+  return MakeSensorProfile(options.profile);
+}
+
 }  // namespace
 
 Status SensorNodeOptions::Validate() const {
   if (Status status = sdi12.Validate(); !status.ok()) return status;
-  if (Status status = teros12.Validate(); !status.ok()) return status;
-  if (sdi12.expected_value_count != 3) {
-    return Status::Error(ErrorCode::kInvalidOptions,
-                         "SensorNodeOptions: sdi12.expected_value_count must be 3 (TEROS-12)");
-  }
+  if (Status status = profile.Validate(); !status.ok()) return status;
   if (max_pending_requests == 0) {
     return Status::Error(ErrorCode::kInvalidOptions,
                          "SensorNodeOptions: max_pending_requests must be at least 1");
@@ -33,13 +41,12 @@ Status SensorNodeOptions::Validate() const {
 SensorNode::SensorNode(const SensorNodeOptions& options, Clock& clock, Sdi12Bus& bus,
                        PhoneLink& link)
     : options_(options),
+      profile_(ProfileOf(options)),
       clock_(clock),
       link_(link),
-      reader_(options.sdi12, bus, clock),
+      reader_(ReaderOptions(options.sdi12, *profile_), bus, clock),
       requests_(kMaxRequestLineBytes),
-      framer_(options.max_queued_responses) {
-  assert(options_.Validate().ok());
-}
+      framer_(options.max_queued_responses) {}
 
 void SensorNode::Tick() {
   const uint32_t connection_id = link_.ConnectionId();
@@ -171,7 +178,7 @@ void SensorNode::OnOutcome(const Sdi12Outcome& outcome) {
     case Step::kInfoIdentify:
       identification_ = outcome.identification;
       step_ = Step::kNone;
-      Respond(FormatInfo(current_.id, options_.sdi12.address, outcome.identification));
+      Respond(FormatInfo(current_.id, options_.sdi12.address, outcome.identification, *profile_));
       return;
     case Step::kReadIdentify:
       identification_ = outcome.identification;
@@ -189,18 +196,17 @@ void SensorNode::OnOutcome(const Sdi12Outcome& outcome) {
 
 void SensorNode::FinishRead(const Sdi12Outcome& outcome) {
   step_ = Step::kNone;
-  // Sdi12Reader only reports success with the announced count, which Validate pins to 3.
-  assert(outcome.value_count == 3);
+  // Sdi12Reader only reports success with the count the profile expects.
+  assert(outcome.value_count == profile_->value_count());
   ReadingReport report;
   report.seq = ++reading_seq_;
   report.sensor_id = SensorId(*identification_);
   report.address = options_.sdi12.address;
-  report.reading =
-      ConvertTeros12(outcome.values[0], outcome.values[1], outcome.values[2], options_.teros12);
+  report.reading = profile_->Convert(outcome.values.data());
   report.crc_checked = outcome.crc_checked;
   report.retries = identify_retries_ + outcome.retries;
   report.duration_ms = clock_.NowMs() - request_started_ms_;
-  Respond(FormatReading(current_.id, report));
+  Respond(FormatReading(current_.id, report, *profile_));
 }
 
 void SensorNode::Respond(std::string line) { framer_.Enqueue(std::move(line)); }

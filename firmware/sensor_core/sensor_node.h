@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -15,13 +16,15 @@
 #include "sensor_core/result.h"
 #include "sensor_core/sdi12_bus.h"
 #include "sensor_core/sdi12_reader.h"
-#include "sensor_core/teros12.h"
+#include "sensor_core/sensor_profiles.h"
 
 namespace bionic::firmware {
 
 struct SensorNodeOptions {
+  // sdi12.expected_value_count is ignored: the node expects the count its profile delivers.
   Sdi12Options sdi12;
-  Teros12Options teros12;
+  // The probe on the SDI-12 bus; the TEROS-12 unless the board says otherwise.
+  SensorProfileOptions profile;
   // Requests that may wait behind the one in progress before further ones get `busy`. A READ
   // takes about a second, so four absorb a phone that sends a few requests at once.
   size_t max_pending_requests = 4;
@@ -35,7 +38,8 @@ struct SensorNodeOptions {
 };
 
 // The firmware's application: request lines from the phone in, SDI-12 transactions with the
-// TEROS-12, one JSON response line per request out, in request order (docs/sensor-protocol.md).
+// probe its profile describes, one JSON response line per request out, in request order
+// (docs/sensor-protocol.md).
 // Tick() does a slice of work and returns; the board calls it from loop(), the simulator from
 // its virtual-time loop.
 class SensorNode {
@@ -70,6 +74,7 @@ class SensorNode {
   void RespondError(const Status& status);
 
   SensorNodeOptions options_;
+  std::unique_ptr<SensorProfile> profile_;  // before reader_, whose options come from it
   Clock& clock_;
   PhoneLink& link_;
   Sdi12Reader reader_;

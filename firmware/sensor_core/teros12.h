@@ -1,7 +1,11 @@
 #pragma once
 
+#include <array>
+
+#include "sensor_core/channel.h"
 #include "sensor_core/result.h"
 #include "sensor_core/sdi12_response.h"
+#include "sensor_core/sensor_profile.h"
 
 namespace bionic::firmware {
 
@@ -22,19 +26,6 @@ struct Teros12Options {
 
   // kInvalidOptions naming the field when a minimum is not below its maximum.
   Status Validate() const;
-};
-
-enum class ChannelStatus : uint8_t {
-  kOk,
-  kOutOfRange,   // a number, but outside Teros12Options' range
-  kSensorError,  // the sensor sent one of its error values instead of a measurement
-};
-// "ok", "out_of_range", "sensor_error" (the names docs/sensor-protocol.md defines).
-const char* ChannelStatusName(ChannelStatus status);
-
-struct Channel {
-  double value = 0.0;  // meaningful only when status is kOk
-  ChannelStatus status = ChannelStatus::kSensorError;
 };
 
 // One aD0! of a TEROS-12: "a+<calibrated counts>±<temperature °C>+<EC µS/cm>".
@@ -58,5 +49,29 @@ bool IsTeros12ErrorValue(double value);
 // channel as sensor_error; −9992 and −9991 mark only their own channel.
 Teros12Reading ConvertTeros12(const Sdi12Value& raw_counts, const Sdi12Value& temperature_c,
                               const Sdi12Value& ec_us_cm, const Teros12Options& options);
+
+// The TEROS-12 as a sensor profile: channels vwc (m3/m3), temperature (degC) and ec (uS/cm).
+// Its readings also carry the fields of the protocol's first TEROS-only form, vwc_m3m3,
+// temperature_c and ec_us_cm before `channels` and `calibration` after `raw`, so apps that
+// read those keep working.
+class Teros12Profile : public SensorProfile {
+ public:
+  static constexpr const char* kName = "teros12";
+
+  explicit Teros12Profile(const Teros12Options& options);
+
+  const char* name() const override { return kName; }
+  uint8_t value_count() const override { return 3; }
+  size_t channel_count() const override { return channels_.size(); }
+  const ChannelSpec& channel(size_t index) const override { return channels_[index]; }
+  const char* raw_name(size_t index) const override;
+  ProfileReading Convert(const Sdi12Value* values) const override;
+  void WriteFieldsBeforeChannels(JsonWriter& json, const ProfileReading& reading) const override;
+  void WriteFieldsAfterRaw(JsonWriter& json, const ProfileReading& reading) const override;
+
+ private:
+  Teros12Options options_;
+  std::array<ChannelSpec, 3> channels_;
+};
 
 }  // namespace bionic::firmware

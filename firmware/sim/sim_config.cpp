@@ -2,6 +2,9 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <iterator>
+#include <string>
+#include <vector>
 
 #include "sensor_core/printable.h"
 #include "sensor_core/sdi12_command.h"
@@ -13,11 +16,12 @@ Status SimConfig::Validate() const {
   if (!IsValidSdi12Address(sensor.address)) {
     return Status::Error(ErrorCode::kInvalidOptions, "--address must be 0-9, A-Z or a-z");
   }
-  if (sensor.serial.size() > 13) {
+  const std::string serial = sensor.serial.value_or("");
+  if (serial.size() > 13) {
     return Status::Error(ErrorCode::kInvalidOptions,
                          "--serial holds at most 13 characters (the aI! reply has room for 13)");
   }
-  for (char c : sensor.serial) {
+  for (char c : serial) {
     if (!IsPrintableAscii(c)) {
       return Status::Error(ErrorCode::kInvalidOptions, "--serial must be printable ASCII");
     }
@@ -27,7 +31,8 @@ Status SimConfig::Validate() const {
 
 int ParseSimCommandLine(int argc, char** argv, SimConfig* config) {
   CLI::App app{
-      "bionic-sensor-sim: the sensor firmware's core on stdin/stdout with a simulated TEROS-12.\n"
+      "bionic-sensor-sim: the sensor firmware's core on stdin/stdout with a simulated SDI-12\n"
+      "probe (a TEROS-12 unless --profile says otherwise).\n"
       "Write request lines (PING, INFO, READ [id]) to stdin; each gets one JSON line on stdout\n"
       "(docs/sensor-protocol.md). Time is virtual: output depends only on the input and the\n"
       "flags. Flags are described in docs/firmware.md.",
@@ -35,10 +40,18 @@ int ParseSimCommandLine(int argc, char** argv, SimConfig* config) {
 
   std::string address = "0";
   std::string fault = "none";
+  std::string profile = SimulatedProbeName(config->sensor.probe);
+  std::string serial;
   uint16_t mtu = 0;
   bool no_crc = false;
-  double raw_counts = 0, temperature_c = 0, ec_us_cm = 0;
+  double raw_counts = 0, temperature_c = 0, ec_us_cm = 0, ph = 0;
 
+  std::vector<std::string> profiles(std::begin(kSensorProfileNames), std::end(kSensorProfileNames));
+  app.add_option("--profile", profile,
+                 "The probe: the simulated sensor and the firmware's profile for it (teros12: "
+                 "METER TEROS-12; soil-ph: an SDI-12 soil pH and temperature probe)")
+      ->check(CLI::IsMember(profiles))
+      ->capture_default_str();
   app.add_option("--seed", config->sensor.seed,
                  "Seed of the simulated measurements (same seed, same output)")
       ->capture_default_str();
@@ -57,14 +70,16 @@ int ParseSimCommandLine(int argc, char** argv, SimConfig* config) {
   app.add_option("--fault-count", config->sensor.fault_count,
                  "How many times the fault strikes before the sensor behaves (negative: always)")
       ->capture_default_str();
-  auto* counts_option =
-      app.add_option("--raw-counts", raw_counts, "Fixed calibrated counts instead of random ones");
+  auto* counts_option = app.add_option("--raw-counts", raw_counts,
+                                       "Fixed calibrated counts instead of random ones (teros12)");
   auto* temperature_option = app.add_option("--temperature-c", temperature_c,
                                             "Fixed temperature (°C) instead of a random one");
   auto* ec_option =
-      app.add_option("--ec-us-cm", ec_us_cm, "Fixed EC (µS/cm) instead of a random one");
-  app.add_option("--serial", config->sensor.serial, "Serial number in the aI! reply")
-      ->capture_default_str();
+      app.add_option("--ec-us-cm", ec_us_cm, "Fixed EC (µS/cm) instead of a random one (teros12)");
+  auto* ph_option = app.add_option("--ph", ph, "Fixed pH instead of a random one (soil-ph)");
+  auto* serial_option = app.add_option("--serial", serial,
+                                       "Serial number in the aI! reply (default: T12-00000001 for "
+                                       "teros12, PH-00000001 for soil-ph)");
   app.add_flag("--trace", config->trace, "Write SDI-12 traffic with virtual times to stderr");
 
   try {
@@ -78,6 +93,18 @@ int ParseSimCommandLine(int argc, char** argv, SimConfig* config) {
     std::fprintf(stderr, "bionic-sensor-sim: --address takes one character\n");
     return 2;
   }
+  const bool teros12 = profile == Teros12Profile::kName;
+  if ((*counts_option || *ec_option) && !teros12) {
+    std::fprintf(stderr,
+                 "bionic-sensor-sim: --raw-counts and --ec-us-cm are for --profile teros12\n");
+    return 2;
+  }
+  if (*ph_option && profile != SoilPhProfile::kName) {
+    std::fprintf(stderr, "bionic-sensor-sim: --ph is for --profile soil-ph\n");
+    return 2;
+  }
+  config->sensor.probe = *ParseSimulatedProbe(profile);
+  config->node.profile.name = profile;
   config->sensor.address = address[0];
   config->node.sdi12.address = address[0];
   config->node.sdi12.use_crc = !no_crc;
@@ -85,6 +112,8 @@ int ParseSimCommandLine(int argc, char** argv, SimConfig* config) {
   if (*counts_option) config->sensor.raw_counts = raw_counts;
   if (*temperature_option) config->sensor.temperature_c = temperature_c;
   if (*ec_option) config->sensor.ec_us_cm = ec_us_cm;
+  if (*ph_option) config->sensor.ph = ph;
+  if (*serial_option) config->sensor.serial = serial;
   if (mtu != 0) {
     config->link.att_mtu = mtu;
     config->link.one_notification_per_line = true;

@@ -4,14 +4,14 @@
 
 #include "sensor_core/result.h"
 #include "sensor_core/sensor_node.h"
-#include "sim/simulated_teros12.h"
+#include "sim/simulated_sensor.h"
 #include "sim/stdio_link.h"
 
 namespace bionic::firmware {
 
 // Everything bionic-sensor-sim is configured with; filled from its command line.
 struct SimConfig {
-  SimulatedTeros12Options sensor;
+  SimulatedSensorOptions sensor;
   SensorNodeOptions node;
   StdioLinkOptions link;
   // Writes every SDI-12 command and reply, with its virtual time, to stderr.

@@ -5,7 +5,7 @@
 #include "sensor_core/printable.h"
 #include "sensor_core/sensor_node.h"
 #include "sim/manual_clock.h"
-#include "sim/simulated_teros12.h"
+#include "sim/simulated_sensor.h"
 #include "sim/stdio_link.h"
 
 namespace bionic::firmware {
@@ -15,7 +15,7 @@ namespace {
 // timing out stays below 10 s of virtual time; beyond a minute something is stuck.
 constexpr uint32_t kMaxVirtualMsPerLine = 60000;
 
-class TraceWriter : public SimulatedTeros12::Observer {
+class TraceWriter : public SimulatedSensor::Observer {
  public:
   explicit TraceWriter(std::FILE* out) : out_(out) {}
   void OnTraffic(uint32_t at_ms, const char* direction, std::string_view text) override {
@@ -31,7 +31,7 @@ class TraceWriter : public SimulatedTeros12::Observer {
 
 int RunSimulator(const SimConfig& config, std::istream& in, std::FILE* out, std::FILE* trace) {
   ManualClock clock(0);
-  SimulatedTeros12 sensor(config.sensor, clock);
+  SimulatedSensor sensor(config.sensor, clock);
   TraceWriter trace_writer(trace);
   if (config.trace) sensor.set_observer(&trace_writer);
   StdioLink link(config.link, out);

@@ -7,16 +7,19 @@ function(firmware_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE bionic::firmware_sim nlohmann_json::nlohmann_json
                                         GTest::gtest_main)
+  # Without RTTI, as the core is built: a test's subclass of a core interface (a sensor
+  # profile) needs the interface's typeinfo otherwise, which the core does not emit.
+  target_compile_options(${name} PRIVATE -fno-rtti)
   gtest_discover_tests(${name} TEST_PREFIX "firmware." DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 120)
 endfunction()
 
 firmware_test(firmware_sdi12_test sdi12_crc_test.cpp sdi12_response_test.cpp
               sdi12_reader_test.cpp)
-firmware_test(firmware_teros12_test teros12_test.cpp)
+firmware_test(firmware_teros12_test teros12_test.cpp sensor_profile_test.cpp)
 firmware_test(firmware_protocol_test json_writer_test.cpp line_assembler_test.cpp
               notification_framer_test.cpp protocol_test.cpp)
-firmware_test(firmware_node_test sensor_node_test.cpp simulated_teros12_test.cpp)
+firmware_test(firmware_node_test sensor_node_test.cpp simulated_sensor_test.cpp)
 firmware_test(firmware_sim_cli_test sim_cli_test.cpp)
 target_compile_definitions(
   firmware_sim_cli_test

@@ -18,6 +18,15 @@ TEST(JsonWriter, WritesCompactObjects) {
   EXPECT_EQ(json.str(), R"({"ok":true,"n":-42,"x":null,"inner":{"s":"a"}})");
 }
 
+TEST(JsonWriter, WritesArraysOfValuesAndObjects) {
+  JsonWriter json;
+  json.BeginObject().Key("empty").BeginArray().EndArray();
+  json.Key("list").BeginArray().Int(1).String("two").Null();
+  json.BeginObject().Key("k").Int(3).EndObject().BeginObject().EndObject();
+  json.EndArray().Key("after").Bool(false).EndObject();
+  EXPECT_EQ(json.str(), R"({"empty":[],"list":[1,"two",null,{"k":3},{}],"after":false})");
+}
+
 TEST(JsonWriter, FixedUsesExactlyTheRequestedDecimals) {
   JsonWriter json;
   json.BeginObject();

@@ -9,7 +9,7 @@
 
 #include "fake_phone_link.h"
 #include "sim/manual_clock.h"
-#include "sim/simulated_teros12.h"
+#include "sim/simulated_sensor.h"
 
 namespace bionic::firmware {
 namespace {
@@ -27,7 +27,7 @@ class SensorNodeTest : public ::testing::Test {
   }
 
   void Build() {
-    sensor_ = std::make_unique<SimulatedTeros12>(sensor_options_, clock_);
+    sensor_ = std::make_unique<SimulatedSensor>(sensor_options_, clock_);
     node_ = std::make_unique<SensorNode>(node_options_, clock_, *sensor_, link_);
   }
 
@@ -48,10 +48,10 @@ class SensorNodeTest : public ::testing::Test {
   }
 
   ManualClock clock_{0};
-  SimulatedTeros12Options sensor_options_;
+  SimulatedSensorOptions sensor_options_;
   SensorNodeOptions node_options_;
   FakePhoneLink link_;
-  std::unique_ptr<SimulatedTeros12> sensor_;
+  std::unique_ptr<SimulatedSensor> sensor_;
   std::unique_ptr<SensorNode> node_;
 };
 
@@ -89,6 +89,41 @@ TEST_F(SensorNodeTest, ReadReturnsTheConvertedReading) {
   // aI! (~300 ms), aMC! and its service request (150 ms), aD0!: well under the announced 1 s.
   EXPECT_GT(r["duration_ms"].get<int>(), 400);
   EXPECT_LT(r["duration_ms"].get<int>(), 1000);
+}
+
+TEST_F(SensorNodeTest, ASoilPhProbeReportsItsOwnChannels) {
+  sensor_options_.probe = SimulatedProbe::kSoilPh;
+  sensor_options_.ph = 6.52;
+  sensor_options_.temperature_c = 18.4;
+  node_options_.profile.name = SoilPhProfile::kName;
+  Build();
+  link_.Write("INFO i\nREAD r\n");
+  RunUntilIdle();
+  const auto responses = Responses();
+  ASSERT_EQ(responses.size(), 2u);
+  EXPECT_EQ(responses[0]["sensor_id"], "BIONIC-PH01-PH-00000001");
+  EXPECT_EQ(responses[0]["profile"], "soil-ph");
+  EXPECT_EQ(responses[0]["channels"][0]["unit"], "pH");
+  const json& r = responses[1];
+  EXPECT_EQ(r["type"], "reading");
+  EXPECT_EQ(r["channels"], json::parse(R"({"ph":6.52,"temperature":18.4})"));
+  EXPECT_EQ(r["status"], json::parse(R"({"ph":"ok","temperature":"ok"})"));
+  EXPECT_FALSE(r.contains("vwc_m3m3"));
+  EXPECT_FALSE(r.contains("calibration"));
+  EXPECT_EQ(r["crc"], true);
+}
+
+TEST_F(SensorNodeTest, AProbeOtherThanTheProfileSaysIsAnErrorNotAReading) {
+  // A TEROS-12 announces 3 values; a board set up for the pH probe expects 2.
+  node_options_.profile.name = SoilPhProfile::kName;
+  Build();
+  link_.Write("READ r\n");
+  RunUntilIdle();
+  const auto responses = Responses();
+  ASSERT_EQ(responses.size(), 1u);
+  EXPECT_EQ(responses[0]["code"], "sensor_garbled");
+  EXPECT_NE(responses[0]["message"].get<std::string>().find("3 values where 2 were expected"),
+            std::string::npos);
 }
 
 TEST_F(SensorNodeTest, TheSecondReadReusesTheIdentification) {
@@ -337,14 +372,22 @@ TEST_F(SensorNodeTest, NothingIsReadWhileDisconnected) {
 TEST(SensorNodeOptions, ValidateChecksTheMembersAndTheQueues) {
   EXPECT_TRUE(SensorNodeOptions{}.Validate().ok());
   SensorNodeOptions options;
-  options.sdi12.expected_value_count = 2;
-  EXPECT_NE(options.Validate().message().find("expected_value_count"), std::string::npos);
+  options.sdi12.max_attempts = 0;
+  EXPECT_NE(options.Validate().message().find("max_attempts"), std::string::npos);
   options = SensorNodeOptions{};
   options.max_queued_responses = options.max_pending_requests;
   EXPECT_NE(options.Validate().message().find("max_queued_responses"), std::string::npos);
   options = SensorNodeOptions{};
-  options.teros12.ec_min_us_cm = 1e6;
+  options.profile.teros12.ec_min_us_cm = 1e6;
   EXPECT_NE(options.Validate().message().find("ec_min_us_cm"), std::string::npos);
+  options = SensorNodeOptions{};
+  options.profile.name = "lysimeter";
+  EXPECT_NE(options.Validate().message().find("the profiles are teros12, soil-ph"),
+            std::string::npos);
+  options = SensorNodeOptions{};
+  options.profile.name = "soil-ph";
+  options.profile.soil_ph.ph_min = 14.0;
+  EXPECT_NE(options.Validate().message().find("the range of 'ph'"), std::string::npos);
 }
 
 }  // namespace

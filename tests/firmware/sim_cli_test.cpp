@@ -66,19 +66,43 @@ TEST(SensorSim, HelpListsTheFlags) {
   EXPECT_EQ(run.exit_code, 0);
   for (const char* flag :
        {"--seed", "--mtu", "--address", "--no-crc", "--fault", "--fault-count", "--raw-counts",
-        "--temperature-c", "--ec-us-cm", "--serial", "--trace"}) {
+        "--temperature-c", "--ec-us-cm", "--serial", "--trace", "--profile", "--ph"}) {
     EXPECT_NE(run.out.find(flag), std::string::npos) << flag;
   }
 }
 
 TEST(SensorSim, UsageErrorsExitWithTwo) {
-  for (const char* args : {"--fault smoke", "--mtu 22", "--mtu 518", "--address 00",
-                           "--address '?'", "--serial 12345678901234", "--bogus"}) {
+  for (const char* args :
+       {"--fault smoke", "--mtu 22", "--mtu 518", "--address 00", "--address '?'",
+        "--serial 12345678901234", "--bogus", "--profile lysimeter", "--ph 6",
+        "--profile soil-ph --raw-counts 2650", "--profile soil-ph --ec-us-cm 100"}) {
     const SimRun run = RunSim(args, "PING\n");
     EXPECT_EQ(run.exit_code, 2) << args;
     EXPECT_TRUE(run.out.empty()) << args;
     EXPECT_FALSE(run.err.empty()) << args;
   }
+}
+
+TEST(SensorSim, TheSoilPhProfileIsAProbeOfItsOwn) {
+  const SimRun run = RunSim("--profile soil-ph --seed 21 --serial PH-7", "INFO\nREAD\nREAD\n");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto responses = JsonLines(run.out);
+  ASSERT_EQ(responses.size(), 3u);
+  EXPECT_EQ(responses[0]["sensor_id"], "BIONIC-PH01-PH-7");
+  EXPECT_EQ(responses[0]["profile"], "soil-ph");
+  for (size_t i = 1; i < 3; ++i) {
+    const double ph = responses[i]["channels"]["ph"].get<double>();
+    EXPECT_GE(ph, 4.5);
+    EXPECT_LE(ph, 8.5);
+    EXPECT_EQ(responses[i]["raw"]["ph"].get<double>(), ph);
+  }
+  // Two readings, two draws.
+  EXPECT_NE(responses[1]["channels"], responses[2]["channels"]);
+  // A fixed pH leaves the temperature as it was drawn.
+  const auto fixed = JsonLines(RunSim("--profile soil-ph --seed 21 --ph 6.1", "READ\n").out);
+  ASSERT_EQ(fixed.size(), 1u);
+  EXPECT_DOUBLE_EQ(fixed[0]["channels"]["ph"].get<double>(), 6.1);
+  EXPECT_EQ(fixed[0]["channels"]["temperature"], responses[1]["channels"]["temperature"]);
 }
 
 TEST(SensorSim, AnswersEachRequestWithOneJsonLine) {

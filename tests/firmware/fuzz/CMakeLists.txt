@@ -21,13 +21,15 @@ set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined)
 add_compile_options(-g -O1 -fno-omit-frame-pointer -Wall -Wextra ${sanitizers})
 add_link_options(${sanitizers})
 
-add_library(fuzz_firmware STATIC ${core_sources} ${BIONIC_FIRMWARE_DIR}/sim/simulated_teros12.cpp)
+add_library(fuzz_firmware STATIC ${core_sources} ${BIONIC_FIRMWARE_DIR}/sim/simulated_sensor.cpp)
 target_include_directories(fuzz_firmware PUBLIC ${BIONIC_FIRMWARE_DIR})
 target_compile_options(fuzz_firmware PRIVATE -fsanitize=fuzzer-no-link -fno-exceptions -fno-rtti)
 
 foreach(harness sdi12_response_fuzz line_protocol_fuzz)
   add_executable(${harness} ${harness}.cpp)
   target_link_libraries(${harness} PRIVATE fuzz_firmware)
-  target_compile_options(${harness} PRIVATE -fsanitize=fuzzer)
+  # Without RTTI like the core: UBSan's vptr check would otherwise want the typeinfo of the
+  # core's polymorphic classes (the sensor profiles), which -fno-rtti does not emit.
+  target_compile_options(${harness} PRIVATE -fsanitize=fuzzer -fno-rtti)
   target_link_options(${harness} PRIVATE -fsanitize=fuzzer)
 endforeach()

@@ -16,7 +16,7 @@
 #include "sensor_core/protocol.h"
 #include "sensor_core/sensor_node.h"
 #include "sim/manual_clock.h"
-#include "sim/simulated_teros12.h"
+#include "sim/simulated_sensor.h"
 
 namespace {
 
@@ -72,7 +72,7 @@ void CheckResponses(const std::string& stream, size_t request_lines) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 3) return 0;
   ManualClock clock(0);
-  SimulatedTeros12Options sensor_options;
+  SimulatedSensorOptions sensor_options;
   sensor_options.fault = static_cast<SensorFault>(data[0] % 7);
   sensor_options.fault_count = (data[0] / 7) % 4 - 1;  // -1 (always) to 2
   sensor_options.seed = data[0];
@@ -82,7 +82,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   link.mtu = static_cast<uint16_t>(23 + (data[1] >> 1) * 4);
   const size_t write_size = 1 + data[2] % 32;
 
-  SimulatedTeros12 sensor(sensor_options, clock);
+  SimulatedSensor sensor(sensor_options, clock);
   SensorNode node(node_options, clock, sensor, link);
 
   const std::string_view phone(reinterpret_cast<const char*>(data + 3), size - 3);

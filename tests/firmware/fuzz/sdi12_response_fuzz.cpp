@@ -12,6 +12,7 @@
 #include "sensor_core/sdi12_crc.h"
 #include "sensor_core/sdi12_reader.h"
 #include "sensor_core/sdi12_response.h"
+#include "sensor_core/soil_ph.h"
 #include "sensor_core/teros12.h"
 #include "sim/manual_clock.h"
 
@@ -56,11 +57,14 @@ void FuzzParsers(std::string_view reply) {
       Check(DecodeSdi12Crc(reply.substr(reply.size() - 3), &sent));
       Check(sent == Sdi12Crc16(reply.substr(0, reply.size() - 3)));
     }
-    if (block.value().count == 3) {
+    static const Teros12Profile teros12{Teros12Options{}};
+    static const SoilPhProfile soil_ph{SoilPhOptions{}};
+    for (const SensorProfile* profile : {static_cast<const SensorProfile*>(&teros12),
+                                         static_cast<const SensorProfile*>(&soil_ph)}) {
+      if (block.value().count != profile->value_count()) continue;
       ReadingReport report;
-      report.reading = ConvertTeros12(block.value().values[0], block.value().values[1],
-                                      block.value().values[2], Teros12Options{});
-      Check(IsPrintableLine(FormatReading("id", report)));
+      report.reading = profile->Convert(block.value().values.data());
+      Check(IsPrintableLine(FormatReading("id", report, *profile)));
     }
   }
 
@@ -68,7 +72,7 @@ void FuzzParsers(std::string_view reply) {
   if (id.ok()) {
     Check(id.value().vendor.size() <= 8 && id.value().model.size() <= 6 &&
           id.value().serial.size() <= 13);
-    Check(IsPrintableLine(FormatInfo("", '0', id.value())));
+    Check(IsPrintableLine(FormatInfo("", '0', id.value(), Teros12Profile{Teros12Options{}})));
   }
 }
 

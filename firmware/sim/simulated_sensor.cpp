@@ -1,4 +1,4 @@
-#include "sim/simulated_teros12.h"
+#include "sim/simulated_sensor.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -30,7 +30,32 @@ std::string FormatValue(double value, int decimals) {
   return text;
 }
 
+// What differs between the simulated probes; the SDI-12 behaviour is the same.
+struct ProbeModel {
+  const char* name;
+  const char* identification;  // aI! after the address, before the model version
+  const char* model_version;
+  const char* serial;
+  int value_count;
+};
+
+constexpr ProbeModel kTeros12Model = {"teros12", "13METER   TER12 ", "412", "T12-00000001", 3};
+constexpr ProbeModel kSoilPhModel = {"soil-ph", "14BIONIC  PH01  ", "100", "PH-00000001", 2};
+
+const ProbeModel& ModelOf(SimulatedProbe probe) {
+  return probe == SimulatedProbe::kSoilPh ? kSoilPhModel : kTeros12Model;
+}
+
 }  // namespace
+
+const char* SimulatedProbeName(SimulatedProbe probe) { return ModelOf(probe).name; }
+
+std::optional<SimulatedProbe> ParseSimulatedProbe(std::string_view name) {
+  for (SimulatedProbe probe : {SimulatedProbe::kTeros12, SimulatedProbe::kSoilPh}) {
+    if (name == SimulatedProbeName(probe)) return probe;
+  }
+  return std::nullopt;
+}
 
 const char* SensorFaultName(SensorFault fault) {
   switch (fault) {
@@ -61,13 +86,13 @@ std::optional<SensorFault> ParseSensorFault(std::string_view name) {
   return std::nullopt;
 }
 
-SimulatedTeros12::SimulatedTeros12(const SimulatedTeros12Options& options, Clock& clock)
+SimulatedSensor::SimulatedSensor(const SimulatedSensorOptions& options, Clock& clock)
     : options_(options),
       clock_(clock),
       random_state_(options.seed),
       faults_left_(options.fault_count) {}
 
-uint64_t SimulatedTeros12::NextRandom() {
+uint64_t SimulatedSensor::NextRandom() {
   // splitmix64: the same sequence for a seed on every platform, unlike <random>'s
   // distributions, whose output the standard leaves to the library.
   uint64_t z = (random_state_ += 0x9E3779B97F4A7C15ull);
@@ -76,7 +101,7 @@ uint64_t SimulatedTeros12::NextRandom() {
   return z ^ (z >> 31);
 }
 
-bool SimulatedTeros12::SpoilThisReply() {
+bool SimulatedSensor::SpoilThisReply() {
   if (options_.fault == SensorFault::kNone) return false;
   if (faults_left_ < 0) return true;
   if (faults_left_ == 0) return false;
@@ -84,7 +109,7 @@ bool SimulatedTeros12::SpoilThisReply() {
   return true;
 }
 
-void SimulatedTeros12::SendCommand(std::string_view command) {
+void SimulatedSensor::SendCommand(std::string_view command) {
   const uint32_t now = clock_.NowMs();
   if (observer_ != nullptr) observer_->OnTraffic(now, "->", command);
   // The break before a command ends whatever the sensor was sending.
@@ -113,12 +138,14 @@ void SimulatedTeros12::SendCommand(std::string_view command) {
   if (body.empty()) {
     Reply(address + "\r\n", kReplyStartMs);
   } else {
-    Reply(address + "13METER   TER12 " + options_.model_version + options_.serial + "\r\n",
+    const ProbeModel& model = ModelOf(options_.probe);
+    Reply(address + model.identification + options_.model_version.value_or(model.model_version) +
+              options_.serial.value_or(model.serial) + "\r\n",
           kReplyStartMs);
   }
 }
 
-int SimulatedTeros12::ReadByte() {
+int SimulatedSensor::ReadByte() {
   if (outgoing_.empty()) return -1;
   const uint32_t now = clock_.NowMs();
   if (static_cast<int32_t>(now - outgoing_.front().due_ms) < 0) return -1;
@@ -127,7 +154,7 @@ int SimulatedTeros12::ReadByte() {
   return static_cast<unsigned char>(c);
 }
 
-void SimulatedTeros12::Reply(const std::string& text, uint32_t delay_ms) {
+void SimulatedSensor::Reply(const std::string& text, uint32_t delay_ms) {
   const uint32_t start = clock_.NowMs() + delay_ms;
   if (observer_ != nullptr) observer_->OnTraffic(start, "<-", text);
   for (size_t i = 0; i < text.size(); ++i) {
@@ -135,14 +162,25 @@ void SimulatedTeros12::Reply(const std::string& text, uint32_t delay_ms) {
   }
 }
 
-void SimulatedTeros12::StartMeasurement(bool with_crc) {
+std::string SimulatedSensor::MeasuredValues() {
+  // Every draw is made even when a value is fixed, so fixing one leaves the others unchanged.
+  if (options_.probe == SimulatedProbe::kSoilPh) {
+    const double ph = options_.ph.value_or(4.5 + RandomBelow(401) / 100.0);
+    const double temperature = options_.temperature_c.value_or(12.0 + RandomBelow(161) / 10.0);
+    return FormatValue(ph, 2) + FormatValue(temperature, 1);
+  }
   const double counts = options_.raw_counts.value_or(1900.0 + RandomBelow(140001) / 100.0);
   const double temperature = options_.temperature_c.value_or(12.0 + RandomBelow(161) / 10.0);
   const double ec = options_.ec_us_cm.value_or(50.0 + static_cast<double>(RandomBelow(1451)));
+  return FormatValue(counts, 2) + FormatValue(temperature, 1) + FormatValue(ec, 0);
+}
+
+void SimulatedSensor::StartMeasurement(bool with_crc) {
+  const int value_count = ModelOf(options_.probe).value_count;
+  values_ = MeasuredValues();
   if (options_.fault == SensorFault::kErrorValue && SpoilThisReply()) {
-    values_ = "-9999-9999-9999";
-  } else {
-    values_ = FormatValue(counts, 2) + FormatValue(temperature, 1) + FormatValue(ec, 0);
+    values_.clear();
+    for (int i = 0; i < value_count; ++i) values_ += "-9999";
   }
   data_with_crc_ = with_crc;
   have_data_ = false;
@@ -151,8 +189,8 @@ void SimulatedTeros12::StartMeasurement(bool with_crc) {
   measurement_done_ms_ = clock_.NowMs() + options_.measurement_ms;
 
   char ack[16];
-  std::snprintf(ack, sizeof(ack), "%c%03u3\r\n", options_.address,
-                static_cast<unsigned>(options_.announced_ready_s));
+  std::snprintf(ack, sizeof(ack), "%c%03u%d\r\n", options_.address,
+                static_cast<unsigned>(options_.announced_ready_s), value_count);
   Reply(ack, kReplyStartMs);
   if (measuring_) {
     // The service request follows the acknowledgement, never overlaps it.
@@ -162,7 +200,7 @@ void SimulatedTeros12::StartMeasurement(bool with_crc) {
   }
 }
 
-std::string SimulatedTeros12::DataReply(int index) {
+std::string SimulatedSensor::DataReply(int index) {
   if (stalled_) return "";  // the measurement that never completes leaves aDn! unanswered
   if (measuring_) {
     measuring_ = false;

@@ -1,4 +1,4 @@
-#include "sim/simulated_teros12.h"
+#include "sim/simulated_sensor.h"
 
 #include <gtest/gtest.h>
 
@@ -12,10 +12,10 @@ namespace {
 
 // The simulated sensor is what the web app's tests will run against, so it must speak SDI-12
 // as the real one does; these tests hold it to the firmware's own parsers.
-class SimulatedTeros12Test : public ::testing::Test {
+class SimulatedSensorTest : public ::testing::Test {
  protected:
   // Sends `command`, waits `wait_ms` and returns what arrived.
-  std::string Exchange(SimulatedTeros12& sensor, const std::string& command,
+  std::string Exchange(SimulatedSensor& sensor, const std::string& command,
                        uint32_t wait_ms = 600) {
     sensor.SendCommand(command);
     std::string received;
@@ -33,18 +33,40 @@ class SimulatedTeros12Test : public ::testing::Test {
   }
 
   ManualClock clock_{0};
-  SimulatedTeros12Options options_;
+  SimulatedSensorOptions options_;
 };
 
-TEST_F(SimulatedTeros12Test, IdentifiesAsATeros12) {
-  SimulatedTeros12 sensor(options_, clock_);
+TEST_F(SimulatedSensorTest, IdentifiesAsATeros12) {
+  SimulatedSensor sensor(options_, clock_);
   const std::string reply = Exchange(sensor, "0I!");
   EXPECT_EQ(reply, "013METER   TER12 412T12-00000001\r\n");
   EXPECT_TRUE(ParseIdentification(WithoutCrLf(reply), '0').ok());
 }
 
-TEST_F(SimulatedTeros12Test, RepliesAtTwelveHundredBaud) {
-  SimulatedTeros12 sensor(options_, clock_);
+TEST_F(SimulatedSensorTest, ThePhProbeIdentifiesAndMeasuresAsItself) {
+  options_.probe = SimulatedProbe::kSoilPh;
+  options_.ph = 6.52;
+  options_.temperature_c = 18.4;
+  SimulatedSensor sensor(options_, clock_);
+  const std::string reply = Exchange(sensor, "0I!");
+  EXPECT_EQ(reply, "014BIONIC  PH01  100PH-00000001\r\n");
+  Result<Identification> id = ParseIdentification(WithoutCrLf(reply), '0');
+  ASSERT_TRUE(id.ok());
+  EXPECT_EQ(id.value().vendor, "BIONIC");
+  // Two values, ready in 1 s; the data after the service request.
+  EXPECT_EQ(Exchange(sensor, "0MC!", 400), "00012\r\n0\r\n");
+  const std::string data = WithoutCrLf(Exchange(sensor, "0D0!"));
+  ASSERT_TRUE(ParseDataBlock(data, '0', true).ok());
+  EXPECT_EQ(data.substr(0, data.size() - 3), "0+6.52+18.4");
+
+  options_.fault = SensorFault::kErrorValue;
+  SimulatedSensor failing(options_, clock_);
+  Exchange(failing, "0M!", 400);
+  EXPECT_EQ(WithoutCrLf(Exchange(failing, "0D0!")), "0-9999-9999");
+}
+
+TEST_F(SimulatedSensorTest, RepliesAtTwelveHundredBaud) {
+  SimulatedSensor sensor(options_, clock_);
   sensor.SendCommand("0!");
   clock_.AdvanceMs(10 + 8);
   EXPECT_EQ(sensor.ReadByte(), -1);  // the first character needs 10 + 8.33 ms
@@ -53,11 +75,11 @@ TEST_F(SimulatedTeros12Test, RepliesAtTwelveHundredBaud) {
   EXPECT_EQ(sensor.ReadByte(), -1);
 }
 
-TEST_F(SimulatedTeros12Test, MeasuresWithCrcLikeTheSensor) {
+TEST_F(SimulatedSensorTest, MeasuresWithCrcLikeTheSensor) {
   options_.raw_counts = 2650.0;
   options_.temperature_c = -3.2;
   options_.ec_us_cm = 120.0;
-  SimulatedTeros12 sensor(options_, clock_);
+  SimulatedSensor sensor(options_, clock_);
   EXPECT_EQ(Exchange(sensor, "0MC!", 100), "00013\r\n");
   // The service request follows when the measurement completes (150 ms).
   std::string later;
@@ -75,24 +97,24 @@ TEST_F(SimulatedTeros12Test, MeasuresWithCrcLikeTheSensor) {
   EXPECT_TRUE(ParseDataBlock(WithoutCrLf(Exchange(sensor, "0D1!")), '0', true).ok());
 }
 
-TEST_F(SimulatedTeros12Test, DataRequestedTooEarlyAbortsTheMeasurement) {
-  SimulatedTeros12 sensor(options_, clock_);
+TEST_F(SimulatedSensorTest, DataRequestedTooEarlyAbortsTheMeasurement) {
+  SimulatedSensor sensor(options_, clock_);
   Exchange(sensor, "0M!", 50);
   EXPECT_EQ(Exchange(sensor, "0D0!"), "0\r\n");
 }
 
-TEST_F(SimulatedTeros12Test, IgnoresOtherAddressesAndUnknownCommands) {
-  SimulatedTeros12 sensor(options_, clock_);
+TEST_F(SimulatedSensorTest, IgnoresOtherAddressesAndUnknownCommands) {
+  SimulatedSensor sensor(options_, clock_);
   EXPECT_EQ(Exchange(sensor, "1I!"), "");
   EXPECT_EQ(Exchange(sensor, "0X!"), "");
   EXPECT_EQ(Exchange(sensor, "0I"), "");
   EXPECT_EQ(Exchange(sensor, "0!"), "0\r\n");
 }
 
-TEST_F(SimulatedTeros12Test, TheSeedDeterminesTheValues) {
+TEST_F(SimulatedSensorTest, TheSeedDeterminesTheValues) {
   auto measure = [&](uint64_t seed) {
     options_.seed = seed;
-    SimulatedTeros12 sensor(options_, clock_);
+    SimulatedSensor sensor(options_, clock_);
     Exchange(sensor, "0M!", 300);
     return Exchange(sensor, "0D0!");
   };
@@ -105,10 +127,10 @@ TEST_F(SimulatedTeros12Test, TheSeedDeterminesTheValues) {
   EXPECT_LE(block.value().values[0].value, 3300.0);
 }
 
-TEST_F(SimulatedTeros12Test, FaultsBreakTheRepliesAsDocumented) {
+TEST_F(SimulatedSensorTest, FaultsBreakTheRepliesAsDocumented) {
   auto data_reply = [&](SensorFault fault) {
     options_.fault = fault;
-    SimulatedTeros12 sensor(options_, clock_);
+    SimulatedSensor sensor(options_, clock_);
     Exchange(sensor, "0MC!", 300);
     return Exchange(sensor, "0D0!");
   };
@@ -125,10 +147,10 @@ TEST_F(SimulatedTeros12Test, FaultsBreakTheRepliesAsDocumented) {
   EXPECT_EQ(reply.substr(0, 16), "0-9999-9999-9999");
 }
 
-TEST_F(SimulatedTeros12Test, AFaultCountEndsTheFault) {
+TEST_F(SimulatedSensorTest, AFaultCountEndsTheFault) {
   options_.fault = SensorFault::kAbsent;
   options_.fault_count = 2;
-  SimulatedTeros12 sensor(options_, clock_);
+  SimulatedSensor sensor(options_, clock_);
   EXPECT_EQ(Exchange(sensor, "0!"), "");
   EXPECT_EQ(Exchange(sensor, "0!"), "");
   EXPECT_EQ(Exchange(sensor, "0!"), "0\r\n");

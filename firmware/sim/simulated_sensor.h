@@ -19,12 +19,23 @@ enum class SensorFault : uint8_t {
   kTruncated,   // data replies stop halfway, without CR LF
   kCrc,         // a digit of a data reply is changed after the CRC was computed (line noise)
   kTimeout,     // acknowledges measurements but never delivers their data
-  kErrorValue,  // reports -9999 in every field, the TEROS-12's "no valid measurement"
+  kErrorValue,  // reports -9999 in every field, the probes' "no valid measurement"
 };
 const char* SensorFaultName(SensorFault fault);  // "none", "absent", … "error-value"
 std::optional<SensorFault> ParseSensorFault(std::string_view name);
 
-struct SimulatedTeros12Options {
+// The probes the simulator can be: each answers aI! with its own identification and delivers
+// its own values, as the firmware profile of the same name expects.
+enum class SimulatedProbe : uint8_t {
+  kTeros12,  // METER TEROS-12: calibrated counts, °C, µS/cm
+  kSoilPh,   // an SDI-12 soil pH probe with a temperature element: pH, °C
+};
+// The firmware profile's name: "teros12", "soil-ph".
+const char* SimulatedProbeName(SimulatedProbe probe);
+std::optional<SimulatedProbe> ParseSimulatedProbe(std::string_view name);
+
+struct SimulatedSensorOptions {
+  SimulatedProbe probe = SimulatedProbe::kTeros12;
   // The address it answers to.
   char address = '0';
   // Seeds the values it measures (and which character a fault damages).
@@ -34,24 +45,27 @@ struct SimulatedTeros12Options {
   // counts commands it leaves unanswered, timeout and error-value count measurements, garbled,
   // truncated and crc count replies to aD0!.
   int fault_count = -1;
-  // Fixed values instead of random draws: calibrated counts, °C, µS/cm. Error values and
-  // out-of-range values go through unchanged.
+  // Fixed values instead of random draws: calibrated counts and µS/cm (TEROS-12), pH
+  // (soil pH probe), °C (both). Error values and out-of-range values go through unchanged.
   std::optional<double> raw_counts;
   std::optional<double> temperature_c;
   std::optional<double> ec_us_cm;
-  // The identification fields after the "13METER   TER12 " prefix.
-  std::string model_version = "412";
-  std::string serial = "T12-00000001";
-  // Announced in "atttn" (TEROS-12: 1 s)…
+  std::optional<double> ph;
+  // The identification fields after the vendor and model ("13METER   TER12 " for the
+  // TEROS-12, "14BIONIC  PH01  " for the pH probe); unset, each probe's own: "412" and
+  // "T12-00000001", "100" and "PH-00000001".
+  std::optional<std::string> model_version;
+  std::optional<std::string> serial;
+  // Announced in "atttn" (both probes: 1 s)…
   uint16_t announced_ready_s = 1;
   // …and when the measurement really completes and the service request goes out.
   uint32_t measurement_ms = 150;
 };
 
-// A TEROS-12 on the far end of an Sdi12Bus, in virtual time: a reply starts 10 ms after the
+// A probe on the far end of an Sdi12Bus, in virtual time: a reply starts 10 ms after the
 // command and its characters arrive at 1200 baud (8.33 ms each), as on the wire. It answers
 // a!, aI!, aM!, aMC! and aD0!…aD9! at its address and ignores everything else, like the sensor.
-class SimulatedTeros12 : public Sdi12Bus {
+class SimulatedSensor : public Sdi12Bus {
  public:
   // Reports each command and reply (with the virtual time) for --trace.
   class Observer {
@@ -60,7 +74,7 @@ class SimulatedTeros12 : public Sdi12Bus {
     virtual void OnTraffic(uint32_t now_ms, const char* direction, std::string_view text) = 0;
   };
 
-  SimulatedTeros12(const SimulatedTeros12Options& options, Clock& clock);
+  SimulatedSensor(const SimulatedSensorOptions& options, Clock& clock);
 
   void SendCommand(std::string_view command) override;
   int ReadByte() override;
@@ -75,12 +89,13 @@ class SimulatedTeros12 : public Sdi12Bus {
 
   void Reply(const std::string& text, uint32_t delay_ms);
   void StartMeasurement(bool with_crc);
+  std::string MeasuredValues();
   std::string DataReply(int index);
   bool SpoilThisReply();
   uint64_t NextRandom();
   uint64_t RandomBelow(uint64_t bound) { return NextRandom() % bound; }
 
-  SimulatedTeros12Options options_;
+  SimulatedSensorOptions options_;
   Clock& clock_;
   Observer* observer_ = nullptr;
   std::deque<ScheduledCharacter> outgoing_;

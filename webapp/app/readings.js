@@ -5,7 +5,7 @@ import { Api, sessionPath } from '../lib/api.js';
 import { Outbox, webStorage, memoryStorage, withSentTime } from '../lib/outbox.js';
 import * as proto from '../lib/proto.js';
 import { parseManualValue, makeReadingId } from '../lib/validate.js';
-import { measurementFromReading, adviceFor } from '../lib/sensor-protocol.js';
+import { measurementFromReading, sessionMismatch, adviceFor } from '../lib/sensor-protocol.js';
 import { cellOf } from '../lib/geo.js';
 import { reportedFix, gateOf, readingPath } from '../lib/phone-state.js';
 import { KEY_OUTBOX, storage, nextSeq } from './storage.js';
@@ -87,8 +87,11 @@ export function startReadings(store, { outbox, sensor }) {
   let manualFix = null;
   let manualTakenMs = 0;
 
-  /** The box to type a value; `reconnect`: Get Reading found the sensor forgotten by a reload. */
-  function openManual(reconnect = false) {
+  /**
+   * The box to type a value. `reconnect`: Get Reading found the sensor forgotten by a reload;
+   * `why`: why Get Reading cannot take the value from the sensor.
+   */
+  function openManual({ reconnect = false, why = '' } = {}) {
     const g = gateOf(store.state);
     if (!g.ok) {
       store.noticed(g.message, true);
@@ -97,10 +100,10 @@ export function startReadings(store, { outbox, sensor }) {
     manualFix = reportedFix(store.state);
     manualTakenMs = Date.now();
     const s = store.state.session;
-    $('manual-why').hidden = !reconnect;
+    $('manual-why').hidden = !reconnect && !why;
     $('manual-why').textContent = reconnect
       ? 'The sensor is not connected: the browser forgets it when the page is loaded again (Web Bluetooth keeps no device across a reload). Connect it again, or type the value.'
-      : '';
+      : why;
     $('manual-connect').hidden = !reconnect;
     $('manual-label').textContent = `${s.variable || 'Value'}${s.unit ? ` (${unitText(s.unit)})` : ''}, from ${formatNumber(s.valueMin)} to ${formatNumber(s.valueMax)}`;
     $('manual-value').value = '';
@@ -109,33 +112,50 @@ export function startReadings(store, { outbox, sensor }) {
     $('manual-value').focus();
   }
 
+  // What the sensor said of itself at its connection; an INFO that failed (no probe on the
+  // board) says nothing, and the reading then tells which channels it has.
+  const sensorInfo = () => (ble?.info?.ok === true ? ble.info : undefined);
+  // A sensor without the session's variable, or in another unit, cannot give its values.
+  const typedOnly = (error) => error?.code === 'no_channel' || error?.code === 'unit_mismatch';
+
   $('btn-read').addEventListener('click', async () => {
     if (!gateOf(store.state).ok || store.state.busy) return;
     const path = readingPath(store.state, { sensorChosen: Boolean(ble?.connected || ble?.device) });
     if (path !== 'sensor') {
-      openManual(path === 'reconnect');
+      openManual({ reconnect: path === 'reconnect' });
+      return;
+    }
+    const known = store.state.session;
+    const info = sensorInfo();
+    const mismatch = info ? sessionMismatch(known.variable, info, { unit: known.unit }) : null;
+    if (mismatch) {
+      openManual({ why: mismatch.message });
       return;
     }
     const fix = reportedFix(store.state);
     const takenUnixMs = Date.now();
     if (!store.sensorReadStarted()) return;
+    let typeInstead = '';
     try {
       const response = await ble.read();
+      // A READ after a dropped link reconnects, which asks INFO again: compare with that one.
       const s = store.state.session;
-      const { value, sensor: sensorMsg } = measurementFromReading(response, s.variable);
+      const { value, sensor: sensorMsg } = measurementFromReading(response, s.variable, sensorInfo(), { unit: s.unit });
       if (value < s.valueMin || value > s.valueMax) {
         store.noticed(`The sensor read ${format(value)}, outside this session's range ${formatNumber(s.valueMin)}–${formatNumber(s.valueMax)}. Check the sensor or type the value.`, true);
         return;
       }
       queueReading({ value, source: 'ble', sensorMsg, fix, takenUnixMs });
     } catch (error) {
-      store.noticed(`${error.message || adviceFor(error.code)}`, true);
+      if (typedOnly(error)) typeInstead = error.message;
+      else store.noticed(`${error.message || adviceFor(error.code)}`, true);
     } finally {
       store.sensorReadFinished();
     }
+    if (typeInstead) openManual({ why: typeInstead });
   });
 
-  $('btn-manual').addEventListener('click', () => openManual(false));
+  $('btn-manual').addEventListener('click', () => openManual());
   $('manual-cancel').addEventListener('click', () => $('manual').close());
   // From the tap on it: the browser opens its chooser only from a gesture.
   $('manual-connect').addEventListener('click', () => {

@@ -6,7 +6,7 @@
 // again. The name of the last one connected is kept, so the page can say so instead of quietly
 // falling back to typed values.
 
-import { sensorMeasures } from '../lib/sensor-protocol.js';
+import { sessionMismatch } from '../lib/sensor-protocol.js';
 import { BleSensor, bluetoothAvailable } from './ble.js';
 import { KEY_SENSOR, load, save } from './storage.js';
 
@@ -34,10 +34,12 @@ export function startSensor(store) {
   async function connect() {
     if (store.state.sensorStatus === 'connecting') return;
     try {
-      await ble.choose();
+      const info = await ble.choose();
       const { session } = store.state;
-      if (session && !sensorMeasures(session.variable)) {
-        store.noticed(`The sensor does not measure '${session.variable}': type the values for this session.`, true);
+      // An INFO that failed (no probe on the board) names no channels: READ then says why.
+      const mismatch = session && info?.ok === true ? sessionMismatch(session.variable, info, { unit: session.unit }) : null;
+      if (mismatch) {
+        store.noticed(mismatch.message, true);
       } else {
         store.noticed('Sensor connected: Get Reading now reads it.');
       }

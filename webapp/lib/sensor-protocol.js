@@ -137,48 +137,145 @@ export function adviceFor(code) {
   return ERROR_ADVICE[code] ?? `The sensor reported '${code}'; try again.`;
 }
 
-// Session variable → READ field and Sensor message field (sensor-protocol.md §4.3).
-const CHANNELS = {
-  vwc: { field: 'vwc_m3m3', status: 'vwc', label: 'water content' },
-  temperature: { field: 'temperature_c', status: 'temperature', label: 'temperature' },
-  ec: { field: 'ec_us_cm', status: 'ec', label: 'conductivity' },
-};
+// The channels a sensor firmware older than its sensor profiles reports: the TEROS-12's, as
+// READ's top-level fields (sensor-protocol.md §4.3), with the ranges of the firmware's checks.
+// `label` names the channel in messages to the person.
+const LEGACY_CHANNELS = [
+  { name: 'vwc', unit: 'm3/m3', min: 0, max: 0.7, field: 'vwc_m3m3', label: 'water content' },
+  { name: 'temperature', unit: 'degC', min: -40, max: 60, field: 'temperature_c', label: 'temperature' },
+  { name: 'ec', unit: 'uS/cm', min: 0, max: 20000, field: 'ec_us_cm', label: 'conductivity' },
+];
+const legacyChannel = (name) => LEGACY_CHANNELS.find((c) => c.name === name) ?? null;
+const CHANNEL_NAME_RE = /^[a-z][a-z0-9_]{0,31}$/;
+const hasOwn = (o, key) => o !== null && typeof o === 'object' && Object.prototype.hasOwnProperty.call(o, key);
+const finite = (v) => typeof v === 'number' && Number.isFinite(v);
+// A READ response's `channels` or `status` object; null when absent or not an object.
+const objectOf = (v) => (v !== null && typeof v === 'object' && !Array.isArray(v) ? v : null);
+
+/** The channels an INFO response declares, validated; null when it declares none (older firmware). */
+function declaredChannels(info) {
+  if (info?.ok !== true || !Array.isArray(info.channels)) return null;
+  const out = [];
+  const seen = new Set();
+  for (const c of info.channels) {
+    if (c === null || typeof c !== 'object') continue;
+    const { name, unit, min, max } = c;
+    if (typeof name !== 'string' || !CHANNEL_NAME_RE.test(name) || seen.has(name)) continue;
+    if (typeof unit !== 'string' || [...unit].length > 16) continue;
+    if (!finite(min) || !finite(max) || !(min < max)) continue;
+    seen.add(name);
+    out.push({ name, unit, min, max });
+  }
+  return out;
+}
+
+/**
+ * The channels a sensor reports, in READ's order: [{name, unit, min, max}], min and max its
+ * valid range (limits included). From INFO's `channels`; firmware older than the sensor profiles
+ * (or no INFO at all) has the TEROS-12's fixed three.
+ */
+export function sensorChannels(info) {
+  return declaredChannels(info) ?? LEGACY_CHANNELS.map(({ name, unit, min, max }) => ({ name, unit, min, max }));
+}
 
 /** True when READ can give the session's variable. */
-export function sensorMeasures(variable) {
-  return Object.prototype.hasOwnProperty.call(CHANNELS, variable);
+export function sensorMeasures(variable, info) {
+  return sensorChannels(info).some((c) => c.name === variable);
+}
+
+/**
+ * A unit as compared: the sessions store what people type (°C, µS/cm, m³/m³), the firmware
+ * sends printable ASCII (degC, uS/cm, m3/m3).
+ */
+function canonicalUnit(unit) {
+  return String(unit ?? '').normalize('NFKC').trim().replace(/\s+/g, '').toLowerCase()
+    .replace(/°/g, 'deg').replace(/[µμ]/g, 'u').replace(/³/g, '3').replace(/²/g, '2');
+}
+
+/** True when a session's unit (empty: none stated) names the unit the channel reports. */
+export function unitsAgree(sessionUnit, channelUnit) {
+  const s = canonicalUnit(sessionUnit);
+  return s === '' || s === canonicalUnit(channelUnit);
+}
+
+/**
+ * Why the sensor cannot give a session's values, as a ProtocolError (code `no_channel` or
+ * `unit_mismatch`), or null when it can. `unit` undefined: the unit is not checked.
+ */
+export function sessionMismatch(variable, info, { unit } = {}) {
+  const channels = sensorChannels(info);
+  const channel = channels.find((c) => c.name === variable);
+  if (!channel) {
+    const reported = channels.length > 0 ? channels.map((c) => c.name).join(', ') : 'no channel';
+    return new ProtocolError('no_channel', `The sensor reports ${reported}; this session records ${variable}: type the values.`);
+  }
+  if (unit !== undefined && !unitsAgree(unit, channel.unit)) {
+    return new ProtocolError('unit_mismatch', `The sensor reports ${variable} in ${channel.unit}; this session records ${variable} in ${unit}: type the values, or make a session in the sensor's unit.`);
+  }
+  return null;
+}
+
+/** A channel's value: from READ's `channels` when the firmware sends it, else its legacy field. */
+function channelValue(response, name) {
+  const channels = objectOf(response.channels);
+  if (channels) return hasOwn(channels, name) ? channels[name] : undefined;
+  const legacy = legacyChannel(name);
+  return legacy ? response[legacy.field] : undefined;
 }
 
 /**
  * The value and Sensor message of a READ response for a session variable. Throws
- * ProtocolError when the response is an error, or the variable's channel is not valid.
+ * ProtocolError when the response is an error, the sensor has no such channel (by `info`, its
+ * INFO response, when given; else by the reading itself), the channel's unit is not the
+ * session's (`unit`, checked when given with `info`), or the channel's value is not valid.
  */
-export function measurementFromReading(response, variable) {
+export function measurementFromReading(response, variable, info, { unit } = {}) {
   if (!response.ok) {
     throw new ProtocolError(response.code ?? 'error', adviceFor(response.code));
   }
   if (response.type !== 'reading') {
     throw new ProtocolError('garbled_response', `expected a reading, the sensor sent '${response.type}'`);
   }
-  const channel = CHANNELS[variable];
-  if (!channel) {
-    throw new ProtocolError('no_channel', `The sensor does not measure '${variable}'; enter the value by hand.`);
+  if (info !== undefined && info !== null) {
+    const mismatch = sessionMismatch(variable, info, { unit });
+    if (mismatch) throw mismatch;
+  } else {
+    const channels = objectOf(response.channels);
+    const known = channels
+      ? CHANNEL_NAME_RE.test(variable) && (hasOwn(channels, variable) || hasOwn(objectOf(response.status), variable))
+      : legacyChannel(variable) !== null;
+    if (!known) {
+      throw new ProtocolError('no_channel', `The sensor does not measure '${variable}'; enter the value by hand.`);
+    }
   }
-  const value = response[channel.field];
-  if (typeof value !== 'number' || !Number.isFinite(value)) {
-    const status = response.status?.[channel.status] ?? 'missing';
+  const label = legacyChannel(variable)?.label ?? variable;
+  const value = channelValue(response, variable);
+  if (!finite(value)) {
+    const statuses = objectOf(response.status);
+    const said = hasOwn(statuses, variable) ? statuses[variable] : undefined;
+    const status = said === 'out_of_range' || said === 'sensor_error' ? said : 'missing';
     const why = status === 'out_of_range'
-      ? `the sensor's ${channel.label} is outside its calibrated range (raw ${JSON.stringify(response.raw ?? {})}); is it in the soil?`
+      ? `the sensor's ${label} is outside its calibrated range (raw ${JSON.stringify(response.raw ?? {})}); is it in the soil?`
       : status === 'sensor_error'
-        ? `the sensor reported an error value for ${channel.label}; take the reading again`
-        : `the reading has no ${channel.label}`;
+        ? `the sensor reported an error value for ${label}; take the reading again`
+        : `the reading has no ${label}`;
     throw new ProtocolError(`channel_${status}`, why.charAt(0).toUpperCase() + why.slice(1) + '.');
   }
+  // The Sensor message has fields for these three whichever profile reports them, in the
+  // TEROS-12's units: a channel of the same name in another unit is not one of them (the
+  // gateway checks those fields against the TEROS-12's ranges).
   const sensor = { sensorId: String(response.sensor_id ?? '') };
-  const finite = (v) => typeof v === 'number' && Number.isFinite(v);
-  if (finite(response.vwc_m3m3)) sensor.vwcM3m3 = response.vwc_m3m3;
-  if (finite(response.temperature_c)) sensor.temperatureC = response.temperature_c;
-  if (finite(response.ec_us_cm)) sensor.ecUsCm = response.ec_us_cm;
+  const declared = info !== undefined && info !== null ? sensorChannels(info) : LEGACY_CHANNELS;
+  const recorded = (name) => {
+    const spec = declared.find((c) => c.name === name);
+    if (!spec || !unitsAgree(legacyChannel(name).unit, spec.unit)) return undefined;
+    const v = channelValue(response, name);
+    return finite(v) ? v : response[legacyChannel(name).field];
+  };
+  for (const [name, key] of [['vwc', 'vwcM3m3'], ['temperature', 'temperatureC'], ['ec', 'ecUsCm']]) {
+    const v = recorded(name);
+    if (finite(v)) sensor[key] = v;
+  }
   return { value, sensor };
 }
 

@@ -57,11 +57,13 @@ export function parseJoinFragment(hash) {
   return { sessionId, joinToken };
 }
 
-// Default value ranges of the sensor's variables (the TEROS-12's ranges, docs/api.md).
+// Default value ranges of the sensors' variables (the TEROS-12's ranges, docs/api.md; pH its
+// whole scale, wider than the pH probe's: a session's range is what people may record).
 export const VARIABLES = {
   vwc: { unit: 'm3/m3', valueMin: 0, valueMax: 0.7, label: 'Volumetric water content' },
   temperature: { unit: '°C', valueMin: -40, valueMax: 60, label: 'Soil temperature' },
   ec: { unit: 'µS/cm', valueMin: 0, valueMax: 20000, label: 'Bulk electrical conductivity' },
+  ph: { unit: 'pH', valueMin: 0, valueMax: 14, label: 'Soil pH' },
 };
 
 // Where people start (CreateSessionRequest.start): '' the planner's first goal, 'users' people
@@ -112,7 +114,7 @@ export function buildCreateSessionRequest(form, { strategies = [] } = {}) {
 
   const variable = String(form.variable ?? '').trim();
   if (!/^[A-Za-z][A-Za-z0-9_]{0,31}$/.test(variable)) {
-    errors.variable = 'The variable is a word of letters, digits and _ (vwc, temperature, ec or your own).';
+    errors.variable = 'The variable is a word of letters, digits and _ (vwc, temperature, ec, ph or your own).';
   }
   const unit = String(form.unit ?? '').trim();
   if ([...unit].length > 16) errors.unit = 'The unit is longer than 16 characters.';

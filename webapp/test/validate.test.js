@@ -1,8 +1,9 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
 import {
   displayNameError, parseManualValue, makeReadingId, isReadingId, parseJoinFragment,
-  buildCreateSessionRequest, formatFingerprint, isStartRule,
+  buildCreateSessionRequest, formatFingerprint, isStartRule, VARIABLES,
 } from '../lib/validate.js';
 
 test('display names: 1 to 32 printable characters', () => {
@@ -91,6 +92,29 @@ test('the form refuses what the gateway refuses, naming each field', () => {
     assert.deepEqual(Object.keys(errors), [field], JSON.stringify(change));
   }
   assert.deepEqual(buildCreateSessionRequest({ ...form, cellSizeM: '0.5', widthCells: '1000' }).errors, {});
+});
+
+test('the pH preset: the whole pH scale, and a session the gateway takes', () => {
+  assert.deepEqual(VARIABLES.ph, { unit: 'pH', valueMin: 0, valueMax: 14, label: 'Soil pH' });
+  const ph = VARIABLES.ph;
+  const { request, errors } = buildCreateSessionRequest({
+    ...form, variable: 'ph', unit: ph.unit, valueMin: String(ph.valueMin), valueMax: String(ph.valueMax),
+  });
+  assert.deepEqual(errors, {});
+  assert.deepEqual([request.variable, request.unit, request.valueMin, request.valueMax], ['ph', 'pH', 0, 14]);
+  assert.deepEqual(parseManualValue('6,5', ph), { value: 6.5 });
+  assert.match(parseManualValue('14.5', ph).error, /between 0 and 14 pH/);
+});
+
+test('the dashboard offers every preset in its variable list, and "another"', () => {
+  const html = readFileSync(new URL('../index.html', import.meta.url), 'utf8');
+  const select = /<select name="variable">([\s\S]*?)<\/select>/.exec(html)[1];
+  const offered = [...select.matchAll(/<option value="([^"]*)"/g)].map((m) => m[1]);
+  assert.deepEqual(offered, [...Object.keys(VARIABLES), 'custom']);
+  for (const [name, v] of Object.entries(VARIABLES)) {
+    assert.ok(/^[a-z][a-z0-9_]{0,31}$/.test(name), `${name} is also a sensor channel name`);
+    assert.ok(v.valueMin < v.valueMax && [...v.unit].length <= 16 && v.label, name);
+  }
 });
 
 // As GET /api/v1/strategies may give them; the form knows no names of its own.

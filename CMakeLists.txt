@@ -40,6 +40,8 @@ find_package(SQLite3 REQUIRED)
 find_package(GeographicLib REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Boost 1.74 REQUIRED)
+# Header-only, from Debian's libnanoflann-dev (its CMake config is not packaged).
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(QRENCODE REQUIRED IMPORTED_TARGET libqrencode)

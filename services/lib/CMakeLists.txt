@@ -14,10 +14,11 @@ target_include_directories(bionic_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIR
 # Geostatistics: variogram models, the empirical variogram, the Ceres fit, Ordinary Kriging.
 add_library(bionic_geostat STATIC
   geostat/variogram_model.cpp geostat/empirical_variogram.cpp geostat/variogram_fit.cpp
-  geostat/ordinary_kriging.cpp geostat/live_kriging.cpp geostat/proxy_maps.cpp)
+  geostat/ordinary_kriging.cpp geostat/neighbour_search.cpp geostat/neighbourhood_system.cpp
+  geostat/local_kriging.cpp geostat/live_kriging.cpp geostat/proxy_maps.cpp)
 add_library(bionic::geostat ALIAS bionic_geostat)
 target_link_libraries(bionic_geostat PUBLIC bionic::core Eigen3::Eigen PRIVATE Ceres::ceres)
-target_include_directories(bionic_geostat SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+target_include_directories(bionic_geostat SYSTEM PRIVATE ${Boost_INCLUDE_DIRS} ${NANOFLANN_INCLUDE_DIR})
 # GCC 12 reports a false -Wmaybe-uninitialized inside its own avx512fintrin.h wherever Eigen's
 # AVX-512 kernels are inlined (GCC bug 105593); nothing in this project's code is involved, so
 # the warning is off for code that links the Eigen-based libraries.

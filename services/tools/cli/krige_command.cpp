@@ -1,7 +1,10 @@
 // `bionic krige`: Ordinary Kriging of a CSV of points onto a grid, with a fitted or fixed
 // variogram. Output columns x,y,estimate,variance, one row per cell centre, ordered by y then x.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -10,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "core/csv.h"
 #include "geostat/empirical_variogram.h"
+#include "geostat/local_kriging.h"
 #include "geostat/ordinary_kriging.h"
 #include "geostat/variogram_fit.h"
 
@@ -28,6 +32,9 @@ struct KrigeArgs {
   std::string duplicates = "merge";
   std::string out;
   std::string variogram_out;
+  // 0: global kriging; otherwise each cell from its nmax nearest locations (within maxdist).
+  size_t nmax = 0;
+  double maxdist = std::numeric_limits<double>::infinity();
 };
 
 std::string FormatNumber(double v) {
@@ -100,16 +107,36 @@ Status RunKrige(const KrigeArgs& args) {
 
   std::vector<geostat::Reading> readings;
   for (size_t i = 0; i < xs->size(); ++i) readings.push_back({(*xs)[i], (*ys)[i], (*zs)[i]});
-  auto engine = geostat::OrdinaryKriging::Create(grid, fit.model, readings, kriging);
-  if (!engine.ok()) return engine.status();
+  const std::vector<double>* estimate = nullptr;
+  const std::vector<double>* variance = nullptr;
+  std::unique_ptr<geostat::OrdinaryKriging> global;
+  std::unique_ptr<geostat::LocalKriging> local;
+  if (args.nmax == 0) {
+    if (std::isfinite(args.maxdist)) {
+      return Status::InvalidArgument("--maxdist needs --nmax (the most locations per cell)");
+    }
+    auto engine = geostat::OrdinaryKriging::Create(grid, fit.model, readings, kriging);
+    if (!engine.ok()) return engine.status();
+    global = std::move(*engine);
+    estimate = &global->estimate();
+    variance = &global->variance();
+  } else {
+    geostat::NeighbourhoodOptions neighbourhood;
+    neighbourhood.nmax = args.nmax;
+    neighbourhood.maxdist_m = args.maxdist;
+    auto engine = geostat::LocalKriging::Create(grid, fit.model, readings, kriging, neighbourhood);
+    if (!engine.ok()) return engine.status();
+    local = std::move(*engine);
+    estimate = &local->estimate();
+    variance = &local->variance();
+  }
 
   std::ostringstream csv;
   csv << "x,y,estimate,variance\n";
   for (size_t g = 0; g < grid.cells(); ++g) {
     csv << FormatNumber(grid.CentreX(grid.ColOf(g))) << ','
-        << FormatNumber(grid.CentreY(grid.RowOf(g))) << ','
-        << FormatNumber((*engine)->estimate()[g]) << ',' << FormatNumber((*engine)->variance()[g])
-        << '\n';
+        << FormatNumber(grid.CentreY(grid.RowOf(g))) << ',' << FormatNumber((*estimate)[g]) << ','
+        << FormatNumber((*variance)[g]) << '\n';
   }
   nlohmann::json v = {{"model", geostat::ModelName(fit.model.type)},
                       {"nugget", fit.model.nugget},
@@ -118,7 +145,12 @@ Status RunKrige(const KrigeArgs& args) {
                       {"n_points", readings.size()},
                       {"converged", fit.converged},
                       {"fitted", fit.fitted},
-                      {"message", fit.message}};
+                      {"message", fit.message},
+                      {"kriging", args.nmax == 0 ? "global" : "local"}};
+  if (args.nmax > 0) {
+    v["nmax"] = args.nmax;
+    if (std::isfinite(args.maxdist)) v["maxdist"] = args.maxdist;
+  }
   if (fit.model.type == geostat::ModelType::kMatern ||
       fit.model.type == geostat::ModelType::kStable) {
     v["shape"] = fit.model.shape;
@@ -133,7 +165,14 @@ Status RunKrige(const KrigeArgs& args) {
     BIONIC_RETURN_IF_ERROR(WriteFileAtomically(args.out, csv.str()));
   }
   std::cerr << "bionic krige: " << readings.size() << " points, " << fit.model.ToString()
-            << (fit.fitted ? " (fitted)" : " (" + fit.message + ")") << "\n";
+            << (fit.fitted ? " (fitted)" : " (" + fit.message + ")");
+  if (local) {
+    std::cerr << ", local kriging from the " << args.nmax << " nearest";
+    if (std::isfinite(args.maxdist)) std::cerr << " within " << args.maxdist << " m";
+    const size_t empty = local->cells_without_estimate();
+    if (empty > 0) std::cerr << "; " << empty << " cells with none within reach (NaN)";
+  }
+  std::cerr << "\n";
   return Status::Ok();
 }
 
@@ -161,6 +200,14 @@ void RegisterKrigeCommand(CLI::App& app, CommandContext& context) {
                   "Readings at one place: merge (mean, exact kriging) or error (nugget as "
                   "measurement error)")
       ->capture_default_str();
+  sub->add_option("--nmax", args->nmax,
+                  "Moving neighbourhood: krige each cell from its N nearest locations, as "
+                  "gstat's nmax (default 0: every location, global kriging)")
+      ->check(CLI::Range(size_t{0}, geostat::NeighbourhoodOptions::kMaxNeighbours));
+  sub->add_option("--maxdist", args->maxdist,
+                  "With --nmax: only locations within D metres, as gstat's maxdist; cells with "
+                  "none get NaN")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--out", args->out, "Map CSV to write (default: standard output)");
   sub->add_option("--variogram-out", args->variogram_out, "JSON file for the variogram used");
   sub->callback([args, &context] { context.exit_code = ReportStatus("krige", RunKrige(*args)); });

@@ -1,0 +1,305 @@
+#include "geostat/local_kriging.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+
+#include "core/parallel.h"
+#include "geostat/neighbourhood_system.h"
+
+namespace bionic::geostat {
+namespace {
+
+// Rows per worker chunk: a row is hundreds of cells, each a small system.
+constexpr size_t kRowsPerChunk = 2;
+
+// The merge bucket of a coordinate: buckets of merge_distance_m, or the coordinate's own bits
+// when only identical positions merge.
+int64_t BucketOf(double v, double size) {
+  if (size <= 0.0) {
+    int64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    return bits;
+  }
+  const double b = std::floor(v / size);
+  return static_cast<int64_t>(std::clamp(b, -1e9, 1e9));
+}
+
+int64_t BucketKey(int64_t bx, int64_t by) {
+  // Splitmix-style mix of the two bucket numbers: collisions only share a list.
+  uint64_t z = static_cast<uint64_t>(bx) * 0x9E3779B97F4A7C15ull ^ static_cast<uint64_t>(by);
+  z = (z ^ (z >> 31)) * 0xBF58476D1CE4E5B9ull;
+  return static_cast<int64_t>(z ^ (z >> 29));
+}
+
+}  // namespace
+
+bool NeighbourhoodOptions::IsValid(std::string* error) const {
+  if (nmax < 1 || nmax > kMaxNeighbours) {
+    *error = "NeighbourhoodOptions.nmax must be from 1 to " + std::to_string(kMaxNeighbours);
+    return false;
+  }
+  if (!(maxdist_m > 0.0)) {
+    *error = "NeighbourhoodOptions.maxdist_m must be > 0 metres (infinity: no limit)";
+    return false;
+  }
+  return true;
+}
+
+LocalKriging::LocalKriging(const GridSpec& grid, const VariogramModel& model,
+                           const KrigingOptions& options, const NeighbourhoodOptions& neighbourhood)
+    : grid_(grid),
+      model_(model),
+      options_(options),
+      neighbourhood_(neighbourhood),
+      threads_(ResolveThreads(options.threads)),
+      search_(std::make_unique<NeighbourSearch>(loc_x_, loc_y_)),
+      estimate_(grid.cells(), 0.0),
+      variance_(grid.cells(), 0.0),
+      reach2_(grid.cells(), 0.0) {}
+
+LocalKriging::~LocalKriging() = default;
+
+StatusOr<std::unique_ptr<LocalKriging>> LocalKriging::Create(
+    const GridSpec& grid, const VariogramModel& model, const std::vector<Reading>& readings,
+    const KrigingOptions& options, const NeighbourhoodOptions& neighbourhood) {
+  std::string error;
+  if (!grid.IsValid(&error) || !model.IsValid(&error) || !options.IsValid(&error) ||
+      !neighbourhood.IsValid(&error)) {
+    return Status::InvalidArgument(error);
+  }
+  if (readings.empty()) return Status::InvalidArgument("kriging needs at least one reading");
+  std::unique_ptr<LocalKriging> engine(new LocalKriging(grid, model, options, neighbourhood));
+  for (const Reading& r : readings) {
+    if (!r.IsFinite()) {
+      return Status::InvalidArgument("a reading has a non-finite position or value");
+    }
+    bool merged = false;
+    engine->StoreReading(r, &merged);
+  }
+  engine->search_->Grow(engine->loc_x_.size());
+  BIONIC_RETURN_IF_ERROR(engine->KrigeAll());
+  return engine;
+}
+
+int LocalKriging::FindLocation(double x, double y) const {
+  if (options_.duplicates != DuplicatePolicy::kMerge) return -1;
+  const double size = options_.merge_distance_m;
+  const double r2 = size * size;
+  const int64_t bx = BucketOf(x, size), by = BucketOf(y, size);
+  const int reach = size > 0.0 ? 1 : 0;
+  int best = -1;
+  for (int64_t i = bx - reach; i <= bx + reach; ++i) {
+    for (int64_t j = by - reach; j <= by + reach; ++j) {
+      const auto it = buckets_.find(BucketKey(i, j));
+      if (it == buckets_.end()) continue;
+      for (uint32_t k : it->second) {
+        const double dx = loc_x_[k] - x, dy = loc_y_[k] - y;
+        // The earliest location within reach, as the global engine's scan finds it.
+        if (dx * dx + dy * dy <= r2 && (best < 0 || static_cast<int>(k) < best)) {
+          best = static_cast<int>(k);
+        }
+      }
+    }
+  }
+  return best;
+}
+
+size_t LocalKriging::StoreReading(const Reading& r, bool* merged) {
+  ++readings_;
+  const int existing = FindLocation(r.x_m, r.y_m);
+  if (existing >= 0) {
+    loc_sum_[existing] += r.value;
+    loc_count_[existing] += 1;
+    loc_value_[existing] = loc_sum_[existing] / loc_count_[existing];
+    *merged = true;
+    return static_cast<size_t>(existing);
+  }
+  *merged = false;
+  const size_t index = loc_x_.size();
+  loc_x_.push_back(r.x_m);
+  loc_y_.push_back(r.y_m);
+  loc_value_.push_back(r.value);
+  loc_sum_.push_back(r.value);
+  loc_count_.push_back(1);
+  if (options_.duplicates == DuplicatePolicy::kMerge) {
+    const double size = options_.merge_distance_m;
+    buckets_[BucketKey(BucketOf(r.x_m, size), BucketOf(r.y_m, size))].push_back(
+        static_cast<uint32_t>(index));
+  }
+  return index;
+}
+
+Status LocalKriging::KrigeAll() {
+  std::vector<RowSpan> spans;
+  for (int row = 0; row < grid_.height; ++row) spans.push_back({row, 0, grid_.width});
+  return KrigeSpans(spans);
+}
+
+Status LocalKriging::KrigeSpans(const std::vector<RowSpan>& spans) {
+  LocationCovariances covariances;
+  covariances.x = &loc_x_;
+  covariances.y = &loc_y_;
+  covariances.value = &loc_value_;
+  covariances.model = model_;
+  covariances.options = options_;
+  const size_t nmax = std::min(neighbourhood_.nmax, loc_x_.size());
+  std::atomic<size_t> failed{0};
+  ParallelFor(spans.size(), threads_, kRowsPerChunk, [&](size_t begin, size_t end) {
+    NeighbourhoodSystem system(covariances, nmax);
+    std::vector<Neighbour> neighbours;
+    for (size_t s = begin; s < end; ++s) {
+      const RowSpan& span = spans[s];
+      // Each span starts afresh, so a cell's result does not depend on how rows are shared
+      // among the threads.
+      system.Clear();
+      const double y = grid_.CentreY(span.row);
+      for (int col = span.col_begin; col < span.col_end; ++col) {
+        const size_t g = static_cast<size_t>(span.row) * static_cast<size_t>(grid_.width) +
+                         static_cast<size_t>(col);
+        const double x = grid_.CentreX(col);
+        search_->Nearest(x, y, nmax, neighbourhood_.maxdist_m, &neighbours);
+        reach2_[g] = neighbours.size() == neighbourhood_.nmax
+                         ? neighbours.back().distance2
+                         : std::numeric_limits<double>::infinity();
+        if (neighbours.empty()) {
+          estimate_[g] = variance_[g] = std::numeric_limits<double>::quiet_NaN();
+          system.Clear();
+          continue;
+        }
+        if (!system.MoveTo(neighbours)) {
+          failed.fetch_add(1, std::memory_order_relaxed);
+          estimate_[g] = variance_[g] = std::numeric_limits<double>::quiet_NaN();
+          continue;
+        }
+        const Prediction p = system.At(x, y);
+        estimate_[g] = p.estimate;
+        variance_[g] = p.variance;
+      }
+    }
+  });
+  if (failed.load() > 0) {
+    return Status::Internal("local kriging: " + std::to_string(failed.load()) +
+                            " cells' neighbourhoods are not positive definite with " +
+                            model_.ToString());
+  }
+  return Status::Ok();
+}
+
+double LocalKriging::ReachOfAnyCell2() const {
+  double reach = 0.0;
+  for (double r : reach2_) reach = std::max(reach, r);
+  return std::min(reach, neighbourhood_.maxdist_m * neighbourhood_.maxdist_m);
+}
+
+StatusOr<LocalUpdate> LocalKriging::Add(const Reading& reading) {
+  if (!reading.IsFinite()) {
+    return Status::InvalidArgument("a reading has a non-finite position or value");
+  }
+  LocalUpdate update;
+  const double reach2 = ReachOfAnyCell2();
+  const size_t location = StoreReading(reading, &update.merged);
+  search_->Grow(loc_x_.size());
+  const double px = loc_x_[location], py = loc_y_[location];
+  const double max2 = neighbourhood_.maxdist_m * neighbourhood_.maxdist_m;
+
+  // The rows and columns within reach of any cell's neighbourhood, then per row the span from
+  // the first to the last cell whose neighbourhood the location enters (a new location loses
+  // ties to the older ones) or, merged, already belongs to.
+  int row_begin = 0, row_end = grid_.height, col_begin = 0, col_end = grid_.width;
+  if (std::isfinite(reach2)) {
+    const double reach = std::sqrt(reach2);
+    const auto clamp_row = [&](double v) {
+      return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(grid_.height)));
+    };
+    const auto clamp_col = [&](double v) {
+      return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(grid_.width)));
+    };
+    row_begin = clamp_row(std::floor((py - reach - grid_.origin_y_m) / grid_.cell_size_m));
+    row_end = clamp_row(std::floor((py + reach - grid_.origin_y_m) / grid_.cell_size_m) + 1);
+    col_begin = clamp_col(std::floor((px - reach - grid_.origin_x_m) / grid_.cell_size_m));
+    col_end = clamp_col(std::floor((px + reach - grid_.origin_x_m) / grid_.cell_size_m) + 1);
+  }
+  std::vector<RowSpan> spans;
+  for (int row = row_begin; row < row_end; ++row) {
+    const double dy = grid_.CentreY(row) - py;
+    RowSpan span{row, -1, -1};
+    for (int col = col_begin; col < col_end; ++col) {
+      const double dx = grid_.CentreX(col) - px;
+      const double d2 = dx * dx + dy * dy;
+      const double cell_reach2 =
+          reach2_[static_cast<size_t>(row) * static_cast<size_t>(grid_.width) +
+                  static_cast<size_t>(col)];
+      const bool changes = d2 <= max2 && (update.merged ? d2 <= cell_reach2 : d2 < cell_reach2);
+      if (!changes) continue;
+      if (span.col_begin < 0) span.col_begin = col;
+      span.col_end = col + 1;
+    }
+    if (span.col_begin >= 0) {
+      update.cells += static_cast<size_t>(span.col_end - span.col_begin);
+      spans.push_back(span);
+    }
+  }
+  BIONIC_RETURN_IF_ERROR(KrigeSpans(spans));
+  return update;
+}
+
+Status LocalKriging::SetModel(const VariogramModel& model) {
+  std::string error;
+  if (!model.IsValid(&error)) return Status::InvalidArgument(error);
+  model_ = model;
+  return KrigeAll();
+}
+
+StatusOr<std::vector<Prediction>> LocalKriging::Predict(
+    const std::vector<TargetPoint>& targets) const {
+  LocationCovariances covariances;
+  covariances.x = &loc_x_;
+  covariances.y = &loc_y_;
+  covariances.value = &loc_value_;
+  covariances.model = model_;
+  covariances.options = options_;
+  const size_t nmax = std::min(neighbourhood_.nmax, loc_x_.size());
+  NeighbourhoodSystem system(covariances, nmax);
+  std::vector<Neighbour> neighbours;
+  std::vector<Prediction> out;
+  out.reserve(targets.size());
+  for (const TargetPoint& t : targets) {
+    if (!std::isfinite(t.x_m) || !std::isfinite(t.y_m)) {
+      return Status::InvalidArgument("a prediction target has a non-finite position");
+    }
+    search_->Nearest(t.x_m, t.y_m, nmax, neighbourhood_.maxdist_m, &neighbours);
+    if (neighbours.empty()) {
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      out.push_back({nan, nan});
+      continue;
+    }
+    system.Clear();
+    if (!system.MoveTo(neighbours)) {
+      return Status::Internal("local kriging: a neighbourhood is not positive definite");
+    }
+    out.push_back(system.At(t.x_m, t.y_m));
+  }
+  return out;
+}
+
+size_t LocalKriging::cells_without_estimate() const {
+  return static_cast<size_t>(
+      std::count_if(estimate_.begin(), estimate_.end(), [](double v) { return std::isnan(v); }));
+}
+
+size_t LocalKriging::MemoryBytes() const {
+  size_t bytes =
+      (estimate_.capacity() + variance_.capacity() + reach2_.capacity()) * sizeof(double);
+  bytes += (loc_x_.capacity() + loc_y_.capacity() + loc_value_.capacity() + loc_sum_.capacity()) *
+               sizeof(double) +
+           loc_count_.capacity() * sizeof(int);
+  bytes += search_->MemoryBytes();
+  for (const auto& [key, list] : buckets_) {
+    bytes += sizeof(key) + sizeof(list) + list.capacity() * sizeof(uint32_t);
+  }
+  return bytes;
+}
+
+}  // namespace bionic::geostat

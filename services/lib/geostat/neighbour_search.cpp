@@ -1,0 +1,130 @@
+#include "geostat/neighbour_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nanoflann.hpp>
+
+namespace bionic::geostat {
+namespace {
+
+// The point cloud as nanoflann reads it: the caller's coordinate arrays, up to `count`.
+struct Cloud {
+  const std::vector<double>* x;
+  const std::vector<double>* y;
+  size_t count = 0;
+
+  size_t kdtree_get_point_count() const { return count; }
+  double kdtree_get_pt(size_t i, size_t dim) const { return dim == 0 ? (*x)[i] : (*y)[i]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud,
+                                                 2, uint32_t>;
+
+// Points per leaf: nanoflann's default (10) is tuned for single queries; kriging asks for tens
+// of neighbours, where larger leaves scan faster than deeper trees.
+constexpr size_t kLeafSize = 16;
+// Locations added since the tree was built are scanned one by one; past this many (or an
+// eighth of the tree, whichever is more) the tree is built again over all of them. A rebuild
+// costs O(n log n) once per that many additions; the scan costs at most that many distances.
+constexpr size_t kMinRecent = 256;
+
+bool Closer(const Neighbour& a, const Neighbour& b) {
+  return a.distance2 < b.distance2 || (a.distance2 == b.distance2 && a.index < b.index);
+}
+
+}  // namespace
+
+struct NeighbourSearch::Index {
+  Cloud cloud;  // the locations in the tree: [0, cloud.count)
+  std::unique_ptr<Tree> tree;
+  size_t size = 0;  // every location: the tree's, then the recent ones
+  const std::vector<double>& x;
+  const std::vector<double>& y;
+  Index(const std::vector<double>& xs, const std::vector<double>& ys)
+      : cloud{&xs, &ys, 0}, x(xs), y(ys) {}
+
+  void Rebuild() {
+    cloud.count = size;
+    tree = std::make_unique<Tree>(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize));
+    tree->buildIndex();
+  }
+};
+
+NeighbourSearch::NeighbourSearch(const std::vector<double>& x, const std::vector<double>& y)
+    : index_(std::make_unique<Index>(x, y)) {}
+
+NeighbourSearch::~NeighbourSearch() = default;
+
+void NeighbourSearch::Grow(size_t count) {
+  if (count <= index_->size) return;
+  index_->size = count;
+  const size_t recent = count - index_->cloud.count;
+  if (recent > std::max(kMinRecent, index_->cloud.count / 8) || index_->tree == nullptr) {
+    index_->Rebuild();
+  }
+}
+
+size_t NeighbourSearch::size() const { return index_->size; }
+
+void NeighbourSearch::Nearest(double x, double y, size_t k, double max_distance_m,
+                              std::vector<Neighbour>* out) const {
+  out->clear();
+  const Index& index = *index_;
+  if (k == 0 || index.size == 0) return;
+  const double query[2] = {x, y};
+  const double max2 = max_distance_m * max_distance_m;
+  const auto distance2 = [&](uint32_t i) {
+    const double dx = index.x[i] - x, dy = index.y[i] - y;
+    return dx * dx + dy * dy;
+  };
+  // From the tree one more than asked: a tie across the k-th place shows as equal k-th and
+  // (k+1)-th. The recent locations all take part.
+  const size_t in_tree = index.cloud.count;
+  const size_t want = std::min(k + 1, in_tree);
+  uint32_t indices[NeighbourSearch::kMaxQuery + 1];
+  double d2[NeighbourSearch::kMaxQuery + 1];
+  size_t found = 0;
+  if (want > 0) {
+    nanoflann::KNNResultSet<double, uint32_t, size_t> knn(want);
+    knn.init(indices, d2);
+    index.tree->findNeighbors(knn, query, nanoflann::SearchParams());
+    found = knn.size();
+  }
+  for (size_t i = 0; i < found; ++i) {
+    if (d2[i] <= max2) out->push_back({indices[i], d2[i]});
+  }
+  for (size_t i = in_tree; i < index.size; ++i) {
+    const double d = distance2(static_cast<uint32_t>(i));
+    if (d <= max2) out->push_back({static_cast<uint32_t>(i), d});
+  }
+  std::sort(out->begin(), out->end(), Closer);
+  if (out->size() > k && (*out)[k].distance2 == (*out)[k - 1].distance2 && found == want &&
+      want == k + 1) {
+    // Every location of the tree as near as the k-th, so that the index decides among them.
+    const double radius2 =
+        std::nextafter((*out)[k - 1].distance2, std::numeric_limits<double>::infinity());
+    std::vector<std::pair<uint32_t, double>> within;
+    nanoflann::RadiusResultSet<double, uint32_t> radius(radius2, within);
+    index.tree->findNeighbors(radius, query, nanoflann::SearchParams());
+    out->clear();
+    for (const auto& [i, d] : within) out->push_back({i, d});
+    for (size_t i = in_tree; i < index.size; ++i) {
+      const double d = distance2(static_cast<uint32_t>(i));
+      if (d <= max2) out->push_back({static_cast<uint32_t>(i), d});
+    }
+    std::sort(out->begin(), out->end(), Closer);
+  }
+  if (out->size() > k) out->resize(k);
+}
+
+size_t NeighbourSearch::MemoryBytes() const {
+  if (index_->tree == nullptr) return 0;
+  return index_->tree->usedMemory(*index_->tree);
+}
+
+}  // namespace bionic::geostat

@@ -187,6 +187,7 @@ api::MapSummary MapSummaryOf(const session::SessionSpec& spec, const msg::MapEst
   v->set_converged(map.variogram_converged());
   summary.set_computed_unix_ms(map.computed_unix_ms());
   summary.set_provisional(map.provisional());
+  summary.set_neighbourhood_nmax(map.neighbourhood_nmax());
   std::set<std::pair<int, int>> cells;
   for (const msg::Measurement& m : readings) cells.insert({m.position().col(), m.position().row()});
   summary.set_cells_sampled(static_cast<uint32_t>(cells.size()));

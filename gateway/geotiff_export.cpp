@@ -10,6 +10,8 @@
 #include <mutex>
 #include <vector>
 
+#include "geostat/local_kriging.h"
+
 namespace bionic::gateway {
 
 StatusOr<std::string> MapGeoTiff(const session::SessionSpec& spec, const msg::MapEstimate& map,
@@ -45,8 +47,11 @@ StatusOr<std::string> MapGeoTiff(const session::SessionSpec& spec, const msg::Ma
   ds->SetMetadataItem(
       "TIFFTAG_IMAGEDESCRIPTION",
       ("Kriged " + info.variable + " (" + info.unit + "), map version " +
-       std::to_string(map.version()) + ", " + std::to_string(map.measurement_count()) + " readings")
+       std::to_string(map.version()) + ", " + std::to_string(map.measurement_count()) +
+       " readings, " + geostat::KrigingMethodText(map.neighbourhood_nmax()))
           .c_str());
+  ds->SetMetadataItem("KRIGING", geostat::KrigingMethodText(map.neighbourhood_nmax()).c_str());
+  ds->SetMetadataItem("NEIGHBOURHOOD_NMAX", std::to_string(map.neighbourhood_nmax()).c_str());
   ds->SetMetadataItem("SESSION_ID", spec.session_id.c_str());
   ds->SetMetadataItem("VARIABLE", info.variable.c_str());
   ds->SetMetadataItem("UNIT", info.unit.c_str());

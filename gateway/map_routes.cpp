@@ -68,6 +68,7 @@ void RegisterMapRoutes(httplib::Server& server, Registry& registry, int max_side
     out.mutable_variogram()->set_converged(map->variogram_converged());
     out.set_computed_unix_ms(map->computed_unix_ms());
     out.set_provisional(map->provisional());
+    out.set_neighbourhood_nmax(map->neighbourhood_nmax());
     const auto [lo, hi] = std::minmax_element(map->estimate().begin(), map->estimate().end());
     out.set_estimate_min(*lo);
     out.set_estimate_max(*hi);

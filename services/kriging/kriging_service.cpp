@@ -144,6 +144,15 @@ msg::ServiceStatus KrigingService::Heartbeat(const std::string& service_id) {
     claim.measurement_count(c.measurement_count);
     heartbeat.claims().push_back(claim);
   }
+  for (const KrigingSessions::Load& l : sessions_.Loads()) {
+    msg::SessionLoad load;
+    load.session_id(l.session_id);
+    load.readings(static_cast<uint32_t>(l.readings));
+    load.locations(static_cast<uint32_t>(l.locations));
+    load.memory_bytes(l.memory_bytes);
+    load.neighbourhood_nmax(static_cast<uint32_t>(l.neighbourhood_nmax));
+    heartbeat.loads().push_back(load);
+  }
   return heartbeat;
 }
 

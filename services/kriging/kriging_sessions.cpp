@@ -25,7 +25,7 @@ bool KrigingServiceOptions::IsValid(std::string* error) const {
     *error = "kriging instance_id must not be empty";
     return false;
   }
-  return true;
+  return local.IsValid(error);
 }
 
 bool SameReading(const msg::Measurement& a, const msg::Measurement& b) {
@@ -69,6 +69,26 @@ std::vector<KrigingSessions::Claim> KrigingSessions::Claims() const {
   return out;
 }
 
+std::vector<KrigingSessions::Load> KrigingSessions::Loads() const {
+  std::vector<Load> out;
+  for (const auto& [id, s] : sessions_) {
+    if (!s.served) continue;
+    Load load;
+    load.session_id = id;
+    load.readings = s.accepted.size();
+    // The accepted samples and their index are the session's too, not only the engine's.
+    load.memory_bytes = s.accepted.capacity() * sizeof(msg::Measurement) +
+                        s.by_id.size() * (sizeof(std::string) + sizeof(size_t) + 32);
+    if (s.kriging != nullptr) {
+      load.locations = s.kriging->locations();
+      load.memory_bytes += s.kriging->MemoryBytes();
+      load.neighbourhood_nmax = s.kriging->local() ? s.kriging->neighbourhood().nmax : 0;
+    }
+    out.push_back(load);
+  }
+  return out;
+}
+
 size_t KrigingSessions::accepted_readings(const std::string& session_id) const {
   auto found = sessions_.find(session_id);
   return found == sessions_.end() ? 0 : found->second.accepted.size();
@@ -99,6 +119,7 @@ Status KrigingSessions::Rebuild(Session* s) {
   options.kriging.threads = options_.threads;
   options.min_readings = options_.min_readings;
   options.rebuild_tolerance = options_.rebuild_tolerance;
+  options.local = options_.local;
   auto kriging = geostat::LiveKriging::Create(options);
   if (!kriging.ok()) return kriging.status();
   s->kriging = std::move(kriging).value();
@@ -319,7 +340,7 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, int64_t now_ms) {
     map.provisional(false);
     map.estimate(s->kriging->estimate());
     map.variance(s->kriging->variance());
-    map.distinct_locations(static_cast<uint32_t>(s->kriging->engine().locations()));
+    map.distinct_locations(static_cast<uint32_t>(s->kriging->locations()));
     const geostat::VariogramModel& v = s->kriging->model_in_use();
     map.variogram().model(geostat::ModelName(v.type));
     map.variogram().nugget(v.nugget);
@@ -328,6 +349,8 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, int64_t now_ms) {
     map.variogram().shape(v.shape);
     map.variogram_fitted(s->kriging->last_fit().fitted);
     map.variogram_converged(s->kriging->last_fit().converged);
+    map.neighbourhood_nmax(
+        static_cast<uint32_t>(s->kriging->local() ? s->kriging->neighbourhood().nmax : 0));
   } else {
     // Before kriging starts: the mean of the readings, and distance to the nearest one as the
     // uncertainty, as the simulation study plans with.

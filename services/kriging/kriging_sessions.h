@@ -46,6 +46,9 @@ struct KrigingServiceOptions {
   double rebuild_tolerance = 0.05;
   int min_readings = 3;  // the paper krigs after the first three readings
   int threads = 0;       // per map update; 0 = one per core
+  // When a session is kriged in a moving neighbourhood (from 2,000 readings, or once the
+  // global engine would hold 256 MB; 64 nearest).
+  geostat::LocalKrigingSwitch local;
   // Readings for a session whose configuration has not arrived yet wait this long (ms) and at
   // most this many per session, then count as rejected.
   // kRendezvous: a new owner of a session that already has maps skips this many versions, so
@@ -106,6 +109,13 @@ class KrigingSessions {
   };
   // Every kept session, for the heartbeat.
   std::vector<Claim> Claims() const;
+  struct Load {
+    std::string session_id;
+    size_t readings = 0, locations = 0, memory_bytes = 0;
+    size_t neighbourhood_nmax = 0;  // 0: global kriging
+  };
+  // Every served session's cost, for the heartbeat.
+  std::vector<Load> Loads() const;
   std::vector<std::string> known_sessions() const;
   // The session left DDS (archived or deleted): everything kept of it goes.
   void Forget(const std::string& session_id);

@@ -178,6 +178,7 @@ TEST(GeoTiff, TwoBandsInTheLocalProjectionWithNoDataAtObstacles) {
   msg::MapEstimate map;
   map.estimate({0.1, 0.2, 0.3, 0.4, 0.5, 0.6});
   map.variance({0.04, 0.04, 0.04, 0.01, 0.01, 0.01});
+  map.neighbourhood_nmax(64);
   auto tiff = MapGeoTiff(spec, map, {"Meadow", "vwc", "m3/m3"});
   ASSERT_TRUE(tiff.ok()) << tiff.status().ToString();
   const std::string path = "/vsimem/geotiff_test.tif";
@@ -207,6 +208,9 @@ TEST(GeoTiff, TwoBandsInTheLocalProjectionWithNoDataAtObstacles) {
   EXPECT_FLOAT_EQ(bottom[0], 0.1f);         // estimate of cell (0, 0)
   EXPECT_STREQ(sd->GetDescription(), "vwc standard deviation");
   EXPECT_STREQ(sd->GetUnitType(), "m3/m3");
+  // The file says how the map was kriged.
+  EXPECT_STREQ(ds->GetMetadataItem("NEIGHBOURHOOD_NMAX"), "64");
+  EXPECT_NE(std::string(ds->GetMetadataItem("KRIGING")).find("64 nearest"), std::string::npos);
   ds.reset();
   VSIUnlink(path.c_str());
 }

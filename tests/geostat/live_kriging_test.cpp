@@ -176,5 +176,63 @@ TEST(LiveKriging, AStepWithANaNAddsNoneOfItsReadings) {
   EXPECT_EQ((*live)->fits(), fits);
 }
 
+TEST(LiveKriging, BelowTheSwitchTheMapsAreTheGlobalEnginesToTheLastBit) {
+  LiveKrigingOptions never = Options();
+  never.local.from_readings = 0;
+  never.local.max_global_bytes = 0;
+  auto a = LiveKriging::Create(Options()), b = LiveKriging::Create(never);
+  ASSERT_TRUE(a.ok() && b.ok());
+  for (const Reading& r : Walk(120, 4)) {
+    ASSERT_TRUE((*a)->Add(r).ok());
+    ASSERT_TRUE((*b)->Add(r).ok());
+  }
+  EXPECT_FALSE((*a)->local());
+  EXPECT_EQ((*a)->estimate(), (*b)->estimate());
+  EXPECT_EQ((*a)->variance(), (*b)->variance());
+}
+
+TEST(LiveKriging, FromTheThresholdTheSessionIsKrigedInAMovingNeighbourhood) {
+  LiveKrigingOptions options = Options();
+  options.local.from_readings = 60;
+  options.local.neighbourhood.nmax = 16;
+  auto live = LiveKriging::Create(options);
+  ASSERT_TRUE(live.ok());
+  const std::vector<Reading> walk = Walk(150, 8);
+  std::vector<Reading> seen;
+  for (const Reading& r : walk) {
+    auto update = (*live)->Add(r);
+    ASSERT_TRUE(update.ok()) << update.status().ToString();
+    seen.push_back(r);
+    EXPECT_EQ((*live)->local(), seen.size() >= 60) << seen.size();
+    if (seen.size() == 60) {
+      EXPECT_TRUE(update->rebuilt);
+    }
+  }
+  // The maps are those of a moving neighbourhood over every reading with the model in use.
+  auto fresh = LocalKriging::Create(options.grid, (*live)->model_in_use(), seen, options.kriging,
+                                    options.local.neighbourhood);
+  ASSERT_TRUE(fresh.ok());
+  EXPECT_LE(WorstRelative((*live)->estimate(), (*fresh)->estimate(), 0.4), 1e-9);
+  EXPECT_LE(
+      WorstRelative((*live)->variance(), (*fresh)->variance(), (*live)->model_in_use().sill()),
+      1e-9);
+  EXPECT_EQ((*live)->locations(), (*fresh)->locations());
+}
+
+TEST(LiveKriging, ABigGridIsKrigedLocallyBeforeTheGlobalEngineOutgrowsItsBudget) {
+  LiveKrigingOptions options = Options();
+  options.grid.width = 500;
+  options.grid.height = 500;
+  options.grid.cell_size_m = 0.2;
+  // 8 bytes × n × (n + 250,000 cells) passes 16 MB at n = 8.
+  options.local.max_global_bytes = size_t{16} << 20;
+  options.local.neighbourhood.nmax = 8;
+  auto live = LiveKriging::Create(options);
+  ASSERT_TRUE(live.ok());
+  for (const Reading& r : Walk(12, 2)) ASSERT_TRUE((*live)->Add(r).ok());
+  EXPECT_TRUE((*live)->local());
+  EXPECT_LT((*live)->MemoryBytes(), size_t{16} << 20);
+}
+
 }  // namespace
 }  // namespace bionic::geostat

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "services/test_session.h"
 
 namespace bionic::kriging {
@@ -165,6 +167,44 @@ TEST(KrigingSessions, AChangedGridReKrigsEveryReading) {
   ASSERT_EQ(maps.size(), 1u);
   EXPECT_EQ(maps.front().width_cells(), 30u);
   EXPECT_EQ(maps.front().measurement_count(), 5u);
+}
+
+TEST(KrigingSessions, ALargeSessionIsKrigedLocallyAndSaysSoInItsMapAndLoad) {
+  KrigingServiceOptions options;
+  options.local.from_readings = 30;
+  options.local.neighbourhood.nmax = 12;
+  KrigingSessions sessions(options);
+  const session::SessionSpec spec = TestSpec("s1");
+  ASSERT_TRUE(sessions.OnConfig(session::ConfigFromSpec(spec), 0).ok());
+  const auto feed = [&](uint32_t from, uint32_t to) {
+    for (uint32_t k = from; k <= to; ++k) {
+      const int col = static_cast<int>(k % 20), row = static_cast<int>((k * 7) % 20);
+      ASSERT_EQ(sessions.OnMeasurement(TestReading(spec, "a", k, col, row, 0.01 * (k % 13)), 0),
+                Outcome::kAccepted);
+    }
+  };
+  feed(1, 29);
+  std::vector<msg::MapEstimate> maps = sessions.Flush(0);
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0].neighbourhood_nmax(), 0u) << "below the switch: every reading";
+  std::vector<KrigingSessions::Load> loads = sessions.Loads();
+  ASSERT_EQ(loads.size(), 1u);
+  EXPECT_EQ(loads[0].neighbourhood_nmax, 0u);
+  const size_t global_bytes = loads[0].memory_bytes;
+  EXPECT_GT(global_bytes, 0u);
+
+  feed(30, 40);
+  maps = sessions.Flush(0);
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0].neighbourhood_nmax(), 12u);
+  EXPECT_EQ(maps[0].measurement_count(), 40u);
+  for (double v : maps[0].estimate()) EXPECT_TRUE(std::isfinite(v));
+  loads = sessions.Loads();
+  ASSERT_EQ(loads.size(), 1u);
+  EXPECT_EQ(loads[0].session_id, "s1");
+  EXPECT_EQ(loads[0].readings, 40u);
+  EXPECT_EQ(loads[0].neighbourhood_nmax, 12u);
+  EXPECT_GT(loads[0].locations, 0u);
 }
 
 }  // namespace

@@ -136,6 +136,11 @@ TEST(Export, CsvGeoJsonAndRasterOfASession) {
   EXPECT_EQ(std::count(asc.begin(), asc.end(), '\n'), 6 + 20);
   EXPECT_NE(Slurp(base + ".prj").find("Azimuthal_Equidistant"), std::string::npos);
   EXPECT_EQ(Slurp(base + ".png").substr(1, 3), "PNG");
+  const nlohmann::json about = nlohmann::json::parse(Slurp(base + "_map.json"));
+  EXPECT_EQ(about["session_id"], "field-1");
+  EXPECT_EQ(about["neighbourhood_nmax"], 0);
+  EXPECT_EQ(about["kriging"], "global Ordinary Kriging (every reading)");
+  EXPECT_GT(about["version"].get<int>(), 0);
   EXPECT_FALSE(store::ReadingsCsv(*store, "no-such-session").ok());
 }
 

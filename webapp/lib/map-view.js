@@ -110,11 +110,12 @@ export function legendLabels(map, layer, minSpan, variable, unit = '', { obstacl
     ? `Uncertainty: ± kriging standard deviation of ${variable}${unitShown ? ` in ${unitShown}` : ''}${fixed ? ', on a scale kept for the session' : ''}`
     : `Estimated ${variable}${unitShown ? ` in ${unitShown}` : ''}`;
   const provisional = map.provisional ? ' · provisional (kriging starts at 3 readings)' : '';
+  const local = map.neighbourhoodNmax > 0 ? ` · each cell from its ${map.neighbourhoodNmax} nearest` : '';
   const sign = layer === 'variance' ? '±' : '';
   return {
     lo: `${sign}${formatSignificant(lo, 3, locales)}${u}`,
     hi: `${sign}${formatSignificant(hi, 3, locales)}${u}`,
-    caption: `${what} · version ${map.version} · ${map.measurementCount} readings${provisional}`,
+    caption: `${what} · version ${map.version} · ${map.measurementCount} readings${local}${provisional}`,
   };
 }
 

@@ -24,8 +24,10 @@ export function unmappedFigure(summary) {
 export function variogramText(summary) {
   const v = summary?.variogram;
   if (!v?.model) return '–';
+  // A large session is kriged in a moving neighbourhood (docs/geostatistics.md).
+  const local = summary.neighbourhoodNmax > 0 ? `; each cell from its ${summary.neighbourhoodNmax} nearest readings` : '';
   const range = `${v.model}, range ${v.rangeM.toFixed(0)} m`;
-  if (v.fitted) return `${range} (fitted to the readings)`;
+  if (v.fitted) return `${range} (fitted to the readings${local})`;
   const n = summary.measurementCount ?? 0;
   return `${range} (assumed: a variogram is fitted from ${FIT_MIN_READINGS} readings on; ${Math.max(0, FIT_MIN_READINGS - n)} to go)`;
 }

@@ -111,6 +111,7 @@ export function mapSummary(m) {
     meanVariance: num(m.meanVariance, NaN),
     unmappedShare: num(m.unmappedShare, NaN),
     unmappedReachM: num(m.unmappedReachM, NaN),
+    neighbourhoodNmax: num(m.neighbourhoodNmax),
   };
 }
 
@@ -138,6 +139,7 @@ export function map(m) {
     estimateMin: num(m.estimateMin, NaN),
     estimateMax: num(m.estimateMax, NaN),
     varianceMax: num(m.varianceMax, NaN),
+    neighbourhoodNmax: num(m.neighbourhoodNmax),
   };
 }
 

@@ -74,6 +74,8 @@ test('the legend names the layer, the version and the readings, or says there is
   const shown = legendLabels({ ...m, version: 7, measurementCount: 12 }, 'estimate', 0, 'vwc', '', { locales: 'en' });
   assert.deepEqual([shown.lo, shown.hi], ['0.00', '4.00']);
   assert.equal(shown.caption, 'Estimated vwc · version 7 · 12 readings');
+  const local = legendLabels({ ...m, version: 9, measurementCount: 2500, neighbourhoodNmax: 64 }, 'estimate', 0, 'vwc', '', { locales: 'en' });
+  assert.equal(local.caption, 'Estimated vwc · version 9 · 2500 readings · each cell from its 64 nearest', 'a map kriged in a moving neighbourhood says so');
   const early = legendLabels({ ...m, version: 1, measurementCount: 1, provisional: true }, 'variance', 0, 'vwc', 'm3/m3', { locales: 'en' });
   assert.match(early.caption, /^Uncertainty: ± kriging standard deviation of vwc in m³\/m³ · version 1 · 1 readings · provisional/);
   assert.deepEqual([early.lo, early.hi], ['±0.00 m³/m³', '±1.00 m³/m³'], 'the legend names the unit');

@@ -16,5 +16,7 @@ test('"not fitted" says why, and how many readings are still to come', () => {
   assert.equal(variogramText(prior), `spherical, range 71 m (assumed: a variogram is fitted from ${FIT_MIN_READINGS} readings on; ${FIT_MIN_READINGS - 6} to go)`);
   const fitted = mapSummary({ measurementCount: 30, variogram: { model: 'spherical', rangeM: 40, fitted: true } });
   assert.equal(variogramText(fitted), 'spherical, range 40 m (fitted to the readings)');
+  const large = mapSummary({ measurementCount: 3000, neighbourhoodNmax: 64, variogram: { model: 'spherical', rangeM: 40, fitted: true } });
+  assert.equal(variogramText(large), 'spherical, range 40 m (fitted to the readings; each cell from its 64 nearest readings)');
   assert.equal(variogramText(null), '–');
 });

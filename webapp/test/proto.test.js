@@ -56,6 +56,8 @@ test('goals: startSpot is a boolean, false when omitted', () => {
 test('map summaries, maps, agents and readings', () => {
   assert.deepEqual(mapSummary({ version: '41', cellsSampled: 12, meanVariance: 0.002 }).version, 41);
   assert.ok(Number.isNaN(mapSummary({}).meanVariance), 'no mean variance is not zero variance');
+  assert.equal(mapSummary({}).neighbourhoodNmax, 0, 'absent: kriged from every reading');
+  assert.equal(map({ widthCells: 1, heightCells: 1, neighbourhoodNmax: 64 }).neighbourhoodNmax, 64);
   const mm = map({ widthCells: 2, heightCells: 2, estimate: [1, 2, 3] });
   assert.equal(mm.estimate.length, 4);
   assert.ok(Number.isNaN(mm.estimate[3]));

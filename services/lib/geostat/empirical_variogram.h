@@ -46,6 +46,11 @@ class EmpiricalVariogram {
   size_t points() const { return xs_.size(); }
   // Sample variance of the values (n − 1 in the denominator); 0 with fewer than 2 points.
   double SampleVariance() const;
+  // Bytes of the points and bins it holds.
+  size_t MemoryBytes() const {
+    return (xs_.capacity() + ys_.capacity() + zs_.capacity()) * sizeof(double) +
+           bins_.capacity() * sizeof(VariogramBin);
+  }
 
  private:
   EmpiricalVariogramOptions options_;

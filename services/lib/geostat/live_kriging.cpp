@@ -14,8 +14,19 @@ EmpiricalVariogramOptions ResolveBins(const LiveKrigingOptions& options) {
 
 }  // namespace
 
+bool LocalKrigingSwitch::IsValid(std::string* error) const { return neighbourhood.IsValid(error); }
+
+bool LocalKrigingSwitch::Local(size_t readings, size_t cells) const {
+  if (from_readings > 0 && readings >= from_readings) return true;
+  if (max_global_bytes == 0) return false;
+  const double bytes = 8.0 * static_cast<double>(readings) *
+                       (static_cast<double>(readings) + static_cast<double>(cells));
+  return bytes > static_cast<double>(max_global_bytes);
+}
+
 bool LiveKrigingOptions::IsValid(std::string* error) const {
   if (!grid.IsValid(error) || !fit.IsValid(error) || !kriging.IsValid(error)) return false;
+  if (!local.IsValid(error)) return false;
   if (variogram.cutoff_m > 0.0 && !variogram.IsValid(error)) return false;
   if (multi_start_every < 1) {
     *error = "LiveKrigingOptions.multi_start_every must be at least 1";
@@ -101,7 +112,7 @@ StatusOr<LiveUpdate> LiveKriging::AddAll(const std::vector<Reading>& readings) {
     empirical_.Add(reading.x_m, reading.y_m, reading.value);
   }
 
-  const bool fit_now = engine_ == nullptr || options_.refit_every_reading;
+  const bool fit_now = !ready() || options_.refit_every_reading;
   if (fit_now) {
     last_fit_ = Fit(before);
     if (!options_.fixed_model) ++fits_;
@@ -110,19 +121,36 @@ StatusOr<LiveUpdate> LiveKriging::AddAll(const std::vector<Reading>& readings) {
 
   if (static_cast<int>(readings_.size()) < options_.min_readings) return update;
 
-  if (engine_ == nullptr) {
-    auto engine =
-        OrdinaryKriging::Create(options_.grid, last_fit_.model, readings_, options_.kriging);
-    if (!engine.ok()) {
-      readings_.resize(before);
-      RebuildEmpirical();
-      return engine.status();
-    }
-    engine_ = std::move(engine).value();
-    model_in_use_ = last_fit_.model;
+  const bool go_local = options_.local.Local(readings_.size(), options_.grid.cells());
+  if (!ready()) {
+    const Status status = CreateEngine(before);
+    if (!status.ok()) return status;
     update.ready = true;
     update.rebuilt = true;
     return update;
+  }
+  if (global_ != nullptr && go_local) {
+    // The switch, once: every reading into a moving neighbourhood, with the newest fit when it
+    // moved (the maps are made anew either way). Should that fail, the session stays global.
+    const VariogramModel model =
+        fit_now && MovedBeyondTolerance(last_fit_.model) ? last_fit_.model : model_in_use_;
+    auto local = LocalKriging::Create(options_.grid, model, readings_, options_.kriging,
+                                      options_.local.neighbourhood);
+    if (local.ok()) {
+      rebuilds_ += global_->recomputes() + 1;
+      global_.reset();
+      local_ = std::move(local).value();
+      model_in_use_ = model;
+      update.ready = true;
+      update.rebuilt = true;
+      return update;
+    }
+    update.fit.message += " (still global: " + local.status().message() + ")";
+  }
+  if (local_ != nullptr) {
+    StatusOr<LiveUpdate> local = AddToLocal(before, fit_now);
+    if (local.ok()) local->fit = update.fit;
+    return local;
   }
 
   if (fit_now && MovedBeyondTolerance(last_fit_.model)) {
@@ -130,9 +158,9 @@ StatusOr<LiveUpdate> LiveKriging::AddAll(const std::vector<Reading>& readings) {
     // recompute, not one incremental update each first.
     const std::vector<Reading> added(readings_.begin() + static_cast<std::ptrdiff_t>(before),
                                      readings_.end());
-    const size_t locations = engine_->locations();
-    const Status status = engine_->AddAllWithModel(added, last_fit_.model);
-    update.merged = engine_->locations() - locations < added.size();
+    const size_t locations = global_->locations();
+    const Status status = global_->AddAllWithModel(added, last_fit_.model);
+    update.merged = global_->locations() - locations < added.size();
     if (status.ok()) {
       model_in_use_ = last_fit_.model;
     } else {
@@ -146,7 +174,7 @@ StatusOr<LiveUpdate> LiveKriging::AddAll(const std::vector<Reading>& readings) {
   const std::vector<Reading> step(readings_.begin() + static_cast<std::ptrdiff_t>(before),
                                   readings_.end());
   size_t joined = 0;
-  auto added = engine_->AddAll(step, &joined);
+  auto added = global_->AddAll(step, &joined);
   if (!added.ok()) {
     // The engine has the readings before the one it rejected; forget that one (and the ones
     // after it) everywhere else too.
@@ -158,6 +186,80 @@ StatusOr<LiveUpdate> LiveKriging::AddAll(const std::vector<Reading>& readings) {
   update.rebuilt = added->recomputed;
   update.ready = true;
   return update;
+}
+
+Status LiveKriging::CreateEngine(size_t readings_before) {
+  Status status = Status::Ok();
+  if (options_.local.Local(readings_.size(), options_.grid.cells())) {
+    auto engine = LocalKriging::Create(options_.grid, last_fit_.model, readings_, options_.kriging,
+                                       options_.local.neighbourhood);
+    if (engine.ok()) {
+      local_ = std::move(engine).value();
+    } else {
+      status = engine.status();
+    }
+  } else {
+    auto engine =
+        OrdinaryKriging::Create(options_.grid, last_fit_.model, readings_, options_.kriging);
+    if (engine.ok()) {
+      global_ = std::move(engine).value();
+    } else {
+      status = engine.status();
+    }
+  }
+  if (!status.ok()) {
+    readings_.resize(readings_before);
+    RebuildEmpirical();
+    return status;
+  }
+  model_in_use_ = last_fit_.model;
+  return Status::Ok();
+}
+
+StatusOr<LiveUpdate> LiveKriging::AddToLocal(size_t readings_before, bool fit_now) {
+  LiveUpdate update;
+  update.ready = true;
+  const std::vector<Reading> added(readings_.begin() + static_cast<std::ptrdiff_t>(readings_before),
+                                   readings_.end());
+  if (fit_now && MovedBeyondTolerance(last_fit_.model)) {
+    const size_t locations = local_->locations();
+    const Status status = local_->AddAllWithModel(added, last_fit_.model);
+    update.merged = local_->locations() - locations < added.size();
+    ++rebuilds_;
+    update.rebuilt = true;
+    if (status.ok()) {
+      model_in_use_ = last_fit_.model;
+    } else {
+      update.fit.message += " (not used: " + status.message() + ")";
+    }
+    return update;
+  }
+  // A reading the engine took stays in it even when some cell's system fails: the maps of the
+  // other cells are right, and the next rebuild tries that cell again.
+  auto step = local_->AddAll(added);
+  if (!step.ok()) return step.status();
+  update.merged = step->merged;
+  return update;
+}
+
+const std::vector<double>& LiveKriging::estimate() const {
+  return local_ ? local_->estimate() : global_->estimate();
+}
+
+const std::vector<double>& LiveKriging::variance() const {
+  return local_ ? local_->variance() : global_->variance();
+}
+
+size_t LiveKriging::locations() const {
+  if (local_) return local_->locations();
+  return global_ ? global_->locations() : 0;
+}
+
+size_t LiveKriging::MemoryBytes() const {
+  size_t bytes = readings_.capacity() * sizeof(Reading) + empirical_.MemoryBytes();
+  if (local_) bytes += local_->MemoryBytes();
+  if (global_) bytes += global_->MemoryBytes();
+  return bytes;
 }
 
 }  // namespace bionic::geostat

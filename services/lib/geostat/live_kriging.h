@@ -1,6 +1,11 @@
 // Kriging for a live session: readings arrive one at a time, the variogram is refitted after
 // each, and the maps are rebuilt from scratch only when the fitted model has moved beyond a
 // tolerance; otherwise the engine's incremental update carries them forward.
+//
+// Small sessions are kriged from every reading (OrdinaryKriging, exact to the last bit of the
+// study's runs); from a number of readings, or as soon as the global engine would outgrow its
+// memory budget, the session switches once to a moving neighbourhood (LocalKriging), whose
+// cost and memory stay O(cells + readings).
 #pragma once
 
 #include <memory>
@@ -8,10 +13,27 @@
 #include <vector>
 
 #include "geostat/empirical_variogram.h"
+#include "geostat/local_kriging.h"
 #include "geostat/ordinary_kriging.h"
 #include "geostat/variogram_fit.h"
 
 namespace bionic::geostat {
+
+// When a live session's maps are kriged in a moving neighbourhood instead of from every reading.
+struct LocalKrigingSwitch {
+  // From this many readings on; 0: not by count. Below it (and the memory budget) the study's
+  // sessions, up to 800 readings, stay global.
+  size_t from_readings = 2000;
+  // Or as soon as the global engine would hold more than this many bytes: its factor (n² doubles)
+  // and its covariances with the cells (up to n × cells doubles); 0: not by memory.
+  size_t max_global_bytes = size_t{256} << 20;
+  // The neighbourhood once local (nmax 64, no distance limit by default).
+  NeighbourhoodOptions neighbourhood;
+
+  bool IsValid(std::string* error) const;
+  // True when `readings` readings on `cells` cells are kriged locally.
+  bool Local(size_t readings, size_t cells) const;
+};
 
 struct LiveKrigingOptions {
   GridSpec grid;
@@ -34,6 +56,8 @@ struct LiveKrigingOptions {
   int multi_start_every = 16;
   // A fixed model: no fitting at all (for example to compare with another tool).
   std::optional<VariogramModel> fixed_model;
+  // When to krige in a moving neighbourhood.
+  LocalKrigingSwitch local;
 
   bool IsValid(std::string* error) const;
 };
@@ -58,17 +82,23 @@ class LiveKriging {
   // after it are not added. A step with a non-finite reading adds none of them.
   StatusOr<LiveUpdate> AddAll(const std::vector<Reading>& readings);
 
-  bool ready() const { return engine_ != nullptr; }
+  bool ready() const { return global_ != nullptr || local_ != nullptr; }
   // Valid when ready().
-  const std::vector<double>& estimate() const { return engine_->estimate(); }
-  const std::vector<double>& variance() const { return engine_->variance(); }
-  const OrdinaryKriging& engine() const { return *engine_; }
+  const std::vector<double>& estimate() const;
+  const std::vector<double>& variance() const;
+  // Locations after merging (0 before ready()).
+  size_t locations() const;
+  // True once the maps are kriged in a moving neighbourhood; its options then.
+  bool local() const { return local_ != nullptr; }
+  const NeighbourhoodOptions& neighbourhood() const { return options_.local.neighbourhood; }
+  // Bytes the engine holds (0 before ready()), and the readings and their variogram pairs.
+  size_t MemoryBytes() const;
   const VariogramModel& model_in_use() const { return model_in_use_; }
   const VariogramFitSummary& last_fit() const { return last_fit_; }
   size_t readings() const { return readings_.size(); }
   const LiveKrigingOptions& options() const { return options_; }
   // Full recomputations of the maps (model changes beyond a rescale, jitter escalation).
-  size_t rebuilds() const { return engine_ ? engine_->recomputes() : 0; }
+  size_t rebuilds() const { return rebuilds_ + (global_ ? global_->recomputes() : 0); }
   // Variogram fits so far: one per Add or AddAll that refits (none with a fixed model).
   size_t fits() const { return fits_; }
 
@@ -78,11 +108,16 @@ class LiveKriging {
   VariogramFitSummary Fit(size_t readings_before);
   bool MovedBeyondTolerance(const VariogramModel& fitted) const;
   void RebuildEmpirical();
+  // Makes the engine from every reading with the newest fit: local or global by the switch.
+  Status CreateEngine(size_t readings_before);
+  StatusOr<LiveUpdate> AddToLocal(size_t readings_before, bool fit_now);
 
   LiveKrigingOptions options_;
   EmpiricalVariogram empirical_;
   std::vector<Reading> readings_;
-  std::unique_ptr<OrdinaryKriging> engine_;
+  std::unique_ptr<OrdinaryKriging> global_;
+  std::unique_ptr<LocalKriging> local_;
+  size_t rebuilds_ = 0;  // full rebuilds outside the global engine's own count
   VariogramModel model_in_use_;
   VariogramFitSummary last_fit_;
   size_t fits_ = 0;

@@ -35,6 +35,11 @@ int64_t BucketKey(int64_t bx, int64_t by) {
 
 }  // namespace
 
+std::string KrigingMethodText(size_t nmax) {
+  if (nmax == 0) return "global Ordinary Kriging (every reading)";
+  return "moving neighbourhood (each cell from its " + std::to_string(nmax) + " nearest locations)";
+}
+
 bool NeighbourhoodOptions::IsValid(std::string* error) const {
   if (nmax < 1 || nmax > kMaxNeighbours) {
     *error = "NeighbourhoodOptions.nmax must be from 1 to " + std::to_string(kMaxNeighbours);
@@ -193,63 +198,124 @@ double LocalKriging::ReachOfAnyCell2() const {
   return std::min(reach, neighbourhood_.maxdist_m * neighbourhood_.maxdist_m);
 }
 
-StatusOr<LocalUpdate> LocalKriging::Add(const Reading& reading) {
-  if (!reading.IsFinite()) {
-    return Status::InvalidArgument("a reading has a non-finite position or value");
-  }
-  LocalUpdate update;
-  const double reach2 = ReachOfAnyCell2();
-  const size_t location = StoreReading(reading, &update.merged);
-  search_->Grow(loc_x_.size());
-  const double px = loc_x_[location], py = loc_y_[location];
+void LocalKriging::MarkChangedCells(double px, double py, bool merged, double reach2,
+                                    std::vector<RowSpan>* spans) const {
   const double max2 = neighbourhood_.maxdist_m * neighbourhood_.maxdist_m;
-
-  // The rows and columns within reach of any cell's neighbourhood, then per row the span from
-  // the first to the last cell whose neighbourhood the location enters (a new location loses
-  // ties to the older ones) or, merged, already belongs to.
+  // The rows and columns within reach of any cell's neighbourhood, then in each row the span
+  // from the first to the last cell whose neighbourhood the location enters (a new location
+  // loses ties to the older ones) or, merged, already belongs to.
   int row_begin = 0, row_end = grid_.height, col_begin = 0, col_end = grid_.width;
   if (std::isfinite(reach2)) {
     const double reach = std::sqrt(reach2);
-    const auto clamp_row = [&](double v) {
-      return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(grid_.height)));
+    const auto clamp = [](double v, int n) {
+      return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(n)));
     };
-    const auto clamp_col = [&](double v) {
-      return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(grid_.width)));
-    };
-    row_begin = clamp_row(std::floor((py - reach - grid_.origin_y_m) / grid_.cell_size_m));
-    row_end = clamp_row(std::floor((py + reach - grid_.origin_y_m) / grid_.cell_size_m) + 1);
-    col_begin = clamp_col(std::floor((px - reach - grid_.origin_x_m) / grid_.cell_size_m));
-    col_end = clamp_col(std::floor((px + reach - grid_.origin_x_m) / grid_.cell_size_m) + 1);
+    const double cell = grid_.cell_size_m;
+    row_begin = clamp(std::floor((py - reach - grid_.origin_y_m) / cell), grid_.height);
+    row_end = clamp(std::floor((py + reach - grid_.origin_y_m) / cell) + 1, grid_.height);
+    col_begin = clamp(std::floor((px - reach - grid_.origin_x_m) / cell), grid_.width);
+    col_end = clamp(std::floor((px + reach - grid_.origin_x_m) / cell) + 1, grid_.width);
   }
-  std::vector<RowSpan> spans;
   for (int row = row_begin; row < row_end; ++row) {
     const double dy = grid_.CentreY(row) - py;
-    RowSpan span{row, -1, -1};
+    const size_t first = static_cast<size_t>(row) * static_cast<size_t>(grid_.width);
+    RowSpan& span = (*spans)[static_cast<size_t>(row)];
     for (int col = col_begin; col < col_end; ++col) {
       const double dx = grid_.CentreX(col) - px;
       const double d2 = dx * dx + dy * dy;
-      const double cell_reach2 =
-          reach2_[static_cast<size_t>(row) * static_cast<size_t>(grid_.width) +
-                  static_cast<size_t>(col)];
-      const bool changes = d2 <= max2 && (update.merged ? d2 <= cell_reach2 : d2 < cell_reach2);
-      if (!changes) continue;
-      if (span.col_begin < 0) span.col_begin = col;
-      span.col_end = col + 1;
-    }
-    if (span.col_begin >= 0) {
-      update.cells += static_cast<size_t>(span.col_end - span.col_begin);
-      spans.push_back(span);
+      const double cell_reach2 = reach2_[first + static_cast<size_t>(col)];
+      if (!(d2 <= max2 && (merged ? d2 <= cell_reach2 : d2 < cell_reach2))) continue;
+      if (span.col_begin < 0 || col < span.col_begin) span.col_begin = col;
+      span.col_end = std::max(span.col_end, col + 1);
     }
   }
-  BIONIC_RETURN_IF_ERROR(KrigeSpans(spans));
+}
+
+StatusOr<LocalUpdate> LocalKriging::Add(const Reading& reading) { return AddAll({reading}); }
+
+StatusOr<LocalUpdate> LocalKriging::AddAll(const std::vector<Reading>& readings) {
+  for (const Reading& r : readings) {
+    if (!r.IsFinite()) {
+      return Status::InvalidArgument("a reading has a non-finite position or value");
+    }
+  }
+  LocalUpdate update;
+  std::vector<RowSpan> by_row(static_cast<size_t>(grid_.height));
+  for (int row = 0; row < grid_.height; ++row) by_row[static_cast<size_t>(row)] = {row, -1, -1};
+  // The cells' neighbourhoods before the readings judge each of them: a neighbourhood only
+  // shrinks as locations join, so that marks every cell the readings change (and perhaps a few
+  // more).
+  const double reach2 = ReachOfAnyCell2();
+  for (const Reading& r : readings) {
+    bool merged = false;
+    const size_t location = StoreReading(r, &merged);
+    update.merged = update.merged || merged;
+    MarkChangedCells(loc_x_[location], loc_y_[location], merged, reach2, &by_row);
+  }
+  search_->Grow(loc_x_.size());
+  std::vector<RowSpan> spans;
+  for (const RowSpan& span : by_row) {
+    if (span.col_begin < 0) continue;
+    update.cells += static_cast<size_t>(span.col_end - span.col_begin);
+    spans.push_back(span);
+  }
+  if (update.cells > grid_.cells() / 2) {
+    update.cells = grid_.cells();
+    BIONIC_RETURN_IF_ERROR(KrigeAll());
+  } else {
+    BIONIC_RETURN_IF_ERROR(KrigeSpans(spans));
+  }
   return update;
+}
+
+Status LocalKriging::AddAllWithModel(const std::vector<Reading>& readings,
+                                     const VariogramModel& model) {
+  std::string error;
+  if (!model.IsValid(&error)) return Status::InvalidArgument(error);
+  for (const Reading& r : readings) {
+    if (!r.IsFinite()) {
+      return Status::InvalidArgument("a reading has a non-finite position or value");
+    }
+  }
+  for (const Reading& r : readings) {
+    bool merged = false;
+    StoreReading(r, &merged);
+  }
+  search_->Grow(loc_x_.size());
+  const VariogramModel previous = model_;
+  model_ = model;
+  const Status status = KrigeAll();
+  if (!status.ok()) {
+    model_ = previous;
+    BIONIC_RETURN_IF_ERROR(KrigeAll());
+  }
+  return status;
 }
 
 Status LocalKriging::SetModel(const VariogramModel& model) {
   std::string error;
   if (!model.IsValid(&error)) return Status::InvalidArgument(error);
+  const bool rescale = model.type == model_.type && model.shape == model_.shape &&
+                       model.range == model_.range &&
+                       model.nugget * model_.sill() == model_.nugget * model.sill() &&
+                       (options_.duplicates == DuplicatePolicy::kMerge ||
+                        options_.measurement_error_variance == 0.0);
+  if (rescale) {
+    // C' = kC leaves every neighbourhood's weights and Lagrange mean as they are; the
+    // variance scales by k.
+    const double k = model.sill() / model_.sill();
+    for (double& v : variance_) v *= k;
+    model_ = model;
+    return Status::Ok();
+  }
+  const VariogramModel previous = model_;
   model_ = model;
-  return KrigeAll();
+  const Status status = KrigeAll();
+  if (!status.ok()) {
+    model_ = previous;
+    BIONIC_RETURN_IF_ERROR(KrigeAll());
+  }
+  return status;
 }
 
 StatusOr<std::vector<Prediction>> LocalKriging::Predict(

@@ -38,6 +38,10 @@ struct NeighbourhoodOptions {
   bool IsValid(std::string* error) const;
 };
 
+// How a map was kriged, for people: "global Ordinary Kriging (every reading)" for nmax 0,
+// "moving neighbourhood (each cell from its 64 nearest locations)" otherwise.
+std::string KrigingMethodText(size_t nmax);
+
 struct LocalUpdate {
   bool merged = false;  // the reading joined an existing location
   size_t cells = 0;     // cells kriged again
@@ -58,7 +62,15 @@ class LocalKriging {
   // Adds one reading and re-krigs the cells whose neighbourhood it changes. Rejects non-finite
   // input.
   StatusOr<LocalUpdate> Add(const Reading& reading);
-  // Replaces the variogram and re-krigs every cell.
+  // Add of each reading in turn, with the cells they change kriged once; past half the grid,
+  // every cell is. A non-finite reading: none is added.
+  StatusOr<LocalUpdate> AddAll(const std::vector<Reading>& readings);
+  // Adds the readings and replaces the variogram, kriging every cell once. The readings are
+  // added even when the model is refused (the maps are then the previous model's).
+  Status AddAllWithModel(const std::vector<Reading>& readings, const VariogramModel& model);
+  // Replaces the variogram and re-krigs every cell. A model that only rescales the one in use
+  // (same shape and range, same nugget-to-sill ratio, no measurement error) leaves the weights
+  // as they are: the estimate stays and the variance scales.
   Status SetModel(const VariogramModel& model);
 
   // Row-major from row 0 (south), one value per cell centre; NaN where no location is within
@@ -95,6 +107,10 @@ class LocalKriging {
   Status KrigeAll();
   // The squared radius within which a location changes some cell's neighbourhood.
   double ReachOfAnyCell2() const;
+  // Adds to `spans` (one per row, indexed by row; col_begin < 0 when empty) the cells whose
+  // neighbourhood a location at (x, y) enters, or, `merged`, already holds.
+  void MarkChangedCells(double x, double y, bool merged, double reach2,
+                        std::vector<RowSpan>* spans) const;
 
   GridSpec grid_;
   VariogramModel model_;

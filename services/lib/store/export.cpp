@@ -11,6 +11,7 @@
 #include "core/atomic_file.h"
 #include "core/geo.h"
 #include "core/png_image.h"
+#include "geostat/local_kriging.h"
 #include "session/session_spec.h"
 
 namespace bionic::store {
@@ -236,6 +237,20 @@ StatusOr<std::vector<std::string>> WriteLatestMapRaster(store::SessionStore& sto
   }
   BIONIC_RETURN_IF_ERROR(WriteFileAtomically(base + "_cells.csv", cells.str()));
   files.push_back(base + "_cells.csv");
+  // What the rasters cannot say: which map, from how many readings, kriged how.
+  const nlohmann::json about = {{"session_id", session_id},
+                                {"version", m.version()},
+                                {"measurement_count", m.measurement_count()},
+                                {"provisional", m.provisional()},
+                                {"variogram",
+                                 {{"model", m.variogram().model()},
+                                  {"nugget", m.variogram().nugget()},
+                                  {"psill", m.variogram().psill()},
+                                  {"range_m", m.variogram().range_m()}}},
+                                {"neighbourhood_nmax", m.neighbourhood_nmax()},
+                                {"kriging", geostat::KrigingMethodText(m.neighbourhood_nmax())}};
+  BIONIC_RETURN_IF_ERROR(WriteFileAtomically(base + "_map.json", about.dump(2) + "\n"));
+  files.push_back(base + "_map.json");
   return files;
 }
 

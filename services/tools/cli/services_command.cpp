@@ -55,6 +55,19 @@ void RegisterServiceCommands(CLI::App& app, CommandContext& context) {
         ->capture_default_str();
     sub->add_option("--threads", options->service.threads, "Threads per map update (0: all cores)")
         ->capture_default_str();
+    sub->add_option("--local-from", options->service.local.from_readings,
+                    "Krige a session in a moving neighbourhood from this many readings on (0: not "
+                    "by count)")
+        ->capture_default_str();
+    sub->add_option_function<size_t>(
+        "--global-max-mb",
+        [options](size_t mb) { options->service.local.max_global_bytes = mb << 20; },
+        "...or once the global engine would hold more than this many MB (0: not by memory); "
+        "default 256");
+    sub->add_option("--nmax", options->service.local.neighbourhood.nmax,
+                    "Locations per cell in the moving neighbourhood, as gstat's nmax")
+        ->check(CLI::Range(size_t{1}, geostat::NeighbourhoodOptions::kMaxNeighbours))
+        ->capture_default_str();
     sub->add_option("--pending-timeout-ms", options->service.pending_timeout_ms,
                     "How long readings for an unknown session wait for its configuration")
         ->capture_default_str();

@@ -29,9 +29,9 @@ using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<do
 // of neighbours, where larger leaves scan faster than deeper trees.
 constexpr size_t kLeafSize = 16;
 // Locations added since the tree was built are scanned one by one; past this many (or an
-// eighth of the tree, whichever is more) the tree is built again over all of them. A rebuild
+// sixteenth of the tree, whichever is more) the tree is built again over all of them. A rebuild
 // costs O(n log n) once per that many additions; the scan costs at most that many distances.
-constexpr size_t kMinRecent = 256;
+constexpr size_t kMinRecent = 64;
 
 bool Closer(const Neighbour& a, const Neighbour& b) {
   return a.distance2 < b.distance2 || (a.distance2 == b.distance2 && a.index < b.index);
@@ -64,7 +64,7 @@ void NeighbourSearch::Grow(size_t count) {
   if (count <= index_->size) return;
   index_->size = count;
   const size_t recent = count - index_->cloud.count;
-  if (recent > std::max(kMinRecent, index_->cloud.count / 8) || index_->tree == nullptr) {
+  if (recent > std::max(kMinRecent, index_->cloud.count / 16) || index_->tree == nullptr) {
     index_->Rebuild();
   }
 }
@@ -98,11 +98,15 @@ void NeighbourSearch::Nearest(double x, double y, size_t k, double max_distance_
   for (size_t i = 0; i < found; ++i) {
     if (d2[i] <= max2) out->push_back({indices[i], d2[i]});
   }
-  for (size_t i = in_tree; i < index.size; ++i) {
-    const double d = distance2(static_cast<uint32_t>(i));
-    if (d <= max2) out->push_back({static_cast<uint32_t>(i), d});
-  }
   std::sort(out->begin(), out->end(), Closer);
+  // The recent locations join the k + 1 nearest in order; the others cannot matter.
+  for (size_t i = in_tree; i < index.size; ++i) {
+    const Neighbour candidate{static_cast<uint32_t>(i), distance2(static_cast<uint32_t>(i))};
+    if (candidate.distance2 > max2) continue;
+    if (out->size() > k && !Closer(candidate, out->back())) continue;
+    out->insert(std::upper_bound(out->begin(), out->end(), candidate, Closer), candidate);
+    if (out->size() > k + 1) out->pop_back();
+  }
   if (out->size() > k && (*out)[k].distance2 == (*out)[k - 1].distance2 && found == want &&
       want == k + 1) {
     // Every location of the tree as near as the k-th, so that the index decides among them.

@@ -142,22 +142,32 @@ Status RunOneKind(const KrigingBenchOptions& options, bool at_cell_centres, std:
     live_options.fit.model = options.model;
     auto live = geostat::LiveKriging::Create(live_options);
     if (!live.ok()) return live.status();
-    double worst = 0.0;
+    std::vector<double> per_reading;
+    int switched_at = 0;
     const auto start = Clock::now();
     for (int i = 0; i < options.session_readings; ++i) {
       const auto step = Clock::now();
       auto update = (*live)->Add(pool[i]);
       if (!update.ok()) return update.status();
-      worst = std::max(worst, Seconds(step));
+      per_reading.push_back(Seconds(step));
+      if (switched_at == 0 && (*live)->local()) switched_at = i + 1;
     }
     const double total = Seconds(start);
+    std::sort(per_reading.begin(), per_reading.end());
+    const auto pct = [&](double p) {
+      return 1e3 * per_reading[static_cast<size_t>(p * (per_reading.size() - 1))];
+    };
     out << "live session, 1 -> " << options.session_readings
         << " readings, variogram refitted after every reading: "
-        << Format(b1, sizeof b1, "%.2f s", total) << " ("
-        << Format(b2, sizeof b2, "%.2f ms", 1e3 * total / options.session_readings)
-        << " per reading, slowest " << Format(b3, sizeof b3, "%.0f ms", 1e3 * worst) << ", "
-        << (*live)->rebuilds() << " full recomputes; final model "
-        << (*live)->model_in_use().ToString() << ")\n";
+        << Format(b1, sizeof b1, "%.2f s", total) << " (per reading p50 "
+        << Format(b2, sizeof b2, "%.2f ms", pct(0.5)) << ", p95 "
+        << Format(b3, sizeof b3, "%.2f ms", pct(0.95)) << ", slowest "
+        << Format(b4, sizeof b4, "%.0f ms", pct(1.0)) << "; " << (*live)->rebuilds()
+        << " full recomputes; "
+        << (switched_at > 0 ? "moving neighbourhood from reading " + std::to_string(switched_at)
+                            : std::string("global throughout"))
+        << "; " << Format(b5, sizeof b5, "%.0f MB", (*live)->MemoryBytes() / 1048576.0)
+        << " held; final model " << (*live)->model_in_use().ToString() << ")\n";
   }
   return Status::Ok();
 }

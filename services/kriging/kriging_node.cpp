@@ -11,10 +11,15 @@ namespace bionic::kriging {
 
 Status RunKrigingNode(dds::Participant& participant, const KrigingNodeOptions& options,
                       const std::function<bool()>& stop) {
-  auto service = KrigingService::Create(options);
+  // The pump before the service: the service's workers wake it until they are gone.
+  dds::ServicePump pump(participant);
+  // Each session krigs on a worker of its own, which wakes the loop when its map is ready.
+  KrigingNodeOptions node_options = options;
+  node_options.service.background = true;
+  auto service = KrigingService::Create(node_options);
   if (!service.ok()) return service.status();
   KrigingService& kriging = **service;
-  dds::ServicePump pump(participant);
+  kriging.SetWake([&pump] { pump.Wake(); });
   auto* maps = pump.MakeWriter<msg::MapEstimate>();
   auto* status = pump.MakeWriter<msg::ServiceStatus>();
   if (!pump.status().ok()) return pump.status();

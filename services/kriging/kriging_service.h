@@ -5,6 +5,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -46,6 +47,8 @@ class KrigingService {
   // A map of another instance.
   void OnMapSeen(const msg::MapEstimate& map);
   void OnMeasurement(const msg::Measurement& m, int64_t now_ms);
+  // See KrigingSessions::SetWake.
+  void SetWake(std::function<void()> wake) { sessions_.SetWake(std::move(wake)); }
   // The session left DDS (dds::SessionDisposed): forgotten; the node unregisters its map.
   void OnSessionGone(const std::string& session_id) { sessions_.Forget(session_id); }
 

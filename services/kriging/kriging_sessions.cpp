@@ -79,10 +79,13 @@ std::vector<KrigingSessions::Load> KrigingSessions::Loads() const {
     // The accepted samples and their index are the session's too, not only the engine's.
     load.memory_bytes = s.accepted.capacity() * sizeof(msg::Measurement) +
                         s.by_id.size() * (sizeof(std::string) + sizeof(size_t) + 32);
-    if (s.kriging != nullptr) {
+    // While an update runs the kriging is its own: the figures of the last one collected.
+    if (s.kriging != nullptr && (s.worker == nullptr || s.worker->idle())) {
       load.locations = s.kriging->locations();
-      load.memory_bytes += s.kriging->MemoryBytes();
       load.neighbourhood_nmax = s.kriging->local() ? s.kriging->neighbourhood().nmax : 0;
+      load.memory_bytes += s.kriging->MemoryBytes();
+    } else {
+      load.memory_bytes += s.memory_bytes;
     }
     out.push_back(load);
   }
@@ -101,12 +104,22 @@ uint64_t KrigingSessions::map_version(const std::string& session_id) const {
 
 bool KrigingSessions::has_work() const {
   for (const auto& [id, s] : sessions_) {
-    if (!s.queued.empty()) return true;
+    if (!s.queued.empty() || s.map_due || (s.served && s.dirty)) return true;
   }
   return false;
 }
 
+void KrigingSessions::Settle(Session* s) {
+  if (s->worker != nullptr) {
+    s->worker->Wait();
+    if (s->worker->finished()) s->worker->Collect();
+  }
+  s->map_due = false;
+  s->errors.clear();
+}
+
 Status KrigingSessions::Rebuild(Session* s) {
+  Settle(s);
   if (!s->served) {
     s->kriging.reset();
     s->queued.clear();
@@ -313,7 +326,7 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, int64_t now_ms) {
   map.session_id(s->spec.session_id);
   map.version(++s->version);
   s->published_version = s->version;
-  map.measurement_count(static_cast<uint32_t>(s->accepted.size()));
+  map.measurement_count(static_cast<uint32_t>(s->handed));
   map.computed_unix_ms(now_ms);
   map.width_cells(static_cast<uint32_t>(s->spec.grid.width));
   map.height_cells(static_cast<uint32_t>(s->spec.grid.height));
@@ -322,7 +335,7 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, int64_t now_ms) {
   // One trigger per agent: its newest reading in the map (not only in this update), so a
   // planner that missed a map version still answers every reading; it answers only readings
   // newer than the last one it answered, which also covers a restart that re-krigs everything.
-  for (const auto& [agent, index] : s->newest_of_agent) {
+  for (const auto& [agent, index] : s->handed_newest) {
     const msg::Measurement& m = s->accepted[index];
     msg::MapTrigger t;
     t.agent_id(m.agent_id());
@@ -356,7 +369,8 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, int64_t now_ms) {
     // uncertainty, as the simulation study plans with.
     std::vector<Cell> cells;
     double sum = 0.0;
-    for (const msg::Measurement& m : s->accepted) {
+    for (size_t i = 0; i < s->handed; ++i) {
+      const msg::Measurement& m = s->accepted[i];
       int col, row;
       s->spec.grid.CellOf(m.position().east_m(), m.position().north_m(), &col, &row);
       cells.push_back({col, row});
@@ -376,30 +390,115 @@ msg::MapEstimate KrigingSessions::MakeMap(Session* s, int64_t now_ms) {
   return map;
 }
 
+std::vector<std::string> KrigingSessions::KrigeBatch(geostat::LiveKriging* kriging,
+                                                     const std::vector<geostat::Reading>& batch,
+                                                     const std::vector<std::string>& ids) {
+  std::vector<std::string> errors;
+  // Together: one variogram fit and one pass over the cells they change, so a burst costs
+  // about what one reading does.
+  const size_t before = kriging->readings();
+  auto update = kriging->AddAll(batch);
+  if (update.ok()) return errors;
+  // The engine kept the readings before the one it could not take; from that one on they join
+  // one at a time, so that only a reading the engine refuses on its own is left out.
+  for (size_t i = kriging->readings() - before; i < batch.size(); ++i) {
+    if (auto one = kriging->Add(batch[i]); !one.ok()) {
+      errors.push_back("kriging reading " + ids[i] + " failed: " + one.status().ToString());
+    }
+  }
+  return errors;
+}
+
+void KrigingSessions::HandOver(Session& s) {
+  // A few readings make a short update; behind, half the backlog at a time, so that throughput
+  // grows with the backlog while the maps keep coming.
+  const size_t take =
+      options_.background
+          ? std::min(s.queued.size(), std::max(options_.max_batch_readings, s.queued.size() / 2))
+          : s.queued.size();
+  std::vector<geostat::Reading> batch;
+  std::vector<std::string> ids;
+  batch.reserve(take);
+  for (size_t k = 0; k < take; ++k) {
+    const msg::Measurement& m = s.accepted[s.queued[k]];
+    batch.push_back({m.position().east_m(), m.position().north_m(), m.value()});
+    ids.push_back(m.measurement_id());
+  }
+  s.queued.erase(s.queued.begin(), s.queued.begin() + static_cast<std::ptrdiff_t>(take));
+  s.dirty = !s.queued.empty();
+  // Readings are queued in arrival order, so the map counts the accepted ones up to the
+  // last handed over, and names each agent's newest among them.
+  s.handed = s.queued.empty() ? s.accepted.size() : s.queued.front();
+  if (s.queued.empty()) {
+    s.handed_newest = s.newest_of_agent;
+  } else {
+    // Some agent's newest reading may still wait: its newest among the handed ones.
+    s.handed_newest.clear();
+    for (size_t i = 0; i < s.handed; ++i) {
+      const msg::Measurement& m = s.accepted[i];
+      auto it = s.handed_newest.find(m.agent_id());
+      if (it == s.handed_newest.end() || s.accepted[it->second].agent_seq() < m.agent_seq()) {
+        s.handed_newest[m.agent_id()] = i;
+      }
+    }
+  }
+  s.map_due = true;
+  Session* session = &s;
+  auto job = [session, batch = std::move(batch), ids = std::move(ids)] {
+    session->errors = KrigeBatch(session->kriging.get(), batch, ids);
+    session->update_memory_bytes = session->kriging->MemoryBytes();
+  };
+  if (options_.background) {
+    if (s.worker == nullptr) s.worker = std::make_unique<SessionWorker>(wake_);
+    s.worker->Start(std::move(job));
+  } else {
+    job();
+  }
+}
+
+void KrigingSessions::CollectMap(const std::string& id, Session& s, int64_t now_ms,
+                                 const std::function<bool(const std::string&)>& may_publish,
+                                 std::vector<msg::MapEstimate>* maps) {
+  if (!s.map_due) return;
+  if (s.worker != nullptr) {
+    if (!s.worker->finished()) return;
+    s.worker->Collect();
+  }
+  s.map_due = false;
+  s.memory_bytes = s.update_memory_bytes;
+  for (const std::string& error : s.errors) {
+    Count("kriging_errors");
+    BIONIC_LOG(Error) << "session " << id << ": " << error;
+  }
+  s.errors.clear();
+  if (may_publish && !may_publish(id)) {
+    // Ownership moved while the update ran: no map, but the next owner's turn (ours again,
+    // perhaps) must publish one.
+    s.dirty = true;
+    return;
+  }
+  // A map counting no more readings than one already out adds nothing (a restart or a
+  // takeover that has nothing new yet), and one counting fewer would step back.
+  if (s.handed <= s.known_count && !s.grid_changed && !s.republish) return;
+  s.grid_changed = s.republish = false;
+  s.known_count = static_cast<uint32_t>(s.handed);
+  maps->push_back(MakeMap(&s, now_ms));
+  Count("maps_published");
+}
+
 std::vector<msg::MapEstimate> KrigingSessions::Flush(
     int64_t now_ms, const std::function<bool(const std::string&)>& may_publish) {
   std::vector<msg::MapEstimate> maps;
   for (auto& [id, s] : sessions_) {
-    if (!s.served || !s.dirty) continue;
-    if (may_publish && !may_publish(id)) continue;
-    for (size_t index : s.queued) {
-      const msg::Measurement& m = s.accepted[index];
-      auto update = s.kriging->Add({m.position().east_m(), m.position().north_m(), m.value()});
-      if (!update.ok()) {
-        Count("kriging_errors");
-        BIONIC_LOG(Error) << "session " << id << ": kriging reading " << m.measurement_id()
-                          << " failed: " << update.status().ToString();
-      }
+    if (!s.served) continue;
+    // A finished update's map first, so that the next batch goes to the worker at once.
+    CollectMap(id, s, now_ms, may_publish, &maps);
+    const bool idle = s.worker == nullptr || s.worker->idle();
+    if (s.dirty && idle && (!may_publish || may_publish(id))) {
+      HandOver(s);
+      // Without workers the update has run: its map too.
+      if (!options_.background) CollectMap(id, s, now_ms, may_publish, &maps);
     }
-    s.queued.clear();
-    s.dirty = false;
-    // A map counting no more readings than one already out adds nothing (a restart or a
-    // takeover that has nothing new yet), and one counting fewer would step back.
-    if (s.accepted.size() <= s.known_count && !s.grid_changed && !s.republish) continue;
-    s.grid_changed = s.republish = false;
-    s.known_count = static_cast<uint32_t>(s.accepted.size());
-    maps.push_back(MakeMap(&s, now_ms));
-    Count("maps_published");
   }
   return maps;
 }

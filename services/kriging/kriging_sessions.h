@@ -21,6 +21,7 @@
 #include <bionic/msg/SessionConfig.h>
 
 #include "geostat/live_kriging.h"
+#include "kriging/session_worker.h"
 #include "session/session_spec.h"
 
 namespace bionic::kriging {
@@ -49,6 +50,15 @@ struct KrigingServiceOptions {
   // When a session is kriged in a moving neighbourhood (from 2,000 readings, or once the
   // global engine would hold 256 MB; 64 nearest).
   geostat::LocalKrigingSwitch local;
+  // Each served session krigs on a thread of its own (SessionWorker), and Flush publishes a
+  // session's map once its update is done: a long update holds up no other session. False
+  // (the default, for tests): Flush krigs and publishes at once.
+  bool background = false;
+  // With `background`, readings handed to a session's update: this many, or half of those
+  // waiting when more wait. An update of a few readings changes a few neighbourhoods and comes
+  // out soon; a backlog is taken in halves, so that its updates grow with it but each leaves
+  // the newest readings to a shorter next one.
+  size_t max_batch_readings = 32;
   // Readings for a session whose configuration has not arrived yet wait this long (ms) and at
   // most this many per session, then count as rejected.
   // kRendezvous: a new owner of a session that already has maps skips this many versions, so
@@ -73,6 +83,9 @@ enum class Outcome {
 class KrigingSessions {
  public:
   explicit KrigingSessions(const KrigingServiceOptions& options);
+  // With `background`: runs (on a worker's thread) whenever an update is done, so that the
+  // caller's loop comes round to Flush.
+  void SetWake(std::function<void()> wake) { wake_ = std::move(wake); }
 
   // Krigs the session and publishes its maps.
   bool Serves(const std::string& session_id) const;
@@ -97,7 +110,9 @@ class KrigingSessions {
   void Release(const std::string& session_id);
   // Incorporates every queued reading of the served sessions; one map per session that holds
   // more readings than the newest map known of it (or whose grid changed). `may_publish`, when
-  // set, can hold a session back: its readings stay queued for a later Flush.
+  // set, can hold a session back: its readings stay queued for a later Flush. With
+  // `background`, a session's readings go to its worker when it is free, and its map comes
+  // out of the Flush after the update is done.
   std::vector<msg::MapEstimate> Flush(
       int64_t now_ms, const std::function<bool(const std::string&)>& may_publish = {});
 
@@ -151,17 +166,42 @@ class KrigingSessions {
     // earlier incarnation that no store kept): ours was dropped as older, so it goes out again,
     // numbered above that one.
     bool republish = false;
+    // The readings handed to the kriging (the first `handed` accepted ones) and each agent's
+    // newest among them: what the map being made counts and names.
+    size_t handed = 0;
+    std::map<std::string, size_t> handed_newest;
+    bool map_due = false;  // an update was handed over and its map not yet made
+    // Written by the update, read once it is collected.
+    std::vector<std::string> errors;
+    size_t update_memory_bytes = 0;
+    size_t memory_bytes = 0;                // the kriging's, as of the last update collected
+    std::unique_ptr<SessionWorker> worker;  // last: it finishes its job before the rest goes
   };
   struct Pending {
     std::vector<std::pair<int64_t, msg::Measurement>> readings;
   };
 
   Status Rebuild(Session* s);
+  // Waits for the session's update in progress and drops its map.
+  void Settle(Session* s);
+  // Hands the session's queued readings (at most max_batch_readings with `background`) to its
+  // update: on its worker, or at once.
+  void HandOver(Session& s);
+  // The map of the session's finished update, if there is one to publish.
+  void CollectMap(const std::string& id, Session& s, int64_t now_ms,
+                  const std::function<bool(const std::string&)>& may_publish,
+                  std::vector<msg::MapEstimate>* maps);
+  // The update of a batch: the readings join the kriging together, and one at a time after
+  // one the engine refuses. Returns the errors, for the loop to count.
+  static std::vector<std::string> KrigeBatch(geostat::LiveKriging* kriging,
+                                             const std::vector<geostat::Reading>& batch,
+                                             const std::vector<std::string>& ids);
   Outcome Accept(Session* s, const msg::Measurement& m, session::Rejection* rejection);
   msg::MapEstimate MakeMap(Session* s, int64_t now_ms);
   void Count(const std::string& name) { ++counters_[name]; }
 
   KrigingServiceOptions options_;
+  std::function<void()> wake_;
   std::map<std::string, Session> sessions_;
   std::map<std::string, Pending> pending_;
   std::map<std::string, uint64_t> seen_versions_;

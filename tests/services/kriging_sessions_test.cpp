@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <map>
+#include <mutex>
 
 #include "services/test_session.h"
 
@@ -205,6 +209,105 @@ TEST(KrigingSessions, ALargeSessionIsKrigedLocallyAndSaysSoInItsMapAndLoad) {
   EXPECT_EQ(loads[0].readings, 40u);
   EXPECT_EQ(loads[0].neighbourhood_nmax, 12u);
   EXPECT_GT(loads[0].locations, 0u);
+}
+
+TEST(KrigingSessions, InTheBackgroundEachSessionsMapComesWhenItsUpdateIsDone) {
+  // The same readings krig to the same maps whether Flush krigs them or the workers do.
+  KrigingServiceOptions background;
+  background.background = true;
+  background.max_batch_readings = 64;  // every queued reading in one update, as Flush takes them
+  KrigingSessions sync({}), async(background);
+  std::mutex mutex;
+  std::condition_variable woken;
+  int wakes = 0;
+  async.SetWake([&] {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++wakes;
+    }
+    woken.notify_all();
+  });
+  const session::SessionSpec big = TestSpec("big", 60), small = TestSpec("small");
+  for (KrigingSessions* k : {&sync, &async}) {
+    ASSERT_TRUE(k->OnConfig(session::ConfigFromSpec(big), 0).ok());
+    ASSERT_TRUE(k->OnConfig(session::ConfigFromSpec(small), 0).ok());
+    for (uint32_t i = 1; i <= 40; ++i) {
+      const int c = static_cast<int>(i * 7 % 60), r = static_cast<int>(i * 13 % 60);
+      k->OnMeasurement(TestReading(big, "a", i, c, r, 0.01 * (i % 17)), 0);
+      if (i <= 5) k->OnMeasurement(TestReading(small, "b", i, i, 2 * i, 0.1 * i), 0);
+    }
+  }
+  std::map<std::string, msg::MapEstimate> expected, got;
+  for (msg::MapEstimate& m : sync.Flush(0)) expected[m.session_id()] = m;
+  ASSERT_EQ(expected.size(), 2u);
+  // The first Flush hands both updates over; each map comes out of a later one.
+  for (msg::MapEstimate& m : async.Flush(0)) got[m.session_id()] = m;
+  while (got.size() < 2) {
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      // Bounded so that a lost wake-up fails the test instead of hanging it.
+      ASSERT_TRUE(woken.wait_for(lock, std::chrono::minutes(1), [&] { return wakes > 0; }));
+      --wakes;
+    }
+    ASSERT_TRUE(async.has_work());
+    for (msg::MapEstimate& m : async.Flush(0)) {
+      EXPECT_EQ(got.count(m.session_id()), 0u) << "one map per update";
+      got[m.session_id()] = m;
+    }
+  }
+  for (const auto& [id, map] : expected) {
+    EXPECT_EQ(got[id].measurement_count(), map.measurement_count()) << id;
+    EXPECT_EQ(got[id].estimate(), map.estimate()) << id;
+    EXPECT_EQ(got[id].variance(), map.variance()) << id;
+    EXPECT_EQ(got[id].triggers().size(), map.triggers().size()) << id;
+  }
+  // A reading that arrives while nothing runs starts the next update.
+  async.OnMeasurement(TestReading(small, "b", 6, 9, 9, 0.3), 0);
+  EXPECT_TRUE(async.has_work());
+}
+
+TEST(KrigingSessions, AFloodIsKrigedInBatchesWhoseMapsCountWhatTheyHold) {
+  KrigingServiceOptions options;
+  options.background = true;
+  options.max_batch_readings = 16;
+  KrigingSessions sessions(options);
+  std::mutex mutex;
+  std::condition_variable woken;
+  int wakes = 0;
+  sessions.SetWake([&] {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++wakes;
+    }
+    woken.notify_all();
+  });
+  const session::SessionSpec spec = TestSpec("s1");
+  ASSERT_TRUE(sessions.OnConfig(session::ConfigFromSpec(spec), 0).ok());
+  for (uint32_t i = 1; i <= 40; ++i) {
+    // Two agents in turn: a's readings are 1, 3, 5, …; b's 2, 4, 6, …
+    const std::string agent = i % 2 == 1 ? "a" : "b";
+    sessions.OnMeasurement(TestReading(spec, agent, (i + 1) / 2, static_cast<int>(i % 20),
+                                       static_cast<int>(i / 2 % 20), 0.01 * (i % 7)),
+                           0);
+  }
+  std::vector<uint32_t> counts;
+  for (int round = 0; round < 100 && (counts.empty() || counts.back() < 40); ++round) {
+    for (const msg::MapEstimate& m : sessions.Flush(0)) {
+      counts.push_back(m.measurement_count());
+      // Each map names every agent's newest reading among those it holds, and no later one.
+      for (const msg::MapTrigger& t : m.triggers()) {
+        EXPECT_EQ(t.agent_seq(), m.measurement_count() / 2) << t.agent_id();
+      }
+    }
+    if (!counts.empty() && counts.back() == 40) break;
+    ASSERT_TRUE(sessions.has_work()) << "an update is running or due";
+    std::unique_lock<std::mutex> lock(mutex);
+    // Bounded so that a lost wake-up fails the test instead of hanging it.
+    ASSERT_TRUE(woken.wait_for(lock, std::chrono::minutes(1), [&] { return wakes > 0; }));
+    --wakes;
+  }
+  EXPECT_EQ(counts, (std::vector<uint32_t>{16, 32, 40}));
+  EXPECT_FALSE(sessions.has_work());
 }
 
 }  // namespace

@@ -83,6 +83,8 @@ class ServicePump {
   }
   // `fn` runs after the handlers of every turn.
   void EachTurn(std::function<void()> fn) { each_turn_.push_back(std::move(fn)); }
+  // Starts a turn now rather than at the next sample or period; safe from any thread.
+  void Wake() { wakeup_.Notify(); }
 
   // The first endpoint that could not be made, else Ok.
   const Status& status() const { return status_; }

@@ -1,6 +1,7 @@
 // `bionic bench`: benchmarks that print figures (they are not tests and assert nothing).
 #include <iostream>
 
+#include "bench/flood_bench.h"
 #include "bench/gateway_bench.h"
 #include "bench/kriging_bench.h"
 #include "bench/latency_bench.h"
@@ -80,6 +81,25 @@ void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
       status = bench::RunLatencyBench(*latency, std::cout);
     }
     context.exit_code = ReportStatus("bench latency", status);
+  });
+
+  auto flood = std::make_shared<bench::FloodBenchOptions>();
+  CLI::App* f = bench->add_subcommand(
+      "flood", "An honest session's round trips alone and beside a session that floods readings");
+  f->add_option("--honest-agents", flood->honest_agents, "Agents of the honest session")
+      ->capture_default_str();
+  f->add_option("--samples", flood->samples, "Honest round trips timed per phase")
+      ->capture_default_str();
+  f->add_option("--readings", flood->flood_readings, "Readings the flood sends")
+      ->capture_default_str();
+  f->add_option("--grid", flood->flood_grid_cells, "Flood grid cells on a side (4 m cells)")
+      ->capture_default_str();
+  f->add_option("--rate", flood->flood_rate_per_s, "Flood readings per second at most")
+      ->capture_default_str();
+  f->add_option("--flood-agents", flood->flood_agents, "Agents the flood's readings come from")
+      ->capture_default_str();
+  f->callback([flood, &context] {
+    context.exit_code = ReportStatus("bench flood", bench::RunFloodBench(*flood, std::cout));
   });
 
   auto gateway = std::make_shared<bench::GatewayBenchOptions>();

@@ -1,0 +1,31 @@
+// `bionic bench flood`: whether a session is served in its own time. Starts kriging and the
+// planner as processes on a private DDS domain; this process plays an honest session (a few
+// agents, each sending a reading and waiting for the goal that answers it) and, in a second
+// phase, a flooding session beside it: one big grid and readings published as fast as a rate
+// allows, anywhere in their cells (GPS positions). It prints the honest round trip's p50/p95
+// alone and beside the flood, the flood's reading-to-map latency and the services' memory.
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "core/status.h"
+
+namespace bionic::bench {
+
+struct FloodBenchOptions {
+  int honest_agents = 4;
+  int honest_grid_cells = 100;  // square grid of 1 m cells
+  int samples = 200;            // honest round trips timed in each phase
+  int flood_readings = 20000;
+  int flood_grid_cells = 500;  // square grid, 4 m cells: 250,000 cells
+  double flood_rate_per_s = 100.0;
+  int flood_agents = 20;   // the flood's readings come from this many agents in turn
+  std::string executable;  // the bionic binary; empty: this one
+  int domain_id = -1;      // -1: derived from the process id
+  uint64_t seed = 1;
+};
+
+Status RunFloodBench(const FloodBenchOptions& options, std::ostream& out);
+
+}  // namespace bionic::bench

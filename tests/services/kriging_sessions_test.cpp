@@ -306,7 +306,8 @@ TEST(KrigingSessions, AFloodIsKrigedInBatchesWhoseMapsCountWhatTheyHold) {
     ASSERT_TRUE(woken.wait_for(lock, std::chrono::minutes(1), [&] { return wakes > 0; }));
     --wakes;
   }
-  EXPECT_EQ(counts, (std::vector<uint32_t>{16, 32, 40}));
+  // Half of the 40 waiting, then 16 of the 20 left (half would be fewer), then the last 4.
+  EXPECT_EQ(counts, (std::vector<uint32_t>{20, 36, 40}));
   EXPECT_FALSE(sessions.has_work());
 }
 

@@ -143,12 +143,7 @@ Status LocalKriging::KrigeAll() {
 }
 
 Status LocalKriging::KrigeSpans(const std::vector<RowSpan>& spans) {
-  LocationCovariances covariances;
-  covariances.x = &loc_x_;
-  covariances.y = &loc_y_;
-  covariances.value = &loc_value_;
-  covariances.model = model_;
-  covariances.options = options_;
+  const LocationCovariances covariances = Covariances();
   const size_t nmax = std::min(neighbourhood_.nmax, loc_x_.size());
   std::atomic<size_t> failed{0};
   ParallelFor(spans.size(), threads_, kRowsPerChunk, [&](size_t begin, size_t end) {
@@ -282,14 +277,7 @@ Status LocalKriging::AddAllWithModel(const std::vector<Reading>& readings,
     StoreReading(r, &merged);
   }
   search_->Grow(loc_x_.size());
-  const VariogramModel previous = model_;
-  model_ = model;
-  const Status status = KrigeAll();
-  if (!status.ok()) {
-    model_ = previous;
-    BIONIC_RETURN_IF_ERROR(KrigeAll());
-  }
-  return status;
+  return KrigeAllWith(model);
 }
 
 Status LocalKriging::SetModel(const VariogramModel& model) {
@@ -308,6 +296,10 @@ Status LocalKriging::SetModel(const VariogramModel& model) {
     model_ = model;
     return Status::Ok();
   }
+  return KrigeAllWith(model);
+}
+
+Status LocalKriging::KrigeAllWith(const VariogramModel& model) {
   const VariogramModel previous = model_;
   model_ = model;
   const Status status = KrigeAll();
@@ -318,14 +310,19 @@ Status LocalKriging::SetModel(const VariogramModel& model) {
   return status;
 }
 
-StatusOr<std::vector<Prediction>> LocalKriging::Predict(
-    const std::vector<TargetPoint>& targets) const {
+LocationCovariances LocalKriging::Covariances() const {
   LocationCovariances covariances;
   covariances.x = &loc_x_;
   covariances.y = &loc_y_;
   covariances.value = &loc_value_;
   covariances.model = model_;
   covariances.options = options_;
+  return covariances;
+}
+
+StatusOr<std::vector<Prediction>> LocalKriging::Predict(
+    const std::vector<TargetPoint>& targets) const {
+  const LocationCovariances covariances = Covariances();
   const size_t nmax = std::min(neighbourhood_.nmax, loc_x_.size());
   NeighbourhoodSystem system(covariances, nmax);
   std::vector<Neighbour> neighbours;

@@ -22,6 +22,7 @@
 #include "core/grid.h"
 #include "core/status.h"
 #include "geostat/neighbour_search.h"
+#include "geostat/neighbourhood_system.h"
 #include "geostat/ordinary_kriging.h"
 #include "geostat/variogram_model.h"
 
@@ -105,6 +106,11 @@ class LocalKriging {
   };
   Status KrigeSpans(const std::vector<RowSpan>& spans);
   Status KrigeAll();
+  // Krigs every cell with `model`; when that fails, with the model in use again (and returns
+  // the failure).
+  Status KrigeAllWith(const VariogramModel& model);
+  // What a neighbourhood system reads of this engine.
+  LocationCovariances Covariances() const;
   // The squared radius within which a location changes some cell's neighbourhood.
   double ReachOfAnyCell2() const;
   // Adds to `spans` (one per row, indexed by row; col_begin < 0 when empty) the cells whose

@@ -61,7 +61,7 @@ bionic_unit_test(gstat_agreement_test geostat/gstat_agreement_test.cpp geostat/l
 target_link_libraries(gstat_agreement_test PRIVATE bionic::geostat)
 bionic_unit_test(variogram_test geostat/variogram_test.cpp)
 target_link_libraries(variogram_test PRIVATE bionic::geostat)
-bionic_unit_test(live_kriging_test geostat/live_kriging_test.cpp)
+bionic_unit_test(live_kriging_test geostat/live_kriging_test.cpp geostat/kriging_footprint_test.cpp)
 target_link_libraries(live_kriging_test PRIVATE bionic::geostat)
 add_test(NAME cli.krige COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/krige_cli_test.sh $<TARGET_FILE:bionic>
          ${CMAKE_CURRENT_SOURCE_DIR}/data)

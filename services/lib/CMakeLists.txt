@@ -15,7 +15,8 @@ target_include_directories(bionic_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIR
 add_library(bionic_geostat STATIC
   geostat/variogram_model.cpp geostat/empirical_variogram.cpp geostat/variogram_fit.cpp
   geostat/ordinary_kriging.cpp geostat/neighbour_search.cpp geostat/neighbourhood_system.cpp
-  geostat/local_kriging.cpp geostat/live_kriging.cpp geostat/proxy_maps.cpp)
+  geostat/local_kriging.cpp geostat/live_kriging.cpp geostat/kriging_footprint.cpp
+  geostat/proxy_maps.cpp)
 add_library(bionic::geostat ALIAS bionic_geostat)
 target_link_libraries(bionic_geostat PUBLIC bionic::core Eigen3::Eigen PRIVATE Ceres::ceres)
 target_include_directories(bionic_geostat SYSTEM PRIVATE ${Boost_INCLUDE_DIRS} ${NANOFLANN_INCLUDE_DIR})
@@ -61,7 +62,7 @@ target_link_libraries(bionic_dds PUBLIC bionic::core bionic::dds_types fastrtps 
   nlohmann_json::nlohmann_json)
 
 # The session model: a SessionConfig as the grid, frame, obstacles and settings the libraries take.
-add_library(bionic_session STATIC session/session_spec.cpp)
+add_library(bionic_session STATIC session/session_spec.cpp session/kriging_capacity.cpp)
 target_link_libraries(bionic_session PUBLIC bionic::search bionic::geostat bionic::dds)
 
 # The SQLite store of sessions, readings, maps and goals, and its exports.

@@ -1,6 +1,8 @@
 #include "geostat/live_kriging.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace bionic::geostat {
 namespace {
@@ -22,6 +24,20 @@ bool LocalKrigingSwitch::Local(size_t readings, size_t cells) const {
   const double bytes = 8.0 * static_cast<double>(readings) *
                        (static_cast<double>(readings) + static_cast<double>(cells));
   return bytes > static_cast<double>(max_global_bytes);
+}
+
+size_t LocalKrigingSwitch::MostGlobalReadings(size_t cells) const {
+  size_t most = from_readings > 0 ? from_readings - 1 : SIZE_MAX;
+  if (max_global_bytes > 0) {
+    // The positive root of 8·n·(n + cells) = max_global_bytes, then the integer either side.
+    const double c = static_cast<double>(cells);
+    const double root = 0.5 * (std::sqrt(c * c + 0.5 * static_cast<double>(max_global_bytes)) - c);
+    size_t n = std::min(most, static_cast<size_t>(std::max(0.0, std::floor(root))));
+    while (n > 0 && Local(n, cells)) --n;
+    while (n < most && !Local(n + 1, cells)) ++n;
+    most = n;
+  }
+  return most;
 }
 
 bool LiveKrigingOptions::IsValid(std::string* error) const {
@@ -199,8 +215,10 @@ Status LiveKriging::CreateEngine(size_t readings_before) {
       status = engine.status();
     }
   } else {
-    auto engine =
-        OrdinaryKriging::Create(options_.grid, last_fit_.model, readings_, options_.kriging);
+    KrigingOptions kriging = options_.kriging;
+    const size_t most = options_.local.MostGlobalReadings(options_.grid.cells());
+    if (most != SIZE_MAX) kriging.max_grown_locations = most;
+    auto engine = OrdinaryKriging::Create(options_.grid, last_fit_.model, readings_, kriging);
     if (engine.ok()) {
       global_ = std::move(engine).value();
     } else {

@@ -14,26 +14,11 @@
 
 #include "geostat/empirical_variogram.h"
 #include "geostat/local_kriging.h"
+#include "geostat/neighbourhood_options.h"
 #include "geostat/ordinary_kriging.h"
 #include "geostat/variogram_fit.h"
 
 namespace bionic::geostat {
-
-// When a live session's maps are kriged in a moving neighbourhood instead of from every reading.
-struct LocalKrigingSwitch {
-  // From this many readings on; 0: not by count. Below it (and the memory budget) the study's
-  // sessions, up to 800 readings, stay global.
-  size_t from_readings = 2000;
-  // Or as soon as the global engine would hold more than this many bytes: its factor (n² doubles)
-  // and its covariances with the cells (up to n × cells doubles); 0: not by memory.
-  size_t max_global_bytes = size_t{256} << 20;
-  // The neighbourhood once local (nmax 64, no distance limit by default).
-  NeighbourhoodOptions neighbourhood;
-
-  bool IsValid(std::string* error) const;
-  // True when `readings` readings on `cells` cells are kriged locally.
-  bool Local(size_t readings, size_t cells) const;
-};
 
 struct LiveKrigingOptions {
   GridSpec grid;

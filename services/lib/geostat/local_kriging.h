@@ -22,22 +22,12 @@
 #include "core/grid.h"
 #include "core/status.h"
 #include "geostat/neighbour_search.h"
+#include "geostat/neighbourhood_options.h"
 #include "geostat/neighbourhood_system.h"
 #include "geostat/ordinary_kriging.h"
 #include "geostat/variogram_model.h"
 
 namespace bionic::geostat {
-
-struct NeighbourhoodOptions {
-  // The nearest locations each cell is kriged from (gstat's nmax), 1 to kMaxNeighbours.
-  size_t nmax = 64;
-  // Only locations within this distance of the cell, metres (gstat's maxdist, inclusive);
-  // infinity: no limit.
-  double maxdist_m = std::numeric_limits<double>::infinity();
-  static constexpr size_t kMaxNeighbours = 1024;
-
-  bool IsValid(std::string* error) const;
-};
 
 // How a map was kriged, for people: "global Ordinary Kriging (every reading)" for nmax 0,
 // "moving neighbourhood (each cell from its 64 nearest locations)" otherwise.

@@ -652,8 +652,11 @@ void OrdinaryKriging::KernelBlock(int row_begin, int row_end, size_t skip, RowMa
 
 void OrdinaryKriging::EnsureCapacity(size_t locations) {
   if (locations <= capacity_) return;
-  const size_t target = std::max<size_t>(
+  size_t target = std::max<size_t>(
       {locations, 64, capacity_ + capacity_ / 2, capacity_ == 0 ? options_.reserve_locations : 0});
+  if (options_.max_grown_locations > 0) {
+    target = std::max(locations, std::min(target, options_.max_grown_locations));
+  }
   Eigen::MatrixXd factor = Eigen::MatrixXd::Zero(target, target);
   Eigen::VectorXd u = Eigen::VectorXd::Zero(target), w = Eigen::VectorXd::Zero(target);
   if (capacity_ > 0) {
@@ -1051,6 +1054,10 @@ StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::AppendLocation(const Readi
   EnsureCapacity(n + 1);
   const LocationKernel kernel = KernelFor(reading.x_m, reading.y_m);
   const bool store = kernel.explicit_row >= 0;
+  // Grown by a quarter, as a rebuild sizes it, not doubled: the boxes are most of the engine.
+  if (box_values_end_ > box_values_.capacity()) {
+    box_values_.reserve(box_values_end_ + box_values_end_ / 4);
+  }
   box_values_.resize(box_values_end_);
   if (!store) kernels_.push_back(kernel);  // the table serves its row at once
   const size_t w = static_cast<size_t>(grid_.width);

@@ -74,6 +74,10 @@ struct KrigingOptions {
   // about ten times over.
   size_t reserve_locations = 0;
   static constexpr size_t kMaxReservedLocations = 16384;
+  // Growing by half stops here (0: no ceiling): beyond it the factor is sized to what is held.
+  // A caller that hands the readings to another engine at a known count (the live switch to a
+  // moving neighbourhood) keeps the factor from growing to room it will never use.
+  size_t max_grown_locations = 0;
 
   bool IsValid(std::string* error) const;
 };

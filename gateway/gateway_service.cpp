@@ -46,6 +46,10 @@ bool GatewayOptions::IsValid(std::string* error) const {
     *error = "the agent silence must be at least 10 s";
     return false;
   }
+  if (kriging_memory_mib < 64) {
+    *error = "the kriging memory budget must be at least 64 MiB";
+    return false;
+  }
   return true;
 }
 
@@ -265,6 +269,7 @@ Status GatewayService::MakeRegistry(const Certificate& certificate, int http_por
   r.agent_silence_ms = static_cast<int64_t>(options_.agent_silence_s) * 1000;
   r.rate_per_s = options_.rate_per_s;
   r.rate_burst = options_.rate_burst;
+  r.kriging_budget.memory_mib = options_.kriging_memory_mib;
   hub_ = std::make_unique<EventHub>(static_cast<uint64_t>(NowUnixMs()) * 1000);
   Outbox recovered;
   auto registry = Registry::Create(store_.get(), hub_.get(), r, &recovered);

@@ -49,6 +49,9 @@ struct GatewayOptions {
   int agent_silence_s = static_cast<int>(session::kAgentSilenceTimeoutMs / 1000);
   double rate_per_s = 10.0;  // requests per agent per second (burst rate_burst)
   double rate_burst = 20.0;
+  // The kriging service's memory budget that sessions are admitted against, MiB
+  // (RegistryOptions::kriging_budget).
+  size_t kriging_memory_mib = session::KrigingBudget{}.memory_mib;
   // Called once both listeners are bound (with the ports chosen when 0 was asked for).
   std::function<void(int http_port, int https_port)> on_listening;
 

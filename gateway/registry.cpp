@@ -249,6 +249,7 @@ StatusOr<api::CreateSessionResponse> Registry::CreateSession(
   BIONIC_RETURN_IF_ERROR(
       BelowBound(ActiveCount(), options_.max_sessions, &Status::ResourceExhausted,
                  "the gateway runs the most sessions it can at once; end one to start another"));
+  BIONIC_RETURN_IF_ERROR(AdmitKriging(r));
   std::string id;
   do {
     id = "s-" + RandomToken(3);
@@ -319,7 +320,9 @@ size_t Registry::ReadingCount() const {
 }
 
 api::Session Registry::SessionView(const SessionRecord& s, bool admin) const {
-  return gateway::SessionView(s, admin, options_.public_base_url);
+  api::Session v = gateway::SessionView(s, admin, options_.public_base_url);
+  v.set_readings_max(static_cast<uint32_t>(options_.max_readings_per_session));
+  return v;
 }
 
 api::AgentList Registry::AgentList(const SessionRecord& s, int64_t now_ms) const {

@@ -30,6 +30,7 @@
 #include "gateway/rate_limiter.h"
 #include "gateway/registry_records.h"
 #include "gateway/tokens.h"
+#include "session/kriging_capacity.h"
 #include "session/session_spec.h"
 
 namespace bionic::gateway {
@@ -78,6 +79,10 @@ struct RegistryOptions {
   int max_readings_per_session = 20000;
   int max_readings = 400000;        // Measurement holds dds::kMaxReadingsPerEntity (500000)
   int64_t max_grid_cells = 250000;  // width × height: 500 × 500, or 1000 × 250
+  // What the kriging service can hold (docs/geostatistics.md, "Capacity"): a session is
+  // admitted only while every kept session, the running ones at max_readings_per_session and
+  // the ended ones at what they hold, leaves room for it at its own bound.
+  session::KrigingBudget kriging_budget;
   // Joins per session: a burst for a team scanning the QR code at once, then a steady rate.
   double join_rate_per_s = 2.0;
   double join_burst = 120.0;
@@ -243,6 +248,12 @@ class Registry {
   size_t ActiveCount() const;
   size_t AgentCount() const;
   size_t ReadingCount() const;
+  // The most a session's kriging can hold: a running one up to its reading bound, an ended one
+  // at what it holds (bytes).
+  size_t KrigingBytesOf(const SessionRecord& s) const;
+  size_t KrigingBytesCommitted() const;
+  // Ok when the kriging budget has room for a session of the checked request `r` at its bound.
+  Status AdmitKriging(const api::CreateSessionRequest& r) const;
   api::Session SessionView(const SessionRecord& s, bool admin) const;
   api::AgentList AgentList(const SessionRecord& s, int64_t now_ms) const;
   // The dashboard's "agents" event: every agent of `s` as AgentView shows it, now if `at_once`

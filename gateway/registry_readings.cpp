@@ -301,6 +301,19 @@ void Registry::OnServiceSeen(const msg::ServiceStatus& status, int64_t now_ms) {
   } else {
     service_problems_.erase(status.service_id());
   }
+  // Sessions the gateway did not admit (published on DDS by others) can still fill the kriging
+  // service: what it reports holding is checked against the same budget.
+  uint64_t held = 0;
+  for (const msg::SessionLoad& load : status.loads()) held += load.memory_bytes();
+  const std::string memory_key = status.service_id() + " memory";
+  if (held > options_.kriging_budget.memory_bytes()) {
+    service_problems_[memory_key] = status.service_id() + " holds " +
+                                    std::to_string(session::MibOf(held)) +
+                                    " MiB for its sessions, more than the kriging budget of " +
+                                    std::to_string(options_.kriging_budget.memory_mib) + " MiB";
+  } else {
+    service_problems_.erase(memory_key);
+  }
 }
 
 void Registry::set_recovery_problem(const std::string& problem) {
@@ -326,6 +339,8 @@ api::Health Registry::Health(int64_t now_ms, const std::vector<api::Limit>& extr
   size_t fullest = 0;
   for (const auto& [id, s] : sessions_) fullest = std::max(fullest, s.readings.size());
   limit("readingsInOneSession", fullest, options_.max_readings_per_session);
+  limit("krigingMemoryMb", session::MibOf(KrigingBytesCommitted()),
+        options_.kriging_budget.memory_mib);
   for (const api::Limit& l : extra) *h.add_limits() = l;
   for (const api::Limit& l : h.limits()) {
     if (l.max() > 0 && l.used() >= l.max()) {

@@ -15,10 +15,10 @@ set_tests_properties(webapp.unit PROPERTIES
   ENVIRONMENT "BIONIC_SENSOR_SIM=$<TARGET_FILE:bionic-sensor-sim>" TIMEOUT 60)
 
 # Each scenario runs its own processes on its own DDS domain (phones 180, offline 181, link 182,
-# field 183, a11y 184, cross_origin 185, restart 186, sensor_profile 187) and lets the gateway
-# choose free ports, so they may run in parallel. `field` needs gdalinfo (gdal-bin) and sqlite3;
-# `a11y` and `restart` need @axe-core/playwright.
-foreach(scenario phones offline link field a11y cross_origin restart sensor_profile)
+# field 183, a11y 184, cross_origin 185, restart 186, sensor_profile 187, limits 188) and lets
+# the gateway choose free ports, so they may run in parallel. `field` needs gdalinfo (gdal-bin)
+# and sqlite3; `a11y` and `restart` need @axe-core/playwright.
+foreach(scenario phones offline link field a11y cross_origin restart sensor_profile limits)
   add_test(NAME e2e.${scenario}
            COMMAND ${BIONIC_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${scenario}.test.mjs
                    $<TARGET_FILE:bionic> $<TARGET_FILE:bionic-sensor-sim>)

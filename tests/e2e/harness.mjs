@@ -142,9 +142,9 @@ export function startServices({ domain, store }) {
 }
 
 /** The gateway; resolves once it listens, with its ports. */
-export async function startGateway({ domain, dataDir, httpPort = 0, httpsPort = 0, adminToken }) {
+export async function startGateway({ domain, dataDir, httpPort = 0, httpsPort = 0, adminToken, extraArgs = [] }) {
   const args = ['gateway', '--http-port', String(httpPort), '--https-port', String(httpsPort),
-    '--data-dir', dataDir, '--webapp', WEBAPP_DIR];
+    '--data-dir', dataDir, '--webapp', WEBAPP_DIR, ...extraArgs];
   if (adminToken) args.push('--admin-token', adminToken);
   const child = new Child('gateway', BIONIC, args, ddsEnv(domain));
   const http = await child.waitForLine(/gateway: http:\/\/127\.0\.0\.1:(\d+)/);
@@ -152,7 +152,7 @@ export async function startGateway({ domain, dataDir, httpPort = 0, httpsPort = 
   child.httpPort = Number(http[1]);
   child.httpsPort = Number(https[1]);
   child.base = `http://127.0.0.1:${child.httpPort}`;
-  child.startOptions = { domain, dataDir, adminToken };
+  child.startOptions = { domain, dataDir, adminToken, extraArgs };
   // The gateway wrote it before it listened; the tests call as the laptop with it.
   child.laptopKey = readFileSync(path.join(dataDir, 'laptop.key'), 'utf8').trim();
   laptopKeys.set(child.base, child.laptopKey);
@@ -167,12 +167,12 @@ export async function startGateway({ domain, dataDir, httpPort = 0, httpsPort = 
  */
 export async function restartGateway(gateway, { newLaptopKey = false } = {}) {
   await gateway.stop();
-  const { domain, dataDir, adminToken } = gateway.startOptions;
+  const { domain, dataDir, adminToken, extraArgs } = gateway.startOptions;
   if (newLaptopKey) rmSync(path.join(dataDir, 'laptop.key'), { force: true });
   // The old process's connections may hold the ports a moment longer: try again until it binds
   // (waitFor names the last failure if it never does).
   return waitFor(`the gateway to listen again on ${gateway.httpPort} and ${gateway.httpsPort}`, async () => {
-    const next = await startGateway({ domain, dataDir, httpPort: gateway.httpPort, httpsPort: gateway.httpsPort, adminToken });
+    const next = await startGateway({ domain, dataDir, httpPort: gateway.httpPort, httpsPort: gateway.httpsPort, adminToken, extraArgs });
     if (next.base !== gateway.base) throw new Error(`the gateway came back on ${next.base}, not ${gateway.base}`);
     return next;
   }, { timeoutMs: 30000, intervalMs: 200 });

@@ -9,11 +9,14 @@ using namespace hostile;  // NOLINT: the tests' own helpers
 
 // --- 1: sessions, readings and agents are bounded below the DDS histories -------------------
 
+// The session count is the bound under test, not the kriging budget (kriging_admission_test).
+void RoomForEverySession(GatewayOptions& o) { o.kriging_memory_mib = size_t{1} << 20; }
+
 TEST(HostileClient, ThreeHundredSessionsThenARestartThatComesBackHealthy) {
   const fs::path dir = FreshDir("hostile_sessions");
   std::string kept_id, kept_join;
   {
-    GatewayUnderTest gateway(135, dir);
+    GatewayUnderTest gateway(135, dir, /*https=*/false, RoomForEverySession);
     ASSERT_GT(gateway.http_port(), 0);
     Api api(gateway.http_port());
     int created = 0, refused = 0;
@@ -38,7 +41,7 @@ TEST(HostileClient, ThreeHundredSessionsThenARestartThatComesBackHealthy) {
     EXPECT_NE(health["problems"].dump().find("sessions: the limit"), std::string::npos);
   }
   // The restart republishes every stored session: it fits, and the gateway serves.
-  GatewayUnderTest again(135, dir);
+  GatewayUnderTest again(135, dir, /*https=*/false, RoomForEverySession);
   ASSERT_GT(again.http_port(), 0) << "the gateway did not come back";
   Api api(again.http_port());
   auto health = api.Get("/healthz");

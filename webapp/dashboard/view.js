@@ -1,7 +1,7 @@
-// The dashboard drawn from the store's state: the header's health pill and the banner of a
-// refused key, and the session panel — the session's description and exports, the QR code,
-// the progress figures, the people table, the readings table and the map. The ended sessions'
-// list is ended.js's.
+// The dashboard drawn from the store's state: the header's health pill, the banners of a
+// refused key and of bounds nearly reached, and the session panel — the session's description
+// and exports, the QR code, the progress figures, the people table, the readings table and the
+// map. The ended sessions' list is ended.js's.
 
 import { sessionPath } from '../lib/api.js';
 import { gridMetres } from '../lib/geo.js';
@@ -10,6 +10,7 @@ import { unmappedFigure, variogramText } from '../lib/progress.js';
 import { DEFAULT_STATE_POLICY } from '../lib/policy.js';
 import { sessionToken, startRuleText, nextCellOf, progressBadge, sdScaleOf } from '../lib/dashboard-state.js';
 import { headerStatus, healthWarning, KEY_REFUSED_TEXT } from '../lib/dashboard-key.js';
+import { sessionLimitWarning, gatewayLimitWarnings } from '../lib/dashboard-limits.js';
 import { formatTime, formatValue, unitText } from '../lib/format.js';
 
 const $ = (id) => document.getElementById(id);
@@ -174,9 +175,23 @@ function renderHeader(st) {
   $('health-warning').textContent = warning ? `Phones may not reach the laptop: ${warning}` : '';
 }
 
+/**
+ * The banner of bounds nearly reached: the followed session's readings (counted as the
+ * progress figure counts them) and the gateway's own bounds. The fullest session's readings
+ * are not said twice when the session's own warning is shown.
+ */
+function renderLimits(st) {
+  const s = st.session;
+  const own = s ? sessionLimitWarning({ ...s, readings: Math.max(st.lastIndex, s.readings) }) : '';
+  const text = [own, ...gatewayLimitWarnings(st.health, { omit: own ? ['readingsInOneSession'] : [] })].filter(Boolean).join(' ');
+  $('limit-warning').hidden = !text;
+  $('limit-warning').textContent = text;
+}
+
 /** Draws the page from the state (the session panel only while a session is followed). */
 export function render(st) {
   renderHeader(st);
+  renderLimits(st);
   $('session').hidden = !st.sessionId;
   const s = st.session;
   if (!s) return;

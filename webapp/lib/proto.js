@@ -45,6 +45,8 @@ export function session(s) {
     joinUrl: s.joinUrl ?? '',
     agents: num(s.agents),
     readings: num(s.readings),
+    // The most readings the session can hold (beyond it each is refused); 0: not said.
+    readingsMax: num(s.readingsMax),
     endedUnixMs: num(s.endedUnixMs),
     // '' (the planner's first goal), 'users' (people choose) or a start rule: 'centre', 'edges',
     // 'random', 'spread', 'ring', 'ring:R'; the gateway fills in startTeamSize (4) for a rule.

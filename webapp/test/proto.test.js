@@ -17,6 +17,8 @@ test('a session with omitted defaults', () => {
   assert.equal(s.gridDefined, false);
   assert.equal(s.grid, null);
   assert.equal(s.maxGpsAccuracyM, 25, 'the API default');
+  assert.equal(s.readingsMax, 0, 'omitted: not said');
+  assert.equal(session({ readings: 7, readingsMax: 20000 }).readingsMax, 20000);
   const g = session({ gridDefined: true, grid: { originLatDeg: 1, originLonDeg: 2, cellSizeM: 10, widthCells: 15, heightCells: 15 }, obstacles: [{ col: 2 }] });
   assert.deepEqual(g.grid, { originLatDeg: 1, originLonDeg: 2, cellSizeM: 10, widthCells: 15, heightCells: 15 });
   assert.deepEqual(g.obstacles, [{ col: 2, row: 0 }]);

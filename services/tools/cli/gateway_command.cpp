@@ -39,6 +39,10 @@ void RegisterGatewayCommand(CLI::App& app, CommandContext& context) {
   sub->add_option("--agent-silence", options->agent_silence_s,
                   "Seconds without news after which a phone leaves the partition")
       ->capture_default_str();
+  sub->add_option("--kriging-memory-mib", options->kriging_memory_mib,
+                  "The kriging service's memory budget: a session is refused (429) unless the "
+                  "sessions kept leave room for it at its bounds (docs/geostatistics.md)")
+      ->capture_default_str();
   sub->callback([flags, options, plain, &context] {
     SetLogComponent("gateway");
     InstallShutdownHandlers();

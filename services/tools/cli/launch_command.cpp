@@ -51,6 +51,9 @@ void RegisterLaunchCommands(CLI::App& app, CommandContext& context) {
     sub->add_option("--public-host", options->public_host,
                     "Host name or address phones use in join links (default: the first LAN "
                     "address)");
+    sub->add_option("--kriging-memory-mib", options->kriging_memory_mib,
+                    "The kriging service's memory budget that sessions are admitted against "
+                    "(default: the gateway's, 4096)");
     auto no_gateway = std::make_shared<bool>(false);
     sub->add_flag("--no-gateway", *no_gateway, "Only the DDS services");
     sub->add_option("--duration", options->duration_s, "Seconds to run (0: until Ctrl-C)")

@@ -59,6 +59,10 @@ Status RunUp(const UpOptions& options, std::ostream& out) {
       args.push_back("--public-host");
       args.push_back(options.public_host);
     }
+    if (options.kriging_memory_mib > 0) {
+      args.push_back("--kriging-memory-mib");
+      args.push_back(std::to_string(options.kriging_memory_mib));
+    }
     supervisor.Add({"gateway", args, env, ""});
   }
   for (const std::string& spec : options.extra) {

@@ -3,6 +3,7 @@
 // Ctrl-C. No simulated agents: phones (or `bionic simagent`) provide the readings.
 #pragma once
 
+#include <cstddef>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -20,6 +21,7 @@ struct UpOptions {
   bool gateway = true;             // false: only the DDS services
   std::string gateway_data_dir;    // empty: the data directory/gateway
   std::string public_host;         // in join links and the certificate; empty: the LAN address
+  size_t kriging_memory_mib = 0;   // the gateway's kriging budget; 0: its default
   std::vector<std::string> extra;  // further children: "name:arg1,arg2"
   std::string executable;          // empty: this binary
   double duration_s = 0;           // 0: until Ctrl-C (tests set a limit)

@@ -61,7 +61,7 @@ bool SimulationOptions::IsValid(std::string* error) const {
       return false;
     }
   }
-  return team.IsValid(error);
+  return team.IsValid(error) && local_kriging.IsValid(error);
 }
 
 int MilestoneStep(int percent, int total_steps, int agents) {
@@ -125,6 +125,7 @@ StatusOr<RunResult> SimulateRun(const RunSpec& spec, const fields::Field& truth,
   kriging_options.min_readings = options.min_readings;
   kriging_options.refit_every_reading = options.refit_every_reading;
   kriging_options.rebuild_tolerance = options.rebuild_tolerance;
+  kriging_options.local = options.local_kriging;
   auto kriging = geostat::LiveKriging::Create(kriging_options);
   if (!kriging.ok()) return kriging.status();
 

@@ -11,6 +11,7 @@
 #include "core/status.h"
 #include "fields/fbm.h"
 #include "fields/obstacles.h"
+#include "geostat/neighbourhood_options.h"
 #include "metrics/map_metrics.h"
 #include "search/goal_weight.h"
 #include "search/planner.h"
@@ -78,6 +79,10 @@ struct SimulationOptions {
   search::PtpRoute ptp_route = search::PtpRoute::kAStar;
   TimeModel time = TimeModel::kLockstep;
   LockstepKriging lockstep_kriging = LockstepKriging::kPerStep;
+  // When a run's maps are kriged in a moving neighbourhood: the live service's switch (from
+  // 2,000 readings, or once the global engine would hold 256 MB; 64 nearest). The paper's runs
+  // (800 readings on 100 × 100 cells) stay below it, on the global engine.
+  geostat::LocalKrigingSwitch local_kriging;
   double speed_spread = 0.3;  // with TimeModel::kAsync, as simagent's default
 
   bool IsValid(std::string* error) const;

@@ -8,6 +8,17 @@
 namespace bionic::study {
 namespace {
 
+// The switch as study.json says it (the bionic kriging flags' units: MB for the memory).
+nlohmann::json LocalKrigingToJson(const geostat::LocalKrigingSwitch& s) {
+  return {{"from_readings", s.from_readings},
+          {"max_global_mb", s.max_global_bytes >> 20},
+          {"nmax", s.neighbourhood.nmax}};
+}
+
+bool SameSwitch(const geostat::LocalKrigingSwitch& a, const geostat::LocalKrigingSwitch& b) {
+  return LocalKrigingToJson(a) == LocalKrigingToJson(b);
+}
+
 nlohmann::json WeightsToJson(const search::SbsWeights& w) {
   return {{"expected_value", w.expected_value},
           {"uncertainty", w.uncertainty},
@@ -82,6 +93,15 @@ Status ApplySwitches(const nlohmann::json& j, StudyConfig* config) {
     StatusOr<LockstepKriging> k = ParseLockstepKriging(j.at("lockstep_kriging").get<std::string>());
     if (!k.ok()) return k.status();
     sim.lockstep_kriging = *k;
+  }
+  if (j.contains("local_kriging")) {
+    const nlohmann::json& l = j.at("local_kriging");
+    geostat::LocalKrigingSwitch& s = sim.local_kriging;
+    s.from_readings = l.value("from_readings", s.from_readings);
+    s.max_global_bytes = l.value("max_global_mb", s.max_global_bytes >> 20) << 20;
+    s.neighbourhood.nmax = l.value("nmax", s.neighbourhood.nmax);
+    std::string error;
+    if (!s.IsValid(&error)) return Status::InvalidArgument(error);
   }
   return Status::Ok();
 }
@@ -271,6 +291,9 @@ nlohmann::json StudyConfig::Fingerprint() const {
       simulation.time == TimeModel::kLockstep && many_agents) {
     j["lockstep_kriging"] = LockstepKrigingName(simulation.lockstep_kriging);
   }
+  if (!SameSwitch(simulation.local_kriging, first.local_kriging)) {
+    j["local_kriging"] = LocalKrigingToJson(simulation.local_kriging);
+  }
   return j;
 }
 
@@ -278,6 +301,7 @@ nlohmann::json StudyConfig::ToJson() const {
   nlohmann::json j = Fingerprint();
   // Always, unlike in the fingerprint (which leaves out the first reading).
   j["lockstep_kriging"] = LockstepKrigingName(simulation.lockstep_kriging);
+  j["local_kriging"] = LocalKrigingToJson(simulation.local_kriging);
   j["goal_weight"] = simulation.goal_weight.Name();
   j["jobs"] = jobs;
   j["out"] = out_dir;

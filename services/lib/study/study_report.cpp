@@ -48,6 +48,17 @@ std::string KrigingCadence(const SimulationOptions& sim) {
   return "once per time step, with all of the step's readings";
 }
 
+// Said only when a run can reach the switch to a moving neighbourhood within its budget.
+std::string NeighbourhoodSentence(const StudyConfig& config) {
+  const geostat::LocalKrigingSwitch& local = config.simulation.local_kriging;
+  const size_t cells = static_cast<size_t>(config.width) * static_cast<size_t>(config.height);
+  const size_t most_global = local.MostGlobalReadings(cells);
+  if (most_global >= static_cast<size_t>(config.simulation.total_steps)) return "";
+  return " From " + std::to_string(most_global + 1) +
+         " readings on, each cell is kriged from its " + std::to_string(local.neighbourhood.nmax) +
+         " nearest locations (a moving neighbourhood).";
+}
+
 double Quantile(std::vector<double> v, double q) {
   return metrics::Percentile(std::move(v), q * 100);
 }
@@ -460,7 +471,8 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
      << " steps over all agents. Kriging: spherical, refitted "
      << KrigingCadence(results.config.simulation)
      << ", maps rebuilt when the fit moves by more than "
-     << results.config.simulation.rebuild_tolerance * 100 << " %.\n\n";
+     << results.config.simulation.rebuild_tolerance * 100 << " %."
+     << NeighbourhoodSentence(results.config) << "\n\n";
   const SimulationOptions& sim = results.config.simulation;
   md << "Readings of the paper: field generator " << results.config.field_generator
      << (results.config.field_generator == "window"

@@ -10,6 +10,7 @@
 
 #include "cli/command.h"
 #include "cli/parse.h"
+#include "geostat/neighbourhood_options.h"
 #include "search/strategy.h"
 #include "study/ablation.h"
 #include "study/dry_run.h"
@@ -59,6 +60,10 @@ struct StudyArgs {
   double hurst = 0.7;
   std::string time = "lockstep";
   std::string lockstep_kriging = "step";
+  // The live kriging service's switch to a moving neighbourhood, in its flags' units.
+  size_t local_from = geostat::LocalKrigingSwitch{}.from_readings;
+  size_t global_max_mb = geostat::LocalKrigingSwitch{}.max_global_bytes >> 20;
+  size_t nmax = geostat::NeighbourhoodOptions{}.nmax;
   double speed_spread = 0.3;
   int jobs = 0;
   std::string out = "study";
@@ -190,6 +195,10 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
     if (!k.ok()) return k.status().WithContext("--lockstep-kriging");
     config.simulation.lockstep_kriging = *k;
   }
+  geostat::LocalKrigingSwitch& local = config.simulation.local_kriging;
+  if (given("--local-from")) local.from_readings = a.local_from;
+  if (given("--global-max-mb")) local.max_global_bytes = a.global_max_mb << 20;
+  if (given("--nmax")) local.neighbourhood.nmax = a.nmax;
   search::TeamRules& team = config.simulation.team;
   if (given("--partition")) {
     StatusOr<search::PartitionMetric> m = search::ParsePartitionMetric(a.partition);
@@ -444,6 +453,17 @@ void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
   sub->add_option("--lockstep-kriging", args->lockstep_kriging,
                   "Lockstep time krigs once per step with all its readings (step, Algorithm 1) or "
                   "after every reading (reading, the study's first reading)")
+      ->capture_default_str();
+  sub->add_option("--local-from", args->local_from,
+                  "Krige a run in a moving neighbourhood from this many readings on (0: not by "
+                  "count), as the live kriging service does")
+      ->capture_default_str();
+  sub->add_option("--global-max-mb", args->global_max_mb,
+                  "...or once the global engine would hold more than this many MB (0: not by "
+                  "memory)")
+      ->capture_default_str();
+  sub->add_option("--nmax", args->nmax, "Locations per cell in the moving neighbourhood")
+      ->check(CLI::Range(size_t{1}, geostat::NeighbourhoodOptions::kMaxNeighbours))
       ->capture_default_str();
   sub->add_option("--jobs", args->jobs, "Parallel runs (0: one per core)")->capture_default_str();
   sub->add_option("--out", args->out, "Output folder (runs, curves, tables, plots, report)")

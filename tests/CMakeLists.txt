@@ -112,7 +112,7 @@ add_subdirectory(firmware)
 bionic_unit_test(service_logic_test services/kriging_sessions_test.cpp
   services/planner_sessions_test.cpp services/sim_swarm_test.cpp services/store_test.cpp
   services/ownership_test.cpp services/supervisor_test.cpp services/recorder_test.cpp
-  services/node_logic_test.cpp services/session_worker_test.cpp)
+  services/node_logic_test.cpp services/session_worker_test.cpp services/planner_lanes_test.cpp)
 target_link_libraries(service_logic_test PRIVATE bionic_services)
 
 # Replay and the field analysis, reading a store (replay on DDS domain 129)

@@ -1,6 +1,9 @@
 #include "kriging/session_worker.h"
 
 #include <cassert>
+#include <chrono>
+
+#include "core/thread_priority.h"
 
 namespace bionic::kriging {
 
@@ -58,7 +61,12 @@ void SessionWorker::Loop() {
       if (stop_) return;
       job = std::move(job_);
     }
+    const auto began = std::chrono::steady_clock::now();
     job();
+    // A long update marks a heavy session: its later ones yield to the others' short ones.
+    if (std::chrono::steady_clock::now() - began >= kHeavySessionWork) {
+      LowerThisThreadPriority(kHeavySessionNice);
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       finished_ = true;

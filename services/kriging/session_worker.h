@@ -1,7 +1,9 @@
 // One session's kriging on a thread of its own, so that a session whose update takes long (a
 // big grid, a flood of readings) does not hold up the maps of the others: each is served in
-// its own time. The service's loop hands the worker a job and later collects it; in between
-// the job alone touches the session's kriging state.
+// its own time. Once an update takes kHeavySessionWork or more, the thread's priority is
+// lowered (core/thread_priority.h), so that the others' short updates come first. The service's
+// loop hands the worker a job and later collects it; in between the job alone touches the session's
+// kriging state.
 #pragma once
 
 #include <condition_variable>

@@ -12,10 +12,15 @@ namespace bionic::planner {
 Status RunPlannerNode(dds::Participant& participant, const PlannerNodeOptions& options,
                       const std::function<bool()>& stop) {
   using Clock = PlannerService::Clock;
-  auto service = PlannerService::Create(options, Clock::now());
+  // The pump before the service: the service's lanes wake it until they are gone.
+  dds::ServicePump pump(participant);
+  // Each session is planned on a lane of its own, which wakes the loop when it has goals.
+  PlannerNodeOptions node_options = options;
+  node_options.background = true;
+  auto service = PlannerService::Create(node_options, Clock::now());
   if (!service.ok()) return service.status();
   PlannerService& planner = **service;
-  dds::ServicePump pump(participant);
+  planner.SetWake([&pump] { pump.Wake(); });
   auto* goals = pump.MakeWriter<msg::GoalAssignment>();
   auto* status = pump.MakeWriter<msg::ServiceStatus>();
   if (!pump.status().ok()) return pump.status();

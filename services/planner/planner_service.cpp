@@ -21,13 +21,14 @@ StatusOr<std::unique_ptr<PlannerService>> PlannerService::Create(const PlannerNo
 }
 
 PlannerService::PlannerService(const PlannerNodeOptions& options, Clock::time_point start)
-    : sessions_(options.service),
+    : lanes_(options.service, options.background,
+             [this] {
+               if (wake_) wake_();
+             }),
       settle_(std::chrono::milliseconds(options.settle_quiet_ms),
               std::chrono::milliseconds(options.settle_max_ms), start) {}
 
-void PlannerService::OnConfig(const msg::SessionConfig& config) {
-  if (const Status s = sessions_.OnConfig(config); !s.ok()) BIONIC_LOG(Warning) << s.ToString();
-}
+void PlannerService::OnConfig(const msg::SessionConfig& config) { lanes_.OnConfig(config); }
 
 std::vector<std::string> PlannerService::OnSessionGone(const std::string& session_id) {
   const auto of_session = [&](const auto& m) { return m.session_id() == session_id; };
@@ -35,11 +36,11 @@ std::vector<std::string> PlannerService::OnSessionGone(const std::string& sessio
                      held_states_.end());
   held_maps_.erase(std::remove_if(held_maps_.begin(), held_maps_.end(), of_session),
                    held_maps_.end());
-  return sessions_.Forget(session_id);
+  return lanes_.Forget(session_id);
 }
 
 void PlannerService::OnGoalSeen(const msg::GoalAssignment& goal, Clock::time_point now) {
-  sessions_.OnGoalSeen(goal);
+  lanes_.OnGoalSeen(goal);
   settle_.Touch(now);
 }
 
@@ -48,7 +49,7 @@ void PlannerService::OnAgentState(dds::Received<msg::AgentState>& sample) {
     agents_seen_.Seen(sample.meta, {sample.data.session_id(), sample.data.agent_id()});
     held_states_.push_back(std::move(sample.data));
   } else if (auto gone = agents_seen_.Of(sample.meta); gone && !sample.meta.instance_alive) {
-    sessions_.OnAgentGone(gone->first, gone->second);  // disposed, or its writer died
+    lanes_.OnAgentGone(gone->first, gone->second);  // disposed, or its writer died
   }
 }
 
@@ -57,30 +58,24 @@ void PlannerService::OnMap(msg::MapEstimate map) { held_maps_.push_back(std::mov
 void PlannerService::OnLostWriters(const std::vector<std::string>& writers) {
   for (const std::string& writer : writers) {
     for (const auto& [session, agent] : agents_seen_.TakeWriter(writer))
-      sessions_.OnAgentGone(session, agent);
+      lanes_.OnAgentGone(session, agent);
   }
 }
 
 std::vector<msg::GoalAssignment> PlannerService::Turn(Clock::time_point now, int64_t now_unix_ms) {
-  std::vector<msg::GoalAssignment> goals;
-  const auto add = [&goals](std::vector<msg::GoalAssignment> more) {
-    for (msg::GoalAssignment& g : more) goals.push_back(std::move(g));
-  };
   if (settle_.Done(true, now)) {
-    for (const msg::AgentState& state : held_states_)
-      add(sessions_.OnAgentState(state, now_unix_ms));
-    for (const msg::MapEstimate& map : held_maps_) add(sessions_.OnMap(map, now_unix_ms));
+    for (const msg::AgentState& state : held_states_) lanes_.OnAgentState(state, now_unix_ms);
+    for (msg::MapEstimate& map : held_maps_) lanes_.OnMap(std::move(map), now_unix_ms);
     held_states_.clear();
     held_maps_.clear();
   }
-  for (const std::string& gone : sessions_.ExpireSilent(now_unix_ms))
-    BIONIC_LOG(Info) << "agent " << gone << " went silent and left the partition";
-  return goals;
+  lanes_.ExpireSilent(now_unix_ms);
+  return lanes_.TakeGoals();
 }
 
 msg::ServiceStatus PlannerService::Heartbeat(const std::string& service_id) const {
-  return dds::MakeServiceStatus(service_id, "planner", sessions_.sessions(),
-                                sessions_.StatusCounters(), sessions_.LiveAgentsDetail());
+  return dds::MakeServiceStatus(service_id, "planner", lanes_.sessions(), lanes_.StatusCounters(),
+                                lanes_.LiveAgentsDetail());
 }
 
 }  // namespace bionic::planner

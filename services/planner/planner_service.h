@@ -5,13 +5,14 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "dds/service_pump.h"
-#include "planner/planner_sessions.h"
+#include "planner/planner_lanes.h"
 
 namespace bionic::planner {
 
@@ -24,6 +25,9 @@ struct PlannerNodeOptions {
   int settle_max_ms = 3000;
   // Heartbeats (ServiceStatus) every this many ms.
   int status_period_ms = 1000;
+  // Each session is planned on a thread of its own (PlannerLanes), and Turn hands out the goals
+  // its lanes have made since. False (the default, for tests): Turn plans at once.
+  bool background = false;
 };
 
 class PlannerService {
@@ -49,12 +53,16 @@ class PlannerService {
   // Once settled, answers what was held, in arrival order; expires silent agents.
   std::vector<msg::GoalAssignment> Turn(Clock::time_point now, int64_t now_unix_ms);
   msg::ServiceStatus Heartbeat(const std::string& service_id) const;
-  const PlannerSessions& sessions() const { return sessions_; }
+  const PlannerLanes& lanes() const { return lanes_; }
+  // With `background`: runs on a lane's thread when it has goals, so that the caller's loop
+  // comes round to Turn. Set before the first configuration.
+  void SetWake(std::function<void()> wake) { wake_ = std::move(wake); }
 
  private:
   PlannerService(const PlannerNodeOptions& options, Clock::time_point start);
 
-  PlannerSessions sessions_;
+  std::function<void()> wake_;
+  PlannerLanes lanes_;
   dds::Settle settle_;
   std::vector<msg::AgentState> held_states_;
   std::vector<msg::MapEstimate> held_maps_;

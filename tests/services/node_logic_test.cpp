@@ -62,7 +62,7 @@ TEST(PlannerService, HoldsStatesUntilTheEarlierGoalsStopArriving) {
   const auto goals = p.Turn(t0 + milliseconds(400), 0);    // 300 ms quiet: answered
   ASSERT_EQ(goals.size(), 1u);
   EXPECT_EQ(goals[0].agent_id(), "a");
-  EXPECT_EQ(p.sessions().Agents("s1").size(), 1u);
+  EXPECT_EQ(p.lanes().Agents("s1").size(), 1u);
 }
 
 TEST(PlannerService, GoalsThatNeverStopDelayOnlyUntilTheMaximum) {
@@ -96,19 +96,19 @@ TEST(PlannerService, AgentsOfALostWriterOrADisposedInstanceLeave) {
   p.OnAgentState(b);
   p.OnAgentState(c);
   EXPECT_EQ(p.Turn(t0, 0).size(), 3u);
-  EXPECT_EQ(p.sessions().Agents("s1").size(), 3u);
+  EXPECT_EQ(p.lanes().Agents("s1").size(), 3u);
   // a's instance disposed (a notification without data).
   auto disposed = StateSample(spec, "", 0, 0, "phone-writer", 1);
   disposed.meta.valid_data = false;
   disposed.meta.instance_alive = false;
   p.OnAgentState(disposed);
-  EXPECT_EQ(p.sessions().Agents("s1").size(), 2u);
+  EXPECT_EQ(p.lanes().Agents("s1").size(), 2u);
   // The simulator's writer lost its liveliness: both of its agents leave; an unknown writer
   // changes nothing.
   p.OnLostWriters({"someone-else"});
-  EXPECT_EQ(p.sessions().Agents("s1").size(), 2u);
+  EXPECT_EQ(p.lanes().Agents("s1").size(), 2u);
   p.OnLostWriters({"sim-writer"});
-  EXPECT_TRUE(p.sessions().Agents("s1").empty());
+  EXPECT_TRUE(p.lanes().Agents("s1").empty());
 }
 
 TEST(PlannerService, RefusesSettleTimesThatCannotBe) {

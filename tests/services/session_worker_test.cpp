@@ -4,9 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <thread>
+
+#include "core/thread_priority.h"
 
 namespace bionic::kriging {
 namespace {
@@ -75,6 +80,26 @@ TEST(SessionWorker, GoingAwayWaitsForTheJobInProgress) {
   }  // the destructor returns only after the job
   EXPECT_TRUE(done.load());
   opener.join();
+}
+
+// A long update lowers the worker thread's priority for the updates after it; the caller's
+// thread keeps its own.
+TEST(SessionWorker, ALongUpdateMakesTheSessionYieldToTheOthers) {
+  const int caller_nice = ThisThreadNice();
+  SessionWorker worker({});
+  int before = -1, after = -1;
+  worker.Start([&] {
+    before = ThisThreadNice();
+    std::this_thread::sleep_for(kHeavySessionWork + std::chrono::milliseconds(10));
+  });
+  worker.Wait();
+  worker.Collect();
+  worker.Start([&] { after = ThisThreadNice(); });
+  worker.Wait();
+  worker.Collect();
+  EXPECT_EQ(before, caller_nice);
+  EXPECT_EQ(after, std::max(caller_nice, kHeavySessionNice));
+  EXPECT_EQ(ThisThreadNice(), caller_nice);
 }
 
 }  // namespace

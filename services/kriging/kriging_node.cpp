@@ -28,12 +28,12 @@ Status RunKrigingNode(dds::Participant& participant, const KrigingNodeOptions& o
   pump.On<msg::ServiceStatus>([&](auto& s) {
     if (s.meta.valid_data && !pump.FromOwnWriter(s.meta)) kriging.OnHeartbeat(s.data, NowUnixMs());
   });
-  dds::InstanceTracker<std::string> sessions_seen;
+  node::InstanceTracker<std::string> sessions_seen;
   pump.On<msg::SessionConfig>([&](auto& s) {
     if (s.meta.valid_data) {
       sessions_seen.Seen(s.meta, s.data.session_id());
       kriging.OnConfig(s.data, NowUnixMs());
-    } else if (auto gone = dds::SessionDisposed(sessions_seen, s.meta)) {
+    } else if (auto gone = node::SessionDisposed(sessions_seen, s.meta)) {
       kriging.OnSessionGone(*gone);
       msg::MapEstimate key;
       key.session_id(*gone);

@@ -46,8 +46,8 @@ KrigingService::KrigingService(const KrigingNodeOptions& options)
                               : "shard " + std::to_string(options.service.shard) + "/" +
                                     std::to_string(options.service.shards)),
       started_(Clock::now()),
-      settle_start_(started_),
-      last_arrival_(started_) {}
+      settle_(std::chrono::milliseconds(options.settle_quiet_ms),
+              std::chrono::milliseconds(options.settle_max_ms), started_) {}
 
 void KrigingService::OnHeartbeat(const msg::ServiceStatus& peer, int64_t now_ms) {
   ownership_.OnHeartbeat(peer, now_ms);
@@ -76,26 +76,19 @@ void KrigingService::OnMeasurement(const msg::Measurement& m, int64_t now_ms) {
 std::vector<msg::MapEstimate> KrigingService::Turn(int writers, Clock::time_point now,
                                                    int64_t now_ms) {
   // A newly matched writer (the recorder, a gateway) is about to send its history.
-  if (arrived_ || writers != matched_writers_) last_arrival_ = now;
+  if (arrived_ || writers != matched_writers_) settle_.Touch(now);
   arrived_ = false;
   // Reconnected after every writer of readings was lost (a cut link): what was missed is
   // about to arrive again, as at a start.
-  if (settled_ && matched_writers_ == 0 && writers > 0) {
-    settled_ = false;
-    settle_start_ = now;
-  }
+  if (settle_.done() && matched_writers_ == 0 && writers > 0) settle_.Restart(now);
   matched_writers_ = writers;
-  if (!settled_) {
-    settled_ = (writers > 0 &&
-                now - last_arrival_ >= std::chrono::milliseconds(options_.settle_quiet_ms)) ||
-               now - settle_start_ >= std::chrono::milliseconds(options_.settle_max_ms);
-  }
-  if (rendezvous_ && settled_ &&
+  const bool settled = settle_.Done(writers > 0, now);
+  if (rendezvous_ && settled &&
       now - started_ >= std::chrono::milliseconds(options_.peer_listen_ms)) {
     DecideOwnership(now_ms);
   }
   std::vector<msg::MapEstimate> maps;
-  if (settled_ && sessions_.has_work()) {
+  if (settled && sessions_.has_work()) {
     std::function<bool(const std::string&)> may_publish;
     if (rendezvous_) {
       may_publish = [&](const std::string& id) { return ownership_.MayPublish(id, now_ms); };

@@ -13,6 +13,7 @@
 #include "core/status.h"
 #include "kriging/kriging_sessions.h"
 #include "kriging/ownership.h"
+#include "node/settle.h"
 
 namespace bionic::kriging {
 
@@ -49,7 +50,7 @@ class KrigingService {
   void OnMeasurement(const msg::Measurement& m, int64_t now_ms);
   // See KrigingSessions::SetWake.
   void SetWake(std::function<void()> wake) { sessions_.SetWake(std::move(wake)); }
-  // The session left DDS (dds::SessionDisposed): forgotten; the node unregisters its map.
+  // The session left DDS (node::SessionDisposed): forgotten; the node unregisters its map.
   void OnSessionGone(const std::string& session_id) { sessions_.Forget(session_id); }
 
   // After a turn's samples, with the number of writers of readings matched now: settles,
@@ -71,8 +72,9 @@ class KrigingService {
   KrigingSessions sessions_;
   SessionOwnership ownership_;
   std::string assignment_;
-  Clock::time_point started_, settle_start_, last_arrival_;
-  bool settled_ = false, arrived_ = false, heartbeat_due_ = false;
+  Clock::time_point started_;
+  node::Settle settle_;
+  bool arrived_ = false, heartbeat_due_ = false;
   int matched_writers_ = 0;
   std::vector<std::string> live_peers_;
 };

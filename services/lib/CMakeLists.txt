@@ -55,11 +55,18 @@ add_library(bionic::metrics ALIAS bionic_metrics)
 target_link_libraries(bionic_metrics PUBLIC bionic::core)
 target_include_directories(bionic_metrics SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 
+# What every service node keeps of the samples it receives, free of Fast DDS: their metadata,
+# who each instance and writer speaks for, when a burst has passed.
+add_library(bionic_node INTERFACE)
+add_library(bionic::node ALIAS bionic_node)
+target_include_directories(bionic_node INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
 # The DDS layer: participant, topics and their QoS, the service loop, heartbeats.
 add_library(bionic_dds STATIC dds/dds_options.cpp dds/topics.cpp dds/qos.cpp dds/participant.cpp
+  dds/listeners.cpp
   dds/json_codec.cpp dds/service_status.cpp dds/strategy_field.cpp)
 add_library(bionic::dds ALIAS bionic_dds)
-target_link_libraries(bionic_dds PUBLIC bionic::core bionic::dds_types fastrtps fastcdr
+target_link_libraries(bionic_dds PUBLIC bionic::core bionic::node bionic::dds_types fastrtps fastcdr
   nlohmann_json::nlohmann_json)
 
 # The session model: a SessionConfig as the grid, frame, obstacles and settings the libraries take.

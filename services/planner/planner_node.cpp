@@ -25,12 +25,12 @@ Status RunPlannerNode(dds::Participant& participant, const PlannerNodeOptions& o
   auto* status = pump.MakeWriter<msg::ServiceStatus>();
   if (!pump.status().ok()) return pump.status();
   const std::string service_id = dds::ServiceId(options.instance_id);
-  dds::InstanceTracker<std::string> sessions_seen;
+  node::InstanceTracker<std::string> sessions_seen;
   pump.On<msg::SessionConfig>([&](auto& s) {
     if (s.meta.valid_data) {
       sessions_seen.Seen(s.meta, s.data.session_id());
       planner.OnConfig(s.data);
-    } else if (auto gone = dds::SessionDisposed(sessions_seen, s.meta)) {
+    } else if (auto gone = node::SessionDisposed(sessions_seen, s.meta)) {
       msg::GoalAssignment key;
       key.session_id(*gone);
       for (const std::string& agent : planner.OnSessionGone(*gone)) {

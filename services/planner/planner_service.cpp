@@ -44,7 +44,7 @@ void PlannerService::OnGoalSeen(const msg::GoalAssignment& goal, Clock::time_poi
   settle_.Touch(now);
 }
 
-void PlannerService::OnAgentState(dds::Received<msg::AgentState>& sample) {
+void PlannerService::OnAgentState(node::Received<msg::AgentState>& sample) {
   if (sample.meta.valid_data) {
     agents_seen_.Seen(sample.meta, {sample.data.session_id(), sample.data.agent_id()});
     held_states_.push_back(std::move(sample.data));

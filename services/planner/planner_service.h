@@ -11,7 +11,11 @@
 #include <utility>
 #include <vector>
 
-#include "dds/service_pump.h"
+#include <bionic/msg/ServiceStatus.h>
+
+#include "node/instance_tracker.h"
+#include "node/sample_meta.h"
+#include "node/settle.h"
 #include "planner/planner_lanes.h"
 
 namespace bionic::planner {
@@ -43,9 +47,9 @@ class PlannerService {
   void OnGoalSeen(const msg::GoalAssignment& goal, Clock::time_point now);
   // A state (held until settled), or a notification without data: the agent's instance was
   // disposed or its writer died, and it leaves the partition.
-  void OnAgentState(dds::Received<msg::AgentState>& sample);
+  void OnAgentState(node::Received<msg::AgentState>& sample);
   void OnMap(msg::MapEstimate map);
-  // The session left DDS (dds::SessionDisposed): forgotten, with what was held for it.
+  // The session left DDS (node::SessionDisposed): forgotten, with what was held for it.
   // Returns its agents, whose goal instances the node unregisters.
   std::vector<std::string> OnSessionGone(const std::string& session_id);
   // Writers of AgentState whose liveliness lapsed: every agent they spoke for leaves.
@@ -63,10 +67,10 @@ class PlannerService {
 
   std::function<void()> wake_;
   PlannerLanes lanes_;
-  dds::Settle settle_;
+  node::Settle settle_;
   std::vector<msg::AgentState> held_states_;
   std::vector<msg::MapEstimate> held_maps_;
-  dds::InstanceTracker<std::pair<std::string, std::string>> agents_seen_;  // (session, agent)
+  node::InstanceTracker<std::pair<std::string, std::string>> agents_seen_;  // (session, agent)
 };
 
 }  // namespace bionic::planner

@@ -21,7 +21,7 @@ Status RunRecorderNode(dds::Participant& participant, const RecorderOptions& opt
   dds::Writer<msg::Measurement>* readings = nullptr;
   dds::Writer<msg::MapEstimate>* maps = nullptr;
   dds::Writer<msg::GoalAssignment>* goals = nullptr;
-  dds::InstanceTracker<std::string> sessions_seen;
+  node::InstanceTracker<std::string> sessions_seen;
   // A session that left DDS leaves the mirrors too; the store keeps it.
   const auto unmirror = [&](const std::string& session_id) {
     auto mirrored = recorder.MirroredOf(session_id);
@@ -55,7 +55,7 @@ Status RunRecorderNode(dds::Participant& participant, const RecorderOptions& opt
         [&, mirror](dds::Received<T>& s) {
           if constexpr (std::is_same_v<T, msg::SessionConfig>) {
             if (s.meta.valid_data) sessions_seen.Seen(s.meta, s.data.session_id());
-            if (auto gone = dds::SessionDisposed(sessions_seen, s.meta)) unmirror(*gone);
+            if (auto gone = node::SessionDisposed(sessions_seen, s.meta)) unmirror(*gone);
           }
           // Its own writers' samples were republished or mirrored: stored already.
           if (!s.meta.valid_data || pump.FromOwnWriter(s.meta)) return;

@@ -1,6 +1,5 @@
 // The node loop: handlers get every sample (its own writers' told apart), periodic work runs on
-// its period, a failed endpoint is reported; Settle and InstanceTracker, the bookkeeping nodes
-// share (DDS domain 149).
+// its period, a failed endpoint is reported (DDS domain 149).
 #include "dds/service_pump.h"
 
 #include <gtest/gtest.h>
@@ -62,43 +61,6 @@ TEST(ServicePump, HandlersGetEverySampleAndPeriodicWorkRuns) {
   int more = 0;
   ASSERT_TRUE(pump.Run([&] { return more++ == 1; }).ok());
   EXPECT_EQ(beats, 2);  // asked for early
-}
-
-TEST(Settle, QuietAfterReadyOrTheMaximum) {
-  Settle quiet(std::chrono::milliseconds(0), std::chrono::hours(1));
-  EXPECT_FALSE(quiet.Done(/*ready=*/false));  // nothing matched yet: keep holding
-  EXPECT_TRUE(quiet.Done(true));
-  EXPECT_TRUE(quiet.Done(false));  // once done, done
-  quiet.Restart();
-  EXPECT_FALSE(quiet.Done(false));
-  Settle bounded(std::chrono::hours(1), std::chrono::milliseconds(0));
-  EXPECT_TRUE(bounded.Done(false));  // the maximum wins over a writer that never goes quiet
-  Settle busy(std::chrono::hours(1), std::chrono::hours(1));
-  busy.Touch();
-  EXPECT_FALSE(busy.Done(true));
-}
-
-TEST(InstanceTracker, NamesANotificationsInstanceAndALostWritersKeys) {
-  InstanceTracker<std::string> tracker;
-  SampleMeta a, b, c;
-  a.instance[0] = 1;
-  a.writer_guid = "w1";
-  b.instance[0] = 2;
-  b.writer_guid = "w1";
-  c.instance[0] = 3;
-  c.writer_guid = "w2";
-  tracker.Seen(a, "ana");
-  tracker.Seen(b, "ben");
-  tracker.Seen(c, "cem");
-  SampleMeta gone;
-  gone.instance[0] = 2;
-  gone.valid_data = false;
-  EXPECT_EQ(tracker.Of(gone), std::optional<std::string>("ben"));
-  gone.instance[0] = 9;
-  EXPECT_EQ(tracker.Of(gone), std::nullopt);
-  EXPECT_EQ(tracker.TakeWriter("w1"), (std::set<std::string>{"ana", "ben"}));
-  EXPECT_TRUE(tracker.TakeWriter("w1").empty());  // forgotten
-  EXPECT_EQ(tracker.TakeWriter("w2"), (std::set<std::string>{"cem"}));
 }
 
 }  // namespace

@@ -17,10 +17,10 @@ using std::chrono::milliseconds;
 using Clock = std::chrono::steady_clock;
 using testing::TestSpec;
 
-dds::Received<msg::AgentState> StateSample(const session::SessionSpec& spec,
-                                           const std::string& agent, int col, int row,
-                                           const std::string& writer, uint8_t instance) {
-  dds::Received<msg::AgentState> s;
+node::Received<msg::AgentState> StateSample(const session::SessionSpec& spec,
+                                            const std::string& agent, int col, int row,
+                                            const std::string& writer, uint8_t instance) {
+  node::Received<msg::AgentState> s;
   s.data.session_id(spec.session_id);
   s.data.agent_id(agent);
   s.data.status(msg::AGENT_ACTIVE);

@@ -22,10 +22,8 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
@@ -33,76 +31,22 @@
 
 #include "core/status.h"
 #include "dds/dds_options.h"
+#include "dds/listeners.h"
 #include "dds/qos.h"
 #include "dds/topics.h"
+#include "node/sample_meta.h"
 
 namespace bionic::dds {
 
 using Millis = std::chrono::milliseconds;
 
-// Counts matched peers and wakes waiters; shared by the writer and reader listeners.
-class MatchCounter {
- public:
-  void Set(int count);
-  int count() const { return count_.load(); }
-  // True once at least `count` peers are matched, false at the timeout.
-  bool WaitFor(int count, Millis timeout);
-
- private:
-  std::atomic<int> count_{0};
-  std::mutex mutex_;
-  std::condition_variable changed_;
-};
-
-// What DDS says about a received sample besides its data.
-struct SampleMeta {
-  // False for a notification that carries no data: the instance was disposed, or its last
-  // writer went away (instance_alive is false then).
-  bool valid_data = true;
-  bool instance_alive = true;
-  bool disposed = false;
-  int64_t source_unix_ns = 0;          // writer's clock when written
-  int64_t reception_unix_ns = 0;       // our clock when received
-  std::string writer_guid;             // identity of the DataWriter, "prefix.entity" in hex
-  std::array<uint8_t, 16> instance{};  // the instance handle (key hash)
-};
-
-template <typename T>
-struct Received {
-  T data;
-  SampleMeta meta;
-};
+// What a reader delivers: samples and their metadata (node/sample_meta.h, free of Fast DDS).
+using node::Received;
+using node::SampleMeta;
 
 std::string GuidToString(const eprosima::fastrtps::rtps::GUID_t& guid);
 SampleMeta MetaFrom(const eprosima::fastdds::dds::SampleInfo& info);
 Status RetcodeToStatus(const eprosima::fastrtps::types::ReturnCode_t& code, const char* what);
-
-class WriterListener : public eprosima::fastdds::dds::DataWriterListener {
- public:
-  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
-                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override;
-  MatchCounter matched;
-};
-
-class ReaderListener : public eprosima::fastdds::dds::DataReaderListener {
- public:
-  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
-                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override;
-  void on_data_available(eprosima::fastdds::dds::DataReader*) override;
-  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
-                             const eprosima::fastdds::dds::LivelinessChangedStatus& s) override;
-  void SetDataCallback(std::function<void()> callback);
-  // Writers (GUID strings) whose liveliness was lost since the last call.
-  std::vector<std::string> TakeLostWriters();
-
-  MatchCounter matched;
-  std::atomic<int> alive_writers{0};
-
- private:
-  std::mutex mutex_;
-  std::function<void()> on_data_;
-  std::vector<std::string> lost_writers_;
-};
 
 class Participant;
 
@@ -110,7 +54,7 @@ template <typename T>
 class Writer {
  public:
   Writer(Participant* owner, eprosima::fastdds::dds::DataWriter* writer,
-         std::unique_ptr<WriterListener> listener)
+         std::unique_ptr<internal::WriterListener> listener)
       : owner_(owner), writer_(writer), listener_(std::move(listener)) {}
   ~Writer();
   Writer(const Writer&) = delete;
@@ -160,14 +104,14 @@ class Writer {
   }
   Participant* owner_;
   eprosima::fastdds::dds::DataWriter* writer_;
-  std::unique_ptr<WriterListener> listener_;
+  std::unique_ptr<internal::WriterListener> listener_;
 };
 
 template <typename T>
 class Reader {
  public:
   Reader(Participant* owner, eprosima::fastdds::dds::DataReader* reader,
-         std::unique_ptr<ReaderListener> listener)
+         std::unique_ptr<internal::ReaderListener> listener)
       : owner_(owner), reader_(reader), listener_(std::move(listener)) {}
   ~Reader();
   Reader(const Reader&) = delete;
@@ -210,7 +154,7 @@ class Reader {
   }
   Participant* owner_;
   eprosima::fastdds::dds::DataReader* reader_;
-  std::unique_ptr<ReaderListener> listener_;
+  std::unique_ptr<internal::ReaderListener> listener_;
 };
 
 class Participant {
@@ -226,7 +170,7 @@ class Participant {
     StatusOr<eprosima::fastdds::dds::Topic*> topic =
         TopicFor(Traits::kId, [] { return new typename Traits::PubSubType(); });
     if (!topic.ok()) return topic.status();
-    auto listener = std::make_unique<WriterListener>();
+    auto listener = std::make_unique<internal::WriterListener>();
     eprosima::fastdds::dds::DataWriter* writer =
         publisher_->create_datawriter(*topic, WriterQosFor(Traits::kId), listener.get());
     if (writer == nullptr) {
@@ -242,7 +186,7 @@ class Participant {
     StatusOr<eprosima::fastdds::dds::Topic*> topic =
         TopicFor(Traits::kId, [] { return new typename Traits::PubSubType(); });
     if (!topic.ok()) return topic.status();
-    auto listener = std::make_unique<ReaderListener>();
+    auto listener = std::make_unique<internal::ReaderListener>();
     eprosima::fastdds::dds::DataReader* reader =
         subscriber_->create_datareader(*topic, ReaderQosFor(Traits::kId, role), listener.get());
     if (reader == nullptr) {

@@ -23,6 +23,8 @@
 
 #include "dds/participant.h"
 #include "dds/wakeup.h"
+#include "node/instance_tracker.h"
+#include "node/settle.h"
 
 namespace bionic::dds {
 
@@ -140,75 +142,5 @@ class ServicePump {
   std::vector<Periodic> periodic_;
   std::vector<std::function<void()>> each_turn_;
 };
-
-// Holds work back until a burst has passed (the histories writers send a newly matched
-// reader): done once `quiet` passed without Touch(), or `max` after the start or Restart().
-// Each call takes the time (steady clock), so that the logic using it is testable without
-// waiting.
-class Settle {
- public:
-  using Clock = std::chrono::steady_clock;
-  Settle(Clock::duration quiet, Clock::duration max, Clock::time_point start = Clock::now())
-      : quiet_(quiet), max_(max), start_(start), last_(start) {}
-  void Touch(Clock::time_point now = Clock::now()) { last_ = now; }
-  // As at a start: what was missed is about to arrive again (a link came back).
-  void Restart(Clock::time_point now = Clock::now()) {
-    start_ = last_ = now;
-    done_ = false;
-  }
-  // `ready`: the quiet time counts only once it is true (e.g. a writer is matched).
-  bool Done(bool ready = true, Clock::time_point now = Clock::now()) {
-    if (!done_) done_ = (ready && now - last_ >= quiet_) || now - start_ >= max_;
-    return done_;
-  }
-
- private:
-  Clock::duration quiet_, max_;
-  Clock::time_point start_, last_;
-  bool done_ = false;
-};
-
-// Who each DDS instance and writer speaks for, so that a notification without data (an
-// instance disposed or its writer gone) and a writer whose liveliness lapsed can be named.
-template <typename Key>
-class InstanceTracker {
- public:
-  void Seen(const SampleMeta& meta, const Key& key) {
-    key_of_instance_[meta.instance] = key;
-    keys_of_writer_[meta.writer_guid].insert(key);
-  }
-  // The key of a notification's instance, if it was seen.
-  std::optional<Key> Of(const SampleMeta& meta) const {
-    auto found = key_of_instance_.find(meta.instance);
-    if (found == key_of_instance_.end()) return std::nullopt;
-    return found->second;
-  }
-  // The instance is gone for good (disposed): its key is no longer needed.
-  void Forget(const SampleMeta& meta) { key_of_instance_.erase(meta.instance); }
-  // Every key `writer_guid` spoke for; it is forgotten.
-  std::set<Key> TakeWriter(const std::string& writer_guid) {
-    auto found = keys_of_writer_.find(writer_guid);
-    if (found == keys_of_writer_.end()) return {};
-    std::set<Key> keys = std::move(found->second);
-    keys_of_writer_.erase(found);
-    return keys;
-  }
-
- private:
-  std::map<std::array<uint8_t, 16>, Key> key_of_instance_;
-  std::map<std::string, std::set<Key>> keys_of_writer_;
-};
-
-// The session a SessionConfig notification without data took off DDS: its publisher archived
-// or deleted it (a writer that merely went away does not dispose). Services then let go of
-// what they hold of it and unregister what they published for it, so a season of sessions
-// does not fill their writers' histories. `seen` holds the sessions' instances.
-inline std::optional<std::string> SessionDisposed(InstanceTracker<std::string>& seen,
-                                                  const SampleMeta& meta) {
-  if (meta.valid_data || !meta.disposed) return std::nullopt;
-  std::optional<std::string> id = seen.Of(meta);
-  seen.Forget(meta);
-  return id;
-}
 
 }  // namespace bionic::dds

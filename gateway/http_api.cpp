@@ -16,6 +16,7 @@
 #include "gateway/map_routes.h"
 #include "gateway/qr_svg.h"
 #include "gateway/rate_limiter.h"
+#include "gateway/refusals.h"
 #include "gateway/validation.h"
 
 namespace bionic::gateway {
@@ -28,6 +29,14 @@ const char kContentSecurityPolicy[] =
     "object-src 'none'; base-uri 'none'; form-action 'self'; frame-ancestors 'none'";
 
 int HttpStatusFor(const Status& status) {
+  // The refusals with a status of their own (gateway/refusals.h), then the codes.
+  static const std::pair<const StatusTag*, int> kTagged[] = {
+      {&kSessionEnded, 410},       {&kStateInTheWay, 409}, {&kBodyTooLarge, 413},
+      {&kTooManyHeaders, 431},     {&kUrlTooLong, 414},    {&kLengthRequired, 411},
+      {&kRangeNotSatisfiable, 416}};
+  for (const auto& [tag, http] : kTagged) {
+    if (status.Is(*tag)) return http;
+  }
   switch (status.code()) {
     case Status::Code::kOk:
       return 200;
@@ -52,6 +61,11 @@ int HttpStatusFor(const Status& status) {
     default:
       return 500;
   }
+}
+
+Status BodyTooLarge(size_t max_body) {
+  return Status::ResourceExhausted("the body is larger than " + std::to_string(max_body) + " bytes")
+      .WithTag(kBodyTooLarge);
 }
 
 StatusOr<std::string> StaticFilePath(const std::string& root, const std::string& url_path) {
@@ -130,7 +144,7 @@ const char* ContentType(const std::string& path) {
 }  // namespace
 
 void SendError(httplib::Response& res, const Status& status) {
-  res.status = IsSessionEnded(status) ? 410 : HttpStatusFor(status);
+  res.status = HttpStatusFor(status);
   // Every 429 says when to try again; where waiting a second is not enough, the caller's own
   // header stays.
   if (res.status == 429 && !res.has_header("Retry-After")) res.set_header("Retry-After", "1");
@@ -280,32 +294,29 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
         guard->CloseAfterResponse();
       }
     }
-    auto refuse = [&](const Status& status, int code = 0) {
+    auto refuse = [&](const Status& status) {
       SendError(res, status);
-      if (code != 0) res.status = code;
       return httplib::Server::HandlerResponse::Handled;
     };
     if (req.headers.size() > max_headers) {
       if (guard != nullptr) guard->CloseAfterResponse();
       return refuse(
-          Status::InvalidArgument("more than " + std::to_string(max_headers) + " header lines"),
-          431);
+          Status::InvalidArgument("more than " + std::to_string(max_headers) + " header lines")
+              .WithTag(kTooManyHeaders));
     }
     const std::string length = req.get_header_value("Content-Length");
     if (!length.empty() &&
         (length.size() > 12 || std::strtoull(length.c_str(), nullptr, 10) > max_body)) {
       // Answered before any of the body is read; the connection is closed after it.
       if (guard != nullptr) guard->CloseAfterResponse();
-      return refuse(Status::ResourceExhausted("the body is larger than " +
-                                              std::to_string(max_body) + " bytes"),
-                    413);
+      return refuse(BodyTooLarge(max_body));
     }
     if (req.has_header("Transfer-Encoding")) {
       // cpp-httplib bounds a body by its Content-Length only: a chunked one would be read whole.
       if (guard != nullptr) guard->CloseAfterResponse();
       return refuse(Status::InvalidArgument("send the body with a Content-Length (at most " +
-                                            std::to_string(max_body) + " bytes), not in chunks"),
-                    411);
+                                            std::to_string(max_body) + " bytes), not in chunks")
+                        .WithTag(kLengthRequired));
     }
     // cpp-httplib builds a Range answer in memory, a part per range, however many overlap (and
     // applies the ranges it parsed to whatever is answered, an error too): a few kilobytes of
@@ -318,7 +329,7 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
       if (whole || many) const_cast<httplib::Request&>(req).ranges.clear();
       if (!whole && many) {
         res.set_header("Accept-Ranges", "bytes");
-        return refuse(Status::InvalidArgument("one range at most"), 416);
+        return refuse(Status::InvalidArgument("one range at most").WithTag(kRangeNotSatisfiable));
       }
     }
     const std::string ip = req.remote_addr;
@@ -363,18 +374,16 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
   });
   server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
     if (!res.body.empty()) return;
+    // httplib refused the request itself; its status says why.
     Status status = Status::NotFound("no such endpoint");
     if (res.status == 413) {
-      status = Status::ResourceExhausted("the body is larger than " +
-                                         std::to_string(kMaxBodyBytes) + " bytes");
+      status = BodyTooLarge(kMaxBodyBytes);
     } else if (res.status == 414) {
-      status = Status::InvalidArgument("the URL is too long");
+      status = Status::InvalidArgument("the URL is too long").WithTag(kUrlTooLong);
     } else if (res.status == 400) {
       status = Status::InvalidArgument("malformed request");
     }
-    api::Error error;
-    error.set_error(status.message());
-    res.set_content(ToApiJson(error), "application/json");
+    SendError(res, status);
   });
   server.set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr) {

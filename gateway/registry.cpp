@@ -197,7 +197,7 @@ StatusOr<Caller> Registry::Authorize(const std::string& session_id, const std::s
         (loopback && !laptop_hash_.empty() && ConstantTimeEquals(hash, laptop_hash_))) {
       return Caller{Role::kAdmin, ""};
     }
-    return Status::FailedPrecondition(kSessionEndedMessage);
+    return SessionEnded();
   }
   // A session's own token says who is calling, from the laptop too (phones tested on loopback
   // are still agents); without one, the laptop is the admin.
@@ -400,7 +400,7 @@ StatusOr<api::JoinResponse> Registry::Join(const std::string& id, const api::Joi
   std::lock_guard<std::mutex> lock(mutex_);
   SessionRecord* s = Find(id);
   if (s == nullptr) return Missing(id);
-  if (s->ended_ms != 0) return Status::FailedPrecondition(kSessionEndedMessage);
+  if (s->ended_ms != 0) return SessionEnded();
   // Two people with one name cannot be told apart on the map or in the export.
   for (const auto& [aid, other] : s->agents) {
     if (NameKey(other.display_name) == key) {
@@ -507,7 +507,7 @@ StatusOr<api::AgentStateResponse> Registry::PostState(const std::string& id,
   SessionRecord* s = nullptr;
   AgentRecord* agent = nullptr;
   BIONIC_RETURN_IF_ERROR(FindAgent(id, agent_id, &s, &agent));
-  if (s->ended_ms != 0) return Status::FailedPrecondition(kSessionEndedMessage);
+  if (s->ended_ms != 0) return SessionEnded();
   // Only a fix within the session's GPS limit places a centred grid: a coarse first fix (a
   // phone's first, from the network) would put the field hundreds of metres off.
   if (!s->spec && request.fix().accuracy_m() <= s->request.max_gps_accuracy_m()) {

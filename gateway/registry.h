@@ -28,6 +28,7 @@
 #include "gateway/event_hub.h"
 #include "gateway/gateway_store.h"
 #include "gateway/rate_limiter.h"
+#include "gateway/refusals.h"
 #include "gateway/registry_records.h"
 #include "gateway/tokens.h"
 #include "session/kriging_capacity.h"
@@ -97,10 +98,10 @@ inline constexpr const char* kAccessEvent = "access";
 // What joins, positions and late readings of an ended session are told (HTTP 410).
 inline constexpr const char* kSessionEndedMessage =
     "this session has ended: the laptop closed it (readings taken before the end are kept)";
-// True for the Status the registry answers for an ended session.
-inline bool IsSessionEnded(const Status& s) {
-  return s.code() == Status::Code::kFailedPrecondition && s.message() == kSessionEndedMessage;
+inline Status SessionEnded() {
+  return Status::FailedPrecondition(kSessionEndedMessage).WithTag(kSessionEnded);
 }
+inline bool IsSessionEnded(const Status& s) { return s.Is(kSessionEnded); }
 
 struct Caller {
   Role role = Role::kJoin;

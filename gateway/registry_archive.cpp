@@ -9,7 +9,7 @@
 namespace bionic::gateway {
 
 Status Registry::Missing(const std::string& id) const {
-  if (FindArchived(id) != nullptr) return Status::FailedPrecondition(kSessionEndedMessage);
+  if (FindArchived(id) != nullptr) return SessionEnded();
   return Status::NotFound("no session '" + id + "'");
 }
 

@@ -35,7 +35,7 @@ StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
   }
   // A reading taken before the end (waiting in an outbox) is still taken; a later one is not.
   if (s->ended_ms != 0 && (r.taken_unix_ms() > s->ended_ms || !s->spec)) {
-    return Status::FailedPrecondition(kSessionEndedMessage);
+    return SessionEnded();
   }
   BIONIC_RETURN_IF_ERROR(BelowBound(s->readings.size(), options_.max_readings_per_session,
                                     &Status::FailedPrecondition,

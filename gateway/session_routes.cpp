@@ -45,28 +45,28 @@ void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publishe
               });
 
   // For good, so the caller repeats the id: `DELETE …/sessions/s-1?confirm=s-1`.
-  server.Delete(
-      R"(/api/v1/sessions/([^/]+))", [&](const httplib::Request& req, httplib::Response& res) {
-        const std::string id = req.matches[1];
-        auto caller = Require(registry, req, id, Role::kAdmin);
-        if (!caller.ok()) return SendError(res, caller.status());
-        auto active = registry.IsActive(id);
-        if (active.ok() && *active) {
-          SendError(res, Status::FailedPrecondition("end the session before deleting it"));
-          res.status = 409;  // the session's state, not the request, is in the way
-          return;
-        }
-        Outbox out;
-        const Status deleted = registry.DeleteSession(id, req.get_param_value("confirm"), &out);
-        if (!deleted.ok()) return SendError(res, deleted);
-        const Status published = publisher.Publish(out);
-        if (!published.ok())
-          BIONIC_LOG(Warning) << "taking the session off DDS: " << published.ToString();
-        api::DeleteSessionResponse response;
-        response.set_session_id(id);
-        response.set_deleted(true);
-        SendJson(res, response);
-      });
+  server.Delete(R"(/api/v1/sessions/([^/]+))", [&](const httplib::Request& req,
+                                                   httplib::Response& res) {
+    const std::string id = req.matches[1];
+    auto caller = Require(registry, req, id, Role::kAdmin);
+    if (!caller.ok()) return SendError(res, caller.status());
+    auto active = registry.IsActive(id);
+    if (active.ok() && *active) {
+      return SendError(
+          res,
+          Status::FailedPrecondition("end the session before deleting it").WithTag(kStateInTheWay));
+    }
+    Outbox out;
+    const Status deleted = registry.DeleteSession(id, req.get_param_value("confirm"), &out);
+    if (!deleted.ok()) return SendError(res, deleted);
+    const Status published = publisher.Publish(out);
+    if (!published.ok())
+      BIONIC_LOG(Warning) << "taking the session off DDS: " << published.ToString();
+    api::DeleteSessionResponse response;
+    response.set_session_id(id);
+    response.set_deleted(true);
+    SendJson(res, response);
+  });
 
   for (const char* format : {"csv", "geojson"}) {
     const std::string kind = format;

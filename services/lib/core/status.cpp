@@ -41,7 +41,16 @@ std::string Status::ToString() const {
 
 Status Status::WithContext(const std::string& context) const {
   if (ok()) return *this;
-  return Status(code_, context + ": " + message_);
+  Status s(code_, context + ": " + message_);
+  s.tag_ = tag_;
+  return s;
+}
+
+Status Status::WithTag(const StatusTag& tag) const {
+  if (ok()) return *this;
+  Status s = *this;
+  s.tag_ = &tag;
+  return s;
 }
 
 }  // namespace bionic

@@ -9,6 +9,17 @@
 
 namespace bionic {
 
+// A finer kind of failure than Status::Code, for a boundary that answers it differently (the
+// gateway's 410 for a session that has ended, 413 for a body too large). A layer declares its
+// tags as constants and tells them by identity, never by their text:
+//
+//   inline constexpr StatusTag kSessionEnded{"session ended"};
+//   return Status::FailedPrecondition("this session has ended").WithTag(kSessionEnded);
+//   if (status.Is(kSessionEnded)) ...
+struct StatusTag {
+  const char* name;  // for logs
+};
+
 class [[nodiscard]] Status {
  public:
   enum class Code {
@@ -51,13 +62,19 @@ class [[nodiscard]] Status {
   const std::string& message() const { return message_; }
   // "OK", or "<code name>: <message>".
   std::string ToString() const;
-  // Adds context in front of the message: "reading points.csv: " + message.
+  // Adds context in front of the message: "reading points.csv: " + message. The tag stays.
   Status WithContext(const std::string& context) const;
+  // The same failure, tagged (an OK status takes no tag).
+  Status WithTag(const StatusTag& tag) const;
+  // True when tagged with `tag` (the same constant, not one of the same name).
+  bool Is(const StatusTag& tag) const { return tag_ == &tag; }
+  const StatusTag* tag() const { return tag_; }
 
  private:
   Status(Code code, std::string message) : code_(code), message_(std::move(message)) {}
   Code code_ = Code::kOk;
   std::string message_;
+  const StatusTag* tag_ = nullptr;
 };
 
 const char* CodeName(Status::Code code);

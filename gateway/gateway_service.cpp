@@ -310,7 +310,6 @@ void GatewayService::Serve(int http_port, int https_port) {
     const int timeout_s = std::max(1, options_.request_timeout_ms / 1000);
     server->set_read_timeout(timeout_s, 0);
     server->set_keep_alive_timeout(std::min(5, timeout_s));
-    RegisterSessionRoutes(*server, *registry_, publisher_);
     RegisterRoutes(*server, *registry_, *hub_, publisher_, loopback ? http_api : https_api);
   }
   http_thread_ = std::thread([this] { http_->listen_after_bind(); });

@@ -10,6 +10,7 @@
 
 #include "core/clock.h"
 #include "core/log.h"
+#include "gateway/agent_routes.h"
 #include "gateway/event_routes.h"
 #include "gateway/field_shape.h"
 #include "gateway/json_check.h"
@@ -17,6 +18,7 @@
 #include "gateway/qr_svg.h"
 #include "gateway/rate_limiter.h"
 #include "gateway/refusals.h"
+#include "gateway/session_routes.h"
 #include "gateway/validation.h"
 
 namespace bionic::gateway {
@@ -158,6 +160,14 @@ void SendJson(httplib::Response& res, const google::protobuf::Message& message, 
   res.set_content(ToApiJson(message), "application/json");
 }
 
+bool JsonContentType(const httplib::Request& req) {
+  std::string type = req.get_header_value("Content-Type");
+  type = type.substr(0, type.find(';'));
+  std::transform(type.begin(), type.end(), type.begin(), ::tolower);
+  while (!type.empty() && type.back() == ' ') type.pop_back();
+  return type == "application/json";
+}
+
 // The laptop's own listener: plain HTTP, from loopback. The HTTPS listener is the phones', also
 // when a phone is tested from the laptop.
 bool Loopback(const httplib::Request& req) {
@@ -193,14 +203,6 @@ bool FromAnotherOrigin(const httplib::Request& req, const std::string& own_origi
   return false;
 }
 
-bool JsonContentType(const httplib::Request& req) {
-  std::string type = req.get_header_value("Content-Type");
-  type = type.substr(0, type.find(';'));
-  std::transform(type.begin(), type.end(), type.begin(), ::tolower);
-  while (!type.empty() && type.back() == ' ') type.pop_back();
-  return type == "application/json";
-}
-
 }  // namespace
 
 // Authorizes for a session and requires at least `role` (admin > agent > join).
@@ -225,8 +227,6 @@ StatusOr<Caller> Require(Registry& registry, const httplib::Request& req,
   return caller;
 }
 
-namespace {
-
 // The agent a request acts for: an agent token acts only for its own agent.
 Status RequireAgent(const Caller& caller, const std::string& agent_id) {
   if (caller.role == Role::kAgent && caller.agent_id != agent_id) {
@@ -238,55 +238,20 @@ Status RequireAgent(const Caller& caller, const std::string& agent_id) {
   return Status::Ok();
 }
 
-// The body as `Request`: JSON by its Content-Type, no key twice, and each of `required` present
-// and not null (proto3 would read a missing number as 0).
-template <typename Request>
-StatusOr<Request> ParseBody(const httplib::Request& req,
-                            const std::vector<std::string>& required = {}) {
-  Request message;
-  if (req.body.empty()) return Status::InvalidArgument("the request needs a JSON body");
-  if (!JsonContentType(req)) {
-    return Status::InvalidArgument("the body must be sent as Content-Type: application/json");
-  }
-  auto shape = ScanJson(req.body);
-  if (!shape.ok()) return shape.status();
-  BIONIC_RETURN_IF_ERROR(RequireFields(*shape, required));
-  BIONIC_RETURN_IF_ERROR(FromApiJson(req.body, &message));
-  return message;
-}
+namespace {
 
-}  // namespace
-
-void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
-                    Publisher& publisher, const HttpApiOptions& options) {
-  auto streams =
-      options.streams ? options.streams : std::make_shared<StreamCounter>(512, 4, 32, 192);
-  auto requests = std::make_shared<AddressRateLimiter>(
-      RateOptions{options.ip_rate_per_s, options.ip_rate_burst});
-  auto failures = std::make_shared<AddressRateLimiter>(
-      RateOptions{options.auth_failures_per_s, options.auth_failure_burst});
+// Before routing (the head is read, the body not yet): bounds that do not need the body, and
+// who may talk to this listener at all. Refuses with the answer, or leaves the request to the
+// routes.
+httplib::Server::HandlerWithResponse BeforeRouting(const HttpApiOptions& options,
+                                                   std::shared_ptr<AddressRateLimiter> requests,
+                                                   std::shared_ptr<AddressRateLimiter> failures) {
   ConnectionGuard* guard = options.guard;
-  const std::vector<const ConnectionGuard*> guards = options.all_guards;
-  server.set_payload_max_length(options.max_body_bytes);
-
-  httplib::Headers security = {
-      {"Content-Security-Policy", kContentSecurityPolicy},
-      {"X-Content-Type-Options", "nosniff"},
-      {"X-Frame-Options", "DENY"},
-      {"Referrer-Policy", "no-referrer"},
-      {"Cross-Origin-Opener-Policy", "same-origin"},
-      {"Cross-Origin-Resource-Policy", "same-origin"},
-  };
-  if (options.https) security.emplace("Strict-Transport-Security", "max-age=31536000");
-  server.set_default_headers(security);
-
-  // Before routing (the head is read, the body not yet): bounds that do not need the body,
-  // and who may talk to this listener at all.
   const bool loopback_listener = options.loopback_listener;
   const int port = options.port;
   const size_t max_headers = options.max_headers, max_body = options.max_body_bytes;
   const std::string scheme = options.https ? "https://" : "http://";
-  server.set_pre_routing_handler([=](const httplib::Request& req, httplib::Response& res) {
+  return [=](const httplib::Request& req, httplib::Response& res) {
     if (guard != nullptr) {
       guard->OnRequestHead();
       if (guard->ReadAhead(RequestBytes(req))) {
@@ -363,7 +328,35 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
       return refuse(Status::PermissionDenied("requests from pages of another origin are refused"));
     }
     return httplib::Server::HandlerResponse::Unhandled;
-  });
+  };
+}
+
+}  // namespace
+
+void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
+                    Publisher& publisher, const HttpApiOptions& options) {
+  auto streams =
+      options.streams ? options.streams : std::make_shared<StreamCounter>(512, 4, 32, 192);
+  auto requests = std::make_shared<AddressRateLimiter>(
+      RateOptions{options.ip_rate_per_s, options.ip_rate_burst});
+  auto failures = std::make_shared<AddressRateLimiter>(
+      RateOptions{options.auth_failures_per_s, options.auth_failure_burst});
+  ConnectionGuard* guard = options.guard;
+  const std::vector<const ConnectionGuard*> guards = options.all_guards;
+  server.set_payload_max_length(options.max_body_bytes);
+
+  httplib::Headers security = {
+      {"Content-Security-Policy", kContentSecurityPolicy},
+      {"X-Content-Type-Options", "nosniff"},
+      {"X-Frame-Options", "DENY"},
+      {"Referrer-Policy", "no-referrer"},
+      {"Cross-Origin-Opener-Policy", "same-origin"},
+      {"Cross-Origin-Resource-Policy", "same-origin"},
+  };
+  if (options.https) security.emplace("Strict-Transport-Security", "max-age=31536000");
+  server.set_default_headers(security);
+
+  server.set_pre_routing_handler(BeforeRouting(options, requests, failures));
   // After each answer: the connection's next request (or idle time) starts; failed logins
   // count against their address.
   server.set_logger([guard, failures](const httplib::Request& req, const httplib::Response& res) {
@@ -409,165 +402,9 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
                SendJson(res, registry.Health(NowUnixMs(), extra));
              });
 
-  server.Post("/api/v1/sessions", [&](const httplib::Request& req, httplib::Response& res) {
-    auto caller = Require(registry, req, "", Role::kAdmin);
-    if (!caller.ok()) return SendError(res, caller.status());
-    auto request = ParseBody<api::CreateSessionRequest>(req);
-    if (!request.ok()) return SendError(res, request.status());
-    if (Status s = ApplyFieldShape(&*request); !s.ok()) return SendError(res, s);
-    Outbox out;
-    auto created = registry.CreateSession(*request, NowUnixMs(), &out);
-    if (!created.ok()) return SendError(res, created.status());
-    const Status published = publisher.Publish(out);
-    if (!published.ok()) BIONIC_LOG(Warning) << "publishing session: " << published.ToString();
-    SendJson(res, *created, 201);
-  });
-
-  server.Get("/api/v1/sessions", [&](const httplib::Request& req, httplib::Response& res) {
-    auto caller = Require(registry, req, "", Role::kAdmin);
-    if (!caller.ok()) return SendError(res, caller.status());
-    SendJson(res, registry.ListSessions());
-  });
-
-  server.Get(R"(/api/v1/sessions/([^/]+))",
-             [&](const httplib::Request& req, httplib::Response& res) {
-               const std::string id = req.matches[1];
-               auto caller = Require(registry, req, id, Role::kJoin);
-               if (!caller.ok()) return SendError(res, caller.status());
-               auto session = registry.GetSession(id, caller->role == Role::kAdmin);
-               if (!session.ok()) return SendError(res, session.status());
-               SendJson(res, *session);
-             });
-
-  server.Get(R"(/api/v1/sessions/([^/]+)/qr\.svg)",
-             [&](const httplib::Request& req, httplib::Response& res) {
-               const std::string id = req.matches[1];
-               // The picture only shows the join link, which a join token holder has anyway.
-               auto caller = Require(registry, req, id, Role::kJoin);
-               if (!caller.ok()) return SendError(res, caller.status());
-               auto url = registry.JoinUrl(id);
-               if (!url.ok()) return SendError(res, url.status());
-               auto svg = QrSvg(*url);
-               if (!svg.ok()) return SendError(res, svg.status());
-               res.set_content(*svg, "image/svg+xml");
-             });
-
-  server.Post(R"(/api/v1/sessions/([^/]+)/agents)",
-              [&](const httplib::Request& req, httplib::Response& res) {
-                const std::string id = req.matches[1];
-                auto caller = Require(registry, req, id, Role::kJoin);
-                if (!caller.ok()) return SendError(res, caller.status());
-                auto request = ParseBody<api::JoinRequest>(req, {"displayName"});
-                if (!request.ok()) return SendError(res, request.status());
-                auto joined = registry.Join(id, *request, NowUnixMs());
-                if (!joined.ok()) return SendError(res, joined.status());
-                SendJson(res, *joined, 201);
-              });
-
-  server.Delete(R"(/api/v1/sessions/([^/]+)/agents/([^/]+))",
-                [&](const httplib::Request& req, httplib::Response& res) {
-                  const std::string id = req.matches[1], agent = req.matches[2];
-                  auto caller = Require(registry, req, id, Role::kAdmin);
-                  if (!caller.ok()) return SendError(res, caller.status());
-                  Outbox out;
-                  const Status revoked = registry.RevokeAgent(id, agent, NowUnixMs(), &out);
-                  if (!revoked.ok()) return SendError(res, revoked);
-                  const Status published = publisher.Publish(out);
-                  if (!published.ok())
-                    BIONIC_LOG(Warning) << "publishing revocation: " << published.ToString();
-                  res.status = 204;
-                });
-
-  server.Post(R"(/api/v1/sessions/([^/]+)/join-token)",
-              [&](const httplib::Request& req, httplib::Response& res) {
-                const std::string id = req.matches[1];
-                auto caller = Require(registry, req, id, Role::kAdmin);
-                if (!caller.ok()) return SendError(res, caller.status());
-                auto rotated = registry.RotateJoinToken(id);
-                if (!rotated.ok()) return SendError(res, rotated.status());
-                SendJson(res, *rotated);
-              });
-
-  server.Get(R"(/api/v1/sessions/([^/]+)/agents)",
-             [&](const httplib::Request& req, httplib::Response& res) {
-               const std::string id = req.matches[1];
-               auto caller = Require(registry, req, id, Role::kJoin);
-               if (!caller.ok()) return SendError(res, caller.status());
-               auto agents = registry.Agents(id, NowUnixMs());
-               if (!agents.ok()) return SendError(res, agents.status());
-               SendJson(res, *agents);
-             });
-
-  server.Post(R"(/api/v1/sessions/([^/]+)/agents/([^/]+)/state)",
-              [&](const httplib::Request& req, httplib::Response& res) {
-                const std::string id = req.matches[1], agent = req.matches[2];
-                auto caller = Require(registry, req, id, Role::kAgent);
-                if (!caller.ok()) return SendError(res, caller.status());
-                if (Status s = RequireAgent(*caller, agent); !s.ok()) return SendError(res, s);
-                const int64_t now = NowUnixMs();
-                if (Status s = registry.RateLimit(id, agent, now); !s.ok())
-                  return SendError(res, s);
-                auto request = ParseBody<api::AgentStateRequest>(
-                    req, {"fix.latDeg", "fix.lonDeg", "fix.accuracyM"});
-                if (!request.ok()) return SendError(res, request.status());
-                Outbox out;
-                auto response = registry.PostState(id, agent, *request, now, &out);
-                if (!response.ok()) return SendError(res, response.status());
-                const Status published = publisher.Publish(out);
-                if (!published.ok())
-                  BIONIC_LOG(Warning) << "publishing state: " << published.ToString();
-                SendJson(res, *response);
-              });
-
-  server.Get(R"(/api/v1/sessions/([^/]+)/agents/([^/]+)/goal)",
-             [&](const httplib::Request& req, httplib::Response& res) {
-               const std::string id = req.matches[1], agent = req.matches[2];
-               auto caller = Require(registry, req, id, Role::kAgent);
-               if (!caller.ok()) return SendError(res, caller.status());
-               if (Status s = RequireAgent(*caller, agent); !s.ok()) return SendError(res, s);
-               auto goal = registry.GetGoal(id, agent);
-               if (!goal.ok()) return SendError(res, goal.status());
-               SendJson(res, *goal);
-             });
-
-  server.Post(R"(/api/v1/sessions/([^/]+)/measurements)", [&](const httplib::Request& req,
-                                                              httplib::Response& res) {
-    const std::string id = req.matches[1];
-    auto caller = Require(registry, req, id, Role::kAgent);
-    if (!caller.ok()) return SendError(res, caller.status());
-    if (caller->role != Role::kAgent) {
-      return SendError(res, Status::PermissionDenied("readings are posted with an agent token"));
-    }
-    const int64_t now = NowUnixMs();
-    if (Status s = registry.RateLimit(id, caller->agent_id, now); !s.ok()) return SendError(res, s);
-    auto request = ParseBody<api::MeasurementRequest>(
-        req, {"readingId", "takenUnixMs", "fix.latDeg", "fix.lonDeg", "fix.accuracyM", "value"});
-    if (!request.ok()) return SendError(res, request.status());
-    Outbox out;
-    auto outcome = registry.PostMeasurement(id, caller->agent_id, *request, now, &out);
-    if (!outcome.ok()) return SendError(res, outcome.status());
-    const Status published = publisher.Publish(out);
-    if (!published.ok()) BIONIC_LOG(Warning) << "publishing reading: " << published.ToString();
-    SendJson(res, outcome->response, outcome->created ? 201 : 200);
-  });
-
+  RegisterSessionRoutes(server, registry, publisher);
+  RegisterAgentRoutes(server, registry, publisher);
   RegisterMapRoutes(server, registry, options.max_map_png_side_px);
-
-  server.Get(R"(/api/v1/sessions/([^/]+)/readings)", [&](const httplib::Request& req,
-                                                         httplib::Response& res) {
-    const std::string id = req.matches[1];
-    auto caller = Require(registry, req, id, Role::kJoin);
-    if (!caller.ok()) return SendError(res, caller.status());
-    const long after = req.has_param("after") ? std::atol(req.get_param_value("after").c_str()) : 0;
-    const long limit =
-        req.has_param("limit") ? std::atol(req.get_param_value("limit").c_str()) : 200;
-    if (after < 0 || limit < 1 || limit > 1000) {
-      return SendError(res, Status::InvalidArgument("after must be ≥ 0 and limit 1 to 1000"));
-    }
-    auto list = registry.Readings(id, static_cast<uint64_t>(after), static_cast<size_t>(limit));
-    if (!list.ok()) return SendError(res, list.status());
-    SendJson(res, *list);
-  });
 
   RegisterEventRoutes(server, registry, hub, streams, guard, options.heartbeat_ms);
 

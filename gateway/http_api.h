@@ -12,8 +12,10 @@
 
 #include <httplib.h>
 
+#include "gateway/api_views.h"
 #include "gateway/connection_guard.h"
 #include "gateway/event_hub.h"
+#include "gateway/json_check.h"
 #include "gateway/registry.h"
 #include "gateway/stream_counter.h"
 
@@ -79,6 +81,27 @@ bool Loopback(const httplib::Request& req);
 void SendJson(httplib::Response& res, const google::protobuf::Message& message, int code = 200);
 StatusOr<Caller> Require(Registry& registry, const httplib::Request& req,
                          const std::string& session_id, Role role);
+// The agent a request acts for: an agent token acts only for its own agent.
+Status RequireAgent(const Caller& caller, const std::string& agent_id);
+// The request says its body is application/json.
+bool JsonContentType(const httplib::Request& req);
+
+// The body as `Request`: JSON by its Content-Type, no key twice, and each of `required` present
+// and not null (proto3 would read a missing number as 0).
+template <typename Request>
+StatusOr<Request> ParseBody(const httplib::Request& req,
+                            const std::vector<std::string>& required = {}) {
+  Request message;
+  if (req.body.empty()) return Status::InvalidArgument("the request needs a JSON body");
+  if (!JsonContentType(req)) {
+    return Status::InvalidArgument("the body must be sent as Content-Type: application/json");
+  }
+  auto shape = ScanJson(req.body);
+  if (!shape.ok()) return shape.status();
+  BIONIC_RETURN_IF_ERROR(RequireFields(*shape, required));
+  BIONIC_RETURN_IF_ERROR(FromApiJson(req.body, &message));
+  return message;
+}
 // Maps a URL path to a file under `root`, or NotFound: "..", encoded or not, backslashes and
 // NUL never leave the root, and "/" or a directory means its index.html. Hidden files and the web
 // app's development files (node_modules, test, package*.json, README.md) are not served.

@@ -2,7 +2,9 @@
 
 #include "core/clock.h"
 #include "core/log.h"
+#include "gateway/field_shape.h"
 #include "gateway/geotiff_export.h"
+#include "gateway/qr_svg.h"
 #include "store/export.h"
 
 namespace bionic::gateway {
@@ -21,9 +23,67 @@ store::ReadingsContext ContextOf(const Registry::ExportInfo& info) {
   return c;
 }
 
+// Creating and listing sessions, one session's description and QR code, a new join token.
+void RegisterSessionLifecycleRoutes(httplib::Server& server, Registry& registry,
+                                    Publisher& publisher) {
+  server.Post("/api/v1/sessions", [&](const httplib::Request& req, httplib::Response& res) {
+    auto caller = Require(registry, req, "", Role::kAdmin);
+    if (!caller.ok()) return SendError(res, caller.status());
+    auto request = ParseBody<api::CreateSessionRequest>(req);
+    if (!request.ok()) return SendError(res, request.status());
+    if (Status s = ApplyFieldShape(&*request); !s.ok()) return SendError(res, s);
+    Outbox out;
+    auto created = registry.CreateSession(*request, NowUnixMs(), &out);
+    if (!created.ok()) return SendError(res, created.status());
+    const Status published = publisher.Publish(out);
+    if (!published.ok()) BIONIC_LOG(Warning) << "publishing session: " << published.ToString();
+    SendJson(res, *created, 201);
+  });
+
+  server.Get("/api/v1/sessions", [&](const httplib::Request& req, httplib::Response& res) {
+    auto caller = Require(registry, req, "", Role::kAdmin);
+    if (!caller.ok()) return SendError(res, caller.status());
+    SendJson(res, registry.ListSessions());
+  });
+
+  server.Get(R"(/api/v1/sessions/([^/]+))",
+             [&](const httplib::Request& req, httplib::Response& res) {
+               const std::string id = req.matches[1];
+               auto caller = Require(registry, req, id, Role::kJoin);
+               if (!caller.ok()) return SendError(res, caller.status());
+               auto session = registry.GetSession(id, caller->role == Role::kAdmin);
+               if (!session.ok()) return SendError(res, session.status());
+               SendJson(res, *session);
+             });
+
+  server.Get(R"(/api/v1/sessions/([^/]+)/qr\.svg)",
+             [&](const httplib::Request& req, httplib::Response& res) {
+               const std::string id = req.matches[1];
+               // The picture only shows the join link, which a join token holder has anyway.
+               auto caller = Require(registry, req, id, Role::kJoin);
+               if (!caller.ok()) return SendError(res, caller.status());
+               auto url = registry.JoinUrl(id);
+               if (!url.ok()) return SendError(res, url.status());
+               auto svg = QrSvg(*url);
+               if (!svg.ok()) return SendError(res, svg.status());
+               res.set_content(*svg, "image/svg+xml");
+             });
+
+  server.Post(R"(/api/v1/sessions/([^/]+)/join-token)",
+              [&](const httplib::Request& req, httplib::Response& res) {
+                const std::string id = req.matches[1];
+                auto caller = Require(registry, req, id, Role::kAdmin);
+                if (!caller.ok()) return SendError(res, caller.status());
+                auto rotated = registry.RotateJoinToken(id);
+                if (!rotated.ok()) return SendError(res, rotated.status());
+                SendJson(res, *rotated);
+              });
+}
+
 }  // namespace
 
 void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publisher& publisher) {
+  RegisterSessionLifecycleRoutes(server, registry, publisher);
   // What a session can be planned by: the dashboard's menu. The same for everyone, so open.
   server.Get("/api/v1/strategies", [](const httplib::Request&, httplib::Response& res) {
     SendJson(res, StrategyListView());

@@ -38,6 +38,10 @@ add_test(NAME layout.dependency_rule
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${PROJECT_SOURCE_DIR})
 # No source file over 600 lines unless its top says why (architecture.md).
 add_test(NAME layout.file_length COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/file_length.sh ${PROJECT_SOURCE_DIR})
+# No production function over 120 lines, but the ones listed in function_length_known.txt,
+# which may only shrink.
+add_test(NAME layout.function_length
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/function_length.py ${PROJECT_SOURCE_DIR})
 # A strategy is named only in its own file: the rest takes names from the registry.
 add_test(NAME layout.strategy_names
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/search/strategy_names_test.sh ${PROJECT_SOURCE_DIR})

@@ -81,7 +81,8 @@ target_link_libraries(bionic_store PUBLIC bionic::dds bionic_session SQLite::SQL
 # The simulation study (bionic study).
 add_library(bionic_study STATIC study/simulation.cpp study/study_config.cpp study/run_store.cpp
   study/study_runner.cpp study/study_report.cpp study/svg_plot.cpp study/ablation.cpp
-  study/run_plan.cpp study/dry_run.cpp study/comparisons.cpp study/goal_weight_sweep.cpp)
+  study/run_plan.cpp study/dry_run.cpp study/comparisons.cpp study/goal_weight_sweep.cpp
+  study/report_tables.cpp)
 add_library(bionic::study ALIAS bionic_study)
 target_link_libraries(bionic_study PUBLIC bionic::search bionic::metrics bionic::geostat
   nlohmann_json::nlohmann_json)

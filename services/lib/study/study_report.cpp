@@ -13,6 +13,7 @@
 #include "metrics/hypothesis.h"
 #include "study/ablation.h"
 #include "study/comparisons.h"
+#include "study/report_tables.h"
 #include "study/run_store.h"
 #include "study/study_runner.h"
 #include "study/svg_plot.h"
@@ -61,14 +62,6 @@ std::string NeighbourhoodSentence(const StudyConfig& config) {
 
 double Quantile(std::vector<double> v, double q) {
   return metrics::Percentile(std::move(v), q * 100);
-}
-
-std::string Label(const RunSpec& spec) {
-  const search::StrategyInfo* info = search::FindStrategy(spec.strategy);
-  std::string label = info != nullptr ? info->label : spec.strategy;
-  label += " N=" + std::to_string(spec.agents);
-  if (spec.obstacles != "none") label += " " + spec.obstacles;
-  return label;
 }
 
 struct Curves {
@@ -144,7 +137,7 @@ std::string ComparisonPlot(const StudyResults& results, const std::vector<Curves
   for (size_t i = 0; i < results.configs.size(); ++i) {
     if (all[i].x.empty() || results.configs[i].weight_variant) continue;
     chart.Line(all[i].x, all[i].stats[metric][metric < 5 ? 0 : 5], SeriesColour(colour),
-               Label(results.configs[i].spec), colour >= 8);
+               ConfigurationLabel(results.configs[i].spec), colour >= 8);
     ++colour;
   }
   return chart.Render();
@@ -266,14 +259,10 @@ StatusOr<std::string> WriteFactorialRanking(const StudyResults& results, size_t 
   return md.str();
 }
 
-Status WriteReport(const StudyResults& results, double wall_seconds) {
-  const fs::path out(results.config.out_dir);
-  std::error_code ec;
-  fs::create_directories(out / "curves", ec);
-  fs::create_directories(out / "plots", ec);
-  if (ec) return Status::Unavailable("cannot create folders in " + out.string());
-  const auto& milestones = results.config.simulation.milestones_percent;
+namespace {
 
+// The curves of every configuration and their plots, and the comparison plots.
+Status WriteCurvesAndPlots(const StudyResults& results, const fs::path& out) {
   std::vector<Curves> all;
   for (const ConfigResults& c : results.configs) {
     all.push_back(ComputeCurves(c));
@@ -283,9 +272,10 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
         WriteFileAtomically((out / "curves" / (key + ".csv")).string(), CurvesCsv(all.back())));
     if (!c.weight_variant) {
       BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "plots" / ("ca_" + key + ".svg")).string(),
-                                                 CaPlot(Label(c.spec), all.back())));
-      BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "plots" / ("sse_" + key + ".svg")).string(),
-                                                 SsePlot(Label(c.spec) + ": SSE", all.back())));
+                                                 CaPlot(ConfigurationLabel(c.spec), all.back())));
+      BIONIC_RETURN_IF_ERROR(
+          WriteFileAtomically((out / "plots" / ("sse_" + key + ".svg")).string(),
+                              SsePlot(ConfigurationLabel(c.spec) + ": SSE", all.back())));
     }
   }
   for (int m : {2, 4, 5}) {
@@ -294,174 +284,16 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
         ComparisonPlot(results, all, m)));
   }
 
-  // Table 1: mean (sd) of each metric at each milestone.
-  std::ostringstream t1csv, t1md;
-  t1csv << "configuration,maps,milestone_percent,metric,mean,sd\n";
-  t1md << "| configuration | T |";
-  for (int m = 0; m < kMetricCount; ++m) t1md << " " << MetricName(m) << " |";
-  t1md << "\n|---|---|";
-  for (int m = 0; m < kMetricCount; ++m) t1md << "---|";
-  t1md << "\n";
-  for (const ConfigResults& c : results.configs) {
-    if (c.runs.empty() || c.weight_variant) continue;
-    for (size_t k = 0; k < milestones.size(); ++k) {
-      t1md << "| " << Label(c.spec) << " | " << milestones[k] << "% |";
-      for (int m = 0; m < kMetricCount; ++m) {
-        const metrics::SampleSummary s = metrics::Summarise(c.milestone_values[m][k]);
-        t1csv << c.spec.Key() << "," << c.maps.size() << "," << milestones[k] << ","
-              << MetricName(m) << "," << s.mean << "," << s.sd << "\n";
-        const int digits = m < 5 ? 2 : 1;
-        t1md << " " << Fixed(s.mean, digits) << " (" << Fixed(s.sd, digits) << ") |";
-      }
-      t1md << "\n";
-    }
-  }
-  // How often agents got in each other's way, over whole runs: percent of all samples (or
-  // moves), and agents holding a shared goal per run.
-  std::ostringstream events_md;
-  events_md << "| configuration | duplicate samples | revisits | shared goals per run | detours "
-               "| blocked moves |\n|---|---|---|---|---|---|\n";
-  const char* event_names[] = {"duplicate_samples_pct", "revisits_pct", "shared_goals_per_run",
-                               "detours_pct", "blocked_pct"};
-  for (const ConfigResults& c : results.configs) {
-    if (c.runs.empty() || c.weight_variant) continue;
-    std::vector<std::vector<double>> per_map(5);
-    for (const std::vector<StepMetrics>& run : c.runs) {
-      double totals[5] = {0, 0, 0, 0, 0};
-      for (const StepMetrics& step : run) {
-        totals[0] += step.events.duplicate_samples;
-        totals[1] += step.events.revisits;
-        totals[2] += step.events.shared_goals;
-        totals[3] += step.events.detours;
-        totals[4] += step.events.blocked;
-      }
-      const double samples = run.empty() ? 1.0 : static_cast<double>(run.back().cumulative);
-      for (int e = 0; e < 5; ++e)
-        per_map[e].push_back(e == 2 ? totals[e] : 100.0 * totals[e] / samples);
-    }
-    events_md << "| " << Label(c.spec) << " |";
-    for (int e = 0; e < 5; ++e) {
-      const metrics::SampleSummary s = metrics::Summarise(per_map[e]);
-      t1csv << c.spec.Key() << "," << c.maps.size() << ",100," << event_names[e] << "," << s.mean
-            << "," << s.sd << "\n";
-      events_md << " " << Fixed(s.mean, 2) << (e == 2 ? "" : " %") << " |";
-    }
-    events_md << "\n";
-  }
-  t1md << "\nAgents in each other's way (whole runs, mean over maps; percentages of all "
-          "samples):\n\n"
-       << events_md.str();
-  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table1.csv").string(), t1csv.str()));
-  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table1.md").string(), t1md.str()));
+  return Status::Ok();
+}
 
-  const std::vector<TestRow> t2 = SbsVersusPtp(results, 0.10, 0.05);
-  const std::vector<TestRow> t3 = AgentsVersusHalf(results, 0.05, 0.05);
-  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table2.csv").string(), TestTableCsv(t2)));
-  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table3.csv").string(), TestTableCsv(t3)));
-
-  // The paper's aggregate SSE test: SBS against PtP over all agent counts, pooling as
-  // "the mean of means and the mean of variances", n = 100 maps × agent counts.
-  std::ostringstream aggregate;
-  {
-    const std::vector<AggregateRow> welch = AggregateSseTest(results, 0.10);
-    const std::vector<AggregateRow> student =
-        AggregateSseTest(results, 0.10, {TestKind::kStudent, false});
-    const std::vector<AggregateRow> paired =
-        AggregateSseTest(results, 0.10, {TestKind::kPaired, false});
-    const std::vector<AggregateRow> reverse =
-        AggregateSseTest(results, 0.10, {TestKind::kStudent, true});
-    for (size_t k = 0; k < welch.size(); ++k) {
-      aggregate << "| T=" << welch[k].milestone << "% | " << Fixed(welch[k].mean_sbs, 1) << " | "
-                << Fixed(welch[k].mean_ptp, 1) << " | " << welch[k].n << " | "
-                << FormatPValue(welch[k].p_value) << " | " << FormatPValue(student[k].p_value)
-                << " | " << FormatPValue(paired[k].p_value) << " | "
-                << FormatPValue(reverse[k].p_value) << " |\n";
-    }
-  }
-
-  // Every test of Tables 2 and 3 in both directions with each kind of test.
-  std::ostringstream all_tests, reverse_md;
-  all_tests << "table,direction,test,comparison,milestone_percent,metric,mean_a,mean_b,p_value,"
-               "rejected_bh\n";
-  all_tests.precision(9);
-  std::map<std::string, int> rejections;
-  for (int table : {2, 3}) {
-    for (bool reverse : {false, true}) {
-      for (TestKind kind : {TestKind::kWelch, TestKind::kStudent, TestKind::kPaired}) {
-        const TestOptions options{kind, reverse};
-        const std::vector<TestRow> rows = table == 2
-                                              ? SbsVersusPtp(results, 0.10, 0.05, options)
-                                              : AgentsVersusHalf(results, 0.05, 0.05, options);
-        const std::string direction = table == 2 ? (reverse ? "ptp_beats_sbs" : "sbs_beats_ptp")
-                                                 : (reverse ? "half_beats_n" : "n_beats_half");
-        int rejected = 0;
-        for (const TestRow& r : rows) {
-          all_tests << table << "," << direction << "," << TestKindName(kind) << "," << r.label
-                    << "," << r.milestone << "," << MetricName(r.metric) << "," << r.mean_a << ","
-                    << r.mean_b << "," << r.p_value << "," << (r.rejected ? 1 : 0) << "\n";
-          rejected += r.rejected ? 1 : 0;
-        }
-        rejections[std::to_string(table) + " " + direction + " " + TestKindName(kind)] = rejected;
-        if (reverse && kind == TestKind::kStudent) {
-          reverse_md << "### Table " << table << " reversed (" << direction << ", Student's t)\n\n"
-                     << TestTableMarkdown(results, rows) << "\n";
-        }
-      }
-    }
-  }
-  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "tests_all.csv").string(), all_tests.str()));
-  std::ostringstream rejections_md;
-  rejections_md << "| table | H1 | Welch | Student | paired |\n|---|---|---|---|---|\n";
-  for (const char* row :
-       {"2 sbs_beats_ptp", "2 ptp_beats_sbs", "3 n_beats_half", "3 half_beats_n"}) {
-    rejections_md << "| " << std::string(row).substr(0, 1) << " | " << std::string(row).substr(2)
-                  << " |";
-    for (const char* kind : {"welch", "student", "paired"}) {
-      rejections_md << " " << rejections[std::string(row) + " " + kind] << " |";
-    }
-    rejections_md << "\n";
-  }
-
-  // Bootstrap 95 % intervals of Table 1's means (seeded by the study's seed).
-  std::ostringstream ci_csv, ci_md;
-  ci_csv << "configuration,maps,milestone_percent,metric,mean,ci95_low,ci95_high\n";
-  ci_csv.precision(9);
-  ci_md << "| configuration | T |";
-  for (int m = 0; m < kMetricCount; ++m) ci_md << " " << MetricName(m) << " |";
-  ci_md << "\n|---|---|";
-  for (int m = 0; m < kMetricCount; ++m) ci_md << "---|";
-  ci_md << "\n";
-  uint64_t stream = 0;
-  for (const ConfigResults& c : results.configs) {
-    if (c.runs.empty() || c.weight_variant) continue;
-    for (size_t k = 0; k < milestones.size(); ++k) {
-      ci_md << "| " << Label(c.spec) << " | " << milestones[k] << "% |";
-      for (int m = 0; m < kMetricCount; ++m) {
-        const std::vector<double>& v = c.milestone_values[m][k];
-        const metrics::Interval ci = metrics::BootstrapMeanInterval(
-            v, 0.95, 2000, Random::Derive(results.config.seed, 0xB007 + stream++));
-        const double mean = metrics::Summarise(v).mean;
-        ci_csv << c.spec.Key() << "," << c.maps.size() << "," << milestones[k] << ","
-               << MetricName(m) << "," << mean << "," << ci.low << "," << ci.high << "\n";
-        const int digits = m < 5 ? 2 : 1;
-        ci_md << " " << Fixed(mean, digits) << " [" << Fixed(ci.low, digits) << ", "
-              << Fixed(ci.high, digits) << "] |";
-      }
-      ci_md << "\n";
-    }
-  }
-  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table1_ci.csv").string(), ci_csv.str()));
-
-  // How much of each field is a plane (the linear correction's trend shows here).
-  StatusOr<std::vector<double>> shares = TrendShares(results.config);
-  if (!shares.ok()) return shares.status();
-  std::ostringstream trend_csv;
-  trend_csv << "map,trend_share\n";
-  trend_csv.precision(9);
-  for (size_t m = 0; m < shares->size(); ++m) trend_csv << m << "," << (*shares)[m] << "\n";
-  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "fields.csv").string(), trend_csv.str()));
-  const metrics::SampleSummary trend = metrics::Summarise(*shares);
-
+// The paper's aggregate SSE test: SBS against PtP over all agent counts, pooling as
+// "the mean of means and the mean of variances", n = 100 maps × agent counts.
+// What the study is: its maps, budget, kriging and readings, how planar its fields are, and
+// whether runs are missing.
+std::string ReportHeader(const StudyResults& results, const std::vector<double>& shares,
+                         double wall_seconds) {
+  const metrics::SampleSummary trend = metrics::Summarise(shares);
   std::ostringstream md;
   md << "# Simulation study report\n\n";
   md << "Maps: " << results.config.maps
@@ -485,8 +317,8 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
   md << "Share of each field's variance in its planar trend (R² of the least-squares plane; "
         "per map in fields.csv): mean "
      << Fixed(trend.mean, 3) << ", sd " << Fixed(trend.sd, 3) << ", median "
-     << Fixed(metrics::Percentile(*shares, 50), 3) << ", max "
-     << Fixed(metrics::Percentile(*shares, 100), 3) << ".\n\n";
+     << Fixed(metrics::Percentile(shares, 50), 3) << ", max "
+     << Fixed(metrics::Percentile(shares, 100), 3) << ".\n\n";
   if (wall_seconds > 0)
     md << "Wall time of this invocation: " << Fixed(wall_seconds, 0) << " s.\n\n";
   if (const size_t missing = MissingRunCount(results); missing > 0) {
@@ -494,16 +326,11 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
        << " runs have no result yet; every figure below covers only the runs that have "
           "finished.\n\n";
   }
-  md << "## Table 1: mean (standard deviation) at " << milestones.size() << " milestones\n\n"
-     << t1md.str() << "\n";
-  md << "## Table 2: p-values for \"SBS outperforms PtP by at least 10 %\"\n\n"
-     << "One-sided Welch t-tests; **✓**: H0 rejected at α = 0.05 after Benjamini–Hochberg over "
-        "the table.\n\n"
-     << TestTableMarkdown(results, t2) << "\n";
-  md << "## Table 3: p-values for \"SBS at N agents outperforms SBS at N/2 by at least 5 %\"\n\n"
-     << TestTableMarkdown(results, t3) << "\n";
-  // Any other strategy of the study (coverage, max-variance, one of your own) against SBS, as
-  // Table 2 tests PtP, in both directions.
+  return md.str();
+}
+
+// Any other strategy of the study against SBS, as Table 2 tests PtP, in both directions.
+Status WriteOtherStrategies(const StudyResults& results, const fs::path& out, std::ostream& md) {
   for (const std::string& other : OtherStrategies(results)) {
     const search::StrategyInfo* info = search::FindStrategy(other);
     const std::string label = info != nullptr ? info->label : other;
@@ -520,35 +347,86 @@ Status WriteReport(const StudyResults& results, double wall_seconds) {
        << "And the reverse, \"" << label << " outperforms SBS by at least 10 %\":\n\n"
        << TestTableMarkdown(results, beaten) << "\n";
   }
-  md << "## Aggregate SSE test (SBS vs PtP, all agent counts, 10 % margin)\n\n"
-     << "p of H1 \"SBS's SSE at least 10 % below PtP's\" by Welch's, Student's and the paired "
-        "test, and of the reverse (PtP's 10 % below SBS's, Student's).\n\n"
-     << "| milestone | mean SSE SBS | mean SSE PtP | n per side | p Welch | p Student | p paired "
-        "| p reverse |\n|---|---|---|---|---|---|---|---|\n"
-     << aggregate.str() << "\n";
-  md << "## Every test in both directions\n\n"
-     << "Rejections after Benjamini–Hochberg (α = 0.05, over each table) of each H1, with each "
-        "test (every p-value in tests_all.csv):\n\n"
-     << rejections_md.str() << "\n"
-     << reverse_md.str();
-  md << "## Table 1 with bootstrap 95 % intervals of the means\n\n"
-     << "2000 resamples of the maps, percentile intervals, seeded by the study's seed.\n\n"
-     << ci_md.str() << "\n";
-  // The paper's claims for this study alone (the ablation puts several studies side by side).
-  md << "## Claims of the paper's Results\n\n"
-     << "One-sided Student's t, Benjamini–Hochberg at α = 0.05 over each table; ✓ reproduced, ✗ "
-        "not, ? runs missing (`bionic study --ablation` puts several readings side by side).\n\n"
-     << ClaimsTable({"this study"}, {results}) << "\n";
+  return Status::Ok();
+}
+
+std::string PlotsSection(const StudyResults& results) {
+  std::ostringstream md;
   md << "## Plots\n\n";
   for (int m : {2, 4, 5}) {
     md << "![" << MetricName(m) << "](plots/compare_" << MetricName(m) << ".svg)\n\n";
   }
   for (const ConfigResults& c : results.configs) {
     if (c.runs.empty() || c.weight_variant) continue;
-    md << "### " << Label(c.spec) << " (" << c.maps.size() << " maps)\n\n"
+    md << "### " << ConfigurationLabel(c.spec) << " (" << c.maps.size() << " maps)\n\n"
        << "![CA](plots/ca_" << c.spec.Key() << ".svg) ![SSE](plots/sse_" << c.spec.Key()
        << ".svg)\n\n";
   }
+  return md.str();
+}
+
+}  // namespace
+
+Status WriteReport(const StudyResults& results, double wall_seconds) {
+  const fs::path out(results.config.out_dir);
+  std::error_code ec;
+  fs::create_directories(out / "curves", ec);
+  fs::create_directories(out / "plots", ec);
+  if (ec) return Status::Unavailable("cannot create folders in " + out.string());
+  BIONIC_RETURN_IF_ERROR(WriteCurvesAndPlots(results, out));
+  const Table t1 = MeanTable(results);
+  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table1.csv").string(), t1.csv));
+  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table1.md").string(), t1.md));
+  const std::vector<TestRow> t2 = SbsVersusPtp(results, 0.10, 0.05);
+  const std::vector<TestRow> t3 = AgentsVersusHalf(results, 0.05, 0.05);
+  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table2.csv").string(), TestTableCsv(t2)));
+  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table3.csv").string(), TestTableCsv(t3)));
+  const std::string aggregate = AggregateRows(results);
+  const TestsBothWays tests = EveryTestBothWays(results);
+  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "tests_all.csv").string(), tests.csv));
+  const Table ci = IntervalTable(results);
+  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "table1_ci.csv").string(), ci.csv));
+  // How much of each field is a plane (the linear correction's trend shows here).
+  StatusOr<std::vector<double>> shares = TrendShares(results.config);
+  if (!shares.ok()) return shares.status();
+  std::ostringstream trend_csv;
+  trend_csv << "map,trend_share\n";
+  trend_csv.precision(9);
+  for (size_t m = 0; m < shares->size(); ++m) trend_csv << m << "," << (*shares)[m] << "\n";
+  BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "fields.csv").string(), trend_csv.str()));
+
+  std::ostringstream md;
+  md << ReportHeader(results, *shares, wall_seconds);
+  md << "## Table 1: mean (standard deviation) at "
+     << results.config.simulation.milestones_percent.size() << " milestones\n\n"
+     << t1.md << "\n";
+  md << "## Table 2: p-values for \"SBS outperforms PtP by at least 10 %\"\n\n"
+     << "One-sided Welch t-tests; **✓**: H0 rejected at α = 0.05 after Benjamini–Hochberg over "
+        "the table.\n\n"
+     << TestTableMarkdown(results, t2) << "\n";
+  md << "## Table 3: p-values for \"SBS at N agents outperforms SBS at N/2 by at least 5 %\"\n\n"
+     << TestTableMarkdown(results, t3) << "\n";
+  BIONIC_RETURN_IF_ERROR(WriteOtherStrategies(results, out, md));
+  md << "## Aggregate SSE test (SBS vs PtP, all agent counts, 10 % margin)\n\n"
+     << "p of H1 \"SBS's SSE at least 10 % below PtP's\" by Welch's, Student's and the paired "
+        "test, and of the reverse (PtP's 10 % below SBS's, Student's).\n\n"
+     << "| milestone | mean SSE SBS | mean SSE PtP | n per side | p Welch | p Student | p paired "
+        "| p reverse |\n|---|---|---|---|---|---|---|---|\n"
+     << aggregate << "\n";
+  md << "## Every test in both directions\n\n"
+     << "Rejections after Benjamini–Hochberg (α = 0.05, over each table) of each H1, with each "
+        "test (every p-value in tests_all.csv):\n\n"
+     << tests.rejections_md << "\n"
+     << tests.reversed_md;
+  md << "## Table 1 with bootstrap 95 % intervals of the means\n\n"
+     << "2000 resamples of the maps, percentile intervals, seeded by the study's seed.\n\n"
+     << ci.md << "\n";
+  // The paper's claims for this study alone (the ablation puts several studies side by side).
+  md << "## Claims of the paper's Results\n\n"
+     << "One-sided Student's t, Benjamini–Hochberg at α = 0.05 over each table; ✓ reproduced, ✗ "
+        "not, ? runs missing (`bionic study --ablation` puts several readings side by side).\n\n"
+     << ClaimsTable({"this study"}, {results}) << "\n";
+  md << PlotsSection(results);
   return WriteFileAtomically((out / "report.md").string(), md.str());
 }
 

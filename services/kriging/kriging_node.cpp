@@ -9,12 +9,12 @@
 
 namespace bionic::kriging {
 
-Status RunKrigingNode(dds::Participant& participant, const KrigingNodeOptions& options,
+Status RunKrigingNode(dds::Participant& participant, const KrigingServiceOptions& options,
                       const std::function<bool()>& stop) {
   // The pump before the service: the service's workers wake it until they are gone.
   dds::ServicePump pump(participant);
   // Each session krigs on a worker of its own, which wakes the loop when its map is ready.
-  KrigingNodeOptions node_options = options;
+  KrigingServiceOptions node_options = options;
   node_options.service.background = true;
   auto service = KrigingService::Create(node_options);
   if (!service.ok()) return service.status();

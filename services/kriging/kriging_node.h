@@ -11,7 +11,7 @@
 namespace bionic::kriging {
 
 // Runs until `stop` returns true (it is checked at least every 100 ms).
-Status RunKrigingNode(dds::Participant& participant, const KrigingNodeOptions& options,
+Status RunKrigingNode(dds::Participant& participant, const KrigingServiceOptions& options,
                       const std::function<bool()>& stop);
 
 }  // namespace bionic::kriging

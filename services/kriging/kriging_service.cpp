@@ -7,7 +7,7 @@
 
 namespace bionic::kriging {
 
-bool KrigingNodeOptions::IsValid(std::string* error) const {
+bool KrigingServiceOptions::IsValid(std::string* error) const {
   if (!service.IsValid(error)) return false;
   OwnershipOptions o = ownership;
   o.instance_id = service.instance_id;
@@ -16,15 +16,17 @@ bool KrigingNodeOptions::IsValid(std::string* error) const {
       o.takeover_after_ms < 4 * status_period_ms) {
     // Half of it, the time after which an instance that hears nobody knows it is cut off,
     // must span two heartbeats of the others.
-    *error = "kriging takeover_after_ms must be 0 or at least four heartbeat periods (" +
-             std::to_string(4 * status_period_ms) + " ms)";
+    *error =
+        "KrigingServiceOptions.ownership.takeover_after_ms must be 0 or at least four "
+        "heartbeat periods (" +
+        std::to_string(4 * status_period_ms) + " ms)";
     return false;
   }
   return true;
 }
 
 StatusOr<std::unique_ptr<KrigingService>> KrigingService::Create(
-    const KrigingNodeOptions& options) {
+    const KrigingServiceOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) return Status::InvalidArgument(error);
   return std::unique_ptr<KrigingService>(new KrigingService(options));
@@ -37,7 +39,7 @@ OwnershipOptions WithInstance(OwnershipOptions o, const std::string& instance_id
 }
 }  // namespace
 
-KrigingService::KrigingService(const KrigingNodeOptions& options)
+KrigingService::KrigingService(const KrigingServiceOptions& options)
     : options_(options),
       rendezvous_(options.service.assignment == Assignment::kRendezvous),
       sessions_(options.service),

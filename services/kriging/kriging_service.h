@@ -17,10 +17,10 @@
 
 namespace bionic::kriging {
 
-struct KrigingNodeOptions {
+struct KrigingServiceOptions {
   // service.assignment kRendezvous: sessions are shared out by SessionOwnership over the
   // instances heard on ServiceStatus; kShard: the fixed --shard I/N.
-  KrigingServiceOptions service;
+  KrigingSessionsOptions service;
   // With kRendezvous (its instance_id is service.instance_id's).
   OwnershipOptions ownership;
   // With kRendezvous, a fresh instance listens this long for its peers' heartbeats before it
@@ -40,7 +40,7 @@ class KrigingService {
  public:
   using Clock = std::chrono::steady_clock;
 
-  static StatusOr<std::unique_ptr<KrigingService>> Create(const KrigingNodeOptions& options);
+  static StatusOr<std::unique_ptr<KrigingService>> Create(const KrigingServiceOptions& options);
 
   // A peer's heartbeat (not our own).
   void OnHeartbeat(const msg::ServiceStatus& peer, int64_t now_ms);
@@ -64,10 +64,10 @@ class KrigingService {
   const std::string& assignment() const { return assignment_; }
 
  private:
-  explicit KrigingService(const KrigingNodeOptions& options);
+  explicit KrigingService(const KrigingServiceOptions& options);
   void DecideOwnership(int64_t now_ms);
 
-  KrigingNodeOptions options_;
+  KrigingServiceOptions options_;
   bool rendezvous_;
   KrigingSessions sessions_;
   SessionOwnership ownership_;

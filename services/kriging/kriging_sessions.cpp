@@ -8,21 +8,21 @@
 
 namespace bionic::kriging {
 
-bool KrigingServiceOptions::IsValid(std::string* error) const {
+bool KrigingSessionsOptions::IsValid(std::string* error) const {
   if (shards == 0 || shard >= shards) {
-    *error = "kriging shard must be in [0, shards) with shards ≥ 1";
+    *error = "KrigingSessionsOptions.shard must be in [0, shards) with shards ≥ 1";
     return false;
   }
   if (!(rebuild_tolerance >= 0.0)) {
-    *error = "kriging rebuild_tolerance must be ≥ 0";
+    *error = "KrigingSessionsOptions.rebuild_tolerance must be ≥ 0";
     return false;
   }
   if (min_readings < 1) {
-    *error = "kriging min_readings must be at least 1";
+    *error = "KrigingSessionsOptions.min_readings must be at least 1";
     return false;
   }
   if (instance_id.empty()) {
-    *error = "kriging instance_id must not be empty";
+    *error = "KrigingSessionsOptions.instance_id must not be empty";
     return false;
   }
   return local.IsValid(error);
@@ -36,7 +36,7 @@ bool SameReading(const msg::Measurement& a, const msg::Measurement& b) {
          same(a.position().north_m(), b.position().north_m());
 }
 
-KrigingSessions::KrigingSessions(const KrigingServiceOptions& options) : options_(options) {}
+KrigingSessions::KrigingSessions(const KrigingSessionsOptions& options) : options_(options) {}
 
 bool KrigingSessions::Keeps(const std::string& session_id) const {
   return options_.assignment == Assignment::kRendezvous ||

@@ -36,7 +36,7 @@ enum class Assignment {
   kRendezvous,
 };
 
-struct KrigingServiceOptions {
+struct KrigingSessionsOptions {
   // Name in MapEstimate.producer and ServiceStatus, e.g. "kriging-0".
   std::string instance_id = "kriging";
   Assignment assignment = Assignment::kShard;
@@ -82,7 +82,7 @@ enum class Outcome {
 
 class KrigingSessions {
  public:
-  explicit KrigingSessions(const KrigingServiceOptions& options);
+  explicit KrigingSessions(const KrigingSessionsOptions& options);
   // With `background`: runs (on a worker's thread) whenever an update is done, so that the
   // caller's loop comes round to Flush.
   void SetWake(std::function<void()> wake) { wake_ = std::move(wake); }
@@ -200,7 +200,7 @@ class KrigingSessions {
   msg::MapEstimate MakeMap(Session* s, int64_t now_ms);
   void Count(const std::string& name) { ++counters_[name]; }
 
-  KrigingServiceOptions options_;
+  KrigingSessionsOptions options_;
   std::function<void()> wake_;
   std::map<std::string, Session> sessions_;
   std::map<std::string, Pending> pending_;

@@ -13,7 +13,7 @@ namespace bionic::planner {
 // and leaves a snapshot of its figures after each piece of work.
 class PlannerLanes::Lane {
  public:
-  Lane(const PlannerServiceOptions& options, bool background, std::function<void()> wake)
+  Lane(const PlannerSessionsOptions& options, bool background, std::function<void()> wake)
       : sessions_(options), wake_(std::move(wake)) {
     if (background) thread_ = std::thread([this] { Loop(); });
   }
@@ -139,7 +139,7 @@ class PlannerLanes::Lane {
   std::thread thread_;  // last: it starts once the members above exist
 };
 
-PlannerLanes::PlannerLanes(const PlannerServiceOptions& options, bool background,
+PlannerLanes::PlannerLanes(const PlannerSessionsOptions& options, bool background,
                            std::function<void()> wake)
     : options_(options),
       background_(background),

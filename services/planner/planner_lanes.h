@@ -30,7 +30,7 @@ namespace bionic::planner {
 class PlannerLanes {
  public:
   // `wake` runs on a lane's thread whenever it has goals to take (to wake the service's loop).
-  PlannerLanes(const PlannerServiceOptions& options, bool background, std::function<void()> wake);
+  PlannerLanes(const PlannerSessionsOptions& options, bool background, std::function<void()> wake);
   // Finishes the work handed over, then ends the lanes' threads.
   ~PlannerLanes();
   PlannerLanes(const PlannerLanes&) = delete;
@@ -69,7 +69,7 @@ class PlannerLanes {
   // Runs `work` on the session's lane, or on the lane of sessions without one.
   void Post(const std::string& session_id, Work work, uint64_t map_version = 0);
 
-  PlannerServiceOptions options_;
+  PlannerSessionsOptions options_;
   bool background_;
   std::function<void()> wake_;
   // Sessions never configured: their work is counted, nothing more, on the service's thread.

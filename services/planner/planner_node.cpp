@@ -9,13 +9,13 @@
 
 namespace bionic::planner {
 
-Status RunPlannerNode(dds::Participant& participant, const PlannerNodeOptions& options,
+Status RunPlannerNode(dds::Participant& participant, const PlannerServiceOptions& options,
                       const std::function<bool()>& stop) {
   using Clock = PlannerService::Clock;
   // The pump before the service: the service's lanes wake it until they are gone.
   dds::ServicePump pump(participant);
   // Each session is planned on a lane of its own, which wakes the loop when it has goals.
-  PlannerNodeOptions node_options = options;
+  PlannerServiceOptions node_options = options;
   node_options.background = true;
   auto service = PlannerService::Create(node_options, Clock::now());
   if (!service.ok()) return service.status();

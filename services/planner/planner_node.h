@@ -10,7 +10,7 @@
 
 namespace bionic::planner {
 
-Status RunPlannerNode(dds::Participant& participant, const PlannerNodeOptions& options,
+Status RunPlannerNode(dds::Participant& participant, const PlannerServiceOptions& options,
                       const std::function<bool()>& stop);
 
 }  // namespace bionic::planner

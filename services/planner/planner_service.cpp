@@ -7,20 +7,27 @@
 
 namespace bionic::planner {
 
-StatusOr<std::unique_ptr<PlannerService>> PlannerService::Create(const PlannerNodeOptions& options,
-                                                                 Clock::time_point start) {
+StatusOr<std::unique_ptr<PlannerService>> PlannerService::Create(
+    const PlannerServiceOptions& options, Clock::time_point start) {
   std::string error;
-  if (!options.service.IsValid(&error)) return Status::InvalidArgument(error);
-  if (options.settle_quiet_ms < 0 || options.settle_max_ms < options.settle_quiet_ms) {
-    return Status::InvalidArgument("planner settle times must be 0 ≤ quiet ≤ max ms");
-  }
-  if (options.status_period_ms <= 0) {
-    return Status::InvalidArgument("planner status period must be > 0 ms");
-  }
+  if (!options.IsValid(&error)) return Status::InvalidArgument(error);
   return std::unique_ptr<PlannerService>(new PlannerService(options, start));
 }
 
-PlannerService::PlannerService(const PlannerNodeOptions& options, Clock::time_point start)
+bool PlannerServiceOptions::IsValid(std::string* error) const {
+  if (!service.IsValid(error)) return false;
+  if (settle_quiet_ms < 0 || settle_max_ms < settle_quiet_ms) {
+    *error = "PlannerServiceOptions.settle_quiet_ms and settle_max_ms must be 0 ≤ quiet ≤ max";
+    return false;
+  }
+  if (status_period_ms <= 0) {
+    *error = "PlannerServiceOptions.status_period_ms must be > 0";
+    return false;
+  }
+  return true;
+}
+
+PlannerService::PlannerService(const PlannerServiceOptions& options, Clock::time_point start)
     : lanes_(options.service, options.background,
              [this] {
                if (wake_) wake_();

@@ -20,8 +20,8 @@
 
 namespace bionic::planner {
 
-struct PlannerNodeOptions {
-  PlannerServiceOptions service;
+struct PlannerServiceOptions {
+  PlannerSessionsOptions service;
   std::string instance_id = "planner";
   // At start, maps are held until the earlier goals (from the recorder) have stopped arriving
   // for this long, ms, and at most for settle_max_ms, so no reading is answered twice.
@@ -32,13 +32,15 @@ struct PlannerNodeOptions {
   // Each session is planned on a thread of its own (PlannerLanes), and Turn hands out the goals
   // its lanes have made since. False (the default, for tests): Turn plans at once.
   bool background = false;
+
+  bool IsValid(std::string* error) const;
 };
 
 class PlannerService {
  public:
   using Clock = std::chrono::steady_clock;
   // `start` begins the settle after a (re)start.
-  static StatusOr<std::unique_ptr<PlannerService>> Create(const PlannerNodeOptions& options,
+  static StatusOr<std::unique_ptr<PlannerService>> Create(const PlannerServiceOptions& options,
                                                           Clock::time_point start);
 
   void OnConfig(const msg::SessionConfig& config);
@@ -63,7 +65,7 @@ class PlannerService {
   void SetWake(std::function<void()> wake) { wake_ = std::move(wake); }
 
  private:
-  PlannerService(const PlannerNodeOptions& options, Clock::time_point start);
+  PlannerService(const PlannerServiceOptions& options, Clock::time_point start);
 
   std::function<void()> wake_;
   PlannerLanes lanes_;

@@ -10,19 +10,19 @@
 
 namespace bionic::planner {
 
-bool PlannerServiceOptions::IsValid(std::string* error) const {
+bool PlannerSessionsOptions::IsValid(std::string* error) const {
   if (agent_timeout_ms < 100) {
-    *error = "planner agent_timeout_ms must be at least 100";
+    *error = "PlannerSessionsOptions.agent_timeout_ms must be at least 100";
     return false;
   }
   if (route_preview < 1) {
-    *error = "planner route_preview must be at least 1";
+    *error = "PlannerSessionsOptions.route_preview must be at least 1";
     return false;
   }
   return true;
 }
 
-PlannerSessions::PlannerSessions(const PlannerServiceOptions& options) : options_(options) {}
+PlannerSessions::PlannerSessions(const PlannerSessionsOptions& options) : options_(options) {}
 
 std::vector<std::string> PlannerSessions::sessions() const {
   std::vector<std::string> out;

@@ -24,7 +24,7 @@
 
 namespace bionic::planner {
 
-struct PlannerServiceOptions {
+struct PlannerSessionsOptions {
   // An agent with no news for this long leaves the partition, ms. Simulated agents report
   // every second and phones every few; a process that dies is noticed sooner, by DDS
   // liveliness.
@@ -46,7 +46,7 @@ struct AgentView {
 
 class PlannerSessions {
  public:
-  explicit PlannerSessions(const PlannerServiceOptions& options);
+  explicit PlannerSessions(const PlannerSessionsOptions& options);
 
   Status OnConfig(const msg::SessionConfig& config);
   // An agent's position and status. Returns a first goal for an agent that joins with none.
@@ -116,7 +116,7 @@ class PlannerSessions {
   search::Planner* PlannerFor(Session* s, int live_agents);
   void Count(const std::string& name) { ++counters_[name]; }
 
-  PlannerServiceOptions options_;
+  PlannerSessionsOptions options_;
   std::map<std::string, Session> sessions_;
   // Sessions whose strategy is external: another participant plans them.
   std::set<std::string> planned_elsewhere_;

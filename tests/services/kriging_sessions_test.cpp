@@ -95,7 +95,7 @@ TEST(KrigingSessions, DuplicatesAndReplaysAreStoredOnce) {
 }
 
 TEST(KrigingSessions, ReadingsWaitForTheirSessionThenExpire) {
-  KrigingServiceOptions options;
+  KrigingSessionsOptions options;
   options.pending_timeout_ms = 1000;
   KrigingSessions sessions(options);
   const session::SessionSpec early = TestSpec("early"), never = TestSpec("never");
@@ -112,7 +112,7 @@ TEST(KrigingSessions, ReadingsWaitForTheirSessionThenExpire) {
 }
 
 TEST(KrigingSessions, ShardsSplitSessionsAndVersionsContinue) {
-  KrigingServiceOptions zero, one;
+  KrigingSessionsOptions zero, one;
   zero.shards = one.shards = 2;
   one.shard = 1;
   KrigingSessions a(zero), b(one);
@@ -174,7 +174,7 @@ TEST(KrigingSessions, AChangedGridReKrigsEveryReading) {
 }
 
 TEST(KrigingSessions, ALargeSessionIsKrigedLocallyAndSaysSoInItsMapAndLoad) {
-  KrigingServiceOptions options;
+  KrigingSessionsOptions options;
   options.local.from_readings = 30;
   options.local.neighbourhood.nmax = 12;
   KrigingSessions sessions(options);
@@ -213,7 +213,7 @@ TEST(KrigingSessions, ALargeSessionIsKrigedLocallyAndSaysSoInItsMapAndLoad) {
 
 TEST(KrigingSessions, InTheBackgroundEachSessionsMapComesWhenItsUpdateIsDone) {
   // The same readings krig to the same maps whether Flush krigs them or the workers do.
-  KrigingServiceOptions background;
+  KrigingSessionsOptions background;
   background.background = true;
   background.max_batch_readings = 64;  // every queued reading in one update, as Flush takes them
   KrigingSessions sync({}), async(background);
@@ -267,7 +267,7 @@ TEST(KrigingSessions, InTheBackgroundEachSessionsMapComesWhenItsUpdateIsDone) {
 }
 
 TEST(KrigingSessions, AFloodIsKrigedInBatchesWhoseMapsCountWhatTheyHold) {
-  KrigingServiceOptions options;
+  KrigingSessionsOptions options;
   options.background = true;
   options.max_batch_readings = 16;
   KrigingSessions sessions(options);

@@ -35,7 +35,7 @@ node::Received<msg::AgentState> StateSample(const session::SessionSpec& spec,
 // with session s1 configured.
 std::unique_ptr<planner::PlannerService> StartedPlanner(int quiet_ms, int max_ms,
                                                         Clock::time_point t0) {
-  planner::PlannerNodeOptions options;
+  planner::PlannerServiceOptions options;
   options.settle_quiet_ms = quiet_ms;
   options.settle_max_ms = max_ms;
   auto service = planner::PlannerService::Create(options, t0);
@@ -112,11 +112,14 @@ TEST(PlannerService, AgentsOfALostWriterOrADisposedInstanceLeave) {
 }
 
 TEST(PlannerService, RefusesSettleTimesThatCannotBe) {
-  planner::PlannerNodeOptions options;
+  planner::PlannerServiceOptions options;
   options.settle_quiet_ms = 500;
   options.settle_max_ms = 100;
-  EXPECT_EQ(planner::PlannerService::Create(options, Clock::now()).status().code(),
-            Status::Code::kInvalidArgument);
+  const Status refused = planner::PlannerService::Create(options, Clock::now()).status();
+  EXPECT_EQ(refused.code(), Status::Code::kInvalidArgument);
+  // The message names the struct and its field.
+  EXPECT_NE(refused.message().find("PlannerServiceOptions.settle_quiet_ms"), std::string::npos)
+      << refused.message();
 }
 
 TEST(SimAgentService, StartsOnItsSessionsConfigurationOnly) {

@@ -164,7 +164,7 @@ TEST(SessionOwnership, ARestartedPeerReplacesItsEarlierIncarnation) {
 }
 
 TEST(KrigingSessions, AStandbyKeepsReadingsAndATakeoverContinuesTheVersions) {
-  KrigingServiceOptions options;
+  KrigingSessionsOptions options;
   options.assignment = Assignment::kRendezvous;
   KrigingSessions standby(options);
   const session::SessionSpec spec = TestSpec("s1");
@@ -194,7 +194,7 @@ TEST(KrigingSessions, AStandbyKeepsReadingsAndATakeoverContinuesTheVersions) {
 }
 
 TEST(KrigingSessions, ANewOwnerPublishesNothingTheTopicAlreadyHasAndHoldsWhenTold) {
-  KrigingServiceOptions options;
+  KrigingSessionsOptions options;
   options.assignment = Assignment::kRendezvous;
   KrigingSessions k(options);
   const session::SessionSpec spec = TestSpec("s1");

@@ -183,7 +183,7 @@ TEST(PlannerSessions, AnAgentThatLeavesDropsOutOfThePartition) {
   EXPECT_EQ(back[0].agent_id(), "b");
   EXPECT_EQ(planner.Agents("s1").size(), 2u);
   // Silence also counts as leaving.
-  PlannerServiceOptions short_timeout;
+  PlannerSessionsOptions short_timeout;
   short_timeout.agent_timeout_ms = 1000;
   PlannerSessions quiet(short_timeout);
   ASSERT_TRUE(quiet.OnConfig(session::ConfigFromSpec(spec)).ok());
@@ -356,7 +356,7 @@ TEST(PlannerSessionsTeam, FourActiveAgentsPlanWithTheTunedTablesWeight) {
 }
 
 TEST(PlannerSessionsTeam, ASilentAgentLeavesWhenTheDashboardSaysGone) {
-  EXPECT_EQ(PlannerServiceOptions{}.agent_timeout_ms, session::kAgentSilenceTimeoutMs);
+  EXPECT_EQ(PlannerSessionsOptions{}.agent_timeout_ms, session::kAgentSilenceTimeoutMs);
 }
 
 TEST(PlannerSessionsTeam, EachAgentThatJoinsIsSentToItsOwnStartSpotFirst) {

@@ -17,7 +17,7 @@ struct KrigingBudget {
   // the operating system's share come on top (about 60 MB).
   size_t memory_mib = 4096;
   // The kriging service's switch to the moving neighbourhood: the same as its own
-  // (KrigingServiceOptions::local), so that the bounds here are the service's.
+  // (KrigingSessionsOptions::local), so that the bounds here are the service's.
   geostat::LocalKrigingSwitch local;
 
   size_t memory_bytes() const { return memory_mib << 20; }

@@ -34,7 +34,7 @@ int RunService(const std::string& name, const DdsFlags& flags, const Run& node) 
 void RegisterServiceCommands(CLI::App& app, CommandContext& context) {
   {
     auto flags = std::make_shared<DdsFlags>();
-    auto options = std::make_shared<kriging::KrigingNodeOptions>();
+    auto options = std::make_shared<kriging::KrigingServiceOptions>();
     auto shard = std::make_shared<std::string>("auto");
     CLI::App* sub = app.add_subcommand(
         "kriging", "Service: kriges each session's readings into MapEstimate after every reading");
@@ -93,7 +93,7 @@ void RegisterServiceCommands(CLI::App& app, CommandContext& context) {
   }
   {
     auto flags = std::make_shared<DdsFlags>();
-    auto options = std::make_shared<planner::PlannerNodeOptions>();
+    auto options = std::make_shared<planner::PlannerServiceOptions>();
     auto timeout_s =
         std::make_shared<double>(static_cast<double>(session::kAgentSilenceTimeoutMs) / 1000.0);
     CLI::App* sub = app.add_subcommand(

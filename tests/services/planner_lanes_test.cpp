@@ -17,17 +17,7 @@ namespace {
 
 using testing::TestReading;
 using testing::TestSpec;
-
-msg::AgentState State(const session::SessionSpec& spec, const std::string& agent, int col,
-                      int row) {
-  msg::AgentState s;
-  s.session_id(spec.session_id);
-  s.agent_id(agent);
-  s.status(msg::AGENT_ACTIVE);
-  s.position().east_m(spec.grid.CentreX(col));
-  s.position().north_m(spec.grid.CentreY(row));
-  return s;
-}
+using testing::TestState;
 
 // The maps the kriging service would publish as the readings arrive, one per reading.
 std::vector<msg::MapEstimate> MapsFor(const session::SessionSpec& spec,
@@ -68,8 +58,8 @@ std::vector<GoalKey> Plan(PlannerLanes& lanes, const std::vector<session::Sessio
   };
   for (const auto& spec : specs) {
     lanes.OnConfig(session::ConfigFromSpec(spec));
-    lanes.OnAgentState(State(spec, "a", 2, 3), 0);
-    lanes.OnAgentState(State(spec, "b", 15, 2), 0);
+    lanes.OnAgentState(TestState(spec, "a", 2, 3), 0);
+    lanes.OnAgentState(TestState(spec, "b", 15, 2), 0);
     take();
   }
   const size_t rounds = maps.begin()->second.size();
@@ -107,8 +97,8 @@ TEST(PlannerLanes, AMapWaitingBehindANewerOneIsPassedOverAndEveryReadingStillAns
   const std::vector<msg::MapEstimate> maps = MapsFor(spec, readings);
   PlannerLanes lanes({}, /*background=*/true, nullptr);
   lanes.OnConfig(session::ConfigFromSpec(spec));
-  lanes.OnAgentState(State(spec, "a", 2, 3), 0);
-  lanes.OnAgentState(State(spec, "b", 15, 2), 0);
+  lanes.OnAgentState(TestState(spec, "a", 2, 3), 0);
+  lanes.OnAgentState(TestState(spec, "b", 15, 2), 0);
   for (const msg::MapEstimate& map : maps) lanes.OnMap(map, 0);  // all at once: a backlog
   lanes.Drain();
   std::map<std::string, uint32_t> newest_answered;
@@ -132,8 +122,8 @@ TEST(PlannerLanes, AForgottenSessionSendsNothingMoreAndWorkForUnknownOnesIsCount
   const std::vector<msg::MapEstimate> maps = MapsFor(spec, Walk(spec, 4));
   PlannerLanes lanes({}, /*background=*/true, nullptr);
   lanes.OnConfig(session::ConfigFromSpec(spec));
-  lanes.OnAgentState(State(spec, "a", 2, 3), 0);
-  lanes.OnAgentState(State(spec, "b", 15, 2), 0);
+  lanes.OnAgentState(TestState(spec, "a", 2, 3), 0);
+  lanes.OnAgentState(TestState(spec, "b", 15, 2), 0);
   for (const msg::MapEstimate& map : maps) lanes.OnMap(map, 0);
   std::vector<std::string> agents = lanes.Forget("s1");
   std::sort(agents.begin(), agents.end());
@@ -141,7 +131,7 @@ TEST(PlannerLanes, AForgottenSessionSendsNothingMoreAndWorkForUnknownOnesIsCount
   EXPECT_TRUE(lanes.TakeGoals().empty());
   EXPECT_TRUE(lanes.sessions().empty());
   lanes.OnMap(maps.back(), 0);
-  lanes.OnAgentState(State(spec, "c", 1, 1), 0);
+  lanes.OnAgentState(TestState(spec, "c", 1, 1), 0);
   EXPECT_EQ(lanes.StatusCounters().at("map_unknown_session"), 1u);
   EXPECT_EQ(lanes.StatusCounters().at("agent_state_unknown_session"), 1u);
 }

@@ -18,17 +18,7 @@ namespace {
 
 using testing::TestReading;
 using testing::TestSpec;
-
-msg::AgentState State(const session::SessionSpec& spec, const std::string& agent, int col,
-                      int row) {
-  msg::AgentState s;
-  s.session_id(spec.session_id);
-  s.agent_id(agent);
-  s.status(msg::AGENT_ACTIVE);
-  s.position().east_m(spec.grid.CentreX(col));
-  s.position().north_m(spec.grid.CentreY(row));
-  return s;
-}
+using testing::TestState;
 
 // A map for the given readings, as the kriging service would publish it.
 msg::MapEstimate MapFor(const session::SessionSpec& spec,
@@ -44,7 +34,7 @@ TEST(PlannerSessions, AJoiningAgentGetsAFirstGoalAtOnce) {
   PlannerSessions planner({});
   const session::SessionSpec spec = TestSpec("s1");
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
-  const auto goals = planner.OnAgentState(State(spec, "a", 10, 10), 0);
+  const auto goals = planner.OnAgentState(TestState(spec, "a", 10, 10), 0);
   ASSERT_EQ(goals.size(), 1u);
   EXPECT_EQ(goals[0].seq(), 1u);
   EXPECT_EQ(goals[0].for_measurement_id(), "");
@@ -52,15 +42,15 @@ TEST(PlannerSessions, AJoiningAgentGetsAFirstGoalAtOnce) {
   // Waypoint and goal are also given in WGS84, at cell centres.
   const LatLon centre = spec.CellCentre(goals[0].waypoint().col(), goals[0].waypoint().row());
   EXPECT_DOUBLE_EQ(goals[0].waypoint_lat_deg(), centre.lat_deg);
-  EXPECT_TRUE(planner.OnAgentState(State(spec, "a", 10, 11), 0).empty());  // already in
+  EXPECT_TRUE(planner.OnAgentState(TestState(spec, "a", 10, 11), 0).empty());  // already in
 }
 
 TEST(PlannerSessions, AnswersEachTriggeringReadingOnceFromWhereItWasTaken) {
   PlannerSessions planner({});
   const session::SessionSpec spec = TestSpec("s1");
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
-  planner.OnAgentState(State(spec, "a", 2, 2), 0);
-  planner.OnAgentState(State(spec, "b", 17, 17), 0);
+  planner.OnAgentState(TestState(spec, "a", 2, 2), 0);
+  planner.OnAgentState(TestState(spec, "b", 17, 17), 0);
   std::vector<msg::Measurement> readings = {TestReading(spec, "a", 1, 3, 3, 0.2),
                                             TestReading(spec, "b", 1, 16, 16, 0.5),
                                             TestReading(spec, "b", 2, 15, 16, 0.4)};
@@ -82,7 +72,7 @@ TEST(PlannerSessions, TwoAgentsAFewMetresApartInOneCellGetGoalsOnDifferentSides)
   session::SessionSpec spec = TestSpec("s1");
   spec.grid.cell_size_m = 10.0;  // the paper's field cells: both people stand in one of them
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
-  msg::AgentState west = State(spec, "a", 10, 10), east = State(spec, "b", 10, 10);
+  msg::AgentState west = TestState(spec, "a", 10, 10), east = TestState(spec, "b", 10, 10);
   west.position().east_m(spec.grid.CentreX(10) - 1.5);  // 3 m apart, west and east of the centre
   east.position().east_m(spec.grid.CentreX(10) + 1.5);
   const auto first = planner.OnAgentState(west, 0);
@@ -118,7 +108,7 @@ TEST(PlannerSessions, SixteenReadingsInOneMapGetSixteenAnswersWithDistinctGoals)
   std::vector<msg::Measurement> readings;
   for (int k = 0; k < 16; ++k) {
     const std::string agent = "agent-" + std::to_string(k);
-    planner.OnAgentState(State(spec, agent, 10, 10), 0);
+    planner.OnAgentState(TestState(spec, agent, 10, 10), 0);
     // All taken at the same millisecond, where everyone stands.
     msg::Measurement m = TestReading(spec, agent, 1, 10, 10, 0.01 * k);
     m.taken_unix_ms(1765760000000LL);
@@ -146,7 +136,7 @@ TEST(PlannerSessions, AMapThatNeverArrivedLeavesNoReadingUnanswered) {
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
   kriging::KrigingSessions kriging({});
   ASSERT_TRUE(kriging.OnConfig(session::ConfigFromSpec(spec), 0).ok());
-  for (const char* agent : {"a", "b", "c"}) planner.OnAgentState(State(spec, agent, 10, 10), 0);
+  for (const char* agent : {"a", "b", "c"}) planner.OnAgentState(TestState(spec, agent, 10, 10), 0);
   kriging.OnMeasurement(TestReading(spec, "a", 1, 10, 10, 0.2), 0);
   const msg::MapEstimate v1 = kriging.Flush(0).front();
   kriging.OnMeasurement(TestReading(spec, "b", 1, 10, 10, 0.3), 0);
@@ -166,8 +156,8 @@ TEST(PlannerSessions, AnAgentThatLeavesDropsOutOfThePartition) {
   PlannerSessions planner({});
   const session::SessionSpec spec = TestSpec("s1");
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
-  planner.OnAgentState(State(spec, "a", 2, 2), 0);
-  planner.OnAgentState(State(spec, "b", 17, 17), 0);
+  planner.OnAgentState(TestState(spec, "a", 2, 2), 0);
+  planner.OnAgentState(TestState(spec, "b", 17, 17), 0);
   EXPECT_EQ(planner.Agents("s1").size(), 2u);
   planner.OnAgentGone("s1", "b");
   EXPECT_EQ(planner.Agents("s1").size(), 1u);
@@ -187,7 +177,7 @@ TEST(PlannerSessions, AnAgentThatLeavesDropsOutOfThePartition) {
   short_timeout.agent_timeout_ms = 1000;
   PlannerSessions quiet(short_timeout);
   ASSERT_TRUE(quiet.OnConfig(session::ConfigFromSpec(spec)).ok());
-  quiet.OnAgentState(State(spec, "a", 2, 2), 0);
+  quiet.OnAgentState(TestState(spec, "a", 2, 2), 0);
   EXPECT_TRUE(quiet.ExpireSilent(500).empty());
   EXPECT_EQ(quiet.ExpireSilent(1500).size(), 1u);
   EXPECT_TRUE(quiet.Agents("s1").empty());
@@ -202,7 +192,7 @@ struct BeforeARestart {
 BeforeARestart AnswerTheFirstReading(const session::SessionSpec& spec) {
   PlannerSessions before({});
   EXPECT_TRUE(before.OnConfig(session::ConfigFromSpec(spec)).ok());
-  before.OnAgentState(State(spec, "a", 5, 5), 0);
+  before.OnAgentState(TestState(spec, "a", 5, 5), 0);
   BeforeARestart result{MapFor(spec, {TestReading(spec, "a", 1, 5, 5, 0.2)}), {}};
   const auto answered = before.OnMap(result.map, 0);
   EXPECT_EQ(answered.size(), 1u);
@@ -217,7 +207,7 @@ TEST(PlannerSessions, AfterARestartGoalsContinueAndOldReadingsAreNotAnsweredAgai
   PlannerSessions after({});
   ASSERT_TRUE(after.OnConfig(session::ConfigFromSpec(spec)).ok());
   after.OnGoalSeen(before.answered);  // from the recorder
-  after.OnAgentState(State(spec, "a", 6, 5), 0);
+  after.OnAgentState(TestState(spec, "a", 6, 5), 0);
   EXPECT_TRUE(after.OnMap(before.map, 0).empty());
   const auto next = after.OnMap(
       MapFor(spec, {TestReading(spec, "a", 1, 5, 5, 0.2), TestReading(spec, "a", 2, 6, 5, 0.3)},
@@ -247,14 +237,15 @@ TEST(PlannerSessions, AnEndedSessionGetsNoMoreGoals) {
   PlannerSessions planner({});
   session::SessionSpec spec = TestSpec("s1");
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
-  ASSERT_EQ(planner.OnAgentState(State(spec, "a", 2, 2), 0).size(), 1u);
+  ASSERT_EQ(planner.OnAgentState(TestState(spec, "a", 2, 2), 0).size(), 1u);
   // The map is computed before the end (kriging drops readings of an inactive session).
   const msg::MapEstimate map = MapFor(spec, {TestReading(spec, "a", 1, 3, 3, 0.2)});
   spec.active = false;
   spec.revision += 1;
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
   EXPECT_TRUE(planner.OnMap(map, 10).empty());
-  EXPECT_TRUE(planner.OnAgentState(State(spec, "b", 5, 5), 10).empty());  // no first goal either
+  EXPECT_TRUE(
+      planner.OnAgentState(TestState(spec, "b", 5, 5), 10).empty());  // no first goal either
   EXPECT_EQ(planner.counters().at("map_ended_session"), 1u);
   EXPECT_EQ(planner.counters().at("agent_state_ended_session"), 1u);
 }
@@ -264,7 +255,7 @@ TEST(PlannerSessions, ABudgetFinishesTheAgent) {
   spec.reading_budget = 2;
   PlannerSessions planner({});
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
-  planner.OnAgentState(State(spec, "a", 5, 5), 0);
+  planner.OnAgentState(TestState(spec, "a", 5, 5), 0);
   const auto first = planner.OnMap(MapFor(spec, {TestReading(spec, "a", 1, 5, 5, 0.2)}), 0);
   ASSERT_EQ(first.size(), 1u);
   EXPECT_FALSE(first[0].finished());
@@ -290,7 +281,8 @@ TEST(PlannerSessions, EveryRegisteredStrategyAnswersLiveReadings) {
     if (!info->single_agent) agents.push_back("b");
     std::map<std::string, search::Cell> at = {{"a", {3, 3}}, {"b", {16, 16}}};
     for (const std::string& agent : agents) {
-      const auto first = planner.OnAgentState(State(spec, agent, at[agent].col, at[agent].row), 0);
+      const auto first =
+          planner.OnAgentState(TestState(spec, agent, at[agent].col, at[agent].row), 0);
       ASSERT_EQ(first.size(), 1u);
       EXPECT_EQ(first[0].strategy(), info->name);
     }
@@ -320,7 +312,7 @@ TEST(PlannerSessions, AnExternalSessionIsLeftToItsPlanner) {
   session::SessionSpec spec = TestSpec("s-ext");
   spec.strategy = "external";
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
-  EXPECT_TRUE(planner.OnAgentState(State(spec, "a", 3, 3), 0).empty());
+  EXPECT_TRUE(planner.OnAgentState(TestState(spec, "a", 3, 3), 0).empty());
   EXPECT_TRUE(planner.OnMap(MapFor(spec, {TestReading(spec, "a", 1, 3, 3, 0.2)}), 0).empty());
   for (const auto& [name, count] : planner.counters()) {
     EXPECT_EQ(name.find("unknown_session"), std::string::npos) << name << " " << count;
@@ -329,7 +321,7 @@ TEST(PlannerSessions, AnExternalSessionIsLeftToItsPlanner) {
   spec.strategy = "sbs";
   spec.revision = 2;
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
-  EXPECT_EQ(planner.OnAgentState(State(spec, "a", 3, 3), 0).size(), 1u);
+  EXPECT_EQ(planner.OnAgentState(TestState(spec, "a", 3, 3), 0).size(), 1u);
 }
 
 TEST(PlannerSessionsTeam, FourActiveAgentsPlanWithTheTunedTablesWeight) {
@@ -337,7 +329,8 @@ TEST(PlannerSessionsTeam, FourActiveAgentsPlanWithTheTunedTablesWeight) {
   const session::SessionSpec spec = TestSpec("s1");
   ASSERT_TRUE(spec.auto_goal_weight);
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
-  for (const char* agent : {"a", "b", "c", "d"}) planner.OnAgentState(State(spec, agent, 3, 3), 0);
+  for (const char* agent : {"a", "b", "c", "d"})
+    planner.OnAgentState(TestState(spec, agent, 3, 3), 0);
   ASSERT_EQ(planner.Agents("s1").size(), 4u);
   const search::GoalWeightRule tuned;
   EXPECT_EQ(planner.WeightsNow("s1").prefer_current_goal, tuned.For(4));
@@ -351,7 +344,8 @@ TEST(PlannerSessionsTeam, FourActiveAgentsPlanWithTheTunedTablesWeight) {
   fixed.auto_goal_weight = false;
   fixed.weights.prefer_current_goal = 7.0;
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(fixed)).ok());
-  for (const char* agent : {"a", "b", "c", "d"}) planner.OnAgentState(State(fixed, agent, 3, 3), 0);
+  for (const char* agent : {"a", "b", "c", "d"})
+    planner.OnAgentState(TestState(fixed, agent, 3, 3), 0);
   EXPECT_EQ(planner.WeightsNow("s2").prefer_current_goal, 7.0);
 }
 
@@ -370,7 +364,7 @@ TEST(PlannerSessionsTeam, EachAgentThatJoinsIsSentToItsOwnStartSpotFirst) {
   std::set<std::pair<int, int>> given;
   // Four people at the centre: each first goal is a spot of the ring, none given twice.
   for (const char* agent : {"a", "b", "c", "d"}) {
-    const auto goals = planner.OnAgentState(State(spec, agent, 10, 10), 0);
+    const auto goals = planner.OnAgentState(TestState(spec, agent, 10, 10), 0);
     ASSERT_EQ(goals.size(), 1u) << agent;
     const msg::GoalAssignment& g = goals[0];
     EXPECT_TRUE(g.start_spot()) << agent;
@@ -384,7 +378,7 @@ TEST(PlannerSessionsTeam, EachAgentThatJoinsIsSentToItsOwnStartSpotFirst) {
   }
   EXPECT_EQ(given.size(), 4u);
   // A fifth person finds every spot given: the planner plans from where it stands.
-  const auto fifth = planner.OnAgentState(State(spec, "e", 10, 10), 0);
+  const auto fifth = planner.OnAgentState(TestState(spec, "e", 10, 10), 0);
   ASSERT_EQ(fifth.size(), 1u);
   EXPECT_FALSE(fifth[0].start_spot());
   EXPECT_LE(std::abs(fifth[0].waypoint().col() - 10), 1);
@@ -393,10 +387,10 @@ TEST(PlannerSessionsTeam, EachAgentThatJoinsIsSentToItsOwnStartSpotFirst) {
   ASSERT_TRUE(after.OnConfig(session::ConfigFromSpec(spec)).ok());
   PlannerSessions before({});
   ASSERT_TRUE(before.OnConfig(session::ConfigFromSpec(spec)).ok());
-  const auto a_goal = before.OnAgentState(State(spec, "a", 10, 10), 0);
+  const auto a_goal = before.OnAgentState(TestState(spec, "a", 10, 10), 0);
   ASSERT_EQ(a_goal.size(), 1u);
   after.OnGoalSeen(a_goal[0]);
-  const auto b_goal = after.OnAgentState(State(spec, "b", 10, 10), 0);
+  const auto b_goal = after.OnAgentState(TestState(spec, "b", 10, 10), 0);
   ASSERT_EQ(b_goal.size(), 1u);
   EXPECT_TRUE(b_goal[0].start_spot());
   EXPECT_FALSE(b_goal[0].goal().col() == a_goal[0].goal().col() &&
@@ -407,7 +401,7 @@ TEST(PlannerSessionsTeam, EachAgentThatJoinsIsSentToItsOwnStartSpotFirst) {
     plain.start = start;
     PlannerSessions free_start({});
     ASSERT_TRUE(free_start.OnConfig(session::ConfigFromSpec(plain)).ok());
-    const auto goals = free_start.OnAgentState(State(plain, "a", 10, 10), 0);
+    const auto goals = free_start.OnAgentState(TestState(plain, "a", 10, 10), 0);
     ASSERT_EQ(goals.size(), 1u);
     EXPECT_FALSE(goals[0].start_spot()) << start;
   }

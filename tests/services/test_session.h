@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include <bionic/msg/AgentState.h>
+
 #include "session/session_spec.h"
 
 namespace bionic::testing {
@@ -22,6 +24,18 @@ inline session::SessionSpec TestSpec(const std::string& id, int cells = 20) {
   spec.value_min = 0.0;
   spec.value_max = 0.7;
   return spec;
+}
+
+// An agent active at the centre of cell (col, row).
+inline msg::AgentState TestState(const session::SessionSpec& spec, const std::string& agent,
+                                 int col, int row) {
+  msg::AgentState s;
+  s.session_id(spec.session_id);
+  s.agent_id(agent);
+  s.status(msg::AGENT_ACTIVE);
+  s.position().east_m(spec.grid.CentreX(col));
+  s.position().north_m(spec.grid.CentreY(row));
+  return s;
 }
 
 inline msg::Measurement TestReading(const session::SessionSpec& spec, const std::string& agent,

@@ -89,13 +89,15 @@ std::string RoleOf(OGRFeature& feature) {
   return "";
 }
 
-}  // namespace
+// The field's polygons in WGS84: its one boundary and its no-go areas.
+struct FieldPolygons {
+  std::unique_ptr<OGRGeometry> boundary;
+  std::vector<std::unique_ptr<OGRGeometry>> nogos;
+};
 
-StatusOr<FieldGrid> GridFromFieldShape(const std::string& document, double cell_size_m,
-                                       const FieldShapeOptions& options) {
-  if (!(cell_size_m >= 0.5 && cell_size_m <= 1000.0)) {
-    return Status::InvalidArgument("the cell size must be between 0.5 and 1000 metres");
-  }
+// Reads the GeoJSON or KML document: polygons only, each valid and in WGS84, exactly one of
+// them the boundary ("role": "boundary", or the only polygon) and the others no-go areas.
+StatusOr<FieldPolygons> ReadFieldPolygons(const std::string& document) {
   const size_t start = document.find_first_not_of(" \t\r\n");
   if (start == std::string::npos) return Status::InvalidArgument("fieldGeojson is empty");
   RegisterGdalOnce();
@@ -155,33 +157,85 @@ StatusOr<FieldGrid> GridFromFieldShape(const std::string& document, double cell_
     return Status::InvalidArgument(std::to_string(unnamed.size()) +
                                    " polygon(s) have no \"role\" (\"boundary\" or \"nogo\")");
   }
-  const OGRGeometry& boundary = *boundaries.front();
-  OGREnvelope env;
-  boundary.getEnvelope(&env);
-  if (!ValidLatLon(env.MinY, env.MinX) || !ValidLatLon(env.MaxY, env.MaxX)) {
-    return Status::InvalidArgument("the boundary's coordinates are not WGS84 longitude, latitude");
-  }
+  return FieldPolygons{std::move(boundaries.front()), std::move(nogos)};
+}
 
-  // The grid's frame at the bounding box's south-west corner, moved so that every vertex of
-  // the boundary has east, north ≥ 0 in it (meridians converge: the corner in degrees is not
-  // quite the corner in metres).
+// The grid's frame at the bounding box's south-west corner, moved so that every vertex of
+// the boundary has east, north ≥ 0 in it (meridians converge: the corner in degrees is not
+// quite the corner in metres); the boundary's extent east and north of it, metres.
+LatLon FrameOrigin(const OGRGeometry& boundary, const OGREnvelope& env, double* max_e,
+                   double* max_n) {
   LatLon origin{env.MinY, env.MinX};
-  double max_e = 0.0, max_n = 0.0;
   for (int pass = 0; pass < 2; ++pass) {
     const LocalFrame frame(origin.lat_deg, origin.lon_deg);
     double min_e = 0.0, min_n = 0.0;
-    max_e = max_n = 0.0;
+    *max_e = *max_n = 0.0;
     ForEachOuterVertex(boundary, [&](double lon, double lat) {
       double e, n;
       frame.ToLocal(lat, lon, &e, &n);
       min_e = std::min(min_e, e);
       min_n = std::min(min_n, n);
-      max_e = std::max(max_e, e);
-      max_n = std::max(max_n, n);
+      *max_e = std::max(*max_e, e);
+      *max_n = std::max(*max_n, n);
     });
     if (min_e >= 0.0 && min_n >= 0.0) break;
     origin = frame.ToWgs84(min_e, min_n);
   }
+  return origin;
+}
+
+// Cell (col, row) is an obstacle: its centre outside the boundary, or its area overlapped by
+// a no-go area by more than options.nogo_overlap_share.
+bool CellBlocked(const LocalFrame& frame, int col, int row, double cell_size_m,
+                 const Prepared& inside, const FieldPolygons& field,
+                 const std::vector<Prepared>& prepared_nogos, const FieldShapeOptions& options) {
+  const std::vector<std::unique_ptr<OGRGeometry>>& nogos = field.nogos;
+  const double e0 = col * cell_size_m, n0 = row * cell_size_m;
+  const LatLon centre = frame.ToWgs84(e0 + 0.5 * cell_size_m, n0 + 0.5 * cell_size_m);
+  OGRPoint point(centre.lon_deg, centre.lat_deg);
+  bool blocked = !OGRPreparedGeometryContains(inside.get(), OGRGeometry::ToHandle(&point));
+  if (!blocked && !nogos.empty()) {
+    OGRLinearRing ring;
+    for (const auto& [de, dn] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}, {0.0, 1.0}}) {
+      const LatLon p = frame.ToWgs84(e0 + de * cell_size_m, n0 + dn * cell_size_m);
+      ring.addPoint(p.lon_deg, p.lat_deg);
+    }
+    ring.closeRings();
+    OGRPolygon cell;
+    cell.addRing(&ring);
+    const double area = cell.get_Area();
+    for (size_t k = 0; k < nogos.size() && !blocked; ++k) {
+      if (!OGRPreparedGeometryIntersects(prepared_nogos[k].get(), OGRGeometry::ToHandle(&cell)))
+        continue;
+      std::unique_ptr<OGRGeometry> overlap(cell.Intersection(nogos[k].get()));
+      const OGRwkbGeometryType t = overlap ? wkbFlatten(overlap->getGeometryType()) : wkbUnknown;
+      double overlap_area = 0.0;
+      if (t == wkbPolygon) overlap_area = overlap->toPolygon()->get_Area();
+      if (t == wkbMultiPolygon) overlap_area = overlap->toMultiPolygon()->get_Area();
+      if (t == wkbGeometryCollection) overlap_area = overlap->toGeometryCollection()->get_Area();
+      blocked = overlap_area > options.nogo_overlap_share * area;
+    }
+  }
+  return blocked;
+}
+
+}  // namespace
+
+StatusOr<FieldGrid> GridFromFieldShape(const std::string& document, double cell_size_m,
+                                       const FieldShapeOptions& options) {
+  if (!(cell_size_m >= 0.5 && cell_size_m <= 1000.0)) {
+    return Status::InvalidArgument("the cell size must be between 0.5 and 1000 metres");
+  }
+  StatusOr<FieldPolygons> field = ReadFieldPolygons(document);
+  if (!field.ok()) return field.status();
+  const OGRGeometry& boundary = *field->boundary;
+  OGREnvelope env;
+  boundary.getEnvelope(&env);
+  if (!ValidLatLon(env.MinY, env.MinX) || !ValidLatLon(env.MaxY, env.MaxX)) {
+    return Status::InvalidArgument("the boundary's coordinates are not WGS84 longitude, latitude");
+  }
+  double max_e = 0.0, max_n = 0.0;
+  const LatLon origin = FrameOrigin(boundary, env, &max_e, &max_n);
   FieldGrid grid;
   grid.cell_size_m = cell_size_m;
   // A cell is in the field when its centre is: a column or row whose centres lie beyond the
@@ -200,43 +254,15 @@ StatusOr<FieldGrid> GridFromFieldShape(const std::string& document, double cell_
   }
   grid.origin_lat_deg = origin.lat_deg;
   grid.origin_lon_deg = origin.lon_deg;
-  grid.nogo_areas = static_cast<int>(nogos.size());
+  grid.nogo_areas = static_cast<int>(field->nogos.size());
 
   const LocalFrame frame(origin.lat_deg, origin.lon_deg);
   Prepared inside = Prepare(boundary);
   std::vector<Prepared> prepared_nogos;
-  for (const auto& g : nogos) prepared_nogos.push_back(Prepare(*g));
+  for (const auto& g : field->nogos) prepared_nogos.push_back(Prepare(*g));
   for (int row = 0; row < grid.height; ++row) {
     for (int col = 0; col < grid.width; ++col) {
-      const double e0 = col * cell_size_m, n0 = row * cell_size_m;
-      const LatLon centre = frame.ToWgs84(e0 + 0.5 * cell_size_m, n0 + 0.5 * cell_size_m);
-      OGRPoint point(centre.lon_deg, centre.lat_deg);
-      bool blocked = !OGRPreparedGeometryContains(inside.get(), OGRGeometry::ToHandle(&point));
-      if (!blocked && !nogos.empty()) {
-        OGRLinearRing ring;
-        for (const auto& [de, dn] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {1.0, 1.0}, {0.0, 1.0}}) {
-          const LatLon p = frame.ToWgs84(e0 + de * cell_size_m, n0 + dn * cell_size_m);
-          ring.addPoint(p.lon_deg, p.lat_deg);
-        }
-        ring.closeRings();
-        OGRPolygon cell;
-        cell.addRing(&ring);
-        const double area = cell.get_Area();
-        for (size_t k = 0; k < nogos.size() && !blocked; ++k) {
-          if (!OGRPreparedGeometryIntersects(prepared_nogos[k].get(), OGRGeometry::ToHandle(&cell)))
-            continue;
-          std::unique_ptr<OGRGeometry> overlap(cell.Intersection(nogos[k].get()));
-          const OGRwkbGeometryType t =
-              overlap ? wkbFlatten(overlap->getGeometryType()) : wkbUnknown;
-          double overlap_area = 0.0;
-          if (t == wkbPolygon) overlap_area = overlap->toPolygon()->get_Area();
-          if (t == wkbMultiPolygon) overlap_area = overlap->toMultiPolygon()->get_Area();
-          if (t == wkbGeometryCollection)
-            overlap_area = overlap->toGeometryCollection()->get_Area();
-          blocked = overlap_area > options.nogo_overlap_share * area;
-        }
-      }
-      if (blocked) {
+      if (CellBlocked(frame, col, row, cell_size_m, inside, *field, prepared_nogos, options)) {
         api::Cell c;
         c.set_col(col);
         c.set_row(row);

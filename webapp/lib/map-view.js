@@ -330,19 +330,38 @@ export function drawField(ctx, v) {
   ctx.fillRect(0, 0, canvas.width, canvas.height);
   ctx.fillStyle = '#e8e8e8';
   ctx.fillRect(t.x0, t.y0, w * t.cellPx, h * t.cellPx);
+  drawMapLayer(ctx, t, v, w, h);
+  drawObstacles(ctx, t, v.obstacles ?? []);
+  drawCellLines(ctx, t, w, h);
+  ctx.strokeStyle = '#333';
+  ctx.lineWidth = 2;
+  ctx.strokeRect(t.x0, t.y0, w * t.cellPx, h * t.cellPx);
+  drawAxes(ctx, t, w, h);
+  drawTrack(ctx, t, v.track);
+  drawReadings(ctx, t, v.readings ?? []);
+  for (const g of v.goals ?? []) drawGoal(ctx, t, g);
+  drawAgents(ctx, t, v.agents ?? []);
+  drawNorthArrow(ctx, t.x0 + w * t.cellPx - 18, t.y0 + 8);
+  drawScaleBar(ctx, t, w, h);
+  ctx.restore();
+  return t;
+}
 
-  if (v.map && v.map.widthCells === w && v.map.heightCells === h) {
-    const pixels = layerPixels(v.map, v.layer, v.obstacles ?? [], v.minSpan ?? 0, { sdScale: v.sdScale ?? 0 });
-    const tile = (typeof OffscreenCanvas !== 'undefined')
-      ? new OffscreenCanvas(w, h)
-      : Object.assign(document.createElement('canvas'), { width: w, height: h });
-    tile.getContext('2d').putImageData(new ImageData(pixels, w, h), 0, 0);
-    ctx.imageSmoothingEnabled = false;
-    ctx.drawImage(tile, t.x0, t.y0, w * t.cellPx, h * t.cellPx);
-  }
-  // Obstacles (outside the field's boundary, no-go areas) hatched, so they read as "not here"
-  // on either layer.
-  for (const o of v.obstacles ?? []) {
+/** The map's layer (estimate or uncertainty), one pixel per cell scaled up, when it fits the grid. */
+function drawMapLayer(ctx, t, v, w, h) {
+  if (!v.map || v.map.widthCells !== w || v.map.heightCells !== h) return;
+  const pixels = layerPixels(v.map, v.layer, v.obstacles ?? [], v.minSpan ?? 0, { sdScale: v.sdScale ?? 0 });
+  const tile = (typeof OffscreenCanvas !== 'undefined')
+    ? new OffscreenCanvas(w, h)
+    : Object.assign(document.createElement('canvas'), { width: w, height: h });
+  tile.getContext('2d').putImageData(new ImageData(pixels, w, h), 0, 0);
+  ctx.imageSmoothingEnabled = false;
+  ctx.drawImage(tile, t.x0, t.y0, w * t.cellPx, h * t.cellPx);
+}
+
+/** Obstacles (outside the field's boundary, no-go areas) hatched, so they read as "not here" on either layer. */
+function drawObstacles(ctx, t, obstacles) {
+  for (const o of obstacles) {
     const c = t.cellCentrePx(o);
     const x = c.x - t.cellPx / 2;
     const y = c.y - t.cellPx / 2;
@@ -357,44 +376,46 @@ export function drawField(ctx, v) {
       ctx.stroke();
     }
   }
+}
 
-  // Cell lines only while cells are big enough to tell apart.
-  if (t.cellPx >= 6) {
-    ctx.strokeStyle = 'rgba(0,0,0,0.15)';
-    ctx.lineWidth = 1;
-    ctx.beginPath();
-    for (let c = 0; c <= w; c++) {
-      const x = t.x0 + c * t.cellPx;
-      ctx.moveTo(x, t.y0);
-      ctx.lineTo(x, t.y0 + h * t.cellPx);
-    }
-    for (let r = 0; r <= h; r++) {
-      const y = t.y0 + r * t.cellPx;
-      ctx.moveTo(t.x0, y);
-      ctx.lineTo(t.x0 + w * t.cellPx, y);
-    }
-    ctx.stroke();
+/** Cell lines, only while cells are big enough to tell apart. */
+function drawCellLines(ctx, t, w, h) {
+  if (t.cellPx < 6) return;
+  ctx.strokeStyle = 'rgba(0,0,0,0.15)';
+  ctx.lineWidth = 1;
+  ctx.beginPath();
+  for (let c = 0; c <= w; c++) {
+    const x = t.x0 + c * t.cellPx;
+    ctx.moveTo(x, t.y0);
+    ctx.lineTo(x, t.y0 + h * t.cellPx);
   }
-  ctx.strokeStyle = '#333';
-  ctx.lineWidth = 2;
-  ctx.strokeRect(t.x0, t.y0, w * t.cellPx, h * t.cellPx);
-  drawAxes(ctx, t, w, h);
-
-  if (v.track && v.track.length > 1) {
-    ctx.strokeStyle = 'rgba(255,255,255,0.9)';
-    ctx.lineWidth = 3;
-    ctx.beginPath();
-    v.track.forEach((p, i) => {
-      const q = t.toPx(p.eastM, p.northM);
-      if (i === 0) ctx.moveTo(q.x, q.y); else ctx.lineTo(q.x, q.y);
-    });
-    ctx.stroke();
-    ctx.strokeStyle = 'rgba(0,0,0,0.6)';
-    ctx.lineWidth = 1;
-    ctx.stroke();
+  for (let r = 0; r <= h; r++) {
+    const y = t.y0 + r * t.cellPx;
+    ctx.moveTo(t.x0, y);
+    ctx.lineTo(t.x0 + w * t.cellPx, y);
   }
+  ctx.stroke();
+}
 
-  for (const r of v.readings ?? []) {
+/** The walked track, white with a dark core. */
+function drawTrack(ctx, t, track) {
+  if (!track || track.length < 2) return;
+  ctx.strokeStyle = 'rgba(255,255,255,0.9)';
+  ctx.lineWidth = 3;
+  ctx.beginPath();
+  track.forEach((p, i) => {
+    const q = t.toPx(p.eastM, p.northM);
+    if (i === 0) ctx.moveTo(q.x, q.y); else ctx.lineTo(q.x, q.y);
+  });
+  ctx.stroke();
+  ctx.strokeStyle = 'rgba(0,0,0,0.6)';
+  ctx.lineWidth = 1;
+  ctx.stroke();
+}
+
+/** Each reading a white dot. */
+function drawReadings(ctx, t, readings) {
+  for (const r of readings) {
     const q = t.toPx(r.eastM, r.northM);
     ctx.fillStyle = '#fff';
     ctx.strokeStyle = '#000';
@@ -404,47 +425,51 @@ export function drawField(ctx, v) {
     ctx.fill();
     ctx.stroke();
   }
+}
 
-  for (const g of v.goals ?? []) {
-    if (g.selected && g.route && g.route.length > 0) {
-      ctx.lineWidth = 3;
-      ctx.setLineDash([6, 4]);
-      for (const [colour, width] of [['#fff', 5], [g.colour, 3]]) {
-        ctx.strokeStyle = colour;
-        ctx.lineWidth = width;
-        ctx.beginPath();
-        g.route.forEach((cell, i) => {
-          const q = t.cellCentrePx(cell);
-          if (i === 0) ctx.moveTo(q.x, q.y); else ctx.lineTo(q.x, q.y);
-        });
-        ctx.stroke();
-      }
-      ctx.setLineDash([]);
+/** A person's next cell (a square), and for the selected person the goal (✕) and route. */
+function drawGoal(ctx, t, g) {
+  if (g.selected && g.route && g.route.length > 0) {
+    ctx.lineWidth = 3;
+    ctx.setLineDash([6, 4]);
+    for (const [colour, width] of [['#fff', 5], [g.colour, 3]]) {
+      ctx.strokeStyle = colour;
+      ctx.lineWidth = width;
+      ctx.beginPath();
+      g.route.forEach((cell, i) => {
+        const q = t.cellCentrePx(cell);
+        if (i === 0) ctx.moveTo(q.x, q.y); else ctx.lineTo(q.x, q.y);
+      });
+      ctx.stroke();
     }
-    if (g.selected && g.goal) {
-      const q = t.cellCentrePx(g.goal);
-      const s = Math.max(6, t.cellPx * 0.35);
-      for (const [colour, width] of [['#fff', 6], [g.colour, 3]]) {
-        ctx.strokeStyle = colour;
-        ctx.lineWidth = width;
-        ctx.beginPath();
-        ctx.moveTo(q.x - s, q.y - s); ctx.lineTo(q.x + s, q.y + s);
-        ctx.moveTo(q.x + s, q.y - s); ctx.lineTo(q.x - s, q.y + s);
-        ctx.stroke();
-      }
-    }
-    if (g.waypoint) {
-      const q = t.cellCentrePx(g.waypoint);
-      const s = Math.max(5, t.cellPx * 0.45);
-      for (const [colour, width] of [['#fff', 5], [g.colour, 3]]) {
-        ctx.strokeStyle = colour;
-        ctx.lineWidth = width;
-        ctx.strokeRect(q.x - s, q.y - s, 2 * s, 2 * s);
-      }
+    ctx.setLineDash([]);
+  }
+  if (g.selected && g.goal) {
+    const q = t.cellCentrePx(g.goal);
+    const s = Math.max(6, t.cellPx * 0.35);
+    for (const [colour, width] of [['#fff', 6], [g.colour, 3]]) {
+      ctx.strokeStyle = colour;
+      ctx.lineWidth = width;
+      ctx.beginPath();
+      ctx.moveTo(q.x - s, q.y - s); ctx.lineTo(q.x + s, q.y + s);
+      ctx.moveTo(q.x + s, q.y - s); ctx.lineTo(q.x - s, q.y + s);
+      ctx.stroke();
     }
   }
+  if (g.waypoint) {
+    const q = t.cellCentrePx(g.waypoint);
+    const s = Math.max(5, t.cellPx * 0.45);
+    for (const [colour, width] of [['#fff', 5], [g.colour, 3]]) {
+      ctx.strokeStyle = colour;
+      ctx.lineWidth = width;
+      ctx.strokeRect(q.x - s, q.y - s, 2 * s, 2 * s);
+    }
+  }
+}
 
-  const agents = v.agents ?? [];
+/** People as coloured dots (faded when gone), with labels moved apart so none hides another. */
+function drawAgents(ctx, t, agents) {
+  const { canvas } = ctx;
   const points = agents.map((a) => t.toPx(a.eastM, a.northM));
   agents.forEach((a, i) => {
     const q = points[i];
@@ -483,10 +508,6 @@ export function drawField(ctx, v) {
     ctx.fillText(text, p.x + 3, p.y + 2);
   });
 
-  drawNorthArrow(ctx, t.x0 + w * t.cellPx - 18, t.y0 + 8);
-  drawScaleBar(ctx, t, w, h);
-  ctx.restore();
-  return t;
 }
 
 function drawAxes(ctx, t, w, h) {

@@ -65,6 +65,120 @@ struct AgentLine {
   bool has_goal = false;
 };
 
+// The simulated truth, the field the agents sample: a 0.05–0.45 VWC landscape.
+constexpr double kTruthMin = 0.05, kTruthMax = 0.45;
+
+// The session: created here, like the gateway does for a field team.
+StatusOr<msg::SessionConfig> DemoSession(const DemoOptions& options,
+                                         const std::string& session_id) {
+  session::SessionSpec spec;
+  spec.session_id = session_id;
+  spec.revision = 1;
+  spec.origin_lat_deg = options.origin_lat_deg;
+  spec.origin_lon_deg = options.origin_lon_deg;
+  spec.grid.width = spec.grid.height = options.grid_cells;
+  spec.grid.cell_size_m = options.cell_size_m;
+  spec.obstacles = fields::ObstacleMask::None(options.grid_cells, options.grid_cells);
+  BIONIC_RETURN_IF_ERROR(search::LookUpStrategy(options.strategy).status());
+  spec.strategy = options.strategy;
+  spec.weights = search::SbsWeights::PaperDefaults(options.agents);
+  spec.auto_goal_weight = true;
+  spec.value_min = 0.0;
+  spec.value_max = 0.7;  // TEROS-12 mineral-soil VWC range, m³/m³
+  msg::SessionConfig config = session::ConfigFromSpec(spec);
+  config.name("Simulated demo");
+  config.variable("vwc");
+  config.unit("m3/m3");
+  config.created_unix_ms(NowUnixMs());
+  return config;
+}
+
+// What the demo follows of its session, as a node does: maps, goals and readings, scored
+// against the simulated truth.
+class DemoWatch {
+ public:
+  explicit DemoWatch(std::string session_id) : session_id_(std::move(session_id)) {}
+
+  void Follow(dds::ServicePump& pump) {
+    pump.On<msg::MapEstimate>([this](auto& s) {
+      if (!s.meta.valid_data || s.data.session_id() != session_id_) return;
+      if (!have_map_ || s.data.version() > latest_.version()) {
+        latest_ = std::move(s.data);
+        have_map_ = true;
+        if (scorer_ && latest_.estimate().size() == truth_.size())
+          score_ = scorer_->Score(latest_.estimate());
+      }
+    });
+    pump.On<msg::GoalAssignment>([this](auto& s) {
+      if (!s.meta.valid_data || s.data.session_id() != session_id_) return;
+      AgentLine& a = agents_[s.data.agent_id()];
+      if (!a.has_goal || s.data.seq() > a.goal.seq()) {
+        a.goal = s.data;
+        a.has_goal = true;
+      }
+    });
+    pump.On<msg::Measurement>([this](auto& s) {
+      if (!s.meta.valid_data || s.data.session_id() != session_id_) return;
+      if (reading_ids_.insert(s.data.measurement_id()).second) {
+        AgentLine& a = agents_[s.data.agent_id()];
+        a.readings = std::max(a.readings, s.data.agent_seq());
+      }
+    });
+  }
+
+  // The truth the simulated agents sample (the same seed and grid).
+  Status MakeTruth(const DemoOptions& options) {
+    fields::FbmOptions fbm;
+    fbm.width = fbm.height = options.grid_cells;
+    StatusOr<fields::Field> field = fields::FractionalBrownianField(fbm, options.seed);
+    if (!field.ok()) return field.status();
+    for (double v : field->values) truth_.push_back(kTruthMin + v * (kTruthMax - kTruthMin));
+    scorer_.emplace(truth_);
+    return Status::Ok();
+  }
+
+  std::string ProgressLine(double elapsed_s) const {
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "t=%4.0fs  readings %4zu  map v%-4llu  CA50 %.2f  CA90 %.2f  SSE %7.3f  "
+                  "agents %zu",
+                  elapsed_s, reading_ids_.size(),
+                  static_cast<unsigned long long>(have_map_ ? latest_.version() : 0), score_.ca[0],
+                  score_.ca[2], score_.sse, agents_.size());
+    return line;
+  }
+
+  void PrintSummary(std::ostream& out, const std::string& store) const {
+    out << "\nsession   " << session_id_ << "\nstore     " << store << "\nreadings  "
+        << reading_ids_.size() << "\nmap       v" << (have_map_ ? latest_.version() : 0) << " ("
+        << (have_map_ ? latest_.measurement_count() : 0) << " readings, variogram "
+        << (have_map_ ? latest_.variogram().model() : std::string("none")) << ")\n";
+    char scores[160];
+    std::snprintf(scores, sizeof scores,
+                  "accuracy  CA50 %.3f  CA75 %.3f  CA90 %.3f  CA95 %.3f  CA99 %.3f  SSE %.4f\n",
+                  score_.ca[0], score_.ca[1], score_.ca[2], score_.ca[3], score_.ca[4], score_.sse);
+    out << scores;
+    for (const auto& [id, a] : agents_) {
+      out << "  " << id << ": " << a.readings << " readings";
+      if (a.has_goal) {
+        out << ", last waypoint (" << a.goal.waypoint().col() << ", " << a.goal.waypoint().row()
+            << ") toward goal (" << a.goal.goal().col() << ", " << a.goal.goal().row() << ")";
+      }
+      out << "\n";
+    }
+  }
+
+ private:
+  std::string session_id_;
+  std::map<std::string, AgentLine> agents_;
+  std::set<std::string> reading_ids_;
+  msg::MapEstimate latest_;
+  bool have_map_ = false;
+  metrics::MapScore score_;
+  std::vector<double> truth_;
+  std::optional<metrics::MapScorer> scorer_;  // of the truth, once it is made
+};
+
 }  // namespace
 
 Status RunDemo(const DemoOptions& options, std::ostream& out) {
@@ -90,29 +204,9 @@ Status RunDemo(const DemoOptions& options, std::ostream& out) {
   fs::create_directories(logs, ec);
   if (ec) return Status::Unavailable("cannot create " + logs);
 
-  // The session: created here, like the gateway does for a field team.
-  session::SessionSpec spec;
-  spec.session_id = session_id;
-  spec.revision = 1;
-  spec.origin_lat_deg = options.origin_lat_deg;
-  spec.origin_lon_deg = options.origin_lon_deg;
-  spec.grid.width = spec.grid.height = options.grid_cells;
-  spec.grid.cell_size_m = options.cell_size_m;
-  spec.obstacles = fields::ObstacleMask::None(options.grid_cells, options.grid_cells);
-  BIONIC_RETURN_IF_ERROR(search::LookUpStrategy(options.strategy).status());
-  spec.strategy = options.strategy;
-  spec.weights = search::SbsWeights::PaperDefaults(options.agents);
-  spec.auto_goal_weight = true;
-  spec.value_min = 0.0;
-  spec.value_max = 0.7;  // TEROS-12 mineral-soil VWC range, m³/m³
-  msg::SessionConfig config = session::ConfigFromSpec(spec);
-  config.name("Simulated demo");
-  config.variable("vwc");
-  config.unit("m3/m3");
-  config.created_unix_ms(NowUnixMs());
-  // The simulated truth, the same field the agents sample: a 0.05–0.45 VWC landscape.
-  spec.value_min = 0.05;
-  spec.value_max = 0.45;
+  StatusOr<msg::SessionConfig> made = DemoSession(options, session_id);
+  if (!made.ok()) return made.status();
+  msg::SessionConfig config = *made;
 
   const std::string exe = options.executable.empty() ? SelfExecutable() : options.executable;
   const std::vector<std::string> env = {"BIONIC_DOMAIN_ID=" + std::to_string(dds_options.domain_id),
@@ -134,47 +228,12 @@ Status RunDemo(const DemoOptions& options, std::ostream& out) {
   // The demo watches the session as a node does: maps, goals and readings in, the session out.
   dds::ServicePump pump(**participant);
   auto* config_writer = pump.MakeWriter<msg::SessionConfig>();
-  std::map<std::string, AgentLine> agents;
-  std::set<std::string> reading_ids;
-  msg::MapEstimate latest;
-  bool have_map = false;
-  metrics::MapScore score;
-  std::vector<double> truth;
-  std::optional<metrics::MapScorer> scorer;  // of the truth, once it is made
-  pump.On<msg::MapEstimate>([&](auto& s) {
-    if (!s.meta.valid_data || s.data.session_id() != session_id) return;
-    if (!have_map || s.data.version() > latest.version()) {
-      latest = std::move(s.data);
-      have_map = true;
-      if (scorer && latest.estimate().size() == truth.size())
-        score = scorer->Score(latest.estimate());
-    }
-  });
-  pump.On<msg::GoalAssignment>([&](auto& s) {
-    if (!s.meta.valid_data || s.data.session_id() != session_id) return;
-    AgentLine& a = agents[s.data.agent_id()];
-    if (!a.has_goal || s.data.seq() > a.goal.seq()) {
-      a.goal = s.data;
-      a.has_goal = true;
-    }
-  });
-  pump.On<msg::Measurement>([&](auto& s) {
-    if (!s.meta.valid_data || s.data.session_id() != session_id) return;
-    if (reading_ids.insert(s.data.measurement_id()).second) {
-      AgentLine& a = agents[s.data.agent_id()];
-      a.readings = std::max(a.readings, s.data.agent_seq());
-    }
-  });
+  DemoWatch watch(session_id);
+  watch.Follow(pump);
   BIONIC_RETURN_IF_ERROR(pump.status());
   BIONIC_RETURN_IF_ERROR(config_writer->Write(config));
 
-  fields::FbmOptions fbm;
-  fbm.width = fbm.height = options.grid_cells;
-  StatusOr<fields::Field> field = fields::FractionalBrownianField(fbm, options.seed);
-  if (!field.ok()) return field.status();
-  for (double v : field->values)
-    truth.push_back(spec.value_min + v * (spec.value_max - spec.value_min));
-  scorer.emplace(truth);
+  BIONIC_RETURN_IF_ERROR(watch.MakeTruth(options));
 
   out << "bionic demo: session " << session_id << ", " << options.agents << " simulated agents ("
       << options.strategy << "), " << options.grid_cells << "×" << options.grid_cells
@@ -195,13 +254,7 @@ Status RunDemo(const DemoOptions& options, std::ostream& out) {
   pump.Every(std::chrono::seconds(tty ? 1 : 5), [&] {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "t=%4.0fs  readings %4zu  map v%-4llu  CA50 %.2f  CA90 %.2f  SSE %7.3f  "
-                  "agents %zu",
-                  elapsed, reading_ids.size(),
-                  static_cast<unsigned long long>(have_map ? latest.version() : 0), score.ca[0],
-                  score.ca[2], score.sse, agents.size());
+    const std::string line = watch.ProgressLine(elapsed);
     out << (tty ? "\r" : "") << line << (tty ? "   " : "\n") << std::flush;
   });
   const auto until = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -225,23 +278,7 @@ Status RunDemo(const DemoOptions& options, std::ostream& out) {
   }
   supervisor.StopAll();
 
-  out << "\nsession   " << session_id << "\nstore     " << store << "\nreadings  "
-      << reading_ids.size() << "\nmap       v" << (have_map ? latest.version() : 0) << " ("
-      << (have_map ? latest.measurement_count() : 0) << " readings, variogram "
-      << (have_map ? latest.variogram().model() : std::string("none")) << ")\n";
-  char scores[160];
-  std::snprintf(scores, sizeof scores,
-                "accuracy  CA50 %.3f  CA75 %.3f  CA90 %.3f  CA95 %.3f  CA99 %.3f  SSE %.4f\n",
-                score.ca[0], score.ca[1], score.ca[2], score.ca[3], score.ca[4], score.sse);
-  out << scores;
-  for (const auto& [id, a] : agents) {
-    out << "  " << id << ": " << a.readings << " readings";
-    if (a.has_goal) {
-      out << ", last waypoint (" << a.goal.waypoint().col() << ", " << a.goal.waypoint().row()
-          << ") toward goal (" << a.goal.goal().col() << ", " << a.goal.goal().row() << ")";
-    }
-    out << "\n";
-  }
+  watch.PrintSummary(out, store);
   if (supervisor.restarts() > 0) out << "service restarts: " << supervisor.restarts() << "\n";
   out << "export it with: bionic export --session " << session_id << " --format geojson\n";
   return Status::Ok();

@@ -88,25 +88,29 @@ std::string ByStartTable(const std::map<std::string, std::vector<metrics::MapSco
 
 }  // namespace
 
-Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
-  if (options.sessions.empty()) return Status::InvalidArgument("--sessions lists no session");
-  if (options.out_dir.empty()) return Status::InvalidArgument("--out is required");
-  auto store = store::SessionStore::Open(options.store_path, /*read_only=*/true);
-  if (!store.ok()) return store.status();
-
-  // Every session's readings, in the first session's frame.
+// Every session's readings, in the first session's frame (whose spec is `reference`); those
+// off its grid or without a finite value are left out.
+struct FieldReadings {
   std::optional<session::SessionSpec> reference;
   std::vector<SessionReadings> sessions;
   std::vector<geostat::Reading> pooled;
+};
+
+StatusOr<FieldReadings> LoadSessions(const AnalyzeOptions& options, store::SessionStore& store,
+                                     std::ostream& out) {
+  FieldReadings field;
+  std::optional<session::SessionSpec>& reference = field.reference;
+  std::vector<SessionReadings>& sessions = field.sessions;
+  std::vector<geostat::Reading>& pooled = field.pooled;
   for (const std::string& id : options.sessions) {
-    auto config = store->Session(id);
+    auto config = store.Session(id);
     if (!config.ok()) return config.status();
     if (!config->has_value()) return Status::NotFound("no session '" + id + "' in the store");
     auto spec = session::SpecFromConfig(**config);
     if (!spec.ok()) return spec.status();
     if (!reference) reference = *spec;
     const LocalFrame frame = reference->frame();
-    auto rows = store->Readings(id);
+    auto rows = store.Readings(id);
     if (!rows.ok()) return rows.status();
     SessionReadings s{id, {}, spec->start};
     for (const store::ReadingRow& row : *rows) {
@@ -121,6 +125,98 @@ Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
     out << "session " << id << ": " << s.readings.size() << " readings on the reference grid\n";
     sessions.push_back(std::move(s));
   }
+  return field;
+}
+
+// One session scored reading by reading against its truth: the rows of its CSV, its last
+// score, and its map after `map_after` readings (written beside the report).
+struct SessionScores {
+  std::string csv, truth_used, after_md;
+  std::vector<double> xs, ca90, sse;
+  metrics::MapScore last;
+};
+
+StatusOr<SessionScores> ScoreSession(const AnalyzeOptions& options, const FieldReadings& field,
+                                     size_t k, const std::vector<double>& truth_map, double lo,
+                                     double hi, const fs::path& dir, std::ostream& out) {
+  const std::vector<SessionReadings>& sessions = field.sessions;
+  const session::SessionSpec& reference = *field.reference;
+  const GridSpec& grid = reference.grid;
+  const SessionReadings& s = sessions[k];
+  SessionScores scores;
+  // This session's truth: from the others (leave-one-out) when they can make one.
+  std::vector<geostat::Reading> others;
+  for (size_t j = 0; j < sessions.size(); ++j) {
+    if (j != k)
+      others.insert(others.end(), sessions[j].readings.begin(), sessions[j].readings.end());
+  }
+  scores.truth_used = "pooled";
+  std::unique_ptr<geostat::OrdinaryKriging> own_truth;
+  if (options.leave_one_out && others.size() >= 3) {
+    geostat::VariogramFitSummary others_fit;
+    auto loo = KrigeTruth(grid, reference.variogram_model, others, &others_fit);
+    if (!loo.ok()) return loo.status();
+    own_truth = std::move(loo).value();
+    scores.truth_used = "others (" + std::to_string(others.size()) + ")";
+  } else if (options.leave_one_out) {
+    out << "session " << s.id << ": too few readings in the other sessions; scored against "
+        << "the pooled truth\n";
+  }
+  const metrics::MapScorer scorer(own_truth ? own_truth->estimate() : truth_map);
+  geostat::LiveKrigingOptions live_options;
+  live_options.grid = grid;
+  live_options.fit.model = reference.variogram_model;
+  auto live = geostat::LiveKriging::Create(live_options);
+  if (!live.ok()) return live.status();
+  std::ostringstream csv;
+  std::ostringstream after;
+  csv << "reading,ca50,ca75,ca90,ca95,ca99,sse\n";
+  std::vector<double>& xs = scores.xs;
+  std::vector<double>& ca90_values = scores.ca90;
+  std::vector<double>& sse_values = scores.sse;
+  metrics::MapScore score;
+  double sum = 0.0;
+  for (size_t i = 0; i < s.readings.size(); ++i) {
+    auto update = (*live)->Add(s.readings[i]);
+    if (!update.ok()) return update.status();
+    sum += s.readings[i].value;
+    if ((*live)->ready()) {
+      score = scorer.Score((*live)->estimate());
+    } else {
+      score = scorer.Score(std::vector<double>(grid.cells(), sum / (i + 1)));
+    }
+    if (static_cast<int>(i) + 1 ==
+        std::min<int>(options.map_after, static_cast<int>(s.readings.size()))) {
+      const std::vector<double> map =
+          (*live)->ready() ? (*live)->estimate() : std::vector<double>(grid.cells(), sum / (i + 1));
+      BIONIC_RETURN_IF_ERROR(WriteMap(dir / (s.id + "_after"), grid, map, lo, hi));
+      after << "### " << s.id << " after " << i + 1 << " readings\n\n![" << s.id << "](" << s.id
+            << "_after.png)\n\n";
+    }
+    csv << i + 1;
+    for (double ca : score.ca) csv << ',' << ca;
+    csv << ',' << score.sse << '\n';
+    xs.push_back(static_cast<double>(i + 1));
+    ca90_values.push_back(score.ca[2]);
+    sse_values.push_back(score.sse);
+  }
+  scores.csv = csv.str();
+  scores.after_md = after.str();
+  scores.last = score;
+  return scores;
+}
+
+Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
+  if (options.sessions.empty()) return Status::InvalidArgument("--sessions lists no session");
+  if (options.out_dir.empty()) return Status::InvalidArgument("--out is required");
+  auto store = store::SessionStore::Open(options.store_path, /*read_only=*/true);
+  if (!store.ok()) return store.status();
+
+  StatusOr<FieldReadings> field = LoadSessions(options, *store, out);
+  if (!field.ok()) return field.status();
+  const std::optional<session::SessionSpec>& reference = field->reference;
+  const std::vector<SessionReadings>& sessions = field->sessions;
+  const std::vector<geostat::Reading>& pooled = field->pooled;
   if (pooled.size() < 3) return Status::FailedPrecondition("fewer than 3 readings in all");
 
   // The pooled ground truth: one fit on everything, then Ordinary Kriging.
@@ -173,67 +269,18 @@ Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
   after << "\n## Maps after " << options.map_after << " readings\n\n";
   for (size_t k = 0; k < sessions.size(); ++k) {
     const SessionReadings& s = sessions[k];
-    // This session's truth: from the others (leave-one-out) when they can make one.
-    std::vector<geostat::Reading> others;
-    for (size_t j = 0; j < sessions.size(); ++j) {
-      if (j != k)
-        others.insert(others.end(), sessions[j].readings.begin(), sessions[j].readings.end());
-    }
-    std::string truth_used = "pooled";
-    std::unique_ptr<geostat::OrdinaryKriging> own_truth;
-    if (options.leave_one_out && others.size() >= 3) {
-      geostat::VariogramFitSummary others_fit;
-      auto loo = KrigeTruth(grid, reference->variogram_model, others, &others_fit);
-      if (!loo.ok()) return loo.status();
-      own_truth = std::move(loo).value();
-      truth_used = "others (" + std::to_string(others.size()) + ")";
-    } else if (options.leave_one_out) {
-      out << "session " << s.id << ": too few readings in the other sessions; scored against "
-          << "the pooled truth\n";
-    }
-    const metrics::MapScorer scorer(own_truth ? own_truth->estimate() : truth_map);
-    geostat::LiveKrigingOptions live_options;
-    live_options.grid = grid;
-    live_options.fit.model = reference->variogram_model;
-    auto live = geostat::LiveKriging::Create(live_options);
-    if (!live.ok()) return live.status();
-    std::ostringstream csv;
-    csv << "reading,ca50,ca75,ca90,ca95,ca99,sse\n";
-    std::vector<double> xs, ca90_values, sse_values;
-    metrics::MapScore score;
-    double sum = 0.0;
-    for (size_t i = 0; i < s.readings.size(); ++i) {
-      auto update = (*live)->Add(s.readings[i]);
-      if (!update.ok()) return update.status();
-      sum += s.readings[i].value;
-      if ((*live)->ready()) {
-        score = scorer.Score((*live)->estimate());
-      } else {
-        score = scorer.Score(std::vector<double>(grid.cells(), sum / (i + 1)));
-      }
-      if (static_cast<int>(i) + 1 ==
-          std::min<int>(options.map_after, static_cast<int>(s.readings.size()))) {
-        const std::vector<double> map = (*live)->ready()
-                                            ? (*live)->estimate()
-                                            : std::vector<double>(grid.cells(), sum / (i + 1));
-        BIONIC_RETURN_IF_ERROR(WriteMap(dir / (s.id + "_after"), grid, map, lo, hi));
-        after << "### " << s.id << " after " << i + 1 << " readings\n\n![" << s.id << "](" << s.id
-              << "_after.png)\n\n";
-      }
-      csv << i + 1;
-      for (double ca : score.ca) csv << ',' << ca;
-      csv << ',' << score.sse << '\n';
-      xs.push_back(static_cast<double>(i + 1));
-      ca90_values.push_back(score.ca[2]);
-      sse_values.push_back(score.sse);
-    }
-    BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / (s.id + ".csv")).string(), csv.str()));
+    StatusOr<SessionScores> scored = ScoreSession(options, *field, k, truth_map, lo, hi, dir, out);
+    if (!scored.ok()) return scored.status();
+    const std::vector<double>& xs = scored->xs;
+    const metrics::MapScore& score = scored->last;
+    after << scored->after_md;
+    BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / (s.id + ".csv")).string(), scored->csv));
     const std::string label = StartLabel(starts, s);
-    ca90.Line(xs, ca90_values, study::SeriesColour(k), s.id + " (" + label + ")");
-    sse.Line(xs, sse_values, study::SeriesColour(k), s.id + " (" + label + ")");
+    ca90.Line(xs, scored->ca90, study::SeriesColour(k), s.id + " (" + label + ")");
+    sse.Line(xs, scored->sse, study::SeriesColour(k), s.id + " (" + label + ")");
     by_start[label].push_back(score);
     report << "| " << s.id << " | " << label << " | " << Fixed(grid.cell_size_m, 1) << " m | "
-           << truth_used << " | " << s.readings.size();
+           << scored->truth_used << " | " << s.readings.size();
     for (double ca : score.ca) report << " | " << Fixed(ca, 3);
     report << " | " << Fixed(score.sse, 4) << " |\n";
   }

@@ -200,192 +200,209 @@ StudyConfig VariantConfig(const StudyConfig& base, const AblationVariant& varian
   return config;
 }
 
+namespace {
+
+// The paper's claims, each checked against a study's results.
+ClaimCell ClaimAggregateSseGap(const StudyResults& r) {
+  const std::vector<AggregateRow> rows = AggregateSseTest(r, 0.10, kStudent);
+  if (rows.size() < 3) return Unknown("missing PtP/SBS runs");
+  ClaimCell cell;
+  cell.known = true;
+  cell.reproduced = rows[0].p_value < 0.05 && rows[1].p_value < 0.05 && rows[2].p_value >= 0.05;
+  cell.figure = "p = " + FormatPValue(rows[0].p_value) + " / " + FormatPValue(rows[1].p_value) +
+                " / " + FormatPValue(rows[2].p_value);
+  return cell;
+}
+
+ClaimCell ClaimEarlyCa99Ratio(const StudyResults& r) {
+  std::string figure = "SBS/PtP CA99 (N4 T25, N4 T50, N8 T25, N8 T50):";
+  int at_least_two = 0, known = 0;
+  for (int n : {4, 8}) {
+    for (int t : {25, 50}) {
+      const double sbs = Mean(r, Find(r, paper::kSbs, n), 4, t);
+      const double ptp = Mean(r, Find(r, paper::kPtp, n), 4, t);
+      if (std::isnan(sbs) || std::isnan(ptp)) continue;
+      ++known;
+      const double ratio = ptp > 0 ? sbs / ptp : (sbs > 0 ? INFINITY : 1.0);
+      at_least_two += ratio >= 2.0;
+      figure += ' ';
+      figure += std::isinf(ratio) ? std::string("∞") : Fixed(ratio, 2);
+    }
+  }
+  if (known < 4) return Unknown("missing N = 4 or 8 runs");
+  return ClaimCell{at_least_two >= 2, true, figure};
+}
+
+ClaimCell ClaimSbsBeatsPtpEarly(const StudyResults& r) {
+  const std::vector<TestRow> rows = SbsVersusPtp(r, 0.10, 0.05, kStudent);
+  if (rows.empty()) return Unknown("missing PtP/SBS runs");
+  const int early = Rejections(rows, 25), mid = Rejections(rows, 50), late = Rejections(rows, 100);
+  return ClaimCell{early > 0 && early >= late, true,
+                   "rejections T25/T50/T100: " + std::to_string(early) + "/" + std::to_string(mid) +
+                       "/" + std::to_string(late)};
+}
+
+ClaimCell ClaimMoreAgentsImproveSbs(const StudyResults& r) {
+  std::string figure = "SSE T100 [95 % CI] N1/2/4/8:";
+  double v[4];
+  int i = 0;
+  for (int n : {1, 2, 4, 8}) {
+    v[i] = Mean(r, Find(r, paper::kSbs, n), 5, 100);
+    if (std::isnan(v[i])) return Unknown("missing SBS runs");
+    figure += ' ';
+    figure += MeanAndInterval(r, Find(r, paper::kSbs, n), 5, 100, 1);
+    ++i;
+  }
+  return ClaimCell{v[3] < v[0], true, figure};
+}
+
+ClaimCell ClaimMoreAgentsHelpEarly(const StudyResults& r) {
+  const std::vector<TestRow> rows = AgentsVersusHalf(r, 0.05, 0.05, kStudent);
+  if (rows.empty()) return Unknown("missing SBS runs");
+  const int early = Rejections(rows, 25), late = Rejections(rows, 100);
+  return ClaimCell{early > 0, true,
+                   "rejections T25/T50/T100: " + std::to_string(early) + "/" +
+                       std::to_string(Rejections(rows, 50)) + "/" + std::to_string(late)};
+}
+
+ClaimCell ClaimSixteenAgentsBurnIn(const StudyResults& r) {
+  const double s16 = Mean(r, Find(r, paper::kSbs, 16), 5, 25);
+  const double s8 = Mean(r, Find(r, paper::kSbs, 8), 5, 25);
+  if (std::isnan(s16) || std::isnan(s8)) return Unknown("missing N = 8, 16");
+  return ClaimCell{s16 > s8, true,
+                   "SSE T25 N16 " + MeanAndInterval(r, Find(r, paper::kSbs, 16), 5, 25, 1) +
+                       " vs N8 " + MeanAndInterval(r, Find(r, paper::kSbs, 8), 5, 25, 1)};
+}
+
+ClaimCell ClaimMethodsSimilarAtCa50(const StudyResults& r) {
+  auto spread = [&](int t) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const ConfigResults& c : r.configs) {
+      if (c.maps.empty() || c.weight_variant || c.spec.obstacles != "none") continue;
+      const double v = Mean(r, &c, 0, t);
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    return hi > 0 ? (hi - lo) / hi : NAN;
+  };
+  const double early = spread(25), late = spread(100);
+  if (std::isnan(late)) return Unknown("no runs");
+  return ClaimCell{
+      late <= 0.10 && late <= early, true,
+      "(max − min)/max of mean CA50: T25 " + Fixed(early, 3) + ", T100 " + Fixed(late, 3)};
+}
+
+ClaimCell ClaimPtpNeverBetter(const StudyResults& r) {
+  const std::vector<TestRow> rows = SbsVersusPtp(r, 0.10, 0.05, kStudentReverse);
+  if (rows.empty()) return Unknown("missing PtP/SBS runs");
+  const int n = Rejections(rows);
+  return ClaimCell{n == 0, true,
+                   std::to_string(n) + " of " + std::to_string(rows.size()) + " rejected"};
+}
+
+ClaimCell ClaimHalfNeverBetter(const StudyResults& r) {
+  const std::vector<TestRow> rows = AgentsVersusHalf(r, 0.05, 0.05, kStudentReverse);
+  if (rows.empty()) return Unknown("missing SBS runs");
+  int inside = 0, outside = 0;
+  for (const TestRow& row : rows) {
+    if (!row.rejected) continue;
+    (row.label == "N=16 vs 8" && row.milestone == 25 ? inside : outside) += 1;
+  }
+  return ClaimCell{
+      outside == 0, true,
+      "rejected elsewhere " + std::to_string(outside) + ", at N16 T25 " + std::to_string(inside)};
+}
+
+ClaimCell ClaimPtpPlateausSbsDoesNot(const StudyResults& r) {
+  // No gain at all in the first half counts as a plateau (ratio 0).
+  auto ratio = [&](const char* s) {
+    const ConfigResults* c = Find(r, s, 1);
+    const int budget = r.config.simulation.total_steps;
+    const double first = CurveMean(c, 4, 1), half = CurveMean(c, 4, budget / 2),
+                 end = CurveMean(c, 4, budget);
+    if (std::isnan(first)) return static_cast<double>(NAN);
+    return (half - first) > 1e-9 ? (end - half) / (half - first) : 0.0;
+  };
+  const double ptp = ratio(paper::kPtp), sbs = ratio(paper::kSbs);
+  if (std::isnan(ptp) || std::isnan(sbs)) return Unknown("missing N = 1 runs");
+  return ClaimCell{
+      ptp < 0.5 && sbs >= 0.5, true,
+      "second-half / first-half CA99 gain: PtP " + Fixed(ptp, 2) + ", SBS " + Fixed(sbs, 2)};
+}
+
+ClaimCell ClaimObstaclesCostLittle(const StudyResults& r) {
+  const double none = Mean(r, Find(r, paper::kSbs, 4), 5, 100);
+  if (std::isnan(none)) return Unknown("missing SBS N = 4");
+  std::string figure = "SSE change:";
+  bool all = true;
+  int known = 0;
+  for (const char* o : {"edge_block", "blocks", "corridor"}) {
+    const double v = Mean(r, Find(r, paper::kSbs, 4, o), 5, 100);
+    if (std::isnan(v)) continue;
+    ++known;
+    const double change = (v - none) / none;
+    all &= change <= 0.15;
+    figure.append(" ").append(o).append(change >= 0 ? " +" : " ");
+    figure.append(Fixed(100 * change, 0)).append(" %");
+  }
+  if (known == 0) return Unknown("missing obstacle runs");
+  return ClaimCell{all, true, figure};
+}
+
+ClaimCell ClaimSpiralStrugglesHigh(const StudyResults& r) {
+  const double sp = Mean(r, Find(r, paper::kSpiral, 1), 4, 100);
+  const double sbs = Mean(r, Find(r, paper::kSbs, 1), 4, 100);
+  const double ptp = Mean(r, Find(r, paper::kPtp, 1), 4, 100);
+  if (std::isnan(sp) || std::isnan(sbs) || std::isnan(ptp)) return Unknown("missing N = 1");
+  return ClaimCell{
+      sp < sbs && sp < ptp, true,
+      "CA99 spiral " + Fixed(sp, 3) + ", SBS " + Fixed(sbs, 3) + ", PtP " + Fixed(ptp, 3)};
+}
+
+ClaimCell ClaimTeamBeatsOnePerson(const StudyResults& r) {
+  const double s16 = Mean(r, Find(r, paper::kSbs, 16), 5, 100);
+  const double s1 = Mean(r, Find(r, paper::kSbs, 1), 5, 100);
+  if (std::isnan(s16) || std::isnan(s1)) return Unknown("missing N = 1, 16");
+  return ClaimCell{s16 < s1, true,
+                   "SSE T100 N16 " + MeanAndInterval(r, Find(r, paper::kSbs, 16), 5, 100, 1) +
+                       " vs N1 " + MeanAndInterval(r, Find(r, paper::kSbs, 1), 5, 100, 1)};
+}
+
+}  // namespace
+
 std::vector<Claim> PaperClaims() {
-  std::vector<Claim> claims;
-  claims.push_back(
+  return {
       {"C1", "Aggregate SSE: SBS ≥ 10 % better than PtP at T = 25 % and 50 %, not at 100 %",
-       "§Analysis: p = 3e-11, 1e-8, 0.51", [](const StudyResults& r) {
-         const std::vector<AggregateRow> rows = AggregateSseTest(r, 0.10, kStudent);
-         if (rows.size() < 3) return Unknown("missing PtP/SBS runs");
-         ClaimCell cell;
-         cell.known = true;
-         cell.reproduced =
-             rows[0].p_value < 0.05 && rows[1].p_value < 0.05 && rows[2].p_value >= 0.05;
-         cell.figure = "p = " + FormatPValue(rows[0].p_value) + " / " +
-                       FormatPValue(rows[1].p_value) + " / " + FormatPValue(rows[2].p_value);
-         return cell;
-       }});
-  claims.push_back({"C2",
-                    "CA99 of SBS two to four times PtP's at N = 4 and 8, early (T = 25 %, 50 %)",
-                    "§Analysis, first-glance comparison", [](const StudyResults& r) {
-                      std::string figure = "SBS/PtP CA99 (N4 T25, N4 T50, N8 T25, N8 T50):";
-                      int at_least_two = 0, known = 0;
-                      for (int n : {4, 8}) {
-                        for (int t : {25, 50}) {
-                          const double sbs = Mean(r, Find(r, paper::kSbs, n), 4, t);
-                          const double ptp = Mean(r, Find(r, paper::kPtp, n), 4, t);
-                          if (std::isnan(sbs) || std::isnan(ptp)) continue;
-                          ++known;
-                          const double ratio = ptp > 0 ? sbs / ptp : (sbs > 0 ? INFINITY : 1.0);
-                          at_least_two += ratio >= 2.0;
-                          figure += ' ';
-                          figure += std::isinf(ratio) ? std::string("∞") : Fixed(ratio, 2);
-                        }
-                      }
-                      if (known < 4) return Unknown("missing N = 4 or 8 runs");
-                      return ClaimCell{at_least_two >= 2, true, figure};
-                    }});
-  claims.push_back({"C3", "SBS beats PtP (Table 2), most at early milestones",
-                    "§Analysis, Table 2: \"SBS performs better at earlier temporal milestones\"",
-                    [](const StudyResults& r) {
-                      const std::vector<TestRow> rows = SbsVersusPtp(r, 0.10, 0.05, kStudent);
-                      if (rows.empty()) return Unknown("missing PtP/SBS runs");
-                      const int early = Rejections(rows, 25), mid = Rejections(rows, 50),
-                                late = Rejections(rows, 100);
-                      return ClaimCell{early > 0 && early >= late, true,
-                                       "rejections T25/T50/T100: " + std::to_string(early) + "/" +
-                                           std::to_string(mid) + "/" + std::to_string(late)};
-                    }});
-  claims.push_back({"C4", "More agents improve SBS slightly (SSE at T = 100 %: N = 8 below N = 1)",
-                    "§SBS with multiple agents: \"improved slightly with an increasing number\"",
-                    [](const StudyResults& r) {
-                      std::string figure = "SSE T100 [95 % CI] N1/2/4/8:";
-                      double v[4];
-                      int i = 0;
-                      for (int n : {1, 2, 4, 8}) {
-                        v[i] = Mean(r, Find(r, paper::kSbs, n), 5, 100);
-                        if (std::isnan(v[i])) return Unknown("missing SBS runs");
-                        figure += ' ';
-                        figure += MeanAndInterval(r, Find(r, paper::kSbs, n), 5, 100, 1);
-                        ++i;
-                      }
-                      return ClaimCell{v[3] < v[0], true, figure};
-                    }});
-  claims.push_back({"C5", "More agents help early (Table 3 rejects at T = 25 %)",
-                    "§Analysis, Table 3; abstract: \"superlinear map reconstruction\"",
-                    [](const StudyResults& r) {
-                      const std::vector<TestRow> rows = AgentsVersusHalf(r, 0.05, 0.05, kStudent);
-                      if (rows.empty()) return Unknown("missing SBS runs");
-                      const int early = Rejections(rows, 25), late = Rejections(rows, 100);
-                      return ClaimCell{early > 0, true,
-                                       "rejections T25/T50/T100: " + std::to_string(early) + "/" +
-                                           std::to_string(Rejections(rows, 50)) + "/" +
-                                           std::to_string(late)};
-                    }});
-  claims.push_back({"C6", "SBS with 16 agents worse than with 8 early (burn-in)",
-                    "§SBS with multiple agents", [](const StudyResults& r) {
-                      const double s16 = Mean(r, Find(r, paper::kSbs, 16), 5, 25);
-                      const double s8 = Mean(r, Find(r, paper::kSbs, 8), 5, 25);
-                      if (std::isnan(s16) || std::isnan(s8)) return Unknown("missing N = 8, 16");
-                      return ClaimCell{
-                          s16 > s8, true,
-                          "SSE T25 N16 " + MeanAndInterval(r, Find(r, paper::kSbs, 16), 5, 25, 1) +
-                              " vs N8 " + MeanAndInterval(r, Find(r, paper::kSbs, 8), 5, 25, 1)};
-                    }});
-  claims.push_back({"C7", "All methods similar at CA50, especially at T = 100 %",
-                    "§Analysis, first-glance comparison", [](const StudyResults& r) {
-                      auto spread = [&](int t) {
-                        double lo = INFINITY, hi = -INFINITY;
-                        for (const ConfigResults& c : r.configs) {
-                          if (c.maps.empty() || c.weight_variant || c.spec.obstacles != "none")
-                            continue;
-                          const double v = Mean(r, &c, 0, t);
-                          lo = std::min(lo, v), hi = std::max(hi, v);
-                        }
-                        return hi > 0 ? (hi - lo) / hi : NAN;
-                      };
-                      const double early = spread(25), late = spread(100);
-                      if (std::isnan(late)) return Unknown("no runs");
-                      return ClaimCell{late <= 0.10 && late <= early, true,
-                                       "(max − min)/max of mean CA50: T25 " + Fixed(early, 3) +
-                                           ", T100 " + Fixed(late, 3)};
-                    }});
-  claims.push_back(
+       "§Analysis: p = 3e-11, 1e-8, 0.51", ClaimAggregateSseGap},
+      {"C2", "CA99 of SBS two to four times PtP's at N = 4 and 8, early (T = 25 %, 50 %)",
+       "§Analysis, first-glance comparison", ClaimEarlyCa99Ratio},
+      {"C3", "SBS beats PtP (Table 2), most at early milestones",
+       "§Analysis, Table 2: \"SBS performs better at earlier temporal milestones\"",
+       ClaimSbsBeatsPtpEarly},
+      {"C4", "More agents improve SBS slightly (SSE at T = 100 %: N = 8 below N = 1)",
+       "§SBS with multiple agents: \"improved slightly with an increasing number\"",
+       ClaimMoreAgentsImproveSbs},
+      {"C5", "More agents help early (Table 3 rejects at T = 25 %)",
+       "§Analysis, Table 3; abstract: \"superlinear map reconstruction\"",
+       ClaimMoreAgentsHelpEarly},
+      {"C6", "SBS with 16 agents worse than with 8 early (burn-in)", "§SBS with multiple agents",
+       ClaimSixteenAgentsBurnIn},
+      {"C7", "All methods similar at CA50, especially at T = 100 %",
+       "§Analysis, first-glance comparison", ClaimMethodsSimilarAtCa50},
       {"C8", "PtP never significantly better than SBS (Table 2 reversed)",
-       "§Analysis: \"PtP was never statistically significantly better\"",
-       [](const StudyResults& r) {
-         const std::vector<TestRow> rows = SbsVersusPtp(r, 0.10, 0.05, kStudentReverse);
-         if (rows.empty()) return Unknown("missing PtP/SBS runs");
-         const int n = Rejections(rows);
-         return ClaimCell{n == 0, true,
-                          std::to_string(n) + " of " + std::to_string(rows.size()) + " rejected"};
-       }});
-  claims.push_back({"C9", "N/2 never better than N, except N = 16 at T = 25 %",
-                    "§Analysis, Table 3 flipped", [](const StudyResults& r) {
-                      const std::vector<TestRow> rows =
-                          AgentsVersusHalf(r, 0.05, 0.05, kStudentReverse);
-                      if (rows.empty()) return Unknown("missing SBS runs");
-                      int inside = 0, outside = 0;
-                      for (const TestRow& row : rows) {
-                        if (!row.rejected) continue;
-                        (row.label == "N=16 vs 8" && row.milestone == 25 ? inside : outside) += 1;
-                      }
-                      return ClaimCell{outside == 0, true,
-                                       "rejected elsewhere " + std::to_string(outside) +
-                                           ", at N16 T25 " + std::to_string(inside)};
-                    }});
-  claims.push_back({"C10", "One agent: PtP's CA99 plateaus after T = 400, SBS's does not",
-                    "§SBS with one agent", [](const StudyResults& r) {
-                      // No gain at all in the first half counts as a plateau (ratio 0).
-                      auto ratio = [&](const char* s) {
-                        const ConfigResults* c = Find(r, s, 1);
-                        const int budget = r.config.simulation.total_steps;
-                        const double first = CurveMean(c, 4, 1), half = CurveMean(c, 4, budget / 2),
-                                     end = CurveMean(c, 4, budget);
-                        if (std::isnan(first)) return static_cast<double>(NAN);
-                        return (half - first) > 1e-9 ? (end - half) / (half - first) : 0.0;
-                      };
-                      const double ptp = ratio(paper::kPtp), sbs = ratio(paper::kSbs);
-                      if (std::isnan(ptp) || std::isnan(sbs)) return Unknown("missing N = 1 runs");
-                      return ClaimCell{ptp < 0.5 && sbs >= 0.5, true,
-                                       "second-half / first-half CA99 gain: PtP " + Fixed(ptp, 2) +
-                                           ", SBS " + Fixed(sbs, 2)};
-                    }});
-  claims.push_back({"C11",
-                    "Obstacles cost little (SBS, N = 4: every set within 15 % on SSE at T = 100 %)",
-                    "§Performance with obstacles", [](const StudyResults& r) {
-                      const double none = Mean(r, Find(r, paper::kSbs, 4), 5, 100);
-                      if (std::isnan(none)) return Unknown("missing SBS N = 4");
-                      std::string figure = "SSE change:";
-                      bool all = true;
-                      int known = 0;
-                      for (const char* o : {"edge_block", "blocks", "corridor"}) {
-                        const double v = Mean(r, Find(r, paper::kSbs, 4, o), 5, 100);
-                        if (std::isnan(v)) continue;
-                        ++known;
-                        const double change = (v - none) / none;
-                        all &= change <= 0.15;
-                        figure.append(" ").append(o).append(change >= 0 ? " +" : " ");
-                        figure.append(Fixed(100 * change, 0)).append(" %");
-                      }
-                      if (known == 0) return Unknown("missing obstacle runs");
-                      return ClaimCell{all, true, figure};
-                    }});
-  claims.push_back(
+       "§Analysis: \"PtP was never statistically significantly better\"", ClaimPtpNeverBetter},
+      {"C9", "N/2 never better than N, except N = 16 at T = 25 %", "§Analysis, Table 3 flipped",
+       ClaimHalfNeverBetter},
+      {"C10", "One agent: PtP's CA99 plateaus after T = 400, SBS's does not", "§SBS with one agent",
+       ClaimPtpPlateausSbsDoesNot},
+      {"C11", "Obstacles cost little (SBS, N = 4: every set within 15 % on SSE at T = 100 %)",
+       "§Performance with obstacles", ClaimObstaclesCostLittle},
       {"C12",
        "The spiral struggles at high thresholds (CA99 at T = 100 % below SBS and PtP, N = 1)",
-       "§Naive spiral", [](const StudyResults& r) {
-         const double sp = Mean(r, Find(r, paper::kSpiral, 1), 4, 100);
-         const double sbs = Mean(r, Find(r, paper::kSbs, 1), 4, 100);
-         const double ptp = Mean(r, Find(r, paper::kPtp, 1), 4, 100);
-         if (std::isnan(sp) || std::isnan(sbs) || std::isnan(ptp)) return Unknown("missing N = 1");
-         return ClaimCell{
-             sp < sbs && sp < ptp, true,
-             "CA99 spiral " + Fixed(sp, 3) + ", SBS " + Fixed(sbs, 3) + ", PtP " + Fixed(ptp, 3)};
-       }});
-  claims.push_back(
+       "§Naive spiral", ClaimSpiralStrugglesHigh},
       {"C13", "A team beats one person: SBS's SSE at T = 100 % with 16 agents below one agent's",
        "Abstract: \"superlinear map reconstruction relative to the number of search agents\"",
-       [](const StudyResults& r) {
-         const double s16 = Mean(r, Find(r, paper::kSbs, 16), 5, 100);
-         const double s1 = Mean(r, Find(r, paper::kSbs, 1), 5, 100);
-         if (std::isnan(s16) || std::isnan(s1)) return Unknown("missing N = 1, 16");
-         return ClaimCell{s16 < s1, true,
-                          "SSE T100 N16 " +
-                              MeanAndInterval(r, Find(r, paper::kSbs, 16), 5, 100, 1) + " vs N1 " +
-                              MeanAndInterval(r, Find(r, paper::kSbs, 1), 5, 100, 1)};
-       }});
-  return claims;
+       ClaimTeamBeatsOnePerson},
+  };
 }
 
 std::string ClaimsMarkdown(const std::vector<std::string>& names,

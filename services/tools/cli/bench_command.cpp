@@ -12,10 +12,9 @@
 
 namespace bionic::cli {
 
-void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
-  CLI::App* bench = app.add_subcommand("bench", "Benchmarks (print timings; assert nothing)");
-  bench->require_subcommand(1);
+namespace {
 
+void AddKrigingBench(CLI::App* bench, CommandContext& context) {
   auto kriging = std::make_shared<bench::KrigingBenchOptions>();
   auto grid = std::make_shared<std::string>("100x100");
   auto sizes = std::make_shared<std::string>("200,800,1600");
@@ -56,7 +55,9 @@ void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
     }
     context.exit_code = ReportStatus("bench kriging", status);
   });
+}
 
+void AddLatencyBench(CLI::App* bench, CommandContext& context) {
   auto latency = std::make_shared<bench::LatencyBenchOptions>();
   auto agents = std::make_shared<std::string>("4,16");
   auto at = std::make_shared<std::string>("100,800");
@@ -82,7 +83,9 @@ void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
     }
     context.exit_code = ReportStatus("bench latency", status);
   });
+}
 
+void AddFloodBench(CLI::App* bench, CommandContext& context) {
   auto flood = std::make_shared<bench::FloodBenchOptions>();
   CLI::App* f = bench->add_subcommand(
       "flood", "An honest session's round trips alone and beside a session that floods readings");
@@ -101,7 +104,9 @@ void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
   f->callback([flood, &context] {
     context.exit_code = ReportStatus("bench flood", bench::RunFloodBench(*flood, std::cout));
   });
+}
 
+void AddGatewayBench(CLI::App* bench, CommandContext& context) {
   auto gateway = std::make_shared<bench::GatewayBenchOptions>();
   auto plain = std::make_shared<bool>(false);
   auto no_planning = std::make_shared<bool>(false);
@@ -125,7 +130,9 @@ void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
     gateway->planning = !*no_planning;
     context.exit_code = ReportStatus("bench gateway", bench::RunGatewayBench(*gateway, std::cout));
   });
+}
 
+void AddPlannerBench(CLI::App* bench, CommandContext& context) {
   auto planner = std::make_shared<bench::PlannerBenchOptions>();
   auto planner_agents = std::make_shared<std::string>("1,4,16");
   CLI::App* p = bench->add_subcommand(
@@ -145,7 +152,9 @@ void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
     }
     context.exit_code = ReportStatus("bench planner", status);
   });
+}
 
+void AddSeasonBench(CLI::App* bench, CommandContext& context) {
   auto season = std::make_shared<bench::SeasonBenchOptions>();
   auto season_ended = std::make_shared<std::string>("1000");
   CLI::App* s = bench->add_subcommand(
@@ -166,6 +175,19 @@ void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
     }
     context.exit_code = ReportStatus("bench season", status);
   });
+}
+
+}  // namespace
+
+void RegisterBenchCommand(CLI::App& app, CommandContext& context) {
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks (print timings; assert nothing)");
+  bench->require_subcommand(1);
+  AddKrigingBench(bench, context);
+  AddLatencyBench(bench, context);
+  AddFloodBench(bench, context);
+  AddGatewayBench(bench, context);
+  AddPlannerBench(bench, context);
+  AddSeasonBench(bench, context);
 }
 
 }  // namespace bionic::cli

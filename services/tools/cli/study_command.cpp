@@ -349,138 +349,156 @@ Status RunStudyCommand(const StudyArgs& args, const CLI::App& sub, int* exit_cod
 
 }  // namespace
 
-void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
-  auto args = std::make_shared<StudyArgs>();
-  CLI::App* sub = app.add_subcommand(
-      "study", "The paper's simulation study: spiral, PtP and SBS on synthetic fields");
-  sub->add_flag("--paper", args->paper,
+namespace {
+
+// What the study runs: a preset, the maps, the budget, the teams, the strategies and their weights.
+void AddWhatRunsOptions(CLI::App* sub, StudyArgs& args) {
+  sub->add_flag("--paper", args.paper,
                 "The paper's full set: 100 maps; spiral; PtP and SBS at 1, 2, 4, 8, 16 agents; "
                 "SBS at 4 agents on each obstacle set; windowed fields, own-percentile CA, "
                 "square spiral, a ring start of 20 cells, the tuned current-goal weight, PtP "
                 "along straight lines (docs/study.md)");
-  sub->add_flag("--factorial", args->factorial,
+  sub->add_flag("--factorial", args.factorial,
                 "Parameter selection: SBS, 1 agent, S-curve maps, every combination of --levels "
                 "for the five score weights");
-  sub->add_flag("--ablation", args->ablation,
+  sub->add_flag("--ablation", args.ablation,
                 "From --paper's set with the first readings, change one reading at a time (and "
                 "the combination judged most faithful); writes OUT/<variant>/ and OUT/claims.md");
   sub->add_option(
-         "--ablation-set", args->ablation_set,
+         "--ablation-set", args.ablation_set,
          "With --ablation: readings (the fields, CA, spiral, time, kriging, from the first "
          "readings) or team (current-goal weight, start, PtP route, roughness, from "
          "--paper's other readings)")
       ->capture_default_str();
-  sub->add_option("--config", args->config_file, "Study configuration as JSON (see docs/study.md)");
-  sub->add_option("--maps", args->maps, "Number of synthetic maps")->capture_default_str();
-  sub->add_option("--seed", args->seed, "Seed of the maps")->capture_default_str();
-  sub->add_option("--steps", args->steps, "Step budget over all agents (N agents take B/N each)")
+  sub->add_option("--config", args.config_file, "Study configuration as JSON (see docs/study.md)");
+  sub->add_option("--maps", args.maps, "Number of synthetic maps")->capture_default_str();
+  sub->add_option("--seed", args.seed, "Seed of the maps")->capture_default_str();
+  sub->add_option("--steps", args.steps, "Step budget over all agents (N agents take B/N each)")
       ->capture_default_str();
-  sub->add_option("--agents", args->agents, "Agent counts")->capture_default_str();
-  sub->add_option("--strategies", args->strategies, "Strategies: " + search::StrategyNameList())
+  sub->add_option("--agents", args.agents, "Agent counts")->capture_default_str();
+  sub->add_option("--strategies", args.strategies, "Strategies: " + search::StrategyNameList())
       ->capture_default_str();
-  sub->add_option("--with", args->with,
+  sub->add_option("--with", args.with,
                   "Add these strategies, at each --agents count on the open field, to the runs "
                   "of --paper, --config or the other flags (e.g. coverage,max-variance)");
-  sub->add_option("--obstacles", args->obstacles,
+  sub->add_option("--obstacles", args.obstacles,
                   "Obstacle sets: none, edge_block, blocks, corridor, file:PATH")
       ->capture_default_str();
-  sub->add_option("--weights", args->weights,
+  sub->add_option("--weights", args.weights,
                   "SBS weights expected_value,uncertainty,prefer_center,prefer_closeness,"
                   "prefer_current_goal,step_cost (default: the paper's for each agent count)");
-  sub->add_option("--goal-weight-sweep", args->goal_weight_sweep,
+  sub->add_option("--goal-weight-sweep", args.goal_weight_sweep,
                   "Sweep SBS's current-goal weight: every --agents count with each of these "
                   "weights; writes OUT/goal_weight_sweep.md with each team size's best weight");
-  sub->add_option("--levels", args->levels, "Weight levels of --factorial")->capture_default_str();
-  sub->add_option("--step-cost", args->step_cost, "Step cost of --factorial")
-      ->capture_default_str();
-  sub->add_option("--rebuild-tolerance", args->rebuild_tolerance,
+  sub->add_option("--levels", args.levels, "Weight levels of --factorial")->capture_default_str();
+  sub->add_option("--step-cost", args.step_cost, "Step cost of --factorial")->capture_default_str();
+}
+
+// The readings of the paper's ambiguous points, the fields, time and kriging (docs/study.md).
+void AddReadingOptions(CLI::App* sub, StudyArgs& args) {
+  sub->add_option("--rebuild-tolerance", args.rebuild_tolerance,
                   "Kriging refit policy: rebuild the maps when the fitted variogram moves by "
                   "more than this fraction")
       ->capture_default_str();
-  sub->add_option("--partition", args->partition,
+  sub->add_option("--partition", args.partition,
                   "Voronoi distance: walking (around obstacles) or euclidean")
       ->capture_default_str();
-  sub->add_option("--partition-scope", args->partition_scope,
+  sub->add_option("--partition-scope", args.partition_scope,
                   "scores: goal and route stay in the agent's region; goal: only the goal does")
       ->capture_default_str();
-  sub->add_option("--separation-cells", args->separation_cells,
+  sub->add_option("--separation-cells", args.separation_cells,
                   "Goals nearer than this to another agent's goal or route are penalised (cells)")
       ->capture_default_str();
-  sub->add_option("--separation-penalty", args->separation_penalty,
+  sub->add_option("--separation-penalty", args.separation_penalty,
                   "Score taken off a goal on another agent's route (0: no penalty)")
       ->capture_default_str();
-  sub->add_option("--ptp-goal", args->ptp_goal,
+  sub->add_option("--ptp-goal", args.ptp_goal,
                   "PtP goal choice: sbs (SBS's score, current-goal term included) or "
                   "no-current-goal")
       ->capture_default_str();
-  sub->add_option("--map-transform", args->map_transform, "none or scurve");
-  sub->add_option("--field-generator", args->field_generator,
+  sub->add_option("--map-transform", args.map_transform, "none or scurve");
+  sub->add_option("--field-generator", args.field_generator,
                   "fBm correction term: linear (exact), product (Kroese & Botev's listing) or "
                   "window (linear, cut from a field --window-factor times larger)")
       ->capture_default_str();
-  sub->add_option("--window-factor", args->window_factor,
+  sub->add_option("--window-factor", args.window_factor,
                   "With --field-generator window: how many times wider the generated field is")
       ->capture_default_str();
-  sub->add_option("--ca-threshold", args->ca_threshold,
+  sub->add_option("--ca-threshold", args.ca_threshold,
                   "CAX threshold: truth (the truth's percentile for both maps) or own (each "
                   "map's own percentile)")
       ->capture_default_str();
-  sub->add_option("--spiral", args->spiral,
+  sub->add_option("--spiral", args.spiral,
                   "Spiral coverage: inscribed (stops at the inscribed circle) or square (reaches "
                   "the corners)")
       ->capture_default_str();
-  sub->add_option("--start", args->start,
+  sub->add_option("--start", args.start,
                   std::string("Start cells: ") + search::StartRuleNames() +
                       " (ring:R: N points on a circle of R cells around the centre)")
       ->capture_default_str();
-  sub->add_option("--goal-weight", args->goal_weight,
+  sub->add_option("--goal-weight", args.goal_weight,
                   "SBS's current-goal weight by team size: tuned (the sweep's table, "
                   "docs/study.md), paper (10 for 1–2 agents, 1 for 4+), fixed:W or "
                   "table:N=W,N=W,…")
       ->capture_default_str();
-  sub->add_option("--ptp-route", args->ptp_route,
+  sub->add_option("--ptp-route", args.ptp_route,
                   "PtP's way to its goal: astar (uniform-cost A*) or line (the straight line, A* "
                   "where it is blocked)")
       ->capture_default_str();
-  sub->add_option("--hurst", args->hurst, "Hurst exponent of the synthetic fields (0, 1)")
+  sub->add_option("--hurst", args.hurst, "Hurst exponent of the synthetic fields (0, 1)")
       ->capture_default_str();
-  sub->add_option("--time", args->time,
+  sub->add_option("--time", args.time,
                   "lockstep (Algorithm 1) or async (each agent at its own seeded speed)")
       ->capture_default_str();
-  sub->add_option("--speed-spread", args->speed_spread,
+  sub->add_option("--speed-spread", args.speed_spread,
                   "With --time async: each agent's speed is 1 × (1 ± spread), uniform")
       ->capture_default_str();
-  sub->add_option("--lockstep-kriging", args->lockstep_kriging,
+  sub->add_option("--lockstep-kriging", args.lockstep_kriging,
                   "Lockstep time krigs once per step with all its readings (step, Algorithm 1) or "
                   "after every reading (reading, the study's first reading)")
       ->capture_default_str();
-  sub->add_option("--local-from", args->local_from,
+  sub->add_option("--local-from", args.local_from,
                   "Krige a run in a moving neighbourhood from this many readings on (0: not by "
                   "count), as the live kriging service does")
       ->capture_default_str();
-  sub->add_option("--global-max-mb", args->global_max_mb,
+  sub->add_option("--global-max-mb", args.global_max_mb,
                   "...or once the global engine would hold more than this many MB (0: not by "
                   "memory)")
       ->capture_default_str();
-  sub->add_option("--nmax", args->nmax, "Locations per cell in the moving neighbourhood")
+  sub->add_option("--nmax", args.nmax, "Locations per cell in the moving neighbourhood")
       ->check(CLI::Range(size_t{1}, geostat::NeighbourhoodOptions::kMaxNeighbours))
       ->capture_default_str();
-  sub->add_option("--jobs", args->jobs, "Parallel runs (0: one per core)")->capture_default_str();
-  sub->add_option("--out", args->out, "Output folder (runs, curves, tables, plots, report)")
+}
+
+// Where the results go, and the ways to run part of a study.
+void AddOutputOptions(CLI::App* sub, StudyArgs& args) {
+  sub->add_option("--jobs", args.jobs, "Parallel runs (0: one per core)")->capture_default_str();
+  sub->add_option("--out", args.out, "Output folder (runs, curves, tables, plots, report)")
       ->capture_default_str();
-  sub->add_option("--dump", args->dump,
+  sub->add_option("--dump", args.dump,
                   "Folder for each run's truth and reconstruction at each milestone "
                   "(x,y,truth,estimate)");
-  sub->add_flag("--report-only", args->report_only,
+  sub->add_flag("--report-only", args.report_only,
                 "Merge the runs in --out (of every shard) into the tables, plots and report; "
                 "exit status 3 when runs are missing");
-  sub->add_option("--shard", args->shard,
+  sub->add_option("--shard", args.shard,
                   "Run only shard I of N (I/N, 0 ≤ I < N): a fixed, balanced part of the runs, so "
                   "N processes or cluster tasks share one --out without a coordinator");
-  sub->add_flag("--dry-run", args->dry_run,
+  sub->add_flag("--dry-run", args.dry_run,
                 "Print the number of runs and the CPU-hours they will take, from a short timing "
                 "sample; writes nothing");
-  sub->add_option("--sample", args->sample, "Runs timed by --dry-run")->capture_default_str();
+  sub->add_option("--sample", args.sample, "Runs timed by --dry-run")->capture_default_str();
+}
+
+}  // namespace
+
+void RegisterStudyCommand(CLI::App& app, CommandContext& context) {
+  auto args = std::make_shared<StudyArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "study", "The paper's simulation study: spiral, PtP and SBS on synthetic fields");
+  AddWhatRunsOptions(sub, *args);
+  AddReadingOptions(sub, *args);
+  AddOutputOptions(sub, *args);
   sub->callback([args, sub, &context] {
     int exit_code = 0;
     const Status status = RunStudyCommand(*args, *sub, &exit_code);

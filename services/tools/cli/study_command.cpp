@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 
 #include "cli/command.h"
@@ -85,7 +86,11 @@ StatusOr<std::vector<double>> ParseNumbers(const std::string& text, const std::s
   return values;
 }
 
-StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub) {
+using Given = std::function<bool(const char*)>;
+
+// The study before the flags that override it: a file, an ablation's base, --paper, a sweep,
+// the factorial, or the cross product the flags name.
+StatusOr<study::StudyConfig> BaseConfig(const StudyArgs& a) {
   study::StudyConfig config;
   if (!a.config_file.empty()) {
     StatusOr<study::StudyConfig> loaded = study::StudyConfig::FromJsonFile(a.config_file);
@@ -135,71 +140,74 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
       }
     }
   }
-  // Flags given explicitly override the preset or the file.
-  auto given = [&](const char* name) { return sub.get_option(name)->count() > 0; };
-  if (given("--with")) {
-    StatusOr<std::vector<std::string>> names = ParseNameList(a.with, "--with");
-    if (!names.ok()) return names.status();
-    StatusOr<std::vector<int>> agents = ParseIntList(a.agents, "--agents");
-    if (!agents.ok()) return agents.status();
-    for (const std::string& n : *names) BIONIC_RETURN_IF_ERROR(search::LookUpStrategy(n).status());
-    for (const study::RunSpec& r : study::StudyConfig::CrossProduct(*names, *agents, {"none"})) {
-      const bool there = std::any_of(config.runs.begin(), config.runs.end(),
-                                     [&](const study::RunSpec& x) { return x.Key() == r.Key(); });
-      if (!there) config.runs.push_back(r);
-    }
+  return config;
+}
+
+// --with: the named strategies at the --agents counts, beside the runs already there.
+Status AddWithStrategies(const StudyArgs& a, study::StudyConfig* config) {
+  StatusOr<std::vector<std::string>> names = ParseNameList(a.with, "--with");
+  if (!names.ok()) return names.status();
+  StatusOr<std::vector<int>> agents = ParseIntList(a.agents, "--agents");
+  if (!agents.ok()) return agents.status();
+  for (const std::string& n : *names) BIONIC_RETURN_IF_ERROR(search::LookUpStrategy(n).status());
+  for (const study::RunSpec& r : study::StudyConfig::CrossProduct(*names, *agents, {"none"})) {
+    const bool there = std::any_of(config->runs.begin(), config->runs.end(),
+                                   [&](const study::RunSpec& x) { return x.Key() == r.Key(); });
+    if (!there) config->runs.push_back(r);
   }
-  // Without a file or --paper the defaults of the flags apply too.
-  const bool from_flags = a.config_file.empty() && !a.paper && !a.ablation;
-  if (given("--maps") || from_flags) config.maps = a.maps;
-  if (given("--seed")) config.seed = a.seed;
-  if (given("--steps")) config.simulation.total_steps = a.steps;
-  if (given("--rebuild-tolerance")) config.simulation.rebuild_tolerance = a.rebuild_tolerance;
-  if (given("--map-transform")) config.map_transform = a.map_transform;
-  if (given("--field-generator")) config.field_generator = a.field_generator;
-  if (given("--window-factor")) config.window_factor = a.window_factor;
+  return Status::Ok();
+}
+
+// The readings of the paper's ambiguous points, time and kriging, where given.
+Status ApplyReadingFlags(const StudyArgs& a, const Given& given, study::StudyConfig* config) {
+  study::StudyConfig& c = *config;
   if (given("--ca-threshold")) {
     StatusOr<metrics::CaThreshold> t = metrics::ParseCaThreshold(a.ca_threshold);
     if (!t.ok()) return t.status().WithContext("--ca-threshold");
-    config.simulation.ca_threshold = *t;
+    c.simulation.ca_threshold = *t;
   }
   if (given("--spiral")) {
     StatusOr<bool> square = study::ParseSpiralCoverage(a.spiral);
     if (!square.ok()) return square.status().WithContext("--spiral");
-    config.simulation.spiral_whole_square = *square;
+    c.simulation.spiral_whole_square = *square;
   }
   if (given("--start")) {
     StatusOr<search::StartRule> start = search::StartRule::Parse(a.start);
     if (!start.ok()) return start.status().WithContext("--start");
-    config.simulation.start = *start;
+    c.simulation.start = *start;
   }
   if (given("--goal-weight")) {
     StatusOr<search::GoalWeightRule> rule = search::GoalWeightRule::Parse(a.goal_weight);
     if (!rule.ok()) return rule.status().WithContext("--goal-weight");
-    config.simulation.goal_weight = *rule;
+    c.simulation.goal_weight = *rule;
   }
   if (given("--ptp-route")) {
     StatusOr<search::PtpRoute> route = search::ParsePtpRoute(a.ptp_route);
     if (!route.ok()) return route.status().WithContext("--ptp-route");
-    config.simulation.ptp_route = *route;
+    c.simulation.ptp_route = *route;
   }
-  if (given("--hurst")) config.hurst = a.hurst;
+  if (given("--hurst")) c.hurst = a.hurst;
   if (given("--time")) {
     StatusOr<study::TimeModel> t = study::ParseTimeModel(a.time);
     if (!t.ok()) return t.status().WithContext("--time");
-    config.simulation.time = *t;
+    c.simulation.time = *t;
   }
-  if (given("--speed-spread")) config.simulation.speed_spread = a.speed_spread;
+  if (given("--speed-spread")) c.simulation.speed_spread = a.speed_spread;
   if (given("--lockstep-kriging")) {
     StatusOr<study::LockstepKriging> k = study::ParseLockstepKriging(a.lockstep_kriging);
     if (!k.ok()) return k.status().WithContext("--lockstep-kriging");
-    config.simulation.lockstep_kriging = *k;
+    c.simulation.lockstep_kriging = *k;
   }
-  geostat::LocalKrigingSwitch& local = config.simulation.local_kriging;
+  geostat::LocalKrigingSwitch& local = c.simulation.local_kriging;
   if (given("--local-from")) local.from_readings = a.local_from;
   if (given("--global-max-mb")) local.max_global_bytes = a.global_max_mb << 20;
   if (given("--nmax")) local.neighbourhood.nmax = a.nmax;
-  search::TeamRules& team = config.simulation.team;
+  return Status::Ok();
+}
+
+// How agents are kept apart, where given.
+Status ApplyTeamFlags(const StudyArgs& a, const Given& given, search::TeamRules* rules) {
+  search::TeamRules& team = *rules;
   if (given("--partition")) {
     StatusOr<search::PartitionMetric> m = search::ParsePartitionMetric(a.partition);
     if (!m.ok()) return m.status().WithContext("--partition");
@@ -218,6 +226,27 @@ StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub
     }
     team.ptp_current_goal_term = a.ptp_goal == "sbs";
   }
+  return Status::Ok();
+}
+
+StatusOr<study::StudyConfig> BuildConfig(const StudyArgs& a, const CLI::App& sub) {
+  StatusOr<study::StudyConfig> base = BaseConfig(a);
+  if (!base.ok()) return base.status();
+  study::StudyConfig config = std::move(base).value();
+  // Flags given explicitly override the preset or the file.
+  const Given given = [&](const char* name) { return sub.get_option(name)->count() > 0; };
+  if (given("--with")) BIONIC_RETURN_IF_ERROR(AddWithStrategies(a, &config));
+  // Without a file or --paper the defaults of the flags apply too.
+  const bool from_flags = a.config_file.empty() && !a.paper && !a.ablation;
+  if (given("--maps") || from_flags) config.maps = a.maps;
+  if (given("--seed")) config.seed = a.seed;
+  if (given("--steps")) config.simulation.total_steps = a.steps;
+  if (given("--rebuild-tolerance")) config.simulation.rebuild_tolerance = a.rebuild_tolerance;
+  if (given("--map-transform")) config.map_transform = a.map_transform;
+  if (given("--field-generator")) config.field_generator = a.field_generator;
+  if (given("--window-factor")) config.window_factor = a.window_factor;
+  BIONIC_RETURN_IF_ERROR(ApplyReadingFlags(a, given, &config));
+  BIONIC_RETURN_IF_ERROR(ApplyTeamFlags(a, given, &config.simulation.team));
   if (given("--jobs")) config.jobs = a.jobs;
   if (given("--out") || a.config_file.empty()) config.out_dir = a.out;
   if (given("--dump")) config.dump_dir = a.dump;

@@ -9,7 +9,7 @@ import * as h from './harness.mjs';
 
 const DOMAIN = 188;
 const ORIGIN = { latDeg: 40.7636, lonDeg: -74.1721 };
-// A 50 × 50 session at its bound of 20,000 readings needs about 156 MiB of kriging memory
+// A 50 × 50 session at its bound of 20,000 readings needs about 155 MiB of kriging memory
 // (docs/geostatistics.md, "Capacity"): 160 MiB holds one, at more than nine tenths.
 const BUDGET_MIB = 160;
 

@@ -149,7 +149,10 @@ TEST(KrigingFootprint, WithoutASwitchTheGlobalEngineIsTheBound) {
   EXPECT_GE(LiveKrigingBytesAtMost(1000, grid, off), GlobalEngineBytesAtMost(1000, grid, 0));
   // Globally the factor makes readings cost their square; locally they cost what they hold.
   EXPECT_GT(LiveKrigingBytesAtMost(4000, grid, off), 10 * LiveKrigingBytesAtMost(1000, grid, off));
-  EXPECT_LT(LocalEngineBytesAtMost(40000, grid), 5 * LocalEngineBytesAtMost(10000, grid));
+  EXPECT_LT(LocalEngineBytesAtMost(40000, grid, 64), 5 * LocalEngineBytesAtMost(10000, grid, 64));
+  // Wider neighbourhoods hold larger systems.
+  EXPECT_GT(LocalEngineBytesAtMost(10000, grid, 1024),
+            LocalEngineBytesAtMost(10000, grid, 64) + (size_t{8} << 20));
 }
 
 }  // namespace

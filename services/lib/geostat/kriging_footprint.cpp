@@ -2,15 +2,20 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <thread>
 
 namespace bionic::geostat {
 namespace {
 
 // A vector that grows by doubling holds at most twice what it keeps.
 constexpr size_t kGrowth = 2;
-// The moving neighbourhood's systems, one per worker thread (nmax² doubles each, nmax ≤ 4096
-// would be 128 MiB; the live nmax of 64 is 32 KiB): a fixed allowance.
-constexpr size_t kLocalSystemsBytes = size_t{1} << 20;
+
+// The moving neighbourhood's systems: one per worker thread (at most one per hardware thread),
+// each a factor of nmax² doubles and a few vectors of nmax, 32 KiB at the live nmax of 64.
+size_t LocalSystemsBytes(size_t nmax) {
+  const size_t threads = std::max(1u, std::thread::hardware_concurrency());
+  return threads * sizeof(double) * (nmax * nmax + 8 * nmax) + 64 * 1024;
+}
 
 }  // namespace
 
@@ -40,13 +45,13 @@ size_t GlobalEngineBytesAtMost(size_t locations, const GridSpec& grid, size_t ma
   return sizeof(double) * doubles + spans + kernels;
 }
 
-size_t LocalEngineBytesAtMost(size_t readings, const GridSpec& grid) {
+size_t LocalEngineBytesAtMost(size_t readings, const GridSpec& grid, size_t nmax) {
   // Per cell: the estimate, the variance and the farthest neighbour's distance. Per location
   // (at most one per reading): four doubles and a count, its place in the k-d tree (an index
   // and its share of the nodes) and in a bucket of the merge rule.
   const size_t per_location = kGrowth * (4 * sizeof(double) + sizeof(int)) + 4 * sizeof(size_t) +
                               kGrowth * 2 * sizeof(uint32_t) + 48;
-  return 3 * sizeof(double) * grid.cells() + per_location * readings + kLocalSystemsBytes;
+  return 3 * sizeof(double) * grid.cells() + per_location * readings + LocalSystemsBytes(nmax);
 }
 
 size_t LiveKrigingBytesAtMost(size_t readings, const GridSpec& grid,
@@ -58,7 +63,9 @@ size_t LiveKrigingBytesAtMost(size_t readings, const GridSpec& grid,
   const size_t ceiling = switch_at == SIZE_MAX ? 0 : switch_at;
   size_t engine = GlobalEngineBytesAtMost(std::min(readings, switch_at), grid, ceiling);
   // At the switch the moving neighbourhood is made before the global engine goes.
-  if (switch_at < readings) engine += LocalEngineBytesAtMost(readings, grid);
+  if (switch_at < readings) {
+    engine += LocalEngineBytesAtMost(readings, grid, local.neighbourhood.nmax);
+  }
   return own + engine;
 }
 

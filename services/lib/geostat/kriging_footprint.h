@@ -16,8 +16,9 @@ namespace bionic::geostat {
 // but not beyond `max_grown_locations` (0: no ceiling), bytes.
 size_t GlobalEngineBytesAtMost(size_t locations, const GridSpec& grid, size_t max_grown_locations);
 
-// The moving-neighbourhood engine (LocalKriging) with `readings` readings, bytes.
-size_t LocalEngineBytesAtMost(size_t readings, const GridSpec& grid);
+// The moving-neighbourhood engine (LocalKriging) with `readings` readings and neighbourhoods
+// of `nmax`, bytes.
+size_t LocalEngineBytesAtMost(size_t readings, const GridSpec& grid, size_t nmax);
 
 // LiveKriging (its readings, the empirical variogram and whichever engine the switch gives it)
 // at any count up to `readings`, bytes: the larger of the global phase, up to the most readings

@@ -43,7 +43,8 @@ std::string FormatNumber(double v) {
   return buffer;
 }
 
-Status RunKrige(const KrigeArgs& args) {
+// The grid of --grid, --cell and --origin.
+StatusOr<GridSpec> KrigeGrid(const KrigeArgs& args) {
   int width = 0, height = 0;
   BIONIC_RETURN_IF_ERROR(ParseGridSize(args.grid, &width, &height));
   double x0 = 0.0, y0 = 0.0;
@@ -56,7 +57,11 @@ Status RunKrige(const KrigeArgs& args) {
   grid.origin_y_m = y0;
   std::string error;
   if (!grid.IsValid(&error)) return Status::InvalidArgument(error);
+  return grid;
+}
 
+// The points of --points: x, y and the value column, at least three.
+StatusOr<std::vector<geostat::Reading>> ReadPoints(const KrigeArgs& args) {
   StatusOr<CsvTable> table = ReadCsvFile(args.points);
   if (!table.ok()) return table.status();
   StatusOr<std::vector<double>> xs = table->Numbers("x");
@@ -70,15 +75,14 @@ Status RunKrige(const KrigeArgs& args) {
                                    " points; kriging needs at least 3");
   }
 
-  geostat::KrigingOptions kriging;
-  if (args.duplicates == "merge") {
-    kriging.duplicates = geostat::DuplicatePolicy::kMerge;
-  } else if (args.duplicates == "error") {
-    kriging.duplicates = geostat::DuplicatePolicy::kMeasurementError;
-  } else {
-    return Status::InvalidArgument("--duplicates must be merge or error");
-  }
+  std::vector<geostat::Reading> readings;
+  for (size_t i = 0; i < xs->size(); ++i) readings.push_back({(*xs)[i], (*ys)[i], (*zs)[i]});
+  return readings;
+}
 
+// The model of --variogram, or one fitted to the points with --model and --weights.
+StatusOr<geostat::VariogramFitSummary> KrigeVariogram(
+    const KrigeArgs& args, const GridSpec& grid, const std::vector<geostat::Reading>& readings) {
   geostat::VariogramFitSummary fit;
   if (!args.variogram.empty()) {
     StatusOr<geostat::VariogramModel> fixed = geostat::ParseVariogramModel(args.variogram);
@@ -101,12 +105,57 @@ Status RunKrige(const KrigeArgs& args) {
     }
     geostat::EmpiricalVariogram empirical(
         geostat::EmpiricalVariogramOptions::ForDomain(grid.DiagonalM()));
-    for (size_t i = 0; i < xs->size(); ++i) empirical.Add((*xs)[i], (*ys)[i], (*zs)[i]);
+    for (const geostat::Reading& r : readings) empirical.Add(r.x_m, r.y_m, r.value);
     fit = geostat::FitVariogram(empirical, fit_options);
   }
 
-  std::vector<geostat::Reading> readings;
-  for (size_t i = 0; i < xs->size(); ++i) readings.push_back({(*xs)[i], (*ys)[i], (*zs)[i]});
+  return fit;
+}
+
+// What --variogram-out writes: the model, how it was found, and how the map was kriged.
+nlohmann::json VariogramJson(const KrigeArgs& args, const geostat::VariogramFitSummary& fit,
+                             size_t points) {
+  nlohmann::json v = {{"model", geostat::ModelName(fit.model.type)},
+                      {"nugget", fit.model.nugget},
+                      {"psill", fit.model.psill},
+                      {"range", fit.model.range},
+                      {"n_points", points},
+                      {"converged", fit.converged},
+                      {"fitted", fit.fitted},
+                      {"message", fit.message},
+                      {"kriging", args.nmax == 0 ? "global" : "local"}};
+  if (args.nmax > 0) {
+    v["nmax"] = args.nmax;
+    if (std::isfinite(args.maxdist)) v["maxdist"] = args.maxdist;
+  }
+  if (fit.model.type == geostat::ModelType::kMatern ||
+      fit.model.type == geostat::ModelType::kStable) {
+    v["shape"] = fit.model.shape;
+  }
+  return v;
+}
+
+Status RunKrige(const KrigeArgs& args) {
+  StatusOr<GridSpec> made_grid = KrigeGrid(args);
+  if (!made_grid.ok()) return made_grid.status();
+  const GridSpec grid = *made_grid;
+  StatusOr<std::vector<geostat::Reading>> points = ReadPoints(args);
+  if (!points.ok()) return points.status();
+  const std::vector<geostat::Reading>& readings = *points;
+
+  geostat::KrigingOptions kriging;
+  if (args.duplicates == "merge") {
+    kriging.duplicates = geostat::DuplicatePolicy::kMerge;
+  } else if (args.duplicates == "error") {
+    kriging.duplicates = geostat::DuplicatePolicy::kMeasurementError;
+  } else {
+    return Status::InvalidArgument("--duplicates must be merge or error");
+  }
+
+  StatusOr<geostat::VariogramFitSummary> fitted = KrigeVariogram(args, grid, readings);
+  if (!fitted.ok()) return fitted.status();
+  const geostat::VariogramFitSummary& fit = *fitted;
+
   const std::vector<double>* estimate = nullptr;
   const std::vector<double>* variance = nullptr;
   std::unique_ptr<geostat::OrdinaryKriging> global;
@@ -138,23 +187,7 @@ Status RunKrige(const KrigeArgs& args) {
         << FormatNumber(grid.CentreY(grid.RowOf(g))) << ',' << FormatNumber((*estimate)[g]) << ','
         << FormatNumber((*variance)[g]) << '\n';
   }
-  nlohmann::json v = {{"model", geostat::ModelName(fit.model.type)},
-                      {"nugget", fit.model.nugget},
-                      {"psill", fit.model.psill},
-                      {"range", fit.model.range},
-                      {"n_points", readings.size()},
-                      {"converged", fit.converged},
-                      {"fitted", fit.fitted},
-                      {"message", fit.message},
-                      {"kriging", args.nmax == 0 ? "global" : "local"}};
-  if (args.nmax > 0) {
-    v["nmax"] = args.nmax;
-    if (std::isfinite(args.maxdist)) v["maxdist"] = args.maxdist;
-  }
-  if (fit.model.type == geostat::ModelType::kMatern ||
-      fit.model.type == geostat::ModelType::kStable) {
-    v["shape"] = fit.model.shape;
-  }
+  const nlohmann::json v = VariogramJson(args, fit, readings.size());
   // Both files or neither: nothing is written before everything is computed.
   if (!args.variogram_out.empty()) {
     BIONIC_RETURN_IF_ERROR(WriteFileAtomically(args.variogram_out, v.dump(2) + "\n"));

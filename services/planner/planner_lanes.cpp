@@ -218,6 +218,10 @@ std::vector<std::string> PlannerLanes::Forget(const std::string& session_id) {
   std::vector<msg::GoalAssignment> late;
   found->second->TakeGoals(&late);  // for a session that has left DDS: not sent
   std::vector<std::string> agents = found->second->sessions().Forget(session_id);
+  // The heartbeat's counters keep counting what the session's lane did.
+  for (const auto& [name, value] : found->second->snapshot().counters) {
+    if (name != "live_agents") retired_counters_[name] += value;
+  }
   lanes_.erase(found);
   return agents;
 }
@@ -243,6 +247,7 @@ std::vector<std::string> PlannerLanes::sessions() const {
 
 std::map<std::string, uint64_t> PlannerLanes::StatusCounters() const {
   std::map<std::string, uint64_t> sum = unknown_->snapshot().counters;
+  for (const auto& [name, value] : retired_counters_) sum[name] += value;
   for (const auto& [id, lane] : lanes_) {
     for (const auto& [name, value] : lane->snapshot().counters) sum[name] += value;
   }

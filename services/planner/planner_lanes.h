@@ -76,6 +76,8 @@ class PlannerLanes {
   std::unique_ptr<Lane> unknown_;
   std::map<std::string, std::unique_ptr<Lane>> lanes_;
   int64_t last_expiry_ms_ = 0;
+  // What the lanes of forgotten sessions counted, so that the counters only rise.
+  std::map<std::string, uint64_t> retired_counters_;
 };
 
 }  // namespace bionic::planner

@@ -130,6 +130,8 @@ TEST(PlannerLanes, AForgottenSessionSendsNothingMoreAndWorkForUnknownOnesIsCount
   EXPECT_EQ(agents, (std::vector<std::string>{"a", "b"}));
   EXPECT_TRUE(lanes.TakeGoals().empty());
   EXPECT_TRUE(lanes.sessions().empty());
+  // What the forgotten session's lane did still counts.
+  EXPECT_GE(lanes.StatusCounters().at("goals_issued"), 2u);
   lanes.OnMap(maps.back(), 0);
   lanes.OnAgentState(TestState(spec, "c", 1, 1), 0);
   EXPECT_EQ(lanes.StatusCounters().at("map_unknown_session"), 1u);

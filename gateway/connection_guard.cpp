@@ -1,8 +1,8 @@
 #include "gateway/connection_guard.h"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <poll.h>
-#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -10,16 +10,6 @@
 #include <vector>
 
 #include "core/log.h"
-#include "gateway/socket_stats.h"
-
-// httplib 0.11 declares the per-connection entry point private virtual: it can be overridden,
-// but the base version cannot be named from a subclass. The library is a shared object that
-// exports it, so the base is called through its symbol (Itanium ABI: `this` first). This is
-// the one place that depends on httplib's internals; docs/api.md explains why.
-bool HttplibServerProcessAndCloseSocket(httplib::Server* self, int sock) __asm__(
-    "_ZN7httplib6Server24process_and_close_socketEi");
-bool HttplibSslServerProcessAndCloseSocket(httplib::SSLServer* self, int sock) __asm__(
-    "_ZN7httplib9SSLServer24process_and_close_socketEi");
 
 namespace bionic::gateway {
 namespace {
@@ -41,6 +31,19 @@ std::string PeerIp(int sock) {
   return ip;
 }
 
+// Closes `sock` after what was written to it, without a reset: what the client already sent
+// is drained (briefly, a bounded amount) so that the kernel sends FIN, not RST, and the client
+// reads the answer.
+void DrainAndClose(int sock) {
+  ::shutdown(sock, SHUT_WR);
+  char sink[4096];
+  pollfd p{sock, POLLIN, 0};
+  for (int rounds = 0; rounds < 16 && ::poll(&p, 1, 20) > 0; ++rounds) {
+    if (::recv(sock, sink, sizeof sink, MSG_DONTWAIT) <= 0) break;
+  }
+  ::close(sock);
+}
+
 // Answers a connection that was not admitted, then closes it without a reset: what the
 // client already sent is drained (briefly) so that the kernel sends FIN, not RST.
 void Refuse(int sock, bool tls, const std::string& why) {
@@ -51,12 +54,8 @@ void Refuse(int sock, bool tls, const std::string& why) {
         "Retry-After: 5\r\nConnection: close\r\nContent-Length: " +
         std::to_string(body.size()) + "\r\n\r\n" + body;
     (void)!::send(sock, response.data(), response.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
-    ::shutdown(sock, SHUT_WR);
-    char sink[4096];
-    pollfd p{sock, POLLIN, 0};
-    for (int rounds = 0; rounds < 16 && ::poll(&p, 1, 20) > 0; ++rounds) {
-      if (::recv(sock, sink, sizeof sink, MSG_DONTWAIT) <= 0) break;
-    }
+    DrainAndClose(sock);
+    return;
   }
   ::close(sock);
 }
@@ -170,7 +169,6 @@ bool ConnectionGuard::Serve(int sock, bool tls, const std::function<bool()>& ser
       c->watch_fd = ::dup(sock);
       c->ip = ip;
       c->since = std::chrono::steady_clock::now();
-      c->bytes_at_start = c->watch_fd >= 0 ? TcpBytesReceived(c->watch_fd) : 0;
       c->tls = tls;
       ++per_ip_[ip];
       open_[c] = std::move(connection);
@@ -201,19 +199,59 @@ void ConnectionGuard::OnRequestHead() {
   c->since = std::chrono::steady_clock::now();
 }
 
-bool ConnectionGuard::ReadAhead(uint64_t request_bytes) {
+bool ConnectionGuard::ServeRequests(ConnectionStream& stream, size_t max_requests,
+                                    std::chrono::milliseconds keep_alive,
+                                    const std::atomic<socket_t>& server_socket,
+                                    const ProcessRequest& process) {
   auto* c = static_cast<Connection*>(current_connection);
-  if (c == nullptr || c->tls || c->watch_fd < 0) return false;
-  int waiting = 0;
-  if (::ioctl(c->watch_fd, FIONREAD, &waiting) != 0) return false;
-  const uint64_t received = TcpBytesReceived(c->watch_fd);
-  if (received == 0) return false;  // the kernel cannot say
+  auto closing = [&] {
+    if (c == nullptr) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    return c->cut || c->close_after;
+  };
+  if (c != nullptr) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    c->stream = &stream;
+  }
+  bool result = false;
+  for (size_t left = max_requests; left > 0; --left) {
+    const bool waiting =
+        stream.WaitForRequest(keep_alive, [&] { return server_socket == INVALID_SOCKET; });
+    // What was read ahead is not served once the connection is closing: its answer could not
+    // be written, and the client was told (Connection: close) that it was not taken.
+    if (!waiting || closing()) break;
+    stream.StartRequest();
+    bool closed = false;
+    result = process(left == 1, closed);
+    if (stream.over_bound()) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++stats_.cut_large;
+      break;
+    }
+    if (!result || closed) break;
+  }
+  if (c != nullptr) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    c->stream = nullptr;
+  }
+  return result;
+}
+
+ConnectionStreamOptions ConnectionGuard::StreamOptions(
+    std::chrono::microseconds read_timeout, std::chrono::microseconds write_timeout) const {
+  ConnectionStreamOptions options;
+  options.max_head_bytes = limits_.max_head_bytes;
+  options.max_body_bytes = limits_.max_body_bytes;
+  options.read_timeout = read_timeout;
+  options.write_timeout = write_timeout;
+  return options;
+}
+
+bool ConnectionGuard::HeadOverBound() const {
+  auto* c = static_cast<Connection*>(current_connection);
+  if (c == nullptr) return false;
   std::lock_guard<std::mutex> lock(mutex_);
-  c->requested += request_bytes;
-  // The kernel counts from the connection's first byte, which may have come before it was
-  // admitted.
-  const uint64_t read = received - static_cast<uint64_t>(waiting);
-  return read > c->requested;
+  return c->stream != nullptr && c->stream->head_over_bound();
 }
 
 void ConnectionGuard::OnResponseDone() {
@@ -226,7 +264,6 @@ void ConnectionGuard::OnResponseDone() {
   }
   c->phase = Phase::kHead;
   c->since = std::chrono::steady_clock::now();
-  c->bytes_at_start = c->watch_fd >= 0 ? TcpBytesReceived(c->watch_fd) : 0;
 }
 
 void ConnectionGuard::OnStreaming() {
@@ -245,55 +282,108 @@ void ConnectionGuard::CloseAfterResponse() {
 
 void ConnectionGuard::Watch() {
   std::unique_lock<std::mutex> lock(mutex_);
-  std::vector<pollfd> fds;
-  std::vector<Connection*> watched;
-  for (uint64_t round = 1; !stopping_; ++round) {
+  while (!stopping_) {
     wake_.wait_for(lock, limits_.watch_period);
     const auto now = std::chrono::steady_clock::now();
-    auto cut = [&](Connection* c, bool large) {
-      Abort(c->watch_fd);
-      c->cut = true;
-      ++(large ? stats_.cut_large : stats_.cut_slow);
-      BIONIC_LOG(Info) << "connection from " << c->ip << " cut: "
-                       << (large ? "request larger than the gateway reads"
-                                 : "request not complete within the request timeout");
-    };
-    fds.clear();
-    watched.clear();
     for (auto& [key, c] : open_) {
       if (c->cut || c->watch_fd < 0 || c->phase == Phase::kStreaming) continue;
-      if (now - c->since > limits_.request_timeout) {
-        cut(c.get(), /*large=*/false);
-        continue;
-      }
-      fds.push_back({c->watch_fd, POLLIN, 0});
-      watched.push_back(c.get());
-    }
-    // The byte counter is read for connections with data waiting (one poll for all of them),
-    // and for every connection each tenth round: idle kept-alive phones cost nothing, and a
-    // sender that is read as fast as it writes is still caught within ten periods.
-    const bool sweep = round % 10 == 0;
-    if (!sweep && !fds.empty()) ::poll(fds.data(), fds.size(), 0);
-    for (size_t i = 0; i < watched.size(); ++i) {
-      if (!sweep && (fds[i].revents & POLLIN) == 0) continue;
-      Connection* c = watched[i];
-      const uint64_t bytes = TcpBytesReceived(c->watch_fd) - c->bytes_at_start;
-      const size_t bound = c->phase == Phase::kHead
-                               ? limits_.max_head_bytes
-                               : limits_.max_head_bytes + limits_.max_body_bytes;
-      if (bytes > bound) cut(c, /*large=*/true);
+      if (now - c->since <= limits_.request_timeout) continue;
+      Abort(c->watch_fd);
+      c->cut = true;
+      ++stats_.cut_slow;
+      BIONIC_LOG(Info) << "connection from " << c->ip
+                       << " cut: request not complete within the request timeout";
     }
   }
 }
 
+namespace {
+
+std::chrono::microseconds Timeout(time_t seconds, time_t microseconds) {
+  return std::chrono::seconds(seconds) + std::chrono::microseconds(microseconds);
+}
+
+// OpenSSL's server side of the handshake on `sock`, within `timeout` for each wait; the socket
+// is blocking again afterwards (as httplib leaves it). Null when the client did not complete it.
+SSL* AcceptTls(SSL_CTX* context, int sock, std::chrono::microseconds timeout) {
+  SSL* ssl = SSL_new(context);
+  if (ssl == nullptr) return nullptr;
+  const int flags = ::fcntl(sock, F_GETFL);
+  ::fcntl(sock, F_SETFL, flags | O_NONBLOCK);
+  SSL_set_fd(ssl, sock);
+  const int ms = static_cast<int>((timeout.count() + 999) / 1000);
+  bool accepted = false;
+  while (true) {
+    const int r = SSL_accept(ssl);
+    if (r == 1) {
+      accepted = true;
+      break;
+    }
+    const int error = SSL_get_error(ssl, r);
+    pollfd p{sock, 0, 0};
+    if (error == SSL_ERROR_WANT_READ) p.events = POLLIN;
+    if (error == SSL_ERROR_WANT_WRITE) p.events = POLLOUT;
+    if (p.events == 0 || ::poll(&p, 1, ms) <= 0) break;
+  }
+  ::fcntl(sock, F_SETFL, flags);
+  if (!accepted) {
+    SSL_free(ssl);
+    return nullptr;
+  }
+  return ssl;
+}
+
+// Ends a served connection: drained first when a request went past a bound, so that its 431
+// or 413 reaches the client instead of a reset.
+void CloseServed(int sock, const ConnectionStream& stream) {
+  if (stream.over_bound()) {
+    DrainAndClose(sock);
+    return;
+  }
+  ::shutdown(sock, SHUT_RDWR);
+  ::close(sock);
+}
+
+}  // namespace
+
 bool GuardedServer::process_and_close_socket(socket_t sock) {
-  return guard_->Serve(sock, /*tls=*/false,
-                       [this, sock] { return HttplibServerProcessAndCloseSocket(this, sock); });
+  return guard_->Serve(sock, /*tls=*/false, [this, sock] {
+    ConnectionStream stream(
+        sock, nullptr,
+        guard_->StreamOptions(Timeout(read_timeout_sec_, read_timeout_usec_),
+                              Timeout(write_timeout_sec_, write_timeout_usec_)));
+    const bool result = guard_->ServeRequests(
+        stream, keep_alive_max_count_, std::chrono::seconds(keep_alive_timeout_sec_), svr_sock_,
+        [&](bool close, bool& closed) { return process_request(stream, close, closed, nullptr); });
+    CloseServed(sock, stream);
+    return result;
+  });
 }
 
 bool GuardedSslServer::process_and_close_socket(socket_t sock) {
-  return guard_->Serve(sock, /*tls=*/true,
-                       [this, sock] { return HttplibSslServerProcessAndCloseSocket(this, sock); });
+  return guard_->Serve(sock, /*tls=*/true, [this, sock] {
+    SSL* ssl = AcceptTls(ssl_context(), sock, Timeout(read_timeout_sec_, read_timeout_usec_));
+    if (ssl == nullptr) {
+      ::shutdown(sock, SHUT_RDWR);
+      ::close(sock);
+      return false;
+    }
+    ConnectionStream stream(
+        sock, ssl,
+        guard_->StreamOptions(Timeout(read_timeout_sec_, read_timeout_usec_),
+                              Timeout(write_timeout_sec_, write_timeout_usec_)));
+    const bool result = guard_->ServeRequests(
+        stream, keep_alive_max_count_, std::chrono::seconds(keep_alive_timeout_sec_), svr_sock_,
+        [&](bool close, bool& closed) {
+          return process_request(stream, close, closed,
+                                 [ssl](httplib::Request& req) { req.ssl = ssl; });
+        });
+    // A close_notify only after a connection that ended well (as httplib does).
+    if (result) SSL_shutdown(ssl);
+    SSL_free(ssl);
+    CloseServed(sock, stream);
+    return result;
+  });
 }
 
 }  // namespace bionic::gateway

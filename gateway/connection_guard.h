@@ -4,10 +4,11 @@
 //   event stream, a slow client) never queues another client's post behind it;
 // - caps on admitted connections, in total and per client address (127.0.0.1, the laptop's
 //   own tools and pages, is exempt from the per-address cap but not from the total);
+// - one ConnectionStream per connection, which ends a request's head at 64 KiB and its body at
+//   its bound as httplib reads them (httplib counts neither headers nor their total size);
 // - a watchdog that cuts a connection whose request head (idle keep-alive time included) or
-//   body and handling take longer than the request timeout, or whose head grows past its byte
-//   bound (httplib counts neither headers nor their total size); event streams are exempt
-//   once they have started.
+//   body and handling take longer than the request timeout; event streams are exempt once they
+//   have started.
 // The servers below hand each accepted socket to the guard before httplib sees it.
 #pragma once
 
@@ -24,6 +25,8 @@
 
 #include <httplib.h>
 
+#include "gateway/connection_stream.h"
+
 namespace bionic::gateway {
 
 struct ConnectionLimits {
@@ -32,10 +35,9 @@ struct ConnectionLimits {
   // A request's head must arrive (counting the idle time since the previous response on a
   // kept-alive connection) within this, and its body and answer within this again.
   std::chrono::milliseconds request_timeout{10000};
-  size_t max_head_bytes = 64 * 1024;  // request line and headers
-  size_t max_headers = 100;
-  size_t max_body_bytes = 16 * 1024;
-  // How often the watchdog looks; the byte bound is enforced within about this much reading.
+  size_t max_head_bytes = 64 * 1024;  // request line and headers (431 beyond)
+  size_t max_body_bytes = 16 * 1024;  // what httplib may read after a head
+  // How often the watchdog looks for connections past the request timeout.
   std::chrono::milliseconds watch_period{10};
 };
 
@@ -45,7 +47,7 @@ struct ConnectionStats {
   uint64_t refused_total = 0;   // over max_connections
   uint64_t refused_per_ip = 0;  // over max_connections_per_ip
   uint64_t cut_slow = 0;        // request timeout
-  uint64_t cut_large = 0;       // head or body bytes
+  uint64_t cut_large = 0;       // head or body past its bound
 };
 
 class ConnectionGuard {
@@ -62,16 +64,24 @@ class ConnectionGuard {
   // (plain HTTP) or closes it (TLS). Runs on the pool thread that picked the socket up.
   bool Serve(int sock, bool tls, const std::function<bool()>& serve);
 
+  // The request loop of the calling thread's connection: httplib's own (wait for a request,
+  // process it, keep the connection alive up to `max_requests`), with one stream kept for the
+  // connection's life. It ends when the server stops (`server_socket` is closed), the client
+  // is idle for `keep_alive`, a request goes past a bound of the stream, or the guard closes or
+  // cuts the connection. `process` is httplib's process_request on `stream`.
+  using ProcessRequest = std::function<bool(bool close_connection, bool& connection_closed)>;
+  bool ServeRequests(ConnectionStream& stream, size_t max_requests,
+                     std::chrono::milliseconds keep_alive,
+                     const std::atomic<socket_t>& server_socket, const ProcessRequest& process);
+  // What the calling thread's connection streams are bounded to.
+  ConnectionStreamOptions StreamOptions(std::chrono::microseconds read_timeout,
+                                        std::chrono::microseconds write_timeout) const;
+  // Whether the calling thread's request went past the head's byte bound (it is answered 431).
+  bool HeadOverBound() const;
+
   // Phases of the calling thread's connection, from the server's hooks. The request's head
   // has been read: the body and handler get their own timeout.
   void OnRequestHead();
-  // Whether the client sent more than this request, of `request_bytes` (head and body), on a
-  // plain connection: pipelined requests, which cpp-httplib 0.11 reads ahead and then drops
-  // (each request gets a fresh stream and its read-ahead is lost). The caller then answers this
-  // one with Connection: close (CloseAfterResponse), which tells the client that the rest were
-  // not taken. Measured from the kernel's byte counts: what the socket received less what still
-  // waits in it is what httplib read. TLS connections keep their read-ahead in OpenSSL.
-  bool ReadAhead(uint64_t request_bytes);
   // The answer has been written: the next request's head (or idle time) starts.
   void OnResponseDone();
   // The handler streams events from now on: no timeout or byte bound.
@@ -89,9 +99,8 @@ class ConnectionGuard {
     std::string ip;
     Phase phase = Phase::kHead;
     std::chrono::steady_clock::time_point since;
-    uint64_t bytes_at_start = 0;
     bool tls = false;
-    uint64_t requested = 0;  // bytes of the requests answered or being answered
+    const ConnectionStream* stream = nullptr;
     bool cut = false;
     bool close_after = false;
   };

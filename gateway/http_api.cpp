@@ -34,7 +34,7 @@ int HttpStatusFor(const Status& status) {
   // The refusals with a status of their own (gateway/refusals.h), then the codes.
   static const std::pair<const StatusTag*, int> kTagged[] = {
       {&kSessionEnded, 410},       {&kStateInTheWay, 409}, {&kBodyTooLarge, 413},
-      {&kTooManyHeaders, 431},     {&kUrlTooLong, 414},    {&kLengthRequired, 411},
+      {&kHeadTooLarge, 431},       {&kUrlTooLong, 414},    {&kLengthRequired, 411},
       {&kRangeNotSatisfiable, 416}};
   for (const auto& [tag, http] : kTagged) {
     if (status.Is(*tag)) return http;
@@ -111,24 +111,6 @@ StatusOr<std::string> StaticFilePath(const std::string& root, const std::string&
 }
 
 namespace {
-
-// The bytes of `req` as a client sends it in the usual form (one space after each header's
-// colon): its head and its Content-Length. Unusual spacing only makes ReadAhead close a
-// connection it need not have.
-uint64_t RequestBytes(const httplib::Request& req) {
-  uint64_t bytes = req.method.size() + 1 + req.target.size() + 1 + req.version.size() + 2 + 2;
-  for (const auto& [name, value] : req.headers) {
-    // httplib adds these itself; the client did not send them.
-    if (name == "REMOTE_ADDR" || name == "REMOTE_PORT" || name == "LOCAL_ADDR" ||
-        name == "LOCAL_PORT") {
-      continue;
-    }
-    bytes += name.size() + 2 + value.size() + 2;
-  }
-  const std::string length = req.get_header_value("Content-Length");
-  if (!length.empty() && length.size() <= 12) bytes += std::strtoull(length.c_str(), nullptr, 10);
-  return bytes;
-}
 
 const char* ContentType(const std::string& path) {
   const std::string ext = fs::path(path).extension().string();
@@ -252,13 +234,7 @@ httplib::Server::HandlerWithResponse BeforeRouting(const HttpApiOptions& options
   const size_t max_headers = options.max_headers, max_body = options.max_body_bytes;
   const std::string scheme = options.https ? "https://" : "http://";
   return [=](const httplib::Request& req, httplib::Response& res) {
-    if (guard != nullptr) {
-      guard->OnRequestHead();
-      if (guard->ReadAhead(RequestBytes(req))) {
-        res.set_header("Connection", "close");
-        guard->CloseAfterResponse();
-      }
-    }
+    if (guard != nullptr) guard->OnRequestHead();
     auto refuse = [&](const Status& status) {
       SendError(res, status);
       return httplib::Server::HandlerResponse::Handled;
@@ -267,7 +243,7 @@ httplib::Server::HandlerWithResponse BeforeRouting(const HttpApiOptions& options
       if (guard != nullptr) guard->CloseAfterResponse();
       return refuse(
           Status::InvalidArgument("more than " + std::to_string(max_headers) + " header lines")
-              .WithTag(kTooManyHeaders));
+              .WithTag(kHeadTooLarge));
     }
     const std::string length = req.get_header_value("Content-Length");
     if (!length.empty() &&
@@ -365,11 +341,18 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
       failures->Take(req.remote_addr, NowUnixMs());
     }
   });
-  server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+  server.set_error_handler([guard](const httplib::Request&, httplib::Response& res) {
     if (!res.body.empty()) return;
     // httplib refused the request itself; its status says why.
     Status status = Status::NotFound("no such endpoint");
-    if (res.status == 413) {
+    if (res.status == 400 && guard != nullptr && guard->HeadOverBound()) {
+      // The stream ended the head at its bound, and httplib took it for a malformed one.
+      status =
+          Status::InvalidArgument("the request head is larger than " +
+                                  std::to_string(guard->limits().max_head_bytes / 1024) + " KiB")
+              .WithTag(kHeadTooLarge);
+      res.set_header("Connection", "close");
+    } else if (res.status == 413) {
       status = BodyTooLarge(kMaxBodyBytes);
     } else if (res.status == 414) {
       status = Status::InvalidArgument("the URL is too long").WithTag(kUrlTooLong);

@@ -11,9 +11,10 @@ namespace bionic::gateway {
 inline constexpr StatusTag kSessionEnded{"session ended"};
 // The request's state is in the way, not the request (409): a running session to delete.
 inline constexpr StatusTag kStateInTheWay{"state in the way"};
-// The body is over the limit (413), the header lines too many (431), the URL too long (414).
+// The body is over the limit (413), the head has too many lines or bytes (431), the URL is too
+// long (414).
 inline constexpr StatusTag kBodyTooLarge{"body too large"};
-inline constexpr StatusTag kTooManyHeaders{"too many header lines"};
+inline constexpr StatusTag kHeadTooLarge{"request head too large"};
 inline constexpr StatusTag kUrlTooLong{"URL too long"};
 // A body sent in chunks instead of with a Content-Length (411).
 inline constexpr StatusTag kLengthRequired{"length required"};

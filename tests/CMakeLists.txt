@@ -175,7 +175,7 @@ target_link_libraries(gateway_logic_test PRIVATE bionic_gateway)
 # in-process, DDS domains 135–145, attackers on other 127.0.0.0/8 addresses)
 bionic_unit_test(gateway_hostile_test gateway/hostile_bounds_test.cpp gateway/hostile_input_test.cpp
   gateway/hostile_round_two_test.cpp
-  gateway/hostile_faults_test.cpp)
+  gateway/hostile_faults_test.cpp gateway/connection_stream_test.cpp)
 target_link_libraries(gateway_hostile_test PRIVATE bionic_gateway bionic_recorder)
 
 # The web app: its logic in Node, and the phones end to end in headless Chromium (DDS 180–181)

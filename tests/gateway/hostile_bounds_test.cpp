@@ -282,6 +282,13 @@ TEST(HostileClient, FortyRequestsOfAHundredThousandHeadersKeepMemoryBounded) {
   const std::string counted = RawRequest("127.0.0.2", port, many + "\r\n");
   EXPECT_EQ(StatusOf(counted), 431) << counted;
   EXPECT_NE(counted.find("header lines"), std::string::npos);
+  // Few lines, but more bytes than the head's bound: 431 too, with the bound in the message.
+  std::string wide = "GET /healthz HTTP/1.1\r\n" + host;
+  for (int h = 0; h < 10; ++h)
+    wide += "X-W" + std::to_string(h) + ": " + std::string(7000, 'w') + "\r\n";
+  const std::string widened = RawRequest("127.0.0.2", port, wide + "\r\n");
+  EXPECT_EQ(StatusOf(widened), 431) << widened;
+  EXPECT_NE(widened.find("larger than 64 KiB"), std::string::npos) << widened;
   // A body announced larger than the bound: 413 before any of it is read, then closed.
   const int fd = ConnectFrom("127.0.0.2", port);
   ASSERT_GE(fd, 0);

@@ -235,17 +235,24 @@ TEST(HostileRoundTwo, TheRecordersStoreIsOwnerOnly) {
   EXPECT_EQ(st.st_mode & 0777, 0600u);
 }
 
-TEST(HostileRoundTwo, PipelinedRequestsAreRefusedInTheOpenAndKeptAliveOnesServed) {
+TEST(HostileRoundTwo, PipelinedRequestsAreAnsweredInOrderAndKeptAliveOnesServed) {
   const fs::path dir = FreshDir("hostile_pipelining");
   GatewayUnderTest gateway(159, dir);
   ASSERT_GT(gateway.http_port(), 0);
   const std::string one = "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
-  // Three requests in one write. httplib 0.11 would answer the first and drop the others
-  // silently: the first answer now says Connection: close, and the connection closes, which
-  // tells the client the rest were not taken (RFC 9112, section 9.3.2).
-  const std::string answer = RawRequest("127.0.0.1", gateway.http_port(), one + one + one);
-  EXPECT_EQ(StatusOf(answer), 200) << answer.substr(0, 200);
-  EXPECT_NE(answer.find("Connection: close"), std::string::npos) << answer.substr(0, 400);
+  // Three requests in one write (RFC 9112, section 9.3.2): each is answered, in order, on the
+  // one connection; the last asks for the close that ends the exchange.
+  const std::string missing = "GET /api/v1/nothing HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  const std::string last = "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
+  const std::string answer = RawRequest("127.0.0.1", gateway.http_port(), one + missing + last);
+  std::vector<int> statuses;
+  for (size_t at = answer.find("HTTP/1.1 "); at != std::string::npos;
+       at = answer.find("HTTP/1.1 ", at + 1)) {
+    statuses.push_back(StatusOf(answer.substr(at)));
+  }
+  EXPECT_EQ(statuses, (std::vector<int>{200, 404, 200})) << answer.substr(0, 600);
+  const size_t close_at = answer.find("Connection: close");
+  EXPECT_GT(close_at, answer.rfind("HTTP/1.1 ")) << "only the last answer closes";
   // One after another on one kept-alive connection: each answered, none refused.
   const int fd = ConnectFrom("127.0.0.1", gateway.http_port());
   ASSERT_GE(fd, 0);

@@ -13,7 +13,7 @@ namespace {
 TEST(Refusals, EachTaggedRefusalHasItsOwnStatusAndKeepsItThroughContext) {
   const std::pair<const StatusTag*, int> tagged[] = {
       {&kSessionEnded, 410},       {&kStateInTheWay, 409}, {&kBodyTooLarge, 413},
-      {&kTooManyHeaders, 431},     {&kUrlTooLong, 414},    {&kLengthRequired, 411},
+      {&kHeadTooLarge, 431},       {&kUrlTooLong, 414},    {&kLengthRequired, 411},
       {&kRangeNotSatisfiable, 416}};
   for (const auto& [tag, http] : tagged) {
     const Status s = Status::InvalidArgument("refused").WithTag(*tag);

@@ -78,49 +78,49 @@ class ElasticPool : public httplib::TaskQueue {
   ~ElasticPool() override { shutdown(); }
 
   void enqueue(std::function<void()> fn) override {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     jobs_.push_back(std::move(fn));
     if (idle_ < jobs_.size() && threads_.size() < max_threads_) {
       threads_.emplace_back([this] { Work(); });
     } else {
-      wake_.notify_one();
+      wake_.Signal();
     }
   }
 
   void shutdown() override {
     std::vector<std::thread> threads;
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       stopping_ = true;
       threads.swap(threads_);
     }
-    wake_.notify_all();
+    wake_.SignalAll();
     for (std::thread& t : threads) t.join();
   }
 
  private:
   void Work() {
-    std::unique_lock<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     while (true) {
       ++idle_;
-      wake_.wait(lock, [this] { return stopping_ || !jobs_.empty(); });
+      wake_.Wait(lock, [this]() REQUIRES(mutex_) { return stopping_ || !jobs_.empty(); });
       --idle_;
       if (jobs_.empty()) return;  // stopping, nothing left
       std::function<void()> fn = std::move(jobs_.front());
       jobs_.pop_front();
-      lock.unlock();
+      lock.Unlock();
       fn();
-      lock.lock();
+      lock.Lock();
     }
   }
 
   const size_t max_threads_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::deque<std::function<void()>> jobs_;
-  std::vector<std::thread> threads_;
-  size_t idle_ = 0;
-  bool stopping_ = false;
+  Mutex mutex_;
+  CondVar wake_;
+  std::deque<std::function<void()>> jobs_ GUARDED_BY(mutex_);
+  std::vector<std::thread> threads_ GUARDED_BY(mutex_);
+  size_t idle_ GUARDED_BY(mutex_) = 0;
+  bool stopping_ GUARDED_BY(mutex_) = false;
 };
 
 }  // namespace
@@ -131,15 +131,15 @@ ConnectionGuard::ConnectionGuard(const ConnectionLimits& limits) : limits_(limit
 
 ConnectionGuard::~ConnectionGuard() {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     stopping_ = true;
   }
-  wake_.notify_all();
+  wake_.SignalAll();
   watchdog_.join();
 }
 
 ConnectionStats ConnectionGuard::stats() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return stats_;
 }
 
@@ -154,7 +154,7 @@ bool ConnectionGuard::Serve(int sock, bool tls, const std::function<bool()>& ser
   Connection* c = connection.get();
   std::string refusal;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     auto count = per_ip_.find(ip);
     const int from_ip = count == per_ip_.end() ? 0 : count->second;
     if (static_cast<int>(open_.size()) >= limits_.max_connections) {
@@ -183,7 +183,7 @@ bool ConnectionGuard::Serve(int sock, bool tls, const std::function<bool()>& ser
   current_connection = c;
   const bool result = serve();
   current_connection = nullptr;
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   if (c->watch_fd >= 0) ::close(c->watch_fd);
   if (--per_ip_[c->ip] <= 0) per_ip_.erase(c->ip);
   open_.erase(c);
@@ -194,7 +194,7 @@ bool ConnectionGuard::Serve(int sock, bool tls, const std::function<bool()>& ser
 void ConnectionGuard::OnRequestHead() {
   auto* c = static_cast<Connection*>(current_connection);
   if (c == nullptr) return;
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   c->phase = Phase::kHandling;
   c->since = std::chrono::steady_clock::now();
 }
@@ -206,11 +206,11 @@ bool ConnectionGuard::ServeRequests(ConnectionStream& stream, size_t max_request
   auto* c = static_cast<Connection*>(current_connection);
   auto closing = [&] {
     if (c == nullptr) return false;
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     return c->cut || c->close_after;
   };
   if (c != nullptr) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     c->stream = &stream;
   }
   bool result = false;
@@ -224,14 +224,14 @@ bool ConnectionGuard::ServeRequests(ConnectionStream& stream, size_t max_request
     bool closed = false;
     result = process(left == 1, closed);
     if (stream.over_bound()) {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       ++stats_.cut_large;
       break;
     }
     if (!result || closed) break;
   }
   if (c != nullptr) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     c->stream = nullptr;
   }
   return result;
@@ -250,14 +250,14 @@ ConnectionStreamOptions ConnectionGuard::StreamOptions(
 bool ConnectionGuard::HeadOverBound() const {
   auto* c = static_cast<Connection*>(current_connection);
   if (c == nullptr) return false;
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return c->stream != nullptr && c->stream->head_over_bound();
 }
 
 void ConnectionGuard::OnResponseDone() {
   auto* c = static_cast<Connection*>(current_connection);
   if (c == nullptr) return;
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   if (c->close_after && c->watch_fd >= 0) {
     // The answer is in the socket's buffer; FIN follows it. Nothing more is read.
     ::shutdown(c->watch_fd, SHUT_RDWR);
@@ -269,21 +269,21 @@ void ConnectionGuard::OnResponseDone() {
 void ConnectionGuard::OnStreaming() {
   auto* c = static_cast<Connection*>(current_connection);
   if (c == nullptr) return;
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   c->phase = Phase::kStreaming;
 }
 
 void ConnectionGuard::CloseAfterResponse() {
   auto* c = static_cast<Connection*>(current_connection);
   if (c == nullptr) return;
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   c->close_after = true;
 }
 
 void ConnectionGuard::Watch() {
-  std::unique_lock<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   while (!stopping_) {
-    wake_.wait_for(lock, limits_.watch_period);
+    wake_.WaitFor(lock, limits_.watch_period);
     const auto now = std::chrono::steady_clock::now();
     for (auto& [key, c] : open_) {
       if (c->cut || c->watch_fd < 0 || c->phase == Phase::kStreaming) continue;

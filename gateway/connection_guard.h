@@ -25,6 +25,7 @@
 
 #include <httplib.h>
 
+#include "core/mutex.h"
 #include "gateway/connection_stream.h"
 
 namespace bionic::gateway {
@@ -107,12 +108,13 @@ class ConnectionGuard {
   void Watch();
 
   ConnectionLimits limits_;
-  mutable std::mutex mutex_;
-  std::unordered_map<Connection*, std::unique_ptr<Connection>> open_;
-  std::unordered_map<std::string, int> per_ip_;
-  ConnectionStats stats_;
-  bool stopping_ = false;
-  std::condition_variable wake_;
+  mutable Mutex mutex_;
+  // A Connection's fields too are read and written only with mutex_ held.
+  std::unordered_map<Connection*, std::unique_ptr<Connection>> open_ GUARDED_BY(mutex_);
+  std::unordered_map<std::string, int> per_ip_ GUARDED_BY(mutex_);
+  ConnectionStats stats_ GUARDED_BY(mutex_);
+  bool stopping_ GUARDED_BY(mutex_) = false;
+  CondVar wake_;
   std::thread watchdog_;
 };
 

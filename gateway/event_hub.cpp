@@ -15,14 +15,14 @@ EventHub::EventHub(uint64_t first_id, size_t capacity)
     : capacity_(capacity), next_id_(first_id + 1) {}
 
 uint64_t EventHub::Publish(Event event) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const uint64_t id = event.id = next_id_++;
   // Only the streams this event is for wake up: with a hundred phones, a reading for the
   // dashboards does not stir every phone's stream.
   for (Waiter* w : waiters_) {
     if (!w->woken && w->filter->Accepts(event)) {
       w->woken = true;
-      w->wake.notify_one();
+      w->wake.Signal();
     }
   }
   ring_.push_back(std::move(event));
@@ -31,12 +31,12 @@ uint64_t EventHub::Publish(Event event) {
 }
 
 uint64_t EventHub::last_id() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return next_id_ - 1;
 }
 
 size_t EventHub::waiting() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return waiters_.size();
 }
 
@@ -52,7 +52,7 @@ void EventHub::Collect(const StreamFilter& filter, uint64_t after_id,
 
 std::vector<Event> EventHub::Next(const StreamFilter& filter, uint64_t after_id,
                                   std::chrono::milliseconds timeout, bool* gap) {
-  std::unique_lock<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   *gap = !ring_.empty() && after_id + 1 < ring_.front().id && after_id < next_id_ - 1;
   std::vector<Event> out;
   Collect(filter, after_id, &out);
@@ -62,7 +62,7 @@ std::vector<Event> EventHub::Next(const StreamFilter& filter, uint64_t after_id,
   Waiter self;
   self.filter = &filter;
   waiters_.push_back(&self);
-  self.wake.wait_for(lock, timeout, [&] { return closed_ || self.woken; });
+  self.wake.WaitFor(lock, timeout, [&]() REQUIRES(mutex_) { return closed_ || self.woken; });
   waiters_.erase(std::find(waiters_.begin(), waiters_.end(), &self));
   if (closed_) return {};
   Collect(filter, seen, &out);
@@ -70,13 +70,13 @@ std::vector<Event> EventHub::Next(const StreamFilter& filter, uint64_t after_id,
 }
 
 void EventHub::Close() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   closed_ = true;
-  for (Waiter* w : waiters_) w->wake.notify_one();
+  for (Waiter* w : waiters_) w->wake.Signal();
 }
 
 bool EventHub::closed() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return closed_;
 }
 

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <string>
 #include <vector>
+#include "core/mutex.h"
 
 namespace bionic::gateway {
 
@@ -50,18 +51,20 @@ class EventHub {
  private:
   struct Waiter {
     const StreamFilter* filter = nullptr;
-    std::condition_variable wake;
+    CondVar wake;
     bool woken = false;
   };
-  // Appends the events after `after_id` that `filter` accepts; mutex_ held.
-  void Collect(const StreamFilter& filter, uint64_t after_id, std::vector<Event>* out) const;
+  // Appends the events after `after_id` that `filter` accepts.
+  void Collect(const StreamFilter& filter, uint64_t after_id, std::vector<Event>* out) const
+      REQUIRES(mutex_);
 
-  mutable std::mutex mutex_;
-  std::vector<Waiter*> waiters_;  // streams blocked in Next
-  std::deque<Event> ring_;
+  mutable Mutex mutex_;
+  // Streams blocked in Next; a Waiter's `woken` too is read and written with mutex_ held.
+  std::vector<Waiter*> waiters_ GUARDED_BY(mutex_);
+  std::deque<Event> ring_ GUARDED_BY(mutex_);
   size_t capacity_;
-  uint64_t next_id_;
-  bool closed_ = false;
+  uint64_t next_id_ GUARDED_BY(mutex_);
+  bool closed_ GUARDED_BY(mutex_) = false;
 };
 
 // "id: N\nevent: TYPE\ndata: JSON\n\n"

@@ -54,7 +54,7 @@ bool GatewayOptions::IsValid(std::string* error) const {
 }
 
 Status DdsPublisher::Publish(const Outbox& out) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   for (const msg::SessionConfig& c : out.configs)
     BIONIC_RETURN_IF_ERROR(writers_.configs->Write(c));
   for (const msg::AgentState& s : out.states) BIONIC_RETURN_IF_ERROR(writers_.states->Write(s));

@@ -14,6 +14,7 @@
 
 #include <bionic/msg/ServiceStatus.h>
 
+#include "core/mutex.h"
 #include "dds/participant.h"
 #include "gateway/certificate.h"
 #include "gateway/connection_guard.h"
@@ -72,8 +73,8 @@ class DdsPublisher : public Publisher {
   Status Publish(const Outbox& out) override;
 
  private:
-  std::mutex mutex_;
-  GatewayWriters writers_;
+  Mutex mutex_;
+  GatewayWriters writers_ GUARDED_BY(mutex_);
 };
 
 class GatewayService {

@@ -36,21 +36,21 @@ StatusOr<GatewayStore> GatewayStore::Open(const std::string& path) {
 
 Status GatewayStore::SetAgentToken(const std::string& session_id, const std::string& agent_id,
                                    const std::string& token) {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt = db_.Prepare("UPDATE agents SET token = ? WHERE session_id = ? AND agent_id = ?");
   if (!stmt.ok()) return stmt.status();
   return stmt->Bind(1, token).Bind(2, session_id).Bind(3, agent_id).Run();
 }
 
 Status GatewayStore::SetJoinToken(const std::string& session_id, const std::string& join_token) {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt = db_.Prepare("UPDATE sessions SET join_token = ? WHERE session_id = ?");
   if (!stmt.ok()) return stmt.status();
   return stmt->Bind(1, join_token).Bind(2, session_id).Run();
 }
 
 Status GatewayStore::PutSession(const StoredSession& s) {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt = db_.Prepare(
       "INSERT INTO sessions (session_id, join_token, created_unix_ms, request_json, config_cdr) "
       "VALUES (?, ?, ?, ?, ?) ON CONFLICT (session_id) DO UPDATE SET config_cdr = "
@@ -68,7 +68,7 @@ Status GatewayStore::PutSession(const StoredSession& s) {
 }
 
 Status GatewayStore::PutAgent(const StoredAgent& a) {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt = db_.Prepare(
       "INSERT INTO agents (session_id, agent_id, token, display_name, joined_unix_ms) VALUES "
       "(?, ?, ?, ?, ?)");
@@ -79,7 +79,7 @@ Status GatewayStore::PutAgent(const StoredAgent& a) {
 }
 
 Status GatewayStore::PutSessionEnd(const std::string& session_id, int64_t ended_unix_ms) {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt =
       db_.Prepare("INSERT OR IGNORE INTO session_ends (session_id, ended_unix_ms) VALUES (?, ?)");
   if (!stmt.ok()) return stmt.status();
@@ -88,7 +88,7 @@ Status GatewayStore::PutSessionEnd(const std::string& session_id, int64_t ended_
 }
 
 StatusOr<std::vector<std::pair<std::string, int64_t>>> GatewayStore::SessionEnds() {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt = db_.Prepare("SELECT session_id, ended_unix_ms FROM session_ends");
   if (!stmt.ok()) return stmt.status();
   std::vector<std::pair<std::string, int64_t>> out;
@@ -103,7 +103,7 @@ struct GatewayStore::Writer {
   const std::string* content_hash = nullptr;
   StatusOr<bool> result = Status::Internal("not written");
   bool done = false;
-  std::condition_variable turn;
+  CondVar turn;
 };
 
 StatusOr<bool> GatewayStore::InsertJournal(const msg::Measurement& m, const std::string& hash) {
@@ -122,16 +122,17 @@ StatusOr<bool> GatewayStore::Journal(const msg::Measurement& m, const std::strin
   Writer self;
   self.reading = &m;
   self.content_hash = &hash;
-  std::unique_lock<std::mutex> queue(sync_->queue);
+  MutexLock queue(&sync_->queue);
   sync_->writers.push_back(&self);
-  self.turn.wait(queue, [&] { return self.done || sync_->writers.front() == &self; });
+  self.turn.Wait(
+      queue, [&]() REQUIRES(sync_->queue) { return self.done || sync_->writers.front() == &self; });
   if (self.done) return self.result;  // a writer ahead of this one committed it
 
   // This one is first: it commits everything queued so far, itself included.
   const std::vector<Writer*> batch(sync_->writers.begin(), sync_->writers.end());
-  queue.unlock();
+  queue.Unlock();
   {
-    std::lock_guard<std::mutex> db(sync_->db);
+    MutexLock db(&sync_->db);
     Status status = db_.Exec("BEGIN IMMEDIATE");
     for (Writer* w : batch) {
       w->result = status.ok() ? InsertJournal(*w->reading, *w->content_hash) : status;
@@ -144,22 +145,22 @@ StatusOr<bool> GatewayStore::Journal(const msg::Measurement& m, const std::strin
       for (Writer* w : batch) w->result = status;
     }
   }
-  queue.lock();
+  queue.Lock();
   for (Writer* w : batch) {
     sync_->writers.pop_front();
     if (w != &self) {
       w->done = true;
-      w->turn.notify_one();
+      w->turn.Signal();
     }
   }
-  if (!sync_->writers.empty()) sync_->writers.front()->turn.notify_one();
+  if (!sync_->writers.empty()) sync_->writers.front()->turn.Signal();
   return self.result;
 }
 
 Status GatewayStore::MarkAcknowledged(
     const std::vector<std::pair<std::string, std::string>>& session_and_ids) {
   if (session_and_ids.empty()) return Status::Ok();
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   BIONIC_RETURN_IF_ERROR(db_.Exec("BEGIN IMMEDIATE"));
   for (const auto& [session_id, id] : session_and_ids) {
     auto stmt = db_.Prepare(
@@ -176,7 +177,7 @@ Status GatewayStore::MarkAcknowledged(
 
 StatusOr<std::vector<StoredSession>> GatewayStore::SelectSessions(const std::string& where,
                                                                   const std::string& session_id) {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt = db_.Prepare(
       "SELECT session_id, join_token, created_unix_ms, request_json, config_cdr FROM sessions " +
       where + " ORDER BY created_unix_ms");
@@ -209,7 +210,7 @@ StatusOr<std::optional<StoredSession>> GatewayStore::Session(const std::string& 
 
 StatusOr<std::vector<StoredAgent>> GatewayStore::SelectAgents(const std::string& where,
                                                               const std::string& session_id) {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt =
       db_.Prepare("SELECT session_id, agent_id, token, display_name, joined_unix_ms FROM agents " +
                   where + " ORDER BY joined_unix_ms");
@@ -232,7 +233,7 @@ StatusOr<std::vector<StoredAgent>> GatewayStore::AgentsOf(const std::string& ses
 
 StatusOr<std::vector<JournalEntry>> GatewayStore::SelectJournal(const std::string& where,
                                                                 const std::string& session_id) {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt =
       db_.Prepare("SELECT cdr, content_hash, acknowledged FROM journal " + where + " ORDER BY seq");
   if (!stmt.ok()) return stmt.status();
@@ -259,7 +260,7 @@ StatusOr<std::vector<JournalEntry>> GatewayStore::UnconfirmedJournal() {
 }
 
 StatusOr<std::map<std::string, StoredCounts>> GatewayStore::CountsBySession() {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   std::map<std::string, StoredCounts> out;
   for (const bool readings : {true, false}) {
     auto stmt =
@@ -277,7 +278,7 @@ StatusOr<std::map<std::string, StoredCounts>> GatewayStore::CountsBySession() {
 }
 
 StatusOr<int64_t> GatewayStore::PendingCount() {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt = db_.Prepare("SELECT COUNT(*) FROM journal WHERE acknowledged = 0");
   if (!stmt.ok()) return stmt.status();
   Status status;
@@ -288,7 +289,7 @@ StatusOr<int64_t> GatewayStore::PendingCount() {
 }
 
 StatusOr<int64_t> GatewayStore::PendingCount(const std::string& session_id) {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt = db_.Prepare("SELECT COUNT(*) FROM journal WHERE session_id = ? AND acknowledged = 0");
   if (!stmt.ok()) return stmt.status();
   stmt->Bind(1, session_id);
@@ -300,7 +301,7 @@ StatusOr<int64_t> GatewayStore::PendingCount(const std::string& session_id) {
 }
 
 Status GatewayStore::PutFinalMap(const msg::MapEstimate& map) {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt = db_.Prepare(
       "INSERT INTO final_maps (session_id, version, cdr) VALUES (?, ?, ?) ON CONFLICT "
       "(session_id) DO UPDATE SET version = excluded.version, cdr = excluded.cdr WHERE "
@@ -313,7 +314,7 @@ Status GatewayStore::PutFinalMap(const msg::MapEstimate& map) {
 }
 
 StatusOr<std::optional<msg::MapEstimate>> GatewayStore::FinalMap(const std::string& session_id) {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   auto stmt = db_.Prepare("SELECT cdr FROM final_maps WHERE session_id = ?");
   if (!stmt.ok()) return stmt.status();
   stmt->Bind(1, session_id);
@@ -329,7 +330,7 @@ StatusOr<std::optional<msg::MapEstimate>> GatewayStore::FinalMap(const std::stri
 }
 
 Status GatewayStore::DeleteSession(const std::string& session_id) {
-  std::lock_guard<std::mutex> db(sync_->db);
+  MutexLock db(&sync_->db);
   BIONIC_RETURN_IF_ERROR(db_.Exec("BEGIN IMMEDIATE"));
   for (const char* table : {"journal", "agents", "session_ends", "final_maps", "sessions"}) {
     auto stmt = db_.Prepare(std::string("DELETE FROM ") + table + " WHERE session_id = ?");

@@ -17,6 +17,7 @@
 #include <bionic/msg/Measurement.h>
 #include <bionic/msg/SessionConfig.h>
 
+#include "core/mutex.h"
 #include "store/sqlite.h"
 
 namespace bionic::gateway {
@@ -92,12 +93,14 @@ class GatewayStore {
  private:
   struct Writer;  // a Journal call waiting for its batch
   struct Sync {
-    std::mutex db;  // one statement or transaction at a time on the connection
-    std::mutex queue;
-    std::deque<Writer*> writers;  // the front one commits for everyone queued behind it
+    Mutex db;  // one statement or transaction at a time on the connection
+    Mutex queue;
+    // The front one commits for everyone queued behind it.
+    std::deque<Writer*> writers GUARDED_BY(queue);
   };
   explicit GatewayStore(store::Database db) : db_(std::move(db)), sync_(std::make_unique<Sync>()) {}
-  StatusOr<bool> InsertJournal(const msg::Measurement& m, const std::string& content_hash);
+  StatusOr<bool> InsertJournal(const msg::Measurement& m, const std::string& content_hash)
+      REQUIRES(sync_->db);
   StatusOr<std::vector<StoredSession>> SelectSessions(const std::string& where,
                                                       const std::string& session_id);
   StatusOr<std::vector<StoredAgent>> SelectAgents(const std::string& where,
@@ -105,7 +108,7 @@ class GatewayStore {
   StatusOr<std::vector<JournalEntry>> SelectJournal(const std::string& where,
                                                     const std::string& session_id);
 
-  store::Database db_;
+  store::Database db_ GUARDED_BY(sync_->db);
   std::unique_ptr<Sync> sync_;  // behind a pointer: the store stays movable
 };
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "core/mutex.h"
 #include "core/png_image.h"
 #include "gateway/http_api.h"
 
@@ -19,21 +20,22 @@ namespace {
 class MapCache {
  public:
   std::shared_ptr<const std::string> Get(const std::string& key, uint64_t version) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     auto found = entries_.find(key);
     if (found == entries_.end() || found->second.first != version) return nullptr;
     return found->second.second;
   }
   void Put(const std::string& key, uint64_t version, std::shared_ptr<const std::string> value) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     if (entries_.size() >= kMaxEntries && !entries_.count(key)) entries_.clear();
     entries_[key] = {version, std::move(value)};
   }
 
  private:
   static constexpr size_t kMaxEntries = 256;
-  std::mutex mutex_;
-  std::map<std::string, std::pair<uint64_t, std::shared_ptr<const std::string>>> entries_;
+  Mutex mutex_;
+  std::map<std::string, std::pair<uint64_t, std::shared_ptr<const std::string>>> entries_
+      GUARDED_BY(mutex_);
 };
 
 }  // namespace

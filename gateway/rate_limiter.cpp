@@ -24,7 +24,7 @@ bool RateLimiter::Take(const std::string& key, int64_t now_ms) {
 }
 
 bool AddressRateLimiter::Take(const std::string& address, int64_t now_ms) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   if (buckets_.size() >= kMaxAddresses && !buckets_.count(address)) {
     for (auto it = buckets_.begin(); it != buckets_.end();) {
       it = it->second.Available(options_, now_ms) >= options_.burst ? buckets_.erase(it)
@@ -36,7 +36,7 @@ bool AddressRateLimiter::Take(const std::string& address, int64_t now_ms) {
 }
 
 bool AddressRateLimiter::Empty(const std::string& address, int64_t now_ms) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   auto found = buckets_.find(address);
   return found != buckets_.end() && found->second.Available(options_, now_ms) < 1.0;
 }

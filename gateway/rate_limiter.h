@@ -7,8 +7,8 @@
 
 #include <cstdint>
 #include <map>
-#include <mutex>
 #include <string>
+#include "core/mutex.h"
 
 namespace bionic::gateway {
 
@@ -61,8 +61,8 @@ class AddressRateLimiter {
 
  private:
   const RateOptions options_;
-  mutable std::mutex mutex_;
-  std::map<std::string, TokenBucket> buckets_;
+  mutable Mutex mutex_;
+  std::map<std::string, TokenBucket> buckets_ GUARDED_BY(mutex_);
 };
 
 }  // namespace bionic::gateway

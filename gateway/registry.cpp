@@ -35,7 +35,11 @@ StatusOr<std::unique_ptr<Registry>> Registry::Create(GatewayStore* store, EventH
   registry->started_ms_ = std::chrono::duration_cast<std::chrono::milliseconds>(
                               std::chrono::system_clock::now().time_since_epoch())
                               .count();
-  BIONIC_RETURN_IF_ERROR(registry->Load(recovered));
+  {
+    // Nobody else holds the registry yet; Load is written for the lock like every reader.
+    MutexLock lock(&registry->mutex_);
+    BIONIC_RETURN_IF_ERROR(registry->Load(recovered));
+  }
   return registry;
 }
 
@@ -176,7 +180,7 @@ Status Registry::FindAgent(const std::string& id, const std::string& agent_id,
 
 StatusOr<Caller> Registry::Authorize(const std::string& session_id, const std::string& token,
                                      bool loopback) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   // Only the admin learns that a session does not exist; anyone else is answered as for one
   // that does (a missing or unknown token: 401), so that ids cannot be probed.
   const bool unknown =
@@ -245,7 +249,7 @@ StatusOr<api::CreateSessionResponse> Registry::CreateSession(
   auto checked = CheckSessionRequest(request, {options_.max_grid_cells});
   if (!checked.ok()) return checked.status();
   const api::CreateSessionRequest& r = checked->request;
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   BIONIC_RETURN_IF_ERROR(
       BelowBound(ActiveCount(), options_.max_sessions, &Status::ResourceExhausted,
                  "the gateway runs the most sessions it can at once; end one to start another"));
@@ -330,7 +334,7 @@ api::AgentList Registry::AgentList(const SessionRecord& s, int64_t now_ms) const
 }
 
 StatusOr<api::Session> Registry::GetSession(const std::string& id, bool admin) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const SessionRecord* s = Find(id);
   if (s == nullptr) {
     if (const ArchivedSession* archived = FindArchived(id)) return archived->view;
@@ -340,14 +344,14 @@ StatusOr<api::Session> Registry::GetSession(const std::string& id, bool admin) c
 }
 
 StatusOr<std::string> Registry::JoinUrl(const std::string& id) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const SessionRecord* s = Find(id);
   if (s == nullptr) return Missing(id);
   return JoinUrlOf(options_.public_base_url, id, s->join_token);
 }
 
 StatusOr<api::Session> Registry::EndSession(const std::string& id, int64_t now_ms, Outbox* out) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   SessionRecord* s = Find(id);
   if (s == nullptr) {
     if (const ArchivedSession* archived = FindArchived(id)) return archived->view;
@@ -383,7 +387,7 @@ StatusOr<api::Session> Registry::EndSession(const std::string& id, int64_t now_m
 }
 
 StatusOr<int64_t> Registry::EndedAt(const std::string& id) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const SessionRecord* s = Find(id);
   if (s == nullptr) {
     if (const ArchivedSession* archived = FindArchived(id)) return archived->view.ended_unix_ms();
@@ -397,7 +401,7 @@ StatusOr<api::JoinResponse> Registry::Join(const std::string& id, const api::Joi
   auto name = NormalizeDisplayName(request.display_name(), "displayName", kMaxDisplayNameChars);
   if (!name.ok()) return name.status();
   const std::string key = NameKey(*name);
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   SessionRecord* s = Find(id);
   if (s == nullptr) return Missing(id);
   if (s->ended_ms != 0) return SessionEnded();
@@ -445,7 +449,7 @@ StatusOr<api::JoinResponse> Registry::Join(const std::string& id, const api::Joi
 
 Status Registry::RevokeAgent(const std::string& id, const std::string& agent_id, int64_t now_ms,
                              Outbox* out) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   SessionRecord* s = nullptr;
   AgentRecord* agent = nullptr;
   BIONIC_RETURN_IF_ERROR(FindAgent(id, agent_id, &s, &agent));
@@ -466,7 +470,7 @@ Status Registry::RevokeAgent(const std::string& id, const std::string& agent_id,
 }
 
 StatusOr<api::CreateSessionResponse> Registry::RotateJoinToken(const std::string& id) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   SessionRecord* s = Find(id);
   if (s == nullptr) return Missing(id);
   const std::string join_stored = JoinTokens::NewStored();
@@ -486,7 +490,7 @@ StatusOr<api::CreateSessionResponse> Registry::RotateJoinToken(const std::string
 }
 
 Status Registry::RateLimit(const std::string& id, const std::string& agent_id, int64_t now_ms) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const SessionRecord* s = Find(id);
   // Only agents that exist get a bucket, so the limiter holds at most max_agents of them.
   if (s == nullptr || !s->agents.count(agent_id)) return Status::Ok();
@@ -503,7 +507,7 @@ StatusOr<api::AgentStateResponse> Registry::PostState(const std::string& id,
                                                       const api::AgentStateRequest& request,
                                                       int64_t now_ms, Outbox* out) {
   BIONIC_RETURN_IF_ERROR(CheckFix(request.fix()));
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   SessionRecord* s = nullptr;
   AgentRecord* agent = nullptr;
   BIONIC_RETURN_IF_ERROR(FindAgent(id, agent_id, &s, &agent));
@@ -533,14 +537,14 @@ StatusOr<api::AgentStateResponse> Registry::PostState(const std::string& id,
 }
 
 StatusOr<api::AgentList> Registry::Agents(const std::string& id, int64_t now_ms) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const SessionRecord* s = Find(id);
   if (s == nullptr) return Missing(id);
   return AgentList(*s, now_ms);
 }
 
 void Registry::ExpireSilentAgents(int64_t now_ms, Outbox* out) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   for (auto& [id, s] : sessions_) {
     for (auto& [aid, a] : s.agents) {
       if (a.left || a.last_seen_ms == 0 || now_ms - a.last_seen_ms <= options_.agent_silence_ms) {
@@ -566,7 +570,7 @@ void Registry::PublishAgents(SessionRecord& s, int64_t now_ms, bool at_once) {
 }
 
 void Registry::FlushAgentEvents(int64_t now_ms) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   for (auto& [id, s] : sessions_) {
     if (s.agents_changed) PublishAgents(s, now_ms, /*at_once=*/false);
   }

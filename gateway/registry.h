@@ -24,6 +24,7 @@
 #include <bionic/msg/ServiceStatus.h>
 #include <bionic/msg/SessionConfig.h>
 
+#include "core/mutex.h"
 #include "gateway/api_views.h"
 #include "gateway/event_hub.h"
 #include "gateway/gateway_store.h"
@@ -220,20 +221,24 @@ class Registry {
   // Sends the "agents" events that were held back by agents_event_interval_ms; call often.
   void FlushAgentEvents(int64_t now_ms);
 
-  void set_certificate_sha256(const std::string& fingerprint) { certificate_sha256_ = fingerprint; }
+  void set_certificate_sha256(const std::string& fingerprint) EXCLUDES(mutex_) {
+    MutexLock lock(&mutex_);
+    certificate_sha256_ = fingerprint;
+  }
   int64_t started_unix_ms() const { return started_ms_; }
 
  private:
   Registry(GatewayStore* store, EventHub* hub, const RegistryOptions& options);
-  Status Load(Outbox* recovered);
+  Status Load(Outbox* recovered) REQUIRES(mutex_);
   // Uses the grid and publishes it (the caller stored it first).
-  void CommitGrid(SessionRecord* s, const msg::SessionConfig& config, Outbox* out);
+  void CommitGrid(SessionRecord* s, const msg::SessionConfig& config, Outbox* out) REQUIRES(mutex_);
   // A centred session's grid from its first fix, stored before anything uses it: a grid that
   // is not on disk would be replaced by another one after a restart.
-  Status DefineCentredGrid(SessionRecord* s, double lat_deg, double lon_deg, Outbox* out);
+  Status DefineCentredGrid(SessionRecord* s, double lat_deg, double lon_deg, Outbox* out)
+      REQUIRES(mutex_);
   // NotFound for an unknown id; the ended-session refusal for an archived one.
-  Status Missing(const std::string& id) const;
-  const ArchivedSession* FindArchived(const std::string& id) const;
+  Status Missing(const std::string& id) const REQUIRES(mutex_);
+  const ArchivedSession* FindArchived(const std::string& id) const REQUIRES(mutex_);
   ArchivedSession ArchiveOf(const SessionRecord& s, const StoredCounts& counts) const;
   StatusOr<ArchivedSession> ArchiveOfStored(const StoredSession& stored, int64_t ended_ms,
                                             const StoredCounts& counts) const;
@@ -243,48 +248,55 @@ class Registry {
   // What an archived session's exports read.
   StatusOr<std::vector<msg::Measurement>> StoredReadings(const std::string& id) const;
   StatusOr<ExportInfo> StoredExportInfo(const std::string& id) const;
-  void ArchiveLocked(int64_t now_ms, Outbox* out);
+  void ArchiveLocked(int64_t now_ms, Outbox* out) REQUIRES(mutex_);
   // Takes a resident session out of memory; `out->retired` takes it off DDS.
-  void Retire(const std::string& id, Outbox* out);
-  size_t ActiveCount() const;
-  size_t AgentCount() const;
-  size_t ReadingCount() const;
+  void Retire(const std::string& id, Outbox* out) REQUIRES(mutex_);
+  size_t ActiveCount() const REQUIRES(mutex_);
+  size_t AgentCount() const REQUIRES(mutex_);
+  size_t ReadingCount() const REQUIRES(mutex_);
   // The most a session's kriging can hold: a running one up to its reading bound, an ended one
   // at what it holds (bytes).
   size_t KrigingBytesOf(const SessionRecord& s) const;
-  size_t KrigingBytesCommitted() const;
+  size_t KrigingBytesCommitted() const REQUIRES(mutex_);
   // Ok when the kriging budget has room for a session of the checked request `r` at its bound.
-  Status AdmitKriging(const api::CreateSessionRequest& r) const;
+  Status AdmitKriging(const api::CreateSessionRequest& r) const REQUIRES(mutex_);
   api::Session SessionView(const SessionRecord& s, bool admin) const;
   api::AgentList AgentList(const SessionRecord& s, int64_t now_ms) const;
   // The dashboard's "agents" event: every agent of `s` as AgentView shows it, now if `at_once`
   // or the interval has passed, else at the next FlushAgentEvents after it.
-  void PublishAgents(SessionRecord& s, int64_t now_ms, bool at_once);
+  void PublishAgents(SessionRecord& s, int64_t now_ms, bool at_once) REQUIRES(mutex_);
   void PublishEvent(const std::string& session, const std::string& type, const std::string& agent,
                     bool dashboard_only, const google::protobuf::Message& data);
-  SessionRecord* Find(const std::string& id);
-  const SessionRecord* Find(const std::string& id) const;
+  SessionRecord* Find(const std::string& id) REQUIRES(mutex_);
+  const SessionRecord* Find(const std::string& id) const REQUIRES(mutex_);
   // Session `id` and its agent `agent_id`, or NotFound naming the one that is missing.
   Status FindAgent(const std::string& id, const std::string& agent_id, SessionRecord** session,
-                   AgentRecord** agent);
+                   AgentRecord** agent) REQUIRES(mutex_);
 
   GatewayStore* store_;
   EventHub* hub_;
   RegistryOptions options_;
-  mutable std::mutex mutex_;
-  std::map<std::string, SessionRecord> sessions_;  // active, and ended but resident
-  std::map<std::string, ArchivedSession> archived_;
-  RateLimiter agent_requests_;  // by "<session>/<agent>", for agents that exist
-  RateLimiter joins_;           // by session: its one join token is shared by the team
-  std::map<std::string, int64_t> services_seen_;
-  std::map<std::string, std::string> service_problems_;            // by service id
-  std::vector<std::pair<std::string, std::string>> acknowledged_;  // (session, measurement id)
-  std::string certificate_sha256_;
-  std::string admin_hash_;
-  std::string laptop_hash_;
-  std::string journal_problem_;  // the last journal write failed (cleared by the next success)
-  std::string recovery_problem_;
-  uint64_t readings_dropped_ = 0;  // DDS readings past a session's bound, not kept
+  mutable Mutex mutex_;
+  // Active, and ended but resident.
+  std::map<std::string, SessionRecord> sessions_ GUARDED_BY(mutex_);
+  std::map<std::string, ArchivedSession> archived_ GUARDED_BY(mutex_);
+  // By "<session>/<agent>", for agents that exist.
+  RateLimiter agent_requests_ GUARDED_BY(mutex_);
+  // By session: its one join token is shared by the team.
+  RateLimiter joins_ GUARDED_BY(mutex_);
+  std::map<std::string, int64_t> services_seen_ GUARDED_BY(mutex_);
+  // By service id.
+  std::map<std::string, std::string> service_problems_ GUARDED_BY(mutex_);
+  // (session, measurement id) pairs.
+  std::vector<std::pair<std::string, std::string>> acknowledged_ GUARDED_BY(mutex_);
+  std::string certificate_sha256_ GUARDED_BY(mutex_);
+  std::string admin_hash_ GUARDED_BY(mutex_);
+  std::string laptop_hash_ GUARDED_BY(mutex_);
+  // The last journal write failed (cleared by the next success).
+  std::string journal_problem_ GUARDED_BY(mutex_);
+  std::string recovery_problem_ GUARDED_BY(mutex_);
+  // DDS readings past a session's bound, not kept.
+  uint64_t readings_dropped_ GUARDED_BY(mutex_) = 0;
   int64_t started_ms_;
 };
 

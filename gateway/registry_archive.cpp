@@ -66,7 +66,7 @@ std::set<std::string> Registry::ArchivedAtStart(
 }
 
 api::SessionList Registry::ListSessions() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   api::SessionList out;
   for (const auto& [id, s] : sessions_) *out.add_sessions() = SessionView(s, true);
   for (const auto& [id, a] : archived_) *out.add_sessions() = a.view;
@@ -99,7 +99,7 @@ StatusOr<std::vector<msg::Measurement>> Registry::StoredReadings(const std::stri
 }
 
 StatusOr<Registry::ExportInfo> Registry::ExportInfoOf(const std::string& id) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const SessionRecord* s = Find(id);
   if (s == nullptr) {
     if (FindArchived(id) != nullptr) return StoredExportInfo(id);
@@ -152,7 +152,7 @@ void Registry::Retire(const std::string& id, Outbox* out) {
 }
 
 void Registry::ArchiveEndedSessions(int64_t now_ms, Outbox* out) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   ArchiveLocked(now_ms, out);
 }
 
@@ -183,7 +183,7 @@ void Registry::ArchiveLocked(int64_t now_ms, Outbox* out) {
 }
 
 Status Registry::DeleteSession(const std::string& id, const std::string& confirm, Outbox* out) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   SessionRecord* s = Find(id);
   if (s == nullptr && FindArchived(id) == nullptr)
     return Status::NotFound("no session '" + id + "'");

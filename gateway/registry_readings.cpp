@@ -16,7 +16,7 @@ StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
                                                        int64_t now_ms, Outbox* out) {
   BIONIC_RETURN_IF_ERROR(
       CheckReadingRequest(r, now_ms, {options_.max_reading_age_ms, options_.max_reading_ahead_ms}));
-  std::unique_lock<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   SessionRecord* s = nullptr;
   AgentRecord* agent = nullptr;
   BIONIC_RETURN_IF_ERROR(FindAgent(id, agent_id, &s, &agent));
@@ -60,9 +60,9 @@ StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
   m.agent_seq(s->admission.Reserve(measurement_id, agent_id));
   // Journal first: once the phone hears "accepted", the reading survives anything. Without the
   // lock, so that phones posting at the same moment share one disk sync.
-  lock.unlock();
+  lock.Unlock();
   auto journaled = store_->Journal(m, hash);
-  lock.lock();
+  lock.Lock();
   // An ended session can be archived (or deleted) meanwhile: find it again.
   s = Find(id);
   agent = nullptr;
@@ -112,7 +112,7 @@ StatusOr<MeasurementOutcome> Registry::PostMeasurement(const std::string& id,
 
 StatusOr<api::ReadingList> Registry::Readings(const std::string& id, uint64_t after,
                                               size_t limit) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const SessionRecord* s = Find(id);
   std::vector<msg::Measurement> stored;
   if (s == nullptr) {
@@ -134,7 +134,7 @@ StatusOr<api::ReadingList> Registry::Readings(const std::string& id, uint64_t af
 }
 
 StatusOr<std::vector<msg::Measurement>> Registry::AllReadings(const std::string& id) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const SessionRecord* s = Find(id);
   if (s == nullptr) {
     if (FindArchived(id) != nullptr) return StoredReadings(id);
@@ -144,7 +144,7 @@ StatusOr<std::vector<msg::Measurement>> Registry::AllReadings(const std::string&
 }
 
 void Registry::OnReading(const msg::Measurement& m, bool from_recorder) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   SessionRecord* s = Find(m.session_id());
   if (s == nullptr) {
     // A journaled reading of an archived session, republished at the start, has now arrived.
@@ -168,7 +168,7 @@ void Registry::OnReading(const msg::Measurement& m, bool from_recorder) {
 void Registry::FlushAcknowledgments() {
   std::vector<std::pair<std::string, std::string>> batch;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     batch.swap(acknowledged_);
   }
   // Outside the lock: phones' posts need not wait for this write. Should it fail, the entries
@@ -178,7 +178,7 @@ void Registry::FlushAcknowledgments() {
 }
 
 void Registry::OnMap(const msg::MapEstimate& map) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   SessionRecord* s = Find(map.session_id());
   if (s == nullptr || !s->spec) return;
   if (s->map && map.version() <= s->map->version()) return;
@@ -195,7 +195,7 @@ void Registry::OnMap(const msg::MapEstimate& map) {
 }
 
 void Registry::OnGoal(const msg::GoalAssignment& goal) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   SessionRecord* s = Find(goal.session_id());
   if (s == nullptr) return;
   auto a = s->agents.find(goal.agent_id());
@@ -230,7 +230,7 @@ void Registry::OnGoal(const msg::GoalAssignment& goal) {
 }
 
 StatusOr<api::Goal> Registry::GetGoal(const std::string& id, const std::string& agent_id) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const SessionRecord* s = Find(id);
   if (s == nullptr) return Missing(id);
   auto a = s->agents.find(agent_id);
@@ -240,7 +240,7 @@ StatusOr<api::Goal> Registry::GetGoal(const std::string& id, const std::string& 
 }
 
 StatusOr<msg::MapEstimate> Registry::LatestMap(const std::string& id) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   const SessionRecord* s = Find(id);
   if (s == nullptr && FindArchived(id) == nullptr) return Missing(id);
   if (s != nullptr && s->map) return *s->map;
@@ -254,7 +254,7 @@ StatusOr<msg::MapEstimate> Registry::LatestMap(const std::string& id) const {
 
 std::vector<Event> Registry::Snapshot(const std::string& id, const std::string& agent_id,
                                       int64_t now_ms) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   std::vector<Event> events;
   const SessionRecord* s = Find(id);
   if (s == nullptr) return events;
@@ -273,7 +273,7 @@ std::vector<Event> Registry::Snapshot(const std::string& id, const std::string& 
 }
 
 std::vector<msg::SessionClaim> Registry::MapClaims() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   std::vector<msg::SessionClaim> claims;
   for (const auto& [id, s] : sessions_) {
     if (!s.map) continue;
@@ -288,7 +288,7 @@ std::vector<msg::SessionClaim> Registry::MapClaims() const {
 }
 
 void Registry::OnServiceSeen(const msg::ServiceStatus& status, int64_t now_ms) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   services_seen_[status.kind()] = now_ms;
   bool failing = false;
   for (const msg::Counter& c : status.counters()) {
@@ -317,12 +317,12 @@ void Registry::OnServiceSeen(const msg::ServiceStatus& status, int64_t now_ms) {
 }
 
 void Registry::set_recovery_problem(const std::string& problem) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   recovery_problem_ = problem;
 }
 
 api::Health Registry::Health(int64_t now_ms, const std::vector<api::Limit>& extra) const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   api::Health h;
   h.set_version("0.1.0");
   h.set_uptime_s((now_ms - started_ms_) / 1000);

@@ -5,7 +5,7 @@ namespace bionic::gateway {
 StatusOr<std::shared_ptr<void>> StreamCounter::Acquire(const std::string& session_id,
                                                        const std::string& agent_id) {
   const std::string key = session_id + "/" + agent_id;
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   if (open_ >= max_total_) {
     return Status::Unavailable("the gateway has the most event streams it serves (" +
                                std::to_string(max_total_) + "); try again shortly");
@@ -35,7 +35,7 @@ StatusOr<std::shared_ptr<void>> StreamCounter::Acquire(const std::string& sessio
 }
 
 void StreamCounter::Release(const std::string& session_id, const std::string& key) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   --open_;
   auto session = by_session_.find(session_id);
   if (session != by_session_.end() && --session->second <= 0) by_session_.erase(session);
@@ -44,7 +44,7 @@ void StreamCounter::Release(const std::string& session_id, const std::string& ke
 }
 
 int StreamCounter::open() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return open_;
 }
 

@@ -4,9 +4,9 @@
 
 #include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 
+#include "core/mutex.h"
 #include "core/status.h"
 
 namespace bionic::gateway {
@@ -31,10 +31,11 @@ class StreamCounter {
  private:
   void Release(const std::string& session_id, const std::string& key);
   const int max_total_, per_agent_, per_session_, per_session_total_;
-  mutable std::mutex mutex_;
-  int open_ = 0;
-  std::map<std::string, int> by_key_;  // "session/agent" or "session/" for dashboards
-  std::map<std::string, int> by_session_;
+  mutable Mutex mutex_;
+  int open_ GUARDED_BY(mutex_) = 0;
+  // "session/agent", or "session/" for dashboards
+  std::map<std::string, int> by_key_ GUARDED_BY(mutex_);
+  std::map<std::string, int> by_session_ GUARDED_BY(mutex_);
 };
 
 }  // namespace bionic::gateway

@@ -42,6 +42,13 @@ add_test(NAME layout.file_length COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/file_length
 # which may only shrink.
 add_test(NAME layout.function_length
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/function_length.py ${PROJECT_SOURCE_DIR})
+# Clang's thread-safety analysis (-Wthread-safety -Werror) over every translation unit that
+# locks a Mutex or declares what one guards (core/thread_annotations.h); GCC ignores the
+# annotations. It parses with the build's own flags, so it runs after the build.
+add_test(NAME layout.thread_safety
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/thread_safety_check.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR})
+set_tests_properties(layout.thread_safety PROPERTIES TIMEOUT 900)
 # A strategy is named only in its own file: the rest takes names from the registry.
 add_test(NAME layout.strategy_names
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/search/strategy_names_test.sh ${PROJECT_SOURCE_DIR})

@@ -12,52 +12,52 @@ SessionWorker::SessionWorker(std::function<void()> done)
 
 SessionWorker::~SessionWorker() {
   {
-    std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [&] { return !started_ || finished_; });
+    MutexLock lock(&mutex_);
+    changed_.Wait(lock, [&]() REQUIRES(mutex_) { return !started_ || finished_; });
     stop_ = true;
   }
-  changed_.notify_all();
+  changed_.SignalAll();
   thread_.join();
 }
 
 void SessionWorker::Start(std::function<void()> job) {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     assert(!started_);
     job_ = std::move(job);
     started_ = true;
     finished_ = false;
   }
-  changed_.notify_all();
+  changed_.SignalAll();
 }
 
 bool SessionWorker::idle() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return !started_;
 }
 
 bool SessionWorker::finished() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   return started_ && finished_;
 }
 
 void SessionWorker::Collect() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   assert(started_ && finished_);
   started_ = finished_ = false;
 }
 
 void SessionWorker::Wait() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  changed_.wait(lock, [&] { return !started_ || finished_; });
+  MutexLock lock(&mutex_);
+  changed_.Wait(lock, [&]() REQUIRES(mutex_) { return !started_ || finished_; });
 }
 
 void SessionWorker::Loop() {
   for (;;) {
     std::function<void()> job;
     {
-      std::unique_lock<std::mutex> lock(mutex_);
-      changed_.wait(lock, [&] { return stop_ || (started_ && !finished_); });
+      MutexLock lock(&mutex_);
+      changed_.Wait(lock, [&]() REQUIRES(mutex_) { return stop_ || (started_ && !finished_); });
       if (stop_) return;
       job = std::move(job_);
     }
@@ -68,10 +68,10 @@ void SessionWorker::Loop() {
       LowerThisThreadPriority(kHeavySessionNice);
     }
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       finished_ = true;
     }
-    changed_.notify_all();
+    changed_.SignalAll();
     if (done_) done_();
   }
 }

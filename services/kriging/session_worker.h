@@ -10,6 +10,7 @@
 #include <functional>
 #include <mutex>
 #include <thread>
+#include "core/mutex.h"
 
 namespace bionic::kriging {
 
@@ -37,12 +38,12 @@ class SessionWorker {
   void Loop();
 
   std::function<void()> done_;
-  mutable std::mutex mutex_;
-  std::condition_variable changed_;
-  std::function<void()> job_;
-  bool started_ = false;   // a job was handed over and not collected
-  bool finished_ = false;  // ... and it has run
-  bool stop_ = false;
+  mutable Mutex mutex_;
+  CondVar changed_;
+  std::function<void()> job_ GUARDED_BY(mutex_);
+  bool started_ GUARDED_BY(mutex_) = false;   // a job was handed over and not collected
+  bool finished_ GUARDED_BY(mutex_) = false;  // ... and it has run
+  bool stop_ GUARDED_BY(mutex_) = false;
   std::thread thread_;  // last: it starts once the members above exist
 };
 

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "core/log.h"
+#include "core/mutex.h"
 #include "core/thread_priority.h"
 
 namespace bionic::planner {
@@ -21,10 +22,10 @@ class PlannerLanes::Lane {
   ~Lane() {
     if (!thread_.joinable()) return;
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       stop_ = true;
     }
-    changed_.notify_all();
+    changed_.SignalAll();
     thread_.join();
   }
 
@@ -36,21 +37,21 @@ class PlannerLanes::Lane {
       return;
     }
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       queue_.push_back({std::move(work), map_version});
       if (map_version > newest_map_posted_) newest_map_posted_ = map_version;
     }
-    changed_.notify_all();
+    changed_.SignalAll();
   }
 
   // Until the work posted so far is done.
   void Drain() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [&] { return queue_.empty() && !busy_; });
+    MutexLock lock(&mutex_);
+    changed_.Wait(lock, [&]() REQUIRES(mutex_) { return queue_.empty() && !busy_; });
   }
 
   void TakeGoals(std::vector<msg::GoalAssignment>* into) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     for (msg::GoalAssignment& g : goals_) into->push_back(std::move(g));
     goals_.clear();
   }
@@ -62,7 +63,7 @@ class PlannerLanes::Lane {
     std::map<std::string, std::vector<AgentView>> agents;
   };
   Snapshot snapshot() const {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     return snapshot_;
   }
 
@@ -79,8 +80,8 @@ class PlannerLanes::Lane {
     for (;;) {
       Queued work;
       {
-        std::unique_lock<std::mutex> lock(mutex_);
-        changed_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+        MutexLock lock(&mutex_);
+        changed_.Wait(lock, [&]() REQUIRES(mutex_) { return stop_ || !queue_.empty(); });
         if (queue_.empty()) return;  // stopping, and everything handed over is done
         work = std::move(queue_.front());
         queue_.pop_front();
@@ -99,10 +100,10 @@ class PlannerLanes::Lane {
         LowerThisThreadPriority(kHeavySessionNice);
       }
       {
-        std::lock_guard<std::mutex> lock(mutex_);
+        MutexLock lock(&mutex_);
         busy_ = false;
       }
-      changed_.notify_all();
+      changed_.SignalAll();
     }
   }
 
@@ -112,13 +113,13 @@ class PlannerLanes::Lane {
     snap.sessions = sessions_.sessions();
     snap.counters = sessions_.StatusCounters();
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       if (maps_passed_over_ > 0) snap.counters["maps_passed_over"] = maps_passed_over_;
     }
     snap.detail = sessions_.LiveAgentsDetail();
     for (const std::string& id : snap.sessions) snap.agents[id] = sessions_.Agents(id);
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       for (msg::GoalAssignment& g : made) goals_.push_back(std::move(g));
       snapshot_ = std::move(snap);
     }
@@ -127,15 +128,15 @@ class PlannerLanes::Lane {
 
   PlannerSessions sessions_;
   std::function<void()> wake_;
-  mutable std::mutex mutex_;
-  std::condition_variable changed_;
-  std::deque<Queued> queue_;
-  uint64_t newest_map_posted_ = 0;
-  uint64_t maps_passed_over_ = 0;
-  bool busy_ = false;
-  bool stop_ = false;
-  std::vector<msg::GoalAssignment> goals_;
-  Snapshot snapshot_;
+  mutable Mutex mutex_;
+  CondVar changed_;
+  std::deque<Queued> queue_ GUARDED_BY(mutex_);
+  uint64_t newest_map_posted_ GUARDED_BY(mutex_) = 0;
+  uint64_t maps_passed_over_ GUARDED_BY(mutex_) = 0;
+  bool busy_ GUARDED_BY(mutex_) = false;
+  bool stop_ GUARDED_BY(mutex_) = false;
+  std::vector<msg::GoalAssignment> goals_ GUARDED_BY(mutex_);
+  Snapshot snapshot_ GUARDED_BY(mutex_);
   std::thread thread_;  // last: it starts once the members above exist
 };
 

@@ -8,15 +8,15 @@ namespace f = eprosima::fastdds::dds;
 
 void MatchCounter::Set(int count) {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     count_.store(count);
   }
-  changed_.notify_all();
+  changed_.SignalAll();
 }
 
 bool MatchCounter::WaitFor(int count, std::chrono::milliseconds timeout) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  return changed_.wait_for(lock, timeout, [&] { return count_.load() >= count; });
+  MutexLock lock(&mutex_);
+  return changed_.WaitFor(lock, timeout, [&] { return count_.load() >= count; });
 }
 
 void WriterListener::on_publication_matched(f::DataWriter*, const f::PublicationMatchedStatus& s) {
@@ -31,7 +31,7 @@ void ReaderListener::on_subscription_matched(f::DataReader*,
 void ReaderListener::on_data_available(f::DataReader*) {
   std::function<void()> callback;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     callback = on_data_;
   }
   if (callback) callback();
@@ -42,7 +42,7 @@ void ReaderListener::on_liveliness_changed(f::DataReader*, const f::LivelinessCh
   // A writer that lost liveliness, or was removed while alive (its participant's lease ran
   // out): either way the process behind it is gone.
   if (s.not_alive_count_change > 0 || s.alive_count_change < 0) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    MutexLock lock(&mutex_);
     lost_writers_.push_back(
         GuidToString(eprosima::fastrtps::rtps::iHandle2GUID(s.last_publication_handle)));
   }
@@ -52,14 +52,14 @@ void ReaderListener::on_liveliness_changed(f::DataReader*, const f::LivelinessCh
 }
 
 std::vector<std::string> ReaderListener::TakeLostWriters() {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   std::vector<std::string> out;
   out.swap(lost_writers_);
   return out;
 }
 
 void ReaderListener::SetDataCallback(std::function<void()> callback) {
-  std::lock_guard<std::mutex> lock(mutex_);
+  MutexLock lock(&mutex_);
   on_data_ = std::move(callback);
 }
 

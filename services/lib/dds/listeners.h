@@ -13,6 +13,7 @@
 
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include "core/mutex.h"
 
 namespace bionic::dds::internal {
 
@@ -25,9 +26,10 @@ class MatchCounter {
   bool WaitFor(int count, std::chrono::milliseconds timeout);
 
  private:
+  // Atomic for count(); written with mutex_ held so that a waiter cannot miss a change.
   std::atomic<int> count_{0};
-  std::mutex mutex_;
-  std::condition_variable changed_;
+  Mutex mutex_;
+  CondVar changed_;
 };
 
 class WriterListener : public eprosima::fastdds::dds::DataWriterListener {
@@ -52,9 +54,9 @@ class ReaderListener : public eprosima::fastdds::dds::DataReaderListener {
   std::atomic<int> alive_writers{0};
 
  private:
-  std::mutex mutex_;
-  std::function<void()> on_data_;
-  std::vector<std::string> lost_writers_;
+  Mutex mutex_;
+  std::function<void()> on_data_ GUARDED_BY(mutex_);
+  std::vector<std::string> lost_writers_ GUARDED_BY(mutex_);
 };
 
 }  // namespace bionic::dds::internal

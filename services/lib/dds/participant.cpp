@@ -151,7 +151,7 @@ void Participant::DeleteReader(f::DataReader* reader) {
 
 StatusOr<f::Topic*> Participant::TopicFor(TopicId id,
                                           const std::function<f::TopicDataType*()>& make_type) {
-  std::lock_guard<std::mutex> lock(topics_mutex_);
+  MutexLock lock(&topics_mutex_);
   auto found = topics_.find(id);
   if (found != topics_.end()) return found->second;
   f::TypeSupport type(make_type());

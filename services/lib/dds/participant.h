@@ -29,6 +29,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "core/mutex.h"
 #include "core/status.h"
 #include "dds/dds_options.h"
 #include "dds/listeners.h"
@@ -214,8 +215,8 @@ class Participant {
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
-  std::mutex topics_mutex_;
-  std::map<TopicId, eprosima::fastdds::dds::Topic*> topics_;
+  Mutex topics_mutex_;
+  std::map<TopicId, eprosima::fastdds::dds::Topic*> topics_ GUARDED_BY(topics_mutex_);
 };
 
 template <typename T>

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include "core/mutex.h"
 
 namespace bionic::dds {
 
@@ -12,15 +13,15 @@ class Wakeup {
  public:
   void Notify() {
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      MutexLock lock(&mutex_);
       pending_ = true;
     }
-    changed_.notify_one();
+    changed_.Signal();
   }
   // True when notified since the last wait; false at the timeout.
   bool Wait(std::chrono::milliseconds timeout) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    const bool woke = changed_.wait_for(lock, timeout, [&] { return pending_; });
+    MutexLock lock(&mutex_);
+    const bool woke = changed_.WaitFor(lock, timeout, [&]() REQUIRES(mutex_) { return pending_; });
     pending_ = false;
     return woke;
   }
@@ -30,9 +31,9 @@ class Wakeup {
   }
 
  private:
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  bool pending_ = false;
+  Mutex mutex_;
+  CondVar changed_;
+  bool pending_ GUARDED_BY(mutex_) = false;
 };
 
 }  // namespace bionic::dds

@@ -23,6 +23,7 @@
 #include "core/clock.h"
 #include "core/data_dir.h"
 #include "core/geo.h"
+#include "core/mutex.h"
 #include "core/random.h"
 #include "core/subprocess.h"
 #include "metrics/map_metrics.h"
@@ -100,15 +101,16 @@ struct Phone {
   std::vector<std::string> refused;  // 4xx answers
   std::string last_reading;
   Clock::time_point last_sent;
-  std::mutex mutex;                                // guards `goals`, written by the stream thread
-  std::map<std::string, Clock::time_point> goals;  // forReadingId → when it arrived
+  Mutex mutex;
+  // forReadingId → when it arrived; written by the stream thread
+  std::map<std::string, Clock::time_point> goals GUARDED_BY(mutex);
   std::unique_ptr<EventStream> stream;
 };
 
 struct Dashboard {
-  std::mutex mutex;
-  std::map<std::string, int> seen;  // "agent:reading" → times seen
-  std::vector<double> delivery_ms;
+  Mutex mutex;
+  std::map<std::string, int> seen GUARDED_BY(mutex);  // "agent:reading" → times seen
+  std::vector<double> delivery_ms GUARDED_BY(mutex);
   std::unique_ptr<EventStream> stream;
 };
 
@@ -146,8 +148,9 @@ class GatewayBenchRun {
   std::unique_ptr<httplib::Client> admin_;
   std::string session_id_, join_token_, base_;
 
-  std::mutex sent_mutex_;
-  std::map<std::string, Clock::time_point> sent_;  // "agent:reading" → when its post began
+  Mutex sent_mutex_;
+  // "agent:reading" → when its post began
+  std::map<std::string, Clock::time_point> sent_ GUARDED_BY(sent_mutex_);
   std::vector<std::unique_ptr<Dashboard>> dashboards_;
   std::vector<std::unique_ptr<Phone>> phones_;
 
@@ -258,11 +261,11 @@ void GatewayBenchRun::OpenDashboards() {
           const std::string key = r.value("agentId", "") + ":" + r.value("readingId", "");
           double ms = -1;
           {
-            std::lock_guard<std::mutex> lock(sent_mutex_);
+            MutexLock lock(&sent_mutex_);
             auto found = sent_.find(key);
             if (found != sent_.end()) ms = Ms(now - found->second);
           }
-          std::lock_guard<std::mutex> lock(raw->mutex);
+          MutexLock lock(&raw->mutex);
           if (++raw->seen[key] == 1 && ms >= 0) raw->delivery_ms.push_back(ms);
         });
     dashboards_.push_back(std::move(dash));
@@ -307,7 +310,7 @@ Status GatewayBenchRun::OpenPhoneStreams() {
         [raw](const std::string& type, const std::string& data) {
           if (type != "goal") return;
           const json g = json::parse(data);
-          std::lock_guard<std::mutex> lock(raw->mutex);
+          MutexLock lock(&raw->mutex);
           raw->goals.emplace(g.value("forReadingId", ""), Clock::now());
         });
   }
@@ -374,7 +377,7 @@ void GatewayBenchRun::PostAll(Phone& phone, size_t index, const LocalFrame& fram
     const std::string text = body.dump();
     const auto t0 = Clock::now();
     {
-      std::lock_guard<std::mutex> lock(sent_mutex_);
+      MutexLock lock(&sent_mutex_);
       sent_[phone.agent_id + ":" + reading_id] = t0;
     }
     for (int attempt = 0;; ++attempt) {
@@ -409,12 +412,12 @@ void GatewayBenchRun::WaitForSettling() {
   for (;;) {
     bool done = true;
     for (auto& dash : dashboards_) {
-      std::lock_guard<std::mutex> lock(dash->mutex);
+      MutexLock lock(&dash->mutex);
       done = done && dash->seen.size() >= expected;
     }
     if (o_.planning) {
       for (auto& phone : phones_) {
-        std::lock_guard<std::mutex> lock(phone->mutex);
+        MutexLock lock(&phone->mutex);
         done = done && (phone->last_reading.empty() || phone->goals.count(phone->last_reading));
       }
     }
@@ -475,6 +478,7 @@ void GatewayBenchRun::Report(std::ostream& out) {
   std::vector<double> delivery;
   int reconnects = 0;
   for (auto& dash : dashboards_) {
+    MutexLock lock(&dash->mutex);
     for (const auto& [key, n] : listed_) {
       if (!dash->seen.count(key)) ++lost_events_;
     }
@@ -491,6 +495,7 @@ void GatewayBenchRun::Report(std::ostream& out) {
   if (o_.planning) {
     std::vector<double> goal_ms;
     for (auto& phone : phones_) {
+      MutexLock lock(&phone->mutex);
       auto found = phone->goals.find(phone->last_reading);
       if (found == phone->goals.end()) {
         ++goals_missing_;

@@ -41,11 +41,21 @@ def js_functions(root):
                 m = JS_FUNCTION.match(text)
                 if not m:
                     continue
-                depth, opened = 0, False
+                # The body is the first brace after the parameter list closes: a parameter
+                # list may hold braces of its own (destructuring, defaults).
+                parens, params_closed, depth, opened = 0, False, 0, False
                 for j in range(i, len(lines)):
                     code = re.sub(r"(['\"`]).*?\1", "", lines[j])  # braces in strings
-                    depth += code.count("{") - code.count("}")
-                    opened = opened or "{" in code
+                    for c in code:
+                        if not params_closed:
+                            parens += (c == "(") - (c == ")")
+                            params_closed = c == ")" and parens == 0
+                        elif c == "{":
+                            depth, opened = depth + 1, True
+                        elif c == "}" and opened:
+                            depth -= 1
+                        if opened and depth == 0:
+                            break
                     if opened and depth <= 0:
                         yield str(path.relative_to(root)), m.group(3), j - i + 1
                         break

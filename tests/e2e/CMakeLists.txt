@@ -14,6 +14,24 @@ add_test(NAME webapp.unit COMMAND ${BIONIC_NODE} --test ${webapp_unit_tests} WOR
 set_tests_properties(webapp.unit PROPERTIES
   ENVIRONMENT "BIONIC_SENSOR_SIM=$<TARGET_FILE:bionic-sensor-sim>" TIMEOUT 60)
 
+# The web app's own checks, as `npm run lint`, `format:check` and `typecheck` run them, with the
+# tools pinned in webapp/package-lock.json: ESLint's recommended rules (a warning fails too),
+# Prettier's layout of the files it owns (.prettierignore says which it leaves), and TypeScript
+# checking the JSDoc types of app/, dashboard/ and lib/ (jsconfig.json; it emits nothing, the
+# pages stay without a build step). Each fails when its tool reports a problem, and when
+# webapp/node_modules lacks the tool, rather than passing without having looked.
+set(webapp_tools ${webapp_dir}/node_modules)
+add_test(NAME webapp.eslint
+         COMMAND ${BIONIC_NODE} ${webapp_tools}/eslint/bin/eslint.js --max-warnings 0 .
+         WORKING_DIRECTORY ${webapp_dir})
+add_test(NAME webapp.prettier
+         COMMAND ${BIONIC_NODE} ${webapp_tools}/prettier/bin/prettier.cjs --check .
+         WORKING_DIRECTORY ${webapp_dir})
+add_test(NAME webapp.typecheck
+         COMMAND ${BIONIC_NODE} ${webapp_tools}/typescript/bin/tsc -p jsconfig.json
+         WORKING_DIRECTORY ${webapp_dir})
+set_tests_properties(webapp.eslint webapp.prettier webapp.typecheck PROPERTIES TIMEOUT 120)
+
 # Each scenario runs its own processes on its own DDS domain (phones 180, offline 181, link 182,
 # field 183, a11y 184, cross_origin 185, restart 186, sensor_profile 187, limits 188) and lets
 # the gateway choose free ports, so they may run in parallel. `field` needs gdalinfo (gdal-bin)

@@ -1,3 +1,4 @@
+// @ts-check
 // The phone page: join, GPS, compass, arrow, readings (Bluetooth or by hand), outbox, live map.
 // This file only wires the parts together. The page's state lives in one store
 // (../lib/phone-state.js) that every part changes through named transitions and the rest reads
@@ -17,7 +18,11 @@ import { startFieldView } from './field-view.js';
 
 const store = new PhoneStore();
 persist(store);
-const wakeLock = new WakeLockKeeper({ navigator, document, onChange: (note) => store.wakeLockChanged(note) });
+const wakeLock = new WakeLockKeeper({
+  navigator,
+  document,
+  onChange: (note) => store.wakeLockChanged(note),
+});
 
 startJoin(store, {
   onField(api) {

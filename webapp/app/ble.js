@@ -1,8 +1,16 @@
+// @ts-check
 // The sensor over Web Bluetooth: the Nordic UART Service of docs/sensor-protocol.md.
 // The protocol itself (lines, ids, timeouts, parsing) is lib/sensor-protocol.js; this file
 // only finds the device, opens GATT and wires notifications and writes to it.
 
-import { NUS_SERVICE, NUS_RX, NUS_TX, PROTOCOL_VERSION, SensorClient, ProtocolError } from '../lib/sensor-protocol.js';
+import {
+  NUS_SERVICE,
+  NUS_RX,
+  NUS_TX,
+  PROTOCOL_VERSION,
+  SensorClient,
+  ProtocolError,
+} from '../lib/sensor-protocol.js';
 
 export function bluetoothAvailable(nav = navigator) {
   return Boolean(nav.bluetooth && typeof nav.bluetooth.requestDevice === 'function');
@@ -63,7 +71,10 @@ export class BleSensor {
       this.tx = tx;
       const pong = await this.client.request('PING');
       if (pong.protocol !== PROTOCOL_VERSION) {
-        throw new ProtocolError('protocol', `The sensor speaks protocol ${pong.protocol}; this app speaks ${PROTOCOL_VERSION}. Update one of them.`);
+        throw new ProtocolError(
+          'protocol',
+          `The sensor speaks protocol ${pong.protocol}; this app speaks ${PROTOCOL_VERSION}. Update one of them.`,
+        );
       }
       this.info = await this.client.request('INFO');
       this.onStatus('connected', this.info.ok ? this.info.sensor_id : (this.device.name ?? ''));
@@ -77,8 +88,10 @@ export class BleSensor {
   _write(bytes) {
     const rx = this.rx;
     if (!rx) return Promise.reject(new Error('not connected'));
-    if (rx.properties?.write && typeof rx.writeValueWithResponse === 'function') return rx.writeValueWithResponse(bytes);
-    if (typeof rx.writeValueWithoutResponse === 'function') return rx.writeValueWithoutResponse(bytes);
+    if (rx.properties?.write && typeof rx.writeValueWithResponse === 'function')
+      return rx.writeValueWithResponse(bytes);
+    if (typeof rx.writeValueWithoutResponse === 'function')
+      return rx.writeValueWithoutResponse(bytes);
     return rx.writeValue(bytes);
   }
 

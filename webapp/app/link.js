@@ -1,3 +1,4 @@
+// @ts-check
 // The link chip's evidence: every answer (or its absence), every event and heartbeat of the
 // stream goes to LinkMonitor (lib/link-status.js), which decides; its verdict goes into the
 // store through linkChanged. Back from an outage, `onBack` runs (the outbox is sent now instead
@@ -20,7 +21,8 @@ export function createLink(store, { onBack = () => {} } = {}) {
     update,
     /** A request was answered (true) or not, or with a 5xx (false). */
     reachable(ok) {
-      if (ok) monitor.success(); else monitor.failure();
+      if (ok) monitor.success();
+      else monitor.failure();
       update();
     },
     /** Any event of the stream; a heartbeat says how often they come. */

@@ -1,8 +1,10 @@
+// @ts-check
 // The live map on the phone: the kriged layer, obstacles, this phone's track and readings, the
-// other people and their next cells, and this phone's goal and route (lib/map-view.js draws).
+// other people and their next cells, and this phone's goal and route (lib/map-draw.js draws).
 
 import { gridMetres } from '../lib/geo.js';
-import { drawField, agentColour, minEstimateSpan, showLegend, uncertaintyScale } from '../lib/map-view.js';
+import { agentColour, minEstimateSpan, showLegend, uncertaintyScale } from '../lib/map-view.js';
+import { drawField } from '../lib/map-draw.js';
 
 const $ = (id) => document.getElementById(id);
 // One uncertainty scale per session (map-view.js uncertaintyScale), so that a map of few
@@ -12,7 +14,7 @@ const sdScales = new Map();
 /** `walkCell`: offline, the cell the arrow leads to (walk-offline.js), shown instead of the goal. */
 export function renderMap(s, snap, walkCell = null) {
   const session = s.session;
-  const canvas = $('map');
+  const canvas = /** @type {HTMLCanvasElement} */ ($('map'));
   if (!session?.grid) {
     $('map-caption').textContent = 'The map appears once the field is placed.';
     return;
@@ -21,17 +23,30 @@ export function renderMap(s, snap, walkCell = null) {
   const toM = (p) => gridMetres(grid, p);
   const me = s.agent.agentId;
   const ids = s.agents.map((a) => a.agentId);
-  const agents = s.agents.filter((a) => a.fix && a.agentId !== me).map((a) => ({
-    ...toM(a.fix), label: a.displayName, colour: agentColour(a.agentId, ids), self: false, gone: !a.active,
-  }));
+  const agents = s.agents
+    .filter((a) => a.fix && a.agentId !== me)
+    .map((a) => ({
+      ...toM(a.fix),
+      label: a.displayName,
+      colour: agentColour(a.agentId, ids),
+      self: false,
+      gone: !a.active,
+    }));
   if (s.fix) agents.push({ ...toM(s.fix), label: 'me', colour: agentColour(me, ids), self: true });
   // Others' next cells; people who are gone get no goals and show none.
-  const goals = s.agents.filter((a) => a.goal && a.active && !a.goal.finished && a.agentId !== me)
+  const goals = s.agents
+    .filter((a) => a.goal && a.active && !a.goal.finished && a.agentId !== me)
     .map((a) => ({ colour: agentColour(a.agentId, ids), waypoint: a.goal.waypoint }));
   if (walkCell && !s.ended) {
     goals.push({ colour: '#d62020', waypoint: walkCell, selected: true });
   } else if (s.goal && !s.goal.finished && !s.ended) {
-    goals.push({ colour: '#d62020', waypoint: s.goal.waypoint, goal: s.goal.goal, route: [s.goal.waypoint, ...s.goal.route], selected: true });
+    goals.push({
+      colour: '#d62020',
+      waypoint: s.goal.waypoint,
+      goal: s.goal.goal,
+      route: [s.goal.waypoint, ...s.goal.route],
+      selected: true,
+    });
   }
   const span = session.valueMax - session.valueMin;
   const sdScale = uncertaintyScale(sdScales.get(s.sessionId) ?? 0, s.map, {
@@ -40,7 +55,8 @@ export function renderMap(s, snap, walkCell = null) {
   });
   sdScales.set(s.sessionId, sdScale);
   const mine = [...snap.sent.map((x) => x.summary), ...snap.items.map((x) => x.summary)]
-    .filter((x) => x && x.sessionId === s.sessionId && typeof x.latDeg === 'number').map(toM);
+    .filter((x) => x && x.sessionId === s.sessionId && typeof x.latDeg === 'number')
+    .map(toM);
   drawField(canvas.getContext('2d'), {
     grid,
     map: s.map,
@@ -53,5 +69,17 @@ export function renderMap(s, snap, walkCell = null) {
     agents,
     goals,
   });
-  showLegend({ canvas, bar: $('legend-bar'), lo: $('legend-lo'), hi: $('legend-hi'), caption: $('map-caption') }, s.map, s.layer, session, { sdScale });
+  showLegend(
+    {
+      canvas,
+      bar: $('legend-bar'),
+      lo: $('legend-lo'),
+      hi: $('legend-hi'),
+      caption: $('map-caption'),
+    },
+    s.map,
+    s.layer,
+    session,
+    { sdScale },
+  );
 }

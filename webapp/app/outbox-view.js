@@ -1,3 +1,4 @@
+// @ts-check
 // The outbox panel: what waits to be sent, what was refused (with Dismiss), the last ten sent.
 
 import { formatValue, formatTime } from '../lib/format.js';
@@ -11,13 +12,15 @@ function describeTime(ms) {
 
 export function renderOutbox(s, snap, outbox) {
   const unit = s.session?.unit ?? '';
-  const value = (summary) => (typeof summary?.value === 'number' ? formatValue(summary.value, unit) : '');
+  const value = (summary) =>
+    typeof summary?.value === 'number' ? formatValue(summary.value, unit) : '';
   const list = $('outbox-list');
   list.replaceChildren();
   const pending = snap.items.filter((i) => i.state === 'pending');
-  $('outbox-summary').textContent = pending.length === 0
-    ? 'Every reading has reached the laptop.'
-    : `${formatCount(pending.length)} waiting to be sent${snap.retryAtMs > Date.now() ? `; next try at ${describeTime(snap.retryAtMs)}` : ''}.`;
+  $('outbox-summary').textContent =
+    pending.length === 0
+      ? 'Every reading has reached the laptop.'
+      : `${formatCount(pending.length)} waiting to be sent${snap.retryAtMs > Date.now() ? `; next try at ${describeTime(snap.retryAtMs)}` : ''}.`;
   $('btn-retry').hidden = pending.length === 0;
   for (const item of snap.items) {
     const li = document.createElement('li');

@@ -1,3 +1,4 @@
+// @ts-check
 // The Sensor button: choosing the Bluetooth sensor (ble.js) and reporting its connection into
 // the store. Returns {ble, connect} (the BleSensor, and the chooser to open from a tap), or null
 // in a browser without Web Bluetooth.
@@ -13,11 +14,14 @@ import { KEY_SENSOR, load, save } from './storage.js';
 const $ = (id) => document.getElementById(id);
 
 export function startSensor(store) {
-  const button = $('btn-sensor');
+  const button = /** @type {HTMLButtonElement} */ ($('btn-sensor'));
   if (!bluetoothAvailable()) {
     button.disabled = true;
     button.textContent = 'No Bluetooth';
-    store.sensorChanged('none', 'this browser has no Web Bluetooth (iOS never has): type the values');
+    store.sensorChanged(
+      'none',
+      'this browser has no Web Bluetooth (iOS never has): type the values',
+    );
     return null;
   }
   const ble = new BleSensor({
@@ -28,7 +32,10 @@ export function startSensor(store) {
   });
   const remembered = load(KEY_SENSOR, '');
   if (typeof remembered === 'string' && remembered) {
-    store.sensorChanged('forgotten', `${remembered}: connect it again (the browser forgets it at a reload)`);
+    store.sensorChanged(
+      'forgotten',
+      `${remembered}: connect it again (the browser forgets it at a reload)`,
+    );
   }
   /** Opens the browser's chooser; call it from a tap (the browser refuses it otherwise). */
   async function connect() {
@@ -37,7 +44,10 @@ export function startSensor(store) {
       const info = await ble.choose();
       const { session } = store.state;
       // An INFO that failed (no probe on the board) names no channels: READ then says why.
-      const mismatch = session && info?.ok === true ? sessionMismatch(session.variable, info, { unit: session.unit }) : null;
+      const mismatch =
+        session && info?.ok === true
+          ? sessionMismatch(session.variable, info, { unit: session.unit })
+          : null;
       if (mismatch) {
         store.noticed(mismatch.message, true);
       } else {

@@ -1,3 +1,4 @@
+// @ts-check
 // What the phone page keeps in localStorage, and the subscriber that saves the state's parts
 // worth keeping across a reload (webapp/README.md, "What the pages store").
 
@@ -29,7 +30,7 @@ export const storage = (() => {
     localStorage.removeItem(k);
     return localStorage;
   } catch {
-    return null;  // private mode with storage disabled: the page works, reloads forget
+    return null; // private mode with storage disabled: the page works, reloads forget
   }
 })();
 
@@ -79,7 +80,8 @@ export function persist(store) {
     if (!s.agent) return;
     const aid = s.agent.agentId;
     if (s.track !== prev.track) save(KEY_TRACK(sid, aid), s.track);
-    if (s.lastReading && s.lastReading !== prev.lastReading) save(KEY_LAST_READING(sid, aid), s.lastReading);
+    if (s.lastReading && s.lastReading !== prev.lastReading)
+      save(KEY_LAST_READING(sid, aid), s.lastReading);
     if (s.taken !== prev.taken) save(KEY_TAKEN(sid, aid), s.taken);
   });
 }

@@ -1,3 +1,4 @@
+// @ts-check
 // Keeping up with the gateway: the position posts (StatePolicy: on change, ≤ 1/s, ≥ every
 // 10 s), the goal, the newest map, the other agents and the event stream. Every answer goes
 // into the store as a transition and into the link as evidence.
@@ -16,7 +17,8 @@ const STATE_TICK_MS = 1000;
 
 export function startSync(store, { api, link }) {
   const { sessionId } = store.state;
-  const agentPath = (...parts) => sessionPath(sessionId, 'agents', store.state.agent.agentId, ...parts);
+  const agentPath = (...parts) =>
+    sessionPath(sessionId, 'agents', store.state.agent.agentId, ...parts);
   const policy = new StatePolicy();
   let posting = false;
   let mapFetching = false;
@@ -29,7 +31,9 @@ export function startSync(store, { api, link }) {
     policy.posted(now, fix);
     posting = true;
     try {
-      const r = await api.request('POST', agentPath('state'), { body: { fix, stampUnixMs: String(now) } });
+      const r = await api.request('POST', agentPath('state'), {
+        body: { fix, stampUnixMs: String(now) },
+      });
       if (r.status === 410) {
         store.sessionEnded(r.body.error);
       } else if (r.status === 200) {
@@ -65,7 +69,12 @@ export function startSync(store, { api, link }) {
     if (mapFetching) return;
     mapFetching = true;
     try {
-      const map = await fetchNewestMap(api, sessionId, () => store.state.summary?.version ?? -Infinity, MAP_FETCH_TRIES);
+      const map = await fetchNewestMap(
+        api,
+        sessionId,
+        () => store.state.summary?.version ?? -Infinity,
+        MAP_FETCH_TRIES,
+      );
       store.mapReceived(map);
     } catch {
       // keep the last map

@@ -1,3 +1,4 @@
+// @ts-check
 // The laptop dashboard: create a session, show its QR code and the certificate fingerprint,
 // follow the people, the readings and the map live, export, and keep the ended sessions (their
 // exports, deleting them). This file only wires the parts: the state lives in one store
@@ -20,7 +21,7 @@ import { pollHealth } from './health.js';
 import { KEY_ADMIN, startSessions } from './sessions.js';
 import { startLive } from './live.js';
 import { startEnded } from './ended.js';
-import { render } from './view.js';
+import { createView } from './view.js';
 
 const HEALTH_POLL_MS = 5000;
 
@@ -41,6 +42,7 @@ const first = keyFromAddress();
 if (first.key) sessionStorage.setItem(KEY_ADMIN, first.key);
 
 const store = new DashboardStore(initialDashboardState(sessionStorage.getItem(KEY_ADMIN) ?? ''));
+const view = createView();
 let ended = null;
 // One redraw per burst of transitions (an event and the fetches it starts), still in this task.
 let queued = false;
@@ -49,7 +51,7 @@ store.subscribe(() => {
   queued = true;
   queueMicrotask(() => {
     queued = false;
-    render(store.state);
+    view.render(store.state);
     ended.render(store.state);
   });
 });
@@ -79,21 +81,26 @@ ended = startEnded(store, {
 window.addEventListener('hashchange', () => {
   const { key, session } = keyFromAddress();
   if (key) useKey(key);
-  if (session && session !== store.state.sessionId && store.state.sessions.some((s) => s.sessionId === session)) {
+  if (
+    session &&
+    session !== store.state.sessionId &&
+    store.state.sessions.some((s) => s.sessionId === session)
+  ) {
     live.open(session);
   }
 });
 
-// Keep "last seen" and the link current between events.
+// Keep "last seen" and the link current between events: the view draws again only the rows
+// whose text changed, and leaves the map as it is unless something on it did.
 setInterval(() => {
   live.updateLink();
-  render(store.state);
+  view.render(store.state);
 }, 1000);
 setInterval(() => {
   pollHealth(store);
-  sessions.loadSessions();  // reading counts in the list, sessions created elsewhere
+  sessions.loadSessions(); // reading counts in the list, sessions created elsewhere
 }, HEALTH_POLL_MS);
 pollHealth(store);
 sessions.loadSessions();
-render(store.state);
+view.render(store.state);
 ended.render(store.state);

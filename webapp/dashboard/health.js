@@ -1,3 +1,4 @@
+// @ts-check
 // The gateway's health (into the store: the header's pill is drawn with the key's state, so the
 // two never disagree) and the certificate fingerprint the phones must match.
 
@@ -18,10 +19,16 @@ export async function pollHealth(store) {
   const fp = formatFingerprint(h.certificateSha256);
   if (fp) {
     // A line may break after a colon, never inside a byte pair (<wbr> is not copied).
-    $('fingerprint').replaceChildren(...fp.split(':').flatMap((pair, i, all) =>
-      (i + 1 < all.length ? [`${pair}:`, document.createElement('wbr')] : [pair])));
+    $('fingerprint').replaceChildren(
+      ...fp
+        .split(':')
+        .flatMap((pair, i, all) =>
+          i + 1 < all.length ? [`${pair}:`, document.createElement('wbr')] : [pair],
+        ),
+    );
   } else {
-    $('fingerprint').textContent = 'The gateway did not report its certificate fingerprint. Read it from the gateway\'s start-up output before the phones accept the certificate.';
+    $('fingerprint').textContent =
+      "The gateway did not report its certificate fingerprint. Read it from the gateway's start-up output before the phones accept the certificate.";
   }
   $('fingerprint').dataset.present = fp ? 'yes' : 'no';
 }

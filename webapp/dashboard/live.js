@@ -1,3 +1,4 @@
+// @ts-check
 // Following one session live: its event stream (session, map, agents, readings, heartbeats),
 // the catch-up fetches after a gap or a reconnection, the map, ending the session, and the
 // clicks that choose the layer or the person shown. Each answer is a transition of the store.
@@ -15,25 +16,131 @@ const $ = (id) => document.getElementById(id);
 const AGENTS_REFRESH_MS = 500;
 const READINGS_PAGE = 1000;
 
+/** @typedef {import('../lib/dashboard-state.js').DashboardStore} DashboardStore */
+
+/**
+ * Follows one session at a time. `onEnded()` is called after the session was ended here.
+ * → {open(sessionId, created?), reconnect(), updateLink()}.
+ * @param {DashboardStore} store
+ * @param {{onEnded: () => void}} o
+ */
 export function startLive(store, { onEnded }) {
-  const adminApi = () => new Api({ token: store.state.adminToken });
-  const sessionApi = () => new Api({ token: sessionToken(store.state) });
   let link = new LinkMonitor();
+  /** @type {EventStream | null} */
   let stream = null;
+  const refused = (error) => refusedKey(store, error);
+  const fetches = startFetches(store, refused);
+
+  function onEvent(type, data) {
+    link.heartbeat(type === 'heartbeat' ? Number(data.intervalMs) : undefined);
+    store.linkChanged(link.status());
+    if (type === 'session') store.sessionUpdated(proto.session(data));
+    else if (type === 'agents') store.agentsListed(proto.agentList(data));
+    else if (type === 'map') {
+      store.mapAnnounced(proto.mapSummary(data));
+      if (mapStale(store.state)) fetches.fetchMap();
+    } else if (type === 'reading') {
+      // A gap: fetch the list rather than guess.
+      if (store.readingArrived(proto.reading(data)) === 'gap') fetches.fetchReadings();
+      fetches.refreshAgentsSoon();
+    }
+  }
+
+  /**
+   * @param {string} sessionId
+   * @param {{joinUrl: string, joinToken: string} | null} [created] the creation's answer
+   */
+  async function open(sessionId, created = null) {
+    if (stream) stream.stop();
+    store.sessionOpened(sessionId, created);
+    link = new LinkMonitor();
+    $('end-confirm').hidden = true;
+    $('end-error').textContent = '';
+    history.replaceState(null, '', `#session=${encodeURIComponent(sessionId)}`);
+    $('session').hidden = false;
+    /** @type {HTMLSelectElement} */ ($('session-select')).value = sessionId;
+
+    await fetches.refreshSession();
+    // Meanwhile another session was opened, or the key was refused: no stream for this one.
+    if (store.state.sessionId !== sessionId || store.state.keyRefused) return;
+    if (stream) stream.stop();
+    const token = sessionToken(store.state);
+    stream = new EventStream({
+      url: `${sessionPath(sessionId, 'events')}${token ? `?token=${encodeURIComponent(token)}` : ''}`,
+      events: ['session', 'map', 'agents', 'reading', 'heartbeat'],
+      onEvent,
+      onStatus: (status) => {
+        link.stream(status === 'open');
+        store.linkChanged(link.status());
+        // A fresh connection may have missed readings: catch up from the last index.
+        if (status === 'open') {
+          fetches.fetchReadings();
+          fetches.refreshAgents();
+        }
+        // The browser gave up on the stream: an EventSource does not tell why, a request does
+        // (a gateway restarted with a new laptop key answers 401 "unknown token").
+        if (status === 'retrying') fetches.refreshSession();
+      },
+    });
+    stream.start();
+    fetches.fetchMap();
+  }
+
+  /** Follows the session again from the start, with the page's key as it is now. */
+  function reconnect() {
+    const sid = store.state.sessionId;
+    if (sid) return open(sid);
+    return Promise.resolve();
+  }
+
+  // A refused key is refused again on every retry: stop until a new key comes (reconnect()).
+  // A session that is followed no more (deleted) has nothing to stream.
+  store.subscribe((st, prev) => {
+    if (!stream || !((st.keyRefused && !prev.keyRefused) || (!st.sessionId && prev.sessionId)))
+      return;
+    const stopping = stream;
+    stream = null;
+    // After this transition has told everyone: stopping reports the stream's status, a change.
+    queueMicrotask(() => stopping.stop());
+  });
+
+  wireControls(store, { refused, onEnded });
+
+  /** The link as the monitor sees it now: a missed heartbeat is news without any event. */
+  const updateLink = () => store.linkChanged(link.status());
+  return { open, reconnect, updateLink };
+}
+
+/**
+ * Whether a failed request was the gateway refusing the page's key (the store then says so).
+ * @param {DashboardStore} store
+ * @param {any} error an ApiError, or what a failed fetch threw
+ */
+function refusedKey(store, error) {
+  if (!isKeyRefused(error?.status, { error: error?.message })) return false;
+  store.laptopKeyRefused();
+  return true;
+}
+
+/**
+ * The fetches of the session followed: the session, its people, the readings after the last
+ * index known, the newest map; each an answer for the store, and at most one of each kind of
+ * list or map on its way at a time.
+ * @param {DashboardStore} store
+ * @param {(error: any) => boolean} refused
+ */
+function startFetches(store, refused) {
+  const sessionApi = () => new Api({ token: sessionToken(store.state) });
+  /** @type {ReturnType<typeof setTimeout> | null} */
   let agentsTimer = null;
   let fetchingReadings = false;
   let mapFetching = false;
 
-  /** Whether a failed request was the gateway refusing the page's key (it then says so). */
-  function refused(error) {
-    if (!isKeyRefused(error?.status, { error: error?.message })) return false;
-    store.laptopKeyRefused();
-    return true;
-  }
-
   async function refreshSession() {
     try {
-      store.sessionUpdated(proto.session(await sessionApi().get(sessionPath(store.state.sessionId))));
+      store.sessionUpdated(
+        proto.session(await sessionApi().get(sessionPath(store.state.sessionId))),
+      );
     } catch (error) {
       if (!refused(error)) $('s-desc').textContent = `Could not load the session: ${error.message}`;
     }
@@ -41,9 +148,11 @@ export function startLive(store, { onEnded }) {
 
   async function refreshAgents() {
     try {
-      store.agentsListed(proto.agentList(await sessionApi().get(sessionPath(store.state.sessionId, 'agents'))));
+      store.agentsListed(
+        proto.agentList(await sessionApi().get(sessionPath(store.state.sessionId, 'agents'))),
+      );
     } catch (error) {
-      refused(error);  // else the next `agents` event brings them
+      refused(error); // else the next `agents` event brings them
     }
   }
 
@@ -63,12 +172,16 @@ export function startLive(store, { onEnded }) {
     const sid = store.state.sessionId;
     try {
       for (;;) {
-        const list = proto.readingList(await sessionApi().get(`${sessionPath(sid, 'readings')}?after=${store.state.lastIndex}&limit=${READINGS_PAGE}`));
+        const list = proto.readingList(
+          await sessionApi().get(
+            `${sessionPath(sid, 'readings')}?after=${store.state.lastIndex}&limit=${READINGS_PAGE}`,
+          ),
+        );
         store.readingsListed(sid, list);
         if (sid !== store.state.sessionId || list.readings.length < READINGS_PAGE) break;
       }
     } catch (error) {
-      refused(error);  // else the stream's next reconnection tries again
+      refused(error); // else the stream's next reconnection tries again
     } finally {
       fetchingReadings = false;
     }
@@ -79,7 +192,10 @@ export function startLive(store, { onEnded }) {
     mapFetching = true;
     const sid = store.state.sessionId;
     try {
-      store.mapReceived(sid, await fetchNewestMap(sessionApi(), sid, () => store.state.summary?.version ?? -Infinity));
+      store.mapReceived(
+        sid,
+        await fetchNewestMap(sessionApi(), sid, () => store.state.summary?.version ?? -Infinity),
+      );
     } catch {
       // keep the map shown
     } finally {
@@ -87,103 +203,53 @@ export function startLive(store, { onEnded }) {
     }
   }
 
-  function onEvent(type, data) {
-    link.heartbeat(type === 'heartbeat' ? Number(data.intervalMs) : undefined);
-    store.linkChanged(link.status());
-    if (type === 'session') store.sessionUpdated(proto.session(data));
-    else if (type === 'agents') store.agentsListed(proto.agentList(data));
-    else if (type === 'map') {
-      store.mapAnnounced(proto.mapSummary(data));
-      if (mapStale(store.state)) fetchMap();
-    } else if (type === 'reading') {
-      // A gap: fetch the list rather than guess.
-      if (store.readingArrived(proto.reading(data)) === 'gap') fetchReadings();
-      refreshAgentsSoon();
-    }
-  }
+  return { refreshSession, refreshAgents, refreshAgentsSoon, fetchReadings, fetchMap };
+}
 
-  async function open(sessionId, created = null) {
-    if (stream) stream.stop();
-    store.sessionOpened(sessionId, created);
-    link = new LinkMonitor();
-    $('end-confirm').hidden = true;
-    $('end-error').textContent = '';
-    history.replaceState(null, '', `#session=${encodeURIComponent(sessionId)}`);
-    $('session').hidden = false;
-    $('session-select').value = sessionId;
-
-    await refreshSession();
-    // Meanwhile another session was opened, or the key was refused: no stream for this one.
-    if (store.state.sessionId !== sessionId || store.state.keyRefused) return;
-    if (stream) stream.stop();
-    const token = sessionToken(store.state);
-    stream = new EventStream({
-      url: `${sessionPath(sessionId, 'events')}${token ? `?token=${encodeURIComponent(token)}` : ''}`,
-      events: ['session', 'map', 'agents', 'reading', 'heartbeat'],
-      onEvent,
-      onStatus: (status) => {
-        link.stream(status === 'open');
-        store.linkChanged(link.status());
-        // A fresh connection may have missed readings: catch up from the last index.
-        if (status === 'open') {
-          fetchReadings();
-          refreshAgents();
-        }
-        // The browser gave up on the stream: an EventSource does not tell why, a request does
-        // (a gateway restarted with a new laptop key answers 401 "unknown token").
-        if (status === 'retrying') refreshSession();
-      },
-    });
-    stream.start();
-    fetchMap();
-  }
-
-  /** Follows the session again from the start, with the page's key as it is now. */
-  function reconnect() {
-    const sid = store.state.sessionId;
-    if (sid) return open(sid);
-    return Promise.resolve();
-  }
-
-  // A refused key is refused again on every retry: stop until a new key comes (reconnect()).
-  // A session that is followed no more (deleted) has nothing to stream.
-  store.subscribe((st, prev) => {
-    if (!stream || !((st.keyRefused && !prev.keyRefused) || (!st.sessionId && prev.sessionId))) return;
-    const stopping = stream;
-    stream = null;
-    // After this transition has told everyone: stopping reports the stream's status, a change.
-    queueMicrotask(() => stopping.stop());
-  });
-
-  for (const radio of document.querySelectorAll('input[name=layer]')) {
+/**
+ * The session panel's controls: the layer shown, ending the session (asked once more in place,
+ * no browser dialog, then POST …/end), and a click on a person's row.
+ * @param {DashboardStore} store
+ * @param {{refused: (error: any) => boolean, onEnded: () => void}} o
+ */
+function wireControls(store, { refused, onEnded }) {
+  /** @type {NodeListOf<HTMLInputElement>} */
+  const layers = document.querySelectorAll('input[name=layer]');
+  for (const radio of layers) {
     radio.addEventListener('change', () => store.layerChosen(radio.value));
   }
 
-  // Ending: asked once more in place (no browser dialog), then POST …/end.
-  $('btn-end').addEventListener('click', () => { $('end-confirm').hidden = false; });
-  $('btn-end-no').addEventListener('click', () => { $('end-confirm').hidden = true; });
-  $('btn-end-yes').addEventListener('click', async () => {
-    $('btn-end-yes').disabled = true;
+  const yes = /** @type {HTMLButtonElement} */ ($('btn-end-yes'));
+  $('btn-end').addEventListener('click', () => {
+    $('end-confirm').hidden = false;
+  });
+  $('btn-end-no').addEventListener('click', () => {
+    $('end-confirm').hidden = true;
+  });
+  yes.addEventListener('click', async () => {
+    yes.disabled = true;
     try {
-      const r = await adminApi().post(`${sessionPath(store.state.sessionId)}/end`, {});
+      const r = await new Api({ token: store.state.adminToken }).post(
+        `${sessionPath(store.state.sessionId)}/end`,
+        {},
+      );
       store.sessionUpdated(proto.session(r.session));
       $('end-confirm').hidden = true;
       $('end-error').textContent = '';
       onEnded();
     } catch (error) {
       if (refused(error)) $('end-error').textContent = '';
-      else $('end-error').textContent = error.status ? `The gateway refused: ${error.message}` : 'The gateway does not answer.';
+      else
+        $('end-error').textContent = error.status
+          ? `The gateway refused: ${error.message}`
+          : 'The gateway does not answer.';
     } finally {
-      $('btn-end-yes').disabled = false;
+      yes.disabled = false;
     }
   });
 
-  $('agents').tBodies[0].addEventListener('click', (event) => {
-    const tr = event.target.closest('tr');
+  /** @type {HTMLTableElement} */ ($('agents')).tBodies[0].addEventListener('click', (event) => {
+    const tr = /** @type {Element} */ (event.target).closest('tr');
     if (tr) store.agentToggled(tr.dataset.agentId);
   });
-
-  /** The link as the monitor sees it now: a missed heartbeat is news without any event. */
-  const updateLink = () => store.linkChanged(link.status());
-  return { open, reconnect, updateLink };
 }

@@ -1,81 +1,66 @@
+// @ts-check
 // The dashboard drawn from the store's state: the header's health pill, the banners of a
 // refused key and of bounds nearly reached, and the session panel — the session's description
 // and exports, the QR code, the progress figures, the people table, the readings table and the
 // map. The ended sessions' list is ended.js's.
 
 import { sessionPath } from '../lib/api.js';
-import { gridMetres } from '../lib/geo.js';
-import { drawField, agentColour, minEstimateSpan, showLegend } from '../lib/map-view.js';
+import { minEstimateSpan, showLegend } from '../lib/map-view.js';
+import { drawField } from '../lib/map-draw.js';
 import { unmappedFigure, variogramText } from '../lib/progress.js';
-import { DEFAULT_STATE_POLICY } from '../lib/policy.js';
-import { sessionToken, startRuleText, nextCellOf, progressBadge, sdScaleOf } from '../lib/dashboard-state.js';
+import { sessionToken, startRuleText, progressBadge } from '../lib/dashboard-state.js';
 import { headerStatus, healthWarning, KEY_REFUSED_TEXT } from '../lib/dashboard-key.js';
 import { sessionLimitWarning, gatewayLimitWarnings } from '../lib/dashboard-limits.js';
 import { formatTime, formatValue, unitText } from '../lib/format.js';
+import {
+  agentRows,
+  readingRows,
+  rowSync,
+  mapPainter,
+  readingPoints,
+  cellText,
+} from '../lib/dashboard-redraw.js';
 
-const $ = (id) => document.getElementById(id);
+/** @typedef {import('../lib/dashboard-redraw.js').AgentRow} AgentRow */
+/** @typedef {import('../lib/dashboard-redraw.js').ReadingRow} ReadingRow */
+/** @typedef {import('../lib/dashboard-redraw.js').MapScene} MapScene */
+
 // The readings table shows the newest; the export has them all.
 const READINGS_SHOWN = 500;
-// A phone posts its position at least every 10 s (policy.js): one that has not been heard for
-// 2.5 of those is offline on the dashboard; after the gateway's minute it is gone.
-const PHONE_OFFLINE_MS = 2.5 * DEFAULT_STATE_POLICY.maxIntervalMs;
-
-function ago(ms) {
-  if (!ms) return 'never';
-  const s = Math.max(0, Math.round((Date.now() - ms) / 1000));
-  if (s < 60) return `${s} s ago`;
-  if (s < 3600) return `${Math.floor(s / 60)} min ago`;
-  return formatTime(ms);
-}
-
-function cellText(c) {
-  return c ? `${c.col}, ${c.row}` : '';
-}
-
-function row(cells, className = '') {
-  const tr = document.createElement('tr');
-  if (className) tr.className = className;
-  for (const c of cells) {
-    const td = document.createElement('td');
-    if (c instanceof Node) td.append(c); else td.textContent = c;
-    tr.append(td);
-  }
-  return tr;
-}
 
 /**
- * A phone's link as the dashboard sees it: from when it was last heard (positions come at
- * least every 10 s), and the gateway's verdict that it left (silent a minute, when the planner
- * drops it too). While the gateway refuses the page's key the page hears nothing, which says
- * nothing of the phones.
+ * How the view reaches the page: an element by id, and a new element (the page's document by
+ * default; the unit tests give their own, to count what is built).
+ * @typedef {object} Dom
+ * @property {(id: string) => any} $
+ * @property {(tag: string) => any} make
  */
-function phoneStatus(a, ended, keyRefused = false) {
-  const age = a.lastSeenUnixMs ? Date.now() - a.lastSeenUnixMs : Infinity;
-  if (ended) return { code: 'ended', text: 'ended', kind: '', gone: true };
-  if (keyRefused) return { code: 'unknown', text: 'not known', kind: '', gone: !a.active };
-  if (!a.lastSeenUnixMs) return { code: 'never', text: 'never seen', kind: 'warn', gone: true };
-  if (!a.active) return { code: 'gone', text: 'gone', kind: '', gone: true };
-  if (age <= PHONE_OFFLINE_MS) return { code: 'live', text: 'live', kind: 'ok', gone: false };
-  return { code: 'offline', text: `offline ${ago(a.lastSeenUnixMs).replace(' ago', '')}`, kind: 'bad', gone: false };
-}
 
-function renderSession(st, s) {
+/**
+ * @param {Dom} dom
+ * @param {any} st
+ * @param {any} s the session
+ */
+function renderSession({ $ }, st, s) {
   $('s-name').textContent = s.name || s.sessionId;
-  $('s-desc').textContent = `${s.sessionId} · ${s.variable}${s.unit ? ` (${unitText(s.unit)})` : ''} from ${s.valueMin} to ${s.valueMax} · strategy ${s.strategy}${s.start ? ` · ${startRuleText(s, { people: true })}` : ''} · GPS ±${s.maxGpsAccuracyM} m or better${s.readingBudget ? ` · ${s.readingBudget} readings each` : ''}`;
+  $('s-desc').textContent =
+    `${s.sessionId} · ${s.variable}${s.unit ? ` (${unitText(s.unit)})` : ''} from ${s.valueMin} to ${s.valueMax} · strategy ${s.strategy}${s.start ? ` · ${startRuleText(s, { people: true })}` : ''} · GPS ±${s.maxGpsAccuracyM} m or better${s.readingBudget ? ` · ${s.readingBudget} readings each` : ''}`;
   $('s-grid').textContent = s.grid
     ? `Grid ${s.grid.widthCells} × ${s.grid.heightCells} cells of ${s.grid.cellSizeM} m; south-west corner ${s.grid.originLatDeg.toFixed(6)}, ${s.grid.originLonDeg.toFixed(6)}`
-    : 'The grid is placed on the first phone\'s first GPS fix.';
+    : "The grid is placed on the first phone's first GPS fix.";
   const token = sessionToken(st);
   const tokenQuery = token ? `?token=${encodeURIComponent(token)}` : '';
   $('export-csv').href = `${sessionPath(s.sessionId, 'export.csv')}${tokenQuery}`;
   $('export-geojson').href = `${sessionPath(s.sessionId, 'export.geojson')}${tokenQuery}`;
-  $('export-geojson').download = '';  // the gateway names the file after the session and date
+  $('export-geojson').download = ''; // the gateway names the file after the session and date
   $('export-csv').download = '';
   $('export-tif').href = `${sessionPath(s.sessionId, 'export.tif')}${tokenQuery}`;
   $('export-tif').hidden = !st.map;
   const ended = Boolean(s.endedUnixMs);
   $('s-state').hidden = !ended;
-  $('s-state').textContent = ended ? `Ended at ${formatTime(s.endedUnixMs)}: no more goals or joins` : '';
+  $('s-state').textContent = ended
+    ? `Ended at ${formatTime(s.endedUnixMs)}: no more goals or joins`
+    : '';
   $('s-state').className = 'pill warn';
   $('btn-end').hidden = ended;
   if (ended) $('end-confirm').hidden = true;
@@ -86,7 +71,12 @@ function renderSession(st, s) {
   $('join-url').href = st.joinUrl || '#';
 }
 
-function renderProgress(st, s) {
+/**
+ * @param {Dom} dom
+ * @param {any} st
+ * @param {any} s the session
+ */
+function renderProgress({ $ }, st, s) {
   const badge = progressBadge(st.link, s, { keyRefused: st.keyRefused });
   $('link').textContent = badge.text;
   $('link').className = `pill ${badge.kind}`;
@@ -101,69 +91,119 @@ function renderProgress(st, s) {
   $('p-agents').textContent = String(st.agents.length);
 }
 
-function renderTables(st, s, ids) {
-  $('agents').tBodies[0].replaceChildren(...st.agents.map((a) => {
-    const swatch = document.createElement('span');
-    swatch.className = 'swatch';
-    swatch.style.background = agentColour(a.agentId, ids);
-    const name = document.createElement('span');
-    name.append(swatch, a.displayName);
-    const status = phoneStatus(a, Boolean(s.endedUnixMs), st.keyRefused);
-    const linkCell = document.createElement('span');
-    linkCell.className = `pill ${status.kind}`;
-    linkCell.textContent = status.text;
-    const goal = nextCellOf(a.goal, { gone: status.gone || Boolean(s.endedUnixMs) });
-    const next = document.createElement('span');
-    next.textContent = goal.text;
-    if (goal.startSpot) {
-      const tag = document.createElement('span');
-      tag.className = 'pill start-spot';
-      tag.textContent = 'start spot';
-      next.append(' ', tag);
-    }
-    const tr = row([name, linkCell, ago(a.lastSeenUnixMs), a.fix ? `${a.fix.accuracyM.toFixed(1)} m` : '–',
-      a.fix ? (a.cell ? cellText(a.cell) : 'outside') : '', String(a.readings), next],
-    `${status.gone ? 'inactive' : ''}${st.selected === a.agentId ? ' selected' : ''}`);
-    tr.dataset.agentId = a.agentId;
-    tr.dataset.link = status.code;
-    return tr;
-  }));
-
-  const names = new Map(st.agents.map((a) => [a.agentId, a.displayName]));
-  const newest = [...st.readings.values()].sort((a, b) => b.index - a.index).slice(0, READINGS_SHOWN);
-  $('readings').tBodies[0].replaceChildren(...newest.map((r) => {
-    const tr = row([String(r.index), formatTime(r.takenUnixMs), names.get(r.agentId) ?? r.agentId,
-      cellText(r.cell), formatValue(r.value), r.source, r.sensor?.sensorId ?? '', r.fix ? `${r.fix.accuracyM.toFixed(1)} m` : '']);
-    tr.dataset.readingId = r.readingId;
-    return tr;
-  }));
+/**
+ * A table row of these cells: text, or an element to put in.
+ * @param {Dom} dom
+ * @param {Array<string | object>} cells
+ * @param {string} [className]
+ */
+function row({ make }, cells, className = '') {
+  const tr = make('tr');
+  if (className) tr.className = className;
+  for (const c of cells) {
+    const td = make('td');
+    if (typeof c === 'string') td.textContent = c;
+    else td.append(c);
+    tr.append(td);
+  }
+  return tr;
 }
 
-function renderMap(st, s, ids) {
+/**
+ * A person's row of the people table.
+ * @param {Dom} dom
+ * @param {AgentRow} a
+ */
+function agentRow(dom, a) {
+  const { make } = dom;
+  const swatch = make('span');
+  swatch.className = 'swatch';
+  swatch.style.background = a.colour;
+  const name = make('span');
+  name.append(swatch, a.name);
+  const linkCell = make('span');
+  linkCell.className = `pill ${a.link.kind}`;
+  linkCell.textContent = a.link.text;
+  const next = make('span');
+  next.textContent = a.next.text;
+  if (a.next.startSpot) {
+    const tag = make('span');
+    tag.className = 'pill start-spot';
+    tag.textContent = 'start spot';
+    next.append(' ', tag);
+  }
+  const tr = row(dom, [name, linkCell, a.seen, a.accuracy, a.cell, a.readings, next], a.className);
+  tr.dataset.agentId = a.id;
+  tr.dataset.link = a.link.code;
+  return tr;
+}
+
+/**
+ * A reading's row of the readings table.
+ * @param {Dom} dom
+ * @param {ReadingRow} shown
+ */
+function readingRow(dom, { reading: r, name }) {
+  const tr = row(dom, [
+    String(r.index),
+    formatTime(r.takenUnixMs),
+    name,
+    cellText(r.cell),
+    formatValue(r.value),
+    r.source,
+    r.sensor?.sensorId ?? '',
+    r.fix ? `${r.fix.accuracyM.toFixed(1)} m` : '',
+  ]);
+  tr.dataset.readingId = r.readingId;
+  return tr;
+}
+
+/**
+ * Paints the map of a scene (dashboard-redraw.js mapScene) on the page's canvas, with its
+ * legend; a session without a grid yet only says when the map comes.
+ * @param {Dom} dom
+ * @param {MapScene} scene
+ */
+function paintMap({ $ }, scene) {
+  const s = scene.session;
   if (!s.grid) {
     $('map-caption').textContent = 'The map appears once the grid is placed.';
     return;
   }
-  const toM = (p) => gridMetres(s.grid, p);
-  const ended = Boolean(s.endedUnixMs);
-  const agents = st.agents.filter((a) => a.fix).map((a) => ({
-    ...toM(a.fix), label: a.displayName, colour: agentColour(a.agentId, ids), self: a.agentId === st.selected,
-    gone: phoneStatus(a, ended).gone,
-  }));
-  // People who are gone (or a session that ended) have no goal to show.
-  const goals = ended ? [] : st.agents.filter((a) => a.goal && !a.goal.finished && !phoneStatus(a, false).gone).map((a) => ({
-    colour: agentColour(a.agentId, ids), waypoint: a.goal.waypoint, goal: a.goal.goal, route: a.goal.route,
-    selected: a.agentId === st.selected,
-  }));
-  const readings = [...st.readings.values()].filter((r) => r.fix).map((r) => toM(r.fix));
   const canvas = $('map');
-  const sdScale = sdScaleOf(st);
-  drawField(canvas.getContext('2d'), { grid: s.grid, map: st.map, layer: st.layer, minSpan: minEstimateSpan(s), sdScale, obstacles: s.obstacles, readings, agents, goals });
-  showLegend({ canvas, bar: $('legend-bar'), lo: $('legend-lo'), hi: $('legend-hi'), caption: $('map-caption') }, st.map, st.layer, s, { sdScale });
+  const { map, layer, sdScale, agents, goals } = scene;
+  drawField(canvas.getContext('2d'), {
+    grid: s.grid,
+    map,
+    layer,
+    minSpan: minEstimateSpan(s),
+    sdScale,
+    obstacles: s.obstacles,
+    readings: readingPoints(scene),
+    agents,
+    goals,
+  });
+  showLegend(
+    {
+      canvas,
+      bar: $('legend-bar'),
+      lo: $('legend-lo'),
+      hi: $('legend-hi'),
+      caption: $('map-caption'),
+    },
+    map,
+    layer,
+    s,
+    { sdScale },
+  );
 }
 
-/** The header's health pill and the banner of a refused key: one verdict, not two. */
-function renderHeader(st) {
+/**
+ * The header's health pill and the banner of a refused key: one verdict, not two.
+ * @param {Dom} dom
+ * @param {any} st
+ */
+function renderHeader({ $ }, st) {
   const h = headerStatus(st.health, { keyRefused: st.keyRefused });
   $('health').textContent = h.text;
   $('health').className = `pill ${h.kind}`;
@@ -179,25 +219,67 @@ function renderHeader(st) {
  * The banner of bounds nearly reached: the followed session's readings (counted as the
  * progress figure counts them) and the gateway's own bounds. The fullest session's readings
  * are not said twice when the session's own warning is shown.
+ * @param {Dom} dom
+ * @param {any} st
  */
-function renderLimits(st) {
+function renderLimits({ $ }, st) {
   const s = st.session;
   const own = s ? sessionLimitWarning({ ...s, readings: Math.max(st.lastIndex, s.readings) }) : '';
-  const text = [own, ...gatewayLimitWarnings(st.health, { omit: own ? ['readingsInOneSession'] : [] })].filter(Boolean).join(' ');
+  const text = [
+    own,
+    ...gatewayLimitWarnings(st.health, { omit: own ? ['readingsInOneSession'] : [] }),
+  ]
+    .filter(Boolean)
+    .join(' ');
   $('limit-warning').hidden = !text;
   $('limit-warning').textContent = text;
 }
 
-/** Draws the page from the state (the session panel only while a session is followed). */
-export function render(st) {
-  renderHeader(st);
-  renderLimits(st);
-  $('session').hidden = !st.sessionId;
-  const s = st.session;
-  if (!s) return;
-  const ids = st.agents.map((a) => a.agentId);
-  renderSession(st, s);
-  renderProgress(st, s);
-  renderTables(st, s, ids);
-  renderMap(st, s, ids);
+/**
+ * What the view built, for the unit tests: table rows built, and map paints.
+ * @typedef {{rows: number, paints: number}} Drawn
+ */
+
+/**
+ * The view of the page: → {render(state), drawn}. render draws the page from the state (the
+ * session panel only while a session is followed); the tables and the map keep what they
+ * showed and draw again only what changed. `drawn` counts what was built.
+ * @param {object} [o]
+ * @param {(id: string) => any} [o.byId] the page's element of an id
+ * @param {(tag: string) => any} [o.createElement]
+ * @param {(scene: MapScene) => void} [o.drawMap] paints the map; by default on the page's canvas
+ * @param {() => number} [o.now] the clock, for "last seen"
+ */
+export function createView({
+  byId = (id) => document.getElementById(id),
+  createElement = (tag) => document.createElement(tag),
+  drawMap,
+  now = () => Date.now(),
+} = {}) {
+  /** @type {Dom} */
+  const dom = { $: byId, make: createElement };
+  /** @type {Drawn} */
+  const drawn = { rows: 0, paints: 0 };
+  const syncAgents = rowSync((/** @type {AgentRow} */ a) => agentRow(dom, a));
+  const syncReadings = rowSync((/** @type {ReadingRow} */ r) => readingRow(dom, r));
+  const paint = mapPainter((scene) => {
+    drawn.paints += 1;
+    (drawMap ?? ((x) => paintMap(dom, x)))(scene);
+  });
+
+  /** @param {any} st */
+  function render(st) {
+    renderHeader(dom, st);
+    renderLimits(dom, st);
+    byId('session').hidden = !st.sessionId;
+    const s = st.session;
+    if (!s) return;
+    renderSession(dom, st, s);
+    renderProgress(dom, st, s);
+    drawn.rows += syncAgents(byId('agents').tBodies[0], agentRows(st, now()));
+    drawn.rows += syncReadings(byId('readings').tBodies[0], readingRows(st, READINGS_SHOWN));
+    paint(st);
+  }
+
+  return { render, drawn };
 }

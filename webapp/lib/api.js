@@ -1,3 +1,4 @@
+// @ts-check
 // A small client for the gateway's JSON API (docs/api.md). It never throws on an HTTP error:
 // callers get {status, body} and decide (the outbox, for one, treats statuses differently);
 // it throws only when no answer arrived at all (network down, gateway stopped, timeout).
@@ -22,8 +23,14 @@ export class Api {
    * @param {string} [o.base] origin and prefix; '' for the page's own origin
    * @param {string} [o.token] sent as Authorization: Bearer
    * @param {Function} [o.fetch]
+   * @param {number} [o.timeoutMs] how long a request may wait for its answer
    */
-  constructor({ base = '', token = '', fetch = globalThis.fetch.bind(globalThis), timeoutMs = REQUEST_TIMEOUT_MS } = {}) {
+  constructor({
+    base = '',
+    token = '',
+    fetch = globalThis.fetch.bind(globalThis),
+    timeoutMs = REQUEST_TIMEOUT_MS,
+  } = {}) {
     this.base = base;
     this.token = token;
     this.fetch = fetch;
@@ -34,7 +41,16 @@ export class Api {
     return new Api({ base: this.base, token, fetch: this.fetch, timeoutMs: this.timeoutMs });
   }
 
-  /** → {status, body, retryAfterS}. `body` is parsed JSON, or {} for an empty/non-JSON answer. */
+  /**
+   * → {status, body, retryAfterS}. `body` is parsed JSON, or {} for an empty/non-JSON answer.
+   * @param {string} method
+   * @param {string} path
+   * @param {object} [options]
+   * @param {unknown} [options.body] sent as JSON
+   * @param {string} [options.token] instead of the Api's
+   * @param {string} [options.bodyText] sent as it is (JSON already), instead of `body`
+   * @returns {Promise<{status: number, body: any, retryAfterS: number | undefined}>}
+   */
   async request(method, path, { body, token = this.token, bodyText } = {}) {
     const headers = { Accept: 'application/json' };
     if (token) headers.Authorization = `Bearer ${token}`;
@@ -67,7 +83,11 @@ export class Api {
     }
     const retryAfterHeader = response.headers?.get?.('Retry-After') ?? null;
     const retryAfter = retryAfterHeader === null ? NaN : Number(retryAfterHeader);
-    return { status: response.status, body: parsed, retryAfterS: Number.isFinite(retryAfter) ? retryAfter : undefined };
+    return {
+      status: response.status,
+      body: parsed,
+      retryAfterS: Number.isFinite(retryAfter) ? retryAfter : undefined,
+    };
   }
 
   /** Like request(), but resolves with the body of a 2xx and throws ApiError otherwise. */
@@ -79,13 +99,21 @@ export class Api {
     return r.body;
   }
 
-  get(path, options) { return this.json('GET', path, options); }
-  post(path, body, options = {}) { return this.json('POST', path, { ...options, body }); }
+  get(path, options) {
+    return this.json('GET', path, options);
+  }
+  post(path, body, options = {}) {
+    return this.json('POST', path, { ...options, body });
+  }
 }
 
 /** Path of a session resource; ids are URL-encoded. */
 export function sessionPath(sessionId, ...rest) {
-  return ['/api/v1/sessions', encodeURIComponent(sessionId), ...rest.map((p) => encodeURIComponent(p))].join('/');
+  return [
+    '/api/v1/sessions',
+    encodeURIComponent(sessionId),
+    ...rest.map((p) => encodeURIComponent(p)),
+  ].join('/');
 }
 
 /** Whether the newest map announced (a `map` event's summary) is newer than the one shown. */

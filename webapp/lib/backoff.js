@@ -1,3 +1,4 @@
+// @ts-check
 // Exponential backoff with jitter, shared by the outbox and the event stream.
 //
 // The n-th consecutive failure waits initialMs · factor^(n−1), capped at maxMs, then reduced
@@ -18,8 +19,15 @@ export class Backoff {
   constructor(options = {}, random = Math.random) {
     this.options = { ...DEFAULT_BACKOFF, ...options };
     const { initialMs, factor, maxMs, jitter } = this.options;
-    if (!(initialMs > 0) || !(factor >= 1) || !(maxMs >= initialMs) || !(jitter >= 0 && jitter < 1)) {
-      throw new RangeError('backoff needs initialMs > 0, factor >= 1, maxMs >= initialMs, 0 <= jitter < 1');
+    if (
+      !(initialMs > 0) ||
+      !(factor >= 1) ||
+      !(maxMs >= initialMs) ||
+      !(jitter >= 0 && jitter < 1)
+    ) {
+      throw new RangeError(
+        'backoff needs initialMs > 0, factor >= 1, maxMs >= initialMs, 0 <= jitter < 1',
+      );
     }
     this.random = random;
     this.failures = 0;
@@ -40,9 +48,10 @@ export class Backoff {
     const { initialMs, factor, maxMs, jitter } = { ...DEFAULT_BACKOFF, ...options };
     const exponent = Math.max(0, failures - 1);
     // Compare exponents, not values: factor^exponent overflows to Infinity for long outages.
-    const capped = exponent * Math.log(factor) >= Math.log(maxMs / initialMs)
-      ? maxMs
-      : initialMs * factor ** exponent;
+    const capped =
+      exponent * Math.log(factor) >= Math.log(maxMs / initialMs)
+        ? maxMs
+        : initialMs * factor ** exponent;
     return Math.round(capped * (1 - jitter * random()));
   }
 }

@@ -1,3 +1,4 @@
+// @ts-check
 // Compass heading from DeviceOrientation events, for a phone held flat in portrait.
 //
 // iOS Safari gives `webkitCompassHeading` (degrees clockwise from magnetic north) on plain
@@ -36,7 +37,8 @@ export function compassPlan(win) {
   const DOE = win.DeviceOrientationEvent;
   if (!DOE) return { events: [], needsPermission: false };
   const needsPermission = typeof DOE.requestPermission === 'function';
-  if ('ondeviceorientationabsolute' in win) return { events: ['deviceorientationabsolute'], needsPermission };
+  if ('ondeviceorientationabsolute' in win)
+    return { events: ['deviceorientationabsolute'], needsPermission };
   if ('ondeviceorientation' in win) return { events: ['deviceorientation'], needsPermission };
   return { events: [], needsPermission: false };
 }
@@ -59,5 +61,7 @@ export function compassText({ heading, compass, note = '' }) {
     return `${note || 'compass refused'}: the arrow is north-up; reload the page to be asked again`;
   }
   if (compass === 'none') return 'no compass: the arrow is north-up';
-  return note ? `${note}; until then the arrow is north-up` : 'no compass heading yet: the arrow is north-up';
+  return note
+    ? `${note}; until then the arrow is north-up`
+    : 'no compass heading yet: the arrow is north-up';
 }

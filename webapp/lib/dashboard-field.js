@@ -1,3 +1,4 @@
+// @ts-check
 // The grid a field shape file will give, worked out in the browser before the session is
 // created, so that the form shows the size the gateway will make rather than its defaults.
 //
@@ -47,16 +48,22 @@ function foreignCrs(doc) {
 /** The outer rings ([[lon, lat], …] each) of a GeoJSON (multi)polygon; [] for other geometries. */
 function outerRings(geometry) {
   if (!geometry) return [];
-  if (geometry.type === 'Polygon') return geometry.coordinates?.length ? [geometry.coordinates[0]] : [];
-  if (geometry.type === 'MultiPolygon') return (geometry.coordinates ?? []).filter((p) => p?.length).map((p) => p[0]);
-  if (geometry.type === 'GeometryCollection') return (geometry.geometries ?? []).flatMap(outerRings);
+  if (geometry.type === 'Polygon')
+    return geometry.coordinates?.length ? [geometry.coordinates[0]] : [];
+  if (geometry.type === 'MultiPolygon')
+    return (geometry.coordinates ?? []).filter((p) => p?.length).map((p) => p[0]);
+  if (geometry.type === 'GeometryCollection')
+    return (geometry.geometries ?? []).flatMap(outerRings);
   return [];
 }
 
 function polygonsOfGeojson(doc) {
-  const features = doc.type === 'FeatureCollection' ? doc.features ?? []
-    : doc.type === 'Feature' ? [doc]
-      : [{ type: 'Feature', properties: {}, geometry: doc }];
+  const features =
+    doc.type === 'FeatureCollection'
+      ? (doc.features ?? [])
+      : doc.type === 'Feature'
+        ? [doc]
+        : [{ type: 'Feature', properties: {}, geometry: doc }];
   return features
     .map((f) => ({ role: roleOf(f?.properties), rings: outerRings(f?.geometry) }))
     .filter((p) => p.rings.length);
@@ -69,15 +76,27 @@ const tagText = (xml, tag) => {
 
 function polygonsOfKml(text) {
   const placemarks = text.match(/<(?:\w+:)?Placemark\b[\s\S]*?<\/(?:\w+:)?Placemark>/gi) ?? [];
-  return placemarks.map((p) => {
-    const fields = { name: tagText(p, 'name') };
-    // <Data name="role"><value>…</value></Data> or <SimpleData name="role">…</SimpleData>
-    const data = p.match(/<(?:\w+:)?(?:Simple)?Data\s+name="role"[^>]*>([\s\S]*?)<\/(?:\w+:)?(?:Simple)?Data>/i);
-    if (data) fields.role = tagText(data[1], 'value') ?? data[1].trim();
-    const rings = [...p.matchAll(/<(?:\w+:)?outerBoundaryIs\b[\s\S]*?<(?:\w+:)?coordinates>([\s\S]*?)<\/(?:\w+:)?coordinates>/gi)]
-      .map((m) => m[1].trim().split(/\s+/).map((t) => t.split(',').slice(0, 2).map(Number)));
-    return { role: roleOf(fields), rings };
-  }).filter((p) => p.rings.length);
+  return placemarks
+    .map((p) => {
+      const fields = { name: tagText(p, 'name') };
+      // <Data name="role"><value>…</value></Data> or <SimpleData name="role">…</SimpleData>
+      const data = p.match(
+        /<(?:\w+:)?(?:Simple)?Data\s+name="role"[^>]*>([\s\S]*?)<\/(?:\w+:)?(?:Simple)?Data>/i,
+      );
+      if (data) fields.role = tagText(data[1], 'value') ?? data[1].trim();
+      const rings = [
+        ...p.matchAll(
+          /<(?:\w+:)?outerBoundaryIs\b[\s\S]*?<(?:\w+:)?coordinates>([\s\S]*?)<\/(?:\w+:)?coordinates>/gi,
+        ),
+      ].map((m) =>
+        m[1]
+          .trim()
+          .split(/\s+/)
+          .map((t) => t.split(',').slice(0, 2).map(Number)),
+      );
+      return { role: roleOf(fields), rings };
+    })
+    .filter((p) => p.rings.length);
 }
 
 /**
@@ -88,7 +107,8 @@ function polygonsOfKml(text) {
 export function fieldGridPreview(text, cellSizeM) {
   const doc = String(text ?? '').trim();
   if (!doc) return { error: 'no field file' };
-  if (!(cellSizeM >= 0.5 && cellSizeM <= 1000)) return { error: 'the cell size must be from 0.5 to 1000 m' };
+  if (!(cellSizeM >= 0.5 && cellSizeM <= 1000))
+    return { error: 'the cell size must be from 0.5 to 1000 m' };
   let polygons;
   if (doc.startsWith('<')) {
     polygons = polygonsOfKml(doc);
@@ -99,18 +119,24 @@ export function fieldGridPreview(text, cellSizeM) {
     } catch {
       return { error: 'the file is not GeoJSON or KML' };
     }
-    if (foreignCrs(parsed)) return { error: 'the file is in another coordinate system: the gateway converts it' };
+    if (foreignCrs(parsed))
+      return { error: 'the file is in another coordinate system: the gateway converts it' };
     polygons = polygonsOfGeojson(parsed);
   }
   let boundaries = polygons.filter((p) => p.role === 'boundary');
   const unnamed = polygons.filter((p) => !p.role);
   if (!boundaries.length && polygons.length === 1 && unnamed.length === 1) boundaries = unnamed;
-  if (boundaries.length !== 1) return { error: `the file has ${boundaries.length} boundary polygons, not one` };
-  const points = boundaries[0].rings.flat()
+  if (boundaries.length !== 1)
+    return { error: `the file has ${boundaries.length} boundary polygons, not one` };
+  const points = boundaries[0].rings
+    .flat()
     .filter((c) => Array.isArray(c) && Number.isFinite(c[0]) && Number.isFinite(c[1]))
     .map(([lonDeg, latDeg]) => ({ latDeg, lonDeg }));
-  if (points.length < 3 || points.some((p) => Math.abs(p.latDeg) > 90 || Math.abs(p.lonDeg) > 180)) {
-    return { error: 'the boundary\'s coordinates are not WGS84 longitude, latitude' };
+  if (
+    points.length < 3 ||
+    points.some((p) => Math.abs(p.latDeg) > 90 || Math.abs(p.lonDeg) > 180)
+  ) {
+    return { error: "the boundary's coordinates are not WGS84 longitude, latitude" };
   }
   // The frame at the bounding box's south-west corner, moved (once) so that every vertex has
   // east, north ≥ 0: meridians converge, so the corner in degrees is not quite the one in metres.
@@ -129,5 +155,10 @@ export function fieldGridPreview(text, cellSizeM) {
     if (minE >= 0 && minN >= 0) break;
     origin = fromLocal(origin, { eastM: minE, northM: minN });
   }
-  return { widthCells: cellsAcross(eastM, cellSizeM), heightCells: cellsAcross(northM, cellSizeM), eastM, northM };
+  return {
+    widthCells: cellsAcross(eastM, cellSizeM),
+    heightCells: cellsAcross(northM, cellSizeM),
+    eastM,
+    northM,
+  };
 }

@@ -1,3 +1,4 @@
+// @ts-check
 // The dashboard's laptop key: taken from the link `bionic up` prints (`#laptop=<key>` in the
 // fragment), again whenever a new link is opened in the same tab, and recognised when the
 // gateway no longer knows it. Each `bionic up` makes a new key, so a tab left open across a
@@ -28,7 +29,7 @@ export function isKeyRefused(status, body) {
 
 /** What the page says while its key is refused, in place of "offline" or "unknown token". */
 export const KEY_REFUSED_TEXT =
-  'The laptop\'s gateway was restarted and made a new laptop key, so it no longer knows the one this page has. ' +
+  "The laptop's gateway was restarted and made a new laptop key, so it no longer knows the one this page has. " +
   'Open the dashboard link that `bionic up` printed last (in this tab is fine): the page picks it up and carries on. ' +
   'From another machine, paste the admin token the gateway printed at its start.';
 
@@ -43,7 +44,8 @@ export const KEY_REFUSED_BADGE = 'new key needed';
  */
 export function headerStatus(health, { keyRefused = false } = {}) {
   if (health === undefined) return { text: 'gateway …', kind: '', detail: '' };
-  if (!health) return { text: 'gateway unreachable', kind: 'bad', detail: 'Is `bionic up` still running?' };
+  if (!health)
+    return { text: 'gateway unreachable', kind: 'bad', detail: 'Is `bionic up` still running?' };
   const num = (v) => (v === undefined || v === null || v === '' ? 0 : Number(v));
   const facts = [
     health.version ? `v${health.version}` : '',
@@ -52,10 +54,20 @@ export function headerStatus(health, { keyRefused = false } = {}) {
     ...(health.problems ?? []),
   ];
   if (keyRefused) {
-    return { text: 'gateway restarted', kind: 'bad', detail: ['new key needed: open the link `bionic up` printed last', ...facts].filter(Boolean).join(' · ') };
+    return {
+      text: 'gateway restarted',
+      kind: 'bad',
+      detail: ['new key needed: open the link `bionic up` printed last', ...facts]
+        .filter(Boolean)
+        .join(' · '),
+    };
   }
   const status = health.status ?? '?';
-  return { text: `gateway ${status}`, kind: status === 'ok' ? 'ok' : 'warn', detail: facts.filter(Boolean).join(' · ') };
+  return {
+    text: `gateway ${status}`,
+    kind: status === 'ok' ? 'ok' : 'warn',
+    detail: facts.filter(Boolean).join(' · '),
+  };
 }
 
 /**

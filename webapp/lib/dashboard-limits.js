@@ -1,3 +1,4 @@
+// @ts-check
 // What the dashboard says before a bound of the gateway is reached: the session followed
 // nearing the most readings it can hold (`readingsMax`, beyond which each reading is refused
 // with 422), and the gateway's own bounds (/healthz `limits`) nearing their max. A bound
@@ -33,8 +34,10 @@ export function sessionLimitWarning(session, { locales = browserLocales() } = {}
   if (readings >= max) {
     return `This session is full: it holds ${count(readings)} readings, the most it can; new readings are refused.`;
   }
-  return `This session holds ${count(readings)} of the ${count(max)} readings it can hold; readings beyond that are refused. ` +
-    'End it and start a new session to go on.';
+  return (
+    `This session holds ${count(readings)} of the ${count(max)} readings it can hold; readings beyond that are refused. ` +
+    'End it and start a new session to go on.'
+  );
 }
 
 // Per bound's name: what is counted (after "used of max") and what comes once it is reached.
@@ -42,20 +45,31 @@ const LIMIT_WORDS = Object.freeze({
   sessions: { label: 'sessions running', then: 'new sessions will soon be refused' },
   agents: { label: 'people joined', then: 'new joins will soon be refused' },
   readings: { label: 'readings in the gateway', then: 'new readings will soon be refused' },
-  readingsInOneSession: { label: 'readings in the fullest session', then: 'its new readings will soon be refused' },
+  readingsInOneSession: {
+    label: 'readings in the fullest session',
+    then: 'its new readings will soon be refused',
+  },
   krigingMemoryMb: {
-    label: 'MiB of the kriging service\'s memory budget are committed to the sessions it keeps',
+    label: "MiB of the kriging service's memory budget are committed to the sessions it keeps",
     then: 'a new session, or a large grid, will soon be refused',
   },
   eventStreams: { label: 'live event streams', then: 'new event streams will soon be refused' },
   connections: { label: 'connections open', then: 'new connections will soon be refused' },
-  connectionsHttps: { label: 'HTTPS connections open', then: 'new phone connections will soon be refused' },
-  connectionsLoopback: { label: 'loopback connections open', then: 'new connections from the laptop will soon be refused' },
+  connectionsHttps: {
+    label: 'HTTPS connections open',
+    then: 'new phone connections will soon be refused',
+  },
+  connectionsLoopback: {
+    label: 'loopback connections open',
+    then: 'new connections from the laptop will soon be refused',
+  },
 });
 
 /** One bound's words: the known ones', or its name and "more will soon be refused". */
 function limitWords(name) {
-  return Object.hasOwn(LIMIT_WORDS, name) ? LIMIT_WORDS[name] : { label: name, then: 'more will soon be refused' };
+  return Object.hasOwn(LIMIT_WORDS, name)
+    ? LIMIT_WORDS[name]
+    : { label: name, then: 'more will soon be refused' };
 }
 
 /**

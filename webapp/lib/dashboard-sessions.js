@@ -1,3 +1,4 @@
+// @ts-check
 // The dashboard's session list: the active sessions first, the ended ones in their own part,
 // newest first, only the newest few of them unless all are asked for (a laboratory that runs a
 // session a day has a thousand after a few years, and the list is redrawn every few seconds);
@@ -18,7 +19,9 @@ const endedAt = (s) => s.endedUnixMs || s.createdUnixMs;
  * (the one followed, `keep`, is kept in the list however old); `hidden` how many are left out.
  */
 export function sessionGroups(sessions, { showAll = false, limit = ENDED_SHOWN, keep = '' } = {}) {
-  const active = sessions.filter((s) => !s.endedUnixMs).sort((a, b) => b.createdUnixMs - a.createdUnixMs);
+  const active = sessions
+    .filter((s) => !s.endedUnixMs)
+    .sort((a, b) => b.createdUnixMs - a.createdUnixMs);
   const all = sessions.filter((s) => s.endedUnixMs).sort((a, b) => endedAt(b) - endedAt(a));
   let ended = showAll ? all : all.slice(0, limit);
   if (!showAll && keep && !ended.some((s) => s.sessionId === keep)) {
@@ -37,8 +40,10 @@ export function sessionToOpen(sessions, wanted = '') {
 
 /** A session's line in the header's list. */
 export function sessionOptionText(s, locales = browserLocales()) {
-  return `${s.name || s.sessionId} · ${formatCount(s.readings, locales)} readings · ${formatDateTime(s.createdUnixMs, locales)}` +
-    `${s.start ? ` · ${startRuleText(s)}` : ''}${s.endedUnixMs ? ' · ended' : ''}`;
+  return (
+    `${s.name || s.sessionId} · ${formatCount(s.readings, locales)} readings · ${formatDateTime(s.createdUnixMs, locales)}` +
+    `${s.start ? ` · ${startRuleText(s)}` : ''}${s.endedUnixMs ? ' · ended' : ''}`
+  );
 }
 
 /** An ended session's row: {name, created, ended, readings} in the browser's language. */
@@ -60,9 +65,18 @@ export function exportLinks(s, token) {
   const query = token ? `?token=${encodeURIComponent(token)}` : '';
   const links = [
     { kind: 'csv', label: 'CSV', href: `${sessionPath(s.sessionId, 'export.csv')}${query}` },
-    { kind: 'geojson', label: 'GeoJSON', href: `${sessionPath(s.sessionId, 'export.geojson')}${query}` },
+    {
+      kind: 'geojson',
+      label: 'GeoJSON',
+      href: `${sessionPath(s.sessionId, 'export.geojson')}${query}`,
+    },
   ];
-  if (s.readings > 0) links.push({ kind: 'tif', label: 'GeoTIFF', href: `${sessionPath(s.sessionId, 'export.tif')}${query}` });
+  if (s.readings > 0)
+    links.push({
+      kind: 'tif',
+      label: 'GeoTIFF',
+      href: `${sessionPath(s.sessionId, 'export.tif')}${query}`,
+    });
   return links;
 }
 
@@ -74,8 +88,10 @@ export function deletePath(sessionId) {
 /** The question asked before deleting. */
 export function deleteQuestion(s) {
   const n = s.readings;
-  return `Delete "${s.name || s.sessionId}" and its ${n} reading${n === 1 ? '' : 's'} for good? ` +
-    'Download the exports first if you still need them.';
+  return (
+    `Delete "${s.name || s.sessionId}" and its ${n} reading${n === 1 ? '' : 's'} for good? ` +
+    'Download the exports first if you still need them.'
+  );
 }
 
 /**
@@ -88,8 +104,10 @@ export function deleteOutcome(status, body, name = '') {
   const reason = body?.error ? `: ${body.error}` : '';
   if (status === 200 && body?.deleted) return { ok: true, text: `${what} was deleted.` };
   if (status === 0) return { ok: false, text: 'The gateway does not answer; nothing was deleted.' };
-  if (status === 409) return { ok: false, text: `${what} is still active: end it before deleting it.` };
+  if (status === 409)
+    return { ok: false, text: `${what} is still active: end it before deleting it.` };
   if (status === 404) return { ok: true, text: `${what} is no longer on the gateway.` };
-  if (status === 400) return { ok: false, text: `The gateway did not take the confirmation${reason}.` };
+  if (status === 400)
+    return { ok: false, text: `The gateway did not take the confirmation${reason}.` };
   return { ok: false, text: `The gateway refused${reason || ` (HTTP ${status})`}.` };
 }

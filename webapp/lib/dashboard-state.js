@@ -1,3 +1,4 @@
+// @ts-check
 // The dashboard's state, in one place, changed only through the named transitions below (the
 // same design as phone-state.js: a frozen state replaced by each transition, subscribers told
 // with (state, previous, transition name); a transition that changes nothing returns false and
@@ -15,6 +16,7 @@ import { Store, commit } from './state-cell.js';
 import { parseJoinFragment } from './validate.js';
 import { uncertaintyScale } from './map-view.js';
 import { KEY_REFUSED_BADGE } from './dashboard-key.js';
+import { ReadingLog } from './reading-log.js';
 
 export const LINK_STATES = Object.freeze(['connecting', 'live', 'offline']);
 export const MAP_LAYERS = Object.freeze(['estimate', 'variance']);
@@ -22,36 +24,30 @@ export const MAP_LAYERS = Object.freeze(['estimate', 'variance']);
 export function initialDashboardState(adminToken = '') {
   return Object.freeze({
     adminToken,
-    sessions: Object.freeze([]),   // the gateway's list, proto.session() each
+    sessions: Object.freeze([]), // the gateway's list, proto.session() each
     joinTokens: Object.freeze({}), // sessionId → join token learned this page's lifetime
-    offeredCreate: false,          // the create form was offered once for an empty list
-    fieldText: '',                 // the chosen field shape file's text
-    sessionId: '',                 // the session followed
+    offeredCreate: false, // the create form was offered once for an empty list
+    fieldText: '', // the chosen field shape file's text
+    sessionId: '', // the session followed
     session: null,
-    token: '',                     // its join token, for session-scoped reads without an admin token
+    token: '', // its join token, for session-scoped reads without an admin token
     joinUrl: '',
     summary: null,
     map: null,
     agents: Object.freeze([]),
-    readings: new Map(),           // index → reading (never changed in place: replaced)
-    lastIndex: 0,                  // the newest reading index known without a gap
+    readings: new ReadingLog(), // index → reading (reading-log.js: grows without a copy)
+    lastIndex: 0, // the newest reading index known without a gap
     layer: 'estimate',
     link: 'connecting',
-    selected: '',                  // the person whose goal and route the map shows
-    keyRefused: false,             // the gateway answered "unknown token" to adminToken
-    health: undefined,             // the last /healthz answer; undefined before the first, null when none came
-    showAllEnded: false,           // the list shows every ended session, not only the newest
-    deleting: null,                // {sessionId, step: 'confirm' | 'sending'} while a delete is asked
-    deleteNote: null,              // {sessionId, ok, text}: how the last delete went
+    selected: '', // the person whose goal and route the map shows
+    keyRefused: false, // the gateway answered "unknown token" to adminToken
+    health: undefined, // the last /healthz answer; undefined before the first, null when none came
+    showAllEnded: false, // the list shows every ended session, not only the newest
+    deleting: null, // {sessionId, step: 'confirm' | 'sending'} while a delete is asked
+    deleteNote: null, // {sessionId, ok, text}: how the last delete went
     uncertaintyScales: Object.freeze({}), // sessionId → the uncertainty scale kept (map-view.js)
   });
 }
-
-const withReadings = (readings, list) => {
-  const next = new Map(readings);
-  for (const r of list) next.set(r.index, r);
-  return next;
-};
 
 export class DashboardStore extends Store {
   constructor(state = initialDashboardState()) {
@@ -64,7 +60,10 @@ export class DashboardStore extends Store {
 
   /** An admin token typed in (or '' to use the laptop key no more); it is not known to be refused. */
   adminTokenSet(token) {
-    return this.#apply('adminTokenSet', { adminToken: String(token ?? '').trim(), keyRefused: false });
+    return this.#apply('adminTokenSet', {
+      adminToken: String(token ?? '').trim(),
+      keyRefused: false,
+    });
   }
 
   /**
@@ -99,7 +98,10 @@ export class DashboardStore extends Store {
     const { deleting } = this.state;
     // A session deleted elsewhere meanwhile has nothing left to confirm.
     const stillThere = !deleting || sessions.some((s) => s.sessionId === deleting.sessionId);
-    return this.#apply('sessionsListed', { sessions: Object.freeze([...sessions]), deleting: stillThere ? deleting : null });
+    return this.#apply('sessionsListed', {
+      sessions: Object.freeze([...sessions]),
+      deleting: stillThere ? deleting : null,
+    });
   }
 
   /** "Show all" / "show the newest" of the ended sessions. */
@@ -114,7 +116,10 @@ export class DashboardStore extends Store {
   deleteAsked(sessionId) {
     const s = this.state.sessions.find((x) => x.sessionId === sessionId);
     if (!s || !s.endedUnixMs || this.state.deleting?.step === 'sending') return false;
-    return this.#apply('deleteAsked', { deleting: Object.freeze({ sessionId, step: 'confirm' }), deleteNote: null });
+    return this.#apply('deleteAsked', {
+      deleting: Object.freeze({ sessionId, step: 'confirm' }),
+      deleteNote: null,
+    });
   }
 
   /** The confirmation declined. */
@@ -141,10 +146,20 @@ export class DashboardStore extends Store {
   deleteAnswered(sessionId, outcome) {
     const d = this.state.deleting;
     if (!d || d.sessionId !== sessionId || d.step !== 'sending') return false;
-    const changes = { deleting: null, deleteNote: Object.freeze({ sessionId, ok: Boolean(outcome?.ok), text: String(outcome?.text ?? '') }) };
+    const changes = {
+      deleting: null,
+      deleteNote: Object.freeze({
+        sessionId,
+        ok: Boolean(outcome?.ok),
+        text: String(outcome?.text ?? ''),
+      }),
+    };
     if (outcome?.ok) {
-      changes.sessions = Object.freeze(this.state.sessions.filter((s) => s.sessionId !== sessionId));
-      const { [sessionId]: _, ...scales } = this.state.uncertaintyScales;
+      changes.sessions = Object.freeze(
+        this.state.sessions.filter((s) => s.sessionId !== sessionId),
+      );
+      const scales = { ...this.state.uncertaintyScales };
+      delete scales[sessionId];
       changes.uncertaintyScales = Object.freeze(scales);
       if (this.state.sessionId === sessionId) Object.assign(changes, this.#closed());
     }
@@ -154,8 +169,17 @@ export class DashboardStore extends Store {
   /** Following no session any more (its panel empties). */
   #closed() {
     return {
-      sessionId: '', session: null, token: '', joinUrl: '', summary: null, map: null,
-      agents: Object.freeze([]), readings: new Map(), lastIndex: 0, selected: '', link: 'connecting',
+      sessionId: '',
+      session: null,
+      token: '',
+      joinUrl: '',
+      summary: null,
+      map: null,
+      agents: Object.freeze([]),
+      readings: new ReadingLog(),
+      lastIndex: 0,
+      selected: '',
+      link: 'connecting',
     };
   }
 
@@ -171,8 +195,11 @@ export class DashboardStore extends Store {
 
   /** A session was created here: its join token is known for the rest of the page's life. */
   sessionCreated(sessionId, joinToken) {
-    if (typeof sessionId !== 'string' || !sessionId) throw new TypeError('sessionCreated: a session needs its id');
-    return this.#apply('sessionCreated', { joinTokens: Object.freeze({ ...this.state.joinTokens, [sessionId]: joinToken ?? '' }) });
+    if (typeof sessionId !== 'string' || !sessionId)
+      throw new TypeError('sessionCreated: a session needs its id');
+    return this.#apply('sessionCreated', {
+      joinTokens: Object.freeze({ ...this.state.joinTokens, [sessionId]: joinToken ?? '' }),
+    });
   }
 
   /**
@@ -180,21 +207,36 @@ export class DashboardStore extends Store {
    * the join token the creation answer's, one learned earlier, or the join URL's fragment.
    */
   sessionOpened(sessionId, created = null) {
-    if (typeof sessionId !== 'string' || !sessionId) throw new TypeError('sessionOpened: a session needs its id');
+    if (typeof sessionId !== 'string' || !sessionId)
+      throw new TypeError('sessionOpened: a session needs its id');
     const listed = this.state.sessions.find((s) => s.sessionId === sessionId);
     const joinUrl = created?.joinUrl ?? listed?.joinUrl ?? '';
-    const token = created?.joinToken ?? this.state.joinTokens[sessionId]
-      ?? parseJoinFragment(new URL(joinUrl || 'http://x/').hash).joinToken;
+    const token =
+      created?.joinToken ??
+      this.state.joinTokens[sessionId] ??
+      parseJoinFragment(new URL(joinUrl || 'http://x/').hash).joinToken;
     return this.#apply('sessionOpened', {
-      sessionId, joinUrl, token, session: null, summary: null, map: null,
-      agents: Object.freeze([]), readings: new Map(), lastIndex: 0, selected: '', link: 'connecting',
+      sessionId,
+      joinUrl,
+      token,
+      session: null,
+      summary: null,
+      map: null,
+      agents: Object.freeze([]),
+      readings: new ReadingLog(),
+      lastIndex: 0,
+      selected: '',
+      link: 'connecting',
     });
   }
 
   /** The session as the gateway told it; it may bring a newer join URL. */
   sessionUpdated(session) {
     if (!session || (session.sessionId && session.sessionId !== this.state.sessionId)) return false;
-    return this.#apply('sessionUpdated', { session, joinUrl: session.joinUrl || this.state.joinUrl });
+    return this.#apply('sessionUpdated', {
+      session,
+      joinUrl: session.joinUrl || this.state.joinUrl,
+    });
   }
 
   agentsListed(agents) {
@@ -210,14 +252,24 @@ export class DashboardStore extends Store {
 
   /** A map fetched for `sessionId`; one for another session or older than the shown is ignored. */
   mapReceived(sessionId, map) {
-    if (!map || sessionId !== this.state.sessionId || (this.state.map && map.version < this.state.map.version)) return false;
+    if (
+      !map ||
+      sessionId !== this.state.sessionId ||
+      (this.state.map && map.version < this.state.map.version)
+    )
+      return false;
     const { session, uncertaintyScales } = this.state;
     const span = session ? session.valueMax - session.valueMin : 0;
-    const scale = uncertaintyScale(uncertaintyScales[sessionId] ?? 0, map, { obstacles: session?.obstacles ?? [], maxSd: span > 0 ? span : Infinity });
+    const scale = uncertaintyScale(uncertaintyScales[sessionId] ?? 0, map, {
+      obstacles: session?.obstacles ?? [],
+      maxSd: span > 0 ? span : Infinity,
+    });
     return this.#apply('mapReceived', {
       map,
-      uncertaintyScales: scale === (uncertaintyScales[sessionId] ?? 0) ? uncertaintyScales
-        : Object.freeze({ ...uncertaintyScales, [sessionId]: scale }),
+      uncertaintyScales:
+        scale === (uncertaintyScales[sessionId] ?? 0)
+          ? uncertaintyScales
+          : Object.freeze({ ...uncertaintyScales, [sessionId]: scale }),
     });
   }
 
@@ -228,7 +280,10 @@ export class DashboardStore extends Store {
   readingArrived(reading) {
     const { lastIndex, readings } = this.state;
     if (reading.index === lastIndex + 1) {
-      this.#apply('readingArrived', { readings: withReadings(readings, [reading]), lastIndex: reading.index });
+      this.#apply('readingArrived', {
+        readings: readings.with([reading]),
+        lastIndex: reading.index,
+      });
       return 'added';
     }
     return reading.index > lastIndex ? 'gap' : 'known';
@@ -240,14 +295,15 @@ export class DashboardStore extends Store {
     const { lastIndex, readings } = this.state;
     const maxIndex = list.readings.reduce((m, r) => Math.max(m, r.index), lastIndex);
     return this.#apply('readingsListed', {
-      readings: list.readings.length ? withReadings(readings, list.readings) : readings,
+      readings: readings.with(list.readings),
       lastIndex: Math.max(maxIndex, list.nextAfter || 0),
     });
   }
 
   /** LinkMonitor's verdict on the session's event stream. */
   linkChanged(link) {
-    if (!LINK_STATES.includes(link)) throw new RangeError(`linkChanged: unknown link state '${link}'`);
+    if (!LINK_STATES.includes(link))
+      throw new RangeError(`linkChanged: unknown link state '${link}'`);
     return this.#apply('linkChanged', { link });
   }
 
@@ -258,7 +314,9 @@ export class DashboardStore extends Store {
 
   /** A click on a person's row: shows their goal and route, a second click hides it. */
   agentToggled(agentId) {
-    return this.#apply('agentToggled', { selected: this.state.selected === agentId ? '' : String(agentId ?? '') });
+    return this.#apply('agentToggled', {
+      selected: this.state.selected === agentId ? '' : String(agentId ?? ''),
+    });
   }
 }
 
@@ -283,7 +341,7 @@ export function sessionToken(state) {
 export function startRuleText(session, { people = false } = {}) {
   const start = session?.start ?? '';
   if (!start) return '';
-  if (start === 'users') return 'start: users\' choice';
+  if (start === 'users') return "start: users' choice";
   const team = people && session.startTeamSize > 0 ? `, spots for ${session.startTeamSize}` : '';
   return `start: ${start}${team}`;
 }

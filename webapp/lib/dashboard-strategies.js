@@ -1,3 +1,4 @@
+// @ts-check
 // The swarm strategies the gateway offers (GET /api/v1/strategies), for the "new session"
 // form. The gateway is the only authority on them: new ones appear without a new web app, so
 // nothing here names a strategy; it only checks the answer's shape and turns it into options.
@@ -6,7 +7,7 @@ export const STRATEGIES_PATH = '/api/v1/strategies';
 
 // The one option shown while the list is unknown (loading, or the gateway did not give it):
 // an empty value leaves the choice to the gateway, which also checks any name sent.
-export const SERVER_DEFAULT_TEXT = 'the gateway\'s default';
+export const SERVER_DEFAULT_TEXT = "the gateway's default";
 
 const FLAGS = ['usesMap', 'singleAgent', 'external'];
 
@@ -18,22 +19,27 @@ const FLAGS = ['usesMap', 'singleAgent', 'external'];
  * is never half shown.
  */
 export function parseStrategyList(json) {
-  const fail = (why) => { throw new TypeError(`The strategy list is malformed: ${why}.`); };
+  const fail = (why) => {
+    throw new TypeError(`The strategy list is malformed: ${why}.`);
+  };
   if (json === null || typeof json !== 'object' || Array.isArray(json)) fail('not an object');
   if (!Array.isArray(json.strategies)) fail('"strategies" is not a list');
   if (json.strategies.length === 0) fail('it names no strategy');
   const seen = new Set();
   const strategies = json.strategies.map((s, i) => {
-    if (s === null || typeof s !== 'object' || Array.isArray(s)) fail(`entry ${i} is not an object`);
+    if (s === null || typeof s !== 'object' || Array.isArray(s))
+      fail(`entry ${i} is not an object`);
     if (typeof s.name !== 'string' || s.name.trim() === '') fail(`entry ${i} has no name`);
     if (seen.has(s.name)) fail(`"${s.name}" is listed twice`);
     seen.add(s.name);
     for (const text of ['label', 'summary']) {
-      if (s[text] !== undefined && typeof s[text] !== 'string') fail(`the ${text} of "${s.name}" is not text`);
+      if (s[text] !== undefined && typeof s[text] !== 'string')
+        fail(`the ${text} of "${s.name}" is not text`);
     }
     const entry = { name: s.name, label: s.label || s.name, summary: s.summary ?? '' };
     for (const flag of FLAGS) {
-      if (s[flag] !== undefined && typeof s[flag] !== 'boolean') fail(`"${flag}" of "${s.name}" is not true or false`);
+      if (s[flag] !== undefined && typeof s[flag] !== 'boolean')
+        fail(`"${flag}" of "${s.name}" is not true or false`);
       entry[flag] = s[flag] === true;
     }
     return entry;

@@ -1,3 +1,4 @@
+// @ts-check
 // The gateway's Server-Sent Events stream with a reconnection policy.
 //
 // EventSource reconnects by itself after a dropped connection (and sends Last-Event-ID, so the
@@ -22,10 +23,11 @@ export class EventStream {
    * @param {string[]} o.events event names to listen to
    * @param {(type: string, data: object, lastEventId: string) => void} o.onEvent
    * @param {(status: 'connecting'|'open'|'retrying'|'closed', detail?: object) => void} [o.onStatus]
-   * @param {Function} [o.EventSource] constructor, injectable for tests
+   * @param {new (url: string) => EventSource} [o.EventSource] constructor, injectable for tests
    * @param {object} [o.backoff] options of backoff.js
    * @param {() => number} [o.random]
-   * @param {Function} [o.setTimer] / [o.clearTimer]
+   * @param {(fn: () => void, ms: number) => any} [o.setTimer] like setTimeout
+   * @param {(timer: any) => void} [o.clearTimer] like clearTimeout
    */
   constructor(o) {
     this.url = o.url;
@@ -111,7 +113,7 @@ export class EventStream {
         try {
           data = JSON.parse(event.data);
         } catch {
-          return;  // not an event of this API; nothing to act on
+          return; // not an event of this API; nothing to act on
         }
         this.onEvent(type, data, event.lastEventId ?? '');
       });

@@ -1,3 +1,4 @@
+// @ts-check
 // How numbers, units and times read on the phone and the dashboard: in the browser's language
 // (its decimal separator, its date order), with a fixed number of decimals per magnitude and
 // units with proper superscripts.
@@ -27,7 +28,10 @@ export function formatCount(n, locales = browserLocales()) {
 
 /** "m3/m3" → "m³/m³", "cm2" → "cm²": a 2 or 3 right after a unit's letter is a power. */
 export function unitText(unit) {
-  return String(unit ?? '').replace(/([A-Za-zµ])([23])(?![0-9])/g, (_, letter, power) => letter + (power === '2' ? '²' : '³'));
+  return String(unit ?? '').replace(
+    /([A-Za-zµ])([23])(?![0-9])/g,
+    (_, letter, power) => letter + (power === '2' ? '²' : '³'),
+  );
 }
 
 /**
@@ -36,18 +40,27 @@ export function unitText(unit) {
  */
 export function formatValue(v, unit = '', locales = browserLocales()) {
   const digits = Math.abs(v) < 10 ? 3 : 1;
-  const text = formatter(Intl.NumberFormat, locales, { minimumFractionDigits: digits, maximumFractionDigits: digits }).format(v);
+  const text = formatter(Intl.NumberFormat, locales, {
+    minimumFractionDigits: digits,
+    maximumFractionDigits: digits,
+  }).format(v);
   return unit ? `${text} ${unitText(unit)}` : text;
 }
 
 /** A time of day, "14:05:09" or "2:05:09 PM" as the browser's language writes it. */
 export function formatTime(ms, locales = browserLocales()) {
-  return formatter(Intl.DateTimeFormat, locales, { hour: '2-digit', minute: '2-digit', second: '2-digit' }).format(new Date(ms));
+  return formatter(Intl.DateTimeFormat, locales, {
+    hour: '2-digit',
+    minute: '2-digit',
+    second: '2-digit',
+  }).format(new Date(ms));
 }
 
 /** A date and time, "23.12.2026, 14:05" or "12/23/2026, 2:05 PM" by the browser's language. */
 export function formatDateTime(ms, locales = browserLocales()) {
-  return formatter(Intl.DateTimeFormat, locales, { dateStyle: 'short', timeStyle: 'short' }).format(new Date(ms));
+  return formatter(Intl.DateTimeFormat, locales, { dateStyle: 'short', timeStyle: 'short' }).format(
+    new Date(ms),
+  );
 }
 
 /**
@@ -56,5 +69,9 @@ export function formatDateTime(ms, locales = browserLocales()) {
  */
 export function formatSignificant(v, digits = 3, locales = browserLocales()) {
   if (!Number.isFinite(v)) return String(v);
-  return formatter(Intl.NumberFormat, locales, { minimumSignificantDigits: digits, maximumSignificantDigits: digits, useGrouping: false }).format(v);
+  return formatter(Intl.NumberFormat, locales, {
+    minimumSignificantDigits: digits,
+    maximumSignificantDigits: digits,
+    useGrouping: false,
+  }).format(v);
 }

@@ -1,3 +1,4 @@
+// @ts-check
 // Geometry between WGS84 fixes and the session grid.
 //
 // Frame: a local east/north plane tangent at the grid origin (the south-west corner of cell
@@ -39,7 +40,11 @@ function deltaLonDeg(fromDeg, toDeg) {
 export function toLocal(origin, point) {
   const { meridianM, primeVerticalM } = radiiOfCurvature(origin.latDeg);
   return {
-    eastM: primeVerticalM * Math.cos(origin.latDeg * DEG) * deltaLonDeg(origin.lonDeg, point.lonDeg) * DEG,
+    eastM:
+      primeVerticalM *
+      Math.cos(origin.latDeg * DEG) *
+      deltaLonDeg(origin.lonDeg, point.lonDeg) *
+      DEG,
     northM: meridianM * (point.latDeg - origin.latDeg) * DEG,
   };
 }

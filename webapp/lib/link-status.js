@@ -1,3 +1,4 @@
+// @ts-check
 // Whether the laptop is reachable, from evidence rather than from the event stream's state.
 //
 // A network that swallows packets (walking out of Wi-Fi range, a hotspot that went to sleep)
@@ -19,9 +20,9 @@ export class LinkMonitor {
     this.heartbeatMs = heartbeatMs;
     this.startedMs = now();
     this.streamOpen = false;
-    this.lastBeatMs = -Infinity;     // a heartbeat or any event of the stream
-    this.lastSuccessMs = -Infinity;  // an answered request
-    this.lastFailureMs = -Infinity;  // a request with no answer, or a 5xx
+    this.lastBeatMs = -Infinity; // a heartbeat or any event of the stream
+    this.lastSuccessMs = -Infinity; // an answered request
+    this.lastFailureMs = -Infinity; // a request with no answer, or a 5xx
     this.everLive = false;
   }
 
@@ -61,7 +62,8 @@ export class LinkMonitor {
       this.everLive = true;
       return 'live';
     }
-    if (!this.everLive && !failedSince && now - this.startedMs <= this.windowMs()) return 'connecting';
+    if (!this.everLive && !failedSince && now - this.startedMs <= this.windowMs())
+      return 'connecting';
     return 'offline';
   }
 }

@@ -1,3 +1,4 @@
+// @ts-check
 // The phone's outbox: every reading stays in persistent storage until the gateway has
 // acknowledged it, so a reading survives a dead network, a stopped laptop and a page reload.
 //
@@ -34,10 +35,10 @@ export const SENT_HISTORY = 50;
 // each attempt, so a corrected clock changes the answer), the reading being stored by an
 // earlier attempt at this moment, and a session or gateway holding the most readings it can.
 const HOLD_MESSAGES = [
-  /clock/i,                         // "…ahead of the laptop's clock…", "…from the laptop's clock; set the phone's date"
+  /clock/i, // "…ahead of the laptop's clock…", "…from the laptop's clock; set the phone's date"
   /phone's (time|date)/i,
   /takenUnixMs is more than \d+ days old/i,
-  /being stored at this moment/i,   // "…; send it again shortly"
+  /being stored at this moment/i, // "…; send it again shortly"
   /send it again/i,
   /holds the most readings it can/i,
 ];
@@ -50,10 +51,12 @@ const HOLD_STATUSES = new Set([400, 409, 422]);
  */
 export function classifyStatus(status, message = '') {
   if (status >= 200 && status < 300) return 'ack';
-  if (status === 408 || status === 425 || status === 429 || status >= 500 || status < 200) return 'retry';
-  if (HOLD_STATUSES.has(status) && HOLD_MESSAGES.some((re) => re.test(String(message ?? '')))) return 'hold';
+  if (status === 408 || status === 425 || status === 429 || status >= 500 || status < 200)
+    return 'retry';
+  if (HOLD_STATUSES.has(status) && HOLD_MESSAGES.some((re) => re.test(String(message ?? ''))))
+    return 'hold';
   if (status >= 400) return 'reject';
-  return 'retry';  // a 3xx: not an answer about the reading
+  return 'retry'; // a 3xx: not an answer about the reading
 }
 
 function emptyState() {
@@ -95,7 +98,9 @@ export function memoryStorage(initial = null) {
   let text = initial === null ? null : JSON.stringify(initial);
   return {
     load: () => (text === null ? null : JSON.parse(text)),
-    save: (state) => { text = JSON.stringify(state); },
+    save: (state) => {
+      text = JSON.stringify(state);
+    },
   };
 }
 
@@ -108,7 +113,8 @@ export class Outbox {
    * @param {() => number} [o.now] clock, milliseconds
    * @param {() => number} [o.random] jitter source in [0, 1)
    * @param {object} [o.backoff] see backoff.js
-   * @param {Function} [o.setTimer] / [o.clearTimer] like setTimeout / clearTimeout
+   * @param {(fn: () => void, ms: number) => any} [o.setTimer] like setTimeout
+   * @param {(timer: any) => void} [o.clearTimer] like clearTimeout
    * @param {(outbox: Outbox) => void} [o.onChange] after every change of the list
    * @param {(item: object, response: object) => void} [o.onAck]
    * @param {(item: object) => void} [o.onReject]
@@ -120,7 +126,7 @@ export class Outbox {
     this.now = o.now ?? (() => Date.now());
     this.random = o.random ?? Math.random;
     this.backoffOptions = { ...DEFAULT_BACKOFF, ...(o.backoff ?? {}) };
-    new Backoff(this.backoffOptions);  // validates the options now, not at the first failure
+    new Backoff(this.backoffOptions); // validates the options now, not at the first failure
     this.setTimer = o.setTimer ?? ((fn, ms) => setTimeout(fn, ms));
     this.clearTimer = o.clearTimer ?? ((t) => clearTimeout(t));
     this.onChange = o.onChange ?? (() => {});
@@ -181,7 +187,8 @@ export class Outbox {
    * A readingId already in the outbox is ignored (the first copy is kept).
    */
   add({ readingId, url, token, body, summary = {} }) {
-    if (typeof readingId !== 'string' || readingId === '') throw new TypeError('readingId is required');
+    if (typeof readingId !== 'string' || readingId === '')
+      throw new TypeError('readingId is required');
     const added = this._mutate((state) => {
       if (state.items.some((i) => i.readingId === readingId)) return false;
       state.items.push({
@@ -207,7 +214,9 @@ export class Outbox {
   dismiss(readingId) {
     return this._mutate((state) => {
       const before = state.items.length;
-      state.items = state.items.filter((i) => !(i.readingId === readingId && i.state === 'rejected'));
+      state.items = state.items.filter(
+        (i) => !(i.readingId === readingId && i.state === 'rejected'),
+      );
       return state.items.length !== before;
     });
   }
@@ -237,10 +246,13 @@ export class Outbox {
   _schedule(delayMs) {
     if (!this.started) return;
     if (this.timer !== null) this.clearTimer(this.timer);
-    this.timer = this.setTimer(() => {
-      this.timer = null;
-      this.flush();
-    }, Math.max(0, delayMs));
+    this.timer = this.setTimer(
+      () => {
+        this.timer = null;
+        this.flush();
+      },
+      Math.max(0, delayMs),
+    );
   }
 
   /** Sends what is due, oldest first, until the list is empty or a try fails transiently. */
@@ -281,7 +293,9 @@ export class Outbox {
     for (;;) {
       const state = this._load();
       const startedMs = this.now();
-      const item = state.items.find((i) => i.state === 'pending' && !((i.holdUntilMs ?? 0) > startedMs));
+      const item = state.items.find(
+        (i) => i.state === 'pending' && !((i.holdUntilMs ?? 0) > startedMs),
+      );
       if (!item || startedMs < state.retryAtMs) return sent;
 
       let outcome;

@@ -1,3 +1,4 @@
+// @ts-check
 // The phone page's state, in one place, changed only through the named transitions below.
 //
 // Design: a small store. `store.state` is a frozen object that is replaced, never changed, by
@@ -29,7 +30,14 @@ export const LINK_STATES = Object.freeze(['connecting', 'live', 'offline']);
 export const MAP_LAYERS = Object.freeze(['estimate', 'variance']);
 // 'forgotten': a sensor was connected before the page was loaded again; Web Bluetooth keeps no
 // device across a reload, so it must be chosen again.
-export const SENSOR_STATES = Object.freeze(['none', 'connecting', 'connected', 'disconnected', 'error', 'forgotten']);
+export const SENSOR_STATES = Object.freeze([
+  'none',
+  'connecting',
+  'connected',
+  'disconnected',
+  'error',
+  'forgotten',
+]);
 
 // The track is for the person's own orientation on the map; 2000 points at one per metre
 // moved is 2 km of walking, more than a session, and about 60 KB of storage.
@@ -39,37 +47,38 @@ export const TRACK_MIN_STEP_M = 1;
 // a few hundred readings in a session, and the newest are the ones near it.
 export const TAKEN_MAX = 5000;
 
-export const SESSION_ENDED_NOTICE = 'The laptop ended this session. Readings taken before the end are kept.';
+export const SESSION_ENDED_NOTICE =
+  'The laptop ended this session. Readings taken before the end are kept.';
 
 export function initialState() {
   return Object.freeze({
     sessionId: '',
     joinToken: '',
-    agent: null,            // {agentId, agentToken, displayName, joinToken}
-    session: null,          // proto.session()
-    ended: false,           // the session has ended (the laptop said so); never undone
-    fix: null,              // {latDeg, lonDeg, accuracyM, atMs}
+    agent: null, // {agentId, agentToken, displayName, joinToken}
+    session: null, // proto.session()
+    ended: false, // the session has ended (the laptop said so); never undone
+    fix: null, // {latDeg, lonDeg, accuracyM, atMs}
     geoError: '',
-    track: Object.freeze([]),  // [{latDeg, lonDeg, t}], the newest last
-    heading: null,          // degrees clockwise from true north, or null: no compass event yet
-    compass: 'none',        // 'none' (no orientation events) | 'waiting' (events expected) | 'refused' (permission refused)
+    track: Object.freeze([]), // [{latDeg, lonDeg, t}], the newest last
+    heading: null, // degrees clockwise from true north, or null: no compass event yet
+    compass: 'none', // 'none' (no orientation events) | 'waiting' (events expected) | 'refused' (permission refused)
     compassNote: '',
-    goal: null,             // proto.goal(), the newest by seq
-    inField: null,          // the gateway's word on the last position posted
-    summary: null,          // proto.mapSummary() of the newest map announced
-    map: null,              // proto.map(), the newest fetched
+    goal: null, // proto.goal(), the newest by seq
+    inField: null, // the gateway's word on the last position posted
+    summary: null, // proto.mapSummary() of the newest map announced
+    map: null, // proto.map(), the newest fetched
     agents: Object.freeze([]),
     layer: 'estimate',
-    link: 'connecting',     // LinkMonitor's verdict
-    lastReading: null,      // {goalSeq, cell, readingId} of the newest reading taken here
-    taken: Object.freeze([]),  // [{readingId, col, row}] of this phone's readings in the field, sent or waiting
-    busy: false,            // the sensor is being read
+    link: 'connecting', // LinkMonitor's verdict
+    lastReading: null, // {goalSeq, cell, readingId} of the newest reading taken here
+    taken: Object.freeze([]), // [{readingId, col, row}] of this phone's readings in the field, sent or waiting
+    busy: false, // the sensor is being read
     sensorStatus: 'none',
     sensorDetail: '',
     wakeLockNote: '',
     notice: '',
     noticeIsError: false,
-    noticeReadingId: '',    // the reading the notice talks about, to say when it is sent
+    noticeReadingId: '', // the reading the notice talks about, to say when it is sent
   });
 }
 
@@ -88,13 +97,20 @@ export class PhoneStore extends Store {
 
   /** The page was opened for a session (from the QR link's fragment, or the last one). */
   opened({ sessionId, joinToken = '' }) {
-    if (typeof sessionId !== 'string' || typeof joinToken !== 'string') throw new TypeError('opened: sessionId and joinToken are strings');
+    if (typeof sessionId !== 'string' || typeof joinToken !== 'string')
+      throw new TypeError('opened: sessionId and joinToken are strings');
     return this.#apply('opened', { sessionId, joinToken });
   }
 
   /** This phone is an agent of the session: just joined, or remembered from an earlier visit. */
   joined(agent) {
-    if (!agent || typeof agent.agentId !== 'string' || !agent.agentId || typeof agent.agentToken !== 'string' || !agent.agentToken) {
+    if (
+      !agent ||
+      typeof agent.agentId !== 'string' ||
+      !agent.agentId ||
+      typeof agent.agentToken !== 'string' ||
+      !agent.agentToken
+    ) {
       throw new TypeError('joined: an agent needs an agentId and an agentToken');
     }
     if (!this.state.sessionId) throw new Error('joined: no session opened');
@@ -117,10 +133,16 @@ export class PhoneStore extends Store {
    */
   fieldOpened({ session, track = [], lastReading = null, taken = [] }) {
     if (!this.state.agent) throw new Error('fieldOpened: not joined');
-    const kept = Array.isArray(track) ? track.filter((p) => p && finite(p.latDeg) && finite(p.lonDeg)).slice(-TRACK_MAX_POINTS) : [];
+    const kept = Array.isArray(track)
+      ? track.filter((p) => p && finite(p.latDeg) && finite(p.lonDeg)).slice(-TRACK_MAX_POINTS)
+      : [];
     const cells = Array.isArray(taken)
-      ? taken.filter((t) => t && Number.isInteger(t.col) && Number.isInteger(t.row)).slice(-TAKEN_MAX)
-        .map((t) => Object.freeze({ readingId: String(t.readingId ?? ''), col: t.col, row: t.row }))
+      ? taken
+          .filter((t) => t && Number.isInteger(t.col) && Number.isInteger(t.row))
+          .slice(-TAKEN_MAX)
+          .map((t) =>
+            Object.freeze({ readingId: String(t.readingId ?? ''), col: t.col, row: t.row }),
+          )
       : [];
     return this.#apply('fieldOpened', {
       session: session ?? this.state.session,
@@ -134,7 +156,8 @@ export class PhoneStore extends Store {
   /** The session as the gateway told it (a join, an event, an answer to a post). */
   sessionUpdated(session) {
     if (!session) return false;
-    if (session.sessionId && this.state.sessionId && session.sessionId !== this.state.sessionId) return false;
+    if (session.sessionId && this.state.sessionId && session.sessionId !== this.state.sessionId)
+      return false;
     const changed = this.#apply('sessionUpdated', { session });
     const ended = session.endedUnixMs ? this.sessionEnded() : false;
     return changed || ended;
@@ -147,7 +170,10 @@ export class PhoneStore extends Store {
   sessionEnded(message = '') {
     if (this.state.ended) return false;
     return this.#apply('sessionEnded', {
-      ended: true, notice: message || SESSION_ENDED_NOTICE, noticeIsError: false, noticeReadingId: '',
+      ended: true,
+      notice: message || SESSION_ENDED_NOTICE,
+      noticeIsError: false,
+      noticeReadingId: '',
     });
   }
 
@@ -157,14 +183,19 @@ export class PhoneStore extends Store {
   positionFixed(fix, nowMs = Date.now()) {
     if (!fix || !finite(fix.latDeg) || !finite(fix.lonDeg)) return false;
     const f = Object.freeze({
-      latDeg: fix.latDeg, lonDeg: fix.lonDeg, accuracyM: fix.accuracyM, atMs: fix.atMs ?? nowMs,
+      latDeg: fix.latDeg,
+      lonDeg: fix.lonDeg,
+      accuracyM: fix.accuracyM,
+      atMs: fix.atMs ?? nowMs,
     });
     const changes = { fix: f, geoError: '' };
     const track = this.state.track;
     const last = track.at(-1);
     if (!last || distanceAndBearing(last, f).distanceM >= TRACK_MIN_STEP_M) {
       const next = [...track, { latDeg: f.latDeg, lonDeg: f.lonDeg, t: nowMs }];
-      changes.track = Object.freeze(next.length > TRACK_MAX_POINTS ? next.slice(next.length - TRACK_MAX_POINTS) : next);
+      changes.track = Object.freeze(
+        next.length > TRACK_MAX_POINTS ? next.slice(next.length - TRACK_MAX_POINTS) : next,
+      );
     }
     return this.#apply('positionFixed', changes);
   }
@@ -176,7 +207,10 @@ export class PhoneStore extends Store {
 
   /** What the browser offers: orientation events expected or not, and what to tell the person. */
   compassPlanned({ available, note = '' }) {
-    return this.#apply('compassPlanned', { compass: available ? 'waiting' : 'none', compassNote: note });
+    return this.#apply('compassPlanned', {
+      compass: available ? 'waiting' : 'none',
+      compassNote: note,
+    });
   }
 
   /**
@@ -227,7 +261,8 @@ export class PhoneStore extends Store {
 
   /** LinkMonitor's verdict, 'connecting' | 'live' | 'offline'. */
   linkChanged(link) {
-    if (!LINK_STATES.includes(link)) throw new RangeError(`linkChanged: unknown link state '${link}'`);
+    if (!LINK_STATES.includes(link))
+      throw new RangeError(`linkChanged: unknown link state '${link}'`);
     return this.#apply('linkChanged', { link });
   }
 
@@ -239,11 +274,24 @@ export class PhoneStore extends Store {
    */
   readingQueued({ readingId, goalSeq = 0, cell = null, notice }) {
     if (!this.state.agent) throw new Error('readingQueued: not joined');
-    if (typeof readingId !== 'string' || !readingId) throw new TypeError('readingQueued: a reading needs its id');
-    const lastReading = Object.freeze({ goalSeq, cell: cell ? { col: cell.col, row: cell.row } : null, readingId });
-    const changes = { lastReading, notice: notice ?? '', noticeIsError: false, noticeReadingId: readingId };
+    if (typeof readingId !== 'string' || !readingId)
+      throw new TypeError('readingQueued: a reading needs its id');
+    const lastReading = Object.freeze({
+      goalSeq,
+      cell: cell ? { col: cell.col, row: cell.row } : null,
+      readingId,
+    });
+    const changes = {
+      lastReading,
+      notice: notice ?? '',
+      noticeIsError: false,
+      noticeReadingId: readingId,
+    };
     if (cell && Number.isInteger(cell.col) && Number.isInteger(cell.row)) {
-      const taken = [...this.state.taken, Object.freeze({ readingId, col: cell.col, row: cell.row })];
+      const taken = [
+        ...this.state.taken,
+        Object.freeze({ readingId, col: cell.col, row: cell.row }),
+      ];
       changes.taken = Object.freeze(taken.slice(-TAKEN_MAX));
     }
     return this.#apply('readingQueued', changes);
@@ -262,14 +310,21 @@ export class PhoneStore extends Store {
   /** The gateway acknowledged a reading: the notice about it, if still shown, says so. */
   readingAcknowledged(readingId, text) {
     if (!readingId || this.state.noticeReadingId !== readingId) return false;
-    return this.#apply('readingAcknowledged', { notice: text, noticeIsError: false, noticeReadingId: '' });
+    return this.#apply('readingAcknowledged', {
+      notice: text,
+      noticeIsError: false,
+      noticeReadingId: '',
+    });
   }
 
   /** Get Reading asked the sensor; refused (false) while a read is already running. */
   sensorReadStarted() {
     if (this.state.busy) return false;
     return this.#apply('sensorReadStarted', {
-      busy: true, notice: 'Reading the sensor…', noticeIsError: false, noticeReadingId: '',
+      busy: true,
+      notice: 'Reading the sensor…',
+      noticeIsError: false,
+      noticeReadingId: '',
     });
   }
 
@@ -280,7 +335,8 @@ export class PhoneStore extends Store {
 
   /** The Bluetooth sensor's connection: 'none' | 'connecting' | 'connected' | 'disconnected' | 'error' | 'forgotten'. */
   sensorChanged(status, detail = '') {
-    if (!SENSOR_STATES.includes(status)) throw new RangeError(`sensorChanged: unknown sensor state '${status}'`);
+    if (!SENSOR_STATES.includes(status))
+      throw new RangeError(`sensorChanged: unknown sensor state '${status}'`);
     return this.#apply('sensorChanged', { sensorStatus: status, sensorDetail: detail ?? '' });
   }
 
@@ -299,7 +355,11 @@ export class PhoneStore extends Store {
 
   /** A message for the person (an error in red); it replaces the one shown. */
   noticed(text, isError = false) {
-    return this.#apply('noticed', { notice: String(text ?? ''), noticeIsError: Boolean(isError), noticeReadingId: '' });
+    return this.#apply('noticed', {
+      notice: String(text ?? ''),
+      noticeIsError: Boolean(isError),
+      noticeReadingId: '',
+    });
   }
 }
 
@@ -310,7 +370,7 @@ export function reportedFix(state) {
   if (!state.fix) return null;
   const f = { latDeg: state.fix.latDeg, lonDeg: state.fix.lonDeg, accuracyM: state.fix.accuracyM };
   // A phone lying still may send no orientation events: the last heading stands.
-  if (state.heading !== null) f.headingDeg = Math.round(state.heading * 10) % 3600 / 10;
+  if (state.heading !== null) f.headingDeg = (Math.round(state.heading * 10) % 3600) / 10;
   return f;
 }
 
@@ -348,8 +408,9 @@ export function readingPath(state, { sensorChosen = false } = {}) {
 export function joinLinkChange(current, hash) {
   const { sessionId, joinToken } = parseJoinFragment(hash);
   if (!sessionId) return { action: 'ignore', sessionId: '', joinToken: '' };
-  const differs = sessionId !== (current?.sessionId ?? '')
-    || (joinToken !== '' && joinToken !== (current?.joinToken ?? '') && !current?.joined);
+  const differs =
+    sessionId !== (current?.sessionId ?? '') ||
+    (joinToken !== '' && joinToken !== (current?.joinToken ?? '') && !current?.joined);
   return { action: differs ? 'open' : 'ignore', sessionId, joinToken };
 }
 
@@ -362,6 +423,8 @@ export function joinLinkChange(current, hash) {
 export function tokenRefusedText(kind, status, error = '') {
   const why = error ? ` (${error})` : status ? ` (${status})` : '';
   const what = kind === 'join' ? 'this join link' : 'this phone';
-  return `The laptop does not know ${what}${why}: it was restarted with new data, or the link is old. `
-    + 'Open the newest join link from the laptop, or scan its QR code again.';
+  return (
+    `The laptop does not know ${what}${why}: it was restarted with new data, or the link is old. ` +
+    'Open the newest join link from the laptop, or scan its QR code again.'
+  );
 }

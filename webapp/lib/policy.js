@@ -1,3 +1,4 @@
+// @ts-check
 // When the phone may take a reading, and when it posts its position.
 
 import { cellOf, distanceAndBearing, sameCell } from './geo.js';
@@ -24,15 +25,24 @@ export function readingGate({ session, fix }) {
     return {
       ok: false,
       code: 'no_grid',
-      message: 'The field is not placed yet: it is centred on the first phone\'s position. Wait a moment.',
+      message:
+        "The field is not placed yet: it is centred on the first phone's position. Wait a moment.",
     };
   }
   const c = cellOf(session.grid, fix);
   if (!c.inside) {
-    return { ok: false, code: 'outside', message: 'You are outside the field; walk back into it to take a reading.' };
+    return {
+      ok: false,
+      code: 'outside',
+      message: 'You are outside the field; walk back into it to take a reading.',
+    };
   }
   if (session.obstacles.some((o) => sameCell(o, c))) {
-    return { ok: false, code: 'obstacle', message: 'This cell is marked as an obstacle; readings here are refused.' };
+    return {
+      ok: false,
+      code: 'obstacle',
+      message: 'This cell is marked as an obstacle; readings here are refused.',
+    };
   }
   return { ok: true, code: 'ok', message: '' };
 }
@@ -73,7 +83,11 @@ export class StatePolicy {
     if (Math.abs(last.accuracyM - fix.accuracyM) >= this.options.minAccuracyChangeM) return true;
     const hasHeading = (f) => typeof f.headingDeg === 'number';
     if (hasHeading(fix) !== hasHeading(last)) return true;
-    if (hasHeading(fix) && angleDiffDeg(fix.headingDeg, last.headingDeg) >= this.options.minHeadingChangeDeg) return true;
+    if (
+      hasHeading(fix) &&
+      angleDiffDeg(fix.headingDeg, last.headingDeg) >= this.options.minHeadingChangeDeg
+    )
+      return true;
     return false;
   }
 
@@ -111,9 +125,21 @@ export class StatePolicy {
  * @param {number} [o.waiting] readings in the outbox not yet sent
  * @param {{col, row}|null} [o.walk] offline, the next new cell (walk-offline.js offlineTarget)
  */
-export function fieldPrompt({ goal, here, link, lastReading, gate, geoError = '', hasFix = true, ended = false, waiting = 0, walk = null }) {
+export function fieldPrompt({
+  goal,
+  here,
+  link,
+  lastReading,
+  gate,
+  geoError = '',
+  hasFix = true,
+  ended = false,
+  waiting = 0,
+  walk = null,
+}) {
   if (ended) return { state: 'ended', text: 'This session has ended. Thank you!', arrow: null };
-  if (goal?.finished) return { state: 'done', text: 'Your readings are done. Thank you!', arrow: null };
+  if (goal?.finished)
+    return { state: 'done', text: 'Your readings are done. Thank you!', arrow: null };
   if (!hasFix && geoError) return { state: 'blocked', text: geoError, arrow: null };
   const inCell = (c) => Boolean(here?.inside && c && sameCell(here, c));
   const offline = link === 'offline';
@@ -122,10 +148,25 @@ export function fieldPrompt({ goal, here, link, lastReading, gate, geoError = ''
   if (lastReading && (!goal || goal.seq <= lastReading.goalSeq)) {
     if (!offline) return { state: 'saved', text: 'Saved — next target coming', arrow: null };
     if (!walk) {
-      return { state: 'saved-offline', text: `${waits || 'Saved'} — no new cell is left near you: wait for the laptop`, arrow: null };
+      return {
+        state: 'saved-offline',
+        text: `${waits || 'Saved'} — no new cell is left near you: wait for the laptop`,
+        arrow: null,
+      };
     }
-    if (inCell(walk)) return { state: 'go', text: withWaits('You are there: take the reading'), arrow: null, target: walk };
-    return { state: 'saved-offline', text: `${waits || 'Saved'} — walk on to a new cell`, arrow: 'walk', target: walk };
+    if (inCell(walk))
+      return {
+        state: 'go',
+        text: withWaits('You are there: take the reading'),
+        arrow: null,
+        target: walk,
+      };
+    return {
+      state: 'saved-offline',
+      text: `${waits || 'Saved'} — walk on to a new cell`,
+      arrow: 'walk',
+      target: walk,
+    };
   }
   if (!goal) {
     return gate.ok
@@ -135,7 +176,11 @@ export function fieldPrompt({ goal, here, link, lastReading, gate, geoError = ''
   // A start spot (the session's start rule) is the person's first goal: its waypoint is the spot.
   if (inCell(goal.waypoint)) {
     return goal.startSpot
-      ? { state: 'go', text: withWaits('You are at your start spot: take the first reading'), arrow: null }
+      ? {
+          state: 'go',
+          text: withWaits('You are at your start spot: take the first reading'),
+          arrow: null,
+        }
       : { state: 'go', text: withWaits('You are there: take the reading'), arrow: null };
   }
   return goal.startSpot

@@ -1,3 +1,4 @@
+// @ts-check
 // Reading the gateway's proto3 JSON (idl/api/v1/bionic_api.proto).
 //
 // proto3 JSON leaves out fields at their default (0, false, "", empty list), writes 64-bit
@@ -123,7 +124,9 @@ export function map(m) {
   const height = num(m.heightCells);
   const layer = (values) => {
     const out = new Float64Array(width * height).fill(NaN);
-    (values ?? []).slice(0, width * height).forEach((v, i) => { out[i] = num(v, NaN); });
+    (values ?? []).slice(0, width * height).forEach((v, i) => {
+      out[i] = num(v, NaN);
+    });
     return out;
   };
   return {
@@ -173,12 +176,14 @@ export function reading(r) {
     fix: fix(r.fix),
     cell: cell(r.cell),
     value: num(r.value),
-    sensor: r.sensor ? {
-      vwcM3m3: r.sensor.vwcM3m3 === undefined ? null : num(r.sensor.vwcM3m3),
-      temperatureC: r.sensor.temperatureC === undefined ? null : num(r.sensor.temperatureC),
-      ecUsCm: r.sensor.ecUsCm === undefined ? null : num(r.sensor.ecUsCm),
-      sensorId: r.sensor.sensorId ?? '',
-    } : null,
+    sensor: r.sensor
+      ? {
+          vwcM3m3: r.sensor.vwcM3m3 === undefined ? null : num(r.sensor.vwcM3m3),
+          temperatureC: r.sensor.temperatureC === undefined ? null : num(r.sensor.temperatureC),
+          ecUsCm: r.sensor.ecUsCm === undefined ? null : num(r.sensor.ecUsCm),
+          sensorId: r.sensor.sensorId ?? '',
+        }
+      : null,
     source: r.source ?? '',
     index: num(r.index),
   };

@@ -1,16 +1,17 @@
+// @ts-check
 // The sensor's Bluetooth line protocol, version 1 (docs/sensor-protocol.md), without Web
 // Bluetooth itself: the page hands this module the bytes of each TX notification and a
 // function that writes to RX, so the same code runs against the real sensor, the mocked one of
 // the browser tests and the firmware simulator in the unit tests.
 
 export const NUS_SERVICE = '6e400001-b5a3-f393-e0a9-e50e24dcca9e';
-export const NUS_RX = '6e400002-b5a3-f393-e0a9-e50e24dcca9e';  // phone writes requests
-export const NUS_TX = '6e400003-b5a3-f393-e0a9-e50e24dcca9e';  // sensor notifies responses
+export const NUS_RX = '6e400002-b5a3-f393-e0a9-e50e24dcca9e'; // phone writes requests
+export const NUS_TX = '6e400003-b5a3-f393-e0a9-e50e24dcca9e'; // sensor notifies responses
 export const SENSOR_NAME = 'Bionic TEROS-12';
 export const PROTOCOL_VERSION = 1;
 
-export const MAX_REQUEST_LINE_BYTES = 64;    // before the LF
-export const MAX_RESPONSE_LINE_BYTES = 512;  // including the LF
+export const MAX_REQUEST_LINE_BYTES = 64; // before the LF
+export const MAX_RESPONSE_LINE_BYTES = 512; // including the LF
 // Web Bluetooth does not tell the page the negotiated MTU; 20 bytes (MTU 23 − 3) fits any.
 export const WRITE_CHUNK_BYTES = 20;
 // The longest request takes about 3.5 s on the sensor (sensor_timeout); 10 s is the
@@ -36,7 +37,8 @@ export function requestLine(command, id) {
     throw new ProtocolError('bad_request', 'a request id is 1 to 16 characters of A-Z a-z 0-9 _ -');
   }
   const line = id === undefined ? `${upper}\n` : `${upper} ${id}\n`;
-  if (line.length - 1 > MAX_REQUEST_LINE_BYTES) throw new ProtocolError('bad_request', 'request line too long');
+  if (line.length - 1 > MAX_REQUEST_LINE_BYTES)
+    throw new ProtocolError('bad_request', 'request line too long');
   return line;
 }
 
@@ -51,7 +53,9 @@ export function chunkRequest(line, chunkBytes = WRITE_CHUNK_BYTES) {
 function toText(chunk) {
   if (typeof chunk === 'string') return chunk;
   if (chunk instanceof DataView) {
-    return new TextDecoder('ascii').decode(new Uint8Array(chunk.buffer, chunk.byteOffset, chunk.byteLength));
+    return new TextDecoder('ascii').decode(
+      new Uint8Array(chunk.buffer, chunk.byteOffset, chunk.byteLength),
+    );
   }
   return new TextDecoder('ascii').decode(chunk);
 }
@@ -124,10 +128,13 @@ const ERROR_ADVICE = {
   bad_request: 'The app sent a malformed request; update the sensor firmware.',
   line_too_long: 'The app sent a request the sensor refused as too long.',
   busy: 'The sensor is busy; try again.',
-  sensor_absent: 'No soil sensor answers: check that it is plugged into the board, or enter the value by hand.',
+  sensor_absent:
+    'No soil sensor answers: check that it is plugged into the board, or enter the value by hand.',
   sensor_timeout: 'The soil sensor did not finish its measurement; try again.',
-  sensor_garbled: 'The soil sensor answered garbage; try again, and check the wiring if it persists.',
-  sensor_crc: 'The soil sensor\'s data failed its check (noise on the cable); try again, and check the wiring if it persists.',
+  sensor_garbled:
+    'The soil sensor answered garbage; try again, and check the wiring if it persists.',
+  sensor_crc:
+    "The soil sensor's data failed its check (noise on the cable); try again, and check the wiring if it persists.",
   timeout: 'The sensor did not answer within 10 s; move closer, or reconnect it.',
   disconnected: 'The sensor disconnected; reconnect it.',
   garbled_response: 'The sensor sent something the app cannot read; reconnect it.',
@@ -142,12 +149,20 @@ export function adviceFor(code) {
 // `label` names the channel in messages to the person.
 const LEGACY_CHANNELS = [
   { name: 'vwc', unit: 'm3/m3', min: 0, max: 0.7, field: 'vwc_m3m3', label: 'water content' },
-  { name: 'temperature', unit: 'degC', min: -40, max: 60, field: 'temperature_c', label: 'temperature' },
+  {
+    name: 'temperature',
+    unit: 'degC',
+    min: -40,
+    max: 60,
+    field: 'temperature_c',
+    label: 'temperature',
+  },
   { name: 'ec', unit: 'uS/cm', min: 0, max: 20000, field: 'ec_us_cm', label: 'conductivity' },
 ];
 const legacyChannel = (name) => LEGACY_CHANNELS.find((c) => c.name === name) ?? null;
 const CHANNEL_NAME_RE = /^[a-z][a-z0-9_]{0,31}$/;
-const hasOwn = (o, key) => o !== null && typeof o === 'object' && Object.prototype.hasOwnProperty.call(o, key);
+const hasOwn = (o, key) =>
+  o !== null && typeof o === 'object' && Object.prototype.hasOwnProperty.call(o, key);
 const finite = (v) => typeof v === 'number' && Number.isFinite(v);
 // A READ response's `channels` or `status` object; null when absent or not an object.
 const objectOf = (v) => (v !== null && typeof v === 'object' && !Array.isArray(v) ? v : null);
@@ -175,7 +190,10 @@ function declaredChannels(info) {
  * (or no INFO at all) has the TEROS-12's fixed three.
  */
 export function sensorChannels(info) {
-  return declaredChannels(info) ?? LEGACY_CHANNELS.map(({ name, unit, min, max }) => ({ name, unit, min, max }));
+  return (
+    declaredChannels(info) ??
+    LEGACY_CHANNELS.map(({ name, unit, min, max }) => ({ name, unit, min, max }))
+  );
 }
 
 /** True when READ can give the session's variable. */
@@ -188,8 +206,15 @@ export function sensorMeasures(variable, info) {
  * sends printable ASCII (degC, uS/cm, m3/m3).
  */
 function canonicalUnit(unit) {
-  return String(unit ?? '').normalize('NFKC').trim().replace(/\s+/g, '').toLowerCase()
-    .replace(/°/g, 'deg').replace(/[µμ]/g, 'u').replace(/³/g, '3').replace(/²/g, '2');
+  return String(unit ?? '')
+    .normalize('NFKC')
+    .trim()
+    .replace(/\s+/g, '')
+    .toLowerCase()
+    .replace(/°/g, 'deg')
+    .replace(/[µμ]/g, 'u')
+    .replace(/³/g, '3')
+    .replace(/²/g, '2');
 }
 
 /** True when a session's unit (empty: none stated) names the unit the channel reports. */
@@ -201,16 +226,25 @@ export function unitsAgree(sessionUnit, channelUnit) {
 /**
  * Why the sensor cannot give a session's values, as a ProtocolError (code `no_channel` or
  * `unit_mismatch`), or null when it can. `unit` undefined: the unit is not checked.
+ * @param {string} variable the session's
+ * @param {object} info the sensor's INFO response
+ * @param {{unit?: string}} [options]
  */
 export function sessionMismatch(variable, info, { unit } = {}) {
   const channels = sensorChannels(info);
   const channel = channels.find((c) => c.name === variable);
   if (!channel) {
     const reported = channels.length > 0 ? channels.map((c) => c.name).join(', ') : 'no channel';
-    return new ProtocolError('no_channel', `The sensor reports ${reported}; this session records ${variable}: type the values.`);
+    return new ProtocolError(
+      'no_channel',
+      `The sensor reports ${reported}; this session records ${variable}: type the values.`,
+    );
   }
   if (unit !== undefined && !unitsAgree(unit, channel.unit)) {
-    return new ProtocolError('unit_mismatch', `The sensor reports ${variable} in ${channel.unit}; this session records ${variable} in ${unit}: type the values, or make a session in the sensor's unit.`);
+    return new ProtocolError(
+      'unit_mismatch',
+      `The sensor reports ${variable} in ${channel.unit}; this session records ${variable} in ${unit}: type the values, or make a session in the sensor's unit.`,
+    );
   }
   return null;
 }
@@ -228,13 +262,20 @@ function channelValue(response, name) {
  * ProtocolError when the response is an error, the sensor has no such channel (by `info`, its
  * INFO response, when given; else by the reading itself), the channel's unit is not the
  * session's (`unit`, checked when given with `info`), or the channel's value is not valid.
+ * @param {any} response the READ response
+ * @param {string} variable the session's
+ * @param {object | null | undefined} info the sensor's INFO response, when known
+ * @param {{unit?: string}} [options]
  */
 export function measurementFromReading(response, variable, info, { unit } = {}) {
   if (!response.ok) {
     throw new ProtocolError(response.code ?? 'error', adviceFor(response.code));
   }
   if (response.type !== 'reading') {
-    throw new ProtocolError('garbled_response', `expected a reading, the sensor sent '${response.type}'`);
+    throw new ProtocolError(
+      'garbled_response',
+      `expected a reading, the sensor sent '${response.type}'`,
+    );
   }
   if (info !== undefined && info !== null) {
     const mismatch = sessionMismatch(variable, info, { unit });
@@ -242,10 +283,14 @@ export function measurementFromReading(response, variable, info, { unit } = {}) 
   } else {
     const channels = objectOf(response.channels);
     const known = channels
-      ? CHANNEL_NAME_RE.test(variable) && (hasOwn(channels, variable) || hasOwn(objectOf(response.status), variable))
+      ? CHANNEL_NAME_RE.test(variable) &&
+        (hasOwn(channels, variable) || hasOwn(objectOf(response.status), variable))
       : legacyChannel(variable) !== null;
     if (!known) {
-      throw new ProtocolError('no_channel', `The sensor does not measure '${variable}'; enter the value by hand.`);
+      throw new ProtocolError(
+        'no_channel',
+        `The sensor does not measure '${variable}'; enter the value by hand.`,
+      );
     }
   }
   const label = legacyChannel(variable)?.label ?? variable;
@@ -254,11 +299,12 @@ export function measurementFromReading(response, variable, info, { unit } = {}) 
     const statuses = objectOf(response.status);
     const said = hasOwn(statuses, variable) ? statuses[variable] : undefined;
     const status = said === 'out_of_range' || said === 'sensor_error' ? said : 'missing';
-    const why = status === 'out_of_range'
-      ? `the sensor's ${label} is outside its calibrated range (raw ${JSON.stringify(response.raw ?? {})}); is it in the soil?`
-      : status === 'sensor_error'
-        ? `the sensor reported an error value for ${label}; take the reading again`
-        : `the reading has no ${label}`;
+    const why =
+      status === 'out_of_range'
+        ? `the sensor's ${label} is outside its calibrated range (raw ${JSON.stringify(response.raw ?? {})}); is it in the soil?`
+        : status === 'sensor_error'
+          ? `the sensor reported an error value for ${label}; take the reading again`
+          : `the reading has no ${label}`;
     throw new ProtocolError(`channel_${status}`, why.charAt(0).toUpperCase() + why.slice(1) + '.');
   }
   // The Sensor message has fields for these three whichever profile reports them, in the
@@ -272,7 +318,11 @@ export function measurementFromReading(response, variable, info, { unit } = {}) 
     const v = channelValue(response, name);
     return finite(v) ? v : response[legacyChannel(name).field];
   };
-  for (const [name, key] of [['vwc', 'vwcM3m3'], ['temperature', 'temperatureC'], ['ec', 'ecUsCm']]) {
+  for (const [name, key] of [
+    ['vwc', 'vwcM3m3'],
+    ['temperature', 'temperatureC'],
+    ['ec', 'ecUsCm'],
+  ]) {
     const v = recorded(name);
     if (finite(v)) sensor[key] = v;
   }
@@ -294,9 +344,12 @@ export class SensorClient {
     this.timeoutMs = o.timeoutMs ?? REQUEST_TIMEOUT_MS;
     this.setTimer = o.setTimer ?? ((fn, ms) => setTimeout(fn, ms));
     this.clearTimer = o.clearTimer ?? ((t) => clearTimeout(t));
-    this.assembler = new LineAssembler({ onOverflow: () => this._fail(new ProtocolError('garbled_response', adviceFor('garbled_response'))) });
+    this.assembler = new LineAssembler({
+      onOverflow: () =>
+        this._fail(new ProtocolError('garbled_response', adviceFor('garbled_response'))),
+    });
     this.nextId = 1;
-    this.waiting = null;  // {id, resolve, reject, timer}
+    this.waiting = null; // {id, resolve, reject, timer}
     this.queue = Promise.resolve();
   }
 
@@ -311,7 +364,7 @@ export class SensorClient {
         continue;
       }
       const w = this.waiting;
-      if (!w) continue;  // a late answer to a request that already timed out
+      if (!w) continue; // a late answer to a request that already timed out
       // A response without id answers the request in progress only when the request could
       // not be parsed (line_too_long, bad id); others are stale answers of a past session.
       if (response.id === w.id || (response.id === undefined && response.ok === false)) {
@@ -339,21 +392,31 @@ export class SensorClient {
 
   /** Sends a command (PING, INFO, READ) and resolves with its parsed response. */
   request(command) {
-    const run = () => new Promise((resolve, reject) => {
-      const id = `r${this.nextId}`;
-      this.nextId = this.nextId >= 999999 ? 1 : this.nextId + 1;
-      const line = requestLine(command, id);
-      const w = { id, resolve, reject, timer: null };
-      w.timer = this.setTimer(() => {
-        if (this.waiting === w) this._settle(w, () => reject(new ProtocolError('timeout', adviceFor('timeout'))));
-      }, this.timeoutMs);
-      this.waiting = w;
-      (async () => {
-        for (const chunk of chunkRequest(line)) await this.write(chunk);
-      })().catch((error) => {
-        if (this.waiting === w) this._settle(w, () => reject(new ProtocolError('disconnected', `${adviceFor('disconnected')} (${error?.message ?? error})`)));
+    const run = () =>
+      new Promise((resolve, reject) => {
+        const id = `r${this.nextId}`;
+        this.nextId = this.nextId >= 999999 ? 1 : this.nextId + 1;
+        const line = requestLine(command, id);
+        const w = { id, resolve, reject, timer: null };
+        w.timer = this.setTimer(() => {
+          if (this.waiting === w)
+            this._settle(w, () => reject(new ProtocolError('timeout', adviceFor('timeout'))));
+        }, this.timeoutMs);
+        this.waiting = w;
+        (async () => {
+          for (const chunk of chunkRequest(line)) await this.write(chunk);
+        })().catch((error) => {
+          if (this.waiting === w)
+            this._settle(w, () =>
+              reject(
+                new ProtocolError(
+                  'disconnected',
+                  `${adviceFor('disconnected')} (${error?.message ?? error})`,
+                ),
+              ),
+            );
+        });
       });
-    });
     const result = this.queue.then(run, run);
     this.queue = result.catch(() => {});
     return result;

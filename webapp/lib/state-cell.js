@@ -1,3 +1,4 @@
+// @ts-check
 // One value replaced, never changed in place, by named changes, with subscribers: what the
 // pages' stores (phone-state.js, dashboard-state.js) are built on. A store keeps its cell
 // private and offers only its transitions, so nothing else can change the state.

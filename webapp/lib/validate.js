@@ -1,7 +1,9 @@
+// @ts-check
 // Input checks, written to the gateway's rules (docs/api.md) so the pages refuse what the
 // gateway would refuse, with a message the person can act on, before anything is queued.
 
-const CONTROL_RE = /[\u0000-\u001f\u007f-\u009f]/u;
+// The control characters, U+0000–U+001F and U+007F–U+009F (Unicode's category Cc).
+const CONTROL_RE = /\p{Cc}/u;
 
 /** null when `name` is a valid JoinRequest.displayName (1–32 printable characters). */
 export function displayNameError(name) {
@@ -18,7 +20,9 @@ export function displayNameError(name) {
  * → {value} or {error}.
  */
 export function parseManualValue(text, { valueMin, valueMax, unit = '' }) {
-  const t = String(text ?? '').trim().replace(/\s+/g, '');
+  const t = String(text ?? '')
+    .trim()
+    .replace(/\s+/g, '');
   if (t === '') return { error: 'Enter the value the sensor shows.' };
   if (!/^[+-]?(\d+([.,]\d*)?|[.,]\d+)([eE][+-]?\d+)?$/.test(t)) {
     return { error: `'${text}' is not a number.` };
@@ -44,8 +48,12 @@ export function isReadingId(id) {
  * as the same agent), since the gateway answers a reused id with other content with 409.
  */
 export function makeReadingId(agentId, seq, random = Math.random) {
-  const safeAgent = String(agentId).replace(/[^A-Za-z0-9._:-]/g, '_').slice(0, 64);
-  const suffix = Math.floor(random() * 0x10000).toString(16).padStart(4, '0');
+  const safeAgent = String(agentId)
+    .replace(/[^A-Za-z0-9._:-]/g, '_')
+    .slice(0, 64);
+  const suffix = Math.floor(random() * 0x10000)
+    .toString(16)
+    .padStart(4, '0');
   return `${safeAgent}-${String(seq).padStart(6, '0')}-${suffix}`;
 }
 
@@ -114,7 +122,8 @@ export function buildCreateSessionRequest(form, { strategies = [] } = {}) {
 
   const variable = String(form.variable ?? '').trim();
   if (!/^[A-Za-z][A-Za-z0-9_]{0,31}$/.test(variable)) {
-    errors.variable = 'The variable is a word of letters, digits and _ (vwc, temperature, ec, ph or your own).';
+    errors.variable =
+      'The variable is a word of letters, digits and _ (vwc, temperature, ec, ph or your own).';
   }
   const unit = String(form.unit ?? '').trim();
   if ([...unit].length > 16) errors.unit = 'The unit is longer than 16 characters.';
@@ -143,12 +152,15 @@ export function buildCreateSessionRequest(form, { strategies = [] } = {}) {
   const start = String(form.start ?? '').trim();
   const startRule = isStartRule(start);
   if (start !== '' && start !== 'users' && !startRule) {
-    errors.start = 'The start is none, users\' choice, centre, edges, random, spread, ring or ring:R (R in cells).';
+    errors.start =
+      "The start is none, users' choice, centre, edges, random, spread, ring or ring:R (R in cells).";
   }
   // Only a rule lays out spots; empty is the gateway's default (4 people).
   const teamText = String(form.startTeamSize ?? '').trim();
-  const startTeamSize = startRule && teamText !== ''
-    ? integer('startTeamSize', 'The number of people', 1, START_TEAM_MAX) : 0;
+  const startTeamSize =
+    startRule && teamText !== ''
+      ? integer('startTeamSize', 'The number of people', 1, START_TEAM_MAX)
+      : 0;
 
   const maxGpsAccuracyM = number('maxGpsAccuracyM', 'The GPS accuracy limit');
   if (!errors.maxGpsAccuracyM && !(maxGpsAccuracyM > 0 && maxGpsAccuracyM <= 1000)) {
@@ -156,11 +168,12 @@ export function buildCreateSessionRequest(form, { strategies = [] } = {}) {
   }
 
   const budgetText = String(form.readingBudget ?? '').trim();
-  const readingBudget = budgetText === '' ? 0 : integer('readingBudget', 'The reading budget', 0, 100000);
+  const readingBudget =
+    budgetText === '' ? 0 : integer('readingBudget', 'The reading budget', 0, 100000);
 
   const fieldText = String(form.fieldGeojson ?? '');
   if (placement === 'shape') {
-    if (fieldText.trim() === '') errors.fieldFile = 'Choose the field\'s GeoJSON (or KML) file.';
+    if (fieldText.trim() === '') errors.fieldFile = "Choose the field's GeoJSON (or KML) file.";
     else if (fieldText.length > FIELD_FILE_MAX_CHARS) {
       errors.fieldFile = `The field file is larger than ${FIELD_FILE_MAX_CHARS / 1024} KB: simplify the polygons in QGIS (Vector › Geometry Tools › Simplify) and export again.`;
     }
@@ -197,7 +210,9 @@ export function buildCreateSessionRequest(form, { strategies = [] } = {}) {
 
 /** A fingerprint as colon-separated upper-case byte pairs ("AB:CD:…"), or '' when absent. */
 export function formatFingerprint(value) {
-  const hex = String(value ?? '').replace(/[^0-9a-fA-F]/g, '').toUpperCase();
+  const hex = String(value ?? '')
+    .replace(/[^0-9a-fA-F]/g, '')
+    .toUpperCase();
   if (hex.length !== 64) return '';
   return hex.match(/../g).join(':');
 }

@@ -1,3 +1,4 @@
+// @ts-check
 // Keeping a phone's screen on while its person walks to the next cell (the Screen Wake Lock
 // API). A lock is released whenever the page is hidden (the phone slept, another app came to
 // the front), so the page asks again each time it is visible, and on a tap, since some browsers
@@ -12,13 +13,19 @@ export const WAKE_LOCK_NOTES = Object.freeze({
 });
 
 export class WakeLockKeeper {
-  /** `onChange(note)` is called whenever the note shown to the person changes. */
+  /**
+   * `onChange(note)` is called whenever the note shown to the person changes.
+   * @param {object} o
+   * @param {any} o.navigator the page's, or a fake with `wakeLock`
+   * @param {any} o.document the page's, or a fake with `visibilityState` and events
+   * @param {(note: string) => void} [o.onChange]
+   */
   constructor({ navigator, document, onChange = () => {} }) {
     this.navigator = navigator;
     this.document = document;
     this.onChange = onChange;
     this.lock = null;
-    this.pending = false;  // one request at a time, or a tap and a visibility change make two locks
+    this.pending = false; // one request at a time, or a tap and a visibility change make two locks
     this.note = '';
   }
 
@@ -54,7 +61,13 @@ export class WakeLockKeeper {
     this.document.addEventListener('visibilitychange', () => {
       if (this.document.visibilityState === 'visible') this.request();
     });
-    this.document.addEventListener('click', () => { if (!this.lock) this.request(); }, { capture: true });
+    this.document.addEventListener(
+      'click',
+      () => {
+        if (!this.lock) this.request();
+      },
+      { capture: true },
+    );
     return this.request();
   }
 

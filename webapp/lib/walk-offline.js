@@ -1,3 +1,4 @@
+// @ts-check
 // Where the arrow leads while the laptop cannot be reached: first on along the rest of the
 // last route, then to the nearest cell not yet measured in this person's own part of the field.
 // Never back to a cell this phone has measured, never into an obstacle.
@@ -18,7 +19,8 @@ import { cellOf, sameCell } from './geo.js';
 const key = (c) => `${c.col},${c.row}`;
 const finite = (x) => typeof x === 'number' && Number.isFinite(x);
 const isCell = (c) => Boolean(c) && Number.isInteger(c.col) && Number.isInteger(c.row);
-const inGrid = (grid, c) => c.col >= 0 && c.row >= 0 && c.col < grid.widthCells && c.row < grid.heightCells;
+const inGrid = (grid, c) =>
+  c.col >= 0 && c.row >= 0 && c.col < grid.widthCells && c.row < grid.heightCells;
 const distance2 = (a, b) => (a.col - b.col) ** 2 + (a.row - b.row) ** 2;
 
 /**
@@ -98,7 +100,16 @@ export function routeOf(goal) {
  * @param {Array<{agentId, cell}>} [o.others] otherPeople()
  * @param {Float64Array|number[]|null} [o.variance] the last map's variance, row-major
  */
-export function offlineTarget({ grid, obstacles = [], goal = null, measured = [], from = null, agentId = '', others = [], variance = null }) {
+export function offlineTarget({
+  grid,
+  obstacles = [],
+  goal = null,
+  measured = [],
+  from = null,
+  agentId = '',
+  others = [],
+  variance = null,
+}) {
   if (!grid) return null;
   const done = new Set(measured.map(key));
   const blocked = new Set(obstacles.map(key));
@@ -106,7 +117,9 @@ export function offlineTarget({ grid, obstacles = [], goal = null, measured = []
 
   const route = routeOf(goal);
   let last = -1;
-  route.forEach((c, i) => { if (done.has(key(c))) last = i; });
+  route.forEach((c, i) => {
+    if (done.has(key(c))) last = i;
+  });
   const next = route.slice(last + 1).find(open);
   if (next) return { cell: next, why: 'route' };
 
@@ -145,12 +158,23 @@ export function offlineWalk(state, snap = { items: [], sent: [] }) {
   const grid = state.session?.grid ?? null;
   const items = snap.items ?? [];
   const waiting = items.filter((i) => i.state === 'pending').length;
-  const measured = measuredCells({ grid, sessionId: state.sessionId, taken: state.taken ?? [], items, sent: snap.sent ?? [] });
+  const measured = measuredCells({
+    grid,
+    sessionId: state.sessionId,
+    taken: state.taken ?? [],
+    items,
+    sent: snap.sent ?? [],
+  });
   if (!grid) return { target: null, measured, waiting };
   const here = state.fix ? cellOf(grid, state.fix) : null;
   const from = state.lastReading?.cell ?? (here?.inside ? { col: here.col, row: here.row } : null);
   const myId = state.agent?.agentId ?? '';
-  const map = state.map && state.map.widthCells === grid.widthCells && state.map.heightCells === grid.heightCells ? state.map : null;
+  const map =
+    state.map &&
+    state.map.widthCells === grid.widthCells &&
+    state.map.heightCells === grid.heightCells
+      ? state.map
+      : null;
   const target = offlineTarget({
     grid,
     obstacles: state.session.obstacles ?? [],

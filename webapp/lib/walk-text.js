@@ -1,3 +1,4 @@
+// @ts-check
 // The numbers the phone shows while walking, in the browser's language (lib/format.js gives
 // its locales): counts, metres, a value range, and how many readings wait for the laptop.
 // The sentences stay English; only their numbers follow the browser.

@@ -5,53 +5,119 @@ import { Backoff } from '../lib/backoff.js';
 import { Api, sessionPath } from '../lib/api.js';
 
 test('heading: iOS webkitCompassHeading, Android absolute alpha, relative alpha refused', () => {
-  assert.equal(headingFromEvent({ type: 'deviceorientation', webkitCompassHeading: 271, alpha: 12 }), 271);
-  assert.equal(headingFromEvent({ type: 'deviceorientationabsolute', alpha: 90, absolute: true }), 270);
+  assert.equal(
+    headingFromEvent({ type: 'deviceorientation', webkitCompassHeading: 271, alpha: 12 }),
+    271,
+  );
+  assert.equal(
+    headingFromEvent({ type: 'deviceorientationabsolute', alpha: 90, absolute: true }),
+    270,
+  );
   assert.equal(headingFromEvent({ type: 'deviceorientationabsolute', alpha: 0 }), 0);
   assert.equal(headingFromEvent({ type: 'deviceorientation', alpha: 300, absolute: true }), 60);
   assert.equal(headingFromEvent({ type: 'deviceorientation', alpha: 300, absolute: false }), null);
   assert.equal(headingFromEvent({ type: 'deviceorientationabsolute', alpha: null }), null);
-  assert.equal(headingFromEvent({ type: 'deviceorientation', webkitCompassHeading: -1 }), null, 'iOS: -1 while uncalibrated');
+  assert.equal(
+    headingFromEvent({ type: 'deviceorientation', webkitCompassHeading: -1 }),
+    null,
+    'iOS: -1 while uncalibrated',
+  );
   assert.equal(headingFromEvent(null), null);
 });
 
 test('compass plan by browser', () => {
   function WithPermission() {}
   WithPermission.requestPermission = async () => 'granted';
-  assert.deepEqual(compassPlan({ DeviceOrientationEvent: WithPermission, ondeviceorientation: null }),
-    { events: ['deviceorientation'], needsPermission: true }, 'iOS Safari');
-  assert.deepEqual(compassPlan({ DeviceOrientationEvent: WithPermission, ondeviceorientation: null, ondeviceorientationabsolute: null }),
-    { events: ['deviceorientationabsolute'], needsPermission: true }, 'recent Chrome');
-  assert.deepEqual(compassPlan({ DeviceOrientationEvent: function () {}, ondeviceorientationabsolute: null }),
-    { events: ['deviceorientationabsolute'], needsPermission: false }, 'older Chrome on Android');
-  assert.deepEqual(compassPlan({ DeviceOrientationEvent: function () {}, ondeviceorientation: null }),
-    { events: ['deviceorientation'], needsPermission: false }, 'Firefox');
+  assert.deepEqual(
+    compassPlan({ DeviceOrientationEvent: WithPermission, ondeviceorientation: null }),
+    { events: ['deviceorientation'], needsPermission: true },
+    'iOS Safari',
+  );
+  assert.deepEqual(
+    compassPlan({
+      DeviceOrientationEvent: WithPermission,
+      ondeviceorientation: null,
+      ondeviceorientationabsolute: null,
+    }),
+    { events: ['deviceorientationabsolute'], needsPermission: true },
+    'recent Chrome',
+  );
+  assert.deepEqual(
+    compassPlan({ DeviceOrientationEvent: function () {}, ondeviceorientationabsolute: null }),
+    { events: ['deviceorientationabsolute'], needsPermission: false },
+    'older Chrome on Android',
+  );
+  assert.deepEqual(
+    compassPlan({ DeviceOrientationEvent: function () {}, ondeviceorientation: null }),
+    { events: ['deviceorientation'], needsPermission: false },
+    'Firefox',
+  );
   assert.deepEqual(compassPlan({}), { events: [], needsPermission: false });
 });
 
 test('the compass line says why the arrow is north-up once, and that a reload asks again after a refusal', () => {
   const refused = compassText({ heading: null, compass: 'refused', note: 'compass refused' });
-  assert.equal(refused, 'compass refused: the arrow is north-up; reload the page to be asked again');
+  assert.equal(
+    refused,
+    'compass refused: the arrow is north-up; reload the page to be asked again',
+  );
   assert.equal(refused.match(/north-up/g).length, 1, 'said once');
-  assert.equal(compassText({ heading: null, compass: 'refused', note: 'compass unavailable (NotAllowedError)' }),
-    'compass unavailable (NotAllowedError): the arrow is north-up; reload the page to be asked again');
-  assert.equal(compassText({ heading: null, compass: 'refused' }), 'compass refused: the arrow is north-up; reload the page to be asked again');
-  assert.equal(compassText({ heading: null, compass: 'none', note: '' }), 'no compass: the arrow is north-up');
-  assert.equal(compassText({ heading: null, compass: 'waiting', note: 'tap anywhere to allow the compass' }),
-    'tap anywhere to allow the compass; until then the arrow is north-up');
-  assert.equal(compassText({ heading: null, compass: 'waiting' }), 'no compass heading yet: the arrow is north-up');
-  assert.equal(compassText({ heading: 12, compass: 'refused', note: '' }), '', 'a heading: nothing to say');
-  assert.equal(compassText({ heading: 0, compass: 'waiting', note: 'calibrate: move the phone in a figure of eight' }),
-    'calibrate: move the phone in a figure of eight');
+  assert.equal(
+    compassText({
+      heading: null,
+      compass: 'refused',
+      note: 'compass unavailable (NotAllowedError)',
+    }),
+    'compass unavailable (NotAllowedError): the arrow is north-up; reload the page to be asked again',
+  );
+  assert.equal(
+    compassText({ heading: null, compass: 'refused' }),
+    'compass refused: the arrow is north-up; reload the page to be asked again',
+  );
+  assert.equal(
+    compassText({ heading: null, compass: 'none', note: '' }),
+    'no compass: the arrow is north-up',
+  );
+  assert.equal(
+    compassText({ heading: null, compass: 'waiting', note: 'tap anywhere to allow the compass' }),
+    'tap anywhere to allow the compass; until then the arrow is north-up',
+  );
+  assert.equal(
+    compassText({ heading: null, compass: 'waiting' }),
+    'no compass heading yet: the arrow is north-up',
+  );
+  assert.equal(
+    compassText({ heading: 12, compass: 'refused', note: '' }),
+    '',
+    'a heading: nothing to say',
+  );
+  assert.equal(
+    compassText({
+      heading: 0,
+      compass: 'waiting',
+      note: 'calibrate: move the phone in a figure of eight',
+    }),
+    'calibrate: move the phone in a figure of eight',
+  );
 });
 
 test('backoff doubles to its cap and jitter only shortens', () => {
   const b = new Backoff({ initialMs: 1000, factor: 2, maxMs: 30000, jitter: 0.2 }, () => 0);
-  assert.deepEqual([1, 2, 3, 4, 5, 6, 7].map(() => b.next()), [1000, 2000, 4000, 8000, 16000, 30000, 30000]);
+  assert.deepEqual(
+    [1, 2, 3, 4, 5, 6, 7].map(() => b.next()),
+    [1000, 2000, 4000, 8000, 16000, 30000, 30000],
+  );
   b.reset();
   assert.equal(b.next(), 1000);
-  assert.equal(Backoff.delayFor(1, {}, () => 0.999), 800);
-  assert.equal(Backoff.delayFor(5000, {}, () => 0), 30000, 'no overflow after thousands of failures');
+  assert.equal(
+    Backoff.delayFor(1, {}, () => 0.999),
+    800,
+  );
+  assert.equal(
+    Backoff.delayFor(5000, {}, () => 0),
+    30000,
+    'no overflow after thousands of failures',
+  );
   assert.throws(() => new Backoff({ maxMs: 10, initialMs: 100 }), RangeError);
 });
 
@@ -64,13 +130,18 @@ test('Api: bearer token, JSON body, errors as values, 2xx helpers', async () => 
     return { status, text: async () => text, headers: { get: () => null } };
   };
   const api = new Api({ fetch, token: 'join' });
-  const r = await api.request('POST', sessionPath('s 1', 'agents'), { body: { displayName: 'Ana' } });
+  const r = await api.request('POST', sessionPath('s 1', 'agents'), {
+    body: { displayName: 'Ana' },
+  });
   assert.equal(calls[0].url, '/api/v1/sessions/s%201/agents');
   assert.equal(calls[0].init.headers.Authorization, 'Bearer join');
   assert.equal(calls[0].init.headers['Content-Type'], 'application/json');
   assert.equal(calls[0].init.body, '{"displayName":"Ana"}');
   assert.deepEqual(r, { status: 201, body: { agentId: 'a1' }, retryAfterS: undefined });
-  await assert.rejects(api.get('/missing'), (e) => e.status === 404 && e.message === 'no such session');
+  await assert.rejects(
+    api.get('/missing'),
+    (e) => e.status === 404 && e.message === 'no such session',
+  );
   await api.withToken('').request('GET', '/x');
   assert.equal(calls.at(-1).init.headers.Authorization, undefined);
 });
@@ -86,9 +157,10 @@ test('Api: Retry-After is read as seconds; a body that is not JSON becomes the e
 });
 
 test('Api: a request that hangs is aborted after the timeout', async () => {
-  const fetch = (url, init) => new Promise((resolve, reject) => {
-    init.signal.addEventListener('abort', () => reject(new Error('aborted')));
-  });
+  const fetch = (url, init) =>
+    new Promise((resolve, reject) => {
+      init.signal.addEventListener('abort', () => reject(new Error('aborted')));
+    });
   await assert.rejects(new Api({ fetch, timeoutMs: 20 }).request('GET', '/slow'), /aborted/);
 });
 
@@ -125,7 +197,14 @@ test('fetchNewestMap: fetches again while older than announced, at most `tries` 
   answers.push(map(2), new Error('network down'));
   assert.equal((await fetchNewestMap(api, 's 1', () => 7)).version, 2, 'keeps what it had');
   answers.push(new Error('network down'));
-  await assert.rejects(fetchNewestMap(api, 's 1', () => 7), /network down/);
+  await assert.rejects(
+    fetchNewestMap(api, 's 1', () => 7),
+    /network down/,
+  );
   answers.push(map(2));
-  assert.equal((await fetchNewestMap(api, 's 1', () => -Infinity)).version, 2, 'nothing announced: one fetch');
+  assert.equal(
+    (await fetchNewestMap(api, 's 1', () => -Infinity)).version,
+    2,
+    'nothing announced: one fetch',
+  );
 });

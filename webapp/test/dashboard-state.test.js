@@ -1,6 +1,13 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { DashboardStore, initialDashboardState, sessionToken, startRuleText, nextCellOf, progressBadge } from '../lib/dashboard-state.js';
+import {
+  DashboardStore,
+  initialDashboardState,
+  sessionToken,
+  startRuleText,
+  nextCellOf,
+  progressBadge,
+} from '../lib/dashboard-state.js';
 import * as proto from '../lib/proto.js';
 import { StateCell } from '../lib/state-cell.js';
 import { mapStale } from '../lib/api.js';
@@ -50,9 +57,15 @@ test('sessionOpened starts afresh with the join token from the creation, one lea
   store.sessionOpened('s2');
   const s = store.state;
   assert.deepEqual([s.sessionId, s.token, s.joinUrl], ['s2', 'learned', '']);
-  assert.deepEqual([s.agents.length, s.readings.size, s.lastIndex, s.selected, s.summary, s.map], [0, 0, 0, '', null, null]);
+  assert.deepEqual(
+    [s.agents.length, s.readings.size, s.lastIndex, s.selected, s.summary, s.map],
+    [0, 0, 0, '', null, null],
+  );
   store.sessionOpened('s3', { joinUrl: 'https://x/app/#s=s3&t=u', joinToken: 'created' });
-  assert.deepEqual([store.state.token, store.state.joinUrl], ['created', 'https://x/app/#s=s3&t=u']);
+  assert.deepEqual(
+    [store.state.token, store.state.joinUrl],
+    ['created', 'https://x/app/#s=s3&t=u'],
+  );
   assert.equal(sessionToken(store.state), 'admin', 'the admin token first');
   assert.equal(sessionToken({ adminToken: '', token: 'created' }), 'created');
   assert.throws(() => store.sessionCreated('', 'x'), TypeError);
@@ -71,8 +84,16 @@ test('readings: the next index is added, a gap is reported and not filled, a kno
   assert.equal(before.size, 1, 'the previous Map is not changed in place');
   assert.equal(store.state.lastIndex, 3);
   store.readingsListed('s1', { readings: [], nextAfter: 7 });
-  assert.equal(store.state.lastIndex, 7, 'the list\'s nextAfter moves past gaps the gateway skipped');
-  assert.equal(store.readingsListed('s2', { readings: [reading(8)], nextAfter: 8 }), false, 'a late page of another session');
+  assert.equal(
+    store.state.lastIndex,
+    7,
+    "the list's nextAfter moves past gaps the gateway skipped",
+  );
+  assert.equal(
+    store.readingsListed('s2', { readings: [reading(8)], nextAfter: 8 }),
+    false,
+    'a late page of another session',
+  );
   assert.equal(store.state.lastIndex, 7);
   assert.deepEqual(names, ['readingArrived', 'readingsListed', 'readingsListed']);
 });
@@ -118,18 +139,38 @@ test('the session list and description name the start rule only when set', () =>
   assert.equal(startRuleText(proto.session({ sessionId: 's1' })), '');
   assert.equal(startRuleText(null), '');
   assert.equal(startRuleText(proto.session({ start: 'ring', startTeamSize: 4 })), 'start: ring');
-  assert.equal(startRuleText(proto.session({ start: 'ring', startTeamSize: 4 }), { people: true }), 'start: ring, spots for 4');
-  assert.equal(startRuleText(proto.session({ start: 'ring:15', startTeamSize: 6 }), { people: true }), 'start: ring:15, spots for 6');
-  assert.equal(startRuleText(proto.session({ start: 'centre' }), { people: true }), 'start: centre', 'no team size sent');
-  assert.equal(startRuleText(proto.session({ start: 'users', startTeamSize: 4 }), { people: true }), 'start: users\' choice',
-    'users\' choice lays out no spots');
+  assert.equal(
+    startRuleText(proto.session({ start: 'ring', startTeamSize: 4 }), { people: true }),
+    'start: ring, spots for 4',
+  );
+  assert.equal(
+    startRuleText(proto.session({ start: 'ring:15', startTeamSize: 6 }), { people: true }),
+    'start: ring:15, spots for 6',
+  );
+  assert.equal(
+    startRuleText(proto.session({ start: 'centre' }), { people: true }),
+    'start: centre',
+    'no team size sent',
+  );
+  assert.equal(
+    startRuleText(proto.session({ start: 'users', startTeamSize: 4 }), { people: true }),
+    "start: users' choice",
+    "users' choice lays out no spots",
+  );
 });
 
 test('the people table: next cell, "start spot" beside a start spot, nothing for the gone', () => {
   const spot = proto.goal({ seq: '1', waypoint: { col: 7, row: 3 }, startSpot: true });
   assert.deepEqual(nextCellOf(spot), { text: '7, 3', startSpot: true });
-  assert.deepEqual(nextCellOf(proto.goal({ seq: '2', waypoint: { col: 8, row: 3 } })), { text: '8, 3', startSpot: false });
-  assert.deepEqual(nextCellOf(spot, { gone: true }), { text: '–', startSpot: false }, 'gone, or the session ended');
+  assert.deepEqual(nextCellOf(proto.goal({ seq: '2', waypoint: { col: 8, row: 3 } })), {
+    text: '8, 3',
+    startSpot: false,
+  });
+  assert.deepEqual(
+    nextCellOf(spot, { gone: true }),
+    { text: '–', startSpot: false },
+    'gone, or the session ended',
+  );
   assert.deepEqual(nextCellOf(null), { text: '–', startSpot: false });
   assert.deepEqual(nextCellOf({ ...spot, finished: true }), { text: 'done', startSpot: false });
 });
@@ -138,5 +179,8 @@ test('the progress badge says "ended" once the session has ended, whatever the s
   assert.deepEqual(progressBadge('live', { endedUnixMs: 0 }), { text: 'live', kind: 'ok' });
   assert.deepEqual(progressBadge('offline', { endedUnixMs: 0 }), { text: 'offline', kind: 'bad' });
   assert.deepEqual(progressBadge('connecting', null), { text: 'connecting', kind: 'warn' });
-  assert.deepEqual(progressBadge('live', { endedUnixMs: 1765760000000 }), { text: 'ended', kind: '' });
+  assert.deepEqual(progressBadge('live', { endedUnixMs: 1765760000000 }), {
+    text: 'ended',
+    kind: '',
+  });
 });

@@ -14,11 +14,24 @@ function fakeEventSourceClass() {
       this.closed = false;
       made.push(this);
     }
-    addEventListener(type, fn) { this.listeners.set(type, [...(this.listeners.get(type) ?? []), fn]); }
-    close() { this.closed = true; this.readyState = CLOSED; }
-    open() { this.readyState = OPEN; this.onopen?.(); }
-    emit(type, data, lastEventId = '') { for (const fn of this.listeners.get(type) ?? []) fn({ data, lastEventId }); }
-    fail(readyState) { this.readyState = readyState; this.onerror?.(); }
+    addEventListener(type, fn) {
+      this.listeners.set(type, [...(this.listeners.get(type) ?? []), fn]);
+    }
+    close() {
+      this.closed = true;
+      this.readyState = CLOSED;
+    }
+    open() {
+      this.readyState = OPEN;
+      this.onopen?.();
+    }
+    emit(type, data, lastEventId = '') {
+      for (const fn of this.listeners.get(type) ?? []) fn({ data, lastEventId });
+    }
+    fail(readyState) {
+      this.readyState = readyState;
+      this.onerror?.();
+    }
   }
   return { FakeEventSource, made };
 }
@@ -29,9 +42,14 @@ function makeStream() {
   const events = [];
   const statuses = [];
   const stream = new EventStream({
-    url: '/api/v1/sessions/s1/events?token=t', events: ['goal', 'map', 'session'],
-    onEvent: (type, data, id) => events.push([type, data, id]), onStatus: (s, d) => statuses.push([s, d?.delayMs]),
-    EventSource: FakeEventSource, random: () => 0, setTimer: clock.setTimer, clearTimer: clock.clearTimer,
+    url: '/api/v1/sessions/s1/events?token=t',
+    events: ['goal', 'map', 'session'],
+    onEvent: (type, data, id) => events.push([type, data, id]),
+    onStatus: (s, d) => statuses.push([s, d?.delayMs]),
+    EventSource: FakeEventSource,
+    random: () => 0,
+    setTimer: clock.setTimer,
+    clearTimer: clock.clearTimer,
   });
   return { stream, made, clock, events, statuses };
 }
@@ -42,9 +60,12 @@ test('events are parsed and handed on with their id', () => {
   made[0].open();
   made[0].emit('goal', '{"seq":"18"}', '41');
   made[0].emit('map', 'not json');
-  made[0].emit('agents', '{}');  // not subscribed
+  made[0].emit('agents', '{}'); // not subscribed
   assert.deepEqual(events, [['goal', { seq: '18' }, '41']]);
-  assert.deepEqual(statuses.map((s) => s[0]), ['connecting', 'open']);
+  assert.deepEqual(
+    statuses.map((s) => s[0]),
+    ['connecting', 'open'],
+  );
 });
 
 test('while the browser reconnects by itself, no second EventSource is made', () => {

@@ -10,7 +10,9 @@ export class FakeClock {
       this.timers.set(id, { at: this.nowMs + Math.max(0, ms), fn });
       return id;
     };
-    this.clearTimer = (id) => { this.timers.delete(id); };
+    this.clearTimer = (id) => {
+      this.timers.delete(id);
+    };
   }
 
   /** Time of the earliest timer, or Infinity. */
@@ -26,7 +28,8 @@ export class FakeClock {
     for (;;) {
       await settle();
       let first = null;
-      for (const [id, t] of this.timers) if (t.at <= end && (!first || t.at < first[1].at)) first = [id, t];
+      for (const [id, t] of this.timers)
+        if (t.at <= end && (!first || t.at < first[1].at)) first = [id, t];
       if (!first) break;
       this.timers.delete(first[0]);
       this.nowMs = first[1].at;

@@ -1,14 +1,29 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  radiiOfCurvature, toLocal, fromLocal, normaliseGrid, cellOf, cellCentre, distanceAndBearing,
-  arrowAngleDeg, normaliseDeg, sameCell,
+  radiiOfCurvature,
+  toLocal,
+  fromLocal,
+  normaliseGrid,
+  cellOf,
+  cellCentre,
+  distanceAndBearing,
+  arrowAngleDeg,
+  normaliseDeg,
+  sameCell,
 } from '../lib/geo.js';
 
-const near = (a, b, tol, msg) => assert.ok(Math.abs(a - b) <= tol, `${msg ?? ''} ${a} vs ${b} (±${tol})`);
+const near = (a, b, tol, msg) =>
+  assert.ok(Math.abs(a - b) <= tol, `${msg ?? ''} ${a} vs ${b} (±${tol})`);
 
 // Newark, NJ (the paper's field) and a grid of 15 × 15 cells of 10 m.
-const grid = normaliseGrid({ originLatDeg: 40.7636, originLonDeg: -74.1721, cellSizeM: 10, widthCells: 15, heightCells: 15 });
+const grid = normaliseGrid({
+  originLatDeg: 40.7636,
+  originLonDeg: -74.1721,
+  cellSizeM: 10,
+  widthCells: 15,
+  heightCells: 15,
+});
 const origin = { latDeg: grid.originLatDeg, lonDeg: grid.originLonDeg };
 
 test('radii of curvature match WGS84 at the equator and the pole', () => {
@@ -30,7 +45,12 @@ test('one degree of latitude and longitude at 45° have their geodesic lengths',
 });
 
 test('toLocal and fromLocal are inverse to a millimetre', () => {
-  for (const [e, n] of [[0, 0], [150, 150], [-20, 73.5], [149.99, 0.01]]) {
+  for (const [e, n] of [
+    [0, 0],
+    [150, 150],
+    [-20, 73.5],
+    [149.99, 0.01],
+  ]) {
     const p = fromLocal(origin, { eastM: e, northM: n });
     const back = toLocal(origin, p);
     near(back.eastM, e, 1e-6);
@@ -50,7 +70,10 @@ test('cells: origin is the south-west corner of cell (0, 0); row 0 is south', ()
   const at = (e, n) => cellOf(grid, fromLocal(origin, { eastM: e, northM: n }));
   assert.deepEqual([at(0.01, 0.01).col, at(0.01, 0.01).row, at(0.01, 0.01).inside], [0, 0, true]);
   assert.deepEqual([at(15, 25).col, at(15, 25).row], [1, 2]);
-  assert.deepEqual([at(149.9, 149.9).col, at(149.9, 149.9).row, at(149.9, 149.9).inside], [14, 14, true]);
+  assert.deepEqual(
+    [at(149.9, 149.9).col, at(149.9, 149.9).row, at(149.9, 149.9).inside],
+    [14, 14, true],
+  );
   assert.equal(at(150.1, 50).inside, false);
   assert.equal(at(50, -0.1).inside, false);
   assert.equal(at(-0.1, 50).col, -1);
@@ -66,14 +89,29 @@ test('a cell centre lies in its cell, 5 m from its edges', () => {
 
 test('normaliseGrid refuses an incomplete grid', () => {
   assert.equal(normaliseGrid(null), null);
-  assert.equal(normaliseGrid({ originLatDeg: 1, originLonDeg: 2, cellSizeM: 10, widthCells: 5 }), null);
-  assert.deepEqual(normaliseGrid({ cellSizeM: 2, widthCells: 3, heightCells: 4 }),
-    { originLatDeg: 0, originLonDeg: 0, cellSizeM: 2, widthCells: 3, heightCells: 4 });
+  assert.equal(
+    normaliseGrid({ originLatDeg: 1, originLonDeg: 2, cellSizeM: 10, widthCells: 5 }),
+    null,
+  );
+  assert.deepEqual(normaliseGrid({ cellSizeM: 2, widthCells: 3, heightCells: 4 }), {
+    originLatDeg: 0,
+    originLonDeg: 0,
+    cellSizeM: 2,
+    widthCells: 3,
+    heightCells: 4,
+  });
 });
 
 test('bearing and distance to points in each direction', () => {
   const p = fromLocal(origin, { eastM: 50, northM: 50 });
-  const cases = [[0, 30, 0], [30, 0, 90], [0, -30, 180], [-30, 0, 270], [20, 20, 45], [-20, 20, 315]];
+  const cases = [
+    [0, 30, 0],
+    [30, 0, 90],
+    [0, -30, 180],
+    [-30, 0, 270],
+    [20, 20, 45],
+    [-20, 20, 315],
+  ];
   for (const [de, dn, bearing] of cases) {
     const q = fromLocal(origin, { eastM: 50 + de, northM: 50 + dn });
     const r = distanceAndBearing(p, q);

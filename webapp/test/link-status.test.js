@@ -35,7 +35,7 @@ test('the window follows the interval the gateway announces', () => {
   assert.equal(link.windowMs(), 5000);
   now = 5001;
   assert.equal(link.status(), 'offline');
-  link.heartbeat(Number.NaN);  // an event without an interval keeps the last one
+  link.heartbeat(Number.NaN); // an event without an interval keeps the last one
   assert.equal(link.windowMs(), 5000);
 });
 

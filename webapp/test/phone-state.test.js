@@ -1,16 +1,39 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  PhoneStore, initialState, reportedFix, gateOf, hereCell, readingPath, joinLinkChange, tokenRefusedText,
-  TRACK_MAX_POINTS, TAKEN_MAX, SESSION_ENDED_NOTICE,
+  PhoneStore,
+  initialState,
+  reportedFix,
+  gateOf,
+  hereCell,
+  readingPath,
+  joinLinkChange,
+  tokenRefusedText,
+  TRACK_MAX_POINTS,
+  TAKEN_MAX,
+  SESSION_ENDED_NOTICE,
 } from '../lib/phone-state.js';
 import { fromLocal, normaliseGrid } from '../lib/geo.js';
 import { mapStale } from '../lib/api.js';
 
-const grid = normaliseGrid({ originLatDeg: 40.7636, originLonDeg: -74.1721, cellSizeM: 10, widthCells: 15, heightCells: 15 });
+const grid = normaliseGrid({
+  originLatDeg: 40.7636,
+  originLonDeg: -74.1721,
+  cellSizeM: 10,
+  widthCells: 15,
+  heightCells: 15,
+});
 const origin = { latDeg: grid.originLatDeg, lonDeg: grid.originLonDeg };
 const at = (e, n, accuracyM = 5) => ({ ...fromLocal(origin, { eastM: e, northM: n }), accuracyM });
-const session = { sessionId: 's1', name: 'Plot', unit: 'm3/m3', maxGpsAccuracyM: 25, grid, obstacles: [], endedUnixMs: 0 };
+const session = {
+  sessionId: 's1',
+  name: 'Plot',
+  unit: 'm3/m3',
+  maxGpsAccuracyM: 25,
+  grid,
+  obstacles: [],
+  endedUnixMs: 0,
+};
 const agent = { agentId: 'a1', agentToken: 'tok', displayName: 'Ana', joinToken: 'jt' };
 
 /** A store with a recorder of every notification: [transition, state, previous]. */
@@ -33,7 +56,9 @@ test('the state is frozen and replaced, never changed in place', () => {
   const { store } = onField();
   const before = store.state;
   assert.ok(Object.isFrozen(before));
-  assert.throws(() => { before.link = 'live'; }, TypeError);
+  assert.throws(() => {
+    before.link = 'live';
+  }, TypeError);
   store.linkChanged('live');
   assert.notEqual(store.state, before);
   assert.equal(before.link, 'connecting', 'the previous state is untouched');
@@ -56,7 +81,10 @@ test('subscribers hear each change once with the transition name and the previou
   unsubscribe();
   store.linkChanged('live');
   assert.deepEqual(second, ['linkChanged'], 'an unsubscribed function hears nothing more');
-  assert.deepEqual(calls.map((c) => c[0]), ['linkChanged', 'linkChanged', 'linkChanged']);
+  assert.deepEqual(
+    calls.map((c) => c[0]),
+    ['linkChanged', 'linkChanged', 'linkChanged'],
+  );
 });
 
 test('opened and joined: a remembered agent brings its join token; a malformed agent is refused', () => {
@@ -74,7 +102,10 @@ test('opened and joined: a remembered agent brings its join token; a malformed a
   assert.equal(store.state.joinToken, 'jt', 'the stored join token is kept for a rejoin');
   store.forgotten();
   assert.equal(store.state.agent, null);
-  assert.deepEqual(calls.map((c) => c[0]), ['opened', 'joined', 'forgotten']);
+  assert.deepEqual(
+    calls.map((c) => c[0]),
+    ['opened', 'joined', 'forgotten'],
+  );
 });
 
 test('fieldOpened needs an agent, keeps at most the track limit of valid points, and an ended session is ended without a notice', () => {
@@ -82,7 +113,11 @@ test('fieldOpened needs an agent, keeps at most the track limit of valid points,
   store.opened({ sessionId: 's1' });
   assert.throws(() => store.fieldOpened({ session }), /not joined/);
   store.joined(agent);
-  const track = [...Array(TRACK_MAX_POINTS + 5)].map((_, i) => ({ latDeg: 40 + i * 1e-4, lonDeg: -74, t: i }));
+  const track = [...Array(TRACK_MAX_POINTS + 5)].map((_, i) => ({
+    latDeg: 40 + i * 1e-4,
+    lonDeg: -74,
+    t: i,
+  }));
   track.push({ latDeg: 'x', lonDeg: null });
   const lastReading = { goalSeq: 2, cell: { col: 1, row: 1 }, readingId: 'a1-3' };
   store.fieldOpened({ session: { ...session, endedUnixMs: 5 }, track, lastReading });
@@ -109,10 +144,13 @@ test('sessionUpdated takes the session; an ending says so once and is never undo
   assert.equal(store.state.notice, 'something else');
   store.sessionUpdated({ ...session, endedUnixMs: 0 });
   assert.equal(store.state.ended, true, 'a stale session does not reopen it');
-  assert.deepEqual(calls.map((c) => c[0]), ['sessionUpdated', 'sessionUpdated', 'sessionEnded', 'noticed', 'sessionUpdated']);
+  assert.deepEqual(
+    calls.map((c) => c[0]),
+    ['sessionUpdated', 'sessionUpdated', 'sessionEnded', 'noticed', 'sessionUpdated'],
+  );
 });
 
-test('sessionEnded with the gateway\'s message', () => {
+test("sessionEnded with the gateway's message", () => {
   const { store } = onField();
   assert.equal(store.sessionEnded('Session s1 has ended'), true);
   assert.equal(store.state.notice, 'Session s1 has ended');
@@ -138,7 +176,10 @@ test('positionFixed sets the fix, clears the GPS error and extends the track onl
   assert.equal(store.state.track.length, 2);
   store.positionFailed('Still waiting');
   assert.notEqual(store.state.fix, null, 'a failure keeps the last fix');
-  assert.deepEqual(calls.map((c) => c[0]), ['positionFailed', 'positionFixed', 'positionFixed', 'positionFixed', 'positionFailed']);
+  assert.deepEqual(
+    calls.map((c) => c[0]),
+    ['positionFailed', 'positionFixed', 'positionFixed', 'positionFixed', 'positionFailed'],
+  );
 });
 
 test('the track keeps its newest TRACK_MAX_POINTS points', () => {
@@ -162,7 +203,11 @@ test('compass: the plan, the heading, and a refusal that matters only without a 
   assert.equal(store.headingChanged(NaN), false);
   store.headingChanged(123.4, 'calibrate');
   assert.deepEqual([store.state.heading, store.state.compassNote], [123.4, 'calibrate']);
-  assert.equal(store.compassAnswered({ granted: false, reason: 'refused' }), false, 'a heading is there: nothing to say');
+  assert.equal(
+    store.compassAnswered({ granted: false, reason: 'refused' }),
+    false,
+    'a heading is there: nothing to say',
+  );
   assert.equal(store.state.compassNote, 'calibrate');
   store.compassPlanned({ available: false });
   assert.equal(store.state.compass, 'none');
@@ -220,16 +265,33 @@ test('agents, in-field, layer, wake lock and sensor: plain facts; unknown values
 test('a reading queued becomes the last reading and the notice speaks of it until it is acknowledged', () => {
   const { store } = onField();
   assert.throws(() => store.readingQueued({ readingId: '' }), TypeError);
-  store.readingQueued({ readingId: 'a1-1', goalSeq: 4, cell: { col: 2, row: 3, inside: true }, notice: 'saved; sending…' });
-  assert.deepEqual(store.state.lastReading, { goalSeq: 4, cell: { col: 2, row: 3 }, readingId: 'a1-1' });
+  store.readingQueued({
+    readingId: 'a1-1',
+    goalSeq: 4,
+    cell: { col: 2, row: 3, inside: true },
+    notice: 'saved; sending…',
+  });
+  assert.deepEqual(store.state.lastReading, {
+    goalSeq: 4,
+    cell: { col: 2, row: 3 },
+    readingId: 'a1-1',
+  });
   assert.equal(store.state.notice, 'saved; sending…');
-  assert.equal(store.readingAcknowledged('a1-0', 'other reached'), false, 'another reading: the notice stays');
+  assert.equal(
+    store.readingAcknowledged('a1-0', 'other reached'),
+    false,
+    'another reading: the notice stays',
+  );
   assert.equal(store.readingAcknowledged('a1-1', 'reached the laptop ✓'), true);
   assert.equal(store.state.notice, 'reached the laptop ✓');
   assert.equal(store.readingAcknowledged('a1-1', 'again'), false, 'said once');
   store.readingQueued({ readingId: 'a1-2', notice: 'saved' });
   store.noticed('A reading was refused', true);
-  assert.equal(store.readingAcknowledged('a1-2', 'reached'), false, 'a newer notice is not replaced');
+  assert.equal(
+    store.readingAcknowledged('a1-2', 'reached'),
+    false,
+    'a newer notice is not replaced',
+  );
   assert.equal(store.state.noticeIsError, true);
   const fresh = new PhoneStore();
   fresh.opened({ sessionId: 's1' });
@@ -237,15 +299,32 @@ test('a reading queued becomes the last reading and the notice speaks of it unti
 });
 
 test('the cells of the readings taken: kept across a reload, a refused one forgotten, bounded', () => {
-  const { store } = onField({ taken: [{ readingId: 'a1-1', col: 1, row: 1 }, { col: 'x', row: 2 }, null] });
-  assert.deepEqual(store.state.taken, [{ readingId: 'a1-1', col: 1, row: 1 }], 'what was stored, valid cells only');
+  const { store } = onField({
+    taken: [{ readingId: 'a1-1', col: 1, row: 1 }, { col: 'x', row: 2 }, null],
+  });
+  assert.deepEqual(
+    store.state.taken,
+    [{ readingId: 'a1-1', col: 1, row: 1 }],
+    'what was stored, valid cells only',
+  );
   store.readingQueued({ readingId: 'a1-2', goalSeq: 1, cell: { col: 2, row: 1, inside: true } });
   store.readingQueued({ readingId: 'a1-3', goalSeq: 1, cell: null });
-  assert.deepEqual(store.state.taken.map((t) => t.readingId), ['a1-1', 'a1-2'], 'a reading off the grid has no cell');
+  assert.deepEqual(
+    store.state.taken.map((t) => t.readingId),
+    ['a1-1', 'a1-2'],
+    'a reading off the grid has no cell',
+  );
   assert.equal(store.readingRefused('a1-2'), true);
-  assert.deepEqual(store.state.taken.map((t) => t.readingId), ['a1-1']);
+  assert.deepEqual(
+    store.state.taken.map((t) => t.readingId),
+    ['a1-1'],
+  );
   assert.equal(store.readingRefused('a1-9'), false, 'not one of them: nothing changes');
-  const many = Array.from({ length: TAKEN_MAX + 5 }, (_, i) => ({ readingId: `r${i}`, col: i % 15, row: 0 }));
+  const many = Array.from({ length: TAKEN_MAX + 5 }, (_, i) => ({
+    readingId: `r${i}`,
+    col: i % 15,
+    row: 0,
+  }));
   const { store: full } = onField({ taken: many });
   assert.equal(full.state.taken.length, TAKEN_MAX);
   assert.equal(full.state.taken[0].readingId, 'r5', 'the newest kept');
@@ -261,20 +340,47 @@ test('Get Reading: the sensor when one is chosen, the typed value otherwise, and
   store.sensorChanged('connected', 'METER-TER12-7');
   assert.equal(readingPath(store.state, { sensorChosen: true }), 'sensor');
   store.sensorChanged('disconnected', 'METER-TER12-7');
-  assert.equal(readingPath(store.state), 'manual', 'chosen, then left: Get Reading reconnects (the sensor is chosen)');
+  assert.equal(
+    readingPath(store.state),
+    'manual',
+    'chosen, then left: Get Reading reconnects (the sensor is chosen)',
+  );
 });
 
 test('a join link opened in the same tab: another session or a new token opens it, the same link or none does nothing', () => {
   const shown = { sessionId: 's-old', joinToken: 'jt-old', joined: true };
-  assert.deepEqual(joinLinkChange(shown, '#s=s-new&t=jt-new'), { action: 'open', sessionId: 's-new', joinToken: 'jt-new' },
-    'the newest link of a laptop started afresh');
-  assert.equal(joinLinkChange(shown, '#s=s-old&t=jt-old').action, 'ignore', 'the link already open');
-  assert.equal(joinLinkChange(shown, '#s=s-old&t=jt-rotated').action, 'ignore', 'joined: the phone\'s own token stands');
-  assert.equal(joinLinkChange({ ...shown, joined: false }, '#s=s-old&t=jt-rotated').action, 'open', 'not joined: the new token is the way in');
-  assert.equal(joinLinkChange({ ...shown, joined: false }, '#s=s-old').action, 'ignore', 'no token: nothing new');
+  assert.deepEqual(
+    joinLinkChange(shown, '#s=s-new&t=jt-new'),
+    { action: 'open', sessionId: 's-new', joinToken: 'jt-new' },
+    'the newest link of a laptop started afresh',
+  );
+  assert.equal(
+    joinLinkChange(shown, '#s=s-old&t=jt-old').action,
+    'ignore',
+    'the link already open',
+  );
+  assert.equal(
+    joinLinkChange(shown, '#s=s-old&t=jt-rotated').action,
+    'ignore',
+    "joined: the phone's own token stands",
+  );
+  assert.equal(
+    joinLinkChange({ ...shown, joined: false }, '#s=s-old&t=jt-rotated').action,
+    'open',
+    'not joined: the new token is the way in',
+  );
+  assert.equal(
+    joinLinkChange({ ...shown, joined: false }, '#s=s-old').action,
+    'ignore',
+    'no token: nothing new',
+  );
   assert.equal(joinLinkChange(shown, '').action, 'ignore', 'Leave clears the fragment');
   assert.equal(joinLinkChange(shown, '#laptop=abc').action, 'ignore', 'not a join link');
-  assert.equal(joinLinkChange({ sessionId: '', joinToken: '', joined: false }, '#s=s1&t=jt').action, 'open', 'the welcome screen');
+  assert.equal(
+    joinLinkChange({ sessionId: '', joinToken: '', joined: false }, '#s=s1&t=jt').action,
+    'open',
+    'the welcome screen',
+  );
   assert.equal(joinLinkChange(null, '#s=s1&t=jt').action, 'open');
 });
 
@@ -283,7 +389,10 @@ test('a refused token says the laptop restarted or the link is old, and what to 
   assert.match(join, /^The laptop does not know this join link \(unknown token\)/);
   assert.match(join, /restarted with new data, or the link is old/);
   assert.match(join, /Open the newest join link from the laptop, or scan its QR code again\.$/);
-  assert.match(tokenRefusedText('agent', 403, 'this token belongs to another session'), /^The laptop does not know this phone \(this token belongs to another session\)/);
+  assert.match(
+    tokenRefusedText('agent', 403, 'this token belongs to another session'),
+    /^The laptop does not know this phone \(this token belongs to another session\)/,
+  );
   assert.match(tokenRefusedText('agent', 401), /^The laptop does not know this phone \(401\): /);
 });
 
@@ -310,5 +419,9 @@ test('selectors: the posted fix, the gate and the cell here', () => {
   assert.equal(gateOf(store.state).ok, true);
   const c = hereCell(store.state);
   assert.deepEqual([c.col, c.row, c.inside], [5, 3, true]);
-  assert.deepEqual(Object.keys(initialState()).sort(), Object.keys(store.state).sort(), 'no transition adds a field');
+  assert.deepEqual(
+    Object.keys(initialState()).sort(),
+    Object.keys(store.state).sort(),
+    'no transition adds a field',
+  );
 });

@@ -3,21 +3,38 @@ import assert from 'node:assert/strict';
 import { readingGate, StatePolicy } from '../lib/policy.js';
 import { fromLocal, normaliseGrid } from '../lib/geo.js';
 
-const grid = normaliseGrid({ originLatDeg: 40.7636, originLonDeg: -74.1721, cellSizeM: 10, widthCells: 15, heightCells: 15 });
+const grid = normaliseGrid({
+  originLatDeg: 40.7636,
+  originLonDeg: -74.1721,
+  cellSizeM: 10,
+  widthCells: 15,
+  heightCells: 15,
+});
 const origin = { latDeg: grid.originLatDeg, lonDeg: grid.originLonDeg };
 const session = { maxGpsAccuracyM: 25, grid, obstacles: [{ col: 3, row: 4 }] };
-const at = (e, n, accuracyM = 5, extra = {}) => ({ ...fromLocal(origin, { eastM: e, northM: n }), accuracyM, ...extra });
+const at = (e, n, accuracyM = 5, extra = {}) => ({
+  ...fromLocal(origin, { eastM: e, northM: n }),
+  accuracyM,
+  ...extra,
+});
 
 test('Get Reading needs a fix within the accuracy limit, on the grid, off obstacles', () => {
   assert.equal(readingGate({ session, fix: at(55, 55) }).ok, true);
-  assert.equal(readingGate({ session, fix: at(55, 55, 25) }).ok, true, 'the limit itself is allowed');
+  assert.equal(
+    readingGate({ session, fix: at(55, 55, 25) }).ok,
+    true,
+    'the limit itself is allowed',
+  );
   assert.equal(readingGate({ session: null, fix: at(55, 55) }).code, 'no_session');
   assert.equal(readingGate({ session, fix: null }).code, 'no_fix');
   const bad = readingGate({ session, fix: at(55, 55, 32.4) });
   assert.equal(bad.code, 'accuracy');
   assert.match(bad.message, /±32 m.*±25 m/);
   assert.equal(readingGate({ session, fix: at(55, 55, NaN) }).code, 'accuracy');
-  assert.equal(readingGate({ session: { ...session, grid: null }, fix: at(55, 55) }).code, 'no_grid');
+  assert.equal(
+    readingGate({ session: { ...session, grid: null }, fix: at(55, 55) }).code,
+    'no_grid',
+  );
   assert.equal(readingGate({ session, fix: at(155, 55) }).code, 'outside');
   assert.equal(readingGate({ session, fix: at(35, 45) }).code, 'obstacle');
 });
@@ -43,51 +60,128 @@ test('AgentState: at most once a second, on change, and at least every 10 s', ()
 
 test('the there-state: no arrow in the target cell, no second prompt until a newer goal', async () => {
   const { fieldPrompt } = await import('../lib/policy.js');
-  const goal = { seq: 4, finished: false, waypoint: { col: 2, row: 3 }, route: [{ col: 2, row: 3 }, { col: 3, row: 3 }, { col: 4, row: 3 }] };
+  const goal = {
+    seq: 4,
+    finished: false,
+    waypoint: { col: 2, row: 3 },
+    route: [
+      { col: 2, row: 3 },
+      { col: 3, row: 3 },
+      { col: 4, row: 3 },
+    ],
+  };
   const ok = { ok: true, message: '' };
   const inWaypoint = { inside: true, col: 2, row: 3 };
   const base = { goal, here: inWaypoint, link: 'live', lastReading: null, gate: ok };
-  assert.deepEqual(fieldPrompt(base), { state: 'go', text: 'You are there: take the reading', arrow: null });
+  assert.deepEqual(fieldPrompt(base), {
+    state: 'go',
+    text: 'You are there: take the reading',
+    arrow: null,
+  });
   assert.equal(fieldPrompt({ ...base, here: { inside: true, col: 0, row: 0 } }).arrow, 'waypoint');
   // A reading in the cell: saved, and no new "take the reading" while goal 4 stands.
   const read = { goalSeq: 4, cell: { col: 2, row: 3 } };
-  assert.deepEqual(fieldPrompt({ ...base, lastReading: read }), { state: 'saved', text: 'Saved — next target coming', arrow: null });
+  assert.deepEqual(fieldPrompt({ ...base, lastReading: read }), {
+    state: 'saved',
+    text: 'Saved — next target coming',
+    arrow: null,
+  });
   // The planner's answer: a newer goal, even in the same cell, asks again.
   assert.equal(fieldPrompt({ ...base, goal: { ...goal, seq: 5 }, lastReading: read }).state, 'go');
 });
 
-test('offline after a reading: the arrow leads to the walk\'s new cell and the headline counts what waits', async () => {
+test("offline after a reading: the arrow leads to the walk's new cell and the headline counts what waits", async () => {
   const { fieldPrompt } = await import('../lib/policy.js');
-  const goal = { seq: 4, finished: false, waypoint: { col: 2, row: 3 }, route: [{ col: 2, row: 3 }, { col: 3, row: 3 }] };
+  const goal = {
+    seq: 4,
+    finished: false,
+    waypoint: { col: 2, row: 3 },
+    route: [
+      { col: 2, row: 3 },
+      { col: 3, row: 3 },
+    ],
+  };
   const ok = { ok: true, message: '' };
   const read = { goalSeq: 4, cell: { col: 2, row: 3 } };
-  const base = { goal, here: { inside: true, col: 2, row: 3 }, link: 'offline', lastReading: read, gate: ok };
-  assert.deepEqual(fieldPrompt({ ...base, waiting: 3, walk: { col: 3, row: 3 } }),
-    { state: 'saved-offline', text: '3 readings wait for the laptop — walk on to a new cell', arrow: 'walk', target: { col: 3, row: 3 } });
-  assert.equal(fieldPrompt({ ...base, waiting: 1, walk: { col: 3, row: 3 } }).text, '1 reading waits for the laptop — walk on to a new cell');
-  assert.equal(fieldPrompt({ ...base, waiting: 0, walk: { col: 3, row: 3 } }).text, 'Saved — walk on to a new cell',
-    'sent just before the link went: nothing waits');
+  const base = {
+    goal,
+    here: { inside: true, col: 2, row: 3 },
+    link: 'offline',
+    lastReading: read,
+    gate: ok,
+  };
+  assert.deepEqual(fieldPrompt({ ...base, waiting: 3, walk: { col: 3, row: 3 } }), {
+    state: 'saved-offline',
+    text: '3 readings wait for the laptop — walk on to a new cell',
+    arrow: 'walk',
+    target: { col: 3, row: 3 },
+  });
+  assert.equal(
+    fieldPrompt({ ...base, waiting: 1, walk: { col: 3, row: 3 } }).text,
+    '1 reading waits for the laptop — walk on to a new cell',
+  );
+  assert.equal(
+    fieldPrompt({ ...base, waiting: 0, walk: { col: 3, row: 3 } }).text,
+    'Saved — walk on to a new cell',
+    'sent just before the link went: nothing waits',
+  );
   // Standing in the new cell: take the reading there.
-  assert.deepEqual(fieldPrompt({ ...base, here: { inside: true, col: 3, row: 3 }, waiting: 2, walk: { col: 3, row: 3 } }),
-    { state: 'go', text: 'You are there: take the reading · 2 readings wait for the laptop', arrow: null, target: { col: 3, row: 3 } });
+  assert.deepEqual(
+    fieldPrompt({
+      ...base,
+      here: { inside: true, col: 3, row: 3 },
+      waiting: 2,
+      walk: { col: 3, row: 3 },
+    }),
+    {
+      state: 'go',
+      text: 'You are there: take the reading · 2 readings wait for the laptop',
+      arrow: null,
+      target: { col: 3, row: 3 },
+    },
+  );
   // Nothing new is left near the person: no arrow, wait.
-  assert.deepEqual(fieldPrompt({ ...base, waiting: 2, walk: null }),
-    { state: 'saved-offline', text: '2 readings wait for the laptop — no new cell is left near you: wait for the laptop', arrow: null });
+  assert.deepEqual(fieldPrompt({ ...base, waiting: 2, walk: null }), {
+    state: 'saved-offline',
+    text: '2 readings wait for the laptop — no new cell is left near you: wait for the laptop',
+    arrow: null,
+  });
   // The walk never points at the waypoint just because the reading was taken elsewhere: it is
   // whatever cell walk-offline.js chose.
-  const elsewhere = fieldPrompt({ ...base, here: { inside: true, col: 0, row: 0 }, lastReading: { goalSeq: 4, cell: { col: 0, row: 0 } }, waiting: 1, walk: { col: 1, row: 0 } });
+  const elsewhere = fieldPrompt({
+    ...base,
+    here: { inside: true, col: 0, row: 0 },
+    lastReading: { goalSeq: 4, cell: { col: 0, row: 0 } },
+    waiting: 1,
+    walk: { col: 1, row: 0 },
+  });
   assert.deepEqual([elsewhere.arrow, elsewhere.target], ['walk', { col: 1, row: 0 }]);
   // Online the count is not news (the outbox chip has it); offline the walk to the planner's
   // waypoint says it too.
-  assert.equal(fieldPrompt({ ...base, link: 'live', waiting: 2 }).text, 'Saved — next target coming');
-  assert.equal(fieldPrompt({ ...base, lastReading: null, here: { inside: true, col: 0, row: 0 }, waiting: 2 }).text,
-    'Walk where the arrow points · 2 readings wait for the laptop');
-  assert.equal(fieldPrompt({ ...base, lastReading: null, here: { inside: true, col: 0, row: 0 }, link: 'live', waiting: 2 }).text,
-    'Walk where the arrow points');
+  assert.equal(
+    fieldPrompt({ ...base, link: 'live', waiting: 2 }).text,
+    'Saved — next target coming',
+  );
+  assert.equal(
+    fieldPrompt({ ...base, lastReading: null, here: { inside: true, col: 0, row: 0 }, waiting: 2 })
+      .text,
+    'Walk where the arrow points · 2 readings wait for the laptop',
+  );
+  assert.equal(
+    fieldPrompt({
+      ...base,
+      lastReading: null,
+      here: { inside: true, col: 0, row: 0 },
+      link: 'live',
+      waiting: 2,
+    }).text,
+    'Walk where the arrow points',
+  );
 });
 
-test('the counts follow the browser\'s language', async () => {
-  const { waitingText, formatCount, formatMetres, formatNumber } = await import('../lib/walk-text.js');
+test("the counts follow the browser's language", async () => {
+  const { waitingText, formatCount, formatMetres, formatNumber } =
+    await import('../lib/walk-text.js');
   assert.equal(waitingText(0), '');
   assert.equal(waitingText(1, 'en'), '1 reading waits for the laptop');
   assert.equal(waitingText(12, 'en'), '12 readings wait for the laptop');
@@ -101,35 +195,104 @@ test('the counts follow the browser\'s language', async () => {
 
 test('the headline says why nothing can be done: location refused, no goal yet, ended', async () => {
   const { fieldPrompt } = await import('../lib/policy.js');
-  const denied = 'Location access was refused: allow it for this site in the browser settings, then reload.';
-  assert.deepEqual(fieldPrompt({ goal: { seq: 1, waypoint: { col: 0, row: 0 }, route: [] }, here: null, link: 'live', lastReading: null, gate: { ok: false, message: 'Waiting for a GPS fix…' }, geoError: denied, hasFix: false }),
-    { state: 'blocked', text: denied, arrow: null });
-  assert.equal(fieldPrompt({ goal: null, here: null, link: 'live', lastReading: null, gate: { ok: true } }).text, 'Take a first reading where you stand');
-  assert.equal(fieldPrompt({ goal: null, here: null, link: 'live', lastReading: null, gate: { ok: false, message: 'You are outside the field' } }).text, 'You are outside the field');
-  assert.equal(fieldPrompt({ goal: null, here: null, link: 'live', lastReading: null, gate: { ok: true }, ended: true }).state, 'ended');
+  const denied =
+    'Location access was refused: allow it for this site in the browser settings, then reload.';
+  assert.deepEqual(
+    fieldPrompt({
+      goal: { seq: 1, waypoint: { col: 0, row: 0 }, route: [] },
+      here: null,
+      link: 'live',
+      lastReading: null,
+      gate: { ok: false, message: 'Waiting for a GPS fix…' },
+      geoError: denied,
+      hasFix: false,
+    }),
+    { state: 'blocked', text: denied, arrow: null },
+  );
+  assert.equal(
+    fieldPrompt({ goal: null, here: null, link: 'live', lastReading: null, gate: { ok: true } })
+      .text,
+    'Take a first reading where you stand',
+  );
+  assert.equal(
+    fieldPrompt({
+      goal: null,
+      here: null,
+      link: 'live',
+      lastReading: null,
+      gate: { ok: false, message: 'You are outside the field' },
+    }).text,
+    'You are outside the field',
+  );
+  assert.equal(
+    fieldPrompt({
+      goal: null,
+      here: null,
+      link: 'live',
+      lastReading: null,
+      gate: { ok: true },
+      ended: true,
+    }).state,
+    'ended',
+  );
 });
 
 test('a start spot says so: walk to it, then take the first reading there', async () => {
   const { fieldPrompt } = await import('../lib/policy.js');
-  const spot = { seq: 1, finished: false, startSpot: true, waypoint: { col: 7, row: 7 }, goal: { col: 7, row: 7 }, route: [{ col: 7, row: 7 }] };
+  const spot = {
+    seq: 1,
+    finished: false,
+    startSpot: true,
+    waypoint: { col: 7, row: 7 },
+    goal: { col: 7, row: 7 },
+    route: [{ col: 7, row: 7 }],
+  };
   const ok = { ok: true, message: '' };
-  const base = { goal: spot, here: { inside: true, col: 2, row: 3 }, link: 'live', lastReading: null, gate: ok };
-  assert.deepEqual(fieldPrompt(base), { state: 'walk', text: 'Walk to your start spot', arrow: 'waypoint' });
-  assert.deepEqual(fieldPrompt({ ...base, here: null }), { state: 'walk', text: 'Walk to your start spot', arrow: 'waypoint' }, 'no cell yet');
-  assert.deepEqual(fieldPrompt({ ...base, here: { inside: false, col: 7, row: 7 } }).text, 'Walk to your start spot', 'off the grid is not in the cell');
-  assert.deepEqual(fieldPrompt({ ...base, here: { inside: true, col: 7, row: 7 } }),
-    { state: 'go', text: 'You are at your start spot: take the first reading', arrow: null });
+  const base = {
+    goal: spot,
+    here: { inside: true, col: 2, row: 3 },
+    link: 'live',
+    lastReading: null,
+    gate: ok,
+  };
+  assert.deepEqual(fieldPrompt(base), {
+    state: 'walk',
+    text: 'Walk to your start spot',
+    arrow: 'waypoint',
+  });
+  assert.deepEqual(
+    fieldPrompt({ ...base, here: null }),
+    { state: 'walk', text: 'Walk to your start spot', arrow: 'waypoint' },
+    'no cell yet',
+  );
+  assert.deepEqual(
+    fieldPrompt({ ...base, here: { inside: false, col: 7, row: 7 } }).text,
+    'Walk to your start spot',
+    'off the grid is not in the cell',
+  );
+  assert.deepEqual(fieldPrompt({ ...base, here: { inside: true, col: 7, row: 7 } }), {
+    state: 'go',
+    text: 'You are at your start spot: take the first reading',
+    arrow: null,
+  });
   // The rest is as for any goal: saved after the reading, ended, done, refused location.
   const read = { goalSeq: 1, cell: { col: 7, row: 7 } };
-  assert.deepEqual(fieldPrompt({ ...base, here: { inside: true, col: 7, row: 7 }, lastReading: read }),
-    { state: 'saved', text: 'Saved — next target coming', arrow: null });
+  assert.deepEqual(
+    fieldPrompt({ ...base, here: { inside: true, col: 7, row: 7 }, lastReading: read }),
+    { state: 'saved', text: 'Saved — next target coming', arrow: null },
+  );
   assert.equal(fieldPrompt({ ...base, ended: true }).state, 'ended');
   assert.equal(fieldPrompt({ ...base, goal: { ...spot, finished: true } }).state, 'done');
   assert.equal(fieldPrompt({ ...base, hasFix: false, geoError: 'No GPS' }).text, 'No GPS');
   // The next goal, not a start spot, is an ordinary one.
   const next = { ...spot, seq: 2, startSpot: false, waypoint: { col: 8, row: 7 } };
-  assert.deepEqual(fieldPrompt({ ...base, goal: next, here: { inside: true, col: 7, row: 7 }, lastReading: read }),
-    { state: 'walk', text: 'Walk where the arrow points', arrow: 'waypoint' });
-  assert.equal(fieldPrompt({ ...base, goal: next, here: { inside: true, col: 8, row: 7 }, lastReading: read }).text,
-    'You are there: take the reading');
+  assert.deepEqual(
+    fieldPrompt({ ...base, goal: next, here: { inside: true, col: 7, row: 7 }, lastReading: read }),
+    { state: 'walk', text: 'Walk where the arrow points', arrow: 'waypoint' },
+  );
+  assert.equal(
+    fieldPrompt({ ...base, goal: next, here: { inside: true, col: 8, row: 7 }, lastReading: read })
+      .text,
+    'You are there: take the reading',
+  );
 });

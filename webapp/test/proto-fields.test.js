@@ -19,7 +19,9 @@ const jsonName = (field) => field.replace(/_([a-z0-9])/g, (_, c) => c.toUpperCas
 function apiFields(text) {
   const names = new Set();
   const withoutComments = text.replace(/\/\/.*$/gm, '');
-  for (const m of withoutComments.matchAll(/^\s*(?:optional\s+|repeated\s+)?[\w.]+\s+(\w+)\s*=\s*\d+\s*;/gm)) {
+  for (const m of withoutComments.matchAll(
+    /^\s*(?:optional\s+|repeated\s+)?[\w.]+\s+(\w+)\s*=\s*\d+\s*;/gm,
+  )) {
     names.add(jsonName(m[1]));
   }
   return names;

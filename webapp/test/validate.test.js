@@ -2,8 +2,15 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import {
-  displayNameError, parseManualValue, makeReadingId, isReadingId, parseJoinFragment,
-  buildCreateSessionRequest, formatFingerprint, isStartRule, VARIABLES,
+  displayNameError,
+  parseManualValue,
+  makeReadingId,
+  isReadingId,
+  parseJoinFragment,
+  buildCreateSessionRequest,
+  formatFingerprint,
+  isStartRule,
+  VARIABLES,
 } from '../lib/validate.js';
 
 test('display names: 1 to 32 printable characters', () => {
@@ -40,49 +47,90 @@ test('reading ids are unique per agent and counter, and valid for the gateway', 
   assert.equal(id, 'a3-000017-8000');
   assert.ok(isReadingId(id));
   assert.ok(isReadingId(makeReadingId('agent with spaces/?', 1234567, Math.random)));
-  assert.notEqual(makeReadingId('a3', 17, () => 0.1), makeReadingId('a3', 17, () => 0.2));
+  assert.notEqual(
+    makeReadingId('a3', 17, () => 0.1),
+    makeReadingId('a3', 17, () => 0.2),
+  );
   assert.ok(!isReadingId(''));
   assert.ok(!isReadingId('a b'));
   assert.ok(!isReadingId('x'.repeat(129)));
 });
 
 test('the join fragment gives session and token', () => {
-  assert.deepEqual(parseJoinFragment('#s=s-8f3a9c&t=5d1e00'), { sessionId: 's-8f3a9c', joinToken: '5d1e00' });
+  assert.deepEqual(parseJoinFragment('#s=s-8f3a9c&t=5d1e00'), {
+    sessionId: 's-8f3a9c',
+    joinToken: '5d1e00',
+  });
   assert.deepEqual(parseJoinFragment(''), { sessionId: '', joinToken: '' });
   assert.deepEqual(parseJoinFragment('#t=abc'), { sessionId: '', joinToken: 'abc' });
 });
 
 const form = {
-  name: 'Branch Brook, morning', variable: 'vwc', unit: 'm3/m3', valueMin: '0', valueMax: '0.7',
-  cellSizeM: '10', widthCells: '15', heightCells: '15', strategy: 'sbs', maxGpsAccuracyM: '25',
-  placement: 'centre', readingBudget: '',
+  name: 'Branch Brook, morning',
+  variable: 'vwc',
+  unit: 'm3/m3',
+  valueMin: '0',
+  valueMax: '0.7',
+  cellSizeM: '10',
+  widthCells: '15',
+  heightCells: '15',
+  strategy: 'sbs',
+  maxGpsAccuracyM: '25',
+  placement: 'centre',
+  readingBudget: '',
 };
 
 test('a centred session request is the one docs/api.md shows', () => {
   const { request, errors } = buildCreateSessionRequest(form);
   assert.deepEqual(errors, {});
   assert.deepEqual(request, {
-    name: 'Branch Brook, morning', variable: 'vwc', unit: 'm3/m3', valueMin: 0, valueMax: 0.7,
-    centreOnFirstAgent: true, cellSizeM: 10, widthCells: 15, heightCells: 15,
-    strategy: 'sbs', maxGpsAccuracyM: 25,
+    name: 'Branch Brook, morning',
+    variable: 'vwc',
+    unit: 'm3/m3',
+    valueMin: 0,
+    valueMax: 0.7,
+    centreOnFirstAgent: true,
+    cellSizeM: 10,
+    widthCells: 15,
+    heightCells: 15,
+    strategy: 'sbs',
+    maxGpsAccuracyM: 25,
   });
 });
 
 test('a fixed origin gives a grid; a budget is sent when set', () => {
-  const { request } = buildCreateSessionRequest({ ...form, placement: 'fixed', originLatDeg: '40.7636', originLonDeg: '-74.1721', readingBudget: '12' });
-  assert.deepEqual(request.grid, { originLatDeg: 40.7636, originLonDeg: -74.1721, cellSizeM: 10, widthCells: 15, heightCells: 15 });
+  const { request } = buildCreateSessionRequest({
+    ...form,
+    placement: 'fixed',
+    originLatDeg: '40.7636',
+    originLonDeg: '-74.1721',
+    readingBudget: '12',
+  });
+  assert.deepEqual(request.grid, {
+    originLatDeg: 40.7636,
+    originLonDeg: -74.1721,
+    cellSizeM: 10,
+    widthCells: 15,
+    heightCells: 15,
+  });
   assert.equal(request.centreOnFirstAgent, undefined);
   assert.equal(request.readingBudget, 12);
 });
 
 test('the form refuses what the gateway refuses, naming each field', () => {
   const cases = [
-    [{ name: '' }, 'name'], [{ name: 'x'.repeat(65) }, 'name'],
-    [{ valueMin: '1', valueMax: '1' }, 'valueMax'], [{ valueMin: 'a' }, 'valueMin'],
-    [{ cellSizeM: '0.4' }, 'cellSizeM'], [{ cellSizeM: '1001' }, 'cellSizeM'],
-    [{ widthCells: '1' }, 'widthCells'], [{ heightCells: '1001' }, 'heightCells'], [{ widthCells: '2.5' }, 'widthCells'],
+    [{ name: '' }, 'name'],
+    [{ name: 'x'.repeat(65) }, 'name'],
+    [{ valueMin: '1', valueMax: '1' }, 'valueMax'],
+    [{ valueMin: 'a' }, 'valueMin'],
+    [{ cellSizeM: '0.4' }, 'cellSizeM'],
+    [{ cellSizeM: '1001' }, 'cellSizeM'],
+    [{ widthCells: '1' }, 'widthCells'],
+    [{ heightCells: '1001' }, 'heightCells'],
+    [{ widthCells: '2.5' }, 'widthCells'],
     [{ maxGpsAccuracyM: '0' }, 'maxGpsAccuracyM'],
-    [{ variable: 'soil moisture' }, 'variable'], [{ readingBudget: '-1' }, 'readingBudget'],
+    [{ variable: 'soil moisture' }, 'variable'],
+    [{ readingBudget: '-1' }, 'readingBudget'],
     [{ placement: 'fixed', originLatDeg: '91', originLonDeg: '0' }, 'originLatDeg'],
     [{ placement: 'fixed', originLatDeg: '0', originLonDeg: '' }, 'originLonDeg'],
   ];
@@ -91,17 +139,27 @@ test('the form refuses what the gateway refuses, naming each field', () => {
     assert.equal(request, null, JSON.stringify(change));
     assert.deepEqual(Object.keys(errors), [field], JSON.stringify(change));
   }
-  assert.deepEqual(buildCreateSessionRequest({ ...form, cellSizeM: '0.5', widthCells: '1000' }).errors, {});
+  assert.deepEqual(
+    buildCreateSessionRequest({ ...form, cellSizeM: '0.5', widthCells: '1000' }).errors,
+    {},
+  );
 });
 
 test('the pH preset: the whole pH scale, and a session the gateway takes', () => {
   assert.deepEqual(VARIABLES.ph, { unit: 'pH', valueMin: 0, valueMax: 14, label: 'Soil pH' });
   const ph = VARIABLES.ph;
   const { request, errors } = buildCreateSessionRequest({
-    ...form, variable: 'ph', unit: ph.unit, valueMin: String(ph.valueMin), valueMax: String(ph.valueMax),
+    ...form,
+    variable: 'ph',
+    unit: ph.unit,
+    valueMin: String(ph.valueMin),
+    valueMax: String(ph.valueMax),
   });
   assert.deepEqual(errors, {});
-  assert.deepEqual([request.variable, request.unit, request.valueMin, request.valueMax], ['ph', 'pH', 0, 14]);
+  assert.deepEqual(
+    [request.variable, request.unit, request.valueMin, request.valueMax],
+    ['ph', 'pH', 0, 14],
+  );
   assert.deepEqual(parseManualValue('6,5', ph), { value: 6.5 });
   assert.match(parseManualValue('14.5', ph).error, /between 0 and 14 pH/);
 });
@@ -120,8 +178,11 @@ test('the dashboard offers every preset in its variable list, and "another"', ()
 // As GET /api/v1/strategies may give them; the form knows no names of its own.
 const strategies = ['sbs', 'ptp', 'spiral', 'wander', 'coverage', 'max-variance', 'external'];
 
-test('with the gateway\'s list, a strategy it does not name is a form error listing its names', () => {
-  const { request, errors } = buildCreateSessionRequest({ ...form, strategy: 'greedy' }, { strategies });
+test("with the gateway's list, a strategy it does not name is a form error listing its names", () => {
+  const { request, errors } = buildCreateSessionRequest(
+    { ...form, strategy: 'greedy' },
+    { strategies },
+  );
   assert.equal(request, null);
   assert.deepEqual(Object.keys(errors), ['strategy']);
   assert.match(errors.strategy, /sbs, ptp, spiral, wander, coverage, max-variance, external/);
@@ -131,8 +192,16 @@ test('with the gateway\'s list, a strategy it does not name is a form error list
     assert.equal(r.request.strategy, name);
   }
   // A name that appeared in the gateway is taken without any change here.
-  assert.equal(buildCreateSessionRequest({ ...form, strategy: 'newest' }, { strategies: ['newest'] }).request.strategy, 'newest');
-  assert.match(buildCreateSessionRequest({ ...form, strategy: 'sbs' }, { strategies: ['newest'] }).errors.strategy, /one of newest\./);
+  assert.equal(
+    buildCreateSessionRequest({ ...form, strategy: 'newest' }, { strategies: ['newest'] }).request
+      .strategy,
+    'newest',
+  );
+  assert.match(
+    buildCreateSessionRequest({ ...form, strategy: 'sbs' }, { strategies: ['newest'] }).errors
+      .strategy,
+    /one of newest\./,
+  );
 });
 
 test('without the list (it could not be loaded) the strategy goes to the gateway to judge', () => {
@@ -157,42 +226,77 @@ test('a start rule and its team size are sent only when set', () => {
   const plain = buildCreateSessionRequest({ ...form, start: '', startTeamSize: '4' }).request;
   assert.equal('start' in plain, false, 'none: the planner decides, as before');
   assert.equal('startTeamSize' in plain, false);
-  assert.equal('start' in buildCreateSessionRequest(form).request, false, 'a form without the field');
+  assert.equal(
+    'start' in buildCreateSessionRequest(form).request,
+    false,
+    'a form without the field',
+  );
   const users = buildCreateSessionRequest({ ...form, start: 'users', startTeamSize: '9' }).request;
   assert.equal(users.start, 'users');
-  assert.equal('startTeamSize' in users, false, 'users\' choice lays out no spots');
+  assert.equal('startTeamSize' in users, false, "users' choice lays out no spots");
   const ring = buildCreateSessionRequest({ ...form, start: 'ring', startTeamSize: '6' });
   assert.deepEqual(ring.errors, {});
   assert.equal(ring.request.start, 'ring');
   assert.equal(ring.request.startTeamSize, 6);
   const dflt = buildCreateSessionRequest({ ...form, start: 'centre', startTeamSize: '' }).request;
   assert.equal(dflt.start, 'centre');
-  assert.equal('startTeamSize' in dflt, false, 'empty: the gateway\'s default of 4');
-  assert.equal(buildCreateSessionRequest({ ...form, start: 'edges', startTeamSize: '1' }).request.startTeamSize, 1);
-  assert.equal(buildCreateSessionRequest({ ...form, start: 'spread', startTeamSize: '256' }).request.startTeamSize, 256);
-  assert.equal(buildCreateSessionRequest({ ...form, start: 'ring:15', startTeamSize: '4' }).request.start, 'ring:15');
+  assert.equal('startTeamSize' in dflt, false, "empty: the gateway's default of 4");
+  assert.equal(
+    buildCreateSessionRequest({ ...form, start: 'edges', startTeamSize: '1' }).request
+      .startTeamSize,
+    1,
+  );
+  assert.equal(
+    buildCreateSessionRequest({ ...form, start: 'spread', startTeamSize: '256' }).request
+      .startTeamSize,
+    256,
+  );
+  assert.equal(
+    buildCreateSessionRequest({ ...form, start: 'ring:15', startTeamSize: '4' }).request.start,
+    'ring:15',
+  );
 });
 
 test('the start refuses what the gateway refuses', () => {
   const cases = [
-    [{ start: 'middle' }, 'start'], [{ start: 'file:starts.csv' }, 'start'], [{ start: 'ring:' }, 'start'],
-    [{ start: 'ring:0' }, 'start'], [{ start: 'ring:-3' }, 'start'], [{ start: 'ring:x' }, 'start'],
+    [{ start: 'middle' }, 'start'],
+    [{ start: 'file:starts.csv' }, 'start'],
+    [{ start: 'ring:' }, 'start'],
+    [{ start: 'ring:0' }, 'start'],
+    [{ start: 'ring:-3' }, 'start'],
+    [{ start: 'ring:x' }, 'start'],
     [{ start: 'Centre' }, 'start'],
-    [{ start: 'ring', startTeamSize: '0' }, 'startTeamSize'], [{ start: 'random', startTeamSize: '257' }, 'startTeamSize'],
-    [{ start: 'centre', startTeamSize: '2.5' }, 'startTeamSize'], [{ start: 'centre', startTeamSize: 'four' }, 'startTeamSize'],
+    [{ start: 'ring', startTeamSize: '0' }, 'startTeamSize'],
+    [{ start: 'random', startTeamSize: '257' }, 'startTeamSize'],
+    [{ start: 'centre', startTeamSize: '2.5' }, 'startTeamSize'],
+    [{ start: 'centre', startTeamSize: 'four' }, 'startTeamSize'],
   ];
   for (const [change, field] of cases) {
     const { request, errors } = buildCreateSessionRequest({ ...form, ...change });
     assert.equal(request, null, JSON.stringify(change));
     assert.deepEqual(Object.keys(errors), [field], JSON.stringify(change));
   }
-  assert.deepEqual(buildCreateSessionRequest({ ...form, start: 'users', startTeamSize: '0' }).errors, {},
-    'the team size is not asked without a rule');
+  assert.deepEqual(
+    buildCreateSessionRequest({ ...form, start: 'users', startTeamSize: '0' }).errors,
+    {},
+    'the team size is not asked without a rule',
+  );
 });
 
 test('start rules: the five names and ring:R', () => {
-  for (const rule of ['centre', 'edges', 'random', 'spread', 'ring', 'ring:15', 'ring:2.5']) assert.ok(isStartRule(rule), rule);
-  for (const other of ['', 'users', 'ring:', 'ring:0', 'ring:1e6', 'ring:15x', 'file:a.csv', undefined]) assert.ok(!isStartRule(other), String(other));
+  for (const rule of ['centre', 'edges', 'random', 'spread', 'ring', 'ring:15', 'ring:2.5'])
+    assert.ok(isStartRule(rule), rule);
+  for (const other of [
+    '',
+    'users',
+    'ring:',
+    'ring:0',
+    'ring:1e6',
+    'ring:15x',
+    'file:a.csv',
+    undefined,
+  ])
+    assert.ok(!isStartRule(other), String(other));
 });
 
 test('fingerprints are shown as byte pairs; anything but 32 bytes is treated as absent', () => {

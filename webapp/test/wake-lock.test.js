@@ -7,8 +7,12 @@ function fakePage({ supported = true, refuse = null } = {}) {
   const listeners = {};
   const document = {
     visibilityState: 'visible',
-    addEventListener(type, fn) { (listeners[type] ??= []).push(fn); },
-    fire(type) { for (const fn of listeners[type] ?? []) fn({ type }); },
+    addEventListener(type, fn) {
+      (listeners[type] ??= []).push(fn);
+    },
+    fire(type) {
+      for (const fn of listeners[type] ?? []) fn({ type });
+    },
   };
   const locks = [];
   const navigator = {};
@@ -21,8 +25,12 @@ function fakePage({ supported = true, refuse = null } = {}) {
         if (refuse) throw new Error(refuse);
         const handlers = [];
         const lock = {
-          addEventListener(type, fn) { if (type === 'release') handlers.push(fn); },
-          release() { for (const fn of handlers) fn(); },
+          addEventListener(type, fn) {
+            if (type === 'release') handlers.push(fn);
+          },
+          release() {
+            for (const fn of handlers) fn();
+          },
         };
         locks.push(lock);
         return lock;

@@ -178,8 +178,8 @@ bionic_unit_test(gateway_logic_test gateway/registry_test.cpp gateway/registry_a
   gateway/api_views_test.cpp gateway/reading_admission_test.cpp gateway/rate_limiter_test.cpp
   gateway/tokens_test.cpp gateway/kriging_admission_test.cpp gateway/refusals_test.cpp)
 target_link_libraries(gateway_logic_test PRIVATE bionic_gateway)
-# The gateway against a hostile client: bounds, starvation, origins, disk faults (issue 13;
-# in-process, DDS domains 135–145, attackers on other 127.0.0.0/8 addresses)
+# The gateway against a hostile client: bounds, starvation, origins, disk faults (in-process,
+# DDS domains 135–159, attackers on other 127.0.0.0/8 addresses), and its connection streams
 bionic_unit_test(gateway_hostile_test gateway/hostile_bounds_test.cpp gateway/hostile_input_test.cpp
   gateway/hostile_round_two_test.cpp
   gateway/hostile_faults_test.cpp gateway/connection_stream_test.cpp)

@@ -7,7 +7,7 @@ namespace {
 
 using namespace hostile;  // NOLINT: the tests' own helpers
 
-// --- 1: sessions, readings and agents are bounded below the DDS histories -------------------
+// --- Sessions, readings and agents are bounded below the DDS histories --------------------------
 
 // The session count is the bound under test, not the kriging budget (kriging_admission_test).
 void RoomForEverySession(GatewayOptions& o) { o.kriging_memory_mib = size_t{1} << 20; }
@@ -125,7 +125,7 @@ TEST(HostileClient, ReadingsAgentsAndGridCellsAreBounded) {
   EXPECT_EQ(health.status(), "degraded");
 }
 
-// --- 3: one client cannot starve the listener -------------------------------------------------
+// --- One client cannot starve the listener ------------------------------------------------------
 
 TEST(HostileClient, SlowlorisOfThreeHundredConnectionsDoesNotStopAPhone) {
   const fs::path dir = FreshDir("hostile_slowloris");
@@ -237,7 +237,7 @@ TEST(HostileClient, ThreeHundredEventStreamsDoNotBlockPosts) {
   for (std::thread& t : streams) t.join();
 }
 
-// --- 4: header count, header size and body size are bounded before they are held ------------
+// --- Header count, header size and body size are bounded before they are held -------------------
 
 TEST(HostileClient, FortyRequestsOfAHundredThousandHeadersKeepMemoryBounded) {
   const fs::path dir = FreshDir("hostile_headers");
@@ -299,7 +299,7 @@ TEST(HostileClient, FortyRequestsOfAHundredThousandHeadersKeepMemoryBounded) {
   ::close(fd);
 }
 
-// --- 8: renderings bounded and cached -----------------------------------------------------------
+// --- Renderings bounded and cached --------------------------------------------------------------
 
 // A map.png of a big grid at the biggest scale is capped at max_map_png_side_px (2048) pixels on
 // a side, and a crowd asking for it costs one rendering per map version.

@@ -7,7 +7,7 @@ namespace {
 
 using namespace hostile;  // NOLINT: the tests' own helpers
 
-// --- 6, 10, 11: disk faults are loud and consistent -------------------------------------------
+// --- Disk faults are loud and consistent --------------------------------------------------------
 
 TEST(HostileClient, ANonWritableJournalIsRefusedLoudlyAndCountsNothing) {
   const fs::path dir = FreshDir("hostile_disk");

@@ -7,7 +7,7 @@ namespace {
 
 using namespace hostile;  // NOLINT: the tests' own helpers
 
-// --- 2: no admin from a web page --------------------------------------------------------------
+// --- No admin from a web page -------------------------------------------------------------------
 
 TEST(HostileClient, AWebPageOfAnotherOriginIsNotTheAdmin) {
   const fs::path dir = FreshDir("hostile_origin");
@@ -81,7 +81,7 @@ TEST(HostileClient, AWebPageOfAnotherOriginIsNotTheAdmin) {
   }
 }
 
-// --- 5, 7, 12: validation with no defaults ----------------------------------------------------
+// --- Validation with no defaults ----------------------------------------------------------------
 
 TEST(HostileClient, MissingNullOrRepeatedFieldsAndUnsafeTextAreRefused) {
   const fs::path dir = FreshDir("hostile_validation");
@@ -172,7 +172,7 @@ TEST(HostileClient, JsonScannerRefusesRepeatsAtAnyDepthAndKnowsNulls) {
   EXPECT_FALSE(ConstantTimeEquals("abc", "abcd"));
 }
 
-// --- 9, 12: rate limits per address, tokens, files and TLS ------------------------------------
+// --- Rate limits per address, tokens, files and TLS ---------------------------------------------
 
 TEST(HostileClient, FailedLoginsAndJoinsAreRateLimited) {
   const fs::path dir = FreshDir("hostile_rates");

@@ -1,10 +1,10 @@
-// Shared by the hostile-client tests (hostile_*_test.cpp, issue 13's probe, one test per
-// finding): raw sockets from any loopback address, sessions with agents, health limits. Every
-// resource a request can make the gateway hold is bounded, reaching a bound is a clear 4xx/503,
-// and nothing a client does starves the others. Loopback only: attackers connect from other
-// 127.0.0.0/8 addresses (127.0.0.2 …), which the gateway treats as other hosts; the phone and the
-// laptop use 127.0.0.1. Counts are bounded; the only time asserted is the issue's correctness
-// bound (a phone's post completes within 2 s during an attack). DDS domains 135–148.
+// Shared by the hostile-client tests (hostile_*_test.cpp, one test per way a client could make
+// the gateway hold, starve or lose something): raw sockets from any loopback address, sessions with
+// agents, health limits. Every resource a request can make the gateway hold is bounded, reaching a
+// bound is a clear 4xx/503, and nothing a client does starves the others. Loopback only: attackers
+// connect from other 127.0.0.0/8 addresses (127.0.0.2 …), which the gateway treats as other hosts;
+// the phone and the laptop use 127.0.0.1. Counts are bounded; the only time asserted is a
+// correctness bound (a phone's post completes within 2 s during an attack). DDS domains 135–159.
 #pragma once
 
 #include <arpa/inet.h>

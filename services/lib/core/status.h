@@ -1,5 +1,28 @@
 // Status and StatusOr: the way every library in this project reports an expected failure
-// (bad input, a missing file, a peer that is not there). Programming errors are asserts.
+// (bad input, a missing file, a peer that is not there). Programming errors are asserts, and
+// nothing here throws.
+//
+// A function that can fail returns a Status, or a StatusOr<T> when it also makes a value; the
+// message is for people, written so that it says what to change ("the grid needs at least one
+// row"), and the code is for programs (the gateway turns it into an HTTP status):
+//
+//   StatusOr<Grid> ReadGrid(const std::string& path) {
+//     std::ifstream in(path);
+//     if (!in) return Status::NotFound("no grid file " + path);
+//     ...
+//     return grid;
+//   }
+//
+//   Status LoadField(const std::string& path) {
+//     auto grid = ReadGrid(path);
+//     if (!grid.ok()) return grid.status().WithContext("loading the field");
+//     BIONIC_RETURN_IF_ERROR(Check(*grid));   // returns the failure as it is
+//     ...
+//   }
+//
+// Both are [[nodiscard]]: a failure cannot be dropped without a (void) that says so. A caller
+// that must tell one failure from another of the same code compares a StatusTag, never the
+// message text.
 #pragma once
 
 #include <cassert>
@@ -28,14 +51,14 @@ class [[nodiscard]] Status {
     kNotFound,
     kAlreadyExists,
     kFailedPrecondition,  // the system is not in a state where this can be done
-    kOutOfRange,
-    kUnavailable,  // a peer or resource is not reachable; retrying may help
-    kDeadlineExceeded,
-    kResourceExhausted,  // a limit was reached (rate, size, memory)
-    kPermissionDenied,
-    kUnauthenticated,
-    kInternal,
-    kDataLoss,
+    kOutOfRange,          // a value past the end of what exists (an index, a time)
+    kUnavailable,         // a peer or resource is not reachable; retrying may help
+    kDeadlineExceeded,    // it did not finish within the time it was given
+    kResourceExhausted,   // a limit was reached (rate, size, memory)
+    kPermissionDenied,    // the caller is known but may not do this
+    kUnauthenticated,     // the caller is not known (no token, a wrong one)
+    kInternal,            // a fault of this program or a library under it, not of the input
+    kDataLoss,            // something stored or sent is lost or corrupt
   };
 
   Status() = default;
@@ -77,9 +100,11 @@ class [[nodiscard]] Status {
   const StatusTag* tag_ = nullptr;
 };
 
+// "invalid argument", "not found", …: the code as ToString and logs spell it.
 const char* CodeName(Status::Code code);
 
-// A value or the Status that explains why there is none.
+// A value or the Status that explains why there is none. Built implicitly from either, so a
+// function returns `value` or `Status::…(…)` alike; value() and * require ok().
 template <typename T>
 class [[nodiscard]] StatusOr {
  public:

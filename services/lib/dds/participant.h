@@ -1,10 +1,19 @@
 // The one place where DDS entities are created. A Participant owns a DomainParticipant with
 // one publisher and one subscriber; Writer<T> and Reader<T> are typed handles on top of it
-// whose topic name and QoS come from topics.h and qos.h.
+// whose topic name and QoS come from topics.h and qos.h, so a process never names a topic or
+// sets a QoS itself. T is one of the six IDL types of topics.h; any other does not compile.
 //
-//   auto participant = Participant::Create(options);           // StatusOr
-//   auto writer = (*participant)->CreateWriter<msg::Measurement>();
+//   auto participant = Participant::Create(options);           // StatusOr: the domain, the
+//   auto writer = (*participant)->CreateWriter<msg::Measurement>();  // transports (DdsOptions)
 //   (*writer)->Write(sample);
+//
+//   auto reader = (*participant)->CreateReader<msg::MapEstimate>();
+//   (*reader)->WaitForMatched(1, Millis(5000));                // tests wait for matching,
+//   for (auto& r : (*reader)->Take()) if (r.meta.valid_data) Use(r.data);  // never sleep
+//
+// A service does not loop on Take itself: dds::ServicePump (service_pump.h) takes from its
+// readers, hands samples to the service's library and publishes what it returns. Errors come
+// back as Status (RetcodeToStatus), never as Fast DDS return codes.
 //
 // A Participant must outlive the Writers and Readers it created.
 #pragma once
@@ -45,9 +54,14 @@ using Millis = std::chrono::milliseconds;
 using node::Received;
 using node::SampleMeta;
 
+// A writer's or reader's GUID as SampleMeta::writer_guid spells it: "prefix.entity" in hex.
 std::string GuidToString(const eprosima::fastrtps::rtps::GUID_t& guid);
+// A sample's metadata without Fast DDS types: writer, times, instance state, valid_data.
 SampleMeta MetaFrom(const eprosima::fastdds::dds::SampleInfo& info);
+// Ok for RETCODE_OK, else a Status whose message names `what` and the return code.
 Status RetcodeToStatus(const eprosima::fastrtps::types::ReturnCode_t& code, const char* what);
+
+// A typed DataWriter on T's topic. Made by Participant::CreateWriter; not copyable.
 
 class Participant;
 
@@ -93,10 +107,12 @@ class Writer {
     return RetcodeToStatus(writer_->wait_for_acknowledgments(ToDuration(timeout)),
                            "wait_for_acknowledgments");
   }
+  // True once at least `readers` readers are matched (discovery done), false at the timeout.
   bool WaitForMatched(int readers, Millis timeout) {
     return listener_->matched.WaitFor(readers, timeout);
   }
   int matched_readers() const { return listener_->matched.count(); }
+  // This writer's GUID, as readers see it in SampleMeta::writer_guid.
   std::string guid() const { return GuidToString(writer_->guid()); }
 
  private:
@@ -108,6 +124,7 @@ class Writer {
   std::unique_ptr<internal::WriterListener> listener_;
 };
 
+// A typed DataReader on T's topic. Made by Participant::CreateReader; not copyable.
 template <typename T>
 class Reader {
  public:
@@ -140,10 +157,12 @@ class Reader {
   void SetDataCallback(std::function<void()> callback) {
     listener_->SetDataCallback(std::move(callback));
   }
+  // True once at least `writers` writers are matched, false at the timeout.
   bool WaitForMatched(int writers, Millis timeout) {
     return listener_->matched.WaitFor(writers, timeout);
   }
   int matched_writers() const { return listener_->matched.count(); }
+  // Matched writers whose liveliness lease holds (topics with a lease: AgentState).
   int alive_writers() const { return listener_->alive_writers.load(); }
   // Writers whose liveliness lease expired (their process died) since the last call, as
   // SampleMeta::writer_guid strings.
@@ -158,13 +177,17 @@ class Reader {
   std::unique_ptr<internal::ReaderListener> listener_;
 };
 
+// One process's membership of a DDS domain, and the factory of its Writers and Readers.
 class Participant {
  public:
+  // Joins options.domain_id with the transports of `options`; Unavailable when Fast DDS cannot.
   static StatusOr<std::unique_ptr<Participant>> Create(const DdsOptions& options);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
+  // A writer on T's topic with its profile's writer QoS (qos.h). The topic is created on first
+  // use and shared by every writer and reader of this participant.
   template <typename T>
   StatusOr<std::unique_ptr<Writer<T>>> CreateWriter() {
     using Traits = TopicTraits<T>;
@@ -181,6 +204,8 @@ class Participant {
     return std::make_unique<Writer<T>>(this, writer, std::move(listener));
   }
 
+  // A reader on T's topic. `role` picks among the profile's reader QoS (qos.h): kLatest gets
+  // the newest sample of each instance, kArchive (the recorder) every sample a writer holds.
   template <typename T>
   StatusOr<std::unique_ptr<Reader<T>>> CreateReader(ReaderRole role = ReaderRole::kLatest) {
     using Traits = TopicTraits<T>;

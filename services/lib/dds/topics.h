@@ -1,5 +1,24 @@
-// The topics of the system: one name, one type and one QoS profile each. docs/architecture.md
-// carries the same table; `bionic topics` prints it from here.
+// The topics of the system: one name, one type and one QoS profile each. Every message between
+// the services travels on one of these six topics, and this header is where a type is bound to
+// its topic: code never spells a topic name or picks a QoS itself.
+//
+//   SessionConfig   a session: its field, grid, strategy and agents (from the gateway)
+//   Measurement     one reading at one place (from a phone through the gateway, or a simagent)
+//   AgentState      where each person is, and whether their phone is alive
+//   MapEstimate     the kriged value and variance of a session (from kriging)
+//   GoalAssignment  each person's next measurement spot (from the planner)
+//   ServiceStatus   each service's heartbeat and counters
+//
+// AllTopics() says who writes and reads each one.
+//
+// To publish or read a type, ask a Participant for a Writer<T> or Reader<T> (participant.h); the
+// TopicTraits below give it the topic, and qos.h the profile:
+//
+//   auto writer = participant->CreateWriter<msg::Measurement>();   // "bionic/Measurement"
+//
+// A new topic needs an IDL type (idl/), a TopicId, a row in AllTopics() (topics.cpp, with its
+// key, profile and who writes and reads it), a profile in qos.cpp and a BIONIC_TOPIC_TRAITS line.
+// docs/architecture.md carries the same table; `bionic topics` prints it from here.
 #pragma once
 
 #include <string>
@@ -29,19 +48,24 @@ enum class TopicId {
   kServiceStatus,
 };
 
+// A topic as people read it: the strings `bionic topics` and the docs show.
 struct TopicInfo {
   TopicId id;
-  const char* name;  // DDS topic name
-  const char* key;   // key fields, for people
-  const char* qos;   // QoS profile, for people (qos.cpp is the definition)
-  const char* writers;
-  const char* readers;
+  const char* name;     // DDS topic name
+  const char* key;      // key fields, for people
+  const char* qos;      // QoS profile, for people (qos.cpp is the definition)
+  const char* writers;  // the processes that publish it
+  const char* readers;  // the processes that subscribe to it
 };
 
+// Every topic, in TopicId order.
 const std::vector<TopicInfo>& AllTopics();
+// The row of `id`; every TopicId has one.
 const TopicInfo& InfoFor(TopicId id);
 
-// Binds a generated message type to its topic.
+// Binds a generated message type to its topic: TopicTraits<T>::kId is T's topic, and
+// PubSubType the type support fastddsgen generated for it. Only the six types below have one,
+// so writing another type does not compile.
 template <typename T>
 struct TopicTraits;
 

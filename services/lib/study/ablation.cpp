@@ -170,8 +170,8 @@ std::vector<AblationVariant> AblationVariants(AblationSet set) {
       {"kriging-per-reading", "--lockstep-kriging reading",
        [](StudyConfig* c) { c->simulation.lockstep_kriging = LockstepKriging::kPerReading; },
        [](const RunSpec& r) { return r.agents > 1; }},
-      // 0.01, not 0: rebuilding on every change costs about 10× per run (17.2 s against 1.8 s
-      // for SBS, 4 agents, one map), and 0.01 is within 2e-5 of it in SSE there.
+      // 0.01, not 0: rebuilding the planner's structures on every change costs about ten times
+      // as much per run, and a tolerance of 0.01 leaves the SSE all but unchanged.
       {"rebuild-0.01", "--rebuild-tolerance 0.01",
        [](StudyConfig* c) { c->simulation.rebuild_tolerance = 0.01; }, Everything},
       {"ptp-no-goal-term", "--ptp-goal no-current-goal",

@@ -1,6 +1,15 @@
 // A one-line, thread-safe logger for services and the CLI. Lines go to stderr as
-//   2026-12-15T01:35:41.123Z I kriging: message
-// so that a process supervisor or `docker compose logs` can interleave them.
+//   YYYY-MM-DDThh:mm:ss.mmmZ I kriging: message
+// (UTC time; D, I, W or E for the level; the component; the text), so that a process supervisor
+// or `docker compose logs` can interleave them.
+//
+//   SetLogComponent("kriging");                       // once, in main
+//   BIONIC_LOG(Info) << "serving on domain " << domain_id;
+//   BIONIC_LOG(Error) << "publishing map: " << status.ToString();
+//
+// The level is one of Debug, Info, Warning, Error. A line below the threshold costs one atomic
+// load: its `<<` operands are not evaluated. A line is written whole when its statement ends,
+// and lines from several threads never mix.
 #pragma once
 
 #include <sstream>
@@ -10,13 +19,18 @@ namespace bionic {
 
 enum class LogLevel { kDebug = 0, kInfo = 1, kWarning = 2, kError = 3 };
 
-// The threshold comes from BIONIC_LOG_LEVEL (debug, info, warning, error); info by default.
+// The threshold: lines below it are dropped. It starts from BIONIC_LOG_LEVEL (debug, info,
+// warning, error; any other value, or none, means info), read at the first call.
 LogLevel MinLogLevel();
+// Replaces the threshold for the whole process; thread-safe.
 void SetMinLogLevel(LogLevel level);
-// The name printed on every line, e.g. the service name.
+// The name printed on every line, e.g. the service name; "bionic" until set. Thread-safe.
 void SetLogComponent(const std::string& component);
+// Writes one line at `level`, whatever the threshold (BIONIC_LOG is the way to log).
 void WriteLogLine(LogLevel level, const std::string& text);
 
+// The line BIONIC_LOG builds: collects the stream and writes it when destroyed, at the end of
+// the statement. Not for direct use.
 class LogMessage {
  public:
   explicit LogMessage(LogLevel level) : level_(level) {}

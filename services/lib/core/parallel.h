@@ -1,6 +1,16 @@
 // Splitting a loop over [0, n) into contiguous chunks run on a few threads. The kriging engine
 // uses it for its passes over cells; callers choose the thread count (the simulation study runs
 // several engines side by side with one thread each).
+//
+//   const int threads = ResolveThreads(options.threads);   // 0: one per hardware thread
+//   ParallelFor(rows, threads, 8, [&](size_t begin, size_t end) {  // 8 rows or more a chunk
+//     for (size_t row = begin; row < end; ++row) FillRow(row, &layer);  // rows [begin, end)
+//   });
+//
+// Threads are started for each call and joined before it returns (there is no pool), so it
+// pays for loops whose work is well above a thread's start-up, a pass over a grid rather than
+// a single cell. The body must be safe to run on disjoint ranges at once and must not throw:
+// an exception on a worker thread ends the process.
 #pragma once
 
 #include <algorithm>
@@ -10,7 +20,8 @@
 
 namespace bionic {
 
-// Number of worker threads for `requested`: 0 means one per hardware thread.
+// Number of worker threads for `requested`: itself when positive; 0 (or less) means one per
+// hardware thread, and 1 when the hardware does not say.
 inline int ResolveThreads(int requested) {
   if (requested > 0) return requested;
   const unsigned hw = std::thread::hardware_concurrency();
@@ -18,7 +29,10 @@ inline int ResolveThreads(int requested) {
 }
 
 // Calls body(begin, end) on disjoint chunks covering [0, n), on up to `threads` threads (the
-// caller's thread included). Chunks smaller than `min_chunk` are not split further.
+// caller's thread included, which runs the first chunk), and returns when every chunk is done.
+// No more threads are used than n / min_chunk, so every chunk but the last holds at least
+// min_chunk indices (0: no lower bound). With one thread, or n < 2 × min_chunk, body(0, n) runs
+// on the caller's thread alone; with n = 0 it does not run.
 template <typename Body>
 void ParallelFor(size_t n, int threads, size_t min_chunk, const Body& body) {
   const size_t max_workers = min_chunk == 0 ? n : std::max<size_t>(1, n / min_chunk);

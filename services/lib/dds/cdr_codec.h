@@ -1,5 +1,17 @@
 // A message as the bytes DDS would put on the wire (CDR, via the fastddsgen type support):
-// how the recorder keeps each sample exactly, to republish it later unchanged.
+// how the recorder keeps each sample exactly, to republish it later unchanged, and how the
+// gateway's store keeps sessions, readings and maps across a restart. T is one of the six topic
+// types of topics.h.
+//
+//   const std::vector<uint8_t> cdr = dds::ToCdr(reading);        // into a BLOB column
+//   stmt->BindBlob(1, cdr.data(), cdr.size());
+//   ...
+//   StatusOr<msg::Measurement> back = dds::FromCdr<msg::Measurement>(stmt->Bytes(0));
+//   if (!back.ok()) return back.status();                        // kDataLoss
+//
+// The bytes start with the 4-byte CDR encapsulation header, which records their byte order, so
+// a store read on another host decodes the same. For the same messages as JSON, for people and
+// SQL queries, see json_codec.h.
 #pragma once
 
 #include <cstdint>
@@ -12,6 +24,9 @@
 
 namespace bionic::dds {
 
+// The serialized message, header included. The buffer is sized by the type support, so it
+// does not fail in practice; if serializing ever did, the result is empty (and FromCdr refuses
+// it).
 template <typename T>
 std::vector<uint8_t> ToCdr(const T& message) {
   typename TopicTraits<T>::PubSubType type;
@@ -28,7 +43,8 @@ inline constexpr uint32_t kCdrTrailingFieldsPadding = 64;
 
 // The message `bytes` hold. A message stored before its type gained trailing fields (the IDL
 // grows only at the end of a struct) decodes with those fields at their zero values, so a store
-// written by an earlier version stays readable.
+// written by an earlier version stays readable. kDataLoss when `bytes` is empty or does not
+// decode as T even with the padding.
 template <typename T>
 StatusOr<T> FromCdr(const std::vector<uint8_t>& bytes) {
   typename TopicTraits<T>::PubSubType type;

@@ -7,7 +7,15 @@
 //   auto* maps = pump.MakeWriter<msg::MapEstimate>();
 //   pump.On<msg::Measurement>([&](dds::Received<msg::Measurement>& s) { ... });
 //   pump.Every(std::chrono::seconds(1), [&] { ... heartbeat ... });
+//   if (!pump.status().ok()) return pump.status();   // optional: fail before starting work
 //   BIONIC_RETURN_IF_ERROR(pump.Run(stop));
+//
+// One turn: wait (for data, a Wake, or the next due period; at most `idle`), then every
+// reader's samples in the order of the On calls, then each EachTurn function, then each Every
+// function that is due. Everything runs on the thread that calls Run, so these functions share
+// the node's state without locks; Wake is the one call meant for other threads (a worker whose
+// result is ready). The endpoints belong to the pump and go with it; the Participant must
+// outlive it.
 #pragma once
 
 #include <array>
@@ -28,16 +36,19 @@
 
 namespace bionic::dds {
 
+// Set it up (On, MakeWriter, Every, EachTurn) on one thread, then Run it on that thread.
 class ServicePump {
  public:
   using Clock = std::chrono::steady_clock;
 
+  // Makes its endpoints on `participant`, which must outlive the pump.
   explicit ServicePump(Participant& participant) : participant_(participant) {}
 
   // A reader of T whose samples (notifications without data included: check meta.valid_data)
-  // go to `handler`, topic by topic in the order of the On calls. The reader is returned for
-  // what else the node asks of it (matched writers, lost writers); null if it could not be
-  // made, and Run then returns why.
+  // go to `handler`, topic by topic in the order of the On calls. A turn takes up to 4096
+  // samples per reader (Reader::Take); the rest wait for a later turn, at most `idle` later. The
+  // reader is returned for what else the node asks of it (matched writers, lost writers); null if
+  // it could not be made, and Run then returns why. `role` chooses the reader's history (qos.h).
   template <typename T>
   Reader<T>* On(std::function<void(Received<T>&)> handler, ReaderRole role = ReaderRole::kLatest) {
     auto reader = participant_.CreateReader<T>(role);
@@ -75,11 +86,12 @@ class ServicePump {
   }
 
   // `fn` runs after the handlers of a turn once `period` has passed since it last ran (the
-  // first turn runs it). Due() in it asks for an early run on the next turn.
+  // first turn runs it). Due(i), for the i-th Every, asks for an early run on the next turn.
   void Every(Clock::duration period, std::function<void()> fn) {
     periodic_.push_back({period, Clock::time_point(), std::move(fn), false, false});
   }
-  // Marks the `index`-th Every (in the order given) as due at the next turn.
+  // Marks the `index`-th Every (0-based, in the order given) as due at the next turn; an index
+  // past the last is ignored. From the Run thread (a handler) or before Run; not thread-safe.
   void Due(size_t index) {
     if (index < periodic_.size()) periodic_[index].due = true;
   }
@@ -88,11 +100,14 @@ class ServicePump {
   // Starts a turn now rather than at the next sample or period; safe from any thread.
   void Wake() { wakeup_.Notify(); }
 
-  // The first endpoint that could not be made, else Ok.
+  // Why the first endpoint that could not be made failed, else Ok.
   const Status& status() const { return status_; }
 
   // Turns until `stop()`: wait for data (at most `idle`, less when a period is due sooner),
-  // handle it, then the per-turn and periodic work.
+  // handle it, then the per-turn and periodic work. `stop` is asked before each turn, so the
+  // loop ends within about `idle` of it turning true (a signal's flag, a test's condition).
+  // Returns status() at once when an endpoint could not be made, else Ok once stopped. It may
+  // be run again.
   Status Run(const std::function<bool()>& stop,
              Clock::duration idle = std::chrono::milliseconds(100)) {
     if (!status_.ok()) return status_;

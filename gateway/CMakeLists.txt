@@ -1,6 +1,6 @@
 # The HTTPS gateway between phones and DDS (docs/api.md).
 add_library(bionic_gateway STATIC certificate.cpp gateway_store.cpp event_hub.cpp validation.cpp
-  json_check.cpp stream_counter.cpp registry.cpp registry_archive.cpp registry_capacity.cpp registry_readings.cpp session_rules.cpp api_views.cpp
+  json_check.cpp stream_counter.cpp registry.cpp registry_archive.cpp registry_capacity.cpp registry_options.cpp registry_readings.cpp session_rules.cpp api_views.cpp
   reading_admission.cpp rate_limiter.cpp tokens.cpp qr_svg.cpp http_api.cpp connection_guard.cpp connection_stream.cpp
   gateway_node.cpp gateway_service.cpp field_shape.cpp geotiff_export.cpp
   session_routes.cpp agent_routes.cpp map_routes.cpp event_routes.cpp progress.cpp secrets.cpp

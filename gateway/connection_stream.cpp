@@ -1,10 +1,12 @@
 #include "gateway/connection_stream.h"
+#include "core/options_check.h"
 
 #include <netdb.h>
 #include <poll.h>
 #include <sys/socket.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cerrno>
 #include <climits>
 #include <cstring>
@@ -42,7 +44,9 @@ void IpAndPort(const sockaddr_storage& addr, socklen_t length, std::string& ip, 
 }  // namespace
 
 ConnectionStream::ConnectionStream(int sock, SSL* ssl, const ConnectionStreamOptions& options)
-    : sock_(sock), ssl_(ssl), options_(options), buffer_(CPPHTTPLIB_RECV_BUFSIZ) {}
+    : sock_(sock), ssl_(ssl), options_(options), buffer_(CPPHTTPLIB_RECV_BUFSIZ) {
+  assert(options.IsValid(nullptr));
+}
 
 void ConnectionStream::StartRequest() {
   in_head_ = true;
@@ -178,6 +182,14 @@ void ConnectionStream::get_local_ip_and_port(std::string& ip, int& port) const {
   if (::getsockname(sock_, reinterpret_cast<sockaddr*>(&addr), &length) == 0) {
     IpAndPort(addr, length, ip, port);
   }
+}
+
+bool ConnectionStreamOptions::IsValid(std::string* error) const {
+  return OptionsCheck("ConnectionStreamOptions", error)
+      .AtLeast("max_head_bytes", static_cast<double>(max_head_bytes), 1024)
+      .Positive("read_timeout", static_cast<double>(read_timeout.count()))
+      .Positive("write_timeout", static_cast<double>(write_timeout.count()))
+      .ok();
 }
 
 }  // namespace bionic::gateway

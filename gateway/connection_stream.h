@@ -23,6 +23,10 @@ struct ConnectionStreamOptions {
   // timeouts); the guard bounds a whole request separately.
   std::chrono::microseconds read_timeout{std::chrono::seconds(5)};
   std::chrono::microseconds write_timeout{std::chrono::seconds(5)};
+
+  // Whether the options can be used; otherwise false, with "ConnectionStreamOptions.<field> …" in
+  // *error.
+  bool IsValid(std::string* error) const;
 };
 
 class ConnectionStream : public httplib::Stream {

@@ -18,6 +18,7 @@
 #include <set>
 
 #include "core/geo.h"
+#include "core/options_check.h"
 
 namespace bionic::gateway {
 namespace {
@@ -223,6 +224,7 @@ bool CellBlocked(const LocalFrame& frame, int col, int row, double cell_size_m,
 
 StatusOr<FieldGrid> GridFromFieldShape(const std::string& document, double cell_size_m,
                                        const FieldShapeOptions& options) {
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
   if (!(cell_size_m >= 0.5 && cell_size_m <= 1000.0)) {
     return Status::InvalidArgument("the cell size must be between 0.5 and 1000 metres");
   }
@@ -303,6 +305,14 @@ Status ApplyFieldShape(api::CreateSessionRequest* request) {
     if (cells.insert({c.col(), c.row()}).second) *request->add_obstacles() = c;
   }
   return Status::Ok();
+}
+
+bool FieldShapeOptions::IsValid(std::string* error) const {
+  return OptionsCheck("FieldShapeOptions", error)
+      .That(nogo_overlap_share >= 0 && nogo_overlap_share < 1, "nogo_overlap_share",
+            "must be in [0, 1)")
+      .Range("max_cells_per_side", max_cells_per_side, 1, 4096)
+      .ok();
 }
 
 }  // namespace bionic::gateway

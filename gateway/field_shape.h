@@ -20,6 +20,9 @@ struct FieldShapeOptions {
   // the cell: a polygon drawn along cell edges does not block its neighbours.
   double nogo_overlap_share = 0.01;
   int max_cells_per_side = 1000;  // as for any grid
+
+  // Whether the options can be used; otherwise false, with "FieldShapeOptions.<field> …" in *error.
+  bool IsValid(std::string* error) const;
 };
 
 struct FieldGrid {

@@ -17,6 +17,7 @@
 #include "core/clock.h"
 #include "core/data_dir.h"
 #include "core/log.h"
+#include "core/options_check.h"
 #include "dds/service_status.h"
 #include "gateway/secrets.h"
 #include "gateway/session_routes.h"
@@ -26,31 +27,17 @@ namespace bionic::gateway {
 namespace fs = std::filesystem;
 
 bool GatewayOptions::IsValid(std::string* error) const {
-  if (https_port < 0 || https_port > 65535 || http_port < 0 || http_port > 65535) {
-    *error = "ports must be in [0, 65535] (0: choose one)";
-    return false;
-  }
-  if (worker_threads < 8) {
-    *error = "the gateway needs at least 8 worker threads";
-    return false;
-  }
-  if (!(rate_per_s > 0.0) || rate_burst < 1.0) {
-    *error = "the request rate must be > 0 per second, with bursts of at least 1";
-    return false;
-  }
-  if (max_connections_per_ip < 1 || request_timeout_ms < 1000) {
-    *error = "at least 1 connection per address and a request timeout of at least 1000 ms";
-    return false;
-  }
-  if (agent_silence_s < 10) {
-    *error = "the agent silence must be at least 10 s";
-    return false;
-  }
-  if (kriging_memory_mib < 64) {
-    *error = "the kriging memory budget must be at least 64 MiB";
-    return false;
-  }
-  return true;
+  return OptionsCheck("GatewayOptions", error)
+      .Range("https_port", https_port, 0, 65535)
+      .Range("http_port", http_port, 0, 65535)
+      .AtLeast("worker_threads", worker_threads, 8)
+      .Positive("rate_per_s", rate_per_s)
+      .AtLeast("rate_burst", rate_burst, 1)
+      .AtLeast("max_connections_per_ip", max_connections_per_ip, 1)
+      .AtLeast("request_timeout_ms", request_timeout_ms, 1000)
+      .AtLeast("agent_silence_s", agent_silence_s, 10)
+      .AtLeast("kriging_memory_mib", static_cast<double>(kriging_memory_mib), 64)
+      .ok();
 }
 
 Status DdsPublisher::Publish(const Outbox& out) {

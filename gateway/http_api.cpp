@@ -1,6 +1,7 @@
 #include "gateway/http_api.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 
 #include "core/clock.h"
 #include "core/log.h"
+#include "core/options_check.h"
 #include "gateway/agent_routes.h"
 #include "gateway/event_routes.h"
 #include "gateway/field_shape.h"
@@ -311,6 +313,7 @@ httplib::Server::HandlerWithResponse BeforeRouting(const HttpApiOptions& options
 
 void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
                     Publisher& publisher, const HttpApiOptions& options) {
+  assert(options.IsValid(nullptr));
   auto streams =
       options.streams ? options.streams : std::make_shared<StreamCounter>(512, 4, 32, 192);
   auto requests = std::make_shared<AddressRateLimiter>(
@@ -403,6 +406,20 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
     res.set_header("Cache-Control", "no-cache");
     res.set_content(content.str(), ContentType(*path));
   });
+}
+
+bool HttpApiOptions::IsValid(std::string* error) const {
+  return OptionsCheck("HttpApiOptions", error)
+      .Range("heartbeat_ms", heartbeat_ms, 100, 600000)
+      .AtLeast("max_body_bytes", static_cast<double>(max_body_bytes), 1024)
+      .Range("max_headers", static_cast<double>(max_headers), 8, 10000)
+      .Range("port", port, 0, 65535)
+      .Positive("ip_rate_per_s", ip_rate_per_s)
+      .AtLeast("ip_rate_burst", ip_rate_burst, 1)
+      .Positive("auth_failures_per_s", auth_failures_per_s)
+      .AtLeast("auth_failure_burst", auth_failure_burst, 1)
+      .Range("max_map_png_side_px", max_map_png_side_px, 64, 16384)
+      .ok();
 }
 
 }  // namespace bionic::gateway

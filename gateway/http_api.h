@@ -57,6 +57,9 @@ struct HttpApiOptions {
   ConnectionGuard* guard = nullptr;  // the listener's connection guard (its phases and stats)
   // Every listener's guard, for /healthz.
   std::vector<const ConnectionGuard*> all_guards;
+
+  // Whether the options can be used; otherwise false, with "HttpApiOptions.<field> …" in *error.
+  bool IsValid(std::string* error) const;
 };
 
 // The Content-Security-Policy every page and answer carries: only the gateway's own scripts,

@@ -1,4 +1,5 @@
 #include "gateway/rate_limiter.h"
+#include "core/options_check.h"
 
 #include <algorithm>
 #include <iterator>
@@ -39,6 +40,13 @@ bool AddressRateLimiter::Empty(const std::string& address, int64_t now_ms) const
   MutexLock lock(&mutex_);
   auto found = buckets_.find(address);
   return found != buckets_.end() && found->second.Available(options_, now_ms) < 1.0;
+}
+
+bool RateOptions::IsValid(std::string* error) const {
+  return OptionsCheck("RateOptions", error)
+      .Positive("rate_per_s", rate_per_s)
+      .AtLeast("burst", burst, 1.0)
+      .ok();
 }
 
 }  // namespace bionic::gateway

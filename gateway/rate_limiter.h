@@ -15,6 +15,9 @@ namespace bionic::gateway {
 struct RateOptions {
   double rate_per_s = 10.0;  // tokens added per second
   double burst = 20.0;       // tokens held at most; a new bucket starts full
+
+  // Whether the options can be used; otherwise false, with "RateOptions.<field> …" in *error.
+  bool IsValid(std::string* error) const;
 };
 
 class TokenBucket {

@@ -27,10 +27,7 @@ Registry::Registry(GatewayStore* store, EventHub* hub, const RegistryOptions& op
 StatusOr<std::unique_ptr<Registry>> Registry::Create(GatewayStore* store, EventHub* hub,
                                                      const RegistryOptions& options,
                                                      Outbox* recovered) {
-  if (options.join_key.empty()) {
-    return Status::InvalidArgument(
-        "RegistryOptions.join_key is required (join tokens are derived)");
-  }
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
   std::unique_ptr<Registry> registry(new Registry(store, hub, options));
   registry->started_ms_ = std::chrono::duration_cast<std::chrono::milliseconds>(
                               std::chrono::system_clock::now().time_since_epoch())

@@ -88,6 +88,9 @@ struct RegistryOptions {
   // Joins per session: a burst for a team scanning the QR code at once, then a steady rate.
   double join_rate_per_s = 2.0;
   double join_burst = 120.0;
+
+  // Whether the options can be used; otherwise false, with "RegistryOptions.<field> …" in *error.
+  bool IsValid(std::string* error) const;
 };
 
 enum class Role { kAdmin, kJoin, kAgent };

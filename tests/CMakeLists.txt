@@ -42,6 +42,9 @@ add_test(NAME layout.file_length COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/file_length
 # which may only shrink.
 add_test(NAME layout.function_length
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/function_length.py ${PROJECT_SOURCE_DIR})
+# Every options struct has an IsValid whose messages name "<Struct>.<field>".
+add_test(NAME layout.options_convention
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/options_convention.py ${PROJECT_SOURCE_DIR})
 # Clang's thread-safety analysis (-Wthread-safety -Werror) over every translation unit that
 # locks a Mutex or declares what one guards (core/thread_annotations.h); GCC ignores the
 # annotations. It parses with the build's own flags, so it runs after the build.
@@ -168,6 +171,11 @@ target_compile_definitions(multi_host_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bio
   BIONIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(multi_host_test bionic)
 gtest_discover_tests(multi_host_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 150)
+
+# The options convention: OptionsCheck and what the IsValid of people-facing options say
+bionic_unit_test(options_convention_test core/options_convention_test.cpp)
+target_link_libraries(options_convention_test PRIVATE bionic_bench bionic_launcher bionic_analysis
+  bionic_recorder bionic_study bionic_gateway)
 
 # The gateway's HTTP API (in-process, DDS domains 121–126) and its registry on its own
 bionic_unit_test(gateway_api_test gateway/gateway_api_test.cpp)

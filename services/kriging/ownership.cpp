@@ -19,15 +19,15 @@ uint64_t Mix(uint64_t x) {
 
 bool OwnershipOptions::IsValid(std::string* error) const {
   if (instance_id.empty()) {
-    *error = "ownership instance_id must not be empty";
+    *error = "OwnershipOptions.instance_id must not be empty";
     return false;
   }
   if (takeover_after_ms < 0) {
-    *error = "ownership takeover_after_ms must be ≥ 0 (0: never take over)";
+    *error = "OwnershipOptions.takeover_after_ms must be ≥ 0 (0: never take over)";
     return false;
   }
   if (rejoin_hold_ms < 0) {
-    *error = "ownership rejoin_hold_ms must be ≥ 0";
+    *error = "OwnershipOptions.rejoin_hold_ms must be ≥ 0";
     return false;
   }
   return true;

@@ -5,7 +5,7 @@ configure_file(core/build_info.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/b
 # Status, logging, CSV, files, grids and geodesy: what every other part uses.
 add_library(bionic_core STATIC core/status.cpp core/log.cpp core/env.cpp core/csv.cpp
   core/atomic_file.cpp core/subprocess.cpp core/shutdown.cpp core/png_image.cpp core/data_dir.cpp
-  core/thread_priority.cpp)
+  core/thread_priority.cpp core/options_check.cpp)
 add_library(bionic::core ALIAS bionic_core)
 target_include_directories(bionic_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                               ${CMAKE_CURRENT_BINARY_DIR}/generated)

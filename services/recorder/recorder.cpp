@@ -1,17 +1,18 @@
 #include "recorder/recorder.h"
 
 #include "core/log.h"
+#include "core/options_check.h"
 #include "dds/json_codec.h"
 #include "dds/service_status.h"
 
 namespace bionic::recorder {
 
-Status RecorderOptions::Check() const {
-  if (store_path.empty())
-    return Status::InvalidArgument("recorder store_path must be set (--store)");
-  if (status_period_ms <= 0)
-    return Status::InvalidArgument("recorder status period must be > 0 ms");
-  return Status::Ok();
+bool RecorderOptions::IsValid(std::string* error) const {
+  return OptionsCheck("RecorderOptions", error)
+      .NonEmpty("store_path", store_path)
+      .NonEmpty("instance_id", instance_id)
+      .Positive("status_period_ms", status_period_ms)
+      .ok();
 }
 
 msg::ServiceStatus Recorder::Heartbeat(const std::string& service_id,

@@ -29,7 +29,8 @@ struct RecorderOptions {
   // Republish the stored state of active sessions at start (off for a read-only mirror).
   bool republish = true;
 
-  Status Check() const;
+  // Whether the options can be used; otherwise false, with "RecorderOptions.<field> …" in *error.
+  bool IsValid(std::string* error) const;
 };
 
 // Where a sample came from, as DDS reports it.

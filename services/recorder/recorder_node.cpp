@@ -11,7 +11,7 @@ namespace bionic::recorder {
 
 Status RunRecorderNode(dds::Participant& participant, const RecorderOptions& options,
                        const std::function<bool()>& stop) {
-  BIONIC_RETURN_IF_ERROR(options.Check());
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
   StatusOr<store::SessionStore> db = store::SessionStore::Open(options.store_path);
   if (!db.ok()) return db.status();
   Recorder recorder(&*db);

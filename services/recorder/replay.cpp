@@ -5,12 +5,14 @@
 #include <thread>
 
 #include "core/clock.h"
+#include "core/options_check.h"
 #include "store/session_store.h"
 
 namespace bionic::recorder {
 
 Status RunReplay(dds::Participant& participant, const ReplayOptions& options,
                  const std::function<bool()>& stop, std::ostream& out) {
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
   if (!(options.speed >= 0)) return Status::InvalidArgument("--speed must be ≥ 0");
   auto store = store::SessionStore::Open(options.store_path, /*read_only=*/true);
   if (!store.ok()) return store.status();
@@ -85,6 +87,15 @@ Status RunReplay(dds::Participant& participant, const ReplayOptions& options,
   out << "replayed " << sent << " readings from " << agents.size() << " agents into " << target
       << "\n";
   return Status::Ok();
+}
+
+bool ReplayOptions::IsValid(std::string* error) const {
+  return OptionsCheck("ReplayOptions", error)
+      .NonEmpty("store_path", store_path)
+      .NonEmpty("session_id", session_id)
+      .AtLeast("speed", speed, 0)
+      .AtLeast("match_timeout_ms", match_timeout_ms, 0)
+      .ok();
 }
 
 }  // namespace bionic::recorder

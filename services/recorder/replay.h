@@ -18,6 +18,9 @@ struct ReplayOptions {
   double speed = 1.0;        // 1 = recorded pace, 10 = ten times faster, 0 = no waiting
   // Wait this long for the kriging service and the recorder to match before publishing.
   int match_timeout_ms = 10000;
+
+  // Whether the options can be used; otherwise false, with "ReplayOptions.<field> …" in *error.
+  bool IsValid(std::string* error) const;
 };
 
 Status RunReplay(dds::Participant& participant, const ReplayOptions& options,

@@ -9,24 +9,27 @@ namespace bionic::simagent {
 
 bool SimSwarmOptions::IsValid(std::string* error) const {
   if (agents < 1 || agents > 256) {
-    *error = "simulated agents must be between 1 and 256";
+    *error = "SimSwarmOptions.agents must be between 1 and 256";
     return false;
   }
   if (agent_prefix.empty() || agent_prefix.size() > 40) {
-    *error = "agent prefix must have 1 to 40 characters";
+    *error = "SimSwarmOptions.agent_prefix must have 1 to 40 characters";
     return false;
   }
   if (!(speed_m_s > 0) || !(speed_spread >= 0 && speed_spread < 1)) {
-    *error = "walking speed must be > 0 and its spread in [0, 1)";
+    *error = "SimSwarmOptions.speed_m_s must be > 0 and speed_spread in [0, 1)";
     return false;
   }
   if (!std::isnan(truth_min) && !(truth_min < truth_max)) {
-    *error = "the truth range must have its minimum below its maximum";
+    *error = "SimSwarmOptions.truth_min must be below truth_max";
     return false;
   }
-  if (!(gps_noise_m >= 0) || !(sensor_noise >= 0) || !(measure_s >= 0) || !(goal_timeout_s > 0) ||
-      !(state_period_s > 0)) {
-    *error = "noise, measuring time, goal timeout and state period must be non-negative";
+  if (!(gps_noise_m >= 0) || !(sensor_noise >= 0) || !(measure_s >= 0)) {
+    *error = "SimSwarmOptions.gps_noise_m, sensor_noise and measure_s must be ≥ 0";
+    return false;
+  }
+  if (!(goal_timeout_s > 0) || !(state_period_s > 0)) {
+    *error = "SimSwarmOptions.goal_timeout_s and state_period_s must be > 0";
     return false;
   }
   return true;

@@ -10,7 +10,7 @@ namespace bionic::simagent {
 
 Status RunSimAgentNode(dds::Participant& participant, const SimAgentNodeOptions& options,
                        const std::function<bool()>& stop) {
-  BIONIC_RETURN_IF_ERROR(options.Check());
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
   using Clock = SimAgentService::Clock;
   SimAgentService sim(options, Clock::now());
   Status failed;  // a session that cannot be simulated, or that never appeared

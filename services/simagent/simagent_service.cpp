@@ -1,6 +1,7 @@
 #include "simagent/simagent_service.h"
 
 #include "core/log.h"
+#include "core/options_check.h"
 #include "session/session_spec.h"
 
 namespace bionic::simagent {
@@ -17,11 +18,14 @@ std::string RunIdFrom(int64_t unix_ms) {
 
 }  // namespace
 
-Status SimAgentNodeOptions::Check() const {
-  if (session_id.empty()) return Status::InvalidArgument("simagent needs --session");
-  if (!(time_scale > 0)) return Status::InvalidArgument("--time-scale must be > 0");
-  if (tick_ms <= 0) return Status::InvalidArgument("the simagent tick must be > 0 ms");
-  return Status::Ok();
+bool SimAgentNodeOptions::IsValid(std::string* error) const {
+  return OptionsCheck("SimAgentNodeOptions", error)
+             .NonEmpty("session_id", session_id)
+             .Positive("time_scale", time_scale)
+             .Positive("tick_ms", tick_ms)
+             .AtLeast("session_timeout_ms", session_timeout_ms, 0)
+             .ok() &&
+         swarm.IsValid(error);
 }
 
 SimAgentService::SimAgentService(const SimAgentNodeOptions& options, Clock::time_point start)

@@ -29,7 +29,9 @@ struct SimAgentNodeOptions {
   // Give up when the session's configuration has not arrived after this long, ms.
   int session_timeout_ms = 30000;
 
-  Status Check() const;
+  // Whether the options can be used; otherwise false, with "SimAgentNodeOptions.<field> …" (or
+  // the swarm's own message) in *error.
+  bool IsValid(std::string* error) const;
 };
 
 class SimAgentService {

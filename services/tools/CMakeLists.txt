@@ -13,7 +13,7 @@ target_link_libraries(bionic_services INTERFACE bionic_kriging bionic_planner bi
   bionic_simagent bionic_analysis bionic_launcher)
 
 # Benchmarks behind `bionic bench`.
-add_library(bionic_bench STATIC bench/kriging_bench.cpp bench/latency_bench.cpp
+add_library(bionic_bench STATIC bench/kriging_bench.cpp bench/latency_bench.cpp bench/bench_options.cpp
   bench/gateway_bench.cpp bench/planner_bench.cpp bench/season_bench.cpp bench/flood_bench.cpp)
 target_include_directories(bionic_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bionic_bench PUBLIC bionic::geostat bionic_services bionic_gateway PkgConfig::HTTPLIB

@@ -165,12 +165,14 @@ TEST(SimAgentService, GivesUpWhenTheSessionNeverAppears) {
 
 TEST(SimAgentService, RefusesOptionsItCannotRun) {
   simagent::SimAgentNodeOptions options;
-  EXPECT_EQ(options.Check().code(), Status::Code::kInvalidArgument);  // no session
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));  // no session
+  EXPECT_EQ(error, "SimAgentNodeOptions.session_id must not be empty");
   options.session_id = "s1";
   options.time_scale = 0;
-  EXPECT_EQ(options.Check().code(), Status::Code::kInvalidArgument);
+  EXPECT_FALSE(options.IsValid(&error));
   options.time_scale = 2;
-  EXPECT_TRUE(options.Check().ok());
+  EXPECT_TRUE(options.IsValid(&error)) << error;
 }
 
 }  // namespace

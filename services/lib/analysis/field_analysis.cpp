@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/options_check.h"
 #include "core/png_image.h"
 #include "geostat/empirical_variogram.h"
 #include "geostat/live_kriging.h"
@@ -207,6 +208,7 @@ StatusOr<SessionScores> ScoreSession(const AnalyzeOptions& options, const FieldR
 }
 
 Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
   if (options.sessions.empty()) return Status::InvalidArgument("--sessions lists no session");
   if (options.out_dir.empty()) return Status::InvalidArgument("--out is required");
   auto store = store::SessionStore::Open(options.store_path, /*read_only=*/true);
@@ -292,6 +294,15 @@ Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out) {
   BIONIC_RETURN_IF_ERROR(WriteFileAtomically((dir / "report.md").string(), report.str()));
   out << "wrote " << options.out_dir << "/report.md\n";
   return Status::Ok();
+}
+
+bool AnalyzeOptions::IsValid(std::string* error) const {
+  return OptionsCheck("AnalyzeOptions", error)
+      .NonEmpty("store_path", store_path)
+      .That(!sessions.empty(), "sessions", "must name at least one session")
+      .NonEmpty("out_dir", out_dir)
+      .AtLeast("map_after", map_after, 3)
+      .ok();
 }
 
 }  // namespace bionic::analysis

@@ -26,6 +26,9 @@ struct AnalyzeOptions {
   std::vector<std::pair<std::string, std::string>> starts;
   // The map after this many readings of each session (all, when it has fewer).
   int map_after = 80;
+
+  // Whether the options can be used; otherwise false, with "AnalyzeOptions.<field> …" in *error.
+  bool IsValid(std::string* error) const;
 };
 
 Status RunFieldAnalysis(const AnalyzeOptions& options, std::ostream& out);

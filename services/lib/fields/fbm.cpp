@@ -48,7 +48,7 @@ const char* FbmCorrectionName(FbmCorrection c) {
 
 bool FbmOptions::IsValid(std::string* error) const {
   if (width < 2 || height < 2 || width > 4096 || height > 4096) {
-    *error = "FbmOptions width and height must be in [2, 4096] cells";
+    *error = "FbmOptions.width and height must be in [2, 4096] cells";
     return false;
   }
   if (window_factor < 1 || static_cast<long>(window_factor) * std::max(width, height) > 4096) {

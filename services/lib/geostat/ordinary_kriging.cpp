@@ -29,7 +29,7 @@ bool KrigingOptions::IsValid(std::string* error) const {
     return false;
   }
   if (!(initial_jitter > 0.0) || !(max_jitter >= initial_jitter) || max_jitter > 1.0) {
-    *error = "KrigingOptions jitter must satisfy 0 < initial_jitter ≤ max_jitter ≤ 1";
+    *error = "KrigingOptions.initial_jitter must be in (0, max_jitter], and max_jitter ≤ 1";
     return false;
   }
   if (threads < 0) {

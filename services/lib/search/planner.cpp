@@ -99,7 +99,7 @@ bool PlannerOptions::IsValid(std::string* error) const {
     return false;
   }
   if (info->external) {
-    *error = "strategy '" + strategy + "' is planned outside this planner";
+    *error = "PlannerOptions.strategy '" + strategy + "' is planned outside this planner";
     return false;
   }
   if (!strategy_options.is_object()) {

@@ -38,7 +38,7 @@ bool SbsWeights::IsValid(std::string* error) const {
   for (double v : {expected_value, uncertainty, prefer_center, prefer_closeness,
                    prefer_current_goal, step_cost}) {
     if (!std::isfinite(v) || v < 0.0) {
-      *error = "SBS weights must be finite and ≥ 0";
+      *error = "SbsWeights: every weight must be finite and ≥ 0";
       return false;
     }
   }

@@ -1,11 +1,13 @@
 #include "study/comparisons.h"
 
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
 #include <tuple>
 
+#include "core/options_check.h"
 #include "metrics/hypothesis.h"
 #include "search/strategy.h"
 #include "study/paper_strategies.h"
@@ -66,6 +68,7 @@ std::vector<TestRow> CompareConfigs(
     const StudyResults& results,
     const std::vector<std::tuple<std::string, const ConfigResults*, const ConfigResults*>>& pairs,
     double margin, double alpha, TestOptions options = {}) {
+  assert(options.IsValid(nullptr));
   std::vector<TestRow> rows;
   for (const auto& [label, a, b] : pairs) {
     for (size_t k = 0; k < results.config.simulation.milestones_percent.size(); ++k) {
@@ -236,6 +239,13 @@ std::vector<AggregateRow> AggregateSseTest(const StudyResults& results, double m
     rows.push_back(row);
   }
   return rows;
+}
+
+bool TestOptions::IsValid(std::string* error) const {
+  return OptionsCheck("TestOptions", error)
+      .That(kind == TestKind::kWelch || kind == TestKind::kStudent || kind == TestKind::kPaired,
+            "kind", "must be welch, student or paired")
+      .ok();
 }
 
 }  // namespace bionic::study

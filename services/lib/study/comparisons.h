@@ -31,6 +31,9 @@ struct TestOptions {
   // false: the paper's H1 (SBS beats PtP; N beats N/2). true: the reverse (PtP beats SBS; N/2
   // beats N), which the paper also checked.
   bool reverse = false;
+
+  // Whether the options can be used; otherwise false, with "TestOptions.<field> …" in *error.
+  bool IsValid(std::string* error) const;
 };
 
 // Table 2: "SBS beats PtP by at least `margin`", per agent count, milestone and metric.

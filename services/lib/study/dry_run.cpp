@@ -11,6 +11,7 @@
 #include <set>
 #include <thread>
 
+#include "core/options_check.h"
 #include "core/parallel.h"
 #include "fields/obstacles.h"
 #include "study/study_runner.h"
@@ -35,6 +36,7 @@ struct Sample {
 }  // namespace
 
 StatusOr<DryRunEstimate> EstimateStudy(const StudyConfig& config, const DryRunOptions& options) {
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
   std::string error;
   if (!config.IsValid(&error)) return Status::InvalidArgument(error);
   if (options.sample_runs < 1) return Status::InvalidArgument("--sample must be at least 1");
@@ -173,6 +175,13 @@ std::string FormatEstimate(const DryRunEstimate& e, const Shard& shard) {
     out += line;
   }
   return out;
+}
+
+bool DryRunOptions::IsValid(std::string* error) const {
+  return OptionsCheck("DryRunOptions", error)
+      .Range("sample_runs", sample_runs, 1, 100000)
+      .AtLeast("jobs", jobs, 0)
+      .ok();
 }
 
 }  // namespace bionic::study

@@ -17,6 +17,9 @@ struct DryRunOptions {
   int sample_runs = 16;
   int jobs = 0;  // threads for the sample; 0: the study's --jobs
   Shard shard;   // also estimate this shard's part (when not the whole study)
+
+  // Whether the options can be used; otherwise false, with "DryRunOptions.<field> …" in *error.
+  bool IsValid(std::string* error) const;
 };
 
 struct DryRunEstimate {

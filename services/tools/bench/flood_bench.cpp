@@ -11,6 +11,7 @@
 #include <map>
 #include <thread>
 
+#include "bench/loopback_participant.h"
 #include "core/clock.h"
 #include "core/random.h"
 #include "core/subprocess.h"
@@ -92,6 +93,7 @@ struct HonestAgent {
 }  // namespace
 
 Status RunFloodBench(const FloodBenchOptions& options, std::ostream& out) {
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
   const std::string exe = options.executable.empty() ? SelfExecutable() : options.executable;
   const fs::path dir = fs::temp_directory_path() / ("bionic_flood_" + std::to_string(getpid()));
   fs::create_directories(dir);
@@ -102,11 +104,7 @@ Status RunFloodBench(const FloodBenchOptions& options, std::ostream& out) {
   Subprocess kriging({exe, "kriging"}, env, (dir / "kriging.log").string());
   Subprocess planner({exe, "planner"}, env, (dir / "planner.log").string());
 
-  dds::DdsOptions dds_options;
-  dds_options.domain_id = domain;
-  dds_options.localhost_only = true;
-  dds_options.participant_name = "flood-bench";
-  auto participant = dds::Participant::Create(dds_options);
+  auto participant = LoopbackParticipant(domain, "flood-bench");
   if (!participant.ok()) return participant.status();
   auto configs = (*participant)->CreateWriter<msg::SessionConfig>();
   auto readings = (*participant)->CreateWriter<msg::Measurement>();

@@ -24,6 +24,9 @@ struct FloodBenchOptions {
   std::string executable;  // the bionic binary; empty: this one
   int domain_id = -1;      // -1: derived from the process id
   uint64_t seed = 1;
+
+  // Whether the options can be used; otherwise false, with "FloodBenchOptions.<field> …" in *error.
+  bool IsValid(std::string* error) const;
 };
 
 Status RunFloodBench(const FloodBenchOptions& options, std::ostream& out);

@@ -563,6 +563,7 @@ Status GatewayBenchRun::Verdict() {
 }  // namespace
 
 Status RunGatewayBench(const GatewayBenchOptions& o, std::ostream& out) {
+  if (std::string error; !o.IsValid(&error)) return Status::InvalidArgument(error);
   if (o.phones < 1 || o.readings_per_phone < 1 || o.dashboards < 0 || o.grid_cells < 2 ||
       !(o.cell_size_m > 0)) {
     return Status::InvalidArgument("phones and readings must be ≥ 1, the grid ≥ 2 cells");

@@ -26,6 +26,10 @@ struct GatewayBenchOptions {
   std::string executable;  // the bionic binary; empty: this one
   int domain_id = -1;      // -1: derived from the process id
   uint64_t seed = 1;
+
+  // Whether the options can be used; otherwise false, with "GatewayBenchOptions.<field> …" in
+  // *error.
+  bool IsValid(std::string* error) const;
 };
 
 // Fails (after printing what it measured) when anything was lost or doubled.

@@ -175,6 +175,7 @@ Status RunOneKind(const KrigingBenchOptions& options, bool at_cell_centres, std:
 }  // namespace
 
 Status RunKrigingBench(const KrigingBenchOptions& options, std::ostream& out) {
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
   std::string error;
   if (!options.grid.IsValid(&error)) return Status::InvalidArgument(error);
   if (options.repeats < 1) return Status::InvalidArgument("--repeats must be at least 1");

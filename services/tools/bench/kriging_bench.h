@@ -23,6 +23,10 @@ struct KrigingBenchOptions {
   // are never 0, so they show the cost without that.
   geostat::ModelType model = geostat::ModelType::kSpherical;
   std::string dump_dir;  // when set, writes the benchmark's points for the gstat reference
+
+  // Whether the options can be used; otherwise false, with "KrigingBenchOptions.<field> …" in
+  // *error.
+  bool IsValid(std::string* error) const;
 };
 
 Status RunKrigingBench(const KrigingBenchOptions& options, std::ostream& out);

@@ -23,6 +23,10 @@ struct LatencyBenchOptions {
   // Readings anywhere in their cell (as GPS positions are), not at its centre (as simulated
   // agents' are): the kriging service then keeps a row of covariances per reading.
   bool off_centre = false;
+
+  // Whether the options can be used; otherwise false, with "LatencyBenchOptions.<field> …" in
+  // *error.
+  bool IsValid(std::string* error) const;
 };
 
 Status RunLatencyBench(const LatencyBenchOptions& options, std::ostream& out);

@@ -23,6 +23,7 @@ double Percentile(std::vector<double> v, double p) {
 }  // namespace
 
 Status RunPlannerBench(const PlannerBenchOptions& options, std::ostream& out) {
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
   const int n = options.grid_cells;
   if (n < 8 || options.steps < 1 || options.sampled < 1) {
     return Status::InvalidArgument("bench planner needs a grid of at least 8 cells and 1 step");

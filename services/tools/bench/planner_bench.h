@@ -3,6 +3,8 @@
 // study and the live planner call it. It prints figures; it asserts nothing.
 #pragma once
 
+#include <string>
+
 #include <ostream>
 #include <vector>
 
@@ -16,6 +18,10 @@ struct PlannerBenchOptions {
   int steps = 40;     // lockstep time steps timed per agent count
   int sampled = 200;  // readings behind the synthetic uncertainty map
   uint64_t seed = 1;
+
+  // Whether the options can be used; otherwise false, with "PlannerBenchOptions.<field> …" in
+  // *error.
+  bool IsValid(std::string* error) const;
 };
 
 Status RunPlannerBench(const PlannerBenchOptions& options, std::ostream& out);

@@ -68,6 +68,7 @@ Status AddSession(Registry& registry, int index, int readings, int64_t start_ms,
 }  // namespace
 
 Status RunSeasonBench(const SeasonBenchOptions& options, std::ostream& out) {
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
   if (options.readings < 0 || options.repeats < 1) {
     return Status::InvalidArgument("--readings must be ≥ 0 and --repeats ≥ 1");
   }

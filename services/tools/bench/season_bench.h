@@ -19,6 +19,10 @@ struct SeasonBenchOptions {
   // Where the stores are built; a tmpfs by default, so that building a season of journaled
   // readings does not wait on a disk sync per reading (the restart reads what was written).
   std::string dir = "/dev/shm";
+
+  // Whether the options can be used; otherwise false, with "SeasonBenchOptions.<field> …" in
+  // *error.
+  bool IsValid(std::string* error) const;
 };
 
 Status RunSeasonBench(const SeasonBenchOptions& options, std::ostream& out);

@@ -15,6 +15,7 @@
 #include "core/data_dir.h"
 #include "core/env.h"
 #include "core/log.h"
+#include "core/options_check.h"
 #include "core/shutdown.h"
 #include "core/subprocess.h"
 #include "dds/participant.h"
@@ -29,23 +30,12 @@ namespace bionic::launcher {
 namespace fs = std::filesystem;
 
 bool DemoOptions::IsValid(std::string* error) const {
-  if (agents < 1 || agents > 64) {
-    *error = "--agents must be between 1 and 64";
-    return false;
-  }
-  if (!(duration_s >= 0)) {
-    *error = "--duration must be ≥ 0 seconds (0: until Ctrl-C)";
-    return false;
-  }
-  if (!(time_scale > 0 && time_scale <= 1000)) {
-    *error = "--time-scale must be in (0, 1000]";
-    return false;
-  }
-  if (grid_cells < 5 || grid_cells > 200) {
-    *error = "the demo grid must be 5 to 200 cells on a side";
-    return false;
-  }
-  return true;
+  return OptionsCheck("DemoOptions", error)
+      .Range("agents", agents, 1, 64)
+      .AtLeast("duration_s", duration_s, 0)
+      .That(time_scale > 0 && time_scale <= 1000, "time_scale", "must be in (0, 1000]")
+      .Range("grid_cells", grid_cells, 5, 200)
+      .ok();
 }
 
 namespace {

@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "core/clock.h"
+#include "core/options_check.h"
 #include "dds/wakeup.h"
 
 namespace bionic::launcher {
@@ -58,6 +59,13 @@ StatusOr<std::vector<ServiceSeen>> ProbeServices(dds::Participant& participant,
   std::vector<ServiceSeen> out;
   for (auto& [id, entry] : seen) out.push_back(std::move(entry));
   return out;
+}
+
+bool ServiceProbeOptions::IsValid(std::string* error) const {
+  return OptionsCheck("ServiceProbeOptions", error)
+      .Positive("wait_s", wait_s)
+      .Positive("max_age_s", max_age_s)
+      .ok();
 }
 
 }  // namespace bionic::launcher

@@ -23,6 +23,10 @@ struct ServiceProbeOptions {
   // A heartbeat whose stamp is older than this, seconds, does not count: the service stopped
   // (or its clock is that far off this host's).
   double max_age_s = 5.0;
+
+  // Whether the options can be used; otherwise false, with "ServiceProbeOptions.<field> …" in
+  // *error.
+  bool IsValid(std::string* error) const;
 };
 
 struct ServiceSeen {

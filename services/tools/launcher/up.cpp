@@ -7,6 +7,7 @@
 
 #include "core/data_dir.h"
 #include "core/env.h"
+#include "core/options_check.h"
 #include "core/shutdown.h"
 #include "core/subprocess.h"
 #include "launcher/supervisor.h"
@@ -29,6 +30,7 @@ bool PrintDashboardLink(const std::string& key_path, int http_port, std::ostream
 }  // namespace
 
 Status RunUp(const UpOptions& options, std::ostream& out) {
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
   InstallShutdownHandlers();
   const std::string store = options.store_path.empty() ? DefaultStorePath() : options.store_path;
   std::error_code ec;
@@ -113,6 +115,15 @@ Status RunUp(const UpOptions& options, std::ostream& out) {
   out << "stopping the services…\n";
   supervisor.StopAll();
   return Status::Ok();
+}
+
+bool UpOptions::IsValid(std::string* error) const {
+  return OptionsCheck("UpOptions", error)
+      .Range("domain_id", domain_id, -1, 232)
+      .Range("https_port", https_port, 0, 65535)
+      .Range("http_port", http_port, 0, 65535)
+      .AtLeast("duration_s", duration_s, 0)
+      .ok();
 }
 
 }  // namespace bionic::launcher

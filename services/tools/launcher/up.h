@@ -25,6 +25,9 @@ struct UpOptions {
   std::vector<std::string> extra;  // further children: "name:arg1,arg2"
   std::string executable;          // empty: this binary
   double duration_s = 0;           // 0: until Ctrl-C (tests set a limit)
+
+  // Whether the options can be used; otherwise false, with "UpOptions.<field> …" in *error.
+  bool IsValid(std::string* error) const;
 };
 
 Status RunUp(const UpOptions& options, std::ostream& out);

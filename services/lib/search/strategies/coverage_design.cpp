@@ -1,8 +1,10 @@
 #include "search/strategies/coverage_design.h"
 
 #include <algorithm>
+#include <cassert>
 #include <limits>
 
+#include "core/options_check.h"
 #include "core/random.h"
 
 namespace bionic::search {
@@ -22,6 +24,7 @@ double Squared(Point a, Point b) { return (a.x - b.x) * (a.x - b.x) + (a.y - b.y
 
 std::vector<Cell> CoverageDesign(const fields::ObstacleMask& obstacles, int points,
                                  const CoverageDesignOptions& options) {
+  assert(options.IsValid(nullptr));
   std::vector<size_t> free;
   for (size_t g = 0; g < obstacles.blocked.size(); ++g) {
     if (!obstacles.blocked[g]) free.push_back(g);
@@ -156,6 +159,10 @@ std::vector<Cell> ShortTour(Cell start, std::vector<Cell> points) {
     if (!improved) break;
   }
   return tour;
+}
+
+bool CoverageDesignOptions::IsValid(std::string* error) const {
+  return OptionsCheck("CoverageDesignOptions", error).AtLeast("iterations", iterations, 1).ok();
 }
 
 }  // namespace bionic::search

@@ -2,6 +2,8 @@
 // cells by k-means, a sample point at each, and a short tour through a set of points.
 #pragma once
 
+#include <string>
+
 #include <cstdint>
 #include <vector>
 
@@ -13,6 +15,10 @@ namespace bionic::search {
 struct CoverageDesignOptions {
   int iterations = 30;  // Lloyd iterations at most (they stop earlier when nothing moves)
   uint64_t seed = 1;    // the k-means++ start
+
+  // Whether the options can be used; otherwise false, with "CoverageDesignOptions.<field> …" in
+  // *error.
+  bool IsValid(std::string* error) const;
 };
 
 // `points` compact strata of the free cells by k-means on the cells' centres (Euclidean, in

@@ -118,7 +118,7 @@ export function startLive(store, { onEnded }) {
  */
 function refusedKey(store, error) {
   if (!isKeyRefused(error?.status, { error: error?.message })) return false;
-  store.laptopKeyRefused();
+  store.laptopKeyRefused(error?.token);
   return true;
 }
 

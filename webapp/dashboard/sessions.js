@@ -58,9 +58,8 @@ export function startSessions(store, { open, useKey }) {
   const create = startCreate(store, { open, loadSessions: () => loadSessions() });
 
   async function loadSessions() {
-    const r = await adminApi()
-      .request('GET', '/api/v1/sessions')
-      .catch(() => null);
+    const api = adminApi();
+    const r = await api.request('GET', '/api/v1/sessions').catch(() => null);
     if (!r) {
       $('sessions-error').textContent = 'The gateway does not answer.';
       return;
@@ -68,7 +67,7 @@ export function startSessions(store, { open, useKey }) {
     if (r.status === 401 || r.status === 403) {
       $('admin-box').hidden = false;
       // A key the restarted gateway does not know has its own banner, which says what to do.
-      if (isKeyRefused(r.status, r.body)) store.laptopKeyRefused();
+      if (isKeyRefused(r.status, r.body)) store.laptopKeyRefused(api.token);
       $('sessions-error').textContent = store.state.keyRefused
         ? ''
         : (r.body.error ?? 'Not allowed.');

@@ -6,10 +6,16 @@
 import { map as mapFromJson } from './proto.js';
 
 export class ApiError extends Error {
-  constructor(status, message) {
+  /**
+   * @param {number} status
+   * @param {string} message
+   * @param {string} [token] the token the refused request carried ('' for none)
+   */
+  constructor(status, message, token = '') {
     super(message);
     this.name = 'ApiError';
     this.status = status;
+    this.token = token;
   }
 }
 
@@ -94,7 +100,13 @@ export class Api {
   async json(method, path, options) {
     const r = await this.request(method, path, options);
     if (r.status < 200 || r.status >= 300) {
-      throw new ApiError(r.status, r.body?.error ?? `HTTP ${r.status}`);
+      // The token it carried, so that a refusal can be told apart from the key in use by the
+      // time it arrives.
+      throw new ApiError(
+        r.status,
+        r.body?.error ?? `HTTP ${r.status}`,
+        options?.token ?? this.token,
+      );
     }
     return r.body;
   }

@@ -80,10 +80,14 @@ export class DashboardStore extends Store {
   /**
    * The gateway answered the page's key with 401 "unknown token" (dashboard-key.js): it was
    * restarted with a new one. Without a key of its own the page was using a join token, and
-   * that refusal is another matter.
+   * that refusal is another matter. `key` is the one the refused request carried: the refusal of
+   * a key the page no longer uses (a request sent before a new link was opened in the tab)
+   * changes nothing. Without it, the page's key is taken to be the one refused.
+   * @param {string} [key]
    */
-  laptopKeyRefused() {
+  laptopKeyRefused(key) {
     if (!this.state.adminToken) return false;
+    if (key !== undefined && key !== this.state.adminToken) return false;
     return this.#apply('laptopKeyRefused', { keyRefused: true });
   }
 

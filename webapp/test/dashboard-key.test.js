@@ -9,6 +9,7 @@ import {
   KEY_REFUSED_BADGE,
 } from '../lib/dashboard-key.js';
 import { DashboardStore, initialDashboardState, progressBadge } from '../lib/dashboard-state.js';
+import { Api } from '../lib/api.js';
 
 test("the laptop key is taken out of a link's fragment, the rest kept", () => {
   assert.deepEqual(takeLaptopKey('#laptop=abc123'), { key: 'abc123', session: null, rest: '' });
@@ -134,4 +135,20 @@ test('a warning of the gateway is shown beside an ok pill, not as a problem', ()
   assert.equal(healthWarning(health), "the join link names the laptop 'vm'");
   assert.equal(healthWarning({ status: 'ok' }), '');
   assert.equal(healthWarning(null), '');
+});
+
+test('a refusal of the key the page used before a new link was opened does not refuse the new one', async () => {
+  const store = new DashboardStore(initialDashboardState('old-key'));
+  // A request sent with the old key is still on its way when the new link is opened.
+  const answer = { status: 401, text: async () => '{"error": "unknown token"}', headers: null };
+  const api = new Api({ token: 'old-key', fetch: async () => answer });
+  const inFlight = api.get('/api/v1/sessions').catch((error) => error);
+  assert.equal(store.laptopKeyOpened('new-key'), true);
+  const error = await inFlight;
+  assert.equal(error.token, 'old-key', 'the error says which key was refused');
+  assert.equal(isKeyRefused(error.status, { error: error.message }), true);
+  assert.equal(store.laptopKeyRefused(error.token), false);
+  assert.equal(store.state.keyRefused, false, 'the new key is not taken for refused');
+  assert.equal(store.laptopKeyRefused('new-key'), true, 'the new key refused in turn');
+  assert.equal(store.state.keyRefused, true);
 });

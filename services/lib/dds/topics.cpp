@@ -25,8 +25,8 @@ const std::vector<TopicInfo>& AllTopics() {
        "planner, recorder (mirror)",
        "gateway, simagent, recorder, demo, planner (its earlier goals)"},
       {TopicId::kServiceStatus, "bionic/ServiceStatus", "service_id",
-       "state: reliable, transient-local, keep-last 1", "kriging, planner, recorder",
-       "gateway, recorder"},
+       "state: reliable, transient-local, keep-last 1", "kriging, planner, recorder, gateway",
+       "gateway, recorder, kriging (its peers' claims), status"},
   };
   return topics;
 }

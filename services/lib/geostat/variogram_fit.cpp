@@ -89,6 +89,40 @@ struct MaternResidual {
   BinData bin;
 };
 
+// Where the fit starts, in the fit's scaled units (gamma / gamma_scale, distance / cutoff).
+struct FitStart {
+  double nugget, psill, range;
+};
+
+// Least squares on a variogram has local minima: a spherical model can collapse onto a pure
+// nugget (range at its lower bound) from an unlucky start, and a warm start would keep it
+// there. So several starting ranges are tried (the warm start first, when there is one of the
+// same model) and the lowest cost wins. `bins` are scaled already and not empty.
+std::vector<FitStart> FitStarts(const std::vector<BinData>& bins, double gamma_scale, double cutoff,
+                                const VariogramFitOptions& options,
+                                const VariogramModel* warm_start) {
+  const size_t tail = std::max<size_t>(1, bins.size() / 3);
+  double tail_gamma = 0.0;
+  for (size_t i = bins.size() - tail; i < bins.size(); ++i) tail_gamma += bins[i].gamma;
+  tail_gamma /= static_cast<double>(tail);
+  std::vector<FitStart> starts;
+  if (warm_start != nullptr && warm_start->type == options.model && warm_start->psill > 0 &&
+      warm_start->range > 0) {
+    starts.push_back({warm_start->nugget / gamma_scale, warm_start->psill / gamma_scale,
+                      std::min(warm_start->range / cutoff, options.max_range_factor)});
+  }
+  const double nugget0 = options.fit_nugget ? 0.1 * bins.front().gamma : 0.0;
+  const std::vector<double> start_ranges =
+      options.multi_start || starts.empty()
+          ? std::vector<double>{0.1, 0.33, 1.0, options.max_range_factor}
+          : std::vector<double>{};
+  for (double range : start_ranges) {
+    starts.push_back(
+        {nugget0, std::max(tail_gamma - nugget0, 0.1), std::min(range, options.max_range_factor)});
+  }
+  return starts;
+}
+
 }  // namespace
 
 bool VariogramFitOptions::IsValid(std::string* error) const {
@@ -168,31 +202,7 @@ VariogramFitSummary FitVariogram(const EmpiricalVariogram& empirical,
   }
   for (BinData& b : bins) b.gamma /= gamma_scale;
 
-  // Least squares on a variogram has local minima: a spherical model can collapse onto a
-  // pure nugget (range at its lower bound) from an unlucky start, and a warm start would keep
-  // it there. So several starting ranges are tried and the lowest cost wins.
-  const size_t tail = std::max<size_t>(1, bins.size() / 3);
-  double tail_gamma = 0.0;
-  for (size_t i = bins.size() - tail; i < bins.size(); ++i) tail_gamma += bins[i].gamma;
-  tail_gamma /= static_cast<double>(tail);
-  struct Start {
-    double nugget, psill, range;
-  };
-  std::vector<Start> starts;
-  if (warm_start != nullptr && warm_start->type == options.model && warm_start->psill > 0 &&
-      warm_start->range > 0) {
-    starts.push_back({warm_start->nugget / gamma_scale, warm_start->psill / gamma_scale,
-                      std::min(warm_start->range / cutoff, options.max_range_factor)});
-  }
-  const double nugget0 = options.fit_nugget ? 0.1 * bins.front().gamma : 0.0;
-  const std::vector<double> start_ranges =
-      options.multi_start || starts.empty()
-          ? std::vector<double>{0.1, 0.33, 1.0, options.max_range_factor}
-          : std::vector<double>{};
-  for (double range : start_ranges) {
-    starts.push_back(
-        {nugget0, std::max(tail_gamma - nugget0, 0.1), std::min(range, options.max_range_factor)});
-  }
+  const std::vector<FitStart> starts = FitStarts(bins, gamma_scale, cutoff, options, warm_start);
 
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::DENSE_QR;
@@ -205,8 +215,8 @@ VariogramFitSummary FitVariogram(const EmpiricalVariogram& empirical,
 
   bool have_best = false;
   ceres::Solver::Summary best_summary;
-  Start best{};
-  for (const Start& start : starts) {
+  FitStart best{};
+  for (const FitStart& start : starts) {
     double nugget = std::max(start.nugget, 0.0);
     double psill = std::max(start.psill, 1e-6);
     double range = start.range;

@@ -117,6 +117,40 @@ std::string FormatProgress(const StudyProgress& p) {
   return line;
 }
 
+namespace {
+
+// The obstacle mask of each obstacle set the study's runs use, made once per set.
+StatusOr<std::map<std::string, fields::ObstacleMask>> ObstacleMasks(const StudyConfig& config) {
+  std::map<std::string, fields::ObstacleMask> masks;
+  for (const RunSpec& r : config.runs) {
+    if (masks.count(r.obstacles)) continue;
+    StatusOr<fields::ObstacleMask> mask =
+        fields::ObstaclesFromSpec(r.obstacles, config.width, config.height);
+    if (!mask.ok()) return mask.status();
+    masks.emplace(r.obstacles, std::move(mask).value());
+  }
+  return masks;
+}
+
+// Study map `map` into *field, and what the report says of it in fields/map_NNN.json, kept so
+// that the report need not regenerate the fields. *field is set even when that file could not
+// be written (the Status then says so).
+Status GenerateMap(const StudyConfig& config, int map, std::unique_ptr<fields::Field>* field) {
+  StatusOr<fields::Field> made = StudyMap(config, map);
+  if (!made.ok()) return made.status();
+  char name[32];
+  std::snprintf(name, sizeof name, "map_%03d.json", map);
+  const fs::path folder = fs::path(config.out_dir) / "fields";
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  const nlohmann::json facts = {{"trend_share", fields::PlanarTrendShare(*made)}};
+  const Status written = WriteFileAtomically((folder / name).string(), facts.dump() + "\n");
+  *field = std::make_unique<fields::Field>(std::move(made).value());
+  return written;
+}
+
+}  // namespace
+
 StatusOr<StudySummary> RunStudy(const StudyConfig& config,
                                 const std::function<void(const StudyProgress&)>& progress) {
   return RunStudy(config, Shard{}, progress);
@@ -130,15 +164,9 @@ StatusOr<StudySummary> RunStudy(const StudyConfig& config, const Shard& shard,
   const auto start = std::chrono::steady_clock::now();
   const RunStore store(config.out_dir);
 
-  // Obstacle masks, once per set.
-  std::map<std::string, fields::ObstacleMask> masks;
-  for (const RunSpec& r : config.runs) {
-    if (masks.count(r.obstacles)) continue;
-    StatusOr<fields::ObstacleMask> mask =
-        fields::ObstaclesFromSpec(r.obstacles, config.width, config.height);
-    if (!mask.ok()) return mask.status();
-    masks.emplace(r.obstacles, std::move(mask).value());
-  }
+  StatusOr<std::map<std::string, fields::ObstacleMask>> made_masks = ObstacleMasks(config);
+  if (!made_masks.ok()) return made_masks.status();
+  const std::map<std::string, fields::ObstacleMask> masks = std::move(made_masks).value();
 
   struct Task {
     size_t run;
@@ -186,21 +214,7 @@ StatusOr<StudySummary> RunStudy(const StudyConfig& config, const Shard& shard,
       const Task task = tasks[t];
       const RunSpec& spec = config.runs[task.run];
       std::call_once(generated[task.map], [&] {
-        StatusOr<fields::Field> field = StudyMap(config, task.map);
-        if (field.ok()) {
-          // What the report says of the fields, kept so that it need not regenerate them.
-          char name[32];
-          std::snprintf(name, sizeof name, "map_%03d.json", task.map);
-          const fs::path folder = fs::path(config.out_dir) / "fields";
-          std::error_code ec;
-          fs::create_directories(folder, ec);
-          const nlohmann::json facts = {{"trend_share", fields::PlanarTrendShare(*field)}};
-          const Status written = WriteFileAtomically((folder / name).string(), facts.dump() + "\n");
-          if (!written.ok()) generation_status[task.map] = written;
-          fields_cache[task.map] = std::make_unique<fields::Field>(std::move(field).value());
-        } else {
-          generation_status[task.map] = field.status();
-        }
+        generation_status[task.map] = GenerateMap(config, task.map, &fields_cache[task.map]);
       });
       Status status = generation_status[task.map];
       if (status.ok()) {

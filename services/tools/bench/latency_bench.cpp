@@ -42,6 +42,47 @@ struct Agent {
   bool waiting = false;
 };
 
+// The benchmark's session for a team of `agents`: a square grid of 1 m cells without
+// obstacles, SBS with the paper's weights for that team.
+session::SessionSpec BenchSession(int agents, int grid_cells) {
+  session::SessionSpec spec;
+  spec.session_id = "latency-" + std::to_string(agents);
+  spec.revision = 1;
+  spec.origin_lat_deg = 40.7643;
+  spec.origin_lon_deg = -74.1712;
+  spec.grid.width = spec.grid.height = grid_cells;
+  spec.grid.cell_size_m = 1.0;
+  spec.obstacles = fields::ObstacleMask::None(grid_cells, grid_cells);
+  spec.weights = search::SbsWeights::PaperDefaults(agents);
+  spec.auto_goal_weight = true;
+  spec.value_min = 0.0;
+  spec.value_max = 1.0;
+  return spec;
+}
+
+// Agent a's next reading where it stands (up to `jitter_m` / 2 from its cell's centre): the
+// value of a smooth surface there.
+msg::Measurement NextReading(const session::SessionSpec& spec, double jitter_m, Agent* a,
+                             Random* random) {
+  msg::Measurement m;
+  m.session_id(spec.session_id);
+  m.agent_id(a->id);
+  m.agent_seq(++a->seq);
+  m.measurement_id(a->id + "-" + std::to_string(a->seq));
+  m.taken_unix_ms(NowUnixMs());
+  m.published_unix_ms(NowUnixMs());
+  m.position().east_m(spec.grid.CentreX(a->cell.col) + jitter_m * (random->Uniform() - 0.5));
+  m.position().north_m(spec.grid.CentreY(a->cell.row) + jitter_m * (random->Uniform() - 0.5));
+  m.position().col(a->cell.col);
+  m.position().row(a->cell.row);
+  m.value(0.5 + 0.3 * std::sin(a->cell.col / 13.0) * std::cos(a->cell.row / 9.0));
+  m.vwc_m3m3(std::nan(""));
+  m.temperature_c(std::nan(""));
+  m.ec_us_cm(std::nan(""));
+  m.source("bench");
+  return m;
+}
+
 }  // namespace
 
 Status RunLatencyBench(const LatencyBenchOptions& options, std::ostream& out) {
@@ -77,18 +118,7 @@ Status RunLatencyBench(const LatencyBenchOptions& options, std::ostream& out) {
     dds::Wakeup wakeup;
     (*goals)->SetDataCallback(wakeup.Callback());
 
-    session::SessionSpec spec;
-    spec.session_id = "latency-" + std::to_string(agents);
-    spec.revision = 1;
-    spec.origin_lat_deg = 40.7643;
-    spec.origin_lon_deg = -74.1712;
-    spec.grid.width = spec.grid.height = options.grid_cells;
-    spec.grid.cell_size_m = 1.0;
-    spec.obstacles = fields::ObstacleMask::None(options.grid_cells, options.grid_cells);
-    spec.weights = search::SbsWeights::PaperDefaults(agents);
-    spec.auto_goal_weight = true;
-    spec.value_min = 0.0;
-    spec.value_max = 1.0;
+    const session::SessionSpec spec = BenchSession(agents, options.grid_cells);
     BIONIC_RETURN_IF_ERROR((*configs)->Write(session::ConfigFromSpec(spec)));
     if (!(*readings)->WaitForMatched(2, std::chrono::seconds(30))) {
       return Status::Unavailable("the services did not come up (logs in " + dir.string() + ")");
@@ -110,23 +140,7 @@ Status RunLatencyBench(const LatencyBenchOptions& options, std::ostream& out) {
       BIONIC_RETURN_IF_ERROR((*states)->Write(state));
     }
     auto send = [&](Agent& a) -> Status {
-      msg::Measurement m;
-      m.session_id(spec.session_id);
-      m.agent_id(a.id);
-      m.agent_seq(++a.seq);
-      m.measurement_id(a.id + "-" + std::to_string(a.seq));
-      m.taken_unix_ms(NowUnixMs());
-      m.published_unix_ms(NowUnixMs());
-      const double jitter = options.off_centre ? 0.8 : 0.0;
-      m.position().east_m(spec.grid.CentreX(a.cell.col) + jitter * (random.Uniform() - 0.5));
-      m.position().north_m(spec.grid.CentreY(a.cell.row) + jitter * (random.Uniform() - 0.5));
-      m.position().col(a.cell.col);
-      m.position().row(a.cell.row);
-      m.value(0.5 + 0.3 * std::sin(a.cell.col / 13.0) * std::cos(a.cell.row / 9.0));
-      m.vwc_m3m3(std::nan(""));
-      m.temperature_c(std::nan(""));
-      m.ec_us_cm(std::nan(""));
-      m.source("bench");
+      const msg::Measurement m = NextReading(spec, options.off_centre ? 0.8 : 0.0, &a, &random);
       a.sent = Clock::now();
       a.waiting = true;
       return (*readings)->Write(m);

@@ -11,6 +11,7 @@
 #include <map>
 #include <thread>
 
+#include "bench/bench_session.h"
 #include "bench/loopback_participant.h"
 #include "core/clock.h"
 #include "core/random.h"
@@ -40,22 +41,6 @@ double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
   return v[static_cast<size_t>(p * static_cast<double>(v.size() - 1))];
-}
-
-session::SessionSpec Spec(const std::string& id, int cells, double cell_m, int agents) {
-  session::SessionSpec spec;
-  spec.session_id = id;
-  spec.revision = 1;
-  spec.origin_lat_deg = 40.7643;
-  spec.origin_lon_deg = -74.1712;
-  spec.grid.width = spec.grid.height = cells;
-  spec.grid.cell_size_m = cell_m;
-  spec.obstacles = fields::ObstacleMask::None(cells, cells);
-  spec.weights = search::SbsWeights::PaperDefaults(agents);
-  spec.auto_goal_weight = true;
-  spec.value_min = 0.0;
-  spec.value_max = 1.0;
-  return spec;
 }
 
 msg::Measurement Reading(const session::SessionSpec& spec, const std::string& agent, uint32_t seq,
@@ -120,9 +105,9 @@ Status RunFloodBench(const FloodBenchOptions& options, std::ostream& out) {
   (*maps)->SetDataCallback(wakeup.Callback());
 
   const session::SessionSpec honest =
-      Spec("honest", options.honest_grid_cells, 1.0, options.honest_agents);
+      BenchSession("honest", options.honest_grid_cells, 1.0, options.honest_agents);
   const session::SessionSpec flood =
-      Spec("flood", options.flood_grid_cells, 4.0, options.flood_agents);
+      BenchSession("flood", options.flood_grid_cells, 4.0, options.flood_agents);
   BIONIC_RETURN_IF_ERROR((*configs)->Write(session::ConfigFromSpec(honest)));
   BIONIC_RETURN_IF_ERROR((*configs)->Write(session::ConfigFromSpec(flood)));
   // Kriging reads the readings; the planner's goals come back on their own topic.

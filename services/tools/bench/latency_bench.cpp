@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "bench/bench_session.h"
 #include "bench/loopback_participant.h"
 #include "core/clock.h"
 #include "core/random.h"
@@ -41,24 +42,6 @@ struct Agent {
   Clock::time_point sent;
   bool waiting = false;
 };
-
-// The benchmark's session for a team of `agents`: a square grid of 1 m cells without
-// obstacles, SBS with the paper's weights for that team.
-session::SessionSpec BenchSession(int agents, int grid_cells) {
-  session::SessionSpec spec;
-  spec.session_id = "latency-" + std::to_string(agents);
-  spec.revision = 1;
-  spec.origin_lat_deg = 40.7643;
-  spec.origin_lon_deg = -74.1712;
-  spec.grid.width = spec.grid.height = grid_cells;
-  spec.grid.cell_size_m = 1.0;
-  spec.obstacles = fields::ObstacleMask::None(grid_cells, grid_cells);
-  spec.weights = search::SbsWeights::PaperDefaults(agents);
-  spec.auto_goal_weight = true;
-  spec.value_min = 0.0;
-  spec.value_max = 1.0;
-  return spec;
-}
 
 // Agent a's next reading where it stands (up to `jitter_m` / 2 from its cell's centre): the
 // value of a smooth surface there.
@@ -118,7 +101,8 @@ Status RunLatencyBench(const LatencyBenchOptions& options, std::ostream& out) {
     dds::Wakeup wakeup;
     (*goals)->SetDataCallback(wakeup.Callback());
 
-    const session::SessionSpec spec = BenchSession(agents, options.grid_cells);
+    const session::SessionSpec spec =
+        BenchSession("latency-" + std::to_string(agents), options.grid_cells, 1.0, agents);
     BIONIC_RETURN_IF_ERROR((*configs)->Write(session::ConfigFromSpec(spec)));
     if (!(*readings)->WaitForMatched(2, std::chrono::seconds(30))) {
       return Status::Unavailable("the services did not come up (logs in " + dir.string() + ")");

@@ -219,19 +219,8 @@ export class DashboardStore extends Store {
       created?.joinToken ??
       this.state.joinTokens[sessionId] ??
       parseJoinFragment(new URL(joinUrl || 'http://x/').hash).joinToken;
-    return this.#apply('sessionOpened', {
-      sessionId,
-      joinUrl,
-      token,
-      session: null,
-      summary: null,
-      map: null,
-      agents: Object.freeze([]),
-      readings: new ReadingLog(),
-      lastIndex: 0,
-      selected: '',
-      link: 'connecting',
-    });
+    // Everything a followed session brings starts empty, as when none is followed.
+    return this.#apply('sessionOpened', { ...this.#closed(), sessionId, joinUrl, token });
   }
 
   /** The session as the gateway told it; it may bring a newer join URL. */

@@ -123,6 +123,9 @@ set_tests_properties(study.slurm_array PROPERTIES TIMEOUT 420 SKIP_RETURN_CODE 7
 # The compose files parse and name what the image has (deploy/smoke.sh runs them for real)
 add_test(NAME deploy.compose_files COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/compose_files_test.py
          $<TARGET_FILE:bionic> ${PROJECT_SOURCE_DIR})
+# LICENSE, NOTICE (every library the binary needs) and CITATION.cff
+add_test(NAME deploy.license_files COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/license_files_test.py
+         $<TARGET_FILE:bionic> ${PROJECT_SOURCE_DIR})
 add_subdirectory(firmware)
 
 # The services' logic (no DDS), the store and the exports

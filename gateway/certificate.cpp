@@ -97,7 +97,10 @@ Status Create(const std::string& cert_path, const std::string& key_path,
   const std::pair<int, std::string> extensions[] = {
       {NID_subject_alt_name, san},
       {NID_basic_constraints, "critical,CA:FALSE"},
-      {NID_key_usage, "critical,digitalSignature,keyEncipherment"},
+      // An ECDSA key signs the handshake; keyEncipherment is RSA key transport, which RFC 8813
+      // forbids for EC keys. A certificate made earlier with it is kept: phones trust its
+      // fingerprint, and browsers accept it.
+      {NID_key_usage, "critical,digitalSignature"},
       {NID_ext_key_usage, "serverAuth"}};
   for (const auto& [nid, value] : extensions) {
     X509_EXTENSION* ext = X509V3_EXT_conf_nid(nullptr, &ctx, nid, value.c_str());

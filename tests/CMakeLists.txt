@@ -187,7 +187,8 @@ bionic_unit_test(gateway_logic_test gateway/registry_test.cpp gateway/registry_a
   gateway/gateway_store_test.cpp
   gateway/field_shape_test.cpp gateway/event_hub_test.cpp gateway/session_rules_test.cpp
   gateway/api_views_test.cpp gateway/reading_admission_test.cpp gateway/rate_limiter_test.cpp
-  gateway/tokens_test.cpp gateway/kriging_admission_test.cpp gateway/refusals_test.cpp)
+  gateway/tokens_test.cpp gateway/kriging_admission_test.cpp gateway/refusals_test.cpp
+  gateway/certificate_test.cpp)
 target_link_libraries(gateway_logic_test PRIVATE bionic_gateway)
 # The gateway against a hostile client: bounds, starvation, origins, disk faults (in-process,
 # DDS domains 135–159, attackers on other 127.0.0.0/8 addresses), and its connection streams

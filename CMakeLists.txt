@@ -47,7 +47,6 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(QRENCODE REQUIRED IMPORTED_TARGET libqrencode)
 find_package(OpenSSL REQUIRED)
 find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
 
 enable_testing()
 

@@ -126,6 +126,9 @@ add_test(NAME deploy.compose_files COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/d
 # LICENSE, NOTICE (every library the binary needs) and CITATION.cff
 add_test(NAME deploy.license_files COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/license_files_test.py
          $<TARGET_FILE:bionic> ${PROJECT_SOURCE_DIR})
+# ./bionic's build progress lines
+add_test(NAME deploy.build_progress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/build_progress_test.sh
+         ${PROJECT_SOURCE_DIR})
 add_subdirectory(firmware)
 
 # The services' logic (no DDS), the store and the exports

@@ -39,6 +39,9 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(GeographicLib REQUIRED)
 find_package(PNG REQUIRED)
+# GDAL/OGR (with GEOS inside): field shapes, and the GIS exports (GeoTIFF, COG, ASCII grid,
+# GeoPackage).
+find_package(GDAL CONFIG REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 # Header-only, from Debian's libnanoflann-dev (its CMake config is not packaged).
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)

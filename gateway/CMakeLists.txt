@@ -2,11 +2,9 @@
 add_library(bionic_gateway STATIC certificate.cpp gateway_store.cpp event_hub.cpp validation.cpp
   json_check.cpp stream_counter.cpp registry.cpp registry_archive.cpp registry_capacity.cpp registry_options.cpp registry_readings.cpp session_rules.cpp api_views.cpp
   reading_admission.cpp rate_limiter.cpp tokens.cpp qr_svg.cpp http_api.cpp connection_guard.cpp connection_stream.cpp
-  gateway_node.cpp gateway_service.cpp field_shape.cpp geotiff_export.cpp
+  gateway_node.cpp gateway_service.cpp field_shape.cpp
   session_routes.cpp agent_routes.cpp map_routes.cpp event_routes.cpp progress.cpp secrets.cpp
   display_name.cpp)
-# GDAL/OGR (with GEOS inside) reads field shapes and writes the GeoTIFF export.
-find_package(GDAL CONFIG REQUIRED)
 # ICU normalises people's names (NFC) and tells names that only look alike (UTS #39).
 find_package(ICU REQUIRED COMPONENTS uc i18n)
 target_include_directories(bionic_gateway PUBLIC ${PROJECT_SOURCE_DIR})

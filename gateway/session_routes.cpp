@@ -3,8 +3,9 @@
 #include "core/clock.h"
 #include "core/log.h"
 #include "gateway/field_shape.h"
-#include "gateway/geotiff_export.h"
 #include "gateway/qr_svg.h"
+#include "gis/map_raster.h"
+#include "gis/readings_layer.h"
 #include "store/export.h"
 
 namespace bionic::gateway {
@@ -14,8 +15,8 @@ void Attach(httplib::Response& res, const std::string& file_name) {
   res.set_header("Content-Disposition", "attachment; filename=\"" + file_name + "\"");
 }
 
-store::ReadingsContext ContextOf(const Registry::ExportInfo& info) {
-  store::ReadingsContext c;
+gis::ReadingsContext ContextOf(const Registry::ExportInfo& info) {
+  gis::ReadingsContext c;
   c.session_name = info.name;
   c.variable = info.variable;
   c.unit = info.unit;
@@ -128,7 +129,7 @@ void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publishe
     SendJson(res, response);
   });
 
-  for (const char* format : {"csv", "geojson"}) {
+  for (const char* format : {"csv", "geojson", "gpkg"}) {
     const std::string kind = format;
     server.Get(
         "/api/v1/sessions/([^/]+)/export\\." + kind,
@@ -140,32 +141,47 @@ void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publishe
           if (!info.ok()) return SendError(res, info.status());
           auto readings = registry.AllReadings(id);
           if (!readings.ok()) return SendError(res, readings.status());
-          const store::ReadingsContext context = ContextOf(*info);
+          const gis::ReadingsContext context = ContextOf(*info);
           if (kind == "csv") {
             res.set_content(store::ReadingsCsv(*readings, context), "text/csv; charset=utf-8");
-          } else {
+          } else if (kind == "geojson") {
             res.set_content(store::ReadingsGeoJson(*readings, context), "application/geo+json");
+          } else {
+            // In the map's CRS, which exists once the field is placed (the first reading's
+            // fix places a centred grid, so a session with readings always has one).
+            if (!info->spec) return SendError(res, Status::NotFound("the field is not placed yet"));
+            auto gpkg = gis::ReadingsGeoPackage(*info->spec, *readings, context);
+            if (!gpkg.ok()) return SendError(res, gpkg.status());
+            res.set_content(*gpkg, "application/geopackage+sqlite3");
           }
           Attach(res, store::ExportBaseName(info->name, id, info->created_ms) + "." + kind);
         });
   }
 
-  server.Get(R"(/api/v1/sessions/([^/]+)/export\.tif)",
-             [&registry](const httplib::Request& req, httplib::Response& res) {
-               const std::string id = req.matches[1];
-               auto caller = Require(registry, req, id, Role::kJoin);
-               if (!caller.ok()) return SendError(res, caller.status());
-               auto info = registry.ExportInfoOf(id);
-               if (!info.ok()) return SendError(res, info.status());
-               if (!info->spec)
-                 return SendError(res, Status::NotFound("the field is not placed yet"));
-               auto map = registry.LatestMap(id);
-               if (!map.ok()) return SendError(res, map.status());
-               auto tiff = MapGeoTiff(*info->spec, *map, {info->name, info->variable, info->unit});
-               if (!tiff.ok()) return SendError(res, tiff.status());
-               res.set_content(*tiff, "image/tiff");
-               Attach(res, store::ExportBaseName(info->name, id, info->created_ms) + "_map.tif");
-             });
+  // ?layout=cog: the same bands as a cloud-optimised GeoTIFF.
+  server.Get(R"(/api/v1/sessions/([^/]+)/export\.tif)", [&registry](const httplib::Request& req,
+                                                                    httplib::Response& res) {
+    const std::string id = req.matches[1];
+    auto caller = Require(registry, req, id, Role::kJoin);
+    if (!caller.ok()) return SendError(res, caller.status());
+    const std::string layout = req.get_param_value("layout");
+    if (!layout.empty() && layout != "cog" && layout != "plain") {
+      return SendError(res, Status::InvalidArgument("layout must be plain or cog (got '" +
+                                                    layout.substr(0, 32) + "')"));
+    }
+    auto info = registry.ExportInfoOf(id);
+    if (!info.ok()) return SendError(res, info.status());
+    if (!info->spec) return SendError(res, Status::NotFound("the field is not placed yet"));
+    auto map = registry.LatestMap(id);
+    if (!map.ok()) return SendError(res, map.status());
+    auto tiff = gis::MapGeoTiff(
+        *info->spec, *map, {info->name, info->variable, info->unit},
+        layout == "cog" ? gis::TiffLayout::kCloudOptimized : gis::TiffLayout::kStripped);
+    if (!tiff.ok()) return SendError(res, tiff.status());
+    res.set_content(*tiff, "image/tiff");
+    Attach(res, store::ExportBaseName(info->name, id, info->created_ms) +
+                    (layout == "cog" ? "_map_cog.tif" : "_map.tif"));
+  });
 }
 
 }  // namespace bionic::gateway

@@ -31,6 +31,9 @@ set_tests_properties(cli.demo PROPERTIES TIMEOUT 120)
 add_test(NAME cli.analyze_demo_sessions
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/analyze_demo_test.sh $<TARGET_FILE:bionic>)
 set_tests_properties(cli.analyze_demo_sessions PROPERTIES TIMEOUT 240)
+# `bionic export` as GeoTIFF, COG, ASCII grid and GeoPackage, read by gdalinfo and ogrinfo
+add_test(NAME cli.export_gis COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_gis_test.sh $<TARGET_FILE:bionic>)
+set_tests_properties(cli.export_gis PROPERTIES TIMEOUT 120)
 add_test(NAME format.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
 # Libraries include only libraries; services, libraries and their own folder; the rooms are
 # read from the tree (architecture.md).
@@ -137,6 +140,10 @@ bionic_unit_test(service_logic_test services/kriging_sessions_test.cpp
   services/ownership_test.cpp services/supervisor_test.cpp services/recorder_test.cpp
   services/node_logic_test.cpp services/session_worker_test.cpp services/planner_lanes_test.cpp)
 target_link_libraries(service_logic_test PRIVATE bionic_services)
+
+# The GIS exports through GDAL, read back (no files, no DDS)
+bionic_unit_test(gis_export_test gis/gis_export_test.cpp)
+target_link_libraries(gis_export_test PRIVATE bionic_gis)
 
 # Replay and the field analysis, reading a store (replay on DDS domain 129)
 bionic_unit_test(store_tools_test services/store_tools_test.cpp)

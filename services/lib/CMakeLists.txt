@@ -74,9 +74,15 @@ target_link_libraries(bionic_dds PUBLIC bionic::core bionic::node bionic::dds_ty
 add_library(bionic_session STATIC session/session_spec.cpp session/kriging_capacity.cpp)
 target_link_libraries(bionic_session PUBLIC bionic::search bionic::geostat bionic::dds)
 
+# GIS files through GDAL, in one CRS per session: the map as GeoTIFF, COG and ESRI ASCII grids,
+# the readings as a GeoPackage.
+add_library(bionic_gis STATIC gis/session_crs.cpp gis/memory_file.cpp gis/map_raster.cpp
+  gis/readings_layer.cpp)
+target_link_libraries(bionic_gis PUBLIC bionic_session GDAL::GDAL)
+
 # The SQLite store of sessions, readings, maps and goals, and its exports.
 add_library(bionic_store STATIC store/sqlite.cpp store/session_store.cpp store/export.cpp)
-target_link_libraries(bionic_store PUBLIC bionic::dds bionic_session SQLite::SQLite3)
+target_link_libraries(bionic_store PUBLIC bionic::dds bionic_session bionic_gis SQLite::SQLite3)
 
 # The simulation study (bionic study).
 add_library(bionic_study STATIC study/simulation.cpp study/study_config.cpp study/run_store.cpp

@@ -204,6 +204,31 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
     }
     assert.equal(rows.length, values.length);
 
+    // The readings as a GeoPackage and the map as a cloud-optimised GeoTIFF, both in the
+    // GeoTIFF's CRS (gdalsrsinfo's PROJ strings), each point where its reading was taken.
+    const proj = async (file) => (await run('gdalsrsinfo', ['-o', 'proj4', file])).stdout.replace(/'/g, '').trim();
+    const gpkg = await fetch(`${base}/api/v1/sessions/${sessionId}/export.gpkg`, { headers: h.laptopHeaders(base) });
+    assert.equal(gpkg.status, 200);
+    assert.equal(gpkg.headers.get('content-disposition'), `attachment; filename="e2e-field-shape_${day}.gpkg"`);
+    const gpkgPath = `${scratch.dir}/readings.gpkg`;
+    writeFileSync(gpkgPath, Buffer.from(await gpkg.arrayBuffer()));
+    const layer = (await run('ogrinfo', ['-so', gpkgPath, 'readings'])).stdout;
+    assert.match(layer, new RegExp(`^Feature Count: ${values.length}$`, 'm'));
+    assert.match(layer, /^Geometry: Point$/m);
+    assert.equal(await proj(gpkgPath), await proj(tifPath));
+    const cog = await fetch(`${base}/api/v1/sessions/${sessionId}/export.tif?layout=cog`, { headers: h.laptopHeaders(base) });
+    assert.equal(cog.status, 200);
+    assert.equal(cog.headers.get('content-disposition'), `attachment; filename="e2e-field-shape_${day}_map_cog.tif"`);
+    const cogPath = `${scratch.dir}/map_cog.tif`;
+    writeFileSync(cogPath, Buffer.from(await cog.arrayBuffer()));
+    const cogInfo = JSON.parse((await run('gdalinfo', ['-json', cogPath])).stdout);
+    assert.equal(cogInfo.metadata.IMAGE_STRUCTURE.LAYOUT, 'COG');
+    assert.deepEqual(cogInfo.cornerCoordinates, info.cornerCoordinates);
+    assert.equal(await proj(cogPath), await proj(tifPath));
+    const badLayout = await fetch(`${base}/api/v1/sessions/${sessionId}/export.tif?layout=jpeg`, { headers: h.laptopHeaders(base) });
+    assert.equal(badLayout.status, 400);
+    assert.match((await badLayout.json()).error, /layout must be plain or cog/);
+
     // --- The end ------------------------------------------------------------------------------
     const goalBefore = await apiGoal();
     await dashboard.click('#btn-end');
@@ -219,7 +244,7 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
       const tr = document.querySelector('#ended-list tbody tr');
       return { name: tr.cells[0].textContent, readings: tr.cells[3].textContent, links: [...tr.querySelectorAll('a')].map((a) => a.dataset.kind) };
     });
-    assert.deepEqual(endedRow, { name: 'e2e field shape', readings: String(values.length), links: ['csv', 'geojson', 'tif'] });
+    assert.deepEqual(endedRow, { name: 'e2e field shape', readings: String(values.length), links: ['csv', 'geojson', 'gpkg', 'tif', 'cog'] });
     await dashboard.click('#ended-list [data-action=delete]');
     await dashboard.waitForFunction(() => /for good\?/.test(document.querySelector('#ended-list .confirm-row')?.textContent ?? ''));
     assert.equal(await dashboard.evaluate(() => document.activeElement.dataset.action), 'delete-no', 'the safe answer has the focus');

@@ -1,17 +1,13 @@
-// Field shapes from GeoJSON and KML to grids and obstacle cells (through GDAL/OGR), the GeoTIFF
-// export read back with GDAL, and the progress figure.
+// Field shapes from GeoJSON and KML to grids and obstacle cells (through GDAL/OGR), and the
+// progress figure.
 #include "gateway/field_shape.h"
 
-#include <gdal_priv.h>
 #include <gtest/gtest.h>
-
-#include <cpl_vsi.h>
 
 #include <cmath>
 #include <set>
 
 #include "core/geo.h"
-#include "gateway/geotiff_export.h"
 #include "gateway/progress.h"
 
 namespace bionic::gateway {
@@ -163,56 +159,6 @@ TEST(FieldShape, ARequestWithAShapeGetsAFixedGrid) {
   ASSERT_EQ(r.obstacles_size(), 1);
   EXPECT_EQ(r.obstacles(0).col(), 0);
   EXPECT_EQ(r.obstacles(0).row(), 0);
-}
-
-TEST(GeoTiff, TwoBandsInTheLocalProjectionWithNoDataAtObstacles) {
-  session::SessionSpec spec;
-  spec.session_id = "s-1";
-  spec.origin_lat_deg = kLat;
-  spec.origin_lon_deg = kLon;
-  spec.grid.width = 3;
-  spec.grid.height = 2;
-  spec.grid.cell_size_m = 10;
-  spec.obstacles = fields::ObstacleMask::None(3, 2);
-  spec.obstacles.blocked[spec.grid.Index(2, 1)] = 1;
-  msg::MapEstimate map;
-  map.estimate({0.1, 0.2, 0.3, 0.4, 0.5, 0.6});
-  map.variance({0.04, 0.04, 0.04, 0.01, 0.01, 0.01});
-  map.neighbourhood_nmax(64);
-  auto tiff = MapGeoTiff(spec, map, {"Meadow", "vwc", "m3/m3"});
-  ASSERT_TRUE(tiff.ok()) << tiff.status().ToString();
-  const std::string path = "/vsimem/geotiff_test.tif";
-  VSIFCloseL(VSIFileFromMemBuffer(path.c_str(), reinterpret_cast<GByte*>(tiff->data()),
-                                  tiff->size(), FALSE));
-  GDALDatasetUniquePtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_RASTER));
-  ASSERT_TRUE(ds);
-  EXPECT_EQ(ds->GetRasterXSize(), 3);
-  EXPECT_EQ(ds->GetRasterYSize(), 2);
-  ASSERT_EQ(ds->GetRasterCount(), 2);
-  double t[6];
-  ASSERT_EQ(ds->GetGeoTransform(t), CE_None);
-  EXPECT_DOUBLE_EQ(t[0], 0.0);
-  EXPECT_DOUBLE_EQ(t[3], 20.0);  // north edge, metres
-  EXPECT_DOUBLE_EQ(t[1], 10.0);
-  EXPECT_DOUBLE_EQ(t[5], -10.0);
-  ASSERT_NE(ds->GetSpatialRef(), nullptr);
-  EXPECT_NE(std::string(ds->GetSpatialRef()->GetAttrValue("PROJECTION")).find("Azimuthal"),
-            std::string::npos);
-  float top[3], bottom[3];
-  GDALRasterBand* sd = ds->GetRasterBand(2);
-  ASSERT_EQ(sd->RasterIO(GF_Read, 0, 0, 3, 1, top, 3, 1, GDT_Float32, 0, 0), CE_None);
-  ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 1, 3, 1, bottom, 3, 1, GDT_Float32, 0, 0),
-            CE_None);
-  EXPECT_FLOAT_EQ(top[0], 0.1f);            // row 1 (north) first: variance 0.01 → sd 0.1
-  EXPECT_FLOAT_EQ(top[2], kGeoTiffNoData);  // the obstacle
-  EXPECT_FLOAT_EQ(bottom[0], 0.1f);         // estimate of cell (0, 0)
-  EXPECT_STREQ(sd->GetDescription(), "vwc standard deviation");
-  EXPECT_STREQ(sd->GetUnitType(), "m3/m3");
-  // The file says how the map was kriged.
-  EXPECT_STREQ(ds->GetMetadataItem("NEIGHBOURHOOD_NMAX"), "64");
-  EXPECT_NE(std::string(ds->GetMetadataItem("KRIGING")).find("64 nearest"), std::string::npos);
-  ds.reset();
-  VSIUnlink(path.c_str());
 }
 
 TEST(Progress, TheUnmappedShareOnlyFallsAsReadingsCoverTheField) {

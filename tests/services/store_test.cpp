@@ -132,9 +132,31 @@ TEST(Export, CsvGeoJsonAndRasterOfASession) {
   auto files = store::WriteLatestMapRaster(*store, "field-1", base);
   ASSERT_TRUE(files.ok()) << files.status().ToString();
   const std::string asc = Slurp(base + ".asc");
-  EXPECT_EQ(asc.rfind("ncols 20\nnrows 20\n", 0), 0u);
+  EXPECT_EQ(asc.rfind("ncols        20\nnrows        20\n", 0), 0u) << asc.substr(0, 80);
   EXPECT_EQ(std::count(asc.begin(), asc.end(), '\n'), 6 + 20);
   EXPECT_NE(Slurp(base + ".prj").find("Azimuthal_Equidistant"), std::string::npos);
+  EXPECT_EQ(Slurp(base + "_variance.prj"), Slurp(base + ".prj"));
+  EXPECT_EQ(*files, (std::vector<std::string>{base + ".asc", base + ".prj", base + "_variance.asc",
+                                              base + "_variance.prj", base + ".png",
+                                              base + "_cells.csv", base + "_map.json"}));
+  auto grids_only =
+      store::WriteLatestMapRaster(*store, "field-1", base + "_only", store::MapFiles::kAsciiGrids);
+  ASSERT_TRUE(grids_only.ok()) << grids_only.status().ToString();
+  EXPECT_EQ(grids_only->size(), 4u);
+  EXPECT_EQ(Slurp(base + "_only.asc"), asc);
+  auto tiff = store::LatestMapGeoTiff(*store, "field-1", gis::TiffLayout::kCloudOptimized);
+  ASSERT_TRUE(tiff.ok()) << tiff.status().ToString();
+  EXPECT_EQ(tiff->bytes.substr(0, 2), "II");  // a little-endian TIFF
+  EXPECT_EQ(tiff->name.substr(tiff->name.size() - 8), "_map.tif");
+  auto gpkg = store::ReadingsGeoPackage(*store, "field-1");
+  ASSERT_TRUE(gpkg.ok()) << gpkg.status().ToString();
+  EXPECT_EQ(gpkg->rfind("SQLite format 3", 0), 0u);
+  EXPECT_EQ(store::ReadingsGeoPackage(*store, "no-such-session").status().code(),
+            Status::Code::kNotFound);
+  EXPECT_EQ(store::LatestMapGeoTiff(*store, "no-such-session", gis::TiffLayout::kStripped)
+                .status()
+                .code(),
+            Status::Code::kNotFound);
   EXPECT_EQ(Slurp(base + ".png").substr(1, 3), "PNG");
   const nlohmann::json about = nlohmann::json::parse(Slurp(base + "_map.json"));
   EXPECT_EQ(about["session_id"], "field-1");

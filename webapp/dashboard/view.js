@@ -54,6 +54,9 @@ function renderSession({ $ }, st, s) {
   $('export-geojson').href = `${sessionPath(s.sessionId, 'export.geojson')}${tokenQuery}`;
   $('export-geojson').download = ''; // the gateway names the file after the session and date
   $('export-csv').download = '';
+  // In the map's CRS, which exists once the grid is placed.
+  $('export-gpkg').href = `${sessionPath(s.sessionId, 'export.gpkg')}${tokenQuery}`;
+  $('export-gpkg').hidden = !s.grid;
   $('export-tif').href = `${sessionPath(s.sessionId, 'export.tif')}${tokenQuery}`;
   $('export-tif').hidden = !st.map;
   const ended = Boolean(s.endedUnixMs);

@@ -57,26 +57,30 @@ export function endedRow(s, locales = browserLocales()) {
 }
 
 /**
- * A session's export links, each {kind, label, href}: the readings as CSV and GeoJSON, and the
- * latest map as GeoTIFF once there are readings (a session without any has no map). `token`
- * goes in the query: a download link cannot send a header.
+ * A session's export links, each {kind, label, href}: the readings as CSV and GeoJSON, and once
+ * there are readings (the first one places the field) the readings as a GeoPackage and the latest
+ * map as GeoTIFF, plain and cloud-optimised, all three in the map's CRS. `token` goes in the
+ * query: a download link cannot send a header.
  */
 export function exportLinks(s, token) {
-  const query = token ? `?token=${encodeURIComponent(token)}` : '';
-  const links = [
-    { kind: 'csv', label: 'CSV', href: `${sessionPath(s.sessionId, 'export.csv')}${query}` },
-    {
-      kind: 'geojson',
-      label: 'GeoJSON',
-      href: `${sessionPath(s.sessionId, 'export.geojson')}${query}`,
-    },
-  ];
+  const query = (extra) => {
+    const params = new URLSearchParams(extra);
+    if (token) params.set('token', token);
+    const text = params.toString();
+    return text ? `?${text}` : '';
+  };
+  const link = (kind, label, file, extra = {}) => ({
+    kind,
+    label,
+    href: `${sessionPath(s.sessionId, file)}${query(extra)}`,
+  });
+  const links = [link('csv', 'CSV', 'export.csv'), link('geojson', 'GeoJSON', 'export.geojson')];
   if (s.readings > 0)
-    links.push({
-      kind: 'tif',
-      label: 'GeoTIFF',
-      href: `${sessionPath(s.sessionId, 'export.tif')}${query}`,
-    });
+    links.push(
+      link('gpkg', 'GeoPackage', 'export.gpkg'),
+      link('tif', 'GeoTIFF', 'export.tif'),
+      link('cog', 'Cloud-optimised GeoTIFF', 'export.tif', { layout: 'cog' }),
+    );
   return links;
 }
 

@@ -90,7 +90,9 @@ test('exports carry the key in the query; a map only with readings', () => {
     [
       '/api/v1/sessions/s%201/export.csv?token=k%26y',
       '/api/v1/sessions/s%201/export.geojson?token=k%26y',
+      '/api/v1/sessions/s%201/export.gpkg?token=k%26y',
       '/api/v1/sessions/s%201/export.tif?token=k%26y',
+      '/api/v1/sessions/s%201/export.tif?layout=cog&token=k%26y',
     ],
   );
   assert.deepEqual(
@@ -98,6 +100,7 @@ test('exports carry the key in the query; a map only with readings', () => {
     ['csv', 'geojson'],
   );
   assert.equal(exportLinks(s, '')[0].href, '/api/v1/sessions/s%201/export.csv');
+  assert.equal(exportLinks(s, '').at(-1).href, '/api/v1/sessions/s%201/export.tif?layout=cog');
   assert.equal(deletePath('s-8f3a9c'), '/api/v1/sessions/s-8f3a9c?confirm=s-8f3a9c');
   assert.match(
     deleteQuestion(session('x', { created: T0, ended: T0, readings: 1, name: 'Pond' })),

@@ -12,6 +12,7 @@
 #include "core/geo.h"
 #include "core/png_image.h"
 #include "geostat/local_kriging.h"
+#include "gis/readings_layer.h"
 #include "session/session_spec.h"
 
 namespace bionic::store {
@@ -57,39 +58,6 @@ StatusOr<session::SessionSpec> SpecOf(store::SessionStore& store, const std::str
   return session::SpecFromConfig(**config);
 }
 
-std::string AsciiGrid(const session::SessionSpec& spec, const std::vector<double>& values) {
-  std::ostringstream out;
-  out << "ncols " << spec.grid.width << "\nnrows " << spec.grid.height
-      << "\nxllcorner 0\nyllcorner 0\ncellsize " << Num(spec.grid.cell_size_m)
-      << "\nNODATA_value -9999\n";
-  for (int r = spec.grid.height - 1; r >= 0; --r) {  // north first
-    for (int c = 0; c < spec.grid.width; ++c) {
-      const double v = values[spec.grid.Index(c, r)];
-      out << (c ? " " : "") << (std::isfinite(v) ? Num(v) : "-9999");
-    }
-    out << "\n";
-  }
-  return out.str();
-}
-
-std::string Projection(const session::SessionSpec& spec) {
-  char buffer[640];
-  std::snprintf(buffer, sizeof buffer,
-                "PROJCS[\"Bionic Swarm session %s\",GEOGCS[\"GCS_WGS_1984\",DATUM[\"D_WGS_1984\","
-                "SPHEROID[\"WGS_1984\",6378137.0,298.257223563]],PRIMEM[\"Greenwich\",0.0],"
-                "UNIT[\"Degree\",0.0174532925199433]],PROJECTION[\"Azimuthal_Equidistant\"],"
-                "PARAMETER[\"False_Easting\",0.0],PARAMETER[\"False_Northing\",0.0],"
-                "PARAMETER[\"Central_Meridian\",%.10f],PARAMETER[\"Latitude_Of_Origin\",%.10f],"
-                "UNIT[\"Meter\",1.0]]",
-                spec.session_id.c_str(), spec.origin_lon_deg, spec.origin_lat_deg);
-  return buffer;
-}
-
-std::string PersonOf(const ReadingsContext& c, const std::string& agent_id) {
-  auto found = c.person.find(agent_id);
-  return found == c.person.end() ? "" : found->second;
-}
-
 }  // namespace
 
 std::string ExportBaseName(const std::string& session_name, const std::string& session_id,
@@ -123,7 +91,7 @@ std::string ReadingsCsv(const std::vector<msg::Measurement>& readings,
         << Num(m.position().north_m()) << ',' << m.position().col() << ',' << m.position().row()
         << ',' << Num(m.value()) << ',' << Num(m.vwc_m3m3()) << ',' << Num(m.temperature_c()) << ','
         << Num(m.ec_us_cm()) << ',' << CsvField(m.sensor_id()) << ',' << CsvField(m.source()) << ','
-        << CsvField(context.session_name) << ',' << CsvField(PersonOf(context, m.agent_id())) << ','
+        << CsvField(context.session_name) << ',' << CsvField(context.PersonOf(m.agent_id())) << ','
         << CsvField(context.variable) << ',' << CsvField(context.unit) << '\n';
   }
   return csv.str();
@@ -152,7 +120,7 @@ std::string ReadingsGeoJson(const std::vector<msg::Measurement>& readings,
            {"sensor_id", m.sensor_id()},
            {"source", m.source()},
            {"session_name", context.session_name},
-           {"person", PersonOf(context, m.agent_id())},
+           {"person", context.PersonOf(m.agent_id())},
            {"variable", context.variable},
            {"unit", context.unit}}}});
   }
@@ -199,26 +167,73 @@ StatusOr<std::string> ReadingsGeoJson(store::SessionStore& store, const std::str
   return ReadingsGeoJson(*readings, context);
 }
 
-StatusOr<std::vector<std::string>> WriteLatestMapRaster(store::SessionStore& store,
-                                                        const std::string& session_id,
-                                                        const std::string& base) {
+StatusOr<std::string> ReadingsGeoPackage(store::SessionStore& store,
+                                         const std::string& session_id) {
   auto spec = SpecOf(store, session_id);
+  if (!spec.ok()) return spec.status();
+  ReadingsContext context;
+  auto readings = StoredReadings(store, session_id, &context);
+  if (!readings.ok()) return readings.status();
+  return gis::ReadingsGeoPackage(*spec, *readings, context);
+}
+
+namespace {
+
+// The session's spec and latest map, which must match its grid.
+struct StoredMap {
+  session::SessionSpec spec;
+  msg::MapEstimate map;
+  msg::SessionConfig config;
+};
+
+StatusOr<StoredMap> LatestStoredMap(store::SessionStore& store, const std::string& session_id) {
+  auto config = store.Session(session_id);
+  if (!config.ok()) return config.status();
+  if (!config->has_value()) return Status::NotFound("no session '" + session_id + "' in the store");
+  auto spec = session::SpecFromConfig(**config);
   if (!spec.ok()) return spec.status();
   auto map = store.LatestMap(session_id);
   if (!map.ok()) return map.status();
   if (!map->has_value()) return Status::NotFound("session '" + session_id + "' has no map yet");
-  const msg::MapEstimate& m = **map;
-  if (m.estimate().size() != spec->grid.cells()) {
+  if ((*map)->estimate().size() != spec->grid.cells() ||
+      (*map)->variance().size() != spec->grid.cells()) {
     return Status::DataLoss("the stored map does not match the session's grid");
   }
+  return StoredMap{std::move(*spec), std::move(**map), std::move(**config)};
+}
+
+}  // namespace
+
+StatusOr<NamedFile> LatestMapGeoTiff(store::SessionStore& store, const std::string& session_id,
+                                     gis::TiffLayout layout) {
+  auto stored = LatestStoredMap(store, session_id);
+  if (!stored.ok()) return stored.status();
+  const msg::SessionConfig& c = stored->config;
+  auto tiff =
+      gis::MapGeoTiff(stored->spec, stored->map, {c.name(), c.variable(), c.unit()}, layout);
+  if (!tiff.ok()) return tiff.status();
+  return NamedFile{ExportBaseName(c.name(), session_id, c.created_unix_ms()) + "_map.tif",
+                   std::move(*tiff)};
+}
+
+StatusOr<std::vector<std::string>> WriteLatestMapRaster(store::SessionStore& store,
+                                                        const std::string& session_id,
+                                                        const std::string& base, MapFiles which) {
+  auto stored = LatestStoredMap(store, session_id);
+  if (!stored.ok()) return stored.status();
+  const session::SessionSpec* spec = &stored->spec;
+  const msg::MapEstimate& m = stored->map;
+  auto grids = gis::MapAsciiGrids(*spec, m);
+  if (!grids.ok()) return grids.status();
   std::vector<std::string> files;
-  const std::string prj = Projection(*spec);
-  BIONIC_RETURN_IF_ERROR(WriteFileAtomically(base + ".asc", AsciiGrid(*spec, m.estimate())));
-  BIONIC_RETURN_IF_ERROR(WriteFileAtomically(base + ".prj", prj));
-  BIONIC_RETURN_IF_ERROR(
-      WriteFileAtomically(base + "_variance.asc", AsciiGrid(*spec, m.variance())));
-  BIONIC_RETURN_IF_ERROR(WriteFileAtomically(base + "_variance.prj", prj));
-  files = {base + ".asc", base + ".prj", base + "_variance.asc", base + "_variance.prj"};
+  for (const auto& [name, bytes] : {std::pair{base + ".asc", &grids->estimate},
+                                    {base + ".prj", &grids->prj},
+                                    {base + "_variance.asc", &grids->variance},
+                                    {base + "_variance.prj", &grids->prj}}) {
+    BIONIC_RETURN_IF_ERROR(WriteFileAtomically(name, *bytes));
+    files.push_back(name);
+  }
+  if (which == MapFiles::kAsciiGrids) return files;
   const auto [lo, hi] = std::minmax_element(m.estimate().begin(), m.estimate().end());
   StatusOr<std::string> png = EncodeMapPng(m.estimate(), spec->grid.width, spec->grid.height, *lo,
                                            *hi, std::max(1, 400 / spec->grid.width));

@@ -1,24 +1,23 @@
-// Exports of a recorded session: the readings as CSV or GeoJSON (RFC 7946: WGS84 longitude,
-// latitude; flat properties), and the latest map as a georeferenced raster.
+// Exports of a recorded session: the readings as CSV, GeoJSON (RFC 7946: WGS84 longitude,
+// latitude; flat properties) or GeoPackage (gis/readings_layer.h), and the latest map as
+// georeferenced rasters (gis/map_raster.h).
 #pragma once
 
 #include <map>
 #include <string>
 #include <vector>
 
+#include "gis/map_raster.h"
+#include "gis/readings_context.h"
 #include "store/session_store.h"
 
 namespace bionic::store {
 
 StatusOr<std::string> ReadingsCsv(store::SessionStore& store, const std::string& session_id);
 StatusOr<std::string> ReadingsGeoJson(store::SessionStore& store, const std::string& session_id);
-// What a reading means outside the system: the session's name, the variable and its unit,
-// and each person's name (agent id → display name). Exports carry them in every row, so a
-// table opened alone in a spreadsheet or QGIS says what it holds.
-struct ReadingsContext {
-  std::string session_name, variable, unit;
-  std::map<std::string, std::string> person;
-};
+StatusOr<std::string> ReadingsGeoPackage(store::SessionStore& store, const std::string& session_id);
+// Each export row carries the session's name, the variable, its unit and the person's name.
+using gis::ReadingsContext;
 
 // The same from readings in hand (the gateway keeps them in memory).
 std::string ReadingsCsv(const std::vector<msg::Measurement>& readings,
@@ -31,13 +30,26 @@ std::string ReadingsGeoJson(const std::vector<msg::Measurement>& readings,
 std::string ExportBaseName(const std::string& session_name, const std::string& session_id,
                            int64_t unix_ms);
 
-// Writes BASE.asc (estimate) and BASE_variance.asc as ESRI ASCII grids in the session's local
-// frame, a .prj beside each (an azimuthal equidistant projection centred on the grid origin,
-// which matches the local frame to well under a millimetre over a field), BASE.png (a picture
-// of the estimate) and BASE_cells.csv (x, y, lat, lon, estimate, variance per cell).
-// Returns the files written.
+// The latest map as a GeoTIFF or COG (gis::MapGeoTiff), and the file name it is offered under,
+// "<session name>_<date>_map.tif".
+struct NamedFile {
+  std::string name;
+  std::string bytes;
+};
+StatusOr<NamedFile> LatestMapGeoTiff(store::SessionStore& store, const std::string& session_id,
+                                     gis::TiffLayout layout);
+
+enum class MapFiles {
+  kAsciiGrids,  // BASE.asc (estimate) and BASE_variance.asc, each with its .prj
+  kAll,         // those, BASE.png (a picture of the estimate), BASE_cells.csv (x, y, lat, lon,
+                // estimate, variance per cell) and BASE_map.json (which map, from how many
+                // readings, kriged how)
+};
+// Writes the latest map's files (the grids by gis::MapAsciiGrids: the GeoTIFF's CRS, NoData at
+// obstacles). Returns the files written.
 StatusOr<std::vector<std::string>> WriteLatestMapRaster(store::SessionStore& store,
                                                         const std::string& session_id,
-                                                        const std::string& base_path);
+                                                        const std::string& base_path,
+                                                        MapFiles files = MapFiles::kAll);
 
 }  // namespace bionic::store

@@ -10,7 +10,6 @@
 #include "core/atomic_file.h"
 #include "core/data_dir.h"
 #include "core/shutdown.h"
-#include "gateway/geotiff_export.h"
 #include "recorder/replay.h"
 #include "store/export.h"
 
@@ -28,39 +27,41 @@ Status RunExport(const ExportArgs& a) {
   const std::string path = a.store.empty() ? DefaultStorePath() : a.store;
   auto store = store::SessionStore::Open(path, /*read_only=*/true);
   if (!store.ok()) return store.status();
-  if (a.format == "geotiff") {
-    auto config = store->Session(a.session);
-    if (!config.ok()) return config.status();
-    if (!config->has_value())
-      return Status::NotFound("no session '" + a.session + "' in the store");
-    auto spec = session::SpecFromConfig(**config);
-    if (!spec.ok()) return spec.status();
-    auto map = store->LatestMap(a.session);
-    if (!map.ok()) return map.status();
-    if (!map->has_value()) return Status::NotFound("session '" + a.session + "' has no map yet");
-    auto tiff = gateway::MapGeoTiff(*spec, **map,
-                                    {(*config)->name(), (*config)->variable(), (*config)->unit()});
+  if (a.format == "geotiff" || a.format == "cog") {
+    auto tiff = store::LatestMapGeoTiff(
+        *store, a.session,
+        a.format == "cog" ? gis::TiffLayout::kCloudOptimized : gis::TiffLayout::kStripped);
     if (!tiff.ok()) return tiff.status();
-    const std::string out = a.out.empty() ? store::ExportBaseName((*config)->name(), a.session,
-                                                                  (*config)->created_unix_ms()) +
-                                                "_map.tif"
-                                          : a.out;
-    BIONIC_RETURN_IF_ERROR(WriteFileAtomically(out, *tiff));
+    const std::string out = a.out.empty() ? tiff->name : a.out;
+    BIONIC_RETURN_IF_ERROR(WriteFileAtomically(out, tiff->bytes));
     std::cout << out << "\n";
     return Status::Ok();
   }
-  if (a.format == "raster") {
+  if (a.format == "raster" || a.format == "asc") {
     const std::string base = a.out.empty() ? a.session + "_map" : a.out;
-    auto files = store::WriteLatestMapRaster(*store, a.session, base);
+    auto files = store::WriteLatestMapRaster(
+        *store, a.session, base,
+        a.format == "asc" ? store::MapFiles::kAsciiGrids : store::MapFiles::kAll);
     if (!files.ok()) return files.status();
     for (const std::string& f : *files) std::cout << f << "\n";
     return Status::Ok();
   }
-  StatusOr<std::string> text = a.format == "csv" ? store::ReadingsCsv(*store, a.session)
-                               : a.format == "geojson"
-                                   ? store::ReadingsGeoJson(*store, a.session)
-                                   : StatusOr<std::string>(Status::InvalidArgument(
-                                         "--format must be csv, geojson, geotiff or raster"));
+  if (a.format == "gpkg") {
+    if (a.out.empty() || a.out == "-") {
+      return Status::InvalidArgument("--format gpkg needs --out FILE.gpkg (a binary file)");
+    }
+    auto gpkg = store::ReadingsGeoPackage(*store, a.session);
+    if (!gpkg.ok()) return gpkg.status();
+    BIONIC_RETURN_IF_ERROR(WriteFileAtomically(a.out, *gpkg));
+    std::cout << a.out << "\n";
+    return Status::Ok();
+  }
+  StatusOr<std::string> text =
+      a.format == "csv"       ? store::ReadingsCsv(*store, a.session)
+      : a.format == "geojson" ? store::ReadingsGeoJson(*store, a.session)
+                              : StatusOr<std::string>(Status::InvalidArgument(
+                                    "--format must be csv, geojson, gpkg, geotiff, cog, asc or "
+                                    "raster"));
   if (!text.ok()) return text.status();
   if (a.out.empty() || a.out == "-") {
     std::cout << *text;
@@ -75,16 +76,20 @@ void RegisterStoreCommands(CLI::App& app, CommandContext& context) {
   {
     auto args = std::make_shared<ExportArgs>();
     CLI::App* sub = app.add_subcommand(
-        "export", "A recorded session's readings (CSV, GeoJSON) or latest map (raster)");
+        "export", "A recorded session's readings (CSV, GeoJSON, GeoPackage) or latest map");
     sub->add_option("--session", args->session, "Session id")->required();
     sub->add_option("--format", args->format,
-                    "csv, geojson (RFC 7946, WGS84), geotiff (estimate and standard deviation, "
-                    "with its CRS) or raster (ESRI ASCII grid + .prj + PNG)")
+                    "Readings: csv, geojson (RFC 7946, WGS84) or gpkg (a GeoPackage point layer "
+                    "in the map's CRS). The latest map: geotiff (estimate and standard "
+                    "deviation, with its CRS), cog (the same, cloud-optimised), asc (ESRI ASCII "
+                    "grids of the estimate and variance, each with its .prj) or raster (asc, a "
+                    "PNG, the cells as CSV and the map's metadata)")
         ->capture_default_str();
     sub->add_option("--store", args->store, "SQLite store (default: the data directory)");
     sub->add_option("--out", args->out,
-                    "File to write (default: standard output; for raster the base name; for "
-                    "geotiff <session name>_<date>_map.tif)");
+                    "File to write (default: standard output; gpkg needs one; for asc and raster "
+                    "the base name, default SESSION_map; for geotiff and cog "
+                    "<session name>_<date>_map.tif)");
     sub->callback(
         [args, &context] { context.exit_code = ReportStatus("export", RunExport(*args)); });
   }

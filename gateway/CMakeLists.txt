@@ -3,7 +3,7 @@ add_library(bionic_gateway STATIC certificate.cpp gateway_store.cpp event_hub.cp
   json_check.cpp stream_counter.cpp registry.cpp registry_archive.cpp registry_capacity.cpp registry_options.cpp registry_readings.cpp session_rules.cpp api_views.cpp
   reading_admission.cpp rate_limiter.cpp tokens.cpp qr_svg.cpp http_api.cpp connection_guard.cpp connection_stream.cpp
   gateway_node.cpp gateway_service.cpp field_shape.cpp
-  session_routes.cpp agent_routes.cpp map_routes.cpp event_routes.cpp progress.cpp secrets.cpp
+  routes.cpp session_routes.cpp agent_routes.cpp map_routes.cpp event_routes.cpp progress.cpp secrets.cpp
   display_name.cpp)
 # ICU normalises people's names (NFC) and tells names that only look alike (UTS #39).
 find_package(ICU REQUIRED COMPONENTS uc i18n)

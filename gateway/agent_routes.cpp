@@ -7,8 +7,8 @@
 
 namespace bionic::gateway {
 
-void RegisterAgentRoutes(httplib::Server& server, Registry& registry, Publisher& publisher) {
-  server.Post(R"(/api/v1/sessions/([^/]+)/agents)",
+void RegisterAgentRoutes(Routes& routes, Registry& registry, Publisher& publisher) {
+  routes.Post(R"(/api/v1/sessions/([^/]+)/agents)",
               [&](const httplib::Request& req, httplib::Response& res) {
                 const std::string id = req.matches[1];
                 auto caller = Require(registry, req, id, Role::kJoin);
@@ -20,7 +20,7 @@ void RegisterAgentRoutes(httplib::Server& server, Registry& registry, Publisher&
                 SendJson(res, *joined, 201);
               });
 
-  server.Delete(R"(/api/v1/sessions/([^/]+)/agents/([^/]+))",
+  routes.Delete(R"(/api/v1/sessions/([^/]+)/agents/([^/]+))",
                 [&](const httplib::Request& req, httplib::Response& res) {
                   const std::string id = req.matches[1], agent = req.matches[2];
                   auto caller = Require(registry, req, id, Role::kAdmin);
@@ -34,7 +34,7 @@ void RegisterAgentRoutes(httplib::Server& server, Registry& registry, Publisher&
                   res.status = 204;
                 });
 
-  server.Get(R"(/api/v1/sessions/([^/]+)/agents)",
+  routes.Get(R"(/api/v1/sessions/([^/]+)/agents)",
              [&](const httplib::Request& req, httplib::Response& res) {
                const std::string id = req.matches[1];
                auto caller = Require(registry, req, id, Role::kJoin);
@@ -44,7 +44,7 @@ void RegisterAgentRoutes(httplib::Server& server, Registry& registry, Publisher&
                SendJson(res, *agents);
              });
 
-  server.Post(R"(/api/v1/sessions/([^/]+)/agents/([^/]+)/state)",
+  routes.Post(R"(/api/v1/sessions/([^/]+)/agents/([^/]+)/state)",
               [&](const httplib::Request& req, httplib::Response& res) {
                 const std::string id = req.matches[1], agent = req.matches[2];
                 auto caller = Require(registry, req, id, Role::kAgent);
@@ -65,7 +65,7 @@ void RegisterAgentRoutes(httplib::Server& server, Registry& registry, Publisher&
                 SendJson(res, *response);
               });
 
-  server.Get(R"(/api/v1/sessions/([^/]+)/agents/([^/]+)/goal)",
+  routes.Get(R"(/api/v1/sessions/([^/]+)/agents/([^/]+)/goal)",
              [&](const httplib::Request& req, httplib::Response& res) {
                const std::string id = req.matches[1], agent = req.matches[2];
                auto caller = Require(registry, req, id, Role::kAgent);
@@ -76,7 +76,7 @@ void RegisterAgentRoutes(httplib::Server& server, Registry& registry, Publisher&
                SendJson(res, *goal);
              });
 
-  server.Post(R"(/api/v1/sessions/([^/]+)/measurements)", [&](const httplib::Request& req,
+  routes.Post(R"(/api/v1/sessions/([^/]+)/measurements)", [&](const httplib::Request& req,
                                                               httplib::Response& res) {
     const std::string id = req.matches[1];
     auto caller = Require(registry, req, id, Role::kAgent);
@@ -97,7 +97,7 @@ void RegisterAgentRoutes(httplib::Server& server, Registry& registry, Publisher&
     SendJson(res, outcome->response, outcome->created ? 201 : 200);
   });
 
-  server.Get(R"(/api/v1/sessions/([^/]+)/readings)", [&](const httplib::Request& req,
+  routes.Get(R"(/api/v1/sessions/([^/]+)/readings)", [&](const httplib::Request& req,
                                                          httplib::Response& res) {
     const std::string id = req.matches[1];
     auto caller = Require(registry, req, id, Role::kJoin);

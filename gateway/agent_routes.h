@@ -6,9 +6,10 @@
 
 #include "gateway/http_api.h"
 #include "gateway/registry.h"
+#include "gateway/routes.h"
 
 namespace bionic::gateway {
 
-void RegisterAgentRoutes(httplib::Server& server, Registry& registry, Publisher& publisher);
+void RegisterAgentRoutes(Routes& routes, Registry& registry, Publisher& publisher);
 
 }  // namespace bionic::gateway

@@ -9,10 +9,10 @@
 
 namespace bionic::gateway {
 
-void RegisterEventRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
+void RegisterEventRoutes(Routes& routes, Registry& registry, EventHub& hub,
                          std::shared_ptr<StreamCounter> streams, ConnectionGuard* guard,
                          int heartbeat_ms) {
-  server.Get(R"(/api/v1/sessions/([^/]+)/events)", [&registry, &hub, streams, guard, heartbeat_ms](
+  routes.Get(R"(/api/v1/sessions/([^/]+)/events)", [&registry, &hub, streams, guard, heartbeat_ms](
                                                        const httplib::Request& req,
                                                        httplib::Response& res) {
     const std::string id = req.matches[1];

@@ -12,11 +12,12 @@
 #include "gateway/event_hub.h"
 #include "gateway/http_api.h"
 #include "gateway/registry.h"
+#include "gateway/routes.h"
 
 namespace bionic::gateway {
 
 // `guard`: the listener's (null: none); `heartbeat_ms`: HttpApiOptions::heartbeat_ms.
-void RegisterEventRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
+void RegisterEventRoutes(Routes& routes, Registry& registry, EventHub& hub,
                          std::shared_ptr<StreamCounter> streams, ConnectionGuard* guard,
                          int heartbeat_ms);
 

@@ -196,13 +196,14 @@ Status GatewayService::Init(std::ostream& out) {
         << "gateway: certificate SHA-256 " << certificate.sha256 << "\n";
   }
   out << "gateway: admin token " << registry_options_.admin_token << "\n" << std::flush;
-  // For tools (the benchmark, scripts): where it listens, in a form made to be read, written
-  // whole once both listeners are bound.
+  // For tools (the benchmark, scripts, the API's conformance test): where it listens and what it
+  // serves, in a form made to be read, written whole once both listeners are bound.
   const std::string listening = (fs::path(data_dir_) / "listening.json").string();
-  const Status announced = WriteFileAtomically(
-      listening, "{\"pid\": " + std::to_string(::getpid()) +
-                     ", \"http\": " + std::to_string(http_port) +
-                     ", \"https\": " + std::to_string(https_ ? https_port : 0) + "}\n");
+  const Status announced =
+      WriteFileAtomically(listening, "{\"pid\": " + std::to_string(::getpid()) +
+                                         ", \"http\": " + std::to_string(http_port) +
+                                         ", \"https\": " + std::to_string(https_ ? https_port : 0) +
+                                         ", \"routes\": " + RoutesJson(routes_) + "}\n");
   if (!announced.ok()) BIONIC_LOG(Warning) << "announcing the ports: " << announced.ToString();
   if (options_.on_listening) options_.on_listening(http_port, https_port);
   return Status::Ok();
@@ -297,7 +298,9 @@ void GatewayService::Serve(int http_port, int https_port) {
     const int timeout_s = std::max(1, options_.request_timeout_ms / 1000);
     server->set_read_timeout(timeout_s, 0);
     server->set_keep_alive_timeout(std::min(5, timeout_s));
-    RegisterRoutes(*server, *registry_, *hub_, publisher_, loopback ? http_api : https_api);
+    // Both listeners serve the same routes.
+    routes_ =
+        RegisterRoutes(*server, *registry_, *hub_, publisher_, loopback ? http_api : https_api);
   }
   http_thread_ = std::thread([this] { http_->listen_after_bind(); });
   if (https_) https_thread_ = std::thread([this] { https_->listen_after_bind(); });

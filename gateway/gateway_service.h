@@ -143,6 +143,7 @@ class GatewayService {
   std::unique_ptr<ConnectionGuard> https_guard_, http_guard_;
   std::unique_ptr<GuardedServer> http_;
   std::unique_ptr<GuardedSslServer> https_;
+  std::vector<Route> routes_;  // what both listeners serve, for listening.json
   std::thread http_thread_, https_thread_;
   std::string status_id_;
   bool presence_ok_ = true;  // a lapse is logged once, not every turn

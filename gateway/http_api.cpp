@@ -311,8 +311,8 @@ httplib::Server::HandlerWithResponse BeforeRouting(const HttpApiOptions& options
 
 }  // namespace
 
-void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
-                    Publisher& publisher, const HttpApiOptions& options) {
+std::vector<Route> RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
+                                  Publisher& publisher, const HttpApiOptions& options) {
   assert(options.IsValid(nullptr));
   auto streams =
       options.streams ? options.streams : std::make_shared<StreamCounter>(512, 4, 32, 192);
@@ -369,7 +369,8 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
         SendError(res, Status::Internal("the gateway failed on this request"));
       });
 
-  server.Get("/healthz",
+  Routes routes(server);
+  routes.Get("/healthz",
              [&registry, streams, guards](const httplib::Request&, httplib::Response& res) {
                std::vector<api::Limit> extra;
                api::Limit l;
@@ -388,14 +389,14 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
                SendJson(res, registry.Health(NowUnixMs(), extra));
              });
 
-  RegisterSessionRoutes(server, registry, publisher);
-  RegisterAgentRoutes(server, registry, publisher);
-  RegisterMapRoutes(server, registry, options.max_map_png_side_px);
+  RegisterSessionRoutes(routes, registry, publisher);
+  RegisterAgentRoutes(routes, registry, publisher);
+  RegisterMapRoutes(routes, registry, options.max_map_png_side_px);
 
-  RegisterEventRoutes(server, registry, hub, streams, guard, options.heartbeat_ms);
+  RegisterEventRoutes(routes, registry, hub, streams, guard, options.heartbeat_ms);
 
   const std::string root = options.webapp_dir;
-  server.Get("/.*", [root](const httplib::Request& req, httplib::Response& res) {
+  routes.Get("/.*", [root](const httplib::Request& req, httplib::Response& res) {
     if (req.path.rfind("/api/", 0) == 0)
       return SendError(res, Status::NotFound("no such endpoint"));
     auto path = StaticFilePath(root, req.path);
@@ -406,6 +407,7 @@ void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
     res.set_header("Cache-Control", "no-cache");
     res.set_content(content.str(), ContentType(*path));
   });
+  return routes.registered();
 }
 
 bool HttpApiOptions::IsValid(std::string* error) const {

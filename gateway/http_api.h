@@ -17,6 +17,7 @@
 #include "gateway/event_hub.h"
 #include "gateway/json_check.h"
 #include "gateway/registry.h"
+#include "gateway/routes.h"
 #include "gateway/stream_counter.h"
 
 namespace bionic::gateway {
@@ -67,8 +68,9 @@ struct HttpApiOptions {
 // plugins, no framing, no foreign form targets.
 extern const char kContentSecurityPolicy[];
 
-void RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
-                    Publisher& publisher, const HttpApiOptions& options);
+// Returns the routes registered, in httplib's order (the web app's catch-all last).
+std::vector<Route> RegisterRoutes(httplib::Server& server, Registry& registry, EventHub& hub,
+                                  Publisher& publisher, const HttpApiOptions& options);
 
 // The HTTP status for a Status (docs/api.md, "Errors").
 int HttpStatusFor(const Status& status);

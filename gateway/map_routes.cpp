@@ -40,9 +40,9 @@ class MapCache {
 
 }  // namespace
 
-void RegisterMapRoutes(httplib::Server& server, Registry& registry, int max_side_px) {
+void RegisterMapRoutes(Routes& routes, Registry& registry, int max_side_px) {
   auto maps = std::make_shared<MapCache>();
-  server.Get(R"(/api/v1/sessions/([^/]+)/map)", [&registry, maps](const httplib::Request& req,
+  routes.Get(R"(/api/v1/sessions/([^/]+)/map)", [&registry, maps](const httplib::Request& req,
                                                                   httplib::Response& res) {
     const std::string id = req.matches[1];
     auto caller = Require(registry, req, id, Role::kJoin);
@@ -80,7 +80,7 @@ void RegisterMapRoutes(httplib::Server& server, Registry& registry, int max_side
     res.set_content(*json, "application/json");
   });
 
-  server.Get(
+  routes.Get(
       R"(/api/v1/sessions/([^/]+)/map\.png)",
       [&registry, maps, max_side_px](const httplib::Request& req, httplib::Response& res) {
         const std::string id = req.matches[1];

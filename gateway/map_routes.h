@@ -6,10 +6,11 @@
 #include <httplib.h>
 
 #include "gateway/registry.h"
+#include "gateway/routes.h"
 
 namespace bionic::gateway {
 
 // `max_side_px`: the picture's longer side at most this many pixels (the scale is capped).
-void RegisterMapRoutes(httplib::Server& server, Registry& registry, int max_side_px);
+void RegisterMapRoutes(Routes& routes, Registry& registry, int max_side_px);
 
 }  // namespace bionic::gateway

@@ -25,9 +25,8 @@ gis::ReadingsContext ContextOf(const Registry::ExportInfo& info) {
 }
 
 // Creating and listing sessions, one session's description and QR code, a new join token.
-void RegisterSessionLifecycleRoutes(httplib::Server& server, Registry& registry,
-                                    Publisher& publisher) {
-  server.Post("/api/v1/sessions", [&](const httplib::Request& req, httplib::Response& res) {
+void RegisterSessionLifecycleRoutes(Routes& routes, Registry& registry, Publisher& publisher) {
+  routes.Post("/api/v1/sessions", [&](const httplib::Request& req, httplib::Response& res) {
     auto caller = Require(registry, req, "", Role::kAdmin);
     if (!caller.ok()) return SendError(res, caller.status());
     auto request = ParseBody<api::CreateSessionRequest>(req);
@@ -41,13 +40,13 @@ void RegisterSessionLifecycleRoutes(httplib::Server& server, Registry& registry,
     SendJson(res, *created, 201);
   });
 
-  server.Get("/api/v1/sessions", [&](const httplib::Request& req, httplib::Response& res) {
+  routes.Get("/api/v1/sessions", [&](const httplib::Request& req, httplib::Response& res) {
     auto caller = Require(registry, req, "", Role::kAdmin);
     if (!caller.ok()) return SendError(res, caller.status());
     SendJson(res, registry.ListSessions());
   });
 
-  server.Get(R"(/api/v1/sessions/([^/]+))",
+  routes.Get(R"(/api/v1/sessions/([^/]+))",
              [&](const httplib::Request& req, httplib::Response& res) {
                const std::string id = req.matches[1];
                auto caller = Require(registry, req, id, Role::kJoin);
@@ -57,7 +56,7 @@ void RegisterSessionLifecycleRoutes(httplib::Server& server, Registry& registry,
                SendJson(res, *session);
              });
 
-  server.Get(R"(/api/v1/sessions/([^/]+)/qr\.svg)",
+  routes.Get(R"(/api/v1/sessions/([^/]+)/qr\.svg)",
              [&](const httplib::Request& req, httplib::Response& res) {
                const std::string id = req.matches[1];
                // The picture only shows the join link, which a join token holder has anyway.
@@ -70,7 +69,7 @@ void RegisterSessionLifecycleRoutes(httplib::Server& server, Registry& registry,
                res.set_content(*svg, "image/svg+xml");
              });
 
-  server.Post(R"(/api/v1/sessions/([^/]+)/join-token)",
+  routes.Post(R"(/api/v1/sessions/([^/]+)/join-token)",
               [&](const httplib::Request& req, httplib::Response& res) {
                 const std::string id = req.matches[1];
                 auto caller = Require(registry, req, id, Role::kAdmin);
@@ -83,13 +82,13 @@ void RegisterSessionLifecycleRoutes(httplib::Server& server, Registry& registry,
 
 }  // namespace
 
-void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publisher& publisher) {
-  RegisterSessionLifecycleRoutes(server, registry, publisher);
+void RegisterSessionRoutes(Routes& routes, Registry& registry, Publisher& publisher) {
+  RegisterSessionLifecycleRoutes(routes, registry, publisher);
   // What a session can be planned by: the dashboard's menu. The same for everyone, so open.
-  server.Get("/api/v1/strategies", [](const httplib::Request&, httplib::Response& res) {
+  routes.Get("/api/v1/strategies", [](const httplib::Request&, httplib::Response& res) {
     SendJson(res, StrategyListView());
   });
-  server.Post(R"(/api/v1/sessions/([^/]+)/end)",
+  routes.Post(R"(/api/v1/sessions/([^/]+)/end)",
               [&](const httplib::Request& req, httplib::Response& res) {
                 const std::string id = req.matches[1];
                 auto caller = Require(registry, req, id, Role::kAdmin);
@@ -106,7 +105,7 @@ void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publishe
               });
 
   // For good, so the caller repeats the id: `DELETE …/sessions/s-1?confirm=s-1`.
-  server.Delete(R"(/api/v1/sessions/([^/]+))", [&](const httplib::Request& req,
+  routes.Delete(R"(/api/v1/sessions/([^/]+))", [&](const httplib::Request& req,
                                                    httplib::Response& res) {
     const std::string id = req.matches[1];
     auto caller = Require(registry, req, id, Role::kAdmin);
@@ -131,7 +130,7 @@ void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publishe
 
   for (const char* format : {"csv", "geojson", "gpkg"}) {
     const std::string kind = format;
-    server.Get(
+    routes.Get(
         "/api/v1/sessions/([^/]+)/export\\." + kind,
         [&registry, kind](const httplib::Request& req, httplib::Response& res) {
           const std::string id = req.matches[1];
@@ -159,7 +158,7 @@ void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publishe
   }
 
   // ?layout=cog: the same bands as a cloud-optimised GeoTIFF.
-  server.Get(R"(/api/v1/sessions/([^/]+)/export\.tif)", [&registry](const httplib::Request& req,
+  routes.Get(R"(/api/v1/sessions/([^/]+)/export\.tif)", [&registry](const httplib::Request& req,
                                                                     httplib::Response& res) {
     const std::string id = req.matches[1];
     auto caller = Require(registry, req, id, Role::kJoin);

@@ -7,9 +7,10 @@
 
 #include "gateway/http_api.h"
 #include "gateway/registry.h"
+#include "gateway/routes.h"
 
 namespace bionic::gateway {
 
-void RegisterSessionRoutes(httplib::Server& server, Registry& registry, Publisher& publisher);
+void RegisterSessionRoutes(Routes& routes, Registry& registry, Publisher& publisher);
 
 }  // namespace bionic::gateway

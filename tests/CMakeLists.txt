@@ -200,6 +200,10 @@ bionic_unit_test(gateway_logic_test gateway/registry_test.cpp gateway/registry_a
   gateway/tokens_test.cpp gateway/kriging_admission_test.cpp gateway/refusals_test.cpp
   gateway/certificate_test.cpp)
 target_link_libraries(gateway_logic_test PRIVATE bionic_gateway)
+# docs/openapi.yaml against a running gateway: every route described, every description served
+add_test(NAME gateway.openapi COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/gateway/openapi_test.py
+         $<TARGET_FILE:bionic> ${PROJECT_SOURCE_DIR})
+set_tests_properties(gateway.openapi PROPERTIES TIMEOUT 240)
 # The gateway against a hostile client: bounds, starvation, origins, disk faults (in-process,
 # DDS domains 135–159, attackers on other 127.0.0.0/8 addresses), and its connection streams
 bionic_unit_test(gateway_hostile_test gateway/hostile_bounds_test.cpp gateway/hostile_input_test.cpp

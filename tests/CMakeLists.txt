@@ -34,6 +34,10 @@ set_tests_properties(cli.analyze_demo_sessions PROPERTIES TIMEOUT 240)
 # `bionic export` as GeoTIFF, COG, ASCII grid and GeoPackage, read by gdalinfo and ogrinfo
 add_test(NAME cli.export_gis COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/export_gis_test.sh $<TARGET_FILE:bionic>)
 set_tests_properties(cli.export_gis PROPERTIES TIMEOUT 120)
+# `bionic --config FILE`: flag over file over default, up's services read their sections
+add_test(NAME cli.config_file COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/config_file_test.sh
+         $<TARGET_FILE:bionic> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.config_file PROPERTIES TIMEOUT 120)
 add_test(NAME format.clang_format COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh ${PROJECT_SOURCE_DIR})
 # Libraries include only libraries; services, libraries and their own folder; the rooms are
 # read from the tree (architecture.md).

@@ -1,4 +1,5 @@
 // `bionic demo` and `bionic up`: the launchers.
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -58,8 +59,12 @@ void RegisterLaunchCommands(CLI::App& app, CommandContext& context) {
     sub->add_flag("--no-gateway", *no_gateway, "Only the DDS services");
     sub->add_option("--duration", options->duration_s, "Seconds to run (0: until Ctrl-C)")
         ->capture_default_str();
-    sub->callback([options, no_gateway, &context] {
+    sub->callback([options, no_gateway, &app, &context] {
       options->gateway = !*no_gateway;
+      // The services read their own sections of the same file.
+      if (const CLI::Option* config = app.get_config_ptr(); config != nullptr && config->count()) {
+        options->config_file = std::filesystem::absolute(config->as<std::string>()).string();
+      }
       context.exit_code = ReportStatus("up", launcher::RunUp(*options, std::cout));
     });
   }

@@ -20,6 +20,16 @@ bool HasCommand(CLI::App& app, const std::string& name) {
 int ReportUsageError(CLI::App& app, const CLI::ParseError& error, int argc, char** argv) {
   const std::string command = argc > 1 && HasCommand(app, argv[1]) ? argv[1] : "";
   std::string message = error.what();
+  const std::string extra = "INI was not able to parse ";
+  if (message.rfind(extra, 0) == 0) {
+    // CLI11's words for a key of the --config file that names no option.
+    const std::string key = message.substr(extra.size());
+    const size_t dot = key.find('.');
+    message =
+        "--config: '" + key + "' is not an option" +
+        (dot == std::string::npos ? std::string() : " of 'bionic " + key.substr(0, dot) + "'") +
+        " (each key is a long option of its [command] section, without dashes)";
+  }
   for (char& c : message) {
     if (c == '\n') c = ' ';
   }
@@ -52,7 +62,11 @@ std::string FirstUnknownOption(CLI::App& app, int argc, char** argv, std::string
       continue;  // a negative number
     }
     arg = arg.substr(0, arg.find('='));
-    if (current != &app && current->get_option_no_throw(arg) == nullptr) return arg;
+    // The root's own options (--config) may follow the command.
+    if (current != &app && current->get_option_no_throw(arg) == nullptr &&
+        app.get_option_no_throw(arg) == nullptr) {
+      return arg;
+    }
   }
   return "";
 }
@@ -66,7 +80,16 @@ int main(int argc, char** argv) {
       "Run `bionic <command> --help` for a command's options.",
       "bionic"};
   app.require_subcommand(1);
-  app.fallthrough(false);
+  // A file of options for any command: `bionic up --config field.toml` (or before the command).
+  // Its sections are the commands ([up], [gateway], [kriging], …); an option on the command line
+  // wins over the file, the file over the default. A key that names no option is an error.
+  // Fallthrough, set before the commands are added, lets --config follow the command.
+  app.fallthrough(true);
+  app.set_config("--config", "",
+                 "TOML file of options, a [section] per command (deploy/bionic.toml); the "
+                 "command line wins over it")
+      ->check(CLI::ExistingFile);
+  app.allow_config_extras(false);
 
   bionic::cli::CommandContext context;
   bionic::cli::RegisterLaunchCommands(app, context);

@@ -42,17 +42,25 @@ Status RunUp(const UpOptions& options, std::ostream& out) {
   if (options.localhost_only) env.push_back("BIONIC_DDS_LOCALHOST=1");
   const std::string exe = options.executable.empty() ? SelfExecutable() : options.executable;
 
+  // `bionic [--config FILE] <command>`: the file's [command] section applies to each child.
+  const auto command = [&](const std::string& name) {
+    std::vector<std::string> argv = {exe};
+    if (!options.config_file.empty()) argv.insert(argv.end(), {"--config", options.config_file});
+    argv.push_back(name);
+    return argv;
+  };
+  const auto with = [](std::vector<std::string> argv, const std::vector<std::string>& more) {
+    argv.insert(argv.end(), more.begin(), more.end());
+    return argv;
+  };
   Supervisor supervisor;
-  supervisor.Add({"recorder", {exe, "recorder", "--store", store}, env, ""});
-  supervisor.Add({"kriging", {exe, "kriging"}, env, ""});
-  supervisor.Add({"planner", {exe, "planner"}, env, ""});
+  supervisor.Add({"recorder", with(command("recorder"), {"--store", store}), env, ""});
+  supervisor.Add({"kriging", command("kriging"), env, ""});
+  supervisor.Add({"planner", command("planner"), env, ""});
   if (options.gateway) {
-    std::vector<std::string> args = {exe,
-                                     "gateway",
-                                     "--https-port",
-                                     std::to_string(options.https_port),
-                                     "--http-port",
-                                     std::to_string(options.http_port)};
+    std::vector<std::string> args =
+        with(command("gateway"), {"--https-port", std::to_string(options.https_port), "--http-port",
+                                  std::to_string(options.http_port)});
     if (!options.gateway_data_dir.empty()) {
       args.push_back("--data-dir");
       args.push_back(options.gateway_data_dir);
@@ -71,7 +79,7 @@ Status RunUp(const UpOptions& options, std::ostream& out) {
     ChildSpec child;
     const size_t colon = spec.find(':');
     child.name = spec.substr(0, colon);
-    child.argv = {exe, child.name};
+    child.argv = command(child.name);
     if (colon != std::string::npos) {
       std::string rest = spec.substr(colon + 1);
       size_t start = 0;

@@ -24,7 +24,10 @@ struct UpOptions {
   size_t kriging_memory_mib = 0;   // the gateway's kriging budget; 0: its default
   std::vector<std::string> extra;  // further children: "name:arg1,arg2"
   std::string executable;          // empty: this binary
-  double duration_s = 0;           // 0: until Ctrl-C (tests set a limit)
+  // A TOML file of options (`bionic --config`): each child is started with it and reads its own
+  // section; what `up` passes on the command line (store, ports, data folder) wins over it.
+  std::string config_file;
+  double duration_s = 0;  // 0: until Ctrl-C (tests set a limit)
 
   // Whether the options can be used; otherwise false, with "UpOptions.<field> …" in *error.
   bool IsValid(std::string* error) const;

@@ -427,6 +427,12 @@ TEST(Study, TheTeamAblationVariesTheTeamsReadingsFromThePapersOnes) {
               variants.count("hurst-0.5") && variants.count("start-spread"));
   EXPECT_EQ(variants.at("ring-tuned").simulation.start.Name(), "ring:20");
   EXPECT_EQ(variants.at("ring-tuned").simulation.goal_weight.Name(), "tuned");
+  // --paper's team readings are one of the variants.
+  ASSERT_TRUE(variants.count("spread-tuned"));
+  EXPECT_EQ(variants.at("spread-tuned").simulation.start.Name(),
+            StudyConfig::Paper().simulation.start.Name());
+  EXPECT_EQ(variants.at("spread-tuned").simulation.goal_weight.Name(),
+            StudyConfig::Paper().simulation.goal_weight.Name());
   EXPECT_EQ(variants.at("ptp-line").simulation.ptp_route, search::PtpRoute::kLine);
   EXPECT_EQ(variants.at("hurst-0.5").hurst, 0.5);
   for (const auto& [name, config] : variants) {
@@ -445,7 +451,7 @@ TEST(StudyConfig, PaperSetAndValidation) {
   EXPECT_EQ(paper.FieldOptions().window_factor, 4);
   EXPECT_EQ(paper.simulation.ca_threshold, metrics::CaThreshold::kOwn);
   EXPECT_TRUE(paper.simulation.spiral_whole_square);
-  EXPECT_EQ(paper.simulation.start.Name(), "ring:20");
+  EXPECT_EQ(paper.simulation.start.Name(), "spread");
   EXPECT_EQ(paper.simulation.goal_weight.kind, search::GoalWeightRule::Kind::kTuned);
   EXPECT_EQ(paper.simulation.ptp_route, search::PtpRoute::kLine);
   EXPECT_EQ(paper.simulation.time, TimeModel::kLockstep);

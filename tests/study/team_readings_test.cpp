@@ -3,8 +3,10 @@
 // and the start and goal-weight rules reach the runs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "core/csv.h"
@@ -94,6 +96,16 @@ TEST(TeamReadings, TheSweepRunsEveryWeightForEveryTeamSizeAndNamesTheBest) {
   const std::string md = Slurp(out / "goal_weight_sweep.md");
   EXPECT_NE(md.find("| 2 | 100 | 3 |"), std::string::npos) << md;
   EXPECT_NE(md.find("--goal-weight table:1="), std::string::npos);
+  // One weight for both sizes: the lowest mean of the two sizes' scores.
+  std::map<double, double> mean_score;
+  for (const std::vector<std::string>& row : scores->rows) {
+    mean_score[std::stod(row[1])] += std::stod(row[2]) / 2;
+  }
+  const auto pooled = std::min_element(mean_score.begin(), mean_score.end(),
+                                       [](auto& a, auto& b) { return a.second < b.second; });
+  std::ostringstream expected;
+  expected << "sizes): `--goal-weight fixed:" << pooled->first << "`";
+  EXPECT_NE(md.find(expected.str()), std::string::npos) << md;
 }
 
 // Revisits of PtP over a run: samples of a cell the same agent had measured.

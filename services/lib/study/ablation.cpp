@@ -129,10 +129,16 @@ std::vector<AblationVariant> TeamVariants() {
          c->simulation.goal_weight = GoalWeight("fixed:10");
        },
        TeamOfSeveral},
-      // The sweep's table was tuned for this start.
       {"ring-tuned", "--start ring:20 --goal-weight tuned",
        [](StudyConfig* c) {
          c->simulation.start = Start("ring:20");
+         c->simulation.goal_weight = GoalWeight("tuned");
+       },
+       NotSpiral},
+      // --paper's team readings: the sweep's weight was tuned for this start.
+      {"spread-tuned", "--start spread --goal-weight tuned",
+       [](StudyConfig* c) {
+         c->simulation.start = Start("spread");
          c->simulation.goal_weight = GoalWeight("tuned");
        },
        NotSpiral},

@@ -15,6 +15,22 @@
 namespace bionic::study {
 namespace {
 
+// The weight swept for every one of `sizes` team sizes whose mean score over them is lowest
+// (agents 0); an infinite score when no weight was swept for all of them.
+SweepChoice PooledChoice(const std::map<double, std::pair<double, int>>& pooled, int sizes) {
+  SweepChoice one;
+  one.best_score = std::numeric_limits<double>::infinity();
+  for (const auto& [weight, sum_count] : pooled) {
+    if (sum_count.second != sizes) continue;
+    const double mean = sum_count.first / sizes;
+    if (mean < one.best_score) {
+      one.best_score = mean;
+      one.best_weight = weight;
+    }
+  }
+  return one;
+}
+
 namespace fs = std::filesystem;
 
 constexpr int kSseMetric = 5;
@@ -63,6 +79,7 @@ StatusOr<std::vector<SweepChoice>> WriteGoalWeightSweep(const StudyResults& resu
   for (size_t k = 0; k < 3 * milestones.size(); ++k) md << "---|";
   md << "---|\n";
   std::vector<SweepChoice> choices;
+  std::map<double, std::pair<double, int>> pooled;  // weight → (sum of scores, team sizes)
   uint64_t stream = 0;
   for (auto& [agents, configs] : by_agents) {
     std::sort(configs.begin(), configs.end(), [&](const ConfigResults* a, const ConfigResults* b) {
@@ -99,6 +116,8 @@ StatusOr<std::vector<SweepChoice>> WriteGoalWeightSweep(const StudyResults& resu
       score /= static_cast<double>(milestones.size());
       md << " " << Fixed(score, 3) << " |\n";
       scores_csv << agents << "," << weight << "," << score << "\n";
+      pooled[weight].first += score;
+      ++pooled[weight].second;
       if (score < choice.best_score) {
         choice.best_score = score;
         choice.best_weight = weight;
@@ -114,6 +133,14 @@ StatusOr<std::vector<SweepChoice>> WriteGoalWeightSweep(const StudyResults& resu
     md << "| " << c.agents << " | " << c.best_weight << " | " << Fixed(c.best_score, 3) << " |\n";
   }
   md << "\nAs a rule: `--goal-weight " << SweepRuleName(choices) << "`\n";
+  // Each size's best is one noisy estimate; where their scores lie close, one weight for every
+  // size, chosen on all of them, keeps the noise out of the comparisons between sizes.
+  const SweepChoice one = PooledChoice(pooled, static_cast<int>(choices.size()));
+  if (one.best_score < std::numeric_limits<double>::infinity()) {
+    md << "\nOne weight for every team size (the lowest mean score over the " << choices.size()
+       << " sizes): `--goal-weight fixed:" << one.best_weight << "`, mean score "
+       << Fixed(one.best_score, 3) << "\n";
+  }
   const fs::path out(results.config.out_dir);
   BIONIC_RETURN_IF_ERROR(WriteFileAtomically((out / "goal_weight_sweep.csv").string(), csv.str()));
   BIONIC_RETURN_IF_ERROR(

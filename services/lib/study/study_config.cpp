@@ -139,11 +139,11 @@ fields::FbmOptions StudyConfig::FieldOptions() const {
 
 StudyConfig StudyConfig::Paper() {
   StudyConfig config = PaperTeamBase();
-  // The team's readings chosen from the team ablation, each with the paper's sentence behind it
-  // in docs/study.md ("The readings of --paper"): the team starts together around the centre
-  // without a clump, the current-goal weight is the sweep's for that start, and PtP walks the
-  // straight shortest path.
-  config.simulation.start = *search::StartRule::Parse("ring:20");
+  // The team's readings chosen from the team ablation and four seeds of 20 maps, each with the
+  // paper's sentence behind it in docs/study.md ("The readings of --paper"): the team starts
+  // spread over the field, the current-goal weight is the sweep's for that start, and PtP walks
+  // the straight shortest path.
+  config.simulation.start = *search::StartRule::Parse("spread");
   config.simulation.goal_weight = search::GoalWeightRule{};
   config.simulation.ptp_route = search::PtpRoute::kLine;
   return config;

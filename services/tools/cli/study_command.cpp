@@ -385,7 +385,7 @@ void AddWhatRunsOptions(CLI::App* sub, StudyArgs& args) {
   sub->add_flag("--paper", args.paper,
                 "The paper's full set: 100 maps; spiral; PtP and SBS at 1, 2, 4, 8, 16 agents; "
                 "SBS at 4 agents on each obstacle set; windowed fields, own-percentile CA, "
-                "square spiral, a ring start of 20 cells, the tuned current-goal weight, PtP "
+                "square spiral, a spread start, the tuned current-goal weight, PtP "
                 "along straight lines (docs/study.md)");
   sub->add_flag("--factorial", args.factorial,
                 "Parameter selection: SBS, 1 agent, S-curve maps, every combination of --levels "

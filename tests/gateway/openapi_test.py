@@ -215,6 +215,19 @@ class Client:
                    content, stream, via)
         return res.status, content
 
+    def wait_for_ok(self, path, token, timeout_s=60):
+        """Polls GET PATH (unchecked) until it answers 200, as a service's answer arrives."""
+        deadline = time.time() + timeout_s
+        while time.time() < deadline:
+            conn = http.client.HTTPConnection("127.0.0.1", self.port, timeout=10)
+            conn.request("GET", path, headers={"Authorization": "Bearer " + token})
+            res = conn.getresponse()
+            res.read()
+            conn.close()
+            if res.status == 200:
+                return
+            time.sleep(0.2)
+
     def check(self, method, path, url, expect, status, content_type, content, stream, via):
         what = f"{method} {url} → {status}"
         op = self.described.operation(method, path, via)
@@ -333,32 +346,14 @@ def run_scenario(c, system):
     c.call("GET", f"{S}/{sid}/readings", 401)
 
     # The kriging service answers; the planner sends a goal.
-    deadline = time.time() + 60
-    while True:
-        conn = http.client.HTTPConnection("127.0.0.1", c.port, timeout=10)
-        conn.request("GET", f"{S}/{sid}/map", headers={"Authorization": "Bearer " + join})
-        res = conn.getresponse()
-        res.read()
-        conn.close()
-        if res.status == 200 or time.time() > deadline:
-            break
-        time.sleep(0.2)
+    c.wait_for_ok(f"{S}/{sid}/map", join)
     c.call("GET", f"{S}/{sid}/map", 200, token=join)
     c.call("GET", f"{S}/{sid}/map", 401)
     c.call("GET", f"{S}/{sid}/map.png", 200, token=join)
     c.call("GET", f"{S}/{sid}/map.png", 400, token=join, query={"layer": "colour"})
     goal = f"{S}/{sid}/agents/{agent}/goal"
     c.call("GET", goal, 401)
-    deadline = time.time() + 30
-    while True:
-        conn = http.client.HTTPConnection("127.0.0.1", c.port, timeout=10)
-        conn.request("GET", goal, headers={"Authorization": "Bearer " + agent_token})
-        res = conn.getresponse()
-        res.read()
-        conn.close()
-        if res.status == 200 or time.time() > deadline:
-            break
-        time.sleep(0.2)
+    c.wait_for_ok(goal, agent_token)
     c.call("GET", goal, 200, token=agent_token)
 
     for name in ("export.csv", "export.geojson", "export.gpkg", "export.tif"):

@@ -1,5 +1,6 @@
-# One runtime image that carries every Bionic Swarm service: the `bionic` executable, the web
-# app, the Fast DDS profiles and the container helpers. Built from the repository root:
+# One runtime image that carries every Bionic Swarm service: the bionic-swarm package (the
+# `bionic` executable in /usr/bin, the web app and the Fast DDS profiles in
+# /usr/share/bionic-swarm) and the container helpers in /opt/bionic/bin. Built from the repository root:
 #
 #   docker build -f deploy/Dockerfile -t bionic-swarm .
 #   podman build --network host --build-arg BASE_IMAGE=localhost/bionic-debian:bookworm \
@@ -20,29 +21,28 @@ WORKDIR /src
 COPY deploy/setup-debian.sh deploy/debian-packages.txt deploy/debian-packages-web-tests.txt deploy/
 RUN deploy/setup-debian.sh --build-only && rm -rf /var/lib/apt/lists/*
 COPY . .
-# A portable -march: the default (native) would tie the image to the CPU that built it.
-RUN cmake --preset release -DBIONIC_ARCH=x86-64-v2 \
- && cmake --build --preset release --target bionic -- -j"$(nproc)" \
- && build/release/bin/bionic version \
- && deploy/runtime-packages.sh build/release/bin/bionic >/runtime-packages.txt
+# The package preset: portable -march (x86-64-v2), prefix /usr. The image installs the same .deb
+# a laptop would, so the image and the package cannot drift apart.
+RUN cmake --preset package \
+ && cmake --build --preset package -- -j"$(nproc)" \
+ && build/package/bin/bionic version \
+ && (cd build/package && cpack -G DEB -B /deb) \
+ && mv /deb/bionic-swarm_*.deb /bionic-swarm.deb
 
 FROM ${BASE_IMAGE} AS runtime
 ENV DEBIAN_FRONTEND=noninteractive
-COPY --from=build /runtime-packages.txt /tmp/runtime-packages.txt
-# Beside the libraries: fast-discovery-server (fastdds-tools) for deployments past one machine,
-# sqlite3 for store backups and the recorder's health check, curl for the gateway's.
+COPY --from=build /bionic-swarm.deb /tmp/bionic-swarm.deb
+# The package pulls the libraries the binary loads (its Depends, from dpkg-shlibdeps). Beside
+# it: fast-discovery-server (fastdds-tools) for deployments past one machine, sqlite3 for store
+# backups and the recorder's health check, curl for the gateway's.
 RUN apt-get update \
- && xargs -a /tmp/runtime-packages.txt apt-get install -y --no-install-recommends \
-      fastdds-tools sqlite3 curl \
- && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages.txt
+ && apt-get install -y --no-install-recommends /tmp/bionic-swarm.deb fastdds-tools sqlite3 curl \
+ && rm -rf /var/lib/apt/lists/* /tmp/bionic-swarm.deb
 # The services need no privileges; /data is where named volumes are mounted, created here so a
 # new volume starts out owned by the service user.
 RUN useradd --uid 10001 --user-group --no-create-home --home-dir /data --shell /usr/sbin/nologin bionic \
  && install -d -o bionic -g bionic -m 0750 /data /data/gateway
-COPY --from=build /src/build/release/bin/bionic /opt/bionic/bin/bionic
 COPY deploy/container/ /opt/bionic/bin/
-COPY deploy/dds/ /opt/bionic/dds/
-COPY webapp/ /opt/bionic/webapp/
 ENV PATH=/opt/bionic/bin:/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
     BIONIC_DATA_DIR=/data \
     HOME=/data

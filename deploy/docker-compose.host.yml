@@ -24,7 +24,7 @@ x-bionic: &bionic
   environment:
     BIONIC_DOMAIN_ID: ${BIONIC_DOMAIN_ID:-0}
     BIONIC_DDS_LOCALHOST: "0"
-    BIONIC_DDS_PROFILES: ${BIONIC_DDS_PROFILES:-/opt/bionic/dds/udp-only.xml}
+    BIONIC_DDS_PROFILES: ${BIONIC_DDS_PROFILES:-/usr/share/bionic-swarm/dds/udp-only.xml}
     ROS_DISCOVERY_SERVER: ${BIONIC_DISCOVERY_SERVER:?set BIONIC_DISCOVERY_SERVER=address:port of the Discovery Server}
     BIONIC_LOG_LEVEL: ${BIONIC_LOG_LEVEL:-info}
 

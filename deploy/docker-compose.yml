@@ -45,7 +45,7 @@ services:
       - --data-dir
       - /data/gateway
       - --webapp
-      - /opt/bionic/webapp
+      - /usr/share/bionic-swarm/webapp
     volumes:
       - gateway:/data/gateway
     healthcheck:

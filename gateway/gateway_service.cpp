@@ -18,6 +18,7 @@
 #include "core/data_dir.h"
 #include "core/log.h"
 #include "core/options_check.h"
+#include "core/subprocess.h"
 #include "dds/service_status.h"
 #include "gateway/secrets.h"
 #include "gateway/session_routes.h"
@@ -157,7 +158,12 @@ Status GatewayService::Init(std::ostream& out) {
   std::error_code ec;
   fs::create_directories(data_dir_, ec);
   if (ec) return Status::Unavailable("cannot create " + data_dir_);
-  webapp_dir_ = options_.webapp_dir.empty() ? BIONIC_WEBAPP_DIR : options_.webapp_dir;
+  webapp_dir_ = options_.webapp_dir;
+  if (webapp_dir_.empty()) {
+    // Installed (the .deb: /usr/share/bionic-swarm/webapp), else the source tree it was built in.
+    webapp_dir_ = InstalledDataPath(SelfExecutable(), "webapp");
+    if (webapp_dir_.empty()) webapp_dir_ = BIONIC_WEBAPP_DIR;
+  }
   if (!fs::is_directory(webapp_dir_)) {
     BIONIC_LOG(Warning) << "web app folder " << webapp_dir_
                         << " is missing: only the API is served";

@@ -133,6 +133,9 @@ add_test(NAME deploy.compose_files COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/d
 # LICENSE, NOTICE (every library the binary needs) and CITATION.cff
 add_test(NAME deploy.license_files COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/license_files_test.py
          $<TARGET_FILE:bionic> ${PROJECT_SOURCE_DIR})
+# The .deb from cpack: Depends, contents, conffile; unpacked, it runs and serves its web app
+add_test(NAME deploy.package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/package_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy.package PROPERTIES TIMEOUT 300)
 # ./bionic's build progress lines
 add_test(NAME deploy.build_progress COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deploy/build_progress_test.sh
          ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,7 @@
 #include "core/data_dir.h"
 
+#include <filesystem>
+
 #include "core/env.h"
 
 namespace bionic {
@@ -17,5 +19,13 @@ std::string DefaultStorePath() { return DefaultDataDir() + "/store.sqlite"; }
 std::string DefaultGatewayDir() { return DefaultDataDir() + "/gateway"; }
 
 std::string LaptopKeyPath(const std::string& gateway_dir) { return gateway_dir + "/laptop.key"; }
+
+std::string InstalledDataPath(const std::string& executable, const std::string& relative) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path path =
+      fs::path(executable).parent_path().parent_path() / "share" / "bionic-swarm" / relative;
+  return fs::exists(path, ec) ? path.lexically_normal().string() : std::string();
+}
 
 }  // namespace bionic

@@ -13,4 +13,9 @@ std::string DefaultGatewayDir();  // DefaultDataDir()/gateway
 // start, the gateway makes a new one, and `bionic up` prints the dashboard link that holds it.
 std::string LaptopKeyPath(const std::string& gateway_dir);
 
+// The installed files beside an executable at PREFIX/bin: PREFIX/share/bionic-swarm/RELATIVE
+// (the web app, the DDS profiles) when it exists, else empty (a build tree, where the caller
+// falls back to the source tree).
+std::string InstalledDataPath(const std::string& executable, const std::string& relative);
+
 }  // namespace bionic

@@ -28,7 +28,8 @@ void RegisterGatewayCommand(CLI::App& app, CommandContext& context) {
   sub->add_option("--data-dir", options->data_dir,
                   "Certificate, tokens and reading journal (default: the data directory/gateway)");
   sub->add_option("--webapp", options->webapp_dir,
-                  "Folder of the pages (default: the source tree's)");
+                  "Folder of the pages (default: PREFIX/share/bionic-swarm/webapp when installed, "
+                  "else the source tree's)");
   sub->add_option("--admin-token", options->admin_token,
                   "Token for creating sessions from off the laptop (default: a random one)");
   sub->add_option("--public-host", options->public_host,

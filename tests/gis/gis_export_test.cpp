@@ -165,7 +165,7 @@ msg::Measurement ReadingAt(const session::SessionSpec& spec, double east_m, doub
   m.measurement_id("m-" + std::to_string(seq));
   m.agent_id(seq % 2 ? "phone-a" : "phone-b");
   m.agent_seq(seq);
-  m.taken_unix_ms(1766534400123LL + seq * 1000);  // 2025-12-24T00:00:00.123Z + seq s
+  m.taken_unix_ms(1766534400123LL + seq * 1000);  // a midnight UTC + 123 ms, then 1 s a reading
   m.fix().lat_deg(p.lat_deg);
   m.fix().lon_deg(p.lon_deg);
   m.fix().accuracy_m(3.5);

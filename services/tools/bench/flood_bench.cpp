@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <thread>
 
 #include "bench/bench_session.h"
@@ -75,191 +76,267 @@ struct HonestAgent {
   bool mapped = false;  // a map of the honest session holds its newest reading
 };
 
-}  // namespace
+// What one phase measures, and the flood it sends.
+struct Phase {
+  bool flooding = false;
+  Clock::time_point started;
+  std::vector<double> round_trips, honest_maps;  // ms
+  int flood_sent = 0;
+  std::vector<Clock::time_point> flood_sent_at;
+  size_t flood_mapped = 0;  // readings covered by the newest flood map seen
+  bool timed_enough = false;
+};
 
-Status RunFloodBench(const FloodBenchOptions& options, std::ostream& out) {
-  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
-  const std::string exe = options.executable.empty() ? SelfExecutable() : options.executable;
-  const fs::path dir = fs::temp_directory_path() / ("bionic_flood_" + std::to_string(getpid()));
-  fs::create_directories(dir);
+// One run: the kriging and planner processes, this process's DDS ends, the honest session and
+// the flood's, their agents. Phase 1 times the honest session alone, phase 2 beside the flood.
+class FloodRun {
+ public:
+  explicit FloodRun(const FloodBenchOptions& options)
+      : options_(options),
+        honest_(BenchSession("honest", options.honest_grid_cells, 1.0, options.honest_agents)),
+        flood_(BenchSession("flood", options.flood_grid_cells, 4.0, options.flood_agents)),
+        random_(options.seed) {}
+
+  Status Start(std::ostream& out);
+  Status RunPhase(bool flooding, std::ostream& out);
+  // The services' memory, then stops them and removes their logs.
+  void Finish(std::ostream& out);
+
+ private:
+  Status Announce();
+  Status SendHonest(HonestAgent& a);
+  Status SendDueFlood(Phase& phase);
+  void TakeMaps(Phase& phase);
+  Status TakeGoals(Phase& phase);
+  void Print(const Phase& phase, std::ostream& out) const;
+
+  const FloodBenchOptions options_;
+  const session::SessionSpec honest_, flood_;
+  fs::path dir_;
+  std::unique_ptr<Subprocess> kriging_, planner_;
+  // Before the readers whose callbacks signal it, so that it outlives them.
+  dds::Wakeup wakeup_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::Writer<msg::SessionConfig>> configs_;
+  std::unique_ptr<dds::Writer<msg::Measurement>> readings_;
+  std::unique_ptr<dds::Writer<msg::AgentState>> states_;
+  std::unique_ptr<dds::Reader<msg::GoalAssignment>> goals_;
+  std::unique_ptr<dds::Reader<msg::MapEstimate>> maps_;
+  Random random_;
+  std::vector<HonestAgent> team_;
+  std::vector<std::string> flooders_;
+  std::vector<double> flood_latency_;  // ms, over the whole run
+  double kriging_peak_ = 0.0, planner_peak_ = 0.0;
+};
+
+Status FloodRun::Start(std::ostream& out) {
+  const std::string exe = options_.executable.empty() ? SelfExecutable() : options_.executable;
+  dir_ = fs::temp_directory_path() / ("bionic_flood_" + std::to_string(getpid()));
+  fs::create_directories(dir_);
   const int domain =
-      options.domain_id >= 0 ? options.domain_id : 200 + static_cast<int>(getpid() % 30);
+      options_.domain_id >= 0 ? options_.domain_id : 200 + static_cast<int>(getpid() % 30);
   const std::vector<std::string> env = {"BIONIC_DOMAIN_ID=" + std::to_string(domain),
                                         "BIONIC_DDS_LOCALHOST=1", "BIONIC_LOG_LEVEL=warning"};
-  Subprocess kriging({exe, "kriging"}, env, (dir / "kriging.log").string());
-  Subprocess planner({exe, "planner"}, env, (dir / "planner.log").string());
-
+  kriging_ = std::make_unique<Subprocess>(std::vector<std::string>{exe, "kriging"}, env,
+                                          (dir_ / "kriging.log").string());
+  planner_ = std::make_unique<Subprocess>(std::vector<std::string>{exe, "planner"}, env,
+                                          (dir_ / "planner.log").string());
   auto participant = LoopbackParticipant(domain, "flood-bench");
   if (!participant.ok()) return participant.status();
-  auto configs = (*participant)->CreateWriter<msg::SessionConfig>();
-  auto readings = (*participant)->CreateWriter<msg::Measurement>();
-  auto states = (*participant)->CreateWriter<msg::AgentState>();
-  auto goals = (*participant)->CreateReader<msg::GoalAssignment>();
-  auto maps = (*participant)->CreateReader<msg::MapEstimate>();
+  participant_ = std::move(participant).value();
+  auto configs = participant_->CreateWriter<msg::SessionConfig>();
+  auto readings = participant_->CreateWriter<msg::Measurement>();
+  auto states = participant_->CreateWriter<msg::AgentState>();
+  auto goals = participant_->CreateReader<msg::GoalAssignment>();
+  auto maps = participant_->CreateReader<msg::MapEstimate>();
   for (const Status& s :
        {configs.status(), readings.status(), states.status(), goals.status(), maps.status()}) {
     BIONIC_RETURN_IF_ERROR(s);
   }
-  dds::Wakeup wakeup;
-  (*goals)->SetDataCallback(wakeup.Callback());
-  (*maps)->SetDataCallback(wakeup.Callback());
+  configs_ = std::move(configs).value();
+  readings_ = std::move(readings).value();
+  states_ = std::move(states).value();
+  goals_ = std::move(goals).value();
+  maps_ = std::move(maps).value();
+  goals_->SetDataCallback(wakeup_.Callback());
+  maps_->SetDataCallback(wakeup_.Callback());
 
-  const session::SessionSpec honest =
-      BenchSession("honest", options.honest_grid_cells, 1.0, options.honest_agents);
-  const session::SessionSpec flood =
-      BenchSession("flood", options.flood_grid_cells, 4.0, options.flood_agents);
-  BIONIC_RETURN_IF_ERROR((*configs)->Write(session::ConfigFromSpec(honest)));
-  BIONIC_RETURN_IF_ERROR((*configs)->Write(session::ConfigFromSpec(flood)));
+  BIONIC_RETURN_IF_ERROR(configs_->Write(session::ConfigFromSpec(honest_)));
+  BIONIC_RETURN_IF_ERROR(configs_->Write(session::ConfigFromSpec(flood_)));
   // Kriging reads the readings; the planner's goals come back on their own topic.
-  if (!(*readings)->WaitForMatched(1, std::chrono::seconds(30)) ||
-      !(*goals)->WaitForMatched(1, std::chrono::seconds(30))) {
-    return Status::Unavailable("the services did not come up (logs in " + dir.string() + ")");
+  if (!readings_->WaitForMatched(1, std::chrono::seconds(30)) ||
+      !goals_->WaitForMatched(1, std::chrono::seconds(30))) {
+    return Status::Unavailable("the services did not come up (logs in " + dir_.string() + ")");
   }
   out << "flood benchmark: kriging and planner as processes; honest session "
-      << options.honest_agents << " agents on " << options.honest_grid_cells << "x"
-      << options.honest_grid_cells << " cells of 1 m; flood " << options.flood_readings
-      << " readings at up to " << options.flood_rate_per_s << "/s from " << options.flood_agents
-      << " agents on " << options.flood_grid_cells << "x" << options.flood_grid_cells
+      << options_.honest_agents << " agents on " << options_.honest_grid_cells << "x"
+      << options_.honest_grid_cells << " cells of 1 m; flood " << options_.flood_readings
+      << " readings at up to " << options_.flood_rate_per_s << "/s from " << options_.flood_agents
+      << " agents on " << options_.flood_grid_cells << "x" << options_.flood_grid_cells
       << " cells of 4 m\n";
 
-  Random random(options.seed);
-  std::vector<HonestAgent> team(static_cast<size_t>(options.honest_agents));
-  for (size_t a = 0; a < team.size(); ++a) {
-    team[a].id = "honest-" + std::to_string(a + 1);
-    team[a].col = static_cast<int>(random.Below(options.honest_grid_cells));
-    team[a].row = static_cast<int>(random.Below(options.honest_grid_cells));
+  team_.resize(static_cast<size_t>(options_.honest_agents));
+  for (size_t a = 0; a < team_.size(); ++a) {
+    team_[a].id = "honest-" + std::to_string(a + 1);
+    team_[a].col = static_cast<int>(random_.Below(options_.honest_grid_cells));
+    team_[a].row = static_cast<int>(random_.Below(options_.honest_grid_cells));
   }
-  std::vector<std::string> flooders;
-  for (int a = 0; a < options.flood_agents; ++a)
-    flooders.push_back("flood-" + std::to_string(a + 1));
-  const auto announce = [&]() -> Status {
-    // Liveliness and positions: the planner plans only for agents it knows to be active.
-    for (const HonestAgent& a : team) {
-      msg::AgentState state;
-      state.session_id(honest.session_id);
-      state.agent_id(a.id);
-      state.status(msg::AGENT_ACTIVE);
-      state.position().east_m(honest.grid.CentreX(a.col));
-      state.position().north_m(honest.grid.CentreY(a.row));
-      BIONIC_RETURN_IF_ERROR((*states)->Write(state));
-    }
-    for (const std::string& id : flooders) {
-      msg::AgentState state;
-      state.session_id(flood.session_id);
-      state.agent_id(id);
-      state.status(msg::AGENT_ACTIVE);
-      BIONIC_RETURN_IF_ERROR((*states)->Write(state));
-    }
-    return Status::Ok();
-  };
-  BIONIC_RETURN_IF_ERROR(announce());
+  for (int a = 0; a < options_.flood_agents; ++a) {
+    flooders_.push_back("flood-" + std::to_string(a + 1));
+  }
+  return Announce();
+}
 
-  const auto send_honest = [&](HonestAgent& a) -> Status {
-    a.sent = Clock::now();
-    a.waiting = true;
-    a.mapped = false;
-    return (*readings)->Write(
-        Reading(honest, a.id, ++a.seq, honest.grid.CentreX(a.col), honest.grid.CentreY(a.row)));
-  };
+// Liveliness and positions: the planner plans only for agents it knows to be active.
+Status FloodRun::Announce() {
+  for (const HonestAgent& a : team_) {
+    msg::AgentState state;
+    state.session_id(honest_.session_id);
+    state.agent_id(a.id);
+    state.status(msg::AGENT_ACTIVE);
+    state.position().east_m(honest_.grid.CentreX(a.col));
+    state.position().north_m(honest_.grid.CentreY(a.row));
+    BIONIC_RETURN_IF_ERROR(states_->Write(state));
+  }
+  for (const std::string& id : flooders_) {
+    msg::AgentState state;
+    state.session_id(flood_.session_id);
+    state.agent_id(id);
+    state.status(msg::AGENT_ACTIVE);
+    BIONIC_RETURN_IF_ERROR(states_->Write(state));
+  }
+  return Status::Ok();
+}
 
-  // Phase 1: the honest session alone; phase 2: beside the flood.
-  std::vector<double> flood_latency;
-  double kriging_peak = 0.0, planner_peak = 0.0;
-  for (int phase = 1; phase <= 2; ++phase) {
-    const bool flooding = phase == 2;
-    std::vector<double> round_trips, honest_maps;
-    for (HonestAgent& a : team) BIONIC_RETURN_IF_ERROR(send_honest(a));
-    int flood_sent = 0;
-    std::vector<Clock::time_point> flood_sent_at;
-    size_t flood_mapped = 0;  // readings covered by the newest flood map seen
-    const auto started = Clock::now();
-    const auto deadline = started + std::chrono::minutes(30);
-    bool timed_enough = false;
-    while (!timed_enough || (flooding && (flood_sent < options.flood_readings ||
-                                          flood_mapped < flood_sent_at.size()))) {
-      if (Clock::now() > deadline) return Status::DeadlineExceeded("the loop stalled");
-      if (flooding && flood_sent < options.flood_readings) {
-        // As many readings as the rate allows by now.
-        const double due = options.flood_rate_per_s * Ms(Clock::now() - started) / 1000.0;
-        while (flood_sent < options.flood_readings && flood_sent < static_cast<int>(due)) {
-          const std::string& agent = flooders[static_cast<size_t>(flood_sent) % flooders.size()];
-          const uint32_t seq = static_cast<uint32_t>(flood_sent / options.flood_agents + 1);
-          const double side = flood.grid.WidthM();
-          BIONIC_RETURN_IF_ERROR((*readings)->Write(
-              Reading(flood, agent, seq, random.Uniform() * side, random.Uniform() * side)));
-          flood_sent_at.push_back(Clock::now());
-          ++flood_sent;
-        }
-      }
-      wakeup.Wait(std::chrono::milliseconds(5));
-      (void)(*states)->AssertLiveliness();
-      for (auto& s : (*maps)->Take()) {
-        if (s.meta.valid_data && s.data.session_id() == honest.session_id) {
-          // Kriging's part of the round trip: the first map whose triggers name the reading.
-          for (const msg::MapTrigger& t : s.data.triggers()) {
-            for (HonestAgent& a : team) {
-              if (a.id != t.agent_id() || a.mapped || t.agent_seq() != a.seq || !a.waiting)
-                continue;
-              a.mapped = true;
-              if (static_cast<int>(honest_maps.size()) < options.samples) {
-                honest_maps.push_back(Ms(Clock::now() - a.sent));
-              }
-            }
-          }
-        }
-        if (!s.meta.valid_data || s.data.session_id() != flood.session_id) continue;
-        const size_t count = std::min<size_t>(s.data.measurement_count(), flood_sent_at.size());
-        for (; flood_mapped < count; ++flood_mapped) {
-          flood_latency.push_back(Ms(Clock::now() - flood_sent_at[flood_mapped]));
-        }
-      }
-      for (auto& s : (*goals)->Take()) {
-        if (!s.meta.valid_data || s.data.session_id() != honest.session_id) continue;
-        for (HonestAgent& a : team) {
-          if (a.id != s.data.agent_id() || !a.waiting || s.data.for_agent_seq() != a.seq) continue;
-          a.waiting = false;
-          if (static_cast<int>(round_trips.size()) < options.samples) {
-            round_trips.push_back(Ms(Clock::now() - a.sent));
-          }
-          a.col = s.data.waypoint().col();
-          a.row = s.data.waypoint().row();
-          timed_enough = static_cast<int>(round_trips.size()) >= options.samples;
-          // Beside the flood the honest agents keep walking until it is over.
-          if (!timed_enough || (flooding && flood_sent < options.flood_readings)) {
-            BIONIC_RETURN_IF_ERROR(send_honest(a));
+Status FloodRun::SendHonest(HonestAgent& a) {
+  a.sent = Clock::now();
+  a.waiting = true;
+  a.mapped = false;
+  return readings_->Write(
+      Reading(honest_, a.id, ++a.seq, honest_.grid.CentreX(a.col), honest_.grid.CentreY(a.row)));
+}
+
+// As many flood readings as the rate allows by now.
+Status FloodRun::SendDueFlood(Phase& phase) {
+  const double due = options_.flood_rate_per_s * Ms(Clock::now() - phase.started) / 1000.0;
+  while (phase.flood_sent < options_.flood_readings && phase.flood_sent < static_cast<int>(due)) {
+    const std::string& agent = flooders_[static_cast<size_t>(phase.flood_sent) % flooders_.size()];
+    const uint32_t seq = static_cast<uint32_t>(phase.flood_sent / options_.flood_agents + 1);
+    const double side = flood_.grid.WidthM();
+    BIONIC_RETURN_IF_ERROR(readings_->Write(
+        Reading(flood_, agent, seq, random_.Uniform() * side, random_.Uniform() * side)));
+    phase.flood_sent_at.push_back(Clock::now());
+    ++phase.flood_sent;
+  }
+  return Status::Ok();
+}
+
+void FloodRun::TakeMaps(Phase& phase) {
+  for (auto& s : maps_->Take()) {
+    if (s.meta.valid_data && s.data.session_id() == honest_.session_id) {
+      // Kriging's part of the round trip: the first map whose triggers name the reading.
+      for (const msg::MapTrigger& t : s.data.triggers()) {
+        for (HonestAgent& a : team_) {
+          if (a.id != t.agent_id() || a.mapped || t.agent_seq() != a.seq || !a.waiting) continue;
+          a.mapped = true;
+          if (static_cast<int>(phase.honest_maps.size()) < options_.samples) {
+            phase.honest_maps.push_back(Ms(Clock::now() - a.sent));
           }
         }
       }
-      kriging_peak = std::max(kriging_peak, ResidentMb(kriging.pid(), "VmRSS"));
-      planner_peak = std::max(planner_peak, ResidentMb(planner.pid(), "VmRSS"));
     }
-    char line[240];
+    if (!s.meta.valid_data || s.data.session_id() != flood_.session_id) continue;
+    const size_t count = std::min<size_t>(s.data.measurement_count(), phase.flood_sent_at.size());
+    for (; phase.flood_mapped < count; ++phase.flood_mapped) {
+      flood_latency_.push_back(Ms(Clock::now() - phase.flood_sent_at[phase.flood_mapped]));
+    }
+  }
+}
+
+Status FloodRun::TakeGoals(Phase& phase) {
+  for (auto& s : goals_->Take()) {
+    if (!s.meta.valid_data || s.data.session_id() != honest_.session_id) continue;
+    for (HonestAgent& a : team_) {
+      if (a.id != s.data.agent_id() || !a.waiting || s.data.for_agent_seq() != a.seq) continue;
+      a.waiting = false;
+      if (static_cast<int>(phase.round_trips.size()) < options_.samples) {
+        phase.round_trips.push_back(Ms(Clock::now() - a.sent));
+      }
+      a.col = s.data.waypoint().col();
+      a.row = s.data.waypoint().row();
+      phase.timed_enough = static_cast<int>(phase.round_trips.size()) >= options_.samples;
+      // Beside the flood the honest agents keep walking until it is over.
+      if (!phase.timed_enough || (phase.flooding && phase.flood_sent < options_.flood_readings)) {
+        BIONIC_RETURN_IF_ERROR(SendHonest(a));
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+Status FloodRun::RunPhase(bool flooding, std::ostream& out) {
+  Phase phase;
+  phase.flooding = flooding;
+  for (HonestAgent& a : team_) BIONIC_RETURN_IF_ERROR(SendHonest(a));
+  phase.started = Clock::now();
+  const auto deadline = phase.started + std::chrono::minutes(30);
+  while (!phase.timed_enough || (flooding && (phase.flood_sent < options_.flood_readings ||
+                                              phase.flood_mapped < phase.flood_sent_at.size()))) {
+    if (Clock::now() > deadline) return Status::DeadlineExceeded("the loop stalled");
+    if (flooding) BIONIC_RETURN_IF_ERROR(SendDueFlood(phase));
+    wakeup_.Wait(std::chrono::milliseconds(5));
+    (void)states_->AssertLiveliness();
+    TakeMaps(phase);
+    BIONIC_RETURN_IF_ERROR(TakeGoals(phase));
+    kriging_peak_ = std::max(kriging_peak_, ResidentMb(kriging_->pid(), "VmRSS"));
+    planner_peak_ = std::max(planner_peak_, ResidentMb(planner_->pid(), "VmRSS"));
+  }
+  Print(phase, out);
+  return Status::Ok();
+}
+
+void FloodRun::Print(const Phase& phase, std::ostream& out) const {
+  char line[240];
+  std::snprintf(line, sizeof line,
+                "honest round trip %s: p50 %.1f ms, p95 %.1f ms, max %.1f ms (%zu)\n",
+                phase.flooding ? "beside the flood" : "alone", Percentile(phase.round_trips, 0.5),
+                Percentile(phase.round_trips, 0.95), Percentile(phase.round_trips, 1.0),
+                phase.round_trips.size());
+  out << line;
+  std::snprintf(line, sizeof line, "  of which reading to its map: p50 %.1f ms, p95 %.1f ms\n",
+                Percentile(phase.honest_maps, 0.5), Percentile(phase.honest_maps, 0.95));
+  out << line;
+  if (phase.flooding) {
     std::snprintf(line, sizeof line,
-                  "honest round trip %s: p50 %.1f ms, p95 %.1f ms, max %.1f ms (%zu)\n",
-                  flooding ? "beside the flood" : "alone", Percentile(round_trips, 0.5),
-                  Percentile(round_trips, 0.95), Percentile(round_trips, 1.0), round_trips.size());
+                  "flood reading to its map: p50 %.1f ms, p95 %.1f ms, max %.1f ms (%zu readings "
+                  "in %.1f s)\n",
+                  Percentile(flood_latency_, 0.5), Percentile(flood_latency_, 0.95),
+                  Percentile(flood_latency_, 1.0), flood_latency_.size(),
+                  Ms(Clock::now() - phase.started) / 1000.0);
     out << line;
-    std::snprintf(line, sizeof line, "  of which reading to its map: p50 %.1f ms, p95 %.1f ms\n",
-                  Percentile(honest_maps, 0.5), Percentile(honest_maps, 0.95));
-    out << line;
-    if (flooding) {
-      std::snprintf(line, sizeof line,
-                    "flood reading to its map: p50 %.1f ms, p95 %.1f ms, max %.1f ms (%zu readings "
-                    "in %.1f s)\n",
-                    Percentile(flood_latency, 0.5), Percentile(flood_latency, 0.95),
-                    Percentile(flood_latency, 1.0), flood_latency.size(),
-                    Ms(Clock::now() - started) / 1000.0);
-      out << line;
-    }
   }
+}
+
+void FloodRun::Finish(std::ostream& out) {
   char line[200];
   std::snprintf(line, sizeof line,
                 "kriging RSS: peak seen %.0f MB, high-water %.0f MB; planner peak seen %.0f MB\n",
-                kriging_peak, ResidentMb(kriging.pid(), "VmHWM"), planner_peak);
+                kriging_peak_, ResidentMb(kriging_->pid(), "VmHWM"), planner_peak_);
   out << line;
-  kriging.Stop();
-  planner.Stop();
-  fs::remove_all(dir);
+  kriging_->Stop();
+  planner_->Stop();
+  fs::remove_all(dir_);
+}
+
+}  // namespace
+
+Status RunFloodBench(const FloodBenchOptions& options, std::ostream& out) {
+  if (std::string error; !options.IsValid(&error)) return Status::InvalidArgument(error);
+  FloodRun run(options);
+  BIONIC_RETURN_IF_ERROR(run.Start(out));
+  BIONIC_RETURN_IF_ERROR(run.RunPhase(/*flooding=*/false, out));
+  BIONIC_RETURN_IF_ERROR(run.RunPhase(/*flooding=*/true, out));
+  run.Finish(out);
   return Status::Ok();
 }
 

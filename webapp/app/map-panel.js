@@ -3,7 +3,13 @@
 // other people and their next cells, and this phone's goal and route (lib/map-draw.js draws).
 
 import { gridMetres } from '../lib/geo.js';
-import { agentColour, minEstimateSpan, showLegend, uncertaintyScale } from '../lib/map-view.js';
+import {
+  agentColour,
+  legendElements,
+  minEstimateSpan,
+  showLegend,
+  uncertaintyScale,
+} from '../lib/map-view.js';
 import { drawField } from '../lib/map-draw.js';
 
 const $ = (id) => document.getElementById(id);
@@ -69,17 +75,5 @@ export function renderMap(s, snap, walkCell = null) {
     agents,
     goals,
   });
-  showLegend(
-    {
-      canvas,
-      bar: $('legend-bar'),
-      lo: $('legend-lo'),
-      hi: $('legend-hi'),
-      caption: $('map-caption'),
-    },
-    s.map,
-    s.layer,
-    session,
-    { sdScale },
-  );
+  showLegend(legendElements($, canvas), s.map, s.layer, session, { sdScale });
 }

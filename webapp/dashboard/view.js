@@ -5,7 +5,7 @@
 // map. The ended sessions' list is ended.js's.
 
 import { sessionPath } from '../lib/api.js';
-import { minEstimateSpan, showLegend } from '../lib/map-view.js';
+import { legendElements, minEstimateSpan, showLegend } from '../lib/map-view.js';
 import { drawField } from '../lib/map-draw.js';
 import { unmappedFigure, variogramText } from '../lib/progress.js';
 import { sessionToken, startRuleText, progressBadge } from '../lib/dashboard-state.js';
@@ -186,19 +186,7 @@ function paintMap({ $ }, scene) {
     agents,
     goals,
   });
-  showLegend(
-    {
-      canvas,
-      bar: $('legend-bar'),
-      lo: $('legend-lo'),
-      hi: $('legend-hi'),
-      caption: $('map-caption'),
-    },
-    map,
-    layer,
-    s,
-    { sdScale },
-  );
+  showLegend(legendElements($, canvas), map, layer, s, { sdScale });
 }
 
 /**

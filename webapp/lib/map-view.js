@@ -154,6 +154,22 @@ export function legendLabels(
 }
 
 /**
+ * The legend's elements of a page with the shared markup (ids legend-bar, legend-lo, legend-hi
+ * and map-caption) and the map's canvas: what showLegend puts the legend into.
+ * @param {(id: string) => HTMLElement | null} $ the page's element lookup
+ * @param {HTMLCanvasElement} canvas
+ */
+export function legendElements($, canvas) {
+  return {
+    canvas,
+    bar: $('legend-bar'),
+    lo: $('legend-lo'),
+    hi: $('legend-hi'),
+    caption: $('map-caption'),
+  };
+}
+
+/**
  * Puts the map's legend into the page's elements {canvas, bar, lo, hi, caption} (the phone page
  * and the dashboard share that markup): the layer's gradient, its range labels and the caption;
  * the canvas carries the map's version (data-map-version) for whoever waits for a new map, and

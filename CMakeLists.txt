@@ -10,6 +10,9 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 
 option(BIONIC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Off in the package preset: the .deb and the image need the binary, not the test programs
+# (about half of a full build).
+option(BIONIC_BUILD_TESTS "Build the tests and register them with CTest" ON)
 # -march. The default, x86-64-v2 (SSE4.2, POPCNT: every x86-64 CPU since about 2009), makes a
 # binary, package or image that runs on other machines. The release preset that ./bionic and CI
 # use sets `native`: kriging is dominated by dense linear algebra, and the build machine's own
@@ -50,7 +53,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(QRENCODE REQUIRED IMPORTED_TARGET libqrencode)
 find_package(OpenSSL REQUIRED)
-find_package(GTest REQUIRED)
+if(BIONIC_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
 
 enable_testing()
 
@@ -58,7 +63,9 @@ add_subdirectory(idl)
 add_subdirectory(services)
 add_subdirectory(gateway)
 add_subdirectory(firmware)
-add_subdirectory(tests)
+if(BIONIC_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
 
 # The installed layout (cmake --install, the .deb): the binary, the web app, the docs, an example
 # parameters file, a systemd unit and a man page made at build time from `bionic --help`.

@@ -20,13 +20,22 @@ WORKDIR /src
 # the runtime stage.
 COPY deploy/setup-debian.sh deploy/debian-packages.txt deploy/debian-packages-web-tests.txt deploy/
 RUN deploy/setup-debian.sh --build-only && rm -rf /var/lib/apt/lists/*
-COPY . .
-# The package preset: portable -march (x86-64-v2), prefix /usr. The image installs the same .deb
-# a laptop would, so the image and the package cannot drift apart.
+COPY CMakeLists.txt CMakePresets.json LICENSE NOTICE CITATION.cff ./
+COPY idl/ idl/
+COPY services/ services/
+COPY gateway/ gateway/
+COPY firmware/ firmware/
+COPY webapp/ webapp/
+COPY deploy/ deploy/
+# The package preset: portable -march (x86-64-v2), prefix /usr, no tests. The image installs the
+# same .deb a laptop would, so the image and the package cannot drift apart.
 RUN cmake --preset package \
  && cmake --build --preset package -- -j"$(nproc)" \
- && build/package/bin/bionic version \
- && (cd build/package && cpack -G DEB -B /deb) \
+ && build/package/bin/bionic version
+# The docs go into the package only: a change to them packages again without compiling.
+COPY README.md ./
+COPY docs/ docs/
+RUN (cd build/package && cpack -G DEB -B /deb) \
  && mv /deb/bionic-swarm_*.deb /bionic-swarm.deb
 
 FROM ${BASE_IMAGE} AS runtime

@@ -15,7 +15,7 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 
 cat >"$work/field.toml" <<TOML
 [up]
-domain = 162
+domain = 165
 localhost = true
 store = "$work/from-file.sqlite"
 [kriging]
@@ -27,7 +27,7 @@ TOML
 out="$("$bionic" up --config "$work/field.toml" --no-gateway --duration 2 --domain 163 2>&1)" ||
   fail "up --config: exit $?: $out"
 grep -q "on DDS domain 163 (loopback)" <<<"$out" ||
-  fail "the command line's --domain 163 did not win over the file's 162, or the file's localhost was lost: $out"
+  fail "the command line's --domain 163 did not win over the file's 165, or the file's localhost was lost: $out"
 grep -q "store $work/from-file.sqlite" <<<"$out" || fail "the file's store was not used: $out"
 grep -q "kriging: kriging-from-file@" <<<"$out" || fail "kriging did not read [kriging]: $out"
 grep -q "planner: planner-from-file@" <<<"$out" || fail "planner did not read [planner]: $out"

@@ -3,8 +3,8 @@
 # libraries (runtime packages, no -dev ones), it holds the binary, the man page, the web app
 # without its development files, the docs, the example parameters file (a conffile) and the
 # systemd unit; and unpacked, its binary runs and its gateway serves the installed web app
-# (loopback only, no HTTPS). Installing it with apt on a fresh Debian is checked by hand
-# (docs/deploy.md, "The package"); this needs no root and no container.
+# (loopback only, no HTTPS, DDS domain 164). Installing it with apt on a fresh Debian is checked
+# by hand and by deploy/smoke.sh's image (docs/deploy.md); this needs no root and no container.
 #
 #   package_test.sh BUILD_DIR
 set -u
@@ -57,7 +57,7 @@ dpkg-deb -x "$deb" "$work/root"
   fail "the packaged parameters file does not parse"
 grep -q '^\.TH BIONIC' "$work/root/usr/share/man/man1/bionic.1" || fail "bionic.1 is not a man page"
 grep -q 'recorder' "$work/root/usr/share/man/man1/bionic.1" || fail "bionic.1 lists no commands"
-BIONIC_DOMAIN_ID=161 BIONIC_DDS_LOCALHOST=1 "$work/root/usr/bin/bionic" gateway --no-https \
+BIONIC_DOMAIN_ID=164 BIONIC_DDS_LOCALHOST=1 "$work/root/usr/bin/bionic" gateway --no-https \
   --http-port 0 --data-dir "$work/gateway" >"$work/gateway.log" 2>&1 &
 gateway_pid=$!
 for _ in $(seq 1 300); do [ -f "$work/gateway/listening.json" ] && break; sleep 0.1; done

@@ -76,7 +76,7 @@ target_link_libraries(bionic_session PUBLIC bionic::search bionic::geostat bioni
 
 # GIS files through GDAL, in one CRS per session: the map as GeoTIFF, COG and ESRI ASCII grids,
 # the readings as a GeoPackage.
-add_library(bionic_gis STATIC gis/session_crs.cpp gis/memory_file.cpp gis/map_raster.cpp
+add_library(bionic_gis STATIC gis/session_crs.cpp gis/gdal_support.cpp gis/map_raster.cpp
   gis/readings_layer.cpp)
 target_link_libraries(bionic_gis PUBLIC bionic_session GDAL::GDAL)
 

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/geo.h"
+#include "gis/gdal_support.h"
 #include "gis/map_raster.h"
 #include "gis/readings_layer.h"
 #include "gis/session_crs.h"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "geostat/local_kriging.h"
-#include "gis/memory_file.h"
+#include "gis/gdal_support.h"
 #include "gis/session_crs.h"
 
 namespace bionic::gis {
@@ -19,10 +19,6 @@ struct DatasetCloser {
   void operator()(GDALDataset* ds) const { GDALClose(ds); }
 };
 using Dataset = std::unique_ptr<GDALDataset, DatasetCloser>;
-
-Status GdalError(const std::string& what) {
-  return Status::Internal("GDAL could not " + what + ": " + CPLGetLastErrorMsg());
-}
 
 Status CheckGrid(const session::SessionSpec& spec, const msg::MapEstimate& map) {
   const size_t cells = spec.grid.cells();
@@ -91,15 +87,18 @@ StatusOr<std::string> CopyToBytes(GDALDataset& source, const char* driver_name,
   }
   GDALClose(copy);  // flushes into the memory file
   auto bytes = TakeMemoryFile(path);
+  StatusOr<std::string> sidecar = std::string();
   if (bytes.ok() && prj != nullptr) {
-    auto sidecar = TakeMemoryFile(CPLResetExtension(path.c_str(), "prj"));
-    if (sidecar.ok()) *prj = std::move(*sidecar);
-    bytes = sidecar.ok() ? std::move(bytes) : StatusOr<std::string>(sidecar.status());
+    sidecar = TakeMemoryFile(CPLResetExtension(path.c_str(), "prj"));
   }
   RemoveMemoryFiles(path);
+  if (!sidecar.ok()) return sidecar.status();
+  if (prj != nullptr && bytes.ok()) *prj = std::move(*sidecar);
   return bytes;
 }
 
+double Estimate(double estimate, double) { return estimate; }
+double Variance(double, double variance) { return variance; }
 double StandardDeviation(double, double variance) { return std::sqrt(std::max(0.0, variance)); }
 
 }  // namespace
@@ -108,7 +107,7 @@ StatusOr<std::string> MapGeoTiff(const session::SessionSpec& spec, const msg::Ma
                                  const MapRasterInfo& info, TiffLayout layout) {
   BIONIC_RETURN_IF_ERROR(CheckGrid(spec, map));
   auto ds = InMemory(spec, map,
-                     {{info.variable + " estimate", info.unit, [](double e, double) { return e; }},
+                     {{info.variable + " estimate", info.unit, Estimate},
                       {info.variable + " standard deviation", info.unit, StandardDeviation}},
                      GDT_Float32);
   if (!ds.ok()) return ds.status();
@@ -134,9 +133,8 @@ StatusOr<std::string> MapGeoTiff(const session::SessionSpec& spec, const msg::Ma
 StatusOr<AsciiGrids> MapAsciiGrids(const session::SessionSpec& spec, const msg::MapEstimate& map) {
   BIONIC_RETURN_IF_ERROR(CheckGrid(spec, map));
   AsciiGrids grids;
-  const std::pair<std::string*, CellValue> outputs[] = {
-      {&grids.estimate, [](double e, double) { return e; }},
-      {&grids.variance, [](double, double v) { return v; }}};
+  const std::pair<std::string*, CellValue> outputs[] = {{&grids.estimate, Estimate},
+                                                        {&grids.variance, Variance}};
   CPLStringList options;
   options.SetNameValue("SIGNIFICANT_DIGITS", "10");
   for (const auto& [out, value] : outputs) {

@@ -9,15 +9,11 @@
 #include <ctime>
 #include <memory>
 
-#include "gis/memory_file.h"
+#include "gis/gdal_support.h"
 #include "gis/session_crs.h"
 
 namespace bionic::gis {
 namespace {
-
-Status GdalError(const std::string& what) {
-  return Status::Internal("GDAL could not " + what + ": " + CPLGetLastErrorMsg());
-}
 
 struct Column {
   const char* name;

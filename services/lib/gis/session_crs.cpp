@@ -1,9 +1,5 @@
 #include "gis/session_crs.h"
 
-#include <gdal_priv.h>
-
-#include <mutex>
-
 namespace bionic::gis {
 
 OGRSpatialReference SessionCrs(const session::SessionSpec& spec) {
@@ -20,11 +16,6 @@ OGRSpatialReference Wgs84() {
   srs.SetWellKnownGeogCS("WGS84");
   srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
   return srs;
-}
-
-void RegisterGdalDrivers() {
-  static std::once_flag once;
-  std::call_once(once, [] { GDALAllRegister(); });
 }
 
 }  // namespace bionic::gis

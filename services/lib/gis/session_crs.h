@@ -17,7 +17,4 @@ namespace bionic::gis {
 OGRSpatialReference SessionCrs(const session::SessionSpec& spec);
 OGRSpatialReference Wgs84();
 
-// GDAL's drivers, registered once per process.
-void RegisterGdalDrivers();
-
 }  // namespace bionic::gis

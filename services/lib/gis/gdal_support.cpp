@@ -1,12 +1,23 @@
-#include "gis/memory_file.h"
+#include "gis/gdal_support.h"
 
 #include <cpl_conv.h>
 #include <cpl_string.h>
 #include <cpl_vsi.h>
+#include <gdal_priv.h>
 
 #include <atomic>
+#include <mutex>
 
 namespace bionic::gis {
+
+void RegisterGdalDrivers() {
+  static std::once_flag once;
+  std::call_once(once, [] { GDALAllRegister(); });
+}
+
+Status GdalError(const std::string& what) {
+  return Status::Internal("GDAL could not " + what + ": " + CPLGetLastErrorMsg());
+}
 
 std::string UniqueMemoryPath(const std::string& stem, const std::string& extension) {
   static std::atomic<uint64_t> counter{0};

@@ -221,9 +221,9 @@ StatusOr<std::vector<std::string>> WriteLatestMapRaster(store::SessionStore& sto
                                                         const std::string& base, MapFiles which) {
   auto stored = LatestStoredMap(store, session_id);
   if (!stored.ok()) return stored.status();
-  const session::SessionSpec* spec = &stored->spec;
+  const session::SessionSpec& spec = stored->spec;
   const msg::MapEstimate& m = stored->map;
-  auto grids = gis::MapAsciiGrids(*spec, m);
+  auto grids = gis::MapAsciiGrids(spec, m);
   if (!grids.ok()) return grids.status();
   std::vector<std::string> files;
   for (const auto& [name, bytes] : {std::pair{base + ".asc", &grids->estimate},
@@ -235,17 +235,17 @@ StatusOr<std::vector<std::string>> WriteLatestMapRaster(store::SessionStore& sto
   }
   if (which == MapFiles::kAsciiGrids) return files;
   const auto [lo, hi] = std::minmax_element(m.estimate().begin(), m.estimate().end());
-  StatusOr<std::string> png = EncodeMapPng(m.estimate(), spec->grid.width, spec->grid.height, *lo,
-                                           *hi, std::max(1, 400 / spec->grid.width));
+  StatusOr<std::string> png = EncodeMapPng(m.estimate(), spec.grid.width, spec.grid.height, *lo,
+                                           *hi, std::max(1, 400 / spec.grid.width));
   if (!png.ok()) return png.status();
   BIONIC_RETURN_IF_ERROR(WriteFileAtomically(base + ".png", *png));
   files.push_back(base + ".png");
   std::ostringstream cells;
   cells << "x_m,y_m,lat_deg,lon_deg,estimate,variance\n";
-  const LocalFrame frame = spec->frame();
-  for (size_t g = 0; g < spec->grid.cells(); ++g) {
-    const double x = spec->grid.CentreX(spec->grid.ColOf(g));
-    const double y = spec->grid.CentreY(spec->grid.RowOf(g));
+  const LocalFrame frame = spec.frame();
+  for (size_t g = 0; g < spec.grid.cells(); ++g) {
+    const double x = spec.grid.CentreX(spec.grid.ColOf(g));
+    const double y = spec.grid.CentreY(spec.grid.RowOf(g));
     const LatLon p = frame.ToWgs84(x, y);
     cells << Num(x) << ',' << Num(y) << ',' << Num(p.lat_deg) << ',' << Num(p.lon_deg) << ','
           << Num(m.estimate()[g]) << ',' << Num(m.variance()[g]) << '\n';

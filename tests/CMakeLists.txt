@@ -196,6 +196,9 @@ gtest_discover_tests(multi_host_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 150
 bionic_unit_test(options_convention_test core/options_convention_test.cpp)
 target_link_libraries(options_convention_test PRIVATE bionic_bench bionic_launcher bionic_analysis
   bionic_recorder bionic_study bionic_gateway)
+# Atomic file writes from several writers of one file at once
+bionic_unit_test(atomic_file_test core/atomic_file_test.cpp)
+target_link_libraries(atomic_file_test PRIVATE bionic::core)
 
 # The gateway's HTTP API (in-process, DDS domains 121–126) and its registry on its own
 bionic_unit_test(gateway_api_test gateway/gateway_api_test.cpp)

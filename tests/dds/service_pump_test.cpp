@@ -1,5 +1,6 @@
 // The node loop: handlers get every sample (its own writers' told apart), periodic work runs on
-// its period, a failed endpoint is reported (DDS domain 149).
+// its period, a failed endpoint is reported (DDS domain 149), held operations of paced writers
+// go out with no sample arriving (DDS domain 168).
 #include "dds/service_pump.h"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@ namespace bionic::dds {
 namespace {
 
 constexpr int kDomain = 149;
+constexpr int kDomainHeld = 168;
 
 TEST(ServicePump, HandlersGetEverySampleAndPeriodicWorkRuns) {
   auto node = Participant::Create(testing::TestDdsOptions(kDomain, "pump-node"));
@@ -61,6 +63,42 @@ TEST(ServicePump, HandlersGetEverySampleAndPeriodicWorkRuns) {
   int more = 0;
   ASSERT_TRUE(pump.Run([&] { return more++ == 1; }).ok());
   EXPECT_EQ(beats, 2);  // asked for early
+}
+
+// A map held back (its reader lost every fragment of the one before) goes out on a later turn
+// of its own, once nothing waits for it: here the reader leaves and no sample arrives.
+TEST(ServicePump, AHeldMapGoesOutWhenItsInstanceNoLongerWaits) {
+  DdsOptions lossy = testing::TestDdsOptions(kDomainHeld, "pump-lossy");
+  lossy.drop_fragments_percent = 100;
+  auto node = Participant::Create(lossy);
+  ASSERT_TRUE(node.ok()) << node.status().ToString();
+  auto peer = Participant::Create(testing::TestDdsOptions(kDomainHeld, "pump-reader"));
+  ASSERT_TRUE(peer.ok());
+  auto reader = (*peer)->CreateReader<msg::MapEstimate>();
+  ASSERT_TRUE(reader.ok());
+  ServicePump pump(**node);
+  auto* maps = pump.MakeWriter<msg::MapEstimate>();
+  ASSERT_NE(maps, nullptr);
+  ASSERT_TRUE(maps->WaitForMatched(1, Millis(10000)));
+  msg::MapEstimate map;
+  map.session_id("held");
+  map.estimate().assign(20000, 0.5);  // fragmented, so never acknowledged
+  for (uint64_t v = 1; v <= 2; ++v) {
+    map.version(v);
+    ASSERT_TRUE(maps->Write(map).ok());
+  }
+  ASSERT_EQ(maps->held(), 1u);
+  int turns = 0;
+  ASSERT_TRUE(pump.Run([&] { return ++turns > 3; }).ok());
+  EXPECT_EQ(maps->held(), 1u);  // still waiting while the reader is there
+
+  reader->reset();
+  peer->reset();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+  ASSERT_TRUE(
+      pump.Run([&] { return maps->held() == 0 || std::chrono::steady_clock::now() > deadline; })
+          .ok());
+  EXPECT_EQ(maps->held(), 0u);
 }
 
 }  // namespace

@@ -30,10 +30,13 @@ inline constexpr char kTestLaptopKey[] = "laptop-key-of-the-tests";
 
 class GatewayUnderTest {
  public:
-  // `tweak` changes the options before the gateway starts.
+  // `tweak` changes the options before the gateway starts, `dds_tweak` its DDS options.
   GatewayUnderTest(int domain, const fs::path& dir, bool https = false,
-                   const std::function<void(gateway::GatewayOptions&)>& tweak = {}) {
-    auto participant = dds::Participant::Create(TestDdsOptions(domain, "gateway-test"));
+                   const std::function<void(gateway::GatewayOptions&)>& tweak = {},
+                   const std::function<void(dds::DdsOptions&)>& dds_tweak = {}) {
+    dds::DdsOptions dds_options = TestDdsOptions(domain, "gateway-test");
+    if (dds_tweak) dds_tweak(dds_options);
+    auto participant = dds::Participant::Create(dds_options);
     EXPECT_TRUE(participant.ok());
     participant_ = std::move(participant).value();
     options_.http_port = 0;

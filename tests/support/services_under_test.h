@@ -20,10 +20,13 @@ namespace bionic::testing {
 
 struct ServicesUnderTest {
   enum Index { kRecorder = 0, kKriging = 1, kPlanner = 2 };
-  // Logs and the recorder's store go to `dir`; `kriging_id` names the kriging instance.
+  // Logs and the recorder's store go to `dir`; `kriging_id` names the kriging instance;
+  // `extra_env` is added to every service's environment (NAME=value).
   ServicesUnderTest(int domain, const std::filesystem::path& dir, const std::string& kriging_id,
-                    const std::vector<std::string>& planner_args = {})
+                    const std::vector<std::string>& planner_args = {},
+                    const std::vector<std::string>& extra_env = {})
       : env_({"BIONIC_DOMAIN_ID=" + std::to_string(domain), "BIONIC_DDS_LOCALHOST=1"}), dir_(dir) {
+    env_.insert(env_.end(), extra_env.begin(), extra_env.end());
     std::vector<std::string> planner = {BIONIC_EXE, "planner"};
     planner.insert(planner.end(), planner_args.begin(), planner_args.end());
     args_ = {{BIONIC_EXE, "recorder", "--store", (dir / "store.sqlite").string()},

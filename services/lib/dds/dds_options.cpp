@@ -16,6 +16,10 @@ StatusOr<DdsOptions> DdsOptions::FromEnvironment() {
   StatusOr<bool> localhost = GetEnvBool("BIONIC_DDS_LOCALHOST", options.localhost_only);
   if (!localhost.ok()) return localhost.status();
   options.localhost_only = *localhost;
+  StatusOr<int> drop =
+      GetEnvInt("BIONIC_DDS_DROP_FRAGMENTS", options.drop_fragments_percent, 0, 100);
+  if (!drop.ok()) return drop.status();
+  options.drop_fragments_percent = *drop;
   std::string error;
   if (!options.IsValid(&error)) return Status::InvalidArgument(error);
   return options;
@@ -33,6 +37,15 @@ bool DdsOptions::IsValid(std::string* error) const {
   if (max_local_participants < 1 || max_local_participants > 120) {
     *error = "DdsOptions.max_local_participants must be in [1, 120], got " +
              std::to_string(max_local_participants);
+    return false;
+  }
+  if (drop_fragments_percent < 0 || drop_fragments_percent > 100) {
+    *error = "DdsOptions.drop_fragments_percent must be in [0, 100], got " +
+             std::to_string(drop_fragments_percent);
+    return false;
+  }
+  if (drop_fragments_percent > 0 && !localhost_only) {
+    *error = "DdsOptions.drop_fragments_percent needs localhost_only (BIONIC_DDS_LOCALHOST=1)";
     return false;
   }
   if (participant_name.empty()) {

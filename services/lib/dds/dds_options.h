@@ -33,11 +33,20 @@ struct DdsOptions {
   // traffic; worth it everywhere this project runs (a laptop and a few phones).
   bool fast_discovery = true;
 
+  // Fault injection for tests of repair under loss: the percentage (0–100) of outgoing
+  // DATA_FRAG submessages, the pieces of samples larger than a UDP datagram, that this process
+  // drops. Needs localhost_only; Fast DDS's test UDPv4 transport then carries all traffic on
+  // 127.0.0.1 with no shared memory, and in-process delivery is off for the whole process, so
+  // that two participants of one process also meet the loss. 0 (no loss) outside tests.
+  // Environment: BIONIC_DDS_DROP_FRAGMENTS.
+  int drop_fragments_percent = 0;
+
   // Participant name shown by DDS tools (for example "kriging-0").
   std::string participant_name = "bionic";
 
-  // Reads BIONIC_DOMAIN_ID, BIONIC_DDS_PROFILES / FASTRTPS_DEFAULT_PROFILES_FILE and
-  // BIONIC_DDS_LOCALHOST; fails with a message naming the variable when one is malformed.
+  // Reads BIONIC_DOMAIN_ID, BIONIC_DDS_PROFILES / FASTRTPS_DEFAULT_PROFILES_FILE,
+  // BIONIC_DDS_LOCALHOST and BIONIC_DDS_DROP_FRAGMENTS; fails with a message naming the variable
+  // when one is malformed.
   static StatusOr<DdsOptions> FromEnvironment();
 
   // Checks every field; the message names the field and the rule it breaks.

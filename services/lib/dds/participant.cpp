@@ -5,7 +5,9 @@
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include "core/log.h"
@@ -60,12 +62,24 @@ namespace {
 // because the loopback interface carries no multicast.
 void ConfigureLocalhostTransports(const DdsOptions& options, f::DomainParticipantQos* qos) {
   qos->transport().use_builtin_transports = false;
-  auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  udp->interfaceWhiteList.push_back("127.0.0.1");
-  udp->maxInitialPeersRange = static_cast<uint32_t>(options.max_local_participants);
-  qos->transport().user_transports.push_back(shm);
-  qos->transport().user_transports.push_back(udp);
+  if (options.drop_fragments_percent > 0) {
+    auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+    lossy->dropDataFragMessagesPercentage = static_cast<uint8_t>(options.drop_fragments_percent);
+    lossy->interfaceWhiteList.push_back("127.0.0.1");
+    lossy->maxInitialPeersRange = static_cast<uint32_t>(options.max_local_participants);
+    qos->transport().user_transports.push_back(lossy);
+    // Participants of one process would otherwise hand samples over in memory, past the loss.
+    eprosima::fastrtps::LibrarySettingsAttributes library;
+    library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
+  } else {
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList.push_back("127.0.0.1");
+    udp->maxInitialPeersRange = static_cast<uint32_t>(options.max_local_participants);
+    qos->transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    qos->transport().user_transports.push_back(udp);
+  }
 
   eprosima::fastrtps::rtps::Locator_t peer;
   eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);

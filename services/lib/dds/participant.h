@@ -18,6 +18,7 @@
 // A Participant must outlive the Writers and Readers it created.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -26,7 +27,9 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -38,6 +41,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "core/log.h"
 #include "core/mutex.h"
 #include "core/status.h"
 #include "dds/dds_options.h"
@@ -62,6 +66,13 @@ SampleMeta MetaFrom(const eprosima::fastdds::dds::SampleInfo& info);
 Status RetcodeToStatus(const eprosima::fastrtps::types::ReturnCode_t& code, const char* what);
 
 // A typed DataWriter on T's topic. Made by Participant::CreateWriter; not copyable.
+//
+// On a paced topic (qos.h, IsPaced) DDS takes an instance's next sample only once every
+// matched reader acknowledged its previous one. Until then Write, Dispose and Unregister hold
+// the operation here, the newest per instance replacing an older one, and Flush hands held
+// operations to DDS once their instance is acknowledged: the newest state of every instance
+// still reaches every reader, at the pace the slowest reader takes it. A reader that died
+// holds its instances back until its participant's lease ends (10 s, participant.cpp).
 
 class Participant;
 
@@ -70,41 +81,70 @@ class Writer {
  public:
   Writer(Participant* owner, eprosima::fastdds::dds::DataWriter* writer,
          std::unique_ptr<internal::WriterListener> listener)
-      : owner_(owner), writer_(writer), listener_(std::move(listener)) {}
+      : owner_(owner),
+        writer_(writer),
+        listener_(std::move(listener)),
+        paced_(IsPaced(TopicTraits<T>::kId)) {}
   ~Writer();
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  // Hands the sample to DDS. Reliable delivery to matched readers follows; use
+  // Hands the sample to DDS, or on a paced topic holds it while its instance's previous sample
+  // is unacknowledged. Reliable delivery to matched readers follows; use
   // WaitForAcknowledgments to know it happened.
-  Status Write(const T& sample) {
-    if (!writer_->write(const_cast<T*>(&sample))) {
-      return Status::ResourceExhausted(std::string("DDS refused a sample on ") +
-                                       writer_->get_topic()->get_name());
-    }
-    return Status::Ok();
-  }
+  Status Write(const T& sample) { return Apply(sample, Operation::kWrite); }
   // Marks the sample's instance as disposed (for example an agent that left).
-  Status Dispose(const T& key_sample) {
-    return RetcodeToStatus(
-        writer_->dispose(const_cast<T*>(&key_sample), eprosima::fastdds::dds::HANDLE_NIL),
-        "dispose");
-  }
+  Status Dispose(const T& key_sample) { return Apply(key_sample, Operation::kDispose); }
   // This writer is done with the sample's instance: readers see it disposed, and once they
   // acknowledge that, the writer's history lets go of it (late joiners no longer get it).
-  Status Unregister(const T& key_sample) {
-    return RetcodeToStatus(writer_->unregister_instance(const_cast<T*>(&key_sample),
-                                                        eprosima::fastdds::dds::HANDLE_NIL),
-                           "unregister_instance");
+  Status Unregister(const T& key_sample) { return Apply(key_sample, Operation::kUnregister); }
+  // Hands to DDS each held operation whose instance every reader has acknowledged; one that
+  // DDS refuses for another reason is dropped and logged. Returns how many are still held.
+  size_t Flush() {
+    MutexLock lock(&held_mutex_);
+    for (auto it = held_.begin(); it != held_.end();) {
+      if (!Acknowledged(&it->second.sample, it->first)) {
+        ++it;
+        continue;
+      }
+      const Status status =
+          Outcome(Perform(it->second.sample, it->second.operation), it->second.operation);
+      if (!status.ok()) BIONIC_LOG(Warning) << "held operation dropped: " << status.ToString();
+      it = held_.erase(it);
+    }
+    return held_.size();
+  }
+  // Operations held back by pacing, not yet handed to DDS.
+  size_t held() {
+    MutexLock lock(&held_mutex_);
+    return held_.size();
   }
   // Tells readers this writer is alive (topics with MANUAL_BY_TOPIC liveliness; a write also
   // does).
   Status AssertLiveliness() {
     return RetcodeToStatus(writer_->assert_liveliness(), "assert_liveliness");
   }
-  // Waits until every matched reader acknowledged every sample written so far.
+  // Waits until every held operation went out and every matched reader acknowledged every
+  // sample written so far.
   Status WaitForAcknowledgments(Millis timeout) {
-    return RetcodeToStatus(writer_->wait_for_acknowledgments(ToDuration(timeout)),
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    const auto left = [&deadline] {
+      return std::max(Millis(0), std::chrono::duration_cast<Millis>(
+                                     deadline - std::chrono::steady_clock::now()));
+    };
+    while (Flush() > 0) {
+      if (left() == Millis(0)) return Status::DeadlineExceeded("held samples still wait");
+      // Blocks on DDS (no polling) until the first held instance is acknowledged; a copy, so
+      // that Write is not blocked meanwhile.
+      std::optional<std::pair<Handle, T>> first;
+      {
+        MutexLock lock(&held_mutex_);
+        if (held_.empty()) break;
+        first.emplace(held_.begin()->first, held_.begin()->second.sample);
+      }
+      (void)writer_->wait_for_acknowledgments(&first->second, first->first, ToDuration(left()));
+    }
+    return RetcodeToStatus(writer_->wait_for_acknowledgments(ToDuration(left())),
                            "wait_for_acknowledgments");
   }
   // True once at least `readers` readers are matched (discovery done), false at the timeout.
@@ -116,12 +156,64 @@ class Writer {
   std::string guid() const { return GuidToString(writer_->guid()); }
 
  private:
+  using Handle = eprosima::fastrtps::rtps::InstanceHandle_t;
+  using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+  enum class Operation { kWrite, kDispose, kUnregister };
+  struct Held {
+    T sample;
+    Operation operation;
+  };
+
   static eprosima::fastrtps::Duration_t ToDuration(Millis ms) {
     return eprosima::fastrtps::Duration_t(static_cast<double>(ms.count()) / 1000.0);
   }
+  Status Apply(const T& sample, Operation operation) {
+    if (!paced_) return Outcome(Perform(sample, operation), operation);
+    T* data = const_cast<T*>(&sample);
+    Handle handle;
+    writer_->get_type().get_key(data, &handle);
+    MutexLock lock(&held_mutex_);
+    if (!Acknowledged(data, handle)) {
+      held_.insert_or_assign(handle, Held{sample, operation});
+      return Status::Ok();
+    }
+    held_.erase(handle);  // superseded by this operation
+    return Outcome(Perform(sample, operation), operation);
+  }
+  // Whether every matched reader has acknowledged the instance's samples; true for an instance
+  // this writer does not hold (never written, or let go).
+  bool Acknowledged(T* data, const Handle& handle) {
+    return writer_->wait_for_acknowledgments(data, handle, eprosima::fastrtps::Duration_t(0, 0)) !=
+           ReturnCode::RETCODE_TIMEOUT;
+  }
+  ReturnCode Perform(const T& sample, Operation operation) {
+    T* data = const_cast<T*>(&sample);
+    switch (operation) {
+      case Operation::kWrite:
+        return writer_->write(data, eprosima::fastdds::dds::HANDLE_NIL);
+      case Operation::kDispose:
+        return writer_->dispose(data, eprosima::fastdds::dds::HANDLE_NIL);
+      case Operation::kUnregister:
+        return writer_->unregister_instance(data, eprosima::fastdds::dds::HANDLE_NIL);
+    }
+    return ReturnCode::RETCODE_BAD_PARAMETER;
+  }
+  // Ok, or a Status naming the operation and the topic.
+  Status Outcome(const ReturnCode& code, Operation operation) const {
+    if (code == ReturnCode::RETCODE_OK) return Status::Ok();
+    const char* name = operation == Operation::kWrite     ? "write"
+                       : operation == Operation::kDispose ? "dispose"
+                                                          : "unregister_instance";
+    return RetcodeToStatus(code,
+                           (std::string(name) + " on " + writer_->get_topic()->get_name()).c_str());
+  }
+
   Participant* owner_;
   eprosima::fastdds::dds::DataWriter* writer_;
   std::unique_ptr<internal::WriterListener> listener_;
+  const bool paced_;
+  Mutex held_mutex_;
+  std::map<Handle, Held> held_ GUARDED_BY(held_mutex_);
 };
 
 // A typed DataReader on T's topic. Made by Participant::CreateReader; not copyable.

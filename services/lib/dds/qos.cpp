@@ -13,6 +13,7 @@ struct Profile {
   int max_instances;
   int writer_depth;         // samples per instance a writer keeps for late joiners
   bool liveliness = false;  // assert liveliness with a short lease (AgentState)
+  bool paced = false;       // replace a sample only once every reader has it (IsPaced)
 };
 
 // Why each topic has the profile it has:
@@ -24,18 +25,20 @@ struct Profile {
 //   gateway or a simulated agent has published.
 // - AgentState is "presence": newest position per agent, plus a 3 s liveliness lease so the
 //   planner notices an agent whose process died within a few seconds.
+// - SessionConfig and MapEstimate are also paced (IsPaced in qos.h): their samples can be
+//   megabytes, and a writer must not drop one that a reader holds only part of.
 // - GoalAssignment is a "journal": the planner keeps every goal per agent so a restarted
 //   recorder receives the goals it missed; agents and the gateway keep only the latest.
 Profile ProfileFor(TopicId topic) {
   switch (topic) {
     case TopicId::kSessionConfig:
-      return {kMaxSessions, 1};
+      return {kMaxSessions, 1, false, true};
     case TopicId::kMeasurement:
       return {kMaxReadingsPerEntity, 1};
     case TopicId::kAgentState:
       return {kMaxAgentInstances, 1, true};
     case TopicId::kMapEstimate:
-      return {kMaxSessions, 1};
+      return {kMaxSessions, 1, false, true};
     case TopicId::kGoalAssignment:
       return {kMaxAgentInstances, kGoalJournalDepth};
     case TopicId::kServiceStatus:
@@ -55,15 +58,25 @@ const Duration_t kLivelinessAnnouncement{1, 0};
 // fragment of a map or a reading is repaired quickly and wait_for_acknowledgments returns in
 // tens of milliseconds.
 const Duration_t kHeartbeatPeriod{0, 100000000};
+// A paced writer's next sample waits for the acknowledgment of its previous one, and readers
+// acknowledge when a heartbeat asks (Fast DDS piggybacks one on a sample only past its send
+// buffer, about 200 KB). At 20 ms a held map waits 10 ms on average for that question.
+const Duration_t kPacedHeartbeatPeriod{0, 5000000};
 
 }  // namespace
+
+bool IsPaced(TopicId topic) { return ProfileFor(topic).paced; }
 
 DataWriterQos WriterQosFor(TopicId topic) {
   const Profile profile = ProfileFor(topic);
   DataWriterQos qos = f::DATAWRITER_QOS_DEFAULT;
   qos.reliability().kind = f::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = f::TRANSIENT_LOCAL_DURABILITY_QOS;
-  qos.history().kind = f::KEEP_LAST_HISTORY_QOS;
+  // Keep-all with one sample per instance: Fast DDS then replaces an instance's sample only
+  // after every matched reader acknowledged it, and with no blocking time it refuses the write
+  // at once instead (RETCODE_TIMEOUT), which Writer::Write turns into a held sample.
+  qos.history().kind = profile.paced ? f::KEEP_ALL_HISTORY_QOS : f::KEEP_LAST_HISTORY_QOS;
+  if (profile.paced) qos.reliability().max_blocking_time = Duration_t(0, 0);
   qos.history().depth = profile.writer_depth;
   qos.resource_limits().max_instances = profile.max_instances;
   qos.resource_limits().max_samples_per_instance = profile.writer_depth;
@@ -71,7 +84,8 @@ DataWriterQos WriterQosFor(TopicId topic) {
   qos.resource_limits().allocated_samples = 16;
   qos.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-  qos.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
+  qos.reliable_writer_qos().times.heartbeatPeriod =
+      profile.paced ? kPacedHeartbeatPeriod : kHeartbeatPeriod;
   if (profile.liveliness) {
     qos.liveliness().kind = f::MANUAL_BY_TOPIC_LIVELINESS_QOS;
     qos.liveliness().lease_duration = kLivelinessLease;
@@ -95,6 +109,7 @@ DataReaderQos ReaderQosFor(TopicId topic, ReaderRole role) {
   qos.resource_limits().allocated_samples = 16;
   qos.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (profile.paced) qos.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);
   if (profile.liveliness) {
     qos.liveliness().kind = f::MANUAL_BY_TOPIC_LIVELINESS_QOS;
     qos.liveliness().lease_duration = kLivelinessLease;

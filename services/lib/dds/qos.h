@@ -37,8 +37,20 @@ enum class ReaderRole {
   kArchive,  // wants every sample a writer still holds (the recorder)
 };
 
-// The QoS of every writer of `topic`: reliable, transient-local, keep-last at the topic's
-// depth, 100 ms heartbeats, and for AgentState a manual-by-topic liveliness lease of 3 s.
+// Whether a writer of `topic` replaces an instance's sample only once every matched reader has
+// acknowledged it. True for SessionConfig and MapEstimate, whose samples (a large field's
+// obstacles, a large map) exceed one UDP datagram and travel in fragments. Fast DDS 2.9 can
+// abort a reader that holds part of a fragmented sample when the writer drops that sample for
+// a newer one (a GAP whose bitmap names it leaves the part in the reader's history, outside
+// every instance: DataReaderHistory.cpp:822). A paced writer never drops a sample a reader
+// lacks, so no reader is ever left holding part of one. Writer::Write holds a sample back
+// while its instance's previous one is unacknowledged (participant.h).
+bool IsPaced(TopicId topic);
+
+// The QoS of every writer of `topic`: reliable, transient-local, 100 ms heartbeats; keep-last
+// at the topic's depth, or for a paced topic keep-all of one sample per instance with no
+// blocking (a write that would replace an unacknowledged sample is refused with a timeout at
+// once); for AgentState a manual-by-topic liveliness lease of 3 s.
 eprosima::fastdds::dds::DataWriterQos WriterQosFor(TopicId topic);
 // The QoS of a reader of `topic`: reliable, transient-local, the same instance limit and lease
 // as the writers; keep-last 1 for kLatest, keep-all up to the writers' depth for kArchive.

@@ -11,11 +11,12 @@
 //   BIONIC_RETURN_IF_ERROR(pump.Run(stop));
 //
 // One turn: wait (for data, a Wake, or the next due period; at most `idle`), then every
-// reader's samples in the order of the On calls, then each EachTurn function, then each Every
-// function that is due. Everything runs on the thread that calls Run, so these functions share
-// the node's state without locks; Wake is the one call meant for other threads (a worker whose
-// result is ready). The endpoints belong to the pump and go with it; the Participant must
-// outlive it.
+// reader's samples in the order of the On calls, then each EachTurn function, then the
+// writers' held operations (Writer::Flush: paced topics), then each Every function that is
+// due. While a writer holds an operation, turns come at least every 10 ms. Everything runs on the
+// thread that calls Run, so these functions share the node's state without locks; Wake is the one
+// call meant for other threads (a worker whose result is ready). The endpoints belong to the pump
+// and go with it; the Participant must outlive it.
 #pragma once
 
 #include <array>
@@ -75,6 +76,7 @@ class ServicePump {
     }
     Writer<T>* raw = writer->get();
     own_writers_.insert(raw->guid());
+    flushes_.push_back([raw] { return raw->Flush(); });
     writers_.push_back(std::shared_ptr<void>(std::move(*writer)));
     return raw;
   }
@@ -115,6 +117,8 @@ class ServicePump {
       wakeup_.Wait(std::chrono::duration_cast<std::chrono::milliseconds>(NextWait(idle)));
       for (const auto& drain : drains_) drain();
       for (const auto& fn : each_turn_) fn();
+      held_ = 0;
+      for (const auto& flush : flushes_) held_ += flush();
       const auto now = Clock::now();
       for (Periodic& p : periodic_) {
         if (!p.due && p.ran && now - p.last < p.period) continue;
@@ -138,8 +142,11 @@ class ServicePump {
   void Fail(const Status& s) {
     if (status_.ok()) status_ = s;
   }
+  // Fast DDS 2.9 has no callback for an acknowledgment, so a held operation is retried on a
+  // short period: it goes out within this long of its instance's acknowledgment.
+  static constexpr Clock::duration kHeldRetry = std::chrono::milliseconds(10);
   Clock::duration NextWait(Clock::duration idle) const {
-    Clock::duration wait = idle;
+    Clock::duration wait = held_ > 0 ? std::min(idle, kHeldRetry) : idle;
     const auto now = Clock::now();
     for (const Periodic& p : periodic_) {
       if (p.due || !p.ran) return Clock::duration::zero();
@@ -153,7 +160,9 @@ class ServicePump {
   Status status_;
   std::vector<std::function<void()>> drains_;
   std::vector<std::shared_ptr<void>> writers_;
-  std::set<std::string> own_writers_;  // their GUIDs
+  std::vector<std::function<size_t()>> flushes_;  // each writer's Flush
+  size_t held_ = 0;                               // operations the writers held last turn
+  std::set<std::string> own_writers_;             // their GUIDs
   std::vector<Periodic> periodic_;
   std::vector<std::function<void()>> each_turn_;
 };

@@ -9,8 +9,9 @@ const std::vector<TopicInfo>& AllTopics() {
   // what it stored, which restarted services rebuild from.
   static const std::vector<TopicInfo> topics = {
       {TopicId::kSessionConfig, "bionic/SessionConfig", "session_id",
-       "state: reliable, transient-local, keep-last 1", "gateway, demo, replay, recorder (mirror)",
-       "kriging, planner, simagent, recorder"},
+       "state, paced: reliable, transient-local, one sample per session, replaced once every "
+       "reader has it",
+       "gateway, demo, replay, recorder (mirror)", "kriging, planner, simagent, recorder"},
       {TopicId::kMeasurement, "bionic/Measurement", "session_id, measurement_id",
        "log: reliable, transient-local, one instance per reading (every reading kept)",
        "gateway, simagent, replay, recorder (mirror)", "kriging, recorder, gateway, demo"},
@@ -18,7 +19,9 @@ const std::vector<TopicInfo>& AllTopics() {
        "presence: reliable, transient-local, keep-last 1, 3 s manual-by-topic liveliness lease",
        "gateway, simagent, replay", "planner, recorder"},
       {TopicId::kMapEstimate, "bionic/MapEstimate", "session_id",
-       "state: reliable, transient-local, keep-last 1", "kriging, recorder (mirror)",
+       "state, paced: reliable, transient-local, one sample per session, replaced once every "
+       "reader has it",
+       "kriging, recorder (mirror)",
        "planner, gateway, recorder, demo, kriging (its earlier versions)"},
       {TopicId::kGoalAssignment, "bionic/GoalAssignment", "session_id, agent_id",
        "journal: reliable, transient-local, writer keeps each agent's goals, readers the latest",

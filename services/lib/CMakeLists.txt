@@ -16,6 +16,7 @@ target_include_directories(bionic_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIR
 add_library(bionic_geostat STATIC
   geostat/variogram_model.cpp geostat/empirical_variogram.cpp geostat/variogram_fit.cpp
   geostat/ordinary_kriging.cpp geostat/ordinary_kriging_covariances.cpp
+  geostat/ordinary_kriging_kernel_sums.cpp
   geostat/ordinary_kriging_factor.cpp geostat/neighbour_search.cpp geostat/neighbourhood_system.cpp
   geostat/local_kriging.cpp geostat/live_kriging.cpp geostat/kriging_footprint.cpp
   geostat/proxy_maps.cpp)

@@ -38,6 +38,7 @@
 
 #include "core/grid.h"
 #include "core/status.h"
+#include "geostat/ordinary_kriging_internal.h"
 #include "geostat/variogram_model.h"
 
 namespace bionic::geostat {
@@ -156,14 +157,7 @@ class OrdinaryKriging {
  private:
   OrdinaryKriging(const GridSpec& grid, const VariogramModel& model, const KrigingOptions& options);
 
-  // Where a location's covariances with the cells come from.
-  struct LocationKernel {
-    int col = -1;  // ≥ 0: the location is this cell's centre; the offset table applies
-    int row = -1;
-    int explicit_row = -1;  // otherwise: its box in boxes_
-    // At a cell centre: the cells where its covariance is not 0 (see Reach).
-    int col_begin = 0, col_end = 0, row_begin = 0, row_end = 0;
-  };
+  using LocationKernel = ordinary_kriging_internal::LocationKernel;
   // The cells [col_begin, col_end) × [row_begin, row_end) nearer to a location than the range
   // along each axis (the whole grid for a model without finite support).
   struct Reach {

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The 600-line rule of docs/architecture.md: no source file is longer unless it says why in its
-# first 15 lines, in a comment that starts "Long file:" (a reason a reader can check, such as
-# "one algorithm whose incremental update must stay beside its full solve").
+# The 600-line rule of docs/development.md: no source file is longer. A file that grows past
+# it holds more than one idea: split it (a class's files by concern, a test's helpers into a
+# header beside it).
 #   file_length.sh PROJECT_ROOT [LIMIT]
 set -euo pipefail
 cd "$1"
@@ -13,10 +13,7 @@ while IFS= read -r f; do
   checked=$((checked + 1))
   lines=$(wc -l <"$f")
   [ "$lines" -le "$limit" ] && continue
-  if head -n 15 "$f" | grep -qE '^\s*(//|#|\*|/\*) ?Long file: .{20,}'; then
-    continue
-  fi
-  echo "$f: $lines lines, over $limit, and its first lines give no reason (\"// Long file: why\")"
+  echo "$f: $lines lines, over $limit: split it"
   long=$((long + 1))
 done < <(git ls-files -co --exclude-standard -- '*.cpp' '*.h' '*.js' '*.mjs' '*.sh' '*.py' \
            '*.cmake' 'CMakeLists.txt' '*/CMakeLists.txt' ':!:*/node_modules/*')
@@ -26,7 +23,7 @@ if [ "$checked" -lt 50 ]; then
   exit 2
 fi
 if [ "$long" -gt 0 ]; then
-  echo "$long file(s) over $limit lines without a reason at the top"
+  echo "$long file(s) over $limit lines"
   exit 1
 fi
-echo "every one of $checked source files is at most $limit lines or says why at its top"
+echo "every one of $checked source files is at most $limit lines"

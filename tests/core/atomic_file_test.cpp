@@ -3,23 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "support/file_contents.h"
 
 namespace bionic {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // Threads of one process share a pid: each write still has a temporary of its own, so every
 // one succeeds and the file ends whole, as one of the writers wrote it.
@@ -42,7 +35,7 @@ TEST(AtomicFile, ConcurrentWritersOfOneFileAllSucceedAndLeaveItWhole) {
   }
   for (std::thread& w : writers) w.join();
   for (int t = 0; t < kThreads; ++t) EXPECT_EQ(failures[t], 0) << "writer " << t;
-  const std::string last = Read(path);
+  const std::string last = testing::Slurp(path);
   ASSERT_EQ(last.size(), 4096u);
   EXPECT_EQ(last, std::string(4096, last[0]));
   size_t files = 0;

@@ -1,5 +1,3 @@
-// Long file: one scenario in steps that build on each other (namespaces, bridge, capture,
-// processes, cut, takeover, hand-back, the capture's checks); its helpers exist only for it.
 // Three "hosts" as network namespaces joined by a bridge, DDS between them over UDP only and
 // discovered only through a Fast DDS Discovery Server: A runs the Discovery Server, the
 // gateway, the recorder, the simulated agents and this test's observer; B runs a kriging
@@ -13,29 +11,20 @@
 // overrides the instances' --takeover-after-ms (0 disables takeover, and the test fails).
 #include <gtest/gtest.h>
 
-#include <arpa/inet.h>
 #include <fcntl.h>
-#include <linux/if_packet.h>
-#include <net/ethernet.h>
-#include <net/if.h>
-#include <poll.h>
 #include <sched.h>
 #include <signal.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
-#include <array>
-#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <set>
-#include <sstream>
+#include <string>
 #include <thread>
 #include <tuple>
 
@@ -44,8 +33,10 @@
 #include "dds/participant.h"
 #include "dds/wakeup.h"
 #include "kriging/ownership.h"
+#include "services/bridge_capture.h"
 #include "services/test_session.h"
 #include "store/session_store.h"
+#include "support/file_contents.h"
 
 namespace bionic {
 namespace {
@@ -70,13 +61,6 @@ std::string FindExecutable(std::initializer_list<const char*> candidates) {
 int RunToEnd(const std::vector<std::string>& argv, const std::string& log) {
   Subprocess p(argv, {}, log);
   return p.started() ? p.Wait(std::chrono::seconds(20)) : -1;
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // Namespaces s (the switch: a bridge), a, b, c; each host has eth0 on the bridge. Named after
@@ -134,7 +118,7 @@ class Hosts {
     args.insert(args.begin(), ip_);
     return RunToEnd(args, log_);
   }
-  std::string Failure(const std::string& what) { return what + " failed: " + ReadFile(log_); }
+  std::string Failure(const std::string& what) { return what + " failed: " + testing::Slurp(log_); }
 
   std::string ip_, prefix_, log_;
   std::vector<std::string> created_;
@@ -142,132 +126,6 @@ class Hosts {
 
 // The calling thread enters a named network namespace (threads and sockets it creates later
 // are in it too). Returns false if it could not.
-bool EnterNamespace(const std::string& name) {
-  const int fd = open(("/run/netns/" + name).c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return false;
-  const bool ok = setns(fd, CLONE_NEWNET) == 0;
-  close(fd);
-  return ok;
-}
-
-// What crossed the bridge, frame by frame as each entered it from its sender's port.
-struct Capture {
-  std::atomic<bool> stop{false};
-  std::atomic<bool> ready{false};
-  std::atomic<bool> failed{false};
-  std::mutex mutex;
-  uint64_t udp = 0, rtps = 0, multicast_or_broadcast = 0;
-  uint64_t discovery = 0, discovery_via_server = 0, user_data = 0;
-  std::set<std::string> discovery_between_clients;  // "src -> dst" of offending packets
-  std::set<std::string> unicast_pairs;              // "198.18.0.2 -> 198.18.0.3"
-  std::array<uint8_t, 12> server_prefix{};
-};
-
-uint32_t ReadU32(const uint8_t* p, bool little) {
-  return little ? (p[0] | p[1] << 8 | p[2] << 16 | static_cast<uint32_t>(p[3]) << 24)
-                : (static_cast<uint32_t>(p[0]) << 24 | p[1] << 16 | p[2] << 8 | p[3]);
-}
-
-// SPDP and EDP endpoints (RTPS 2.x, 9.3.1.4): the discovery traffic a Discovery Server relays.
-bool IsDiscoveryEntity(uint32_t id) {
-  switch (id) {
-    case 0x000100c2:
-    case 0x000100c7:  // SPDP writer, reader
-    case 0x000003c2:
-    case 0x000003c7:  // EDP publications
-    case 0x000004c2:
-    case 0x000004c7:  // EDP subscriptions
-      return true;
-  }
-  return false;
-}
-
-void Inspect(Capture* c, const uint8_t* frame, size_t n) {
-  if (n < 14 + 20 || frame[12] != 0x08 || frame[13] != 0x00) return;  // IPv4 only
-  const uint8_t* ip = frame + 14;
-  const size_t ihl = (ip[0] & 0x0f) * 4;
-  if (ip[9] != 17 || n < 14 + ihl + 8) return;  // UDP
-  char src[INET_ADDRSTRLEN], dst[INET_ADDRSTRLEN];
-  inet_ntop(AF_INET, ip + 12, src, sizeof src);
-  inet_ntop(AF_INET, ip + 16, dst, sizeof dst);
-  const uint8_t* udp = ip + ihl;
-  const int dst_port = udp[2] << 8 | udp[3];
-  const uint8_t* rtps = udp + 8;
-  const size_t len = n - (rtps - frame);
-  std::lock_guard<std::mutex> lock(c->mutex);
-  ++c->udp;
-  const bool multicast = (ip[16] & 0xf0) == 0xe0 || ip[19] == 255;
-  if (multicast) ++c->multicast_or_broadcast;
-  if (len < 20 || std::memcmp(rtps, "RTPS", 4) != 0) return;
-  ++c->rtps;
-  if (!multicast) c->unicast_pairs.insert(std::string(src) + " -> " + dst);
-  const bool from_server = std::memcmp(rtps + 8, c->server_prefix.data(), 12) == 0;
-  const bool to_server = std::string(dst) == kServerIp && dst_port == kServerPort;
-  bool discovery = false;
-  for (size_t at = 20; at + 4 <= len;) {
-    const uint8_t id = rtps[at];
-    const bool little = rtps[at + 1] & 1;
-    const uint16_t length =
-        little ? (rtps[at + 2] | rtps[at + 3] << 8) : (rtps[at + 2] << 8 | rtps[at + 3]);
-    const uint8_t* body = rtps + at + 4;
-    // DATA and DATA_FRAG: reader and writer ids after 4 bytes; ACKNACK, HEARTBEAT, GAP,
-    // NACK_FRAG, HEARTBEAT_FRAG: reader and writer ids first.
-    size_t ids = SIZE_MAX;
-    if (id == 0x15 || id == 0x16) ids = 4;
-    if (id == 0x06 || id == 0x07 || id == 0x08 || id == 0x12 || id == 0x13) ids = 0;
-    if (ids != SIZE_MAX && at + 4 + ids + 8 <= len) {
-      discovery |= IsDiscoveryEntity(ReadU32(body + ids, false)) ||
-                   IsDiscoveryEntity(ReadU32(body + ids + 4, false));
-    }
-    // Length 0: the last submessage, extending to the end (but PAD and INFO_TS may be empty).
-    if (length == 0 && id != 0x01 && id != 0x09) break;
-    at += 4 + length;
-  }
-  if (!discovery) {
-    ++c->user_data;
-    return;
-  }
-  ++c->discovery;
-  if (from_server || to_server) {
-    ++c->discovery_via_server;
-  } else {
-    c->discovery_between_clients.insert(std::string(src) + " -> " + dst + ":" +
-                                        std::to_string(dst_port));
-  }
-}
-
-void RunCapture(Capture* c, const std::string& switch_ns) {
-  if (!EnterNamespace(switch_ns)) {
-    c->failed = true;
-    c->ready = true;
-    return;
-  }
-  const int fd = socket(AF_PACKET, SOCK_RAW | SOCK_CLOEXEC, htons(ETH_P_ALL));
-  if (fd < 0) {
-    c->failed = true;
-    c->ready = true;
-    return;
-  }
-  c->ready = true;
-  std::vector<uint8_t> buffer(65536);
-  while (!c->stop) {
-    pollfd p{fd, POLLIN, 0};
-    if (poll(&p, 1, 100) <= 0) continue;
-    sockaddr_ll from{};
-    socklen_t from_len = sizeof from;
-    const ssize_t n = recvfrom(fd, buffer.data(), buffer.size(), 0,
-                               reinterpret_cast<sockaddr*>(&from), &from_len);
-    // Each frame shows up on its sender's port (incoming) and on the receiver's (outgoing):
-    // count it once, and not on br0 itself.
-    if (n <= 0 || from.sll_pkttype == PACKET_OUTGOING) continue;
-    char name[IF_NAMESIZE] = "";
-    if_indextoname(from.sll_ifindex, name);
-    if (name[0] != 'v') continue;
-    Inspect(c, buffer.data(), static_cast<size_t>(n));
-  }
-  close(fd);
-}
-
 struct MapSeen {
   std::string session, producer;
   uint64_t version;
@@ -291,14 +149,16 @@ TEST(MultiHost, ALostHostsSessionsAreTakenOverAndHandedBackWithNothingLost) {
   fs::remove_all(dir);
   fs::create_directories(dir);
 
-  Capture capture;
+  testing::Capture capture;
+  capture.server_ip = kServerIp;
+  capture.server_port = kServerPort;
   // Fast DDS's well-known prefix of server 0: "DS" 0x00 "_EPROSIMA" … (the -i 0 server).
   const uint8_t prefix[12] = {0x44, 0x53, 0x00, 0x5f, 0x45, 0x50,
                               0x52, 0x4f, 0x53, 0x49, 0x4d, 0x41};
   std::memcpy(capture.server_prefix.data(), prefix, 12);
-  std::thread capturer(RunCapture, &capture, hosts.ns("s"));
+  std::thread capturer(testing::RunCapture, &capture, hosts.ns("s"));
   struct Joiner {
-    Capture& c;
+    testing::Capture& c;
     std::thread& t;
     ~Joiner() {
       c.stop = true;
@@ -344,7 +204,7 @@ TEST(MultiHost, ALostHostsSessionsAreTakenOverAndHandedBackWithNothingLost) {
 
   start("discovery", 0, {server, "-i", "0", "-l", kServerIp, "-p", std::to_string(kServerPort)});
   // The observer is a participant on host A like the others.
-  ASSERT_TRUE(EnterNamespace(hosts.ns("a")));
+  ASSERT_TRUE(testing::EnterNamespace(hosts.ns("a")));
   setenv("ROS_DISCOVERY_SERVER", discovery.c_str(), 1);
   dds::DdsOptions options;
   options.domain_id = 140;
@@ -524,7 +384,7 @@ TEST(MultiHost, ALostHostsSessionsAreTakenOverAndHandedBackWithNothingLost) {
     argv.insert(argv.end(), {curl, "-sS", "http://127.0.0.1:18640/healthz"});
     const std::string out = (dir / "healthz.json").string();
     EXPECT_EQ(RunToEnd(argv, out), 0);
-    const std::string body = ReadFile(out);
+    const std::string body = testing::Slurp(out);
     EXPECT_NE(body.find("\"status\":\"ok\""), std::string::npos) << body.substr(0, 300);
   }
   EXPECT_EQ(processes["recorder"]->Stop(SIGTERM), 0);

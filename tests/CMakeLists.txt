@@ -74,7 +74,7 @@ endfunction()
 # The node loop shared by the services (DDS domain 149)
 bionic_unit_test(service_pump_test dds/service_pump_test.cpp)
 target_link_libraries(service_pump_test PRIVATE bionic::dds)
-# Paced writers of fragmented maps under injected fragment loss (DDS domains 166, 167)
+# Paced writers of fragmented maps under injected fragment loss (DDS domains 166, 167, 170)
 bionic_unit_test(paced_writer_test dds/paced_writer_test.cpp)
 target_link_libraries(paced_writer_test PRIVATE bionic::dds)
 # The nodes' bookkeeping, free of DDS

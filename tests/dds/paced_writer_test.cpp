@@ -1,4 +1,4 @@
-// Paced topics under fragment loss (DDS domains 166 and 167). A map larger than a UDP datagram
+// Paced topics under fragment loss (DDS domains 166, 167 and 170). A map larger than a UDP datagram
 // travels in fragments; with some of them lost, a keep-last writer that replaces a map before a
 // reader has all of it makes Fast DDS 2.9 abort that reader (DataReaderHistory.cpp:822,
 // `vit != instances_.end()`). The paced writer (qos.h, IsPaced) never replaces a sample a
@@ -22,6 +22,7 @@ using testing::TestDdsOptions;
 
 constexpr int kDomainLossy = 166;
 constexpr int kDomainUnacknowledged = 167;
+constexpr int kDomainWaiting = 170;
 
 dds::DdsOptions Lossy(int domain, const std::string& name, int percent) {
   dds::DdsOptions options = TestDdsOptions(domain, name);
@@ -61,6 +62,7 @@ TEST(PacedWriter, AReaderOfFragmentedMapsOnALossyLinkLivesAndGetsTheNewest) {
   ASSERT_TRUE(reader_side.ok()) << reader_side.status().ToString();
   auto writer = (*writer_side)->CreateWriter<msg::MapEstimate>();
   ASSERT_TRUE(writer.ok());
+  (*writer)->set_wait_before_holding(Millis(0));  // as in a service: hold, and Flush each round
   auto reader = (*reader_side)->CreateReader<msg::MapEstimate>();
   ASSERT_TRUE(reader.ok());
   ASSERT_TRUE((*writer)->WaitForMatched(1, Millis(10000)));
@@ -115,6 +117,7 @@ TEST(PacedWriter, AnUnacknowledgedInstanceHoldsOnlyItsNewestOperation) {
   ASSERT_TRUE(writer_side.ok()) << writer_side.status().ToString();
   auto writer = (*writer_side)->CreateWriter<msg::MapEstimate>();
   ASSERT_TRUE(writer.ok());
+  (*writer)->set_wait_before_holding(Millis(0));
   {
     auto reader_side = dds::Participant::Create(TestDdsOptions(kDomainUnacknowledged, "held-r"));
     ASSERT_TRUE(reader_side.ok());
@@ -144,6 +147,26 @@ TEST(PacedWriter, AnUnacknowledgedInstanceHoldsOnlyItsNewestOperation) {
   ASSERT_EQ((*writer)->matched_readers(), 0);
   EXPECT_EQ((*writer)->Flush(), 0u);
   EXPECT_TRUE((*writer)->WaitForAcknowledgments(Millis(1000)).ok());
+}
+
+// A writer outside a loop that flushes first waits for its instance's acknowledgment (2 s by
+// default), so that what a test, a replay or a bench writes goes out without a Flush; only
+// then does it hold. Here the reader never acknowledges: every fragment is lost.
+TEST(PacedWriter, AWriterOutsideALoopWaitsForTheAcknowledgmentBeforeItHolds) {
+  auto writer_side = dds::Participant::Create(Lossy(kDomainWaiting, "wait-w", 100));
+  ASSERT_TRUE(writer_side.ok());
+  auto reader_side = dds::Participant::Create(TestDdsOptions(kDomainWaiting, "wait-r"));
+  ASSERT_TRUE(reader_side.ok());
+  auto writer = (*writer_side)->CreateWriter<msg::MapEstimate>();
+  ASSERT_TRUE(writer.ok());
+  auto reader = (*reader_side)->CreateReader<msg::MapEstimate>();
+  ASSERT_TRUE(reader.ok());
+  ASSERT_TRUE((*writer)->WaitForMatched(1, Millis(10000)));
+  ASSERT_TRUE((*writer)->Write(Map("waits", 1, 20000)).ok());
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_TRUE((*writer)->Write(Map("waits", 2, 20000)).ok());
+  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(1900));
+  EXPECT_EQ((*writer)->held(), 1u);
 }
 
 }  // namespace

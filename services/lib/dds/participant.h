@@ -70,8 +70,9 @@ Status RetcodeToStatus(const eprosima::fastrtps::types::ReturnCode_t& code, cons
 // On a paced topic (qos.h, IsPaced) DDS takes an instance's next sample only once every
 // matched reader acknowledged its previous one. Until then Write, Dispose and Unregister hold
 // the operation here, the newest per instance replacing an older one, and Flush hands held
-// operations to DDS once their instance is acknowledged: the newest state of every instance
-// still reaches every reader, at the pace the slowest reader takes it. A reader that died
+// operations to DDS once their instance is acknowledged (set_wait_before_holding: a writer
+// outside a ServicePump first waits a little): the newest state of every instance still
+// reaches every reader, at the pace the slowest reader takes it. A reader that died
 // holds its instances back until its participant's lease ends (10 s, participant.cpp).
 
 class Participant;
@@ -114,6 +115,11 @@ class Writer {
     }
     return held_.size();
   }
+  // On a paced topic, how long Write, Dispose and Unregister wait for the instance's
+  // acknowledgment before they hold the operation: 2 s unless set. A loop that flushes (the
+  // ServicePump) sets 0, so that it never blocks; a program that writes and moves on keeps the
+  // wait, so that what it wrote goes out without a Flush.
+  void set_wait_before_holding(Millis wait) { wait_before_holding_ = wait; }
   // Operations held back by pacing, not yet handed to DDS.
   size_t held() {
     MutexLock lock(&held_mutex_);
@@ -173,7 +179,10 @@ class Writer {
     Handle handle;
     writer_->get_type().get_key(data, &handle);
     MutexLock lock(&held_mutex_);
-    if (!Acknowledged(data, handle)) {
+    if (!Acknowledged(data, handle) &&
+        (wait_before_holding_ == Millis(0) ||
+         writer_->wait_for_acknowledgments(data, handle, ToDuration(wait_before_holding_)) ==
+             ReturnCode::RETCODE_TIMEOUT)) {
       held_.insert_or_assign(handle, Held{sample, operation});
       return Status::Ok();
     }
@@ -212,6 +221,7 @@ class Writer {
   eprosima::fastdds::dds::DataWriter* writer_;
   std::unique_ptr<internal::WriterListener> listener_;
   const bool paced_;
+  Millis wait_before_holding_{2000};
   Mutex held_mutex_;
   std::map<Handle, Held> held_ GUARDED_BY(held_mutex_);
 };

@@ -75,6 +75,7 @@ class ServicePump {
       return nullptr;
     }
     Writer<T>* raw = writer->get();
+    raw->set_wait_before_holding(Millis(0));  // the loop flushes; it must never block on a reader
     own_writers_.insert(raw->guid());
     flushes_.push_back([raw] { return raw->Flush(); });
     writers_.push_back(std::shared_ptr<void>(std::move(*writer)));

@@ -13,20 +13,12 @@
 #include <cmath>
 
 #include "gateway/registry.h"
-#include "support/eventually.h"
-#include "support/gateway_under_test.h"
-#include "support/services_under_test.h"
+#include "support/system_test.h"
 
 namespace bionic {
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
-using testing::Api;
-using testing::Body;
-using testing::Eventually;
-using testing::ServicesUnderTest;
-using Clock = std::chrono::steady_clock;
+using namespace system_test;  // NOLINT: the system tests' names
 
 constexpr int kDomain = 158;
 constexpr int kDropPercent = 50;

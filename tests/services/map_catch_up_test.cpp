@@ -6,19 +6,12 @@
 
 #include <chrono>
 
-#include "support/eventually.h"
-#include "support/gateway_under_test.h"
-#include "support/services_under_test.h"
+#include "support/system_test.h"
 
 namespace bionic {
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
-using testing::Api;
-using testing::Body;
-using testing::Eventually;
-using testing::ServicesUnderTest;
+using namespace system_test;  // NOLINT: the system tests' names
 
 constexpr int kDomain = 157;
 

@@ -6,10 +6,7 @@
 # (DDS domain 132).
 set -u
 bionic="$1"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/../support/checks.sh"
 
 declare -A session_of
 for start in centre edges spread; do
@@ -53,5 +50,4 @@ for start in centre edges spread; do
     fail "the by-start table has no row for $start"
 done
 
-[ "$failures" -eq 0 ] && echo "analyze checks passed"
-exit "$failures"
+finish "analyze"

@@ -8,10 +8,7 @@
 set -u
 bionic="$1"
 root="$2"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/../support/checks.sh"
 
 cat >"$work/field.toml" <<TOML
 [up]
@@ -67,5 +64,4 @@ printf '[up]\nhttp-port = "eighty"\n' >"$work/type.toml"
 err="$("$bionic" up --config "$work/type.toml" --no-gateway 2>&1)" && fail "a text port was accepted"
 grep -q "http-port" <<<"$err" || fail "no clear error for a text port: $err"
 
-[ "$failures" -eq 0 ] && echo "config file checks passed"
-exit "$failures"
+finish "config file"

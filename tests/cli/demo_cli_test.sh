@@ -4,10 +4,7 @@
 # session in the store it names marked finished, and the store exports it.
 set -u
 bionic="$1"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/../support/checks.sh"
 
 out="$("$bionic" demo --duration 12 --domain 130 --agents 3 --store "$work/store.sqlite" 2>&1)" ||
   fail "demo exited non-zero: $out"
@@ -27,5 +24,4 @@ stored="$(sqlite3 "$work/store.sqlite" "SELECT COUNT(*) FROM readings WHERE sess
 lines="$("$bionic" export --session "$session" --store "$work/store.sqlite" --format csv | wc -l)"
 [ "$lines" -eq $((stored + 1)) ] || fail "export has $lines lines for $stored readings"
 
-[ "$failures" -eq 0 ] && echo "demo checks passed"
-exit "$failures"
+finish "demo"

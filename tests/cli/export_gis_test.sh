@@ -6,10 +6,7 @@
 # GeoPackage with one point per stored reading.
 set -u
 bionic="$1"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/../support/checks.sh"
 store="$work/store.sqlite"
 
 out="$("$bionic" demo --duration 12 --time-scale 16 --domain 161 --agents 2 --seed 7 \
@@ -72,5 +69,4 @@ err="$("$bionic" export --store "$store" --session "$session" --format shp --out
   fail "--format shp was accepted"
 grep -q "must be csv, geojson, gpkg" <<<"$err" || fail "no clear error for --format shp: $err"
 
-[ "$failures" -eq 0 ] && echo "export GIS checks passed ($readings readings)"
-exit "$failures"
+finish "export GIS ($readings readings)"

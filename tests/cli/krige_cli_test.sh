@@ -4,10 +4,7 @@
 set -u
 bionic="$1"
 data="$2"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/../support/checks.sh"
 
 "$bionic" krige --points "$data/gstat/points.csv" --grid 30x20 --cell 5 \
   --variogram spherical:nugget=0.0004,psill=0.005,range=45 \
@@ -70,5 +67,4 @@ expect_error "missing file" "cannot open" --points "$work/none.csv" --grid 5x5 -
 expect_error "maxdist alone" "--maxdist needs --nmax" --points "$work/ok.csv" --grid 5x5 --cell 1 --maxdist 3
 expect_error "bad model" "unknown variogram model" --points "$work/ok.csv" --grid 5x5 --cell 1 --model cubic
 
-[ "$failures" -eq 0 ] && echo "krige CLI checks passed"
-exit "$failures"
+finish "krige CLI"

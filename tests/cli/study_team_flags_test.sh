@@ -4,10 +4,7 @@
 # given as flags reach study.json; --hurst changes the maps.
 set -u
 bionic="$1"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/../support/checks.sh"
 
 refused() {
   local flag="$1"; shift
@@ -44,5 +41,4 @@ done
 cmp -s "$work/h0.5/runs/spiral-n01-none/map_000.csv" "$work/h0.9/runs/spiral-n01-none/map_000.csv" &&
   fail "--hurst 0.5 and 0.9 gave the same run"
 
-[ "$failures" -eq 0 ] && echo "study team flag checks passed"
-exit "$failures"
+finish "study team flag"

@@ -8,19 +8,12 @@
 #include <filesystem>
 #include <thread>
 
+#include "services/test_session.h"
+
 namespace bionic::gateway {
 namespace {
 
 namespace fs = std::filesystem;
-
-msg::Measurement Reading(const std::string& id) {
-  msg::Measurement m;
-  m.session_id("s-1");
-  m.measurement_id(id);
-  m.agent_id("a1");
-  m.value(0.3);
-  return m;
-}
 
 TEST(GatewayStore, ConcurrentJournalWritesAreEachStoredOnce) {
   const fs::path dir = fs::path(::testing::TempDir()) / "bionic_gateway_store_test";
@@ -37,7 +30,7 @@ TEST(GatewayStore, ConcurrentJournalWritesAreEachStoredOnce) {
     threads.emplace_back([&, t] {
       for (int k = 0; k < kEach; ++k) {
         const std::string id = "r-" + std::to_string((t / 2) * kEach + k);
-        auto r = store->Journal(Reading(id), "hash-" + id);
+        auto r = store->Journal(testing::IdOnlyReading(id), "hash-" + id);
         if (!r.ok()) {
           ++failed;
         } else {

@@ -7,6 +7,7 @@
 
 #include "core/csv.h"
 #include "geostat/ordinary_kriging.h"
+#include "support/variogram_models.h"
 
 namespace bionic::geostat {
 namespace {
@@ -58,26 +59,18 @@ TEST_P(GstatAgreement, MatchesGlobalOrdinaryKrigingTo1e9) {
   EXPECT_LE(worst_variance, 1e-9);
 }
 
-VariogramModel M(ModelType type, double nugget, double psill, double range, double shape = 0.5) {
-  VariogramModel m;
-  m.type = type;
-  m.nugget = nugget;
-  m.psill = psill;
-  m.range = range;
-  m.shape = shape;
-  return m;
-}
+using testing::Model;
 
 INSTANTIATE_TEST_SUITE_P(
     Models, GstatAgreement,
     ::testing::Values(
-        Case{"golden_spherical.csv", M(ModelType::kSpherical, 0.0, 0.006, 60)},
-        Case{"golden_spherical_nugget.csv", M(ModelType::kSpherical, 0.0004, 0.005, 45)},
-        Case{"golden_spherical_short.csv", M(ModelType::kSpherical, 0.0001, 0.006, 18)},
-        Case{"golden_exponential.csv", M(ModelType::kExponential, 0.0002, 0.006, 20)},
-        Case{"golden_gaussian.csv", M(ModelType::kGaussian, 0.0003, 0.006, 25)},
-        Case{"golden_matern.csv", M(ModelType::kMatern, 0.0002, 0.006, 15, 1.5)},
-        Case{"golden_stable.csv", M(ModelType::kStable, 0.0002, 0.006, 20, 1.3)}),
+        Case{"golden_spherical.csv", Model(ModelType::kSpherical, 0.0, 0.006, 60)},
+        Case{"golden_spherical_nugget.csv", Model(ModelType::kSpherical, 0.0004, 0.005, 45)},
+        Case{"golden_spherical_short.csv", Model(ModelType::kSpherical, 0.0001, 0.006, 18)},
+        Case{"golden_exponential.csv", Model(ModelType::kExponential, 0.0002, 0.006, 20)},
+        Case{"golden_gaussian.csv", Model(ModelType::kGaussian, 0.0003, 0.006, 25)},
+        Case{"golden_matern.csv", Model(ModelType::kMatern, 0.0002, 0.006, 15, 1.5)},
+        Case{"golden_stable.csv", Model(ModelType::kStable, 0.0002, 0.006, 20, 1.3)}),
     [](const ::testing::TestParamInfo<Case>& info) {
       std::string name = info.param.file;
       name = name.substr(7, name.size() - 11);

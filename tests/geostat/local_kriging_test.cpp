@@ -15,6 +15,7 @@
 #include "geostat/neighbour_search.h"
 #include "geostat/neighbourhood_system.h"
 #include "geostat/ordinary_kriging.h"
+#include "support/variogram_models.h"
 
 namespace bionic::geostat {
 namespace {
@@ -22,15 +23,7 @@ namespace {
 const std::string kDataDir = BIONIC_TEST_DATA_DIR "/gstat/";
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-VariogramModel M(ModelType type, double nugget, double psill, double range, double shape = 0.5) {
-  VariogramModel m;
-  m.type = type;
-  m.nugget = nugget;
-  m.psill = psill;
-  m.range = range;
-  m.shape = shape;
-  return m;
-}
+using testing::Model;
 
 GridSpec Grid(int width, int height, double cell) {
   GridSpec grid;
@@ -117,15 +110,15 @@ TEST_P(GstatLocalAgreement, MatchesGstatsMovingNeighbourhoodTo1e9) {
 INSTANTIATE_TEST_SUITE_P(
     Models, GstatLocalAgreement,
     ::testing::Values(Case{"golden_local_spherical_nmax16.csv",
-                           M(ModelType::kSpherical, 0.0, 0.006, 60), 16, kInf},
+                           Model(ModelType::kSpherical, 0.0, 0.006, 60), 16, kInf},
                       Case{"golden_local_spherical_nugget_nmax8_maxdist9.csv",
-                           M(ModelType::kSpherical, 0.0004, 0.005, 45), 8, 9.0},
+                           Model(ModelType::kSpherical, 0.0004, 0.005, 45), 8, 9.0},
                       Case{"golden_local_exponential_nmax24_maxdist35.csv",
-                           M(ModelType::kExponential, 0.0002, 0.006, 20), 24, 35.0},
+                           Model(ModelType::kExponential, 0.0002, 0.006, 20), 24, 35.0},
                       Case{"golden_local_gaussian_nmax32.csv",
-                           M(ModelType::kGaussian, 0.0003, 0.006, 25), 32, kInf},
+                           Model(ModelType::kGaussian, 0.0003, 0.006, 25), 32, kInf},
                       Case{"golden_local_matern_nmax12.csv",
-                           M(ModelType::kMatern, 0.0002, 0.006, 15, 1.5), 12, kInf}),
+                           Model(ModelType::kMatern, 0.0002, 0.006, 15, 1.5), 12, kInf}),
     [](const ::testing::TestParamInfo<Case>& info) {
       std::string name = info.param.file;
       return name.substr(13, name.size() - 17);
@@ -134,7 +127,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(LocalKriging, ANeighbourhoodOfEveryLocationIsTheGlobalEngine) {
   const std::vector<Reading> readings = RandomReadings(150, 100.0, 80.0, 7);
   const GridSpec grid = Grid(20, 16, 5.0);
-  const VariogramModel model = M(ModelType::kSpherical, 0.0001, 0.006, 40);
+  const VariogramModel model = Model(ModelType::kSpherical, 0.0001, 0.006, 40);
   NeighbourhoodOptions all;
   all.nmax = readings.size();
   auto local = LocalKriging::Create(grid, model, readings, {}, all);
@@ -149,7 +142,7 @@ TEST(LocalKriging, ANeighbourhoodOfEveryLocationIsTheGlobalEngine) {
 TEST(LocalKriging, ReadingsAddedOneByOneGiveTheBatchMaps) {
   const std::vector<Reading> readings = RandomReadings(600, 200.0, 150.0, 11);
   const GridSpec grid = Grid(40, 30, 5.0);
-  const VariogramModel model = M(ModelType::kExponential, 0.0002, 0.006, 20);
+  const VariogramModel model = Model(ModelType::kExponential, 0.0002, 0.006, 20);
   NeighbourhoodOptions neighbourhood;
   neighbourhood.nmax = 20;
   const std::vector<Reading> first(readings.begin(), readings.begin() + 300);
@@ -175,7 +168,7 @@ TEST(LocalKriging, ReadingsAddedOneByOneGiveTheBatchMaps) {
 TEST(LocalKriging, AReadingAtALocationMergesAndReKrigsTheCellsThatUseIt) {
   std::vector<Reading> readings = RandomReadings(300, 100.0, 100.0, 5);
   const GridSpec grid = Grid(20, 20, 5.0);
-  const VariogramModel model = M(ModelType::kSpherical, 0.0, 0.006, 30);
+  const VariogramModel model = Model(ModelType::kSpherical, 0.0, 0.006, 30);
   NeighbourhoodOptions neighbourhood;
   neighbourhood.nmax = 12;
   auto engine = LocalKriging::Create(grid, model, readings, {}, neighbourhood);
@@ -205,7 +198,7 @@ TEST(LocalKriging, ReadingsOnCellCentresTieAndTheIndexDecides) {
       readings.push_back({col + 0.5, row + 0.5, 0.1 * col + 0.05 * row});
     }
   }
-  const VariogramModel model = M(ModelType::kSpherical, 0.0, 1.0, 12);
+  const VariogramModel model = Model(ModelType::kSpherical, 0.0, 1.0, 12);
   NeighbourhoodOptions neighbourhood;
   neighbourhood.nmax = 6;
   auto batch = LocalKriging::Create(grid, model, readings, {}, neighbourhood);
@@ -220,7 +213,7 @@ TEST(LocalKriging, ReadingsOnCellCentresTieAndTheIndexDecides) {
 
 TEST(LocalKriging, MemoryGrowsWithCellsAndReadingsNotTheirProduct) {
   const GridSpec grid = Grid(100, 100, 2.0);
-  const VariogramModel model = M(ModelType::kSpherical, 0.0, 0.006, 50);
+  const VariogramModel model = Model(ModelType::kSpherical, 0.0, 0.006, 50);
   NeighbourhoodOptions neighbourhood;
   neighbourhood.nmax = 16;
   auto small =
@@ -238,7 +231,7 @@ TEST(LocalKriging, MemoryGrowsWithCellsAndReadingsNotTheirProduct) {
 
 TEST(LocalKriging, RefusesBadOptionsAndInput) {
   const GridSpec grid = Grid(10, 10, 1.0);
-  const VariogramModel model = M(ModelType::kSpherical, 0.0, 1.0, 5);
+  const VariogramModel model = Model(ModelType::kSpherical, 0.0, 1.0, 5);
   const std::vector<Reading> readings = RandomReadings(20, 10, 10, 3);
   NeighbourhoodOptions bad;
   bad.nmax = 0;
@@ -305,7 +298,7 @@ TEST(NeighbourhoodSystem, UpdatesGiveWhatAFreshFactorisationGives) {
   covariances.x = &x;
   covariances.y = &y;
   covariances.value = &value;
-  covariances.model = M(ModelType::kSpherical, 0.001, 1.0, 20);
+  covariances.model = Model(ModelType::kSpherical, 0.001, 1.0, 20);
   NeighbourSearch search(x, y);
   search.Grow(x.size());
   NeighbourhoodSystem walking(covariances, 24), fresh(covariances, 24);

@@ -8,20 +8,12 @@
 #include "geostat/empirical_variogram.h"
 #include "geostat/variogram_fit.h"
 #include "geostat/variogram_model.h"
+#include "support/variogram_models.h"
 
 namespace bionic::geostat {
 namespace {
 
-VariogramModel Model(ModelType type, double nugget, double psill, double range,
-                     double shape = 0.5) {
-  VariogramModel m;
-  m.type = type;
-  m.nugget = nugget;
-  m.psill = psill;
-  m.range = range;
-  m.shape = shape;
-  return m;
-}
+using testing::Model;
 
 TEST(VariogramModel, RangeConventionsFollowGstat) {
   const VariogramModel sph = Model(ModelType::kSpherical, 0.1, 1.0, 30.0);

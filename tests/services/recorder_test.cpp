@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "services/test_session.h"
 #include "store/sqlite.h"
 #include "support/temp_dir.h"
 
@@ -25,22 +26,13 @@ struct Fixture {
   std::unique_ptr<store::SessionStore> db;
 };
 
-msg::Measurement Reading(const std::string& id) {
-  msg::Measurement m;
-  m.session_id("s-1");
-  m.measurement_id(id);
-  m.agent_id("a1");
-  m.value(0.3);
-  return m;
-}
-
 TEST(Recorder, ReadingsAreMirroredAlsoWhenRepeatedOtherTopicsOnlyWhenNew) {
   Fixture f;
   Recorder recorder(f.db.get());
   const SampleOrigin origin{"gateway.1", 1, 2};
-  EXPECT_TRUE(recorder.Record(Reading("r-1"), origin));
+  EXPECT_TRUE(recorder.Record(testing::IdOnlyReading("r-1"), origin));
   // A gateway's republished reading: stored once, mirrored again (it confirms it).
-  EXPECT_TRUE(recorder.Record(Reading("r-1"), origin));
+  EXPECT_TRUE(recorder.Record(testing::IdOnlyReading("r-1"), origin));
   msg::GoalAssignment goal;
   goal.session_id("s-1");
   goal.agent_id("a1");
@@ -93,7 +85,7 @@ TEST(Recorder, AFailedStoreOrMirrorIsCountedAndReported) {
     return false;
   };
   EXPECT_TRUE(failing());
-  recorder.Record(Reading("r-ok"), SampleOrigin{"gateway.1", 1, 2});
+  recorder.Record(testing::IdOnlyReading("r-ok"), SampleOrigin{"gateway.1", 1, 2});
   ASSERT_TRUE(recorder.Flush().ok());
   EXPECT_FALSE(failing());
 }
@@ -108,8 +100,8 @@ TEST(Recorder, ActiveSessionsAreWhatARestartRepublishes) {
   ended.active(false);
   recorder.Record(active, SampleOrigin{});
   recorder.Record(ended, SampleOrigin{});
-  recorder.Record(Reading("r-1"), SampleOrigin{});
-  msg::Measurement late = Reading("r-2");
+  recorder.Record(testing::IdOnlyReading("r-1"), SampleOrigin{});
+  msg::Measurement late = testing::IdOnlyReading("r-2");
   late.session_id("s-2");
   recorder.Record(late, SampleOrigin{});
   ASSERT_TRUE(recorder.Flush().ok());

@@ -62,4 +62,15 @@ inline msg::Measurement TestReading(const session::SessionSpec& spec, const std:
   return m;
 }
 
+// A reading by agent "a1" of session "s-1", value 0.3, for tests where only its id matters
+// (a store, a journal).
+inline msg::Measurement IdOnlyReading(const std::string& id) {
+  msg::Measurement m;
+  m.session_id("s-1");
+  m.measurement_id(id);
+  m.agent_id("a1");
+  m.value(0.3);
+  return m;
+}
+
 }  // namespace bionic::testing

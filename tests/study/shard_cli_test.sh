@@ -6,10 +6,7 @@ set -u
 bionic="$1"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 config="$here/small_study.json"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/../support/checks.sh"
 
 "$bionic" study --config "$config" --out "$work/one" --jobs 2 >"$work/one.log" 2>&1 ||
   { cat "$work/one.log"; fail "single-process study exited non-zero"; }
@@ -71,5 +68,4 @@ expect_error "shard not a fraction" "must be I/N" --shard 2
 expect_error "report of one shard" "takes no --shard" --report-only --shard 0/2
 [ ! -e "$work/bad/runs" ] || fail "a refused command wrote runs"
 
-[ "$failures" -eq 0 ] && echo "study shard CLI checks passed"
-exit "$failures"
+finish "study shard CLI"

@@ -12,19 +12,10 @@ import {
   normaliseDeg,
   sameCell,
 } from '../lib/geo.js';
+import { grid, origin } from './newark-field.js';
 
 const near = (a, b, tol, msg) =>
   assert.ok(Math.abs(a - b) <= tol, `${msg ?? ''} ${a} vs ${b} (±${tol})`);
-
-// Newark, NJ (the paper's field) and a grid of 15 × 15 cells of 10 m.
-const grid = normaliseGrid({
-  originLatDeg: 40.7636,
-  originLonDeg: -74.1721,
-  cellSizeM: 10,
-  widthCells: 15,
-  heightCells: 15,
-});
-const origin = { latDeg: grid.originLatDeg, lonDeg: grid.originLonDeg };
 
 test('radii of curvature match WGS84 at the equator and the pole', () => {
   const eq = radiiOfCurvature(0);

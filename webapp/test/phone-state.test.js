@@ -13,17 +13,10 @@ import {
   TAKEN_MAX,
   SESSION_ENDED_NOTICE,
 } from '../lib/phone-state.js';
-import { fromLocal, normaliseGrid } from '../lib/geo.js';
+import { fromLocal } from '../lib/geo.js';
 import { mapStale } from '../lib/api.js';
+import { grid, origin } from './newark-field.js';
 
-const grid = normaliseGrid({
-  originLatDeg: 40.7636,
-  originLonDeg: -74.1721,
-  cellSizeM: 10,
-  widthCells: 15,
-  heightCells: 15,
-});
-const origin = { latDeg: grid.originLatDeg, lonDeg: grid.originLonDeg };
 const at = (e, n, accuracyM = 5) => ({ ...fromLocal(origin, { eastM: e, northM: n }), accuracyM });
 const session = {
   sessionId: 's1',

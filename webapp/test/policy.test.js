@@ -1,16 +1,9 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readingGate, StatePolicy } from '../lib/policy.js';
-import { fromLocal, normaliseGrid } from '../lib/geo.js';
+import { fromLocal } from '../lib/geo.js';
+import { grid, origin } from './newark-field.js';
 
-const grid = normaliseGrid({
-  originLatDeg: 40.7636,
-  originLonDeg: -74.1721,
-  cellSizeM: 10,
-  widthCells: 15,
-  heightCells: 15,
-});
-const origin = { latDeg: grid.originLatDeg, lonDeg: grid.originLonDeg };
 const session = { maxGpsAccuracyM: 25, grid, obstacles: [{ col: 3, row: 4 }] };
 const at = (e, n, accuracyM = 5, extra = {}) => ({
   ...fromLocal(origin, { eastM: e, northM: n }),

@@ -1,0 +1,20 @@
+// Variogram models for the geostatistics tests, written as gstat's vgm() takes them: the
+// model, the nugget, the partial sill and the range (metres), and the shape where it applies.
+#pragma once
+
+#include "geostat/variogram_model.h"
+
+namespace bionic::testing {
+
+inline geostat::VariogramModel Model(geostat::ModelType type, double nugget, double psill,
+                                     double range, double shape = 0.5) {
+  geostat::VariogramModel m;
+  m.type = type;
+  m.nugget = nugget;
+  m.psill = psill;
+  m.range = range;
+  m.shape = shape;
+  return m;
+}
+
+}  // namespace bionic::testing

@@ -159,7 +159,7 @@ target_link_libraries(gis_export_test PRIVATE bionic_gis)
 bionic_unit_test(store_tools_test services/store_tools_test.cpp)
 target_link_libraries(store_tools_test PRIVATE bionic_services)
 
-# The live system as separate processes (each test on its own DDS domain, 111–119 and 169)
+# The live system as separate processes (each test on its own DDS domain, 111–119)
 bionic_unit_test(live_system_test services/live_system_test.cpp)
 target_link_libraries(live_system_test PRIVATE bionic_services)
 target_compile_definitions(live_system_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")

@@ -8,15 +8,6 @@
 #include "dds/service_status.h"
 
 namespace bionic::kriging {
-namespace {
-
-// A reliable writer delivers, and is acknowledged, in the order it wrote, so a small session's
-// map on the writer of a large session's maps waits behind their fragments (and, the topic being
-// paced, behind their acknowledgment). Maps above one UDP datagram (16 bytes a cell) therefore
-// go out on a writer of their own. A session's grid is fixed, so each session keeps to one.
-constexpr size_t kLargeMapCells = 4000;
-
-}  // namespace
 
 Status RunKrigingNode(dds::Participant& participant, const KrigingServiceOptions& options,
                       const std::function<bool()>& stop) {
@@ -30,7 +21,6 @@ Status RunKrigingNode(dds::Participant& participant, const KrigingServiceOptions
   KrigingService& kriging = **service;
   kriging.SetWake([&pump] { pump.Wake(); });
   auto* maps = pump.MakeWriter<msg::MapEstimate>();
-  auto* large_maps = pump.MakeWriter<msg::MapEstimate>();
   auto* status = pump.MakeWriter<msg::ServiceStatus>();
   if (!pump.status().ok()) return pump.status();
   const std::string service_id = dds::ServiceId(options.service.instance_id);
@@ -47,9 +37,7 @@ Status RunKrigingNode(dds::Participant& participant, const KrigingServiceOptions
       kriging.OnSessionGone(*gone);
       msg::MapEstimate key;
       key.session_id(*gone);
-      // Each refused when this instance never served it on that writer.
-      (void)maps->Unregister(key);
-      (void)large_maps->Unregister(key);
+      (void)maps->Unregister(key);  // refused when this instance never served it
     }
   });
   pump.On<msg::MapEstimate>([&](auto& s) {
@@ -66,8 +54,7 @@ Status RunKrigingNode(dds::Participant& participant, const KrigingServiceOptions
     const int64_t now_ms = NowUnixMs();
     for (const msg::MapEstimate& map :
          kriging.Turn(readings->matched_writers(), std::chrono::steady_clock::now(), now_ms)) {
-      auto* writer = map.estimate().size() > kLargeMapCells ? large_maps : maps;
-      if (const Status s = writer->Write(map); !s.ok())
+      if (const Status s = maps->Write(map); !s.ok())
         BIONIC_LOG(Error) << "publishing map: " << s.ToString();
     }
     // A changed claim goes out at once: a peer waiting to acquire a released session should

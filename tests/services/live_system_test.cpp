@@ -98,7 +98,6 @@ class LiveSystem {
       if (!s.meta.valid_data) continue;
       auto& latest = latest_map_[s.data.session_id()];
       producers_[s.data.session_id()].insert(s.data.producer());
-      map_writers_[s.data.session_id()].insert(s.meta.writer_guid);
       if (s.data.version() > latest.version()) latest = s.data;
       maps_seen_.push_back({s.data.session_id(), s.data.version(), s.data.measurement_count(),
                             s.data.producer(), s.meta.writer_guid});
@@ -143,7 +142,6 @@ class LiveSystem {
   };
   std::map<std::string, msg::MapEstimate> latest_map_;
   std::map<std::string, std::set<std::string>> producers_;
-  std::map<std::string, std::set<std::string>> map_writers_;  // GUIDs, by session
   std::vector<MapSeen> maps_seen_;
   std::map<std::string, std::set<uint64_t>> goals_by_agent_;
   std::map<std::string, std::set<std::string>> reading_ids_;
@@ -387,26 +385,6 @@ TEST(LiveSystem, TwoSessionsStaySeparateAndTwoKrigingInstancesSplitThem) {
     const bool in_second = agent.rfind(second + "/two-", 0) == 0;
     EXPECT_TRUE(in_first || in_second) << agent;
   }
-}
-
-// A large grid's maps (several UDP datagrams each) go out on a writer of their own, so that a
-// small session's map never waits behind their fragments in one reliable stream.
-TEST(LiveSystem, ALargeSessionsMapsTakeAWriterOfTheirOwn) {
-  LiveSystem live(169, "map_writers");
-  live.Publish(testing::TestSpec("small"));      // 20 x 20: one datagram a map
-  live.Publish(testing::TestSpec("large", 70));  // 70 x 70: 78 KB a map
-  live.Start("kriging", {"kriging", "--id", "kriging-w"});
-  live.Start("planner", {"planner"});
-  live.Start("team1", SimArgs("small", 2, "one"));
-  live.Start("team2", SimArgs("large", 2, "two"));
-  ASSERT_TRUE(live.WaitUntil([&] {
-    return live.latest_map_["small"].measurement_count() >= 10 &&
-           live.latest_map_["large"].measurement_count() >= 10;
-  }));
-  ASSERT_EQ(live.map_writers_["small"].size(), 1u);
-  ASSERT_EQ(live.map_writers_["large"].size(), 1u);
-  EXPECT_NE(*live.map_writers_["small"].begin(), *live.map_writers_["large"].begin());
-  EXPECT_EQ(live.producers_["large"], (std::set<std::string>{"kriging-w"}));
 }
 
 TEST(LiveSystem, BadSamplesAreRejectedCountedAndNeverReachTheMap) {

@@ -1,5 +1,6 @@
 // Analytic properties of the kriging engine, and incremental updates against batch results.
 #include "geostat/ordinary_kriging.h"
+#include "support/variogram_models.h"
 
 #include <gtest/gtest.h>
 
@@ -21,12 +22,7 @@ GridSpec Grid(int w, int h, double cell = 1.0, double x0 = 0.0, double y0 = 0.0)
 }
 
 VariogramModel Spherical(double nugget, double psill, double range) {
-  VariogramModel m;
-  m.type = ModelType::kSpherical;
-  m.nugget = nugget;
-  m.psill = psill;
-  m.range = range;
-  return m;
+  return testing::Model(ModelType::kSpherical, nugget, psill, range);
 }
 
 std::vector<Reading> RandomReadings(int n, double w, double h, uint32_t seed) {

@@ -60,7 +60,7 @@ const Duration_t kLivelinessAnnouncement{1, 0};
 const Duration_t kHeartbeatPeriod{0, 100000000};
 // A paced writer's next sample waits for the acknowledgment of its previous one, and readers
 // acknowledge when a heartbeat asks (Fast DDS piggybacks one on a sample only past its send
-// buffer, about 200 KB). At 20 ms a held map waits 10 ms on average for that question.
+// buffer, about 200 KB). At 5 ms a held map waits a few milliseconds for that question.
 const Duration_t kPacedHeartbeatPeriod{0, 5000000};
 
 }  // namespace
@@ -73,8 +73,9 @@ DataWriterQos WriterQosFor(TopicId topic) {
   qos.reliability().kind = f::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = f::TRANSIENT_LOCAL_DURABILITY_QOS;
   // Keep-all with one sample per instance: Fast DDS then replaces an instance's sample only
-  // after every matched reader acknowledged it, and with no blocking time it refuses the write
-  // at once instead (RETCODE_TIMEOUT), which Writer::Write turns into a held sample.
+  // after every matched reader acknowledged it. Writer::Write asks for that acknowledgment
+  // first and holds the sample while it is missing; the zero blocking time makes a write that
+  // slips past that check refused at once (RETCODE_TIMEOUT) rather than blocking the caller.
   qos.history().kind = profile.paced ? f::KEEP_ALL_HISTORY_QOS : f::KEEP_LAST_HISTORY_QOS;
   if (profile.paced) qos.reliability().max_blocking_time = Duration_t(0, 0);
   qos.history().depth = profile.writer_depth;

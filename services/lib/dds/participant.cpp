@@ -58,15 +58,19 @@ Status RetcodeToStatus(const ReturnCode_t& code, const char* what) {
 namespace {
 
 // Transports for localhost_only: UDPv4 restricted to the loopback interface, plus shared
-// memory for bulk data between processes on this host. Discovery is unicast to 127.0.0.1
-// because the loopback interface carries no multicast.
+// memory for bulk data between processes on this host; with drop_fragments_percent, Fast DDS's
+// lossy test UDPv4 transport alone. Discovery is unicast to 127.0.0.1 because the loopback
+// interface carries no multicast.
 void ConfigureLocalhostTransports(const DdsOptions& options, f::DomainParticipantQos* qos) {
   qos->transport().use_builtin_transports = false;
+  const auto on_loopback = [&options](eprosima::fastdds::rtps::SocketTransportDescriptor& udp) {
+    udp.interfaceWhiteList.push_back("127.0.0.1");
+    udp.maxInitialPeersRange = static_cast<uint32_t>(options.max_local_participants);
+  };
   if (options.drop_fragments_percent > 0) {
     auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
     lossy->dropDataFragMessagesPercentage = static_cast<uint8_t>(options.drop_fragments_percent);
-    lossy->interfaceWhiteList.push_back("127.0.0.1");
-    lossy->maxInitialPeersRange = static_cast<uint32_t>(options.max_local_participants);
+    on_loopback(*lossy);
     qos->transport().user_transports.push_back(lossy);
     // Participants of one process would otherwise hand samples over in memory, past the loss.
     eprosima::fastrtps::LibrarySettingsAttributes library;
@@ -74,8 +78,7 @@ void ConfigureLocalhostTransports(const DdsOptions& options, f::DomainParticipan
     eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
   } else {
     auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-    udp->interfaceWhiteList.push_back("127.0.0.1");
-    udp->maxInitialPeersRange = static_cast<uint32_t>(options.max_local_participants);
+    on_loopback(*udp);
     qos->transport().user_transports.push_back(
         std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
     qos->transport().user_transports.push_back(udp);

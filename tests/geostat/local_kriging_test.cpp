@@ -165,6 +165,41 @@ TEST(LocalKriging, ReadingsAddedOneByOneGiveTheBatchMaps) {
   }
 }
 
+TEST(LocalKriging, ABatchReKrigsTheCellsAroundItsReadingsNotTheRowsBetween) {
+  const std::vector<Reading> readings = RandomReadings(2000, 400.0, 100.0, 13);
+  const GridSpec grid = Grid(80, 20, 5.0);
+  const VariogramModel model = Model(ModelType::kSpherical, 0.0001, 0.006, 60);
+  NeighbourhoodOptions neighbourhood;
+  neighbourhood.nmax = 16;
+  // Two readings on the same rows at the two ends of the field.
+  const Reading west{20.0, 50.0, 0.3}, east{380.0, 50.0, 0.1};
+  const auto cells_of = [&](const std::vector<Reading>& added) {
+    auto engine = LocalKriging::Create(grid, model, readings, {}, neighbourhood);
+    EXPECT_TRUE(engine.ok());
+    auto update = (*engine)->AddAll(added);
+    EXPECT_TRUE(update.ok());
+    return update->cells;
+  };
+  const size_t alone = cells_of({west}) + cells_of({east});
+  const size_t together = cells_of({west, east});
+  EXPECT_GT(alone, 0u);
+  EXPECT_LE(together, alone);
+  EXPECT_LT(together, grid.cells() / 4);
+  // And the maps are those of kriging everything at once.
+  auto engine = LocalKriging::Create(grid, model, readings, {}, neighbourhood);
+  ASSERT_TRUE(engine.ok());
+  ASSERT_TRUE((*engine)->AddAll({west, east}).ok());
+  std::vector<Reading> all = readings;
+  all.push_back(west);
+  all.push_back(east);
+  auto batch = LocalKriging::Create(grid, model, all, {}, neighbourhood);
+  ASSERT_TRUE(batch.ok());
+  for (size_t g = 0; g < grid.cells(); ++g) {
+    EXPECT_NEAR((*engine)->estimate()[g], (*batch)->estimate()[g], 1e-10) << g;
+    EXPECT_NEAR((*engine)->variance()[g], (*batch)->variance()[g], 1e-10) << g;
+  }
+}
+
 TEST(LocalKriging, AReadingAtALocationMergesAndReKrigsTheCellsThatUseIt) {
   std::vector<Reading> readings = RandomReadings(300, 100.0, 100.0, 5);
   const GridSpec grid = Grid(20, 20, 5.0);

@@ -13,6 +13,9 @@ namespace {
 
 // Rows per worker chunk: a row is hundreds of cells, each a small system.
 constexpr size_t kRowsPerChunk = 2;
+// Two spans of a row closer than this many cells are walked as one: a walk's first cell costs
+// a factorisation, a few times a cell reached by updates.
+constexpr int kJoinGapCells = 4;
 
 // The merge bucket of a coordinate: buckets of merge_distance_m, or the coordinate's own bits
 // when only identical positions merge.
@@ -194,7 +197,7 @@ double LocalKriging::ReachOfAnyCell2() const {
 }
 
 void LocalKriging::MarkChangedCells(double px, double py, bool merged, double reach2,
-                                    std::vector<RowSpan>* spans) const {
+                                    std::vector<RowSpan>* marks) const {
   const double max2 = neighbourhood_.maxdist_m * neighbourhood_.maxdist_m;
   // The rows and columns within reach of any cell's neighbourhood, then in each row the span
   // from the first to the last cell whose neighbourhood the location enters (a new location
@@ -214,16 +217,34 @@ void LocalKriging::MarkChangedCells(double px, double py, bool merged, double re
   for (int row = row_begin; row < row_end; ++row) {
     const double dy = grid_.CentreY(row) - py;
     const size_t first = static_cast<size_t>(row) * static_cast<size_t>(grid_.width);
-    RowSpan& span = (*spans)[static_cast<size_t>(row)];
+    RowSpan span{row, -1, -1};
     for (int col = col_begin; col < col_end; ++col) {
       const double dx = grid_.CentreX(col) - px;
       const double d2 = dx * dx + dy * dy;
       const double cell_reach2 = reach2_[first + static_cast<size_t>(col)];
       if (!(d2 <= max2 && (merged ? d2 <= cell_reach2 : d2 < cell_reach2))) continue;
-      if (span.col_begin < 0 || col < span.col_begin) span.col_begin = col;
-      span.col_end = std::max(span.col_end, col + 1);
+      if (span.col_begin < 0) span.col_begin = col;
+      span.col_end = col + 1;
+    }
+    if (span.col_begin >= 0) marks->push_back(span);
+  }
+}
+
+std::vector<LocalKriging::RowSpan> LocalKriging::JoinSpans(std::vector<RowSpan> marks) {
+  std::sort(marks.begin(), marks.end(), [](const RowSpan& a, const RowSpan& b) {
+    return a.row != b.row ? a.row < b.row : a.col_begin < b.col_begin;
+  });
+  std::vector<RowSpan> spans;
+  for (const RowSpan& m : marks) {
+    // Overlapping, or apart by less than a walk's restart costs: one walk along the row.
+    if (!spans.empty() && spans.back().row == m.row &&
+        m.col_begin <= spans.back().col_end + kJoinGapCells) {
+      spans.back().col_end = std::max(spans.back().col_end, m.col_end);
+    } else {
+      spans.push_back(m);
     }
   }
+  return spans;
 }
 
 StatusOr<LocalUpdate> LocalKriging::Add(const Reading& reading) { return AddAll({reading}); }
@@ -235,24 +256,22 @@ StatusOr<LocalUpdate> LocalKriging::AddAll(const std::vector<Reading>& readings)
     }
   }
   LocalUpdate update;
-  std::vector<RowSpan> by_row(static_cast<size_t>(grid_.height));
-  for (int row = 0; row < grid_.height; ++row) by_row[static_cast<size_t>(row)] = {row, -1, -1};
   // The cells' neighbourhoods before the readings judge each of them: a neighbourhood only
   // shrinks as locations join, so that marks every cell the readings change (and perhaps a few
-  // more).
+  // more). Each reading marks a span per row around it; readings apart in one row stay apart,
+  // so that a batch costs the cells around its readings, not whole rows between them.
   const double reach2 = ReachOfAnyCell2();
+  std::vector<RowSpan> marks;
   for (const Reading& r : readings) {
     bool merged = false;
     const size_t location = StoreReading(r, &merged);
     update.merged = update.merged || merged;
-    MarkChangedCells(loc_x_[location], loc_y_[location], merged, reach2, &by_row);
+    MarkChangedCells(loc_x_[location], loc_y_[location], merged, reach2, &marks);
   }
   search_->Grow(loc_x_.size());
-  std::vector<RowSpan> spans;
-  for (const RowSpan& span : by_row) {
-    if (span.col_begin < 0) continue;
+  const std::vector<RowSpan> spans = JoinSpans(std::move(marks));
+  for (const RowSpan& span : spans) {
     update.cells += static_cast<size_t>(span.col_end - span.col_begin);
-    spans.push_back(span);
   }
   if (update.cells > grid_.cells() / 2) {
     update.cells = grid_.cells();

@@ -103,10 +103,12 @@ class LocalKriging {
   LocationCovariances Covariances() const;
   // The squared radius within which a location changes some cell's neighbourhood.
   double ReachOfAnyCell2() const;
-  // Adds to `spans` (one per row, indexed by row; col_begin < 0 when empty) the cells whose
-  // neighbourhood a location at (x, y) enters, or, `merged`, already holds.
+  // Appends to `marks` a span per row around the cells whose neighbourhood a location at (x, y)
+  // enters, or, `merged`, already holds.
   void MarkChangedCells(double x, double y, bool merged, double reach2,
-                        std::vector<RowSpan>* spans) const;
+                        std::vector<RowSpan>* marks) const;
+  // The marks by row and column, overlapping or nearly touching ones joined.
+  static std::vector<RowSpan> JoinSpans(std::vector<RowSpan> marks);
 
   GridSpec grid_;
   VariogramModel model_;

@@ -14,6 +14,7 @@ bool FloodBenchOptions::IsValid(std::string* error) const {
       .Range("honest_agents", honest_agents, 1, 256)
       .Range("honest_grid_cells", honest_grid_cells, 2, 1000)
       .AtLeast("samples", samples, 1)
+      .Range("honest_pause_ms", honest_pause_ms, 0, 60000)
       .AtLeast("flood_readings", flood_readings, 0)
       .Range("flood_grid_cells", flood_grid_cells, 2, 1000)
       .Positive("flood_rate_per_s", flood_rate_per_s)

@@ -72,6 +72,8 @@ struct HonestAgent {
   int col = 0, row = 0;
   uint32_t seq = 0;
   Clock::time_point sent;
+  Clock::time_point next;  // when it sends its next reading, once `due`
+  bool due = false;
   bool waiting = false;
   bool mapped = false;  // a map of the honest session holds its newest reading
 };
@@ -105,6 +107,8 @@ class FloodRun {
  private:
   Status Announce();
   Status SendHonest(HonestAgent& a);
+  // The agents whose walk to their goal is over send their next reading.
+  Status SendDueHonest(Phase& phase);
   Status SendDueFlood(Phase& phase);
   void TakeMaps(Phase& phase);
   Status TakeGoals(Phase& phase);
@@ -210,10 +214,22 @@ Status FloodRun::Announce() {
 
 Status FloodRun::SendHonest(HonestAgent& a) {
   a.sent = Clock::now();
+  a.due = false;
   a.waiting = true;
   a.mapped = false;
   return readings_->Write(
       Reading(honest_, a.id, ++a.seq, honest_.grid.CentreX(a.col), honest_.grid.CentreY(a.row)));
+}
+
+Status FloodRun::SendDueHonest(Phase& phase) {
+  const auto now = Clock::now();
+  // Beside the flood the honest agents keep walking until it is over.
+  const bool more =
+      !phase.timed_enough || (phase.flooding && phase.flood_sent < options_.flood_readings);
+  for (HonestAgent& a : team_) {
+    if (a.due && now >= a.next && more) BIONIC_RETURN_IF_ERROR(SendHonest(a));
+  }
+  return Status::Ok();
 }
 
 // As many flood readings as the rate allows by now.
@@ -239,7 +255,8 @@ void FloodRun::TakeMaps(Phase& phase) {
         for (HonestAgent& a : team_) {
           if (a.id != t.agent_id() || a.mapped || t.agent_seq() != a.seq || !a.waiting) continue;
           a.mapped = true;
-          if (static_cast<int>(phase.honest_maps.size()) < options_.samples) {
+          if (phase.flooding ||
+              (a.seq > 1 && static_cast<int>(phase.honest_maps.size()) < options_.samples)) {
             phase.honest_maps.push_back(Ms(Clock::now() - a.sent));
           }
         }
@@ -259,16 +276,20 @@ Status FloodRun::TakeGoals(Phase& phase) {
     for (HonestAgent& a : team_) {
       if (a.id != s.data.agent_id() || !a.waiting || s.data.for_agent_seq() != a.seq) continue;
       a.waiting = false;
-      if (static_cast<int>(phase.round_trips.size()) < options_.samples) {
+      // Alone, the first `samples` after each agent's first (which waits for the services to
+      // settle after their start); beside the flood, every round trip while it lasts.
+      const bool timed =
+          phase.flooding ||
+          (a.seq > 1 && static_cast<int>(phase.round_trips.size()) < options_.samples);
+      if (timed) {
         phase.round_trips.push_back(Ms(Clock::now() - a.sent));
       }
       a.col = s.data.waypoint().col();
       a.row = s.data.waypoint().row();
       phase.timed_enough = static_cast<int>(phase.round_trips.size()) >= options_.samples;
-      // Beside the flood the honest agents keep walking until it is over.
-      if (!phase.timed_enough || (phase.flooding && phase.flood_sent < options_.flood_readings)) {
-        BIONIC_RETURN_IF_ERROR(SendHonest(a));
-      }
+      // The walk to the goal, as a person would, before the next reading.
+      a.due = true;
+      a.next = Clock::now() + std::chrono::milliseconds(options_.honest_pause_ms);
     }
   }
   return Status::Ok();
@@ -284,6 +305,7 @@ Status FloodRun::RunPhase(bool flooding, std::ostream& out) {
                                               phase.flood_mapped < phase.flood_sent_at.size()))) {
     if (Clock::now() > deadline) return Status::DeadlineExceeded("the loop stalled");
     if (flooding) BIONIC_RETURN_IF_ERROR(SendDueFlood(phase));
+    BIONIC_RETURN_IF_ERROR(SendDueHonest(phase));
     wakeup_.Wait(std::chrono::milliseconds(5));
     (void)states_->AssertLiveliness();
     TakeMaps(phase);

@@ -1,9 +1,10 @@
 // `bionic bench flood`: whether a session is served in its own time. Starts kriging and the
 // planner as processes on a private DDS domain; this process plays an honest session (a few
-// agents, each sending a reading and waiting for the goal that answers it) and, in a second
-// phase, a flooding session beside it: one big grid and readings published as fast as a rate
-// allows, anywhere in their cells (GPS positions). It prints the honest round trip's p50/p95
-// alone and beside the flood, the flood's reading-to-map latency and the services' memory.
+// agents, each sending a reading, waiting for the goal that answers it and walking there for a
+// while before the next) and, in a second phase, a flooding session beside it: one big grid and
+// readings published as fast as a rate allows, anywhere in their cells (GPS positions). It
+// prints the honest round trip's p50/p95 alone and over the whole flood, the flood's
+// reading-to-map latency and the services' memory.
 #pragma once
 
 #include <ostream>
@@ -16,7 +17,11 @@ namespace bionic::bench {
 struct FloodBenchOptions {
   int honest_agents = 4;
   int honest_grid_cells = 100;  // square grid of 1 m cells
-  int samples = 200;            // honest round trips timed in each phase
+  // Alone: round trips timed. Beside the flood every round trip is timed while it lasts (at
+  // least this many).
+  int samples = 200;
+  // An honest agent's walk from its goal's arrival to its next reading (ms), as a person's.
+  int honest_pause_ms = 250;
   int flood_readings = 20000;
   int flood_grid_cells = 500;  // square grid, 4 m cells: 250,000 cells
   double flood_rate_per_s = 100.0;

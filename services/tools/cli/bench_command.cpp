@@ -91,7 +91,11 @@ void AddFloodBench(CLI::App* bench, CommandContext& context) {
       "flood", "An honest session's round trips alone and beside a session that floods readings");
   f->add_option("--honest-agents", flood->honest_agents, "Agents of the honest session")
       ->capture_default_str();
-  f->add_option("--samples", flood->samples, "Honest round trips timed per phase")
+  f->add_option("--samples", flood->samples,
+                "Honest round trips timed alone (beside the flood: all, at least this many)")
+      ->capture_default_str();
+  f->add_option("--pause-ms", flood->honest_pause_ms,
+                "An honest agent's walk between its goal and its next reading (ms)")
       ->capture_default_str();
   f->add_option("--readings", flood->flood_readings, "Readings the flood sends")
       ->capture_default_str();

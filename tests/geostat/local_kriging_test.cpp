@@ -283,7 +283,7 @@ TEST(LocalKriging, RefusesBadOptionsAndInput) {
   EXPECT_EQ((*engine)->readings(), readings.size());
 }
 
-TEST(NeighbourSearch, FindsTheNearestInDistanceThenIndexOrder) {
+TEST(NeighbourSearch, FindsTheNearestInDistanceThenIndexOrderWithOrWithoutABound) {
   std::mt19937 random(3);
   std::uniform_int_distribution<int> coordinate(0, 20);
   std::vector<double> x, y;
@@ -313,6 +313,16 @@ TEST(NeighbourSearch, FindsTheNearestInDistanceThenIndexOrder) {
           ASSERT_EQ(found.size(), all.size());
           for (size_t i = 0; i < all.size(); ++i) {
             EXPECT_EQ(found[i].index, all[i].index) << qx << "," << qy << " k=" << k;
+          }
+          // A bound too tight, just enough, loose, beyond maxdist, or none: the same.
+          for (double bound : {0.5, 2.0, 3.0, 4.0, 6.0, 100.0, kInf}) {
+            search.NearestWithin(qx, qy, k, maxdist, bound, &found);
+            ASSERT_EQ(found.size(), all.size()) << bound;
+            for (size_t i = 0; i < all.size(); ++i) {
+              EXPECT_EQ(found[i].index, all[i].index)
+                  << qx << "," << qy << " k=" << k << " bound " << bound;
+              EXPECT_EQ(found[i].distance2, all[i].distance2);
+            }
           }
         }
       }

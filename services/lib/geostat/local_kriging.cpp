@@ -162,7 +162,18 @@ Status LocalKriging::KrigeSpans(const std::vector<RowSpan>& spans) {
         const size_t g = static_cast<size_t>(span.row) * static_cast<size_t>(grid_.width) +
                          static_cast<size_t>(col);
         const double x = grid_.CentreX(col);
-        search_->Nearest(x, y, nmax, neighbourhood_.maxdist_m, &neighbours);
+        if (col == span.col_begin) {
+          search_->Nearest(x, y, nmax, neighbourhood_.maxdist_m, &neighbours);
+        } else {
+          // The previous cell's neighbours are all within its farthest one's distance plus the
+          // step from it (a little more, for rounding); with fewer than nmax of them, maxdist
+          // bounds the search.
+          const double bound =
+              neighbours.size() == nmax
+                  ? (std::sqrt(neighbours.back().distance2) + grid_.cell_size_m) * (1.0 + 1e-9)
+                  : std::numeric_limits<double>::infinity();
+          search_->NearestWithin(x, y, nmax, neighbourhood_.maxdist_m, bound, &neighbours);
+        }
         reach2_[g] = neighbours.size() == neighbourhood_.nmax
                          ? neighbours.back().distance2
                          : std::numeric_limits<double>::infinity();

@@ -33,9 +33,30 @@ constexpr size_t kLeafSize = 16;
 // costs O(n log n) once per that many additions; the scan costs at most that many distances.
 constexpr size_t kMinRecent = 64;
 
-bool Closer(const Neighbour& a, const Neighbour& b) {
+// A lambda rather than a function, so that the sorts inline it (a function pointer is called
+// for every comparison).
+constexpr auto Closer = [](const Neighbour& a, const Neighbour& b) {
   return a.distance2 < b.distance2 || (a.distance2 == b.distance2 && a.index < b.index);
-}
+};
+
+// A nanoflann result set of every location strictly nearer than a radius, straight into the
+// caller's neighbours and unordered: no per-point insertion into a sorted list, which is what a
+// k-nearest search of tens of neighbours spends its time on.
+class WithinRadius {
+ public:
+  WithinRadius(double radius2, std::vector<Neighbour>* out) : radius2_(radius2), out_(out) {}
+  size_t size() const { return out_->size(); }
+  bool full() const { return true; }
+  bool addPoint(double distance2, uint32_t index) {
+    if (distance2 < radius2_) out_->push_back({index, distance2});
+    return true;
+  }
+  double worstDist() const { return radius2_; }
+
+ private:
+  double radius2_;
+  std::vector<Neighbour>* out_;
+};
 
 }  // namespace
 
@@ -124,6 +145,46 @@ void NeighbourSearch::Nearest(double x, double y, size_t k, double max_distance_
     std::sort(out->begin(), out->end(), Closer);
   }
   if (out->size() > k) out->resize(k);
+}
+
+void NeighbourSearch::NearestWithin(double x, double y, size_t k, double max_distance_m,
+                                    double bound_m, std::vector<Neighbour>* out) const {
+  const double max2 = max_distance_m * max_distance_m;
+  const double bound2 = bound_m * bound_m;
+  // Every location within maxdist when the bound reaches beyond it; else every one within the
+  // bound (radius searches take those strictly nearer than their radius).
+  const double radius2 =
+      std::nextafter(std::min(bound2, max2), std::numeric_limits<double>::infinity());
+  const Index& index = *index_;
+  if (k == 0 || index.size == 0 || !std::isfinite(radius2)) {
+    Nearest(x, y, k, max_distance_m, out);
+    return;
+  }
+  out->clear();
+  if (index.cloud.count > 0) {
+    const double query[2] = {x, y};
+    WithinRadius within(radius2, out);
+    index.tree->findNeighbors(within, query, nanoflann::SearchParams(32, 0.0f, false));
+  }
+  for (size_t i = index.cloud.count; i < index.size; ++i) {
+    const double dx = index.x[i] - x, dy = index.y[i] - y;
+    const double d2 = dx * dx + dy * dy;
+    if (d2 < radius2) out->push_back({static_cast<uint32_t>(i), d2});
+  }
+  // Beyond maxdist only when the radius is the bound's (and then nothing here is beyond it).
+  if (out->size() < k && bound2 < max2) {
+    // Fewer than k within the bound: it was too tight to tell.
+    Nearest(x, y, k, max_distance_m, out);
+    return;
+  }
+  // Every location left out is farther than every one kept: the k nearest are among these, and
+  // so are all that tie with the k-th.
+  if (out->size() > k) {
+    std::nth_element(out->begin(), out->begin() + static_cast<std::ptrdiff_t>(k - 1), out->end(),
+                     Closer);
+    out->resize(k);
+  }
+  std::sort(out->begin(), out->end(), Closer);
 }
 
 size_t NeighbourSearch::MemoryBytes() const {

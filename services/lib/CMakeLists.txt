@@ -15,7 +15,8 @@ target_include_directories(bionic_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIR
 # Geostatistics: variogram models, the empirical variogram, the Ceres fit, Ordinary Kriging.
 add_library(bionic_geostat STATIC
   geostat/variogram_model.cpp geostat/empirical_variogram.cpp geostat/variogram_fit.cpp
-  geostat/ordinary_kriging.cpp geostat/ordinary_kriging_covariances.cpp
+  geostat/ordinary_kriging.cpp geostat/ordinary_kriging_engine.cpp
+  geostat/ordinary_kriging_covariances.cpp
   geostat/ordinary_kriging_kernel_sums.cpp
   geostat/ordinary_kriging_factor.cpp geostat/neighbour_search.cpp geostat/neighbourhood_system.cpp
   geostat/local_kriging.cpp geostat/live_kriging.cpp geostat/kriging_footprint.cpp

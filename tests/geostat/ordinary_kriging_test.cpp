@@ -3,6 +3,7 @@
 #include "support/variogram_models.h"
 
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>

@@ -9,19 +9,18 @@
 
 #include "core/parallel.h"
 #include "geostat/covariance_kernels.h"
-#include "geostat/ordinary_kriging.h"
 #include "geostat/ordinary_kriging_internal.h"
 
 namespace bionic::geostat {
 
 using namespace ordinary_kriging_internal;  // NOLINT: the engine's own pass sizes
 
-double OrdinaryKriging::TargetVariance() const {
+double OrdinaryKriging::Engine::TargetVariance() const {
   return options_.duplicates == DuplicatePolicy::kMeasurementError ? model_.psill : model_.sill();
 }
 
-void OrdinaryKriging::TargetCovariances(const double* dx, const double* dy, size_t count,
-                                        double* out) const {
+void OrdinaryKriging::Engine::TargetCovariances(const double* dx, const double* dy, size_t count,
+                                                double* out) const {
   double h[kChunk];
   // Exact interpolation: a target on a data location sees the full sill; with measurement
   // error, only the continuous part.
@@ -36,12 +35,12 @@ void OrdinaryKriging::TargetCovariances(const double* dx, const double* dy, size
   }
 }
 
-double OrdinaryKriging::Support() const {
+double OrdinaryKriging::Engine::Support() const {
   return model_.type == ModelType::kSpherical ? model_.range
                                               : std::numeric_limits<double>::infinity();
 }
 
-OrdinaryKriging::Reach OrdinaryKriging::ReachFor(double x, double y) const {
+OrdinaryKriging::Engine::Reach OrdinaryKriging::Engine::ReachFor(double x, double y) const {
   Reach box;
   box.col_end = grid_.width;
   box.row_end = grid_.height;
@@ -68,7 +67,7 @@ OrdinaryKriging::Reach OrdinaryKriging::ReachFor(double x, double y) const {
   return box;
 }
 
-OrdinaryKriging::LocationKernel OrdinaryKriging::KernelFor(double x, double y) {
+OrdinaryKriging::Engine::LocationKernel OrdinaryKriging::Engine::KernelFor(double x, double y) {
   LocationKernel kernel;
   int col, row;
   if (AtCellCentre(x, y, &col, &row)) {
@@ -88,7 +87,7 @@ OrdinaryKriging::LocationKernel OrdinaryKriging::KernelFor(double x, double y) {
   return kernel;
 }
 
-OrdinaryKriging::CovarianceBox OrdinaryKriging::AddBox(double x, double y) {
+OrdinaryKriging::Engine::CovarianceBox OrdinaryKriging::Engine::AddBox(double x, double y) {
   const Reach reach = ReachFor(x, y);
   CovarianceBox box;
   box.row_begin = reach.row_begin;
@@ -117,7 +116,7 @@ OrdinaryKriging::CovarianceBox OrdinaryKriging::AddBox(double x, double y) {
   return box;
 }
 
-void OrdinaryKriging::KernelRow(size_t i, int row_begin, int row_end, double* out) const {
+void OrdinaryKriging::Engine::KernelRow(size_t i, int row_begin, int row_end, double* out) const {
   const size_t w = static_cast<size_t>(grid_.width);
   const size_t first = static_cast<size_t>(row_begin) * w;
   const size_t count = static_cast<size_t>(row_end - row_begin) * w;
@@ -157,7 +156,7 @@ void OrdinaryKriging::KernelRow(size_t i, int row_begin, int row_end, double* ou
   }
 }
 
-void OrdinaryKriging::BuildKernels() {
+void OrdinaryKriging::Engine::BuildKernels() {
   const int w = grid_.width, h = grid_.height;
   const size_t stride = static_cast<size_t>(2 * w - 1);
   offset_table_.assign(stride * static_cast<size_t>(2 * h - 1), 0.0);
@@ -199,8 +198,8 @@ void OrdinaryKriging::BuildKernels() {
   });
 }
 
-void OrdinaryKriging::KernelSum(const double* coefficient, size_t count, int row_begin, int row_end,
-                                double* out, const double* append) {
+void OrdinaryKriging::Engine::KernelSum(const double* coefficient, size_t count, int row_begin,
+                                        int row_end, double* out, const double* append) {
   const size_t w = static_cast<size_t>(grid_.width);
   const size_t stride = 2 * w - 1;
   const size_t cells = static_cast<size_t>(row_end - row_begin) * w;
@@ -295,7 +294,8 @@ void OrdinaryKriging::KernelSum(const double* coefficient, size_t count, int row
   }
 }
 
-void OrdinaryKriging::KernelBlock(int row_begin, int row_end, size_t skip, RowMatrix* block) const {
+void OrdinaryKriging::Engine::KernelBlock(int row_begin, int row_end, size_t skip,
+                                          RowMatrix* block) const {
   const size_t cells = static_cast<size_t>(row_end - row_begin) * static_cast<size_t>(grid_.width);
   block->resize(static_cast<Eigen::Index>(n_ - skip), static_cast<Eigen::Index>(cells));
   for (size_t i = skip; i < n_; ++i) {

@@ -5,11 +5,11 @@
 #include <cmath>
 
 #include "core/parallel.h"
-#include "geostat/ordinary_kriging.h"
+#include "geostat/ordinary_kriging_internal.h"
 
 namespace bionic::geostat {
 
-void OrdinaryKriging::EnsureCapacity(size_t locations) {
+void OrdinaryKriging::Engine::EnsureCapacity(size_t locations) {
   if (locations <= capacity_) return;
   size_t target = std::max<size_t>(
       {locations, 64, capacity_ + capacity_ / 2, capacity_ == 0 ? options_.reserve_locations : 0});
@@ -30,7 +30,7 @@ void OrdinaryKriging::EnsureCapacity(size_t locations) {
   capacity_ = target;
 }
 
-bool OrdinaryKriging::Factorize(const std::vector<size_t>& first) {
+bool OrdinaryKriging::Engine::Factorize(const std::vector<size_t>& first) {
   const size_t n = n_;
   // Rows [j, end[j]) of column j are inside the envelope; below them C is exactly 0.
   std::vector<size_t> end(n);
@@ -58,8 +58,8 @@ bool OrdinaryKriging::Factorize(const std::vector<size_t>& first) {
 // Left-looking blocked Cholesky that keeps to the envelope: a block column is updated from the
 // columns [first, k0) its rows reach, and only the rows [k0, end) that reach it are computed.
 // Outside the envelope L is zero, as C is.
-bool OrdinaryKriging::FactorizeEnvelope(const std::vector<size_t>& first,
-                                        const std::vector<size_t>& end) {
+bool OrdinaryKriging::Engine::FactorizeEnvelope(const std::vector<size_t>& first,
+                                                const std::vector<size_t>& end) {
   const size_t n = n_;
   if (first[n - 1] == 0) {
     // No envelope to keep to: Eigen's dense factorisation.
@@ -88,7 +88,8 @@ bool OrdinaryKriging::FactorizeEnvelope(const std::vector<size_t>& first,
   return true;
 }
 
-void OrdinaryKriging::SolveBlock(Eigen::MatrixXd* v, double* q, double* s1, double* s2) const {
+void OrdinaryKriging::Engine::SolveBlock(Eigen::MatrixXd* v, double* q, double* s1,
+                                         double* s2) const {
   const size_t n = n_;
   factor_.topLeftCorner(n, n).triangularView<Eigen::Lower>().solveInPlace(*v);
   const auto u = u_.head(n);
@@ -104,8 +105,8 @@ void OrdinaryKriging::SolveBlock(Eigen::MatrixXd* v, double* q, double* s1, doub
 // `skip` of K are zero, so those of V = L⁻¹K are zero too, and row i of L is zero left of
 // first[i] (non-decreasing). Row blocks of L are solved in turn, each after subtracting the band
 // of solved rows on its left: the work is the band's area, not the triangle's.
-void OrdinaryKriging::SolveBandedBlock(size_t skip, const std::vector<size_t>& first, int row_begin,
-                                       RowMatrix* v) {
+void OrdinaryKriging::Engine::SolveBandedBlock(size_t skip, const std::vector<size_t>& first,
+                                               int row_begin, RowMatrix* v) {
   const size_t n = n_;
   constexpr size_t kRows = 64;
   if (skip == 0 && first[n - 1] == 0) {
@@ -143,7 +144,7 @@ void OrdinaryKriging::SolveBandedBlock(size_t skip, const std::vector<size_t>& f
   }
 }
 
-std::vector<size_t> OrdinaryKriging::SortLocationsByY() {
+std::vector<size_t> OrdinaryKriging::Engine::SortLocationsByY() {
   std::vector<size_t> order(n_);
   for (size_t i = 0; i < n_; ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
@@ -152,7 +153,7 @@ std::vector<size_t> OrdinaryKriging::SortLocationsByY() {
   return order;
 }
 
-void OrdinaryKriging::PermuteLocations(const std::vector<size_t>& order) {
+void OrdinaryKriging::Engine::PermuteLocations(const std::vector<size_t>& order) {
   auto permute = [&](auto& values) {
     const auto before = values;
     for (size_t i = 0; i < order.size(); ++i) values[i] = before[order[i]];

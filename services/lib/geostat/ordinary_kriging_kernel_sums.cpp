@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <vector>
 
-#include "geostat/ordinary_kriging.h"
 #include "geostat/ordinary_kriging_internal.h"
 
 namespace bionic::geostat {
@@ -285,9 +284,9 @@ class CentreKernelSumPass {
 
 }  // namespace
 
-void OrdinaryKriging::CentreKernelSums(const double* const* coefficients, size_t m, size_t count,
-                                       int row_begin, int row_end, double* out,
-                                       size_t out_stride) const {
+void OrdinaryKriging::Engine::CentreKernelSums(const double* const* coefficients, size_t m,
+                                               size_t count, int row_begin, int row_end,
+                                               double* out, size_t out_stride) const {
   CentreKernelSumPass pass(kernels_, offset_table_.data(), grid_.width, grid_.height, coefficients,
                            m, row_begin, row_end, out, out_stride);
   pass.Run(count);

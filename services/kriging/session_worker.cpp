@@ -3,12 +3,10 @@
 #include <cassert>
 #include <chrono>
 
-#include "core/thread_priority.h"
-
 namespace bionic::kriging {
 
 SessionWorker::SessionWorker(std::function<void()> done)
-    : done_(std::move(done)), thread_([this] { Loop(); }) {}
+    : done_(std::move(done)), thread_([this] { Loop(/*lowered=*/false); }) {}
 
 SessionWorker::~SessionWorker() {
   {
@@ -18,15 +16,21 @@ SessionWorker::~SessionWorker() {
   }
   changed_.SignalAll();
   thread_.join();
+  if (lowered_thread_.joinable()) lowered_thread_.join();
 }
 
 void SessionWorker::Start(std::function<void()> job) {
+  bool lowered = false;
   {
     MutexLock lock(&mutex_);
     assert(!started_);
     job_ = std::move(job);
     started_ = true;
-    finished_ = false;
+    taken_ = finished_ = false;
+    job_lowered_ = lowered = work_.heavy();
+  }
+  if (lowered && !lowered_thread_.joinable()) {
+    lowered_thread_ = std::thread([this] { Loop(/*lowered=*/true); });
   }
   changed_.SignalAll();
 }
@@ -41,6 +45,11 @@ bool SessionWorker::finished() const {
   return started_ && finished_;
 }
 
+bool SessionWorker::heavy() const {
+  MutexLock lock(&mutex_);
+  return work_.heavy();
+}
+
 void SessionWorker::Collect() {
   MutexLock lock(&mutex_);
   assert(started_ && finished_);
@@ -52,24 +61,28 @@ void SessionWorker::Wait() {
   changed_.Wait(lock, [&]() REQUIRES(mutex_) { return !started_ || finished_; });
 }
 
-void SessionWorker::Loop() {
+void SessionWorker::Loop(bool lowered) {
+  if (lowered) LowerThisThreadPriority(kHeavySessionNice);
   for (;;) {
     std::function<void()> job;
     {
       MutexLock lock(&mutex_);
-      changed_.Wait(lock, [&]() REQUIRES(mutex_) { return stop_ || (started_ && !finished_); });
+      changed_.Wait(lock, [&]() REQUIRES(mutex_) {
+        return stop_ || (started_ && !taken_ && job_lowered_ == lowered);
+      });
       if (stop_) return;
+      taken_ = true;
       job = std::move(job_);
     }
     const auto began = std::chrono::steady_clock::now();
     job();
-    // A long update marks a heavy session: its later ones yield to the others' short ones.
-    if (std::chrono::steady_clock::now() - began >= kHeavySessionWork) {
-      LowerThisThreadPriority(kHeavySessionNice);
-    }
+    const auto took = std::chrono::steady_clock::now() - began;
     {
       MutexLock lock(&mutex_);
       finished_ = true;
+      // A long update marks a heavy session: its later ones yield to the others' short ones,
+      // until a few short ones in a row show that it was one long update, not a heavy session.
+      work_.Record(took);
     }
     changed_.SignalAll();
     if (done_) done_();

@@ -16,7 +16,7 @@ class PlannerLanes::Lane {
  public:
   Lane(const PlannerSessionsOptions& options, bool background, std::function<void()> wake)
       : sessions_(options), wake_(std::move(wake)) {
-    if (background) thread_ = std::thread([this] { Loop(); });
+    if (background) thread_ = std::thread([this] { Loop(/*lowered=*/false); });
   }
 
   ~Lane() {
@@ -27,6 +27,8 @@ class PlannerLanes::Lane {
     }
     changed_.SignalAll();
     thread_.join();
+    // Only thread_ starts it, so it is known by now.
+    if (lowered_thread_.joinable()) lowered_thread_.join();
   }
 
   // `map_version` > 0: the work answers that map, and is passed over if a newer one is posted
@@ -76,13 +78,21 @@ class PlannerLanes::Lane {
     uint64_t map_version = 0;
   };
 
-  void Loop() {
+  // Both threads run this: the work of a light session on the first, of a heavy one on the
+  // lowered one, one piece at a time and in order.
+  void Loop(bool lowered) {
+    if (lowered) LowerThisThreadPriority(kHeavySessionNice);
     for (;;) {
       Queued work;
+      bool plan = false;  // the work plans for a map (not one passed over)
       {
         MutexLock lock(&mutex_);
-        changed_.Wait(lock, [&]() REQUIRES(mutex_) { return stop_ || !queue_.empty(); });
-        if (queue_.empty()) return;  // stopping, and everything handed over is done
+        const auto mine = [&]() REQUIRES(mutex_) {
+          return !queue_.empty() && !busy_ && work_.heavy() == lowered;
+        };
+        changed_.Wait(
+            lock, [&]() REQUIRES(mutex_) { return mine() || (stop_ && queue_.empty() && !busy_); });
+        if (!mine()) return;  // stopping, and everything handed over is done
         work = std::move(queue_.front());
         queue_.pop_front();
         busy_ = true;
@@ -91,17 +101,23 @@ class PlannerLanes::Lane {
         if (work.map_version > 0 && work.map_version < newest_map_posted_) {
           ++maps_passed_over_;
           work.run = [](PlannerSessions&) { return std::vector<msg::GoalAssignment>{}; };
+        } else {
+          plan = work.map_version > 0;
         }
       }
       const auto began = std::chrono::steady_clock::now();
       Run(work.run);
-      // Long plans mark a heavy session: its later work yields to the others' short work.
-      if (std::chrono::steady_clock::now() - began >= kHeavySessionWork) {
-        LowerThisThreadPriority(kHeavySessionNice);
-      }
+      const auto took = std::chrono::steady_clock::now() - began;
       {
         MutexLock lock(&mutex_);
         busy_ = false;
+        // Long work marks a heavy session: its later work yields to the others' short work,
+        // until a few of its plans in a row are short again (the small work between them, an
+        // agent's state, says nothing about its plans).
+        work_.Record(took, /*telling=*/plan);
+        if (work_.heavy() && !lowered_thread_.joinable()) {
+          lowered_thread_ = std::thread([this] { Loop(/*lowered=*/true); });
+        }
       }
       changed_.SignalAll();
     }
@@ -134,10 +150,13 @@ class PlannerLanes::Lane {
   uint64_t newest_map_posted_ GUARDED_BY(mutex_) = 0;
   uint64_t maps_passed_over_ GUARDED_BY(mutex_) = 0;
   bool busy_ GUARDED_BY(mutex_) = false;
+  HeavyWork work_ GUARDED_BY(mutex_);
   bool stop_ GUARDED_BY(mutex_) = false;
   std::vector<msg::GoalAssignment> goals_ GUARDED_BY(mutex_);
   Snapshot snapshot_ GUARDED_BY(mutex_);
   std::thread thread_;  // last: it starts once the members above exist
+  // Started by thread_ (under mutex_) once the session is heavy; joined after thread_.
+  std::thread lowered_thread_;
 };
 
 PlannerLanes::PlannerLanes(const PlannerSessionsOptions& options, bool background,

@@ -4,8 +4,9 @@
 // order the service hands it work; with `background` it runs that work on a thread of its own,
 // and a map still waiting when a newer map of the same session arrives is passed over (the
 // newer one answers each agent's newest reading); once a piece of its work takes
-// kHeavySessionWork or more, the lane's thread yields to the others (core/thread_priority.h).
-// Without it (tests) the work runs at once.
+// kHeavySessionWork or more, the session's work moves to a second thread of the lowest
+// priority (core/thread_priority.h) and yields to the others, until kLightAfterShortWork of its
+// plans in a row are short again. Without it (tests) the work runs at once.
 #pragma once
 
 #include <condition_variable>

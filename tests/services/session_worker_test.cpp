@@ -82,24 +82,59 @@ TEST(SessionWorker, GoingAwayWaitsForTheJobInProgress) {
   opener.join();
 }
 
-// A long update lowers the worker thread's priority for the updates after it; the caller's
-// thread keeps its own.
-TEST(SessionWorker, ALongUpdateMakesTheSessionYieldToTheOthers) {
+// One long piece of work makes a session heavy; only kLightAfterShortWork telling short pieces
+// in a row make it light, and a long one in between starts the count again.
+TEST(HeavyWork, OneLongPieceMakesASessionHeavyUntilShortOnesInARow) {
+  using std::chrono::milliseconds;
+  HeavyWork work;
+  EXPECT_FALSE(work.heavy());
+  work.Record(kHeavySessionWork - milliseconds(1));
+  EXPECT_FALSE(work.heavy());
+  work.Record(kHeavySessionWork);
+  EXPECT_TRUE(work.heavy());
+  for (int i = 0; i + 1 < kLightAfterShortWork; ++i) work.Record(milliseconds(1));
+  work.Record(milliseconds(1), /*telling=*/false);
+  EXPECT_TRUE(work.heavy());
+  work.Record(kHeavySessionWork * 2);
+  for (int i = 0; i + 1 < kLightAfterShortWork; ++i) work.Record(milliseconds(1));
+  EXPECT_TRUE(work.heavy());
+  work.Record(milliseconds(1));
+  EXPECT_FALSE(work.heavy());
+}
+
+// A long update sends the session's later updates to a thread of the lowest priority; a few
+// short ones in a row bring them back to the first thread. The caller's thread keeps its own.
+TEST(SessionWorker, ALongUpdateMakesTheSessionYieldUntilItsUpdatesAreShortAgain) {
   const int caller_nice = ThisThreadNice();
   SessionWorker worker({});
-  int before = -1, after = -1;
-  worker.Start([&] {
-    before = ThisThreadNice();
-    std::this_thread::sleep_for(kHeavySessionWork + std::chrono::milliseconds(10));
-  });
-  worker.Wait();
-  worker.Collect();
-  worker.Start([&] { after = ThisThreadNice(); });
-  worker.Wait();
-  worker.Collect();
-  EXPECT_EQ(before, caller_nice);
-  EXPECT_EQ(after, std::max(caller_nice, kHeavySessionNice));
+  struct Priority {
+    int nice = -1;
+    bool idle_class = false;
+  };
+  const auto run = [&](std::chrono::milliseconds sleep) {
+    Priority p;
+    worker.Start([&] {
+      p = {ThisThreadNice(), ThisThreadIsIdleClass()};
+      std::this_thread::sleep_for(sleep);
+    });
+    worker.Wait();
+    worker.Collect();
+    return p;
+  };
+  const Priority before = run(kHeavySessionWork + std::chrono::milliseconds(10));
+  EXPECT_EQ(before.nice, caller_nice);
+  EXPECT_FALSE(before.idle_class);
+  EXPECT_TRUE(worker.heavy());
+  for (int i = 0; i < kLightAfterShortWork; ++i) {
+    const Priority heavy = run(std::chrono::milliseconds(0));
+    EXPECT_TRUE(heavy.idle_class || heavy.nice >= kHeavySessionNice) << i;
+    EXPECT_EQ(worker.heavy(), i + 1 < kLightAfterShortWork) << i;
+  }
+  const Priority light = run(std::chrono::milliseconds(0));
+  EXPECT_EQ(light.nice, caller_nice);
+  EXPECT_FALSE(light.idle_class);
   EXPECT_EQ(ThisThreadNice(), caller_nice);
+  EXPECT_FALSE(ThisThreadIsIdleClass());
 }
 
 }  // namespace

@@ -18,6 +18,11 @@
         <!-- Unicast discovery probes this many participant ports on 127.0.0.1; the default of
              4 stops the fifth process from being found. -->
         <maxInitialPeersRange>32</maxInitialPeersRange>
+        <!-- A map of a big grid is megabytes of fragments in one burst: at the system default
+             the receiving socket drops most of them. The kernel caps these at
+             net.core.rmem_max and wmem_max (docs/deploy.md). -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="bionic_loopback_udp" is_default_profile="true">

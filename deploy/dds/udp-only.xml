@@ -15,6 +15,11 @@
         <!-- Fast DDS probes this many participant ports per unicast peer; its default of 4
              stops the fifth process on a host from being found. -->
         <maxInitialPeersRange>32</maxInitialPeersRange>
+        <!-- A map of a big grid is megabytes of fragments in one burst: at the system default
+             the receiving socket drops most of them. The kernel caps these at
+             net.core.rmem_max and wmem_max (docs/deploy.md). -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="bionic_udp_only" is_default_profile="true">

@@ -57,6 +57,8 @@ Status RetcodeToStatus(const ReturnCode_t& code, const char* what) {
 
 namespace {
 
+constexpr uint32_t kSocketBufferBytes = 4u << 20;
+
 // Transports for localhost_only: UDPv4 restricted to the loopback interface, plus shared
 // memory for bulk data between processes on this host; with drop_fragments_percent, Fast DDS's
 // lossy test UDPv4 transport alone. Discovery is unicast to 127.0.0.1 because the loopback
@@ -66,6 +68,12 @@ void ConfigureLocalhostTransports(const DdsOptions& options, f::DomainParticipan
   const auto on_loopback = [&options](eprosima::fastdds::rtps::SocketTransportDescriptor& udp) {
     udp.interfaceWhiteList.push_back("127.0.0.1");
     udp.maxInitialPeersRange = static_cast<uint32_t>(options.max_local_participants);
+    // A map of a big grid is megabytes of fragments in one burst; at the system default
+    // (208 KiB on Debian) the receiver's socket drops most of them and the writer repairs them
+    // round after round, holding up the small samples behind them. The kernel caps these at
+    // net.core.rmem_max and wmem_max (docs/deployment.md).
+    udp.receiveBufferSize = kSocketBufferBytes;
+    udp.sendBufferSize = kSocketBufferBytes;
   };
   if (options.drop_fragments_percent > 0) {
     auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
@@ -126,6 +134,13 @@ StatusOr<std::unique_ptr<Participant>> Participant::Create(const DdsOptions& opt
   factory->load_profiles();
   factory->get_default_participant_qos(qos);
   qos.name(options.participant_name);
+  // The builtin UDP transport's sockets, as the loopback one's below, unless a profile chose.
+  if (qos.transport().listen_socket_buffer_size == 0) {
+    qos.transport().listen_socket_buffer_size = kSocketBufferBytes;
+  }
+  if (qos.transport().send_socket_buffer_size == 0) {
+    qos.transport().send_socket_buffer_size = kSocketBufferBytes;
+  }
   if (options.localhost_only) ConfigureLocalhostTransports(options, &qos);
   if (options.fast_discovery) ConfigureFastDiscovery(&qos);
 

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -87,6 +88,7 @@ struct Phase {
   std::vector<Clock::time_point> flood_sent_at;
   size_t flood_mapped = 0;  // readings covered by the newest flood map seen
   bool timed_enough = false;
+  bool walking = true;  // the honest agents send more readings
 };
 
 // One run: the kriging and planner processes, this process's DDS ends, the honest session and
@@ -95,7 +97,9 @@ class FloodRun {
  public:
   explicit FloodRun(const FloodBenchOptions& options)
       : options_(options),
-        honest_(BenchSession("honest", options.honest_grid_cells, 1.0, options.honest_agents)),
+        honest_sessions_{
+            BenchSession("honest-alone", options.honest_grid_cells, 1.0, options.honest_agents),
+            BenchSession("honest", options.honest_grid_cells, 1.0, options.honest_agents)},
         flood_(BenchSession("flood", options.flood_grid_cells, 4.0, options.flood_agents)),
         random_(options.seed) {}
 
@@ -115,7 +119,11 @@ class FloodRun {
   void Print(const Phase& phase, std::ostream& out) const;
 
   const FloodBenchOptions options_;
-  const session::SessionSpec honest_, flood_;
+  // The honest session of each phase: two of the same size and pace, so that both phases time
+  // a session that grows alike.
+  const std::array<session::SessionSpec, 2> honest_sessions_;
+  const session::SessionSpec flood_;
+  const session::SessionSpec* honest_ = &honest_sessions_[0];  // the phase's
   fs::path dir_;
   std::unique_ptr<Subprocess> kriging_, planner_;
   // Before the readers whose callbacks signal it, so that it outlives them.
@@ -165,7 +173,9 @@ Status FloodRun::Start(std::ostream& out) {
   goals_->SetDataCallback(wakeup_.Callback());
   maps_->SetDataCallback(wakeup_.Callback());
 
-  BIONIC_RETURN_IF_ERROR(configs_->Write(session::ConfigFromSpec(honest_)));
+  for (const session::SessionSpec& honest : honest_sessions_) {
+    BIONIC_RETURN_IF_ERROR(configs_->Write(session::ConfigFromSpec(honest)));
+  }
   BIONIC_RETURN_IF_ERROR(configs_->Write(session::ConfigFromSpec(flood_)));
   // Kriging reads the readings; the planner's goals come back on their own topic.
   if (!readings_->WaitForMatched(1, std::chrono::seconds(30)) ||
@@ -195,11 +205,11 @@ Status FloodRun::Start(std::ostream& out) {
 Status FloodRun::Announce() {
   for (const HonestAgent& a : team_) {
     msg::AgentState state;
-    state.session_id(honest_.session_id);
+    state.session_id(honest_->session_id);
     state.agent_id(a.id);
     state.status(msg::AGENT_ACTIVE);
-    state.position().east_m(honest_.grid.CentreX(a.col));
-    state.position().north_m(honest_.grid.CentreY(a.row));
+    state.position().east_m(honest_->grid.CentreX(a.col));
+    state.position().north_m(honest_->grid.CentreY(a.row));
     BIONIC_RETURN_IF_ERROR(states_->Write(state));
   }
   for (const std::string& id : flooders_) {
@@ -218,16 +228,13 @@ Status FloodRun::SendHonest(HonestAgent& a) {
   a.waiting = true;
   a.mapped = false;
   return readings_->Write(
-      Reading(honest_, a.id, ++a.seq, honest_.grid.CentreX(a.col), honest_.grid.CentreY(a.row)));
+      Reading(*honest_, a.id, ++a.seq, honest_->grid.CentreX(a.col), honest_->grid.CentreY(a.row)));
 }
 
 Status FloodRun::SendDueHonest(Phase& phase) {
   const auto now = Clock::now();
-  // Beside the flood the honest agents keep walking until it is over.
-  const bool more =
-      !phase.timed_enough || (phase.flooding && phase.flood_sent < options_.flood_readings);
   for (HonestAgent& a : team_) {
-    if (a.due && now >= a.next && more) BIONIC_RETURN_IF_ERROR(SendHonest(a));
+    if (a.due && now >= a.next && phase.walking) BIONIC_RETURN_IF_ERROR(SendHonest(a));
   }
   return Status::Ok();
 }
@@ -249,16 +256,13 @@ Status FloodRun::SendDueFlood(Phase& phase) {
 
 void FloodRun::TakeMaps(Phase& phase) {
   for (auto& s : maps_->Take()) {
-    if (s.meta.valid_data && s.data.session_id() == honest_.session_id) {
+    if (s.meta.valid_data && s.data.session_id() == honest_->session_id) {
       // Kriging's part of the round trip: the first map whose triggers name the reading.
       for (const msg::MapTrigger& t : s.data.triggers()) {
         for (HonestAgent& a : team_) {
           if (a.id != t.agent_id() || a.mapped || t.agent_seq() != a.seq || !a.waiting) continue;
           a.mapped = true;
-          if (phase.flooding ||
-              (a.seq > 1 && static_cast<int>(phase.honest_maps.size()) < options_.samples)) {
-            phase.honest_maps.push_back(Ms(Clock::now() - a.sent));
-          }
+          if (a.seq > 1) phase.honest_maps.push_back(Ms(Clock::now() - a.sent));
         }
       }
     }
@@ -272,18 +276,12 @@ void FloodRun::TakeMaps(Phase& phase) {
 
 Status FloodRun::TakeGoals(Phase& phase) {
   for (auto& s : goals_->Take()) {
-    if (!s.meta.valid_data || s.data.session_id() != honest_.session_id) continue;
+    if (!s.meta.valid_data || s.data.session_id() != honest_->session_id) continue;
     for (HonestAgent& a : team_) {
       if (a.id != s.data.agent_id() || !a.waiting || s.data.for_agent_seq() != a.seq) continue;
       a.waiting = false;
-      // Alone, the first `samples` after each agent's first (which waits for the services to
-      // settle after their start); beside the flood, every round trip while it lasts.
-      const bool timed =
-          phase.flooding ||
-          (a.seq > 1 && static_cast<int>(phase.round_trips.size()) < options_.samples);
-      if (timed) {
-        phase.round_trips.push_back(Ms(Clock::now() - a.sent));
-      }
+      // Each agent's first round trip waits for the services to settle after their start.
+      if (a.seq > 1) phase.round_trips.push_back(Ms(Clock::now() - a.sent));
       a.col = s.data.waypoint().col();
       a.row = s.data.waypoint().row();
       phase.timed_enough = static_cast<int>(phase.round_trips.size()) >= options_.samples;
@@ -298,11 +296,32 @@ Status FloodRun::TakeGoals(Phase& phase) {
 Status FloodRun::RunPhase(bool flooding, std::ostream& out) {
   Phase phase;
   phase.flooding = flooding;
+  // A session of its own for each phase, from its first reading, and agents that start again.
+  honest_ = &honest_sessions_[flooding ? 1 : 0];
+  for (HonestAgent& a : team_) {
+    HonestAgent fresh;
+    fresh.id = a.id;
+    fresh.col = a.col;
+    fresh.row = a.row;
+    a = fresh;
+  }
+  BIONIC_RETURN_IF_ERROR(Announce());
   for (HonestAgent& a : team_) BIONIC_RETURN_IF_ERROR(SendHonest(a));
   phase.started = Clock::now();
   const auto deadline = phase.started + std::chrono::minutes(30);
-  while (!phase.timed_enough || (flooding && (phase.flood_sent < options_.flood_readings ||
-                                              phase.flood_mapped < phase.flood_sent_at.size()))) {
+  // Both phases last as long as the flood is sent for (alone, that long; beside it, until it is
+  // sent), and at least until `samples` round trips are timed; beside the flood, then until every
+  // flood reading is mapped.
+  const auto flood_time = std::chrono::duration<double>(
+      static_cast<double>(options_.flood_readings) / options_.flood_rate_per_s);
+  const auto sending = [&] {
+    return flooding ? phase.flood_sent < options_.flood_readings
+                    : Clock::now() - phase.started < flood_time;
+  };
+  for (;;) {
+    phase.walking = !phase.timed_enough || sending();
+    const bool flood_due = flooding && phase.flood_mapped < phase.flood_sent_at.size();
+    if (!phase.walking && !flood_due) break;
     if (Clock::now() > deadline) return Status::DeadlineExceeded("the loop stalled");
     if (flooding) BIONIC_RETURN_IF_ERROR(SendDueFlood(phase));
     BIONIC_RETURN_IF_ERROR(SendDueHonest(phase));

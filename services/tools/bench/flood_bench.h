@@ -1,10 +1,11 @@
 // `bionic bench flood`: whether a session is served in its own time. Starts kriging and the
 // planner as processes on a private DDS domain; this process plays an honest session (a few
 // agents, each sending a reading, waiting for the goal that answers it and walking there for a
-// while before the next) and, in a second phase, a flooding session beside it: one big grid and
-// readings published as fast as a rate allows, anywhere in their cells (GPS positions). It
-// prints the honest round trip's p50/p95 alone and over the whole flood, the flood's
-// reading-to-map latency and the services' memory.
+// while before the next), first alone, then, in a session of its own again, beside a flooding
+// session: one big grid and readings published as fast as a rate allows, anywhere in their
+// cells (GPS positions). Both phases last as long as the flood, so that both honest sessions
+// grow alike. It prints the honest round trip's p50/p95 in each, the flood's reading-to-map
+// latency and the services' memory.
 #pragma once
 
 #include <ostream>
@@ -17,8 +18,8 @@ namespace bionic::bench {
 struct FloodBenchOptions {
   int honest_agents = 4;
   int honest_grid_cells = 100;  // square grid of 1 m cells
-  // Alone: round trips timed. Beside the flood every round trip is timed while it lasts (at
-  // least this many).
+  // Each phase times every honest round trip (after each agent's first) for as long as the
+  // flood is sent, and at least this many.
   int samples = 200;
   // An honest agent's walk from its goal's arrival to its next reading (ms), as a person's.
   int honest_pause_ms = 250;

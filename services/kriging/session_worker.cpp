@@ -76,13 +76,14 @@ void SessionWorker::Loop(bool lowered) {
     }
     const auto began = std::chrono::steady_clock::now();
     job();
-    const auto took = std::chrono::steady_clock::now() - began;
+    const auto ended = std::chrono::steady_clock::now();
     {
       MutexLock lock(&mutex_);
       finished_ = true;
       // A long update marks a heavy session: its later ones yield to the others' short ones,
       // until a few short ones in a row show that it was one long update, not a heavy session.
-      work_.Record(took);
+      work_.Record(ended - began, began - last_ended_);
+      last_ended_ = ended;
     }
     changed_.SignalAll();
     if (done_) done_();

@@ -8,6 +8,7 @@
 // session's kriging state.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -53,6 +54,7 @@ class SessionWorker {
   bool finished_ GUARDED_BY(mutex_) = false;     // ... and it has run
   bool job_lowered_ GUARDED_BY(mutex_) = false;  // the job is for the lowered thread
   HeavyWork work_ GUARDED_BY(mutex_);
+  std::chrono::steady_clock::time_point last_ended_ GUARDED_BY(mutex_);  // of the last job
   bool stop_ GUARDED_BY(mutex_) = false;
   // Last: they start once the members above exist. The lowered one starts with the first job
   // of a heavy session (only the service's loop thread, in Start, touches it before the end).

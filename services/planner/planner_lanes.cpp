@@ -107,14 +107,15 @@ class PlannerLanes::Lane {
       }
       const auto began = std::chrono::steady_clock::now();
       Run(work.run);
-      const auto took = std::chrono::steady_clock::now() - began;
+      const auto ended = std::chrono::steady_clock::now();
       {
         MutexLock lock(&mutex_);
         busy_ = false;
         // Long work marks a heavy session: its later work yields to the others' short work,
         // until a few of its plans in a row are short again (the small work between them, an
         // agent's state, says nothing about its plans).
-        work_.Record(took, /*telling=*/plan);
+        work_.Record(ended - began, began - last_plan_ended_, /*telling=*/plan);
+        if (plan) last_plan_ended_ = ended;
         if (work_.heavy() && !lowered_thread_.joinable()) {
           lowered_thread_ = std::thread([this] { Loop(/*lowered=*/true); });
         }
@@ -151,6 +152,7 @@ class PlannerLanes::Lane {
   uint64_t maps_passed_over_ GUARDED_BY(mutex_) = 0;
   bool busy_ GUARDED_BY(mutex_) = false;
   HeavyWork work_ GUARDED_BY(mutex_);
+  std::chrono::steady_clock::time_point last_plan_ended_ GUARDED_BY(mutex_);
   bool stop_ GUARDED_BY(mutex_) = false;
   std::vector<msg::GoalAssignment> goals_ GUARDED_BY(mutex_);
   Snapshot snapshot_ GUARDED_BY(mutex_);

@@ -83,23 +83,40 @@ TEST(SessionWorker, GoingAwayWaitsForTheJobInProgress) {
 }
 
 // One long piece of work makes a session heavy; only kLightAfterShortWork telling short pieces
-// in a row make it light, and a long one in between starts the count again.
+// in a row, each after a pause at least as long, make it light, and a long or a busy one in
+// between starts the count again.
 TEST(HeavyWork, OneLongPieceMakesASessionHeavyUntilShortOnesInARow) {
   using std::chrono::milliseconds;
+  const auto pause = milliseconds(100);
   HeavyWork work;
   EXPECT_FALSE(work.heavy());
-  work.Record(kHeavySessionWork - milliseconds(1));
+  work.Record(kHeavySessionWork - milliseconds(1), pause);
   EXPECT_FALSE(work.heavy());
-  work.Record(kHeavySessionWork);
+  work.Record(kHeavySessionWork, pause);
   EXPECT_TRUE(work.heavy());
-  for (int i = 0; i + 1 < kLightAfterShortWork; ++i) work.Record(milliseconds(1));
-  work.Record(milliseconds(1), /*telling=*/false);
+  for (int i = 0; i + 1 < kLightAfterShortWork; ++i) work.Record(milliseconds(1), pause);
+  work.Record(milliseconds(1), pause, /*telling=*/false);
   EXPECT_TRUE(work.heavy());
-  work.Record(kHeavySessionWork * 2);
-  for (int i = 0; i + 1 < kLightAfterShortWork; ++i) work.Record(milliseconds(1));
+  work.Record(kHeavySessionWork * 2, pause);
+  for (int i = 0; i + 1 < kLightAfterShortWork; ++i) work.Record(milliseconds(1), pause);
+  work.Record(milliseconds(20), milliseconds(1));  // short, but back to back
+  for (int i = 0; i + 1 < kLightAfterShortWork; ++i) work.Record(milliseconds(1), pause);
   EXPECT_TRUE(work.heavy());
-  work.Record(milliseconds(1));
+  work.Record(milliseconds(1), pause);
   EXPECT_FALSE(work.heavy());
+}
+
+// Short pieces back to back keep a core busy as a long one does: kBusyPiecesForHeavy of them in
+// a row make a session heavy; a pause in between starts the count again.
+TEST(HeavyWork, ShortPiecesBackToBackMakeASessionHeavy) {
+  using std::chrono::milliseconds;
+  HeavyWork work;
+  for (int i = 0; i + 1 < kBusyPiecesForHeavy; ++i) work.Record(milliseconds(30), milliseconds(2));
+  work.Record(milliseconds(30), milliseconds(100));
+  for (int i = 0; i + 1 < kBusyPiecesForHeavy; ++i) work.Record(milliseconds(30), milliseconds(2));
+  EXPECT_FALSE(work.heavy());
+  work.Record(milliseconds(30), milliseconds(2));
+  EXPECT_TRUE(work.heavy());
 }
 
 // A long update sends the session's later updates to a thread of the lowest priority; a few
@@ -125,11 +142,18 @@ TEST(SessionWorker, ALongUpdateMakesTheSessionYieldUntilItsUpdatesAreShortAgain)
   EXPECT_EQ(before.nice, caller_nice);
   EXPECT_FALSE(before.idle_class);
   EXPECT_TRUE(worker.heavy());
-  for (int i = 0; i < kLightAfterShortWork; ++i) {
+  // Short updates with pauses between them, until the session is light again (HeavyWork's test
+  // counts them exactly; here a loaded machine may make some look long).
+  int heavy_updates = 0;
+  for (int i = 0; i < 500 && worker.heavy(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
     const Priority heavy = run(std::chrono::milliseconds(0));
     EXPECT_TRUE(heavy.idle_class || heavy.nice >= kHeavySessionNice) << i;
-    EXPECT_EQ(worker.heavy(), i + 1 < kLightAfterShortWork) << i;
+    ++heavy_updates;
   }
+  EXPECT_FALSE(worker.heavy());
+  EXPECT_GE(heavy_updates, kLightAfterShortWork);
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const Priority light = run(std::chrono::milliseconds(0));
   EXPECT_EQ(light.nice, caller_nice);
   EXPECT_FALSE(light.idle_class);

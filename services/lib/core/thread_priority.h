@@ -20,27 +20,46 @@ inline constexpr std::chrono::milliseconds kHeavySessionWork{50};
 // A heavy session whose work then took less than kHeavySessionWork this many times in a row is
 // light again (one long rebuild does not make a session heavy for good).
 inline constexpr int kLightAfterShortWork = 3;
+// Pieces of work in a row, each longer than the pause before it, that make a session heavy.
+inline constexpr int kBusyPiecesForHeavy = 10;
 
 // Whether a session's work is heavy: a piece that took kHeavySessionWork or more makes it so, and
-// kLightAfterShortWork short pieces in a row make it light again. Not thread-safe.
+// so do kBusyPiecesForHeavy pieces in a row that each took longer than the pause before them
+// (many short updates back to back keep a core busy as one long one does). kLightAfterShortWork
+// short pieces in a row, each after a pause at least as long as itself, make it light again.
+// Not thread-safe.
 class HeavyWork {
  public:
-  // After a piece of work that took `took`. `telling`: whether a short piece says anything
-  // (a planner's small work between its plans does not).
-  void Record(std::chrono::steady_clock::duration took, bool telling = true) {
+  using Duration = std::chrono::steady_clock::duration;
+  // After a piece of work that took `took`, started `pause` after the one before it ended.
+  // `telling`: whether the piece says anything of the session's load (a planner's small work
+  // between its plans does not).
+  void Record(Duration took, Duration pause, bool telling = true) {
     if (took >= kHeavySessionWork) {
-      heavy_ = true;
-      short_in_a_row_ = 0;
-    } else if (heavy_ && telling && ++short_in_a_row_ >= kLightAfterShortWork) {
-      heavy_ = false;
-      short_in_a_row_ = 0;
+      Become(true);
+      return;
+    }
+    if (!telling) return;
+    const bool busy = pause < took;
+    if (heavy_) {
+      short_in_a_row_ = busy ? 0 : short_in_a_row_ + 1;
+      if (short_in_a_row_ >= kLightAfterShortWork) Become(false);
+    } else {
+      busy_in_a_row_ = busy ? busy_in_a_row_ + 1 : 0;
+      if (busy_in_a_row_ >= kBusyPiecesForHeavy) Become(true);
     }
   }
   bool heavy() const { return heavy_; }
 
  private:
+  void Become(bool heavy) {
+    heavy_ = heavy;
+    short_in_a_row_ = busy_in_a_row_ = 0;
+  }
+
   bool heavy_ = false;
-  int short_in_a_row_ = 0;  // while heavy: short pieces since the last long one
+  int short_in_a_row_ = 0;  // while heavy: short pieces after pauses, since the last busy one
+  int busy_in_a_row_ = 0;   // while light: pieces longer than their pause
 };
 
 // Moves the calling thread to the idle scheduling class (SCHED_IDLE: it runs when no normal

@@ -70,6 +70,14 @@ void ExpectNamed(const char* expected_prefix, Break set_wrong) {
   EXPECT_EQ(error.rfind(expected_prefix, 0), 0u) << error;
 }
 
+// `bionic bench kriging --session 0` skips the live session, as its help says.
+TEST(OptionsConvention, ABenchOfKrigingWithoutItsLiveSessionIsValid) {
+  bench::KrigingBenchOptions options;
+  options.session_readings = 0;
+  std::string error;
+  EXPECT_TRUE(options.IsValid(&error)) << error;
+}
+
 TEST(OptionsConvention, EachRefusesABadFieldByItsName) {
   ExpectNamed<gateway::RateOptions>("RateOptions.burst", [](auto& o) { o.burst = 0; });
   ExpectNamed<gateway::FieldShapeOptions>("FieldShapeOptions.nogo_overlap_share",
@@ -87,6 +95,8 @@ TEST(OptionsConvention, EachRefusesABadFieldByItsName) {
                                         [](auto& o) { o.flood_rate_per_s = 0; });
   ExpectNamed<bench::KrigingBenchOptions>("KrigingBenchOptions.sizes",
                                           [](auto& o) { o.sizes = {2}; });
+  ExpectNamed<bench::KrigingBenchOptions>("KrigingBenchOptions.session_readings",
+                                          [](auto& o) { o.session_readings = 2; });
   ExpectNamed<bench::GatewayBenchOptions>("GatewayBenchOptions.phones",
                                           [](auto& o) { o.phones = 0; });
   ExpectNamed<bench::LatencyBenchOptions>("LatencyBenchOptions.agents",

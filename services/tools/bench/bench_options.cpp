@@ -41,10 +41,10 @@ bool KrigingBenchOptions::IsValid(std::string* error) const {
              "must be at least 2 × 2 cells of a positive size");
   check.That(!sizes.empty(), "sizes", "must name at least one number of readings");
   for (int n : sizes) check.AtLeast("sizes", n, 3);
-  return check.AtLeast("session_readings", session_readings, 3)
-      .AtLeast("repeats", repeats, 1)
-      .AtLeast("threads", threads, 0)
-      .ok();
+  // 0 skips the live session; it needs the three readings kriging starts from.
+  check.That(session_readings == 0 || session_readings >= 3, "session_readings",
+             "must be 0 (no live session) or at least 3");
+  return check.AtLeast("repeats", repeats, 1).AtLeast("threads", threads, 0).ok();
 }
 
 bool LatencyBenchOptions::IsValid(std::string* error) const {

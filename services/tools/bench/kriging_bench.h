@@ -15,7 +15,7 @@ namespace bionic::bench {
 struct KrigingBenchOptions {
   GridSpec grid{0.0, 0.0, 1.0, 100, 100};
   std::vector<int> sizes = {200, 800, 1600};  // numbers of readings
-  int session_readings = 1600;                // the live session runs 3 → this many readings
+  int session_readings = 1600;                // the live session runs 3 → this many (0: none)
   int repeats = 3;                            // timings are the median of this many runs
   int threads = 0;                            // 0: one per hardware thread
   uint32_t seed = 1;

@@ -171,9 +171,9 @@ void NeighbourSearch::NearestWithin(double x, double y, size_t k, double max_dis
     const double d2 = dx * dx + dy * dy;
     if (d2 < radius2) out->push_back({static_cast<uint32_t>(i), d2});
   }
-  // Beyond maxdist only when the radius is the bound's (and then nothing here is beyond it).
+  // A bound inside maxdist that holds fewer than k was too tight to tell; one beyond it found
+  // every location within maxdist, however few.
   if (out->size() < k && bound2 < max2) {
-    // Fewer than k within the bound: it was too tight to tell.
     Nearest(x, y, k, max_distance_m, out);
     return;
   }

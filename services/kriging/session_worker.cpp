@@ -80,8 +80,7 @@ void SessionWorker::Loop(bool lowered) {
     {
       MutexLock lock(&mutex_);
       finished_ = true;
-      // A long update marks a heavy session: its later ones yield to the others' short ones,
-      // until a few short ones in a row show that it was one long update, not a heavy session.
+      // Whether the next update runs on the lowered thread: HeavyWork's rules.
       work_.Record(ended - began, began - last_ended_);
       last_ended_ = ended;
     }

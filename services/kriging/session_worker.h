@@ -1,9 +1,9 @@
 // One session's kriging on a thread of its own, so that a session whose update takes long (a
 // big grid, a flood of readings) does not hold up the maps of the others: each is served in
-// its own time. Once an update takes kHeavySessionWork or more the session is heavy, and its
-// updates run on a second thread of the lowest priority (core/thread_priority.h), so that the
-// others' short updates come first; kLightAfterShortWork short ones in a row make it light
-// again, back on the first thread (a thread once lowered cannot be raised again). The service's
+// its own time. While the session is heavy (HeavyWork, core/thread_priority.h: an update of
+// kHeavySessionWork or more, or many back to back) its updates run on a second thread of the
+// lowest priority, so that the others' short updates come first; once it is light again they
+// return to the first thread (a thread once lowered cannot be raised again). The service's
 // loop hands the worker a job and later collects it; in between the job alone touches the
 // session's kriging state.
 #pragma once

@@ -111,9 +111,8 @@ class PlannerLanes::Lane {
       {
         MutexLock lock(&mutex_);
         busy_ = false;
-        // Long work marks a heavy session: its later work yields to the others' short work,
-        // until a few of its plans in a row are short again (the small work between them, an
-        // agent's state, says nothing about its plans).
+        // HeavyWork's rules, told only by the plans: the small work between them (an agent's
+        // state) says nothing of the session's load, and their pauses are from plan to plan.
         work_.Record(ended - began, began - last_plan_ended_, /*telling=*/plan);
         if (plan) last_plan_ended_ = ended;
         if (work_.heavy() && !lowered_thread_.joinable()) {

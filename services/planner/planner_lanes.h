@@ -3,10 +3,10 @@
 // served in its own time. A lane is a PlannerSessions that holds only its session, fed in the
 // order the service hands it work; with `background` it runs that work on a thread of its own,
 // and a map still waiting when a newer map of the same session arrives is passed over (the
-// newer one answers each agent's newest reading); once a piece of its work takes
-// kHeavySessionWork or more, the session's work moves to a second thread of the lowest
-// priority (core/thread_priority.h) and yields to the others, until kLightAfterShortWork of its
-// plans in a row are short again. Without it (tests) the work runs at once.
+// newer one answers each agent's newest reading); while the session is heavy (HeavyWork,
+// core/thread_priority.h: a piece of work of kHeavySessionWork or more, or many plans back to
+// back) its work runs on a second thread of the lowest priority and yields to the others, until
+// its plans are short again. Without it (tests) the work runs at once.
 #pragma once
 
 #include <condition_variable>

@@ -3,7 +3,7 @@
 // the services beside it. Linux threads carry their own scheduling class and nice value, and
 // threads they start inherit both. An unprivileged process can lower them but not raise them
 // again, so a thread lowered stays lowered: work that should run at full priority again goes
-// to another thread (kriging/session_worker.h).
+// to another thread (the kriging service's session workers, the planner's lanes).
 #pragma once
 
 #include <chrono>

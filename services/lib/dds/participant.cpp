@@ -71,7 +71,7 @@ void ConfigureLocalhostTransports(const DdsOptions& options, f::DomainParticipan
     // A map of a big grid is megabytes of fragments in one burst; at the system default
     // (208 KiB on Debian) the receiver's socket drops most of them and the writer repairs them
     // round after round, holding up the small samples behind them. The kernel caps these at
-    // net.core.rmem_max and wmem_max (docs/deployment.md).
+    // net.core.rmem_max and wmem_max (docs/deploy.md).
     udp.receiveBufferSize = kSocketBufferBytes;
     udp.sendBufferSize = kSocketBufferBytes;
   };

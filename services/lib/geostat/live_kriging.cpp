@@ -111,11 +111,7 @@ bool LiveKriging::MovedBeyondTolerance(const VariogramModel& fitted) const {
 StatusOr<LiveUpdate> LiveKriging::Add(const Reading& reading) { return AddAll({reading}); }
 
 StatusOr<LiveUpdate> LiveKriging::AddAll(const std::vector<Reading>& readings) {
-  for (const Reading& reading : readings) {
-    if (!reading.IsFinite()) {
-      return Status::InvalidArgument("a reading has a non-finite position or value");
-    }
-  }
+  BIONIC_RETURN_IF_ERROR(CheckFinite(readings));
   LiveUpdate update;
   if (readings.empty()) {
     update.ready = ready();

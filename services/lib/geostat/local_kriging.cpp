@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "core/parallel.h"
+#include "geostat/model_fallback.h"
 #include "geostat/neighbourhood_system.h"
 
 namespace bionic::geostat {
@@ -62,7 +63,7 @@ LocalKriging::LocalKriging(const GridSpec& grid, const VariogramModel& model,
       options_(options),
       neighbourhood_(neighbourhood),
       threads_(ResolveThreads(options.threads)),
-      search_(std::make_unique<NeighbourSearch>(loc_x_, loc_y_)),
+      search_(std::make_unique<NeighbourSearch>(locs_.x, locs_.y)),
       estimate_(grid.cells(), 0.0),
       variance_(grid.cells(), 0.0),
       reach2_(grid.cells(), 0.0) {}
@@ -80,13 +81,11 @@ StatusOr<std::unique_ptr<LocalKriging>> LocalKriging::Create(
   if (readings.empty()) return Status::InvalidArgument("kriging needs at least one reading");
   std::unique_ptr<LocalKriging> engine(new LocalKriging(grid, model, options, neighbourhood));
   for (const Reading& r : readings) {
-    if (!r.IsFinite()) {
-      return Status::InvalidArgument("a reading has a non-finite position or value");
-    }
+    BIONIC_RETURN_IF_ERROR(CheckFinite(r));
     bool merged = false;
     engine->StoreReading(r, &merged);
   }
-  engine->search_->Grow(engine->loc_x_.size());
+  engine->search_->Grow(engine->locs_.size());
   BIONIC_RETURN_IF_ERROR(engine->KrigeAll());
   return engine;
 }
@@ -103,7 +102,7 @@ int LocalKriging::FindLocation(double x, double y) const {
       const auto it = buckets_.find(BucketKey(i, j));
       if (it == buckets_.end()) continue;
       for (uint32_t k : it->second) {
-        const double dx = loc_x_[k] - x, dy = loc_y_[k] - y;
+        const double dx = locs_.x[k] - x, dy = locs_.y[k] - y;
         // The earliest location within reach, as the global engine's scan finds it.
         if (dx * dx + dy * dy <= r2 && (best < 0 || static_cast<int>(k) < best)) {
           best = static_cast<int>(k);
@@ -118,19 +117,12 @@ size_t LocalKriging::StoreReading(const Reading& r, bool* merged) {
   ++readings_;
   const int existing = FindLocation(r.x_m, r.y_m);
   if (existing >= 0) {
-    loc_sum_[existing] += r.value;
-    loc_count_[existing] += 1;
-    loc_value_[existing] = loc_sum_[existing] / loc_count_[existing];
+    locs_.Merge(static_cast<size_t>(existing), r.value);
     *merged = true;
     return static_cast<size_t>(existing);
   }
   *merged = false;
-  const size_t index = loc_x_.size();
-  loc_x_.push_back(r.x_m);
-  loc_y_.push_back(r.y_m);
-  loc_value_.push_back(r.value);
-  loc_sum_.push_back(r.value);
-  loc_count_.push_back(1);
+  const size_t index = locs_.Append(r);
   if (options_.duplicates == DuplicatePolicy::kMerge) {
     const double size = options_.merge_distance_m;
     buckets_[BucketKey(BucketOf(r.x_m, size), BucketOf(r.y_m, size))].push_back(
@@ -147,7 +139,7 @@ Status LocalKriging::KrigeAll() {
 
 Status LocalKriging::KrigeSpans(const std::vector<RowSpan>& spans) {
   const LocationCovariances covariances = Covariances();
-  const size_t nmax = std::min(neighbourhood_.nmax, loc_x_.size());
+  const size_t nmax = std::min(neighbourhood_.nmax, locs_.size());
   std::atomic<size_t> failed{0};
   ParallelFor(spans.size(), threads_, kRowsPerChunk, [&](size_t begin, size_t end) {
     NeighbourhoodSystem system(covariances, nmax);
@@ -261,11 +253,7 @@ std::vector<LocalKriging::RowSpan> LocalKriging::JoinSpans(std::vector<RowSpan> 
 StatusOr<LocalUpdate> LocalKriging::Add(const Reading& reading) { return AddAll({reading}); }
 
 StatusOr<LocalUpdate> LocalKriging::AddAll(const std::vector<Reading>& readings) {
-  for (const Reading& r : readings) {
-    if (!r.IsFinite()) {
-      return Status::InvalidArgument("a reading has a non-finite position or value");
-    }
-  }
+  BIONIC_RETURN_IF_ERROR(CheckFinite(readings));
   LocalUpdate update;
   // The cells' neighbourhoods before the readings judge each of them: a neighbourhood only
   // shrinks as locations join, so that marks every cell the readings change (and perhaps a few
@@ -277,9 +265,9 @@ StatusOr<LocalUpdate> LocalKriging::AddAll(const std::vector<Reading>& readings)
     bool merged = false;
     const size_t location = StoreReading(r, &merged);
     update.merged = update.merged || merged;
-    MarkChangedCells(loc_x_[location], loc_y_[location], merged, reach2, &marks);
+    MarkChangedCells(locs_.x[location], locs_.y[location], merged, reach2, &marks);
   }
-  search_->Grow(loc_x_.size());
+  search_->Grow(locs_.size());
   const std::vector<RowSpan> spans = JoinSpans(std::move(marks));
   for (const RowSpan& span : spans) {
     update.cells += static_cast<size_t>(span.col_end - span.col_begin);
@@ -297,16 +285,12 @@ Status LocalKriging::AddAllWithModel(const std::vector<Reading>& readings,
                                      const VariogramModel& model) {
   std::string error;
   if (!model.IsValid(&error)) return Status::InvalidArgument(error);
-  for (const Reading& r : readings) {
-    if (!r.IsFinite()) {
-      return Status::InvalidArgument("a reading has a non-finite position or value");
-    }
-  }
+  BIONIC_RETURN_IF_ERROR(CheckFinite(readings));
   for (const Reading& r : readings) {
     bool merged = false;
     StoreReading(r, &merged);
   }
-  search_->Grow(loc_x_.size());
+  search_->Grow(locs_.size());
   return KrigeAllWith(model);
 }
 
@@ -330,21 +314,14 @@ Status LocalKriging::SetModel(const VariogramModel& model) {
 }
 
 Status LocalKriging::KrigeAllWith(const VariogramModel& model) {
-  const VariogramModel previous = model_;
-  model_ = model;
-  const Status status = KrigeAll();
-  if (!status.ok()) {
-    model_ = previous;
-    BIONIC_RETURN_IF_ERROR(KrigeAll());
-  }
-  return status;
+  return RebuildWithOrRestore(&model_, model, [this] { return KrigeAll(); });
 }
 
 LocationCovariances LocalKriging::Covariances() const {
   LocationCovariances covariances;
-  covariances.x = &loc_x_;
-  covariances.y = &loc_y_;
-  covariances.value = &loc_value_;
+  covariances.x = &locs_.x;
+  covariances.y = &locs_.y;
+  covariances.value = &locs_.value;
   covariances.model = model_;
   covariances.options = options_;
   return covariances;
@@ -353,7 +330,7 @@ LocationCovariances LocalKriging::Covariances() const {
 StatusOr<std::vector<Prediction>> LocalKriging::Predict(
     const std::vector<TargetPoint>& targets) const {
   const LocationCovariances covariances = Covariances();
-  const size_t nmax = std::min(neighbourhood_.nmax, loc_x_.size());
+  const size_t nmax = std::min(neighbourhood_.nmax, locs_.size());
   NeighbourhoodSystem system(covariances, nmax);
   std::vector<Neighbour> neighbours;
   std::vector<Prediction> out;
@@ -385,9 +362,7 @@ size_t LocalKriging::cells_without_estimate() const {
 size_t LocalKriging::MemoryBytes() const {
   size_t bytes =
       (estimate_.capacity() + variance_.capacity() + reach2_.capacity()) * sizeof(double);
-  bytes += (loc_x_.capacity() + loc_y_.capacity() + loc_value_.capacity() + loc_sum_.capacity()) *
-               sizeof(double) +
-           loc_count_.capacity() * sizeof(int);
+  bytes += locs_.CapacityBytes();
   bytes += search_->MemoryBytes();
   for (const auto& [key, list] : buckets_) {
     bytes += sizeof(key) + sizeof(list) + list.capacity() * sizeof(uint32_t);

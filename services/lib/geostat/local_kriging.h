@@ -21,6 +21,7 @@
 
 #include "core/grid.h"
 #include "core/status.h"
+#include "geostat/kriging_locations.h"
 #include "geostat/neighbour_search.h"
 #include "geostat/neighbourhood_options.h"
 #include "geostat/neighbourhood_system.h"
@@ -74,7 +75,7 @@ class LocalKriging {
   const GridSpec& grid() const { return grid_; }
   const VariogramModel& model() const { return model_; }
   const NeighbourhoodOptions& neighbourhood() const { return neighbourhood_; }
-  size_t locations() const { return loc_x_.size(); }
+  size_t locations() const { return locs_.size(); }
   size_t readings() const { return readings_; }
   // Cells without any location within maxdist.
   size_t cells_without_estimate() const;
@@ -116,8 +117,7 @@ class LocalKriging {
   NeighbourhoodOptions neighbourhood_;
   int threads_;
 
-  std::vector<double> loc_x_, loc_y_, loc_value_, loc_sum_;
-  std::vector<int> loc_count_;
+  KrigingLocations locs_;
   size_t readings_ = 0;
   std::unique_ptr<NeighbourSearch> search_;
   // Merge buckets of merge_distance_m: (bucket x, bucket y) → locations in it.

@@ -8,6 +8,16 @@
 
 namespace bionic::geostat {
 
+Status CheckFinite(const Reading& reading) {
+  if (reading.IsFinite()) return Status::Ok();
+  return Status::InvalidArgument("a reading has a non-finite position or value");
+}
+
+Status CheckFinite(const std::vector<Reading>& readings) {
+  for (const Reading& r : readings) BIONIC_RETURN_IF_ERROR(CheckFinite(r));
+  return Status::Ok();
+}
+
 bool KrigingOptions::IsValid(std::string* error) const {
   if (!(merge_distance_m >= 0.0) || !std::isfinite(merge_distance_m)) {
     *error = "KrigingOptions.merge_distance_m must be ≥ 0 metres";

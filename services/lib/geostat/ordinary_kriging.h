@@ -89,6 +89,11 @@ struct Reading {
   bool IsFinite() const { return std::isfinite(x_m) && std::isfinite(y_m) && std::isfinite(value); }
 };
 
+// InvalidArgument, saying so, when a reading has a non-finite position or value: what every
+// engine answers before it changes anything.
+Status CheckFinite(const Reading& reading);
+Status CheckFinite(const std::vector<Reading>& readings);
+
 struct TargetPoint {
   double x_m;
   double y_m;

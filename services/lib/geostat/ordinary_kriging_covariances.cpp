@@ -149,8 +149,8 @@ void OrdinaryKriging::Engine::KernelRow(size_t i, int row_begin, int row_end, do
   for (size_t begin = 0; begin < count; begin += kChunk) {
     const size_t len = std::min(kChunk, count - begin);
     for (size_t t = 0; t < len; ++t) {
-      dx[t] = loc_x_[i] - cell_x_[first + begin + t];
-      dy[t] = loc_y_[i] - cell_y_[first + begin + t];
+      dx[t] = locs_.x[i] - cell_x_[first + begin + t];
+      dy[t] = locs_.y[i] - cell_y_[first + begin + t];
     }
     TargetCovariances(dx, dy, len, out + begin);
   }
@@ -175,7 +175,7 @@ void OrdinaryKriging::Engine::BuildKernels() {
   box_values_.clear();  // keeps its capacity, so a rebuild of the same size does not reallocate
   box_values_end_ = 0;
   spans_.clear();
-  for (size_t i = 0; i < n_; ++i) kernels_.push_back(KernelFor(loc_x_[i], loc_y_[i]));
+  for (size_t i = 0; i < n_; ++i) kernels_.push_back(KernelFor(locs_.x[i], locs_.y[i]));
   // Room for a quarter more, so that the next readings do not reallocate at once.
   box_values_.reserve(box_values_end_ + box_values_end_ / 4);
   box_values_.resize(box_values_end_);
@@ -189,8 +189,8 @@ void OrdinaryKriging::Engine::BuildKernels() {
         dx.resize(span.width());
         dy.resize(span.width());
         for (int col = span.col_begin; col < span.col_end; ++col) {
-          dx[static_cast<size_t>(col - span.col_begin)] = loc_x_[i] - grid_.CentreX(col);
-          dy[static_cast<size_t>(col - span.col_begin)] = loc_y_[i] - grid_.CentreY(row);
+          dx[static_cast<size_t>(col - span.col_begin)] = locs_.x[i] - grid_.CentreX(col);
+          dy[static_cast<size_t>(col - span.col_begin)] = locs_.y[i] - grid_.CentreY(row);
         }
         TargetCovariances(dx.data(), dy.data(), span.width(), &box_values_[span.offset]);
       }

@@ -13,6 +13,7 @@
 
 #include "core/parallel.h"
 #include "geostat/covariance_kernels.h"
+#include "geostat/model_fallback.h"
 
 namespace bionic::geostat {
 
@@ -45,12 +46,10 @@ StatusOr<std::unique_ptr<OrdinaryKriging::Engine>> OrdinaryKriging::Engine::Crea
   if (readings.empty()) return Status::InvalidArgument("kriging needs at least one reading");
   auto engine = std::make_unique<Engine>(grid, model, options);
   for (const Reading& r : readings) {
-    if (!r.IsFinite()) {
-      return Status::InvalidArgument("a reading has a non-finite position or value");
-    }
+    BIONIC_RETURN_IF_ERROR(CheckFinite(r));
     engine->StoreReading(r);
   }
-  engine->n_ = engine->loc_x_.size();
+  engine->n_ = engine->locs_.size();
   BIONIC_RETURN_IF_ERROR(engine->Recompute());
   return engine;
 }
@@ -65,7 +64,7 @@ double OrdinaryKriging::Engine::DataVariance() const {
 
 double OrdinaryKriging::Engine::DataCovariance(size_t i, size_t j) const {
   if (i == j) return DataVariance();
-  const double dx = loc_x_[i] - loc_x_[j], dy = loc_y_[i] - loc_y_[j];
+  const double dx = locs_.x[i] - locs_.x[j], dy = locs_.y[i] - locs_.y[j];
   const double h = std::sqrt(dx * dx + dy * dy);
   // Two distinct locations at distance 0 (only possible without merging) share the continuous
   // part of the covariance, not the nugget.
@@ -75,9 +74,9 @@ double OrdinaryKriging::Engine::DataCovariance(size_t i, size_t j) const {
 int OrdinaryKriging::Engine::FindLocation(double x, double y) const {
   if (options_.duplicates != DuplicatePolicy::kMerge) return -1;
   const double r2 = options_.merge_distance_m * options_.merge_distance_m;
-  for (size_t i = 0; i < loc_x_.size(); ++i) {
-    const double dx = loc_x_[i] - x;
-    const double dy = loc_y_[i] - y;
+  for (size_t i = 0; i < locs_.size(); ++i) {
+    const double dx = locs_.x[i] - x;
+    const double dy = locs_.y[i] - y;
     if (dx * dx + dy * dy <= r2) return static_cast<int>(i);
   }
   return -1;
@@ -104,14 +103,14 @@ Status OrdinaryKriging::Engine::Recompute() {
   // The number of locations at least `support` below y.
   auto reach = [&](double y) {
     if (!std::isfinite(support)) return size_t{0};
-    return static_cast<size_t>(std::upper_bound(loc_y_.begin(),
-                                                loc_y_.begin() + static_cast<std::ptrdiff_t>(n),
+    return static_cast<size_t>(std::upper_bound(locs_.y.begin(),
+                                                locs_.y.begin() + static_cast<std::ptrdiff_t>(n),
                                                 y - support) -
-                               loc_y_.begin());
+                               locs_.y.begin());
   };
   // Row i of C and L is zero left of first[i].
   std::vector<size_t> first(n);
-  for (size_t i = 0; i < n; ++i) first[i] = reach(loc_y_[i]);
+  for (size_t i = 0; i < n; ++i) first[i] = reach(locs_.y[i]);
   BuildKernels();
   if (!Factorize(first)) {
     std::vector<size_t> inverse(n);
@@ -124,7 +123,7 @@ Status OrdinaryKriging::Engine::Recompute() {
   }
   const auto lower = factor_.topLeftCorner(n, n).triangularView<Eigen::Lower>();
   u_.head(n) = lower.solve(Eigen::VectorXd::Ones(n));
-  w_.head(n) = lower.solve(Eigen::Map<const Eigen::VectorXd>(loc_value_.data(), n));
+  w_.head(n) = lower.solve(Eigen::Map<const Eigen::VectorXd>(locs_.value.data(), n));
 
   // Strips of whole grid rows, about block_cells cells each.
   const int height = grid_.height;
@@ -181,42 +180,24 @@ Status OrdinaryKriging::Engine::SetModel(const VariogramModel& model) {
 }
 
 Status OrdinaryKriging::Engine::RecomputeWith(const VariogramModel& model) {
-  const VariogramModel previous = model_;
-  model_ = model;
-  const Status status = Recompute();
-  if (!status.ok()) {
-    // Keep serving the maps of the model that worked.
-    model_ = previous;
-    BIONIC_RETURN_IF_ERROR(Recompute());
-  }
-  return status;
+  return RebuildWithOrRestore(&model_, model, [this] { return Recompute(); });
 }
 
 void OrdinaryKriging::Engine::StoreReading(const Reading& r) {
   ++readings_;
   const int existing = FindLocation(r.x_m, r.y_m);
   if (existing >= 0) {
-    loc_sum_[existing] += r.value;
-    loc_count_[existing] += 1;
-    loc_value_[existing] = loc_sum_[existing] / loc_count_[existing];
+    locs_.Merge(static_cast<size_t>(existing), r.value);
     return;
   }
-  loc_x_.push_back(r.x_m);
-  loc_y_.push_back(r.y_m);
-  loc_value_.push_back(r.value);
-  loc_sum_.push_back(r.value);
-  loc_count_.push_back(1);
+  locs_.Append(r);
 }
 
 Status OrdinaryKriging::Engine::AddAllWithModel(const std::vector<Reading>& readings,
                                                 const VariogramModel& model) {
   std::string error;
   if (!model.IsValid(&error)) return Status::InvalidArgument(error);
-  for (const Reading& r : readings) {
-    if (!r.IsFinite()) {
-      return Status::InvalidArgument("a reading has a non-finite position or value");
-    }
-  }
+  BIONIC_RETURN_IF_ERROR(CheckFinite(readings));
   // A rescale keeps the factor, so the readings must join it first.
   if (IsRescaleOf(model)) {
     for (const Reading& r : readings) BIONIC_RETURN_IF_ERROR(Add(r).status());
@@ -225,18 +206,14 @@ Status OrdinaryKriging::Engine::AddAllWithModel(const std::vector<Reading>& read
   // Appended in order and merged as Add would, so the recompute sees the same locations in the
   // same order as after the Adds (it depends on nothing else).
   for (const Reading& r : readings) StoreReading(r);
-  n_ = loc_x_.size();
+  n_ = locs_.size();
   return RecomputeWith(model);
 }
 
 void OrdinaryKriging::Engine::RemoveLastLocation() {
   --readings_;
-  loc_x_.pop_back();
-  loc_y_.pop_back();
-  loc_value_.pop_back();
-  loc_sum_.pop_back();
-  loc_count_.pop_back();
-  if (kernels_.size() > loc_x_.size()) {
+  locs_.PopBack();
+  if (kernels_.size() > locs_.size()) {
     if (kernels_.back().explicit_row >= 0) {
       box_values_end_ = boxes_.back().offset;
       box_values_.resize(box_values_end_);
@@ -246,13 +223,11 @@ void OrdinaryKriging::Engine::RemoveLastLocation() {
     }
     kernels_.pop_back();
   }
-  n_ = loc_x_.size();
+  n_ = locs_.size();
 }
 
 StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::Engine::Add(const Reading& reading) {
-  if (!reading.IsFinite()) {
-    return Status::InvalidArgument("a reading has a non-finite position or value");
-  }
+  BIONIC_RETURN_IF_ERROR(CheckFinite(reading));
   if (FindLocation(reading.x_m, reading.y_m) >= 0) {
     StoreReading(reading);
     BIONIC_RETURN_IF_ERROR(RefreshValues());
@@ -268,7 +243,7 @@ StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::Engine::Add(const Reading&
 Status OrdinaryKriging::Engine::RefreshValues() {
   const size_t n = n_;
   const auto lower = factor_.topLeftCorner(n, n).triangularView<Eigen::Lower>();
-  w_.head(n) = lower.solve(Eigen::Map<const Eigen::VectorXd>(loc_value_.data(), n));
+  w_.head(n) = lower.solve(Eigen::Map<const Eigen::VectorXd>(locs_.value.data(), n));
   const Eigen::VectorXd b =
       factor_.topLeftCorner(n, n).transpose().triangularView<Eigen::Upper>().solve(w_.head(n));
   const size_t w = static_cast<size_t>(grid_.width);
@@ -282,11 +257,7 @@ Status OrdinaryKriging::Engine::RefreshValues() {
 bool OrdinaryKriging::Engine::StartNewLocation(const Reading& reading, NewLocation* location) {
   const size_t n = n_;
   ++readings_;
-  loc_x_.push_back(reading.x_m);
-  loc_y_.push_back(reading.y_m);
-  loc_value_.push_back(reading.value);
-  loc_sum_.push_back(reading.value);
-  loc_count_.push_back(1);
+  locs_.Append(reading);
 
   Eigen::VectorXd c(n);
   for (size_t i = 0; i < n; ++i) c[i] = DataCovariance(i, n);
@@ -307,7 +278,7 @@ bool OrdinaryKriging::Engine::StartNewLocation(const Reading& reading, NewLocati
 }
 
 Status OrdinaryKriging::Engine::RecomputeWithNewLocation() {
-  n_ = loc_x_.size();
+  n_ = locs_.size();
   const Status rebuilt = Recompute();
   if (!rebuilt.ok()) {
     // Leave the engine as it was before this reading.
@@ -379,11 +350,7 @@ void OrdinaryKriging::Engine::AccumulateNewLocation(size_t first, size_t count, 
 StatusOr<OrdinaryKriging::AddResult> OrdinaryKriging::Engine::AddAll(
     const std::vector<Reading>& readings, size_t* added) {
   *added = 0;
-  for (const Reading& r : readings) {
-    if (!r.IsFinite()) {
-      return Status::InvalidArgument("a reading has a non-finite position or value");
-    }
-  }
+  BIONIC_RETURN_IF_ERROR(CheckFinite(readings));
   AddResult total;
   std::vector<NewLocation> pending;
   auto flush = [&]() -> Status {
@@ -505,8 +472,8 @@ StatusOr<std::vector<Prediction>> OrdinaryKriging::Engine::Predict(
         return Status::InvalidArgument("a prediction target has a non-finite position");
       }
       for (size_t i = 0; i < n; ++i) {
-        dx[i] = loc_x_[i] - target.x_m;
-        dy[i] = loc_y_[i] - target.y_m;
+        dx[i] = locs_.x[i] - target.x_m;
+        dy[i] = locs_.y[i] - target.y_m;
       }
       TargetCovariances(dx.data(), dy.data(), n, v.col(t).data());
     }
@@ -530,8 +497,8 @@ std::vector<double> OrdinaryKriging::Engine::Weights(const TargetPoint& target) 
   const size_t n = n_;
   std::vector<double> dx(n), dy(n);
   for (size_t i = 0; i < n; ++i) {
-    dx[i] = loc_x_[i] - target.x_m;
-    dy[i] = loc_y_[i] - target.y_m;
+    dx[i] = locs_.x[i] - target.x_m;
+    dy[i] = locs_.y[i] - target.y_m;
   }
   Eigen::VectorXd c0(n);
   TargetCovariances(dx.data(), dy.data(), n, c0.data());
@@ -547,8 +514,8 @@ size_t OrdinaryKriging::Engine::MemoryBytes() const {
   const size_t cells = grid_.cells();
   return sizeof(RowSpan) * spans_.capacity() +
          sizeof(double) * (capacity_ * capacity_ + box_values_.capacity() + offset_table_.size() +
-                           2 * capacity_ + 7 * cells + 4 * loc_x_.size()) +
-         sizeof(int) * loc_count_.size() + sizeof(LocationKernel) * kernels_.size();
+                           2 * capacity_ + 7 * cells + 4 * locs_.size()) +
+         sizeof(int) * locs_.count.size() + sizeof(LocationKernel) * kernels_.size();
 }
 
 }  // namespace bionic::geostat

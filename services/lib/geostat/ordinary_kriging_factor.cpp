@@ -148,7 +148,7 @@ std::vector<size_t> OrdinaryKriging::Engine::SortLocationsByY() {
   std::vector<size_t> order(n_);
   for (size_t i = 0; i < n_; ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
-                   [&](size_t a, size_t b) { return loc_y_[a] < loc_y_[b]; });
+                   [&](size_t a, size_t b) { return locs_.y[a] < locs_.y[b]; });
   PermuteLocations(order);
   return order;
 }
@@ -158,11 +158,11 @@ void OrdinaryKriging::Engine::PermuteLocations(const std::vector<size_t>& order)
     const auto before = values;
     for (size_t i = 0; i < order.size(); ++i) values[i] = before[order[i]];
   };
-  permute(loc_x_);
-  permute(loc_y_);
-  permute(loc_value_);
-  permute(loc_sum_);
-  permute(loc_count_);
+  permute(locs_.x);
+  permute(locs_.y);
+  permute(locs_.value);
+  permute(locs_.sum);
+  permute(locs_.count);
 }
 
 }  // namespace bionic::geostat

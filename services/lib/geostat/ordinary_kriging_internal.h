@@ -14,6 +14,7 @@
 
 #include "core/grid.h"
 #include "core/status.h"
+#include "geostat/kriging_locations.h"
 #include "geostat/ordinary_kriging.h"
 #include "geostat/variogram_model.h"
 
@@ -173,8 +174,7 @@ class OrdinaryKriging::Engine {
   int threads_;
 
   std::vector<double> cell_x_, cell_y_;  // cell centres
-  std::vector<double> loc_x_, loc_y_, loc_value_, loc_sum_;
-  std::vector<int> loc_count_;
+  KrigingLocations locs_;
   std::vector<LocationKernel> kernels_;
   size_t n_ = 0;
   size_t readings_ = 0;

@@ -346,18 +346,33 @@ void CloseServed(int sock, const ConnectionStream& stream) {
 
 }  // namespace
 
+template <typename Base>
+bool GuardedServerOf<Base>::ServeConnection(
+    socket_t sock, SSL* ssl, const std::function<void(httplib::Request&)>& on_request) {
+  ConnectionStream stream(
+      sock, ssl,
+      guard_->StreamOptions(Timeout(this->read_timeout_sec_, this->read_timeout_usec_),
+                            Timeout(this->write_timeout_sec_, this->write_timeout_usec_)));
+  const bool result = guard_->ServeRequests(
+      stream, this->keep_alive_max_count_, std::chrono::seconds(this->keep_alive_timeout_sec_),
+      this->svr_sock_, [&](bool close, bool& closed) {
+        return this->process_request(stream, close, closed, on_request);
+      });
+  if (ssl != nullptr) {
+    // A close_notify only after a connection that ended well (as httplib does).
+    if (result) SSL_shutdown(ssl);
+    SSL_free(ssl);
+  }
+  CloseServed(sock, stream);
+  return result;
+}
+
+template class GuardedServerOf<httplib::Server>;
+template class GuardedServerOf<httplib::SSLServer>;
+
 bool GuardedServer::process_and_close_socket(socket_t sock) {
-  return guard_->Serve(sock, /*tls=*/false, [this, sock] {
-    ConnectionStream stream(
-        sock, nullptr,
-        guard_->StreamOptions(Timeout(read_timeout_sec_, read_timeout_usec_),
-                              Timeout(write_timeout_sec_, write_timeout_usec_)));
-    const bool result = guard_->ServeRequests(
-        stream, keep_alive_max_count_, std::chrono::seconds(keep_alive_timeout_sec_), svr_sock_,
-        [&](bool close, bool& closed) { return process_request(stream, close, closed, nullptr); });
-    CloseServed(sock, stream);
-    return result;
-  });
+  return guard_->Serve(sock, /*tls=*/false,
+                       [this, sock] { return ServeConnection(sock, nullptr, {}); });
 }
 
 bool GuardedSslServer::process_and_close_socket(socket_t sock) {
@@ -368,21 +383,7 @@ bool GuardedSslServer::process_and_close_socket(socket_t sock) {
       ::close(sock);
       return false;
     }
-    ConnectionStream stream(
-        sock, ssl,
-        guard_->StreamOptions(Timeout(read_timeout_sec_, read_timeout_usec_),
-                              Timeout(write_timeout_sec_, write_timeout_usec_)));
-    const bool result = guard_->ServeRequests(
-        stream, keep_alive_max_count_, std::chrono::seconds(keep_alive_timeout_sec_), svr_sock_,
-        [&](bool close, bool& closed) {
-          return process_request(stream, close, closed,
-                                 [ssl](httplib::Request& req) { req.ssl = ssl; });
-        });
-    // A close_notify only after a connection that ended well (as httplib does).
-    if (result) SSL_shutdown(ssl);
-    SSL_free(ssl);
-    CloseServed(sock, stream);
-    return result;
+    return ServeConnection(sock, ssl, [ssl](httplib::Request& req) { req.ssl = ssl; });
   });
 }
 

@@ -118,24 +118,40 @@ class ConnectionGuard {
   std::thread watchdog_;
 };
 
-// httplib's servers with every accepted socket going through a ConnectionGuard.
-class GuardedServer : public httplib::Server {
- public:
-  explicit GuardedServer(ConnectionGuard* guard) : guard_(guard) {}
+// httplib's servers with every accepted socket going through a ConnectionGuard. `Base` is
+// httplib::Server or httplib::SSLServer; both instances are compiled in connection_guard.cpp.
+template <typename Base>
+class GuardedServerOf : public Base {
+ protected:
+  template <typename... BaseArgs>
+  explicit GuardedServerOf(ConnectionGuard* guard, BaseArgs&&... base_args)
+      : Base(std::forward<BaseArgs>(base_args)...), guard_(guard) {}
 
- private:
-  bool process_and_close_socket(socket_t sock) override;
+  // Serves one accepted connection's requests through the guard's stream, plain when `ssl` is
+  // null; `on_request` (may be empty) completes each request before it is handled. Closes the
+  // socket, draining it first when a request went past a bound. True when the connection ended
+  // well.
+  bool ServeConnection(socket_t sock, SSL* ssl,
+                       const std::function<void(httplib::Request&)>& on_request);
+
   ConnectionGuard* guard_;
 };
 
-class GuardedSslServer : public httplib::SSLServer {
+class GuardedServer : public GuardedServerOf<httplib::Server> {
  public:
-  GuardedSslServer(const char* cert_path, const char* key_path, ConnectionGuard* guard)
-      : httplib::SSLServer(cert_path, key_path), guard_(guard) {}
+  explicit GuardedServer(ConnectionGuard* guard) : GuardedServerOf(guard) {}
 
  private:
   bool process_and_close_socket(socket_t sock) override;
-  ConnectionGuard* guard_;
+};
+
+class GuardedSslServer : public GuardedServerOf<httplib::SSLServer> {
+ public:
+  GuardedSslServer(const char* cert_path, const char* key_path, ConnectionGuard* guard)
+      : GuardedServerOf(guard, cert_path, key_path) {}
+
+ private:
+  bool process_and_close_socket(socket_t sock) override;
 };
 
 }  // namespace bionic::gateway

@@ -7,23 +7,12 @@
 #include <bionic/msg/AgentState.h>
 
 #include "session/session_spec.h"
+#include "session/square_session.h"
 
 namespace bionic::testing {
 
 inline session::SessionSpec TestSpec(const std::string& id, int cells = 20) {
-  session::SessionSpec spec;
-  spec.session_id = id;
-  spec.revision = 1;
-  spec.origin_lat_deg = 40.7643;
-  spec.origin_lon_deg = -74.1712;
-  spec.grid.width = spec.grid.height = cells;
-  spec.grid.cell_size_m = 2.0;
-  spec.obstacles = fields::ObstacleMask::None(cells, cells);
-  spec.weights = search::SbsWeights::PaperDefaults(4);
-  spec.auto_goal_weight = true;
-  spec.value_min = 0.0;
-  spec.value_max = 0.7;
-  return spec;
+  return session::SquareSession(id, cells, 2.0, 4, /*value_max=*/0.7);
 }
 
 // An agent active at the centre of cell (col, row).

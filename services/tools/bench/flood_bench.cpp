@@ -13,7 +13,6 @@
 #include <memory>
 #include <thread>
 
-#include "bench/bench_session.h"
 #include "bench/loopback_participant.h"
 #include "core/clock.h"
 #include "core/random.h"
@@ -21,6 +20,7 @@
 #include "dds/participant.h"
 #include "dds/wakeup.h"
 #include "session/session_spec.h"
+#include "session/square_session.h"
 
 namespace bionic::bench {
 namespace {
@@ -97,10 +97,12 @@ class FloodRun {
  public:
   explicit FloodRun(const FloodBenchOptions& options)
       : options_(options),
-        honest_sessions_{
-            BenchSession("honest-alone", options.honest_grid_cells, 1.0, options.honest_agents),
-            BenchSession("honest", options.honest_grid_cells, 1.0, options.honest_agents)},
-        flood_(BenchSession("flood", options.flood_grid_cells, 4.0, options.flood_agents)),
+        honest_sessions_{session::SquareSession("honest-alone", options.honest_grid_cells, 1.0,
+                                                options.honest_agents),
+                         session::SquareSession("honest", options.honest_grid_cells, 1.0,
+                                                options.honest_agents)},
+        flood_(
+            session::SquareSession("flood", options.flood_grid_cells, 4.0, options.flood_agents)),
         random_(options.seed) {}
 
   Status Start(std::ostream& out);

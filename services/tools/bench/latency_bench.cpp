@@ -10,7 +10,6 @@
 #include <map>
 #include <set>
 
-#include "bench/bench_session.h"
 #include "bench/loopback_participant.h"
 #include "core/clock.h"
 #include "core/random.h"
@@ -20,6 +19,7 @@
 #include "launcher/supervisor.h"
 #include "metrics/map_metrics.h"
 #include "session/session_spec.h"
+#include "session/square_session.h"
 
 namespace bionic::bench {
 namespace {
@@ -101,8 +101,8 @@ Status RunLatencyBench(const LatencyBenchOptions& options, std::ostream& out) {
     dds::Wakeup wakeup;
     (*goals)->SetDataCallback(wakeup.Callback());
 
-    const session::SessionSpec spec =
-        BenchSession("latency-" + std::to_string(agents), options.grid_cells, 1.0, agents);
+    const session::SessionSpec spec = session::SquareSession("latency-" + std::to_string(agents),
+                                                             options.grid_cells, 1.0, agents);
     BIONIC_RETURN_IF_ERROR((*configs)->Write(session::ConfigFromSpec(spec)));
     if (!(*readings)->WaitForMatched(2, std::chrono::seconds(30))) {
       return Status::Unavailable("the services did not come up (logs in " + dir.string() + ")");

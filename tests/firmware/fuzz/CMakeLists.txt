@@ -28,6 +28,8 @@ target_compile_options(fuzz_firmware PRIVATE -fsanitize=fuzzer-no-link -fno-exce
 foreach(harness sdi12_response_fuzz line_protocol_fuzz)
   add_executable(${harness} ${harness}.cpp)
   target_link_libraries(${harness} PRIVATE fuzz_firmware)
+  # The host tests' fakes (fake_phone_link.h).
+  target_include_directories(${harness} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   # Without RTTI like the core: UBSan's vptr check would otherwise want the typeinfo of the
   # core's polymorphic classes (the sensor profiles), which -fno-rtti does not emit.
   target_compile_options(${harness} PRIVATE -fsanitize=fuzzer -fno-rtti)

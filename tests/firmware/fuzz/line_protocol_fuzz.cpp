@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fake_phone_link.h"
 #include "sensor_core/notification_framer.h"
 #include "sensor_core/protocol.h"
 #include "sensor_core/sensor_node.h"
@@ -26,18 +27,11 @@ void Check(bool condition) {
   if (!condition) std::abort();
 }
 
-class FuzzLink : public PhoneLink {
+// The test's fake phone, checking each notification as it arrives.
+class FuzzLink : public testing::FakePhoneLink {
  public:
-  uint32_t ConnectionId() override { return 1; }
-  uint16_t AttMtu() override { return mtu; }
-  size_t Receive(char* buffer, size_t capacity) override {
-    const size_t count = inbox.size() < capacity ? inbox.size() : capacity;
-    std::memcpy(buffer, inbox.data(), count);
-    inbox.erase(0, count);
-    return count;
-  }
   bool Notify(const char* data, size_t size) override {
-    Check(size > 0 && size <= NotificationPayloadBytes(mtu));
+    Check(size > 0 && size <= NotificationPayloadBytes(att_mtu));
     const std::string_view chunk(data, size);
     const size_t lf = chunk.find('\n');
     Check(lf == std::string_view::npos || lf == size - 1);
@@ -45,8 +39,6 @@ class FuzzLink : public PhoneLink {
     return true;
   }
 
-  uint16_t mtu = 23;
-  std::string inbox;
   std::string stream;
 };
 
@@ -79,7 +71,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   SensorNodeOptions node_options;
   node_options.sdi12.use_crc = (data[1] & 1) != 0;
   FuzzLink link;
-  link.mtu = static_cast<uint16_t>(23 + (data[1] >> 1) * 4);
+  link.att_mtu = static_cast<uint16_t>(23 + (data[1] >> 1) * 4);
   const size_t write_size = 1 + data[2] % 32;
 
   SimulatedSensor sensor(sensor_options, clock);
@@ -90,7 +82,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (char c : phone) request_lines += c == '\n' ? 1 : 0;
 
   for (size_t offset = 0; offset < phone.size(); offset += write_size) {
-    link.inbox.append(phone.substr(offset, write_size));
+    link.Write(phone.substr(offset, write_size));
     node.Tick();
     clock.AdvanceMs(1);
   }

@@ -38,6 +38,16 @@ search::SbsWeights WeightsFromJson(const nlohmann::json& j, search::SbsWeights w
   return w;
 }
 
+// Sets *out to parse(j[key]) when study.json has the key; a failure to parse is returned.
+template <typename T, typename Parse>
+Status ParseIfPresent(const nlohmann::json& j, const char* key, Parse parse, T* out) {
+  if (!j.contains(key)) return Status::Ok();
+  StatusOr<T> parsed = parse(j.at(key).get<std::string>());
+  if (!parsed.ok()) return parsed.status();
+  *out = *parsed;
+  return Status::Ok();
+}
+
 // The readings of the paper that are switches: JSON keys and their parsers.
 Status ApplySwitches(const nlohmann::json& j, StudyConfig* config) {
   SimulationOptions& sim = config->simulation;
@@ -56,44 +66,18 @@ Status ApplySwitches(const nlohmann::json& j, StudyConfig* config) {
   }
   config->field_generator = j.value("field_generator", config->field_generator);
   config->window_factor = j.value("window_factor", config->window_factor);
-  if (j.contains("ca_threshold")) {
-    StatusOr<metrics::CaThreshold> t =
-        metrics::ParseCaThreshold(j.at("ca_threshold").get<std::string>());
-    if (!t.ok()) return t.status();
-    sim.ca_threshold = *t;
-  }
-  if (j.contains("spiral")) {
-    StatusOr<bool> square = ParseSpiralCoverage(j.at("spiral").get<std::string>());
-    if (!square.ok()) return square.status();
-    sim.spiral_whole_square = *square;
-  }
-  if (j.contains("start")) {
-    StatusOr<search::StartRule> start = search::StartRule::Parse(j.at("start").get<std::string>());
-    if (!start.ok()) return start.status();
-    sim.start = *start;
-  }
-  if (j.contains("goal_weight")) {
-    StatusOr<search::GoalWeightRule> rule =
-        search::GoalWeightRule::Parse(j.at("goal_weight").get<std::string>());
-    if (!rule.ok()) return rule.status();
-    sim.goal_weight = *rule;
-  }
-  if (j.contains("ptp_route")) {
-    StatusOr<search::PtpRoute> route = search::ParsePtpRoute(j.at("ptp_route").get<std::string>());
-    if (!route.ok()) return route.status();
-    sim.ptp_route = *route;
-  }
-  if (j.contains("time")) {
-    StatusOr<TimeModel> t = ParseTimeModel(j.at("time").get<std::string>());
-    if (!t.ok()) return t.status();
-    sim.time = *t;
-  }
+  BIONIC_RETURN_IF_ERROR(
+      ParseIfPresent(j, "ca_threshold", metrics::ParseCaThreshold, &sim.ca_threshold));
+  BIONIC_RETURN_IF_ERROR(
+      ParseIfPresent(j, "spiral", ParseSpiralCoverage, &sim.spiral_whole_square));
+  BIONIC_RETURN_IF_ERROR(ParseIfPresent(j, "start", search::StartRule::Parse, &sim.start));
+  BIONIC_RETURN_IF_ERROR(
+      ParseIfPresent(j, "goal_weight", search::GoalWeightRule::Parse, &sim.goal_weight));
+  BIONIC_RETURN_IF_ERROR(ParseIfPresent(j, "ptp_route", search::ParsePtpRoute, &sim.ptp_route));
+  BIONIC_RETURN_IF_ERROR(ParseIfPresent(j, "time", ParseTimeModel, &sim.time));
   sim.speed_spread = j.value("speed_spread", sim.speed_spread);
-  if (j.contains("lockstep_kriging")) {
-    StatusOr<LockstepKriging> k = ParseLockstepKriging(j.at("lockstep_kriging").get<std::string>());
-    if (!k.ok()) return k.status();
-    sim.lockstep_kriging = *k;
-  }
+  BIONIC_RETURN_IF_ERROR(
+      ParseIfPresent(j, "lockstep_kriging", ParseLockstepKriging, &sim.lockstep_kriging));
   if (j.contains("local_kriging")) {
     const nlohmann::json& l = j.at("local_kriging");
     geostat::LocalKrigingSwitch& s = sim.local_kriging;
@@ -215,14 +199,12 @@ std::vector<RunSpec> StudyConfig::Factorial(const std::vector<double>& levels, d
             RunSpec r;
             r.strategy = paper::kSbs;
             r.agents = 1;
-            search::SbsWeights w;
-            w.expected_value = ev;
-            w.uncertainty = unc;
-            w.prefer_center = centre;
-            w.prefer_closeness = close;
-            w.prefer_current_goal = goal;
-            w.step_cost = step_cost;
-            r.weights = w;
+            r.weights = search::SbsWeights{.expected_value = ev,
+                                           .uncertainty = unc,
+                                           .prefer_center = centre,
+                                           .prefer_closeness = close,
+                                           .prefer_current_goal = goal,
+                                           .step_cost = step_cost};
             runs.push_back(r);
           }
   return runs;

@@ -64,63 +64,43 @@ add_test(NAME layout.strategy_names
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/search/strategy_names_test.sh ${PROJECT_SOURCE_DIR})
 
 # Geostatistics
+# bionic_unit_test(name sources... [LINK libraries...])
 function(bionic_unit_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE bionic_test_support GTest::gtest_main)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "LINK")
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE bionic_test_support GTest::gtest_main ${ARG_LINK})
   target_compile_definitions(${name} PRIVATE BIONIC_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-# The node loop shared by the services (DDS domain 149)
-bionic_unit_test(service_pump_test dds/service_pump_test.cpp)
-target_link_libraries(service_pump_test PRIVATE bionic::dds)
-# Paced writers of fragmented maps under injected fragment loss (DDS domains 166, 167, 170)
-bionic_unit_test(paced_writer_test dds/paced_writer_test.cpp)
-target_link_libraries(paced_writer_test PRIVATE bionic::dds)
+# The DDS layer: the node loop shared by the services (DDS domain 149), paced writers of
+# fragmented maps under injected fragment loss (DDS domains 166, 167, 170), the CDR codec
+bionic_unit_test(dds_test dds/service_pump_test.cpp dds/paced_writer_test.cpp dds/cdr_codec_test.cpp
+  LINK bionic::dds)
 # The nodes' bookkeeping, free of DDS
-bionic_unit_test(node_bookkeeping_test node/node_bookkeeping_test.cpp)
-target_link_libraries(node_bookkeeping_test PRIVATE bionic::node)
-bionic_unit_test(cdr_codec_test dds/cdr_codec_test.cpp)
-target_link_libraries(cdr_codec_test PRIVATE bionic::dds)
-bionic_unit_test(ordinary_kriging_test geostat/ordinary_kriging_test.cpp)
-target_link_libraries(ordinary_kriging_test PRIVATE bionic::geostat)
-bionic_unit_test(gstat_agreement_test geostat/gstat_agreement_test.cpp geostat/local_kriging_test.cpp)
-target_link_libraries(gstat_agreement_test PRIVATE bionic::geostat)
-bionic_unit_test(variogram_test geostat/variogram_test.cpp)
-target_link_libraries(variogram_test PRIVATE bionic::geostat)
-bionic_unit_test(live_kriging_test geostat/live_kriging_test.cpp geostat/kriging_footprint_test.cpp)
-target_link_libraries(live_kriging_test PRIVATE bionic::geostat)
+bionic_unit_test(node_bookkeeping_test node/node_bookkeeping_test.cpp LINK bionic::node)
+# Geostatistics: the engines, their agreement with gstat, the variogram, live kriging
+bionic_unit_test(geostat_test geostat/ordinary_kriging_test.cpp geostat/gstat_agreement_test.cpp
+  geostat/local_kriging_test.cpp geostat/variogram_test.cpp geostat/live_kriging_test.cpp
+  geostat/kriging_footprint_test.cpp
+  LINK bionic::geostat)
 add_test(NAME cli.krige COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/krige_cli_test.sh $<TARGET_FILE:bionic>
          ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 # Fields, search, metrics and the study
-bionic_unit_test(fields_test fields/fields_test.cpp)
-target_link_libraries(fields_test PRIVATE bionic::fields)
-bionic_unit_test(astar_test search/astar_test.cpp)
-target_link_libraries(astar_test PRIVATE bionic::search)
-bionic_unit_test(planner_test search/planner_test.cpp)
-target_link_libraries(planner_test PRIVATE bionic::search)
-bionic_unit_test(strategy_registry_test search/strategy_registry_test.cpp)
-target_link_libraries(strategy_registry_test PRIVATE bionic::search)
-bionic_unit_test(max_variance_strategy_test search/max_variance_strategy_test.cpp)
-target_link_libraries(max_variance_strategy_test PRIVATE bionic::search)
-bionic_unit_test(coverage_strategy_test search/coverage_strategy_test.cpp)
-target_link_libraries(coverage_strategy_test PRIVATE bionic::search)
-bionic_unit_test(partition_test search/partition_test.cpp)
-target_link_libraries(partition_test PRIVATE bionic::search)
-bionic_unit_test(start_rule_test search/start_rule_test.cpp)
-target_link_libraries(start_rule_test PRIVATE bionic::search)
-bionic_unit_test(metrics_test metrics/metrics_test.cpp)
-target_link_libraries(metrics_test PRIVATE bionic::metrics)
-bionic_unit_test(study_test study/study_test.cpp study/study_neighbourhood_test.cpp)
-target_link_libraries(study_test PRIVATE bionic::study)
-bionic_unit_test(team_readings_test study/team_readings_test.cpp)
-target_link_libraries(team_readings_test PRIVATE bionic::study)
+bionic_unit_test(fields_test fields/fields_test.cpp LINK bionic::fields)
+bionic_unit_test(search_test search/astar_test.cpp search/planner_test.cpp
+  search/strategy_registry_test.cpp search/max_variance_strategy_test.cpp
+  search/coverage_strategy_test.cpp search/partition_test.cpp search/start_rule_test.cpp
+  LINK bionic::search)
+bionic_unit_test(metrics_test metrics/metrics_test.cpp LINK bionic::metrics)
+# The study: runs, reports, neighbourhoods, team readings; sharding, merging shards and the
+# dry-run estimate
+bionic_unit_test(study_test study/study_test.cpp study/study_neighbourhood_test.cpp
+  study/team_readings_test.cpp study/shard_test.cpp
+  LINK bionic::study)
 add_test(NAME study.independent_check
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study/independent_check_test.sh $<TARGET_FILE:bionic>)
-# Sharding, merging shards and the dry-run estimate
-bionic_unit_test(study_shard_test study/shard_test.cpp)
-target_link_libraries(study_shard_test PRIVATE bionic::study)
 add_test(NAME cli.study_shards COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study/shard_cli_test.sh $<TARGET_FILE:bionic>)
 set_tests_properties(cli.study_shards PROPERTIES TIMEOUT 300)
 add_test(NAME cli.study_team_flags
@@ -148,20 +128,17 @@ add_subdirectory(firmware)
 bionic_unit_test(service_logic_test services/kriging_sessions_test.cpp
   services/planner_sessions_test.cpp services/sim_swarm_test.cpp services/store_test.cpp
   services/ownership_test.cpp services/supervisor_test.cpp services/recorder_test.cpp
-  services/node_logic_test.cpp services/session_worker_test.cpp services/planner_lanes_test.cpp)
-target_link_libraries(service_logic_test PRIVATE bionic_services)
+  services/node_logic_test.cpp services/session_worker_test.cpp services/planner_lanes_test.cpp
+  LINK bionic_services)
 
 # The GIS exports through GDAL, read back (no files, no DDS)
-bionic_unit_test(gis_export_test gis/gis_export_test.cpp)
-target_link_libraries(gis_export_test PRIVATE bionic_gis)
+bionic_unit_test(gis_export_test gis/gis_export_test.cpp LINK bionic_gis)
 
 # Replay and the field analysis, reading a store (replay on DDS domain 129)
-bionic_unit_test(store_tools_test services/store_tools_test.cpp)
-target_link_libraries(store_tools_test PRIVATE bionic_services)
+bionic_unit_test(store_tools_test services/store_tools_test.cpp LINK bionic_services)
 
 # The live system as separate processes (each test on its own DDS domain, 111–119)
-bionic_unit_test(live_system_test services/live_system_test.cpp)
-target_link_libraries(live_system_test PRIVATE bionic_services)
+bionic_unit_test(live_system_test services/live_system_test.cpp LINK bionic_services)
 target_compile_definitions(live_system_test PRIVATE BIONIC_EXE="$<TARGET_FILE:bionic>")
 add_dependencies(live_system_test bionic)
 
@@ -196,23 +173,20 @@ add_dependencies(multi_host_test bionic)
 gtest_discover_tests(multi_host_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 150)
 
 # The options convention: OptionsCheck and what the IsValid of people-facing options say
-bionic_unit_test(options_convention_test core/options_convention_test.cpp)
-target_link_libraries(options_convention_test PRIVATE bionic_bench bionic_launcher bionic_analysis
+bionic_unit_test(options_convention_test core/options_convention_test.cpp
+  LINK bionic_bench bionic_launcher bionic_analysis
   bionic_recorder bionic_study bionic_gateway)
 # Atomic file writes from several writers of one file at once
-bionic_unit_test(atomic_file_test core/atomic_file_test.cpp)
-target_link_libraries(atomic_file_test PRIVATE bionic::core)
+bionic_unit_test(atomic_file_test core/atomic_file_test.cpp LINK bionic::core)
 
 # The gateway's HTTP API (in-process, DDS domains 121–126) and its registry on its own
-bionic_unit_test(gateway_api_test gateway/gateway_api_test.cpp)
-target_link_libraries(gateway_api_test PRIVATE bionic_gateway)
+bionic_unit_test(gateway_api_test gateway/gateway_api_test.cpp LINK bionic_gateway)
 bionic_unit_test(gateway_logic_test gateway/registry_test.cpp gateway/registry_archive_test.cpp
   gateway/gateway_store_test.cpp
   gateway/field_shape_test.cpp gateway/event_hub_test.cpp gateway/session_rules_test.cpp
   gateway/api_views_test.cpp gateway/reading_admission_test.cpp gateway/rate_limiter_test.cpp
   gateway/tokens_test.cpp gateway/kriging_admission_test.cpp gateway/refusals_test.cpp
-  gateway/certificate_test.cpp)
-target_link_libraries(gateway_logic_test PRIVATE bionic_gateway)
+  gateway/certificate_test.cpp LINK bionic_gateway)
 # docs/openapi.yaml against a running gateway: every route described, every description served
 add_test(NAME gateway.openapi COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/gateway/openapi_test.py
          $<TARGET_FILE:bionic> ${PROJECT_SOURCE_DIR})
@@ -221,8 +195,8 @@ set_tests_properties(gateway.openapi PROPERTIES TIMEOUT 240)
 # DDS domains 135–159, attackers on other 127.0.0.0/8 addresses), and its connection streams
 bionic_unit_test(gateway_hostile_test gateway/hostile_bounds_test.cpp gateway/hostile_input_test.cpp
   gateway/hostile_round_two_test.cpp
-  gateway/hostile_faults_test.cpp gateway/connection_stream_test.cpp)
-target_link_libraries(gateway_hostile_test PRIVATE bionic_gateway bionic_recorder)
+  gateway/hostile_faults_test.cpp gateway/connection_stream_test.cpp
+  LINK bionic_gateway bionic_recorder)
 
 # The web app: its logic in Node, and the phones end to end in headless Chromium (DDS 180–181)
 add_subdirectory(e2e)

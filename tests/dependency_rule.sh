@@ -9,6 +9,7 @@
 # Each violation is printed with its file and line; the test fails if there is one.
 #   dependency_rule.sh PROJECT_ROOT
 set -euo pipefail
+source "$(dirname "$0")/support/tree_check.sh"
 cd "$1"
 
 folders_in() { find "$1" -mindepth 1 -maxdepth 1 -type d -printf '%f\n' | sort; }
@@ -52,13 +53,6 @@ while IFS= read -r f; do check "$f" "service (gateway)" "${libraries[@]}" gatewa
   < <(sources gateway)
 while IFS= read -r f; do check "$f" firmware; done < <(sources firmware)
 
-if [ "$checked" -lt 50 ]; then
-  echo "dependency_rule.sh: only $checked files found; is this the project root?" >&2
-  exit 2
-fi
-if [ "$violations" -gt 0 ]; then
-  echo "$violations include(s) against the dependency rule (docs/architecture.md)"
-  exit 1
-fi
-echo "the dependency rule holds in $checked files: libraries (${libraries[*]}) include" \
-  "libraries; services (${services[*]} gateway), libraries and their own folder"
+verdict dependency_rule.sh "$checked" "$violations" \
+  "$violations include(s) against the dependency rule (docs/architecture.md)" \
+  "the dependency rule holds in $checked files: libraries (${libraries[*]}) include libraries; services (${services[*]} gateway), libraries and their own folder"

@@ -4,6 +4,7 @@
 # header beside it).
 #   file_length.sh PROJECT_ROOT [LIMIT]
 set -euo pipefail
+source "$(dirname "$0")/support/tree_check.sh"
 cd "$1"
 limit=${2:-600}
 
@@ -18,12 +19,5 @@ while IFS= read -r f; do
 done < <(git ls-files -co --exclude-standard -- '*.cpp' '*.h' '*.js' '*.mjs' '*.sh' '*.py' \
            '*.cmake' 'CMakeLists.txt' '*/CMakeLists.txt' ':!:*/node_modules/*')
 
-if [ "$checked" -lt 50 ]; then
-  echo "file_length.sh: only $checked files found; is this the project root?" >&2
-  exit 2
-fi
-if [ "$long" -gt 0 ]; then
-  echo "$long file(s) over $limit lines"
-  exit 1
-fi
-echo "every one of $checked source files is at most $limit lines"
+verdict file_length.sh "$checked" "$long" "$long file(s) over $limit lines" \
+  "every one of $checked source files is at most $limit lines"

@@ -7,18 +7,13 @@
 #include <cmath>
 
 #include "gateway/session_rules.h"
+#include "support/session_requests.h"
 
 namespace bionic::gateway {
 namespace {
 
 SessionRecord FixedSession() {
-  api::CreateSessionRequest r;
-  r.set_name("North field");
-  r.mutable_grid()->set_origin_lat_deg(40.7643);
-  r.mutable_grid()->set_origin_lon_deg(-74.1712);
-  r.mutable_grid()->set_cell_size_m(10);
-  r.mutable_grid()->set_width_cells(10);
-  r.mutable_grid()->set_height_cells(10);
+  const api::CreateSessionRequest r = testing::GridRequest(10, 10, 10.0, "North field");
   SessionRecord s;
   s.id = "s-1";
   s.join_token = "jt";

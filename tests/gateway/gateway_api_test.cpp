@@ -64,8 +64,7 @@ size_t ReadingCount(Api& api, const Joined& j) {
 }
 
 TEST(GatewayApi, HappyPathFromSessionToReading) {
-  const fs::path dir = FreshDir("happy");
-  GatewayUnderTest gateway(121, dir);
+  GatewayUnderTest gateway(121, FreshDir("happy"));
   ASSERT_GT(gateway.http_port(), 0);
   Api api(gateway.http_port());
   auto health = api.Get("/healthz");
@@ -143,8 +142,7 @@ TEST(GatewayApi, HappyPathFromSessionToReading) {
 }
 
 TEST(GatewayApi, BadInputIsAnsweredWithItsStatusAndStoresNothing) {
-  const fs::path dir = FreshDir("bad");
-  GatewayUnderTest gateway(122, dir);
+  GatewayUnderTest gateway(122, FreshDir("bad"));
   Api api(gateway.http_port());
   const Joined j = CreateAndJoin(api);
   const std::string readings = "/api/v1/sessions/" + j.session + "/measurements";
@@ -214,8 +212,7 @@ TEST(GatewayApi, BadInputIsAnsweredWithItsStatusAndStoresNothing) {
 }
 
 TEST(GatewayApi, RateLimitsEachAgent) {
-  const fs::path dir = FreshDir("rate");
-  GatewayUnderTest gateway(123, dir);
+  GatewayUnderTest gateway(123, FreshDir("rate"));
   Api api(gateway.http_port());
   const Joined j = CreateAndJoin(api);
   int limited = 0;
@@ -255,8 +252,7 @@ TEST(GatewayApi, StaticFilesCannotEscapeTheWebRoot) {
 }
 
 TEST(GatewayApi, EventStreamsDeliverAndResumeFromLastEventId) {
-  const fs::path dir = FreshDir("events");
-  GatewayUnderTest gateway(125, dir);
+  GatewayUnderTest gateway(125, FreshDir("events"));
   Api api(gateway.http_port());
   const Joined j = CreateAndJoin(api);
   std::vector<std::string> types;  // of every event read, in order

@@ -128,8 +128,7 @@ TEST(HostileClient, ReadingsAgentsAndGridCellsAreBounded) {
 // --- One client cannot starve the listener ------------------------------------------------------
 
 TEST(HostileClient, SlowlorisOfThreeHundredConnectionsDoesNotStopAPhone) {
-  const fs::path dir = FreshDir("hostile_slowloris");
-  GatewayUnderTest gateway(137, dir, /*https=*/true,
+  GatewayUnderTest gateway(137, FreshDir("hostile_slowloris"), /*https=*/true,
                            [](GatewayOptions& o) { o.request_timeout_ms = 2000; });
   ASSERT_GT(gateway.https_port(), 0);
   Api api(gateway.http_port());
@@ -240,8 +239,7 @@ TEST(HostileClient, ThreeHundredEventStreamsDoNotBlockPosts) {
 // --- Header count, header size and body size are bounded before they are held -------------------
 
 TEST(HostileClient, FortyRequestsOfAHundredThousandHeadersKeepMemoryBounded) {
-  const fs::path dir = FreshDir("hostile_headers");
-  GatewayUnderTest gateway(139, dir);
+  GatewayUnderTest gateway(139, FreshDir("hostile_headers"));
   ASSERT_GT(gateway.http_port(), 0);
   const int port = gateway.http_port();
   const std::string host = "Host: 127.0.0.1:" + std::to_string(port) + "\r\n";

@@ -10,8 +10,7 @@ using namespace hostile;  // NOLINT: the tests' own helpers
 // --- No admin from a web page -------------------------------------------------------------------
 
 TEST(HostileClient, AWebPageOfAnotherOriginIsNotTheAdmin) {
-  const fs::path dir = FreshDir("hostile_origin");
-  GatewayUnderTest gateway(136, dir);
+  GatewayUnderTest gateway(136, FreshDir("hostile_origin"));
   ASSERT_GT(gateway.http_port(), 0);
   const int port = gateway.http_port();
   Api api(port);
@@ -84,8 +83,7 @@ TEST(HostileClient, AWebPageOfAnotherOriginIsNotTheAdmin) {
 // --- Validation with no defaults ----------------------------------------------------------------
 
 TEST(HostileClient, MissingNullOrRepeatedFieldsAndUnsafeTextAreRefused) {
-  const fs::path dir = FreshDir("hostile_validation");
-  GatewayUnderTest gateway(141, dir);
+  GatewayUnderTest gateway(141, FreshDir("hostile_validation"));
   ASSERT_GT(gateway.http_port(), 0);
   Api api(gateway.http_port());
   const Session s = CreateWithAgents(api, 1);
@@ -175,8 +173,7 @@ TEST(HostileClient, JsonScannerRefusesRepeatsAtAnyDepthAndKnowsNulls) {
 // --- Rate limits per address, tokens, files and TLS ---------------------------------------------
 
 TEST(HostileClient, FailedLoginsAndJoinsAreRateLimited) {
-  const fs::path dir = FreshDir("hostile_rates");
-  GatewayUnderTest gateway(144, dir);
+  GatewayUnderTest gateway(144, FreshDir("hostile_rates"));
   ASSERT_GT(gateway.http_port(), 0);
   const int port = gateway.http_port();
   Api api(port);

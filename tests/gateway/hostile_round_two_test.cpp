@@ -64,8 +64,7 @@ TEST(HostileRoundTwo, ManyRangesAreRefusedAndSixtyFourOfThemLeaveMemoryFlat) {
 }
 
 TEST(HostileRoundTwo, ABodyInChunksIsRefusedBeforeItIsRead) {
-  const fs::path dir = FreshDir("hostile_chunked");
-  GatewayUnderTest gateway(153, dir);
+  GatewayUnderTest gateway(153, FreshDir("hostile_chunked"));
   ASSERT_GT(gateway.http_port(), 0);
   // 75 KB in 1 KB chunks, where 16 KiB is the limit (passed before: only Content-Length was
   // checked).
@@ -111,8 +110,7 @@ int OpenStream(int port, const std::string& id, const std::string& token) {
 }
 
 TEST(HostileRoundTwo, RevokingAndRotatingAndEndingCloseTheOpenStreams) {
-  const fs::path dir = FreshDir("hostile_revoke_streams");
-  GatewayUnderTest gateway(154, dir);
+  GatewayUnderTest gateway(154, FreshDir("hostile_revoke_streams"));
   ASSERT_GT(gateway.http_port(), 0);
   Api api(gateway.http_port());
   const Session s = CreateWithAgents(api, 2);
@@ -163,8 +161,7 @@ TEST(HostileRoundTwo, OneSessionCannotTakeEveryStreamAndEvery429SaysWhenToRetry)
   EXPECT_TRUE(streams.Acquire("s-1", "a4").ok());
 
   // Joins past the burst: 429 with Retry-After (it had none).
-  const fs::path dir = FreshDir("hostile_retry_after");
-  GatewayUnderTest gateway(155, dir);
+  GatewayUnderTest gateway(155, FreshDir("hostile_retry_after"));
   ASSERT_GT(gateway.http_port(), 0);
   Api api(gateway.http_port());
   const Session s = CreateWithAgents(api, 0);
@@ -198,8 +195,7 @@ TEST(HostileRoundTwo, AKeyTwiceIsCaughtEscapedOrByItsProtoName) {
 }
 
 TEST(HostileRoundTwo, AFixWithoutAccuracyIsRefusedAndAnUnknownSessionLooksLikeAnyOther) {
-  const fs::path dir = FreshDir("hostile_accuracy");
-  GatewayUnderTest gateway(156, dir);
+  GatewayUnderTest gateway(156, FreshDir("hostile_accuracy"));
   ASSERT_GT(gateway.http_port(), 0);
   Api api(gateway.http_port());
   const Session s = CreateWithAgents(api, 1);
@@ -236,8 +232,7 @@ TEST(HostileRoundTwo, TheRecordersStoreIsOwnerOnly) {
 }
 
 TEST(HostileRoundTwo, PipelinedRequestsAreAnsweredInOrderAndKeptAliveOnesServed) {
-  const fs::path dir = FreshDir("hostile_pipelining");
-  GatewayUnderTest gateway(159, dir);
+  GatewayUnderTest gateway(159, FreshDir("hostile_pipelining"));
   ASSERT_GT(gateway.http_port(), 0);
   const std::string one = "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   // Three requests in one write (RFC 9112, section 9.3.2): each is answered, in order, on the

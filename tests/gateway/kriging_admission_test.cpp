@@ -7,6 +7,7 @@
 #include "gateway/gateway_store.h"
 #include "gateway/registry.h"
 #include "session/kriging_capacity.h"
+#include "support/session_requests.h"
 #include "support/temp_dir.h"
 
 namespace bionic::gateway {
@@ -17,13 +18,7 @@ namespace api = ::bionic::api::v1;
 constexpr int64_t kNow = 1'765'760'000'000;  // Unix ms
 
 api::CreateSessionRequest Grid(uint32_t width, uint32_t height) {
-  api::CreateSessionRequest request;
-  request.mutable_grid()->set_origin_lat_deg(40.7643);
-  request.mutable_grid()->set_origin_lon_deg(-74.1712);
-  request.mutable_grid()->set_cell_size_m(4);
-  request.mutable_grid()->set_width_cells(width);
-  request.mutable_grid()->set_height_cells(height);
-  return request;
+  return testing::GridRequest(width, height, 4.0);
 }
 
 size_t NeedOf(uint32_t width, uint32_t height, const RegistryOptions& options) {

@@ -9,6 +9,7 @@
 #include "gateway/event_hub.h"
 #include "gateway/gateway_store.h"
 #include "gateway/registry.h"
+#include "support/session_requests.h"
 #include "support/temp_dir.h"
 
 namespace bionic::gateway {
@@ -28,14 +29,7 @@ RegistryOptions TestOptions() {
 }
 
 api::CreateSessionRequest FixedGrid(const std::string& name) {
-  api::CreateSessionRequest request;
-  request.set_name(name);
-  request.mutable_grid()->set_origin_lat_deg(40.7643);
-  request.mutable_grid()->set_origin_lon_deg(-74.1712);
-  request.mutable_grid()->set_cell_size_m(10);
-  request.mutable_grid()->set_width_cells(10);
-  request.mutable_grid()->set_height_cells(10);
-  return request;
+  return testing::GridRequest(10, 10, 10.0, name);
 }
 
 struct Made {

@@ -8,6 +8,7 @@
 #include "gateway/certificate.h"
 #include "gateway/event_hub.h"
 #include "gateway/gateway_store.h"
+#include "support/session_requests.h"
 #include "support/temp_dir.h"
 
 namespace bionic::gateway {
@@ -35,12 +36,7 @@ struct Fixture {
     auto made = Registry::Create(store.get(), &hub, TestOptions(), &recovered);
     EXPECT_TRUE(made.ok());
     registry = std::move(made).value();
-    api::CreateSessionRequest request;
-    request.mutable_grid()->set_origin_lat_deg(40.7643);
-    request.mutable_grid()->set_origin_lon_deg(-74.1712);
-    request.mutable_grid()->set_cell_size_m(10);
-    request.mutable_grid()->set_width_cells(10);
-    request.mutable_grid()->set_height_cells(10);
+    const api::CreateSessionRequest request = testing::GridRequest(10, 10);
     Outbox out;
     auto created = registry->CreateSession(request, kStart, &out);
     EXPECT_TRUE(created.ok()) << created.status().ToString();
@@ -498,12 +494,7 @@ TEST(Registry, ARevokedAgentFreesItsSlotAndItsIdIsNotGivenAgain) {
   Outbox recovered;
   auto registry = Registry::Create(&*store, &hub, options, &recovered);
   ASSERT_TRUE(registry.ok());
-  api::CreateSessionRequest request;
-  request.mutable_grid()->set_origin_lat_deg(40.7643);
-  request.mutable_grid()->set_origin_lon_deg(-74.1712);
-  request.mutable_grid()->set_cell_size_m(10);
-  request.mutable_grid()->set_width_cells(10);
-  request.mutable_grid()->set_height_cells(10);
+  const api::CreateSessionRequest request = testing::GridRequest(10, 10);
   Outbox out;
   auto created = (*registry)->CreateSession(request, kStart, &out);
   ASSERT_TRUE(created.ok());

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/geo.h"
+#include "support/session_requests.h"
 
 namespace bionic::gateway {
 namespace {
@@ -75,12 +76,7 @@ TEST(RegistrySessionRules, AnOddCentredGridHasTheFirstAgentInItsMiddleCell) {
 }
 
 TEST(RegistrySessionRules, AFixedGridStartsAtItsOrigin) {
-  api::CreateSessionRequest r;
-  r.mutable_grid()->set_origin_lat_deg(40.7643);
-  r.mutable_grid()->set_origin_lon_deg(-74.1712);
-  r.mutable_grid()->set_cell_size_m(10);
-  r.mutable_grid()->set_width_cells(10);
-  r.mutable_grid()->set_height_cells(8);
+  const api::CreateSessionRequest r = testing::GridRequest(10, 8);
   auto checked = CheckSessionRequest(r, {});
   ASSERT_TRUE(checked.ok());
   EXPECT_TRUE(checked->fixed_grid);

@@ -61,6 +61,13 @@ std::vector<json> JsonLines(const std::string& text) {
   return lines;
 }
 
+// The responses of a run that must succeed.
+std::vector<json> Responses(const std::string& args, const std::string& input) {
+  const SimRun run = RunSim(args, input);
+  EXPECT_EQ(run.exit_code, 0) << args << ": " << run.err;
+  return JsonLines(run.out);
+}
+
 TEST(SensorSim, HelpListsTheFlags) {
   const SimRun run = RunSim("--help", "");
   EXPECT_EQ(run.exit_code, 0);
@@ -84,9 +91,8 @@ TEST(SensorSim, UsageErrorsExitWithTwo) {
 }
 
 TEST(SensorSim, TheSoilPhProfileIsAProbeOfItsOwn) {
-  const SimRun run = RunSim("--profile soil-ph --seed 21 --serial PH-7", "INFO\nREAD\nREAD\n");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
-  const auto responses = JsonLines(run.out);
+  const auto responses =
+      Responses("--profile soil-ph --seed 21 --serial PH-7", "INFO\nREAD\nREAD\n");
   ASSERT_EQ(responses.size(), 3u);
   EXPECT_EQ(responses[0]["sensor_id"], "BIONIC-PH01-PH-7");
   EXPECT_EQ(responses[0]["profile"], "soil-ph");
@@ -99,7 +105,7 @@ TEST(SensorSim, TheSoilPhProfileIsAProbeOfItsOwn) {
   // Two readings, two draws.
   EXPECT_NE(responses[1]["channels"], responses[2]["channels"]);
   // A fixed pH leaves the temperature as it was drawn.
-  const auto fixed = JsonLines(RunSim("--profile soil-ph --seed 21 --ph 6.1", "READ\n").out);
+  const auto fixed = Responses("--profile soil-ph --seed 21 --ph 6.1", "READ\n");
   ASSERT_EQ(fixed.size(), 1u);
   EXPECT_DOUBLE_EQ(fixed[0]["channels"]["ph"].get<double>(), 6.1);
   EXPECT_EQ(fixed[0]["channels"]["temperature"], responses[1]["channels"]["temperature"]);

@@ -26,6 +26,13 @@ class SimulatedSensorTest : public ::testing::Test {
     return received;
   }
 
+  // A fresh sensor with options_: `measure` (0M! or 0MC!), then the data reply to 0D0!.
+  std::string MeasureThenRead(const std::string& measure) {
+    SimulatedSensor sensor(options_, clock_);
+    Exchange(sensor, measure, 300);
+    return Exchange(sensor, "0D0!");
+  }
+
   static std::string WithoutCrLf(const std::string& reply) {
     EXPECT_GE(reply.size(), 2u);
     EXPECT_EQ(reply.substr(reply.size() - 2), "\r\n");
@@ -114,9 +121,7 @@ TEST_F(SimulatedSensorTest, IgnoresOtherAddressesAndUnknownCommands) {
 TEST_F(SimulatedSensorTest, TheSeedDeterminesTheValues) {
   auto measure = [&](uint64_t seed) {
     options_.seed = seed;
-    SimulatedSensor sensor(options_, clock_);
-    Exchange(sensor, "0M!", 300);
-    return Exchange(sensor, "0D0!");
+    return MeasureThenRead("0M!");
   };
   const std::string first = measure(7);
   EXPECT_EQ(measure(7), first);
@@ -130,9 +135,7 @@ TEST_F(SimulatedSensorTest, TheSeedDeterminesTheValues) {
 TEST_F(SimulatedSensorTest, FaultsBreakTheRepliesAsDocumented) {
   auto data_reply = [&](SensorFault fault) {
     options_.fault = fault;
-    SimulatedSensor sensor(options_, clock_);
-    Exchange(sensor, "0MC!", 300);
-    return Exchange(sensor, "0D0!");
+    return MeasureThenRead("0MC!");
   };
   std::string reply = data_reply(SensorFault::kGarbled);
   EXPECT_EQ(ParseDataBlock(WithoutCrLf(reply), '0', true).status().code(),

@@ -7,10 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <random>
 
 #include "geostat/live_kriging.h"
 #include "geostat/ordinary_kriging.h"
+#include "support/variogram_models.h"
 
 namespace bionic::geostat {
 namespace {
@@ -59,27 +61,36 @@ TEST(LocalKrigingSwitch, MostGlobalReadingsIsWhereTheSwitchTurns) {
   EXPECT_EQ(off.MostGlobalReadings(2500), SIZE_MAX);
 }
 
+// An engine kriged from the first three readings and then given the others one at a time, with
+// its growth ceiling at `ceiling` locations (0: none); null after a failure, which is reported.
+std::unique_ptr<OrdinaryKriging> GrownOneByOne(const GridSpec& grid, const VariogramModel& model,
+                                               const std::vector<Reading>& readings,
+                                               size_t ceiling) {
+  KrigingOptions options;
+  options.max_grown_locations = ceiling;
+  auto engine = OrdinaryKriging::Create(
+      grid, model, std::vector<Reading>(readings.begin(), readings.begin() + 3), options);
+  EXPECT_TRUE(engine.ok()) << engine.status().ToString();
+  if (!engine.ok()) return nullptr;
+  for (size_t i = 3; i < readings.size(); ++i) {
+    const auto added = (*engine)->Add(readings[i]);
+    EXPECT_TRUE(added.ok()) << i << ": " << added.status().ToString();
+    if (!added.ok()) return nullptr;
+  }
+  return std::move(engine).value();
+}
+
 // The factor stops growing by half at the ceiling, and the maps do not change with it.
 TEST(KrigingFootprint, AGrowthCeilingHoldsLessAndKrigsTheSame) {
   const GridSpec grid = Grid(30, 20);
   const std::vector<Reading> readings = Scattered(grid, 150, 7);
-  VariogramModel model;
-  model.nugget = 0.001;
-  model.psill = 0.01;
-  model.range = 30.0;
-  KrigingOptions capped;
-  capped.max_grown_locations = 150;
-  std::vector<Reading> first(readings.begin(), readings.begin() + 3);
-  auto free_engine = OrdinaryKriging::Create(grid, model, first, KrigingOptions{});
-  auto capped_engine = OrdinaryKriging::Create(grid, model, first, capped);
-  ASSERT_TRUE(free_engine.ok() && capped_engine.ok());
-  for (size_t i = 3; i < readings.size(); ++i) {
-    ASSERT_TRUE((*free_engine)->Add(readings[i]).ok());
-    ASSERT_TRUE((*capped_engine)->Add(readings[i]).ok());
-  }
-  EXPECT_LT((*capped_engine)->MemoryBytes(), (*free_engine)->MemoryBytes());
-  EXPECT_EQ((*capped_engine)->estimate(), (*free_engine)->estimate());
-  EXPECT_EQ((*capped_engine)->variance(), (*free_engine)->variance());
+  const VariogramModel model = testing::Model(ModelType::kSpherical, 0.001, 0.01, 30.0);
+  const auto free_engine = GrownOneByOne(grid, model, readings, 0);
+  const auto capped_engine = GrownOneByOne(grid, model, readings, 150);
+  ASSERT_TRUE(free_engine != nullptr && capped_engine != nullptr);
+  EXPECT_LT(capped_engine->MemoryBytes(), free_engine->MemoryBytes());
+  EXPECT_EQ(capped_engine->estimate(), free_engine->estimate());
+  EXPECT_EQ(capped_engine->variance(), free_engine->variance());
 }
 
 // LiveKriging's own figure stays under the bound for its count, before and after the switch.
@@ -112,16 +123,10 @@ void ExpectBounded(const GridSpec& grid, const LocalKrigingSwitch& local, int re
 TEST(KrigingFootprint, TheGlobalBoundIsTightWhenTheRangeCoversTheField) {
   const GridSpec grid = Grid(60, 40);
   const std::vector<Reading> readings = Scattered(grid, 400, 5);
-  VariogramModel model;
-  model.psill = 0.01;
-  model.range = 500.0;
-  KrigingOptions options;
-  options.max_grown_locations = 400;
-  std::vector<Reading> first(readings.begin(), readings.begin() + 3);
-  auto engine = OrdinaryKriging::Create(grid, model, first, options);
-  ASSERT_TRUE(engine.ok());
-  for (size_t i = 3; i < readings.size(); ++i) ASSERT_TRUE((*engine)->Add(readings[i]).ok());
-  const size_t held = (*engine)->MemoryBytes();
+  const VariogramModel model = testing::Model(ModelType::kSpherical, 0.0, 0.01, 500.0);
+  const auto engine = GrownOneByOne(grid, model, readings, 400);
+  ASSERT_NE(engine, nullptr);
+  const size_t held = engine->MemoryBytes();
   const size_t bound = GlobalEngineBytesAtMost(readings.size(), grid, 400);
   EXPECT_LE(held, bound);
   EXPECT_LE(bound, 2 * held);

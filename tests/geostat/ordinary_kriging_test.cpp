@@ -13,13 +13,7 @@ namespace bionic::geostat {
 namespace {
 
 GridSpec Grid(int w, int h, double cell = 1.0, double x0 = 0.0, double y0 = 0.0) {
-  GridSpec g;
-  g.width = w;
-  g.height = h;
-  g.cell_size_m = cell;
-  g.origin_x_m = x0;
-  g.origin_y_m = y0;
-  return g;
+  return {.origin_x_m = x0, .origin_y_m = y0, .cell_size_m = cell, .width = w, .height = h};
 }
 
 VariogramModel Spherical(double nugget, double psill, double range) {

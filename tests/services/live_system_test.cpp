@@ -185,12 +185,17 @@ std::vector<std::string> SimArgs(const std::string& session, int agents, const s
           "25",       "--gps-noise", "0.3"};
 }
 
+// Publishes `spec`, starts the core services and `agents` simulated agents (sim-1 …) in it.
+void StartWithSimAgents(LiveSystem& live, const session::SessionSpec& spec, int agents) {
+  live.Publish(spec);
+  live.StartCore();
+  live.Start("simagent", SimArgs(spec.session_id, agents, "sim"));
+}
+
 TEST(LiveSystem, FourAgentsGetGoalsMapsRiseAndTheMapImproves) {
   LiveSystem live(111, "loop");
   const session::SessionSpec spec = testing::TestSpec("loop");
-  live.Publish(spec);
-  live.StartCore();
-  live.Start("simagent", SimArgs("loop", 4, "sim"));
+  StartWithSimAgents(live, spec, 4);
 
   // The truth the agents sample: the fBm field of seed 7, over the session's value range.
   fields::FbmOptions fbm;
@@ -248,9 +253,7 @@ TEST(LiveSystem, FourAgentsGetGoalsMapsRiseAndTheMapImproves) {
 TEST(LiveSystem, KilledKrigingRebuildsFromTheRecorderAndCountsEveryReading) {
   LiveSystem live(112, "kriging_restart");
   const session::SessionSpec spec = testing::TestSpec("krs");
-  live.Publish(spec);
-  live.StartCore();
-  live.Start("simagent", SimArgs("krs", 3, "sim"));
+  StartWithSimAgents(live, spec, 3);
   ASSERT_TRUE(live.WaitUntil([&] { return live.latest_map_["krs"].measurement_count() >= 30; }));
   // Stop the agents, so the readings the new instance must count are fixed, and so that only
   // the recorder still holds them on DDS.
@@ -286,9 +289,7 @@ TEST(LiveSystem, KilledKrigingRebuildsFromTheRecorderAndCountsEveryReading) {
 TEST(LiveSystem, KilledPlannerRestartsWhereItStopped) {
   LiveSystem live(113, "planner_restart");
   const session::SessionSpec spec = testing::TestSpec("prs");
-  live.Publish(spec);
-  live.StartCore();
-  live.Start("simagent", SimArgs("prs", 2, "sim"));
+  StartWithSimAgents(live, spec, 2);
   ASSERT_TRUE(live.WaitUntil(
       [&] { return live.GoalsFor("prs/sim-1") >= 5 && live.GoalsFor("prs/sim-2") >= 5; }));
   live.Kill("planner");
@@ -306,9 +307,7 @@ TEST(LiveSystem, KilledPlannerRestartsWhereItStopped) {
 TEST(LiveSystem, KilledRecorderMissesNothingAfterItsRestart) {
   LiveSystem live(114, "recorder_restart");
   const session::SessionSpec spec = testing::TestSpec("rrs");
-  live.Publish(spec);
-  live.StartCore();
-  live.Start("simagent", SimArgs("rrs", 3, "sim"));
+  StartWithSimAgents(live, spec, 3);
   ASSERT_TRUE(live.WaitUntil([&] { return live.reading_ids_["rrs"].size() >= 20; }));
   live.Kill("recorder");
   const size_t at_kill = live.reading_ids_["rrs"].size();

@@ -31,26 +31,28 @@ node::Received<msg::AgentState> StateSample(const session::SessionSpec& spec,
   return s;
 }
 
-// A planner started at `t0` that settles after `quiet_ms` without goals (at most `max_ms`),
-// with session s1 configured.
-std::unique_ptr<planner::PlannerService> StartedPlanner(int quiet_ms, int max_ms,
-                                                        Clock::time_point t0) {
-  planner::PlannerServiceOptions options;
-  options.settle_quiet_ms = quiet_ms;
-  options.settle_max_ms = max_ms;
-  auto service = planner::PlannerService::Create(options, t0);
-  EXPECT_TRUE(service.ok()) << service.status().ToString();
-  if (!service.ok()) return nullptr;
-  (*service)->OnConfig(session::ConfigFromSpec(TestSpec("s1")));
-  return std::move(service).value();
-}
+// A planner started at `t0` with session s1 (`spec`) configured.
+class PlannerServiceTest : public ::testing::Test {
+ protected:
+  // Starts it settling after `quiet_ms` without goals (at most `max_ms`).
+  void Start(int quiet_ms, int max_ms) {
+    planner::PlannerServiceOptions options;
+    options.settle_quiet_ms = quiet_ms;
+    options.settle_max_ms = max_ms;
+    auto made = planner::PlannerService::Create(options, t0);
+    ASSERT_TRUE(made.ok()) << made.status().ToString();
+    service = std::move(made).value();
+    service->OnConfig(session::ConfigFromSpec(spec));
+  }
 
-TEST(PlannerService, HoldsStatesUntilTheEarlierGoalsStopArriving) {
   const Clock::time_point t0 = Clock::now();
-  auto service = StartedPlanner(300, 3000, t0);
-  ASSERT_NE(service, nullptr);
-  planner::PlannerService& p = *service;
   const session::SessionSpec spec = TestSpec("s1");
+  std::unique_ptr<planner::PlannerService> service;
+};
+
+TEST_F(PlannerServiceTest, HoldsStatesUntilTheEarlierGoalsStopArriving) {
+  ASSERT_NO_FATAL_FAILURE(Start(300, 3000));
+  planner::PlannerService& p = *service;
   auto a = StateSample(spec, "a", 5, 5, "w1", 1);
   p.OnAgentState(a);
   msg::GoalAssignment earlier;  // another agent's goal from before a restart
@@ -65,11 +67,8 @@ TEST(PlannerService, HoldsStatesUntilTheEarlierGoalsStopArriving) {
   EXPECT_EQ(p.lanes().Agents("s1").size(), 1u);
 }
 
-TEST(PlannerService, GoalsThatNeverStopDelayOnlyUntilTheMaximum) {
-  const Clock::time_point t0 = Clock::now();
-  auto service = StartedPlanner(300, 1000, t0);
-  ASSERT_NE(service, nullptr);
-  const session::SessionSpec spec = TestSpec("s1");
+TEST_F(PlannerServiceTest, GoalsThatNeverStopDelayOnlyUntilTheMaximum) {
+  ASSERT_NO_FATAL_FAILURE(Start(300, 1000));
   auto a = StateSample(spec, "a", 5, 5, "w1", 1);
   service->OnAgentState(a);
   msg::GoalAssignment earlier;
@@ -83,12 +82,9 @@ TEST(PlannerService, GoalsThatNeverStopDelayOnlyUntilTheMaximum) {
   EXPECT_EQ(service->Turn(t0 + milliseconds(1000), 0).size(), 1u);
 }
 
-TEST(PlannerService, AgentsOfALostWriterOrADisposedInstanceLeave) {
-  const Clock::time_point t0 = Clock::now();
-  auto service = StartedPlanner(0, 0, t0);
-  ASSERT_NE(service, nullptr);
+TEST_F(PlannerServiceTest, AgentsOfALostWriterOrADisposedInstanceLeave) {
+  ASSERT_NO_FATAL_FAILURE(Start(0, 0));
   planner::PlannerService& p = *service;
-  const session::SessionSpec spec = TestSpec("s1");
   auto a = StateSample(spec, "a", 2, 2, "phone-writer", 1);
   auto b = StateSample(spec, "b", 17, 17, "sim-writer", 2);
   auto c = StateSample(spec, "c", 2, 17, "sim-writer", 3);

@@ -163,9 +163,15 @@ TEST(SessionOwnership, ARestartedPeerReplacesItsEarlierIncarnation) {
   EXPECT_EQ(SessionOwnership::InstanceOf("kriging-b@host:2"), "kriging-b");
 }
 
-TEST(KrigingSessions, AStandbyKeepsReadingsAndATakeoverContinuesTheVersions) {
+// Sessions shared out over the instances heard on ServiceStatus.
+KrigingSessionsOptions Rendezvous() {
   KrigingSessionsOptions options;
   options.assignment = Assignment::kRendezvous;
+  return options;
+}
+
+TEST(KrigingSessions, AStandbyKeepsReadingsAndATakeoverContinuesTheVersions) {
+  const KrigingSessionsOptions options = Rendezvous();
   KrigingSessions standby(options);
   const session::SessionSpec spec = TestSpec("s1");
   ASSERT_TRUE(standby.OnConfig(session::ConfigFromSpec(spec), 0).ok());
@@ -194,9 +200,7 @@ TEST(KrigingSessions, AStandbyKeepsReadingsAndATakeoverContinuesTheVersions) {
 }
 
 TEST(KrigingSessions, ANewOwnerPublishesNothingTheTopicAlreadyHasAndHoldsWhenTold) {
-  KrigingSessionsOptions options;
-  options.assignment = Assignment::kRendezvous;
-  KrigingSessions k(options);
+  KrigingSessions k(Rendezvous());
   const session::SessionSpec spec = TestSpec("s1");
   ASSERT_TRUE(k.OnConfig(session::ConfigFromSpec(spec), 0).ok());
   for (uint32_t n = 1; n <= 4; ++n) k.OnMeasurement(TestReading(spec, "a", n, n, n, 0.1 * n), 0);
@@ -207,7 +211,7 @@ TEST(KrigingSessions, ANewOwnerPublishesNothingTheTopicAlreadyHasAndHoldsWhenTol
   EXPECT_TRUE(k.Flush(0, [](const std::string&) { return false; }).empty());  // held back
   auto maps = k.Flush(0, [](const std::string&) { return true; });
   ASSERT_EQ(maps.size(), 1u);
-  EXPECT_EQ(maps[0].version(), 3u + options.takeover_version_gap + 1);
+  EXPECT_EQ(maps[0].version(), 3u + Rendezvous().takeover_version_gap + 1);
   EXPECT_EQ(maps[0].measurement_count(), 5u);
   EXPECT_FALSE(k.Acquire("unknown", 0, 0));
 }

@@ -30,6 +30,13 @@ msg::MapEstimate MapFor(const session::SessionSpec& spec,
   return k.Flush(0).front();
 }
 
+// Agents "a" at (2, 2) and "b" at (17, 17), in opposite corners of the test grid; their first
+// goals are not looked at.
+void JoinInOppositeCorners(PlannerSessions& planner, const session::SessionSpec& spec) {
+  planner.OnAgentState(TestState(spec, "a", 2, 2), 0);
+  planner.OnAgentState(TestState(spec, "b", 17, 17), 0);
+}
+
 TEST(PlannerSessions, AJoiningAgentGetsAFirstGoalAtOnce) {
   PlannerSessions planner({});
   const session::SessionSpec spec = TestSpec("s1");
@@ -49,8 +56,7 @@ TEST(PlannerSessions, AnswersEachTriggeringReadingOnceFromWhereItWasTaken) {
   PlannerSessions planner({});
   const session::SessionSpec spec = TestSpec("s1");
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
-  planner.OnAgentState(TestState(spec, "a", 2, 2), 0);
-  planner.OnAgentState(TestState(spec, "b", 17, 17), 0);
+  JoinInOppositeCorners(planner, spec);
   std::vector<msg::Measurement> readings = {TestReading(spec, "a", 1, 3, 3, 0.2),
                                             TestReading(spec, "b", 1, 16, 16, 0.5),
                                             TestReading(spec, "b", 2, 15, 16, 0.4)};
@@ -156,8 +162,7 @@ TEST(PlannerSessions, AnAgentThatLeavesDropsOutOfThePartition) {
   PlannerSessions planner({});
   const session::SessionSpec spec = TestSpec("s1");
   ASSERT_TRUE(planner.OnConfig(session::ConfigFromSpec(spec)).ok());
-  planner.OnAgentState(TestState(spec, "a", 2, 2), 0);
-  planner.OnAgentState(TestState(spec, "b", 17, 17), 0);
+  JoinInOppositeCorners(planner, spec);
   EXPECT_EQ(planner.Agents("s1").size(), 2u);
   planner.OnAgentGone("s1", "b");
   EXPECT_EQ(planner.Agents("s1").size(), 1u);

@@ -13,6 +13,7 @@
 #include "study/study_report.h"
 #include "study/study_runner.h"
 #include "support/file_contents.h"
+#include "support/small_study.h"
 #include "support/temp_dir.h"
 
 namespace bionic::study {
@@ -23,16 +24,7 @@ namespace fs = std::filesystem;
 using testing::Slurp;
 
 StudyConfig TinyStudy(const std::string& out) {
-  StudyConfig config;
-  config.maps = 3;
-  config.seed = 11;
-  config.width = 30;
-  config.height = 30;
-  config.simulation.total_steps = 40;
-  config.runs = StudyConfig::CrossProduct({"spiral", "ptp", "sbs"}, {1, 2}, {"none"});
-  config.jobs = 2;
-  config.out_dir = out;
-  return config;
+  return testing::SmallStudyOf({.maps = 3, .seed = 11, .cells = 30, .total_steps = 40}, out);
 }
 
 // Every file under `root`, relative path → content.

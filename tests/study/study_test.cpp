@@ -11,6 +11,7 @@
 #include "study/study_report.h"
 #include "study/study_runner.h"
 #include "support/file_contents.h"
+#include "support/small_study.h"
 #include "support/temp_dir.h"
 
 namespace bionic::study {
@@ -21,21 +22,27 @@ namespace fs = std::filesystem;
 using testing::Slurp;
 
 StudyConfig SmallStudy(const std::string& out) {
-  StudyConfig config;
-  config.maps = 2;
-  config.seed = 3;
-  config.width = 40;
-  config.height = 40;
-  config.simulation.total_steps = 60;
-  config.runs = StudyConfig::CrossProduct({"spiral", "ptp", "sbs", "wander"}, {1, 2}, {"none"});
+  StudyConfig config =
+      testing::SmallStudyOf({.strategies = {"spiral", "ptp", "sbs", "wander"}}, out);
   RunSpec obstacles;
   obstacles.agents = 2;
   obstacles.obstacles = "blocks";
   config.runs.push_back(obstacles);
-  config.jobs = 2;
-  config.out_dir = out;
   return config;
 }
+
+// Map `index` of the small study: the truth its runs are scored against.
+StatusOr<fields::Field> SmallTruth(int index) { return StudyMap(SmallStudy("unused"), index); }
+
+// A simulation of `total_steps` steps over all agents, otherwise as the defaults.
+SimulationOptions Budget(int total_steps) {
+  SimulationOptions options;
+  options.total_steps = total_steps;
+  return options;
+}
+
+// The small study's maps without obstacles.
+fields::ObstacleMask Open() { return fields::ObstacleMask::None(40, 40); }
 
 TEST(Simulation, MilestonesAndStartCells) {
   EXPECT_EQ(MilestoneStep(25, 800, 1), 200);
@@ -53,15 +60,13 @@ TEST(Simulation, MilestonesAndStartCells) {
 }
 
 TEST(Simulation, ScoresEveryStepAndImproves) {
-  StudyConfig config = SmallStudy("unused");
-  auto truth = StudyMap(config, 0);
+  auto truth = SmallTruth(0);
   ASSERT_TRUE(truth.ok());
   RunSpec spec;
   spec.agents = 2;
-  SimulationOptions options;
-  options.total_steps = 200;
+  SimulationOptions options = Budget(200);
   int sinks = 0;
-  auto result = SimulateRun(spec, *truth, fields::ObstacleMask::None(40, 40), options, 1,
+  auto result = SimulateRun(spec, *truth, Open(), options, 1,
                             [&](int, int, const std::vector<double>&) { ++sinks; });
   ASSERT_TRUE(result.ok()) << result.status().ToString();
   ASSERT_EQ(result->steps.size(), 100u);
@@ -73,16 +78,14 @@ TEST(Simulation, ScoresEveryStepAndImproves) {
 }
 
 TEST(Simulation, CountsWhatAgentsDoInEachOthersWay) {
-  StudyConfig config = SmallStudy("unused");
-  auto truth = StudyMap(config, 0);
+  auto truth = SmallTruth(0);
   ASSERT_TRUE(truth.ok());
-  SimulationOptions options;
-  options.total_steps = 200;
+  SimulationOptions options = Budget(200);
   for (const std::string strategy : {"sbs", "ptp", "wander"}) {
     RunSpec spec;
     spec.strategy = strategy;
     spec.agents = 4;
-    auto result = SimulateRun(spec, *truth, fields::ObstacleMask::None(40, 40), options, 1, {});
+    auto result = SimulateRun(spec, *truth, Open(), options, 1, {});
     ASSERT_TRUE(result.ok()) << result.status().ToString();
     TeamEvents total;
     for (const StepMetrics& s : result->steps) {
@@ -218,19 +221,16 @@ TEST(Study, IsDeterministicAndResumes) {
 }
 
 TEST(Simulation, AsynchronousTimeKeepsTheBudgetAndRows) {
-  StudyConfig config = SmallStudy("unused");
-  auto truth = StudyMap(config, 0);
+  auto truth = SmallTruth(0);
   ASSERT_TRUE(truth.ok());
-  const fields::ObstacleMask open = fields::ObstacleMask::None(40, 40);
-  SimulationOptions lockstep;
-  lockstep.total_steps = 120;
+  SimulationOptions lockstep = Budget(120);
   SimulationOptions async = lockstep;
   async.time = TimeModel::kAsync;
   RunSpec one;
   one.agents = 1;
   // One agent has nobody to wait for: both models are the same run.
-  auto a1 = SimulateRun(one, *truth, open, lockstep, 3, {});
-  auto b1 = SimulateRun(one, *truth, open, async, 3, {});
+  auto a1 = SimulateRun(one, *truth, Open(), lockstep, 3, {});
+  auto b1 = SimulateRun(one, *truth, Open(), async, 3, {});
   ASSERT_TRUE(a1.ok() && b1.ok());
   ASSERT_EQ(a1->steps.size(), b1->steps.size());
   for (size_t s = 0; s < a1->steps.size(); ++s) {
@@ -239,14 +239,14 @@ TEST(Simulation, AsynchronousTimeKeepsTheBudgetAndRows) {
   }
   RunSpec four;
   four.agents = 4;
-  auto a4 = SimulateRun(four, *truth, open, lockstep, 3, {});
+  auto a4 = SimulateRun(four, *truth, Open(), lockstep, 3, {});
   int sinks = 0;
-  auto b4 = SimulateRun(four, *truth, open, async, 3,
+  auto b4 = SimulateRun(four, *truth, Open(), async, 3,
                         [&](int, int cumulative, const std::vector<double>&) {
                           EXPECT_EQ(cumulative % 4, 0);
                           ++sinks;
                         });
-  auto c4 = SimulateRun(four, *truth, open, async, 3, {});
+  auto c4 = SimulateRun(four, *truth, Open(), async, 3, {});
   ASSERT_TRUE(a4.ok() && b4.ok() && c4.ok()) << b4.status().ToString();
   ASSERT_EQ(b4->steps.size(), 30u);
   EXPECT_EQ(sinks, 3);
@@ -275,19 +275,16 @@ TEST(Simulation, AsynchronousTimeKeepsTheBudgetAndRows) {
 }
 
 TEST(Simulation, OwnThresholdAndSquareSpiralChangeWhatTheyShould) {
-  StudyConfig config = SmallStudy("unused");
-  auto truth = StudyMap(config, 1);
+  auto truth = SmallTruth(1);
   ASSERT_TRUE(truth.ok());
-  const fields::ObstacleMask open = fields::ObstacleMask::None(40, 40);
-  SimulationOptions options;
-  options.total_steps = 100;
+  SimulationOptions options = Budget(100);
   RunSpec spiral;
   spiral.strategy = "spiral";
-  auto inscribed = SimulateRun(spiral, *truth, open, options, 1, {});
+  auto inscribed = SimulateRun(spiral, *truth, Open(), options, 1, {});
   options.spiral_whole_square = true;
-  auto square = SimulateRun(spiral, *truth, open, options, 1, {});
+  auto square = SimulateRun(spiral, *truth, Open(), options, 1, {});
   options.ca_threshold = metrics::CaThreshold::kOwn;
-  auto own = SimulateRun(spiral, *truth, open, options, 1, {});
+  auto own = SimulateRun(spiral, *truth, Open(), options, 1, {});
   ASSERT_TRUE(inscribed.ok() && square.ok() && own.ok());
   EXPECT_NE(inscribed->steps.back().score.sse, square->steps.back().score.sse);
   // The threshold changes CA, never the map.

@@ -8,13 +8,7 @@ namespace bionic::testing {
 
 inline geostat::VariogramModel Model(geostat::ModelType type, double nugget, double psill,
                                      double range, double shape = 0.5) {
-  geostat::VariogramModel m;
-  m.type = type;
-  m.nugget = nugget;
-  m.psill = psill;
-  m.range = range;
-  m.shape = shape;
-  return m;
+  return {.type = type, .nugget = nugget, .psill = psill, .range = range, .shape = shape};
 }
 
 }  // namespace bionic::testing

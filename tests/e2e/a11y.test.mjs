@@ -5,30 +5,21 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import * as h from './harness.mjs';
+import { openDashboard, withSystem } from './scenario.mjs';
 
 const DOMAIN = 184;
 const ORIGIN = { latDeg: 48.1374, lonDeg: 11.5755 };
 const at = (eastM, northM) => h.fromLocal(ORIGIN, { eastM, northM });
 
 test('axe-core finds no serious or critical violation on the phone page and the dashboard', { timeout: 150000 }, async (t) => {
-  h.checkPrerequisites();
-  const scratch = h.scratchDir('a11y');
-  const processes = h.startServices({ domain: DOMAIN, store: `${scratch.dir}/store.sqlite` });
-  let browser = null;
-  let failed = true;
-  try {
-    const gateway = await h.startGateway({ domain: DOMAIN, dataDir: `${scratch.dir}/gateway` });
-    processes.push(gateway);
-    await h.waitHealthy(gateway.base);
-    browser = await h.launchBrowser();
+  await withSystem('a11y', { domain: DOMAIN }, async ({ gateway, browser }) => {
     const check = async (page, what) => {
       const found = await h.seriousA11yViolations(page);
       t.diagnostic(`${what}: ${found.length} serious or critical`);
       assert.deepEqual(found, [], what);
     };
 
-    const dashboard = await (await browser.newContext({ viewport: { width: 1366, height: 768 } })).newPage();
-    await dashboard.goto(h.dashboardUrl(gateway.base));
+    const { page: dashboard } = await openDashboard(browser, gateway.base, { viewport: { width: 1366, height: 768 } });
     await dashboard.waitForSelector('#create:not([hidden])');
     await check(dashboard, 'dashboard, new session form');
 
@@ -75,13 +66,5 @@ test('axe-core finds no serious or critical violation on the phone page and the 
       assert.ok(c.h < 40, `chip "${c.text}" is one line (${c.h} px)`);
       assert.ok(c.sw <= c.cw, `chip "${c.text}" is not cut (${c.sw} > ${c.cw})`);
     }
-    failed = false;
-  } finally {
-    if (browser) await browser.close();
-    for (const p of processes.reverse()) {
-      await p.stop();
-      if (failed) console.log(`--- ${p.name} (last lines)\n${p.output.slice(-25).join('\n')}`);
-    }
-    scratch.remove();
-  }
+  });
 });

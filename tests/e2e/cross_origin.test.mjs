@@ -8,6 +8,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import http from 'node:http';
 import * as h from './harness.mjs';
+import { withSystem } from './scenario.mjs';
 
 const DOMAIN = 185;
 
@@ -32,28 +33,20 @@ Promise.allSettled(attempts).then((r) => { window.outcomes = r.map((x) => x.stat
 }
 
 test('a page of another origin cannot create a session; the gateway pages pass their CSP', { timeout: 120000 }, async () => {
-  h.checkPrerequisites();
-  const scratch = h.scratchDir('cross_origin');
-  let gateway = null;
-  let browser = null;
-  let attacker = null;
-  let failed = true;
-  try {
-    gateway = await h.startGateway({ domain: DOMAIN, dataDir: `${scratch.dir}/gateway` });
-    const { base } = gateway;
+  await withSystem('cross_origin', { domain: DOMAIN, services: false }, async ({ gateway, base, browser, atEnd }) => {
     const before = await h.api(base, 'GET', '/api/v1/sessions');
     assert.equal(before.status, 200);
     assert.equal(before.body.sessions?.length ?? 0, 0);
 
     // The attacker's site: another origin (a name of its own, as a real site would have).
-    attacker = http.createServer((req, res) => {
+    const attacker = http.createServer((req, res) => {
       res.writeHead(200, { 'Content-Type': 'text/html; charset=utf-8' });
       res.end(attackerPage(base));
     });
+    atEnd(() => attacker.close());
     await new Promise((resolve) => attacker.listen(0, '127.0.0.1', resolve));
     const attackerUrl = `http://${h.INSECURE_HOST}:${attacker.address().port}/`;
 
-    browser = await h.launchBrowser();
     const page = await (await browser.newContext()).newPage();
     await page.goto(attackerUrl);
     await page.waitForFunction(() => document.title === 'done', null, { timeout: 30000 });
@@ -87,14 +80,5 @@ test('a page of another origin cannot create a session; the gateway pages pass t
       assert.deepEqual(violations, [], `CSP violations on ${url}`);
       await context.close();
     }
-    failed = false;
-  } finally {
-    if (browser) await browser.close();
-    if (attacker) attacker.close();
-    if (gateway) {
-      await gateway.stop();
-      if (failed) console.log(`--- gateway (last lines)\n${gateway.output.slice(-25).join('\n')}`);
-    }
-    scratch.remove();
-  }
+  });
 });

@@ -11,6 +11,7 @@ import { execFile } from 'node:child_process';
 import { writeFileSync } from 'node:fs';
 import { promisify } from 'node:util';
 import * as h from './harness.mjs';
+import { openDashboard, sessionCreated, withSystem } from './scenario.mjs';
 import { fieldTransform, MAP_MARGINS, OBSTACLE_RGBA } from '../../webapp/lib/map-view.js';
 
 const run = promisify(execFile);
@@ -37,24 +38,9 @@ for (let col = 4; col <= 6; col++) for (let row = 3; row <= 5; row++) POND.push(
 const key = (c) => `${c.col},${c.row}`;
 
 test('a field from GeoJSON with a no-go area, GIS exports, and the end of the session', { timeout: 200000 }, async (t) => {
-  h.checkPrerequisites();
-  const scratch = h.scratchDir('field');
-  const store = `${scratch.dir}/store.sqlite`;
-  const processes = h.startServices({ domain: DOMAIN, store });
-  let browser = null;
-  let failed = true;
-  try {
-    const gateway = await h.startGateway({ domain: DOMAIN, dataDir: `${scratch.dir}/gateway` });
-    processes.push(gateway);
-    const { base } = gateway;
-    await h.waitHealthy(base);
-    browser = await h.launchBrowser();
-
+  await withSystem('field', { domain: DOMAIN }, async ({ scratch, store, base, browser }) => {
     // --- The dashboard creates the session from the file ------------------------------------
-    const dashboard = await (await browser.newContext({ viewport: { width: 1366, height: 768 } })).newPage();
-    const dashboardErrors = [];
-    dashboard.on('pageerror', (e) => dashboardErrors.push(e.message));
-    await dashboard.goto(h.dashboardUrl(base));
+    const { page: dashboard, errors: dashboardErrors } = await openDashboard(browser, base, { viewport: { width: 1366, height: 768 } });
     await dashboard.waitForSelector('#create:not([hidden])');
     await dashboard.fill('input[name=name]', 'e2e field shape');
     await dashboard.fill('input[name=cellSizeM]', String(CELL_M));
@@ -70,10 +56,7 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
     assert.deepEqual([preview.width, preview.height], ['12', '10'], preview.summary);
     assert.match(preview.summary, /120 m × 100 m, so 12 × 10 cells of 10 m/);
     await dashboard.click('#btn-create');
-    await dashboard.waitForFunction(() => document.getElementById('join-url').textContent.includes('/app/#s='));
-    const joinHash = new URL(await dashboard.textContent('#join-url')).hash;
-    const sessionId = new URLSearchParams(joinHash.slice(1)).get('s');
-    const session = (await h.api(base, 'GET', `/api/v1/sessions/${sessionId}`)).body;
+    const { joinHash, sessionId, session } = await sessionCreated(dashboard, base);
     assert.equal(session.grid.widthCells, 12);
     assert.equal(session.grid.heightCells, 10);
     const offset = h.toLocal(ORIGIN, { latDeg: session.grid.originLatDeg, lonDeg: session.grid.originLonDeg });
@@ -292,13 +275,5 @@ test('a field from GeoJSON with a no-go area, GIS exports, and the end of the se
     assert.equal(goalAfter.seq, goalBefore.seq, 'no new goal after the end');
     assert.deepEqual(dashboardErrors, []);
     assert.deepEqual(phone.errors, []);
-    failed = false;
-  } finally {
-    if (browser) await browser.close();
-    for (const p of processes.reverse()) {
-      await p.stop();
-      if (failed) console.log(`--- ${p.name} (last lines)\n${p.output.slice(-25).join('\n')}`);
-    }
-    scratch.remove();
-  }
+  });
 });

@@ -6,6 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import * as h from './harness.mjs';
+import { openDashboard, sessionCreated, withSystem } from './scenario.mjs';
 
 const DOMAIN = 188;
 const ORIGIN = { latDeg: 40.7636, lonDeg: -74.1721 };
@@ -25,35 +26,19 @@ async function createFromForm(dashboard, name) {
 }
 
 test('the dashboard warns as the kriging budget fills, and a session beyond it is refused', { timeout: 90000 }, async () => {
-  h.checkPrerequisites();
-  const scratch = h.scratchDir('limits');
-  const processes = [];
-  let browser = null;
-  let failed = true;
-  try {
-    const gateway = await h.startGateway({
-      domain: DOMAIN, dataDir: `${scratch.dir}/gateway`, extraArgs: ['--kriging-memory-mib', String(BUDGET_MIB)],
-    });
-    processes.push(gateway);
-    const { base } = gateway;
+  const options = { domain: DOMAIN, services: false, gateway: { extraArgs: ['--kriging-memory-mib', String(BUDGET_MIB)] } };
+  await withSystem('limits', options, async ({ base, browser }) => {
     const before = (await h.api(base, 'GET', '/healthz')).body;
     const memory = before.limits.find((l) => l.name === 'krigingMemoryMb');
     assert.equal(memory.max, BUDGET_MIB);
     assert.equal(memory.used ?? 0, 0);
 
-    browser = await h.launchBrowser();
-    const dashboard = await (await browser.newContext({ viewport: { width: 1280, height: 1200 } })).newPage();
-    const errors = [];
-    dashboard.on('pageerror', (e) => errors.push(e.message));
-    await dashboard.goto(h.dashboardUrl(base));
+    const { page: dashboard, errors } = await openDashboard(browser, base, { viewport: { width: 1280, height: 1200 } });
     await dashboard.waitForSelector('#create:not([hidden])');
     assert.equal(await dashboard.isHidden('#limit-warning'), true, 'no warning with nothing committed');
 
     await createFromForm(dashboard, 'e2e the one that fits');
-    await dashboard.waitForFunction(() => document.getElementById('join-url').textContent.includes('/app/#s='));
-    const joinHash = new URL(await dashboard.textContent('#join-url')).hash;
-    const sessionId = new URLSearchParams(joinHash.slice(1)).get('s');
-    const session = (await h.api(base, 'GET', `/api/v1/sessions/${sessionId}`)).body;
+    const { session } = await sessionCreated(dashboard, base);
     assert.equal(session.readingsMax, 20000);
 
     // The warning comes with the next health poll.
@@ -75,13 +60,5 @@ test('the dashboard warns as the kriging budget fills, and a session beyond it i
     await dashboard.waitForFunction(() => document.getElementById('create-error').textContent.includes('memory is committed'), null, { timeout: 10000 });
     assert.match(await dashboard.textContent('#create-error'), /^The gateway refused: the kriging service's memory is committed/);
     assert.deepEqual(errors, []);
-    failed = false;
-  } finally {
-    if (browser) await browser.close();
-    for (const p of processes) {
-      await p.stop();
-      if (failed) console.log(`--- ${p.name} (last lines)\n${p.output.slice(-25).join('\n')}`);
-    }
-    scratch.remove();
-  }
+  });
 });

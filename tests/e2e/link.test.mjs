@@ -8,6 +8,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import * as h from './harness.mjs';
+import { openDashboard, withSystem } from './scenario.mjs';
 
 const DOMAIN = 182;
 const ORIGIN = { latDeg: 52.2297, lonDeg: 21.0122 };
@@ -19,16 +20,7 @@ const OFFLINE_WITHIN_MS = 2.5 * 5000 + 1000 + 1500;
 const centreOf = (cell) => h.fromLocal(ORIGIN, { eastM: (cell.col + 0.5) * CELL_M, northM: (cell.row + 0.5) * CELL_M });
 
 test('a swallowed-packet drop turns the chip Offline and back; one reading per goal', { timeout: 200000 }, async (t) => {
-  h.checkPrerequisites();
-  const scratch = h.scratchDir('link');
-  const processes = h.startServices({ domain: DOMAIN, store: `${scratch.dir}/store.sqlite` });
-  let browser = null;
-  let proxy = null;
-  let failed = true;
-  try {
-    const gateway = await h.startGateway({ domain: DOMAIN, dataDir: `${scratch.dir}/gateway` });
-    processes.push(gateway);
-    await h.waitHealthy(gateway.base);
+  await withSystem('link', { domain: DOMAIN }, async ({ gateway, browser, atEnd }) => {
     const created = await h.api(gateway.base, 'POST', '/api/v1/sessions', {
       name: 'e2e link', variable: 'vwc', unit: 'm3/m3', valueMin: 0, valueMax: 0.7,
       grid: { originLatDeg: ORIGIN.latDeg, originLonDeg: ORIGIN.lonDeg, cellSizeM: CELL_M, widthCells: 8, heightCells: 8 },
@@ -36,16 +28,15 @@ test('a swallowed-packet drop turns the chip Offline and back; one reading per g
     assert.equal(created.status, 201, JSON.stringify(created.body));
     const sessionId = created.body.session.sessionId;
     const joinHash = new URL(created.body.joinUrl).hash;
-    proxy = new h.SwallowingProxy(gateway.httpPort);
+    const proxy = new h.SwallowingProxy(gateway.httpPort);
+    atEnd(() => proxy.close());
     const proxyBase = `http://127.0.0.1:${await proxy.listen()}`;
 
-    browser = await h.launchBrowser();
     const phone = await h.newPhone(browser, { position: centreOf({ col: 1, row: 1 }) });
     await phone.setHeading(0);
     const agent = await h.joinPhone(phone, proxyBase, joinHash, 'Dora');
     const { page } = phone;
-    const dashboard = await (await browser.newContext({ viewport: { width: 1366, height: 768 } })).newPage();
-    await dashboard.goto(h.dashboardUrl(gateway.base, { session: sessionId }));
+    const { page: dashboard } = await openDashboard(browser, gateway.base, { viewport: { width: 1366, height: 768 } }, { session: sessionId });
     const rowLink = () => dashboard.$eval(`#agents tbody tr[data-agent-id="${agent.agentId}"]`, (tr) => tr.dataset.link).catch(() => null);
 
     await page.waitForFunction(() => document.getElementById('st-link').textContent === 'Live');
@@ -139,14 +130,5 @@ test('a swallowed-packet drop turns the chip Offline and back; one reading per g
     const stored = await h.allReadings(gateway.base, sessionId);
     assert.deepEqual(stored.map((r) => r.readingId), [first, offlineReading, third], 'each reading once');
     assert.deepEqual(phone.errors, []);
-    failed = false;
-  } finally {
-    if (browser) await browser.close();
-    if (proxy) await proxy.close();
-    for (const p of processes.reverse()) {
-      await p.stop();
-      if (failed) console.log(`--- ${p.name} (last lines)\n${p.output.slice(-25).join('\n')}`);
-    }
-    scratch.remove();
-  }
+  });
 });

@@ -15,6 +15,7 @@ import assert from 'node:assert/strict';
 import { execFile } from 'node:child_process';
 import { promisify } from 'node:util';
 import * as h from './harness.mjs';
+import { withSystem } from './scenario.mjs';
 
 const DOMAIN = 181;
 const START = { latDeg: 52.2297, lonDeg: 21.0122 };
@@ -24,18 +25,10 @@ const run = promisify(execFile);
 const storedId = (r) => r.readingId;
 
 test('readings taken while the gateway is down are stored exactly once after it returns', { timeout: 150000 }, async (t) => {
-  h.checkPrerequisites();
-  const scratch = h.scratchDir('offline');
-  const store = `${scratch.dir}/store.sqlite`;
-  const dataDir = `${scratch.dir}/gateway`;
-  const services = h.startServices({ domain: DOMAIN, store });
-  let gateway = null;
-  let browser = null;
-  let failed = true;
-  try {
-    gateway = await h.startGateway({ domain: DOMAIN, dataDir });
-    const { base, httpPort, httpsPort } = gateway;
-    await h.waitHealthy(base);
+  await withSystem('offline', { domain: DOMAIN }, async (system) => {
+    const { store, dataDir, base, browser } = system;
+    let { gateway } = system;
+    const { httpPort, httpsPort } = gateway;
     const created = await h.api(base, 'POST', '/api/v1/sessions', {
       name: 'e2e offline', variable: 'vwc', unit: 'm3/m3', valueMin: 0, valueMax: 0.7,
       centreOnFirstAgent: true, cellSizeM: 10, widthCells: 6, heightCells: 6, maxGpsAccuracyM: 25,
@@ -45,7 +38,6 @@ test('readings taken while the gateway is down are stored exactly once after it 
     assert.equal(Boolean(created.body.session.gridDefined), false);
     const joinHash = new URL(created.body.joinUrl).hash;
 
-    browser = await h.launchBrowser();
     const phone = await h.newPhone(browser, { position: START });
     await phone.setHeading(45);
     const agent = await h.joinPhone(phone, base, joinHash, 'Carla');
@@ -111,7 +103,7 @@ test('readings taken while the gateway is down are stored exactly once after it 
       aborted += 1;
       return route.abort('connectionrefused');
     });
-    gateway = await h.startGateway({ domain: DOMAIN, dataDir, httpPort, httpsPort });
+    gateway = system.track(await h.startGateway({ domain: DOMAIN, dataDir, httpPort, httpsPort }));
     t.diagnostic('gateway restarted on the same data directory');
 
     // …and the page is reloaded: the same agent, the same outbox.
@@ -193,15 +185,7 @@ test('readings taken while the gateway is down are stored exactly once after it 
       assert.equal(exportedIds.filter((e) => e.endsWith(id)).length, 1, `${id} once in the export`);
     }
     assert.deepEqual(phone.errors, []);
-    failed = false;
-  } finally {
-    if (browser) await browser.close();
-    for (const p of [gateway, ...services.reverse()].filter(Boolean)) {
-      await p.stop();
-      if (failed) console.log(`--- ${p.name} (last lines)\n${p.output.slice(-25).join('\n')}`);
-    }
-    scratch.remove();
-  }
+  });
 });
 
 // A 80 m × 60 m field with a 20 m × 20 m pond: cells 3–4 × 2–3 are obstacles.
@@ -224,17 +208,10 @@ const OFFLINE_READINGS = 9;
 const cellKey = (c) => `${c.col ?? 0},${c.row ?? 0}`;
 
 test('offline for 90 s, the arrow leads only to new cells, every reading is stored once after; a new link in the same tab joins', { timeout: 150000 }, async (t) => {
-  h.checkPrerequisites();
-  const scratch = h.scratchDir('offline-walk');
-  const dataDir = `${scratch.dir}/gateway`;
-  const services = h.startServices({ domain: DOMAIN, store: `${scratch.dir}/store.sqlite` });
-  let gateway = null;
-  let browser = null;
-  let failed = true;
-  try {
-    gateway = await h.startGateway({ domain: DOMAIN, dataDir });
-    const { base, httpPort, httpsPort } = gateway;
-    await h.waitHealthy(base);
+  await withSystem('offline-walk', { domain: DOMAIN }, async (system) => {
+    const { dataDir, base, browser } = system;
+    let { gateway } = system;
+    const { httpPort, httpsPort } = gateway;
     const created = await h.api(base, 'POST', '/api/v1/sessions', {
       name: 'e2e offline walk', variable: 'vwc', unit: 'm3/m3', valueMin: 0, valueMax: 0.7,
       cellSizeM: WALK_CELL_M, fieldGeojson: JSON.stringify(WALK_FIELD), maxGpsAccuracyM: 25,
@@ -248,7 +225,6 @@ test('offline for 90 s, the arrow leads only to new cells, every reading is stor
     const centreOf = (c) => h.fromLocal({ latDeg: session.grid.originLatDeg, lonDeg: session.grid.originLonDeg },
       { eastM: (c.col + 0.5) * WALK_CELL_M, northM: (c.row + 0.5) * WALK_CELL_M });
 
-    browser = await h.launchBrowser();
     const phone = await h.newPhone(browser, { position: centreOf({ col: 1, row: 1 }) });
     const { page } = phone;
     // The page's timers and Date from here on are Playwright's: they run at the normal pace
@@ -301,7 +277,7 @@ test('offline for 90 s, the arrow leads only to new cells, every reading is stor
     await h.shot(page, 'phone-offline-walk');
 
     // --- The laptop is back --------------------------------------------------------------------
-    gateway = await h.startGateway({ domain: DOMAIN, dataDir, httpPort, httpsPort });
+    gateway = system.track(await h.startGateway({ domain: DOMAIN, dataDir, httpPort, httpsPort }));
     await page.waitForFunction(() => document.getElementById('st-link').textContent === 'Live', null, { timeout: 60000 });
     await h.waitFor('the outbox to empty by itself', async () => (await h.phoneView(page)).pending.length === 0, { timeoutMs: 60000 });
     view = await h.phoneView(page);
@@ -333,13 +309,5 @@ test('offline for 90 s, the arrow leads only to new cells, every reading is stor
     await page.waitForFunction(() => /does not know this join link/.test(document.getElementById('join-error').textContent));
     assert.match(await page.textContent('#join-error'), /restarted with new data, or the link is old\. Open the newest join link from the laptop, or scan its QR code again/);
     assert.deepEqual(phone.errors, []);
-    failed = false;
-  } finally {
-    if (browser) await browser.close();
-    for (const p of [gateway, ...services.reverse()].filter(Boolean)) {
-      await p.stop();
-      if (failed) console.log(`--- ${p.name} (last lines)\n${p.output.slice(-25).join('\n')}`);
-    }
-    scratch.remove();
-  }
+  });
 });

@@ -8,6 +8,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import tls from 'node:tls';
 import * as h from './harness.mjs';
+import { openDashboard, sessionCreated, withSystem } from './scenario.mjs';
 
 /** SHA-256 fingerprint of the certificate a TLS server presents, as "AB:CD:…". */
 function servedFingerprint(port) {
@@ -30,25 +31,9 @@ const STEP_M = 3;          // a person's stride between GPS updates, roughly
 const MAX_STEPS = 40;
 
 test('two phones walk to their goals, read the simulated sensor, and the dashboard follows', { timeout: 150000 }, async (t) => {
-  h.checkPrerequisites();
-  const scratch = h.scratchDir('phones');
-  const processes = [];
-  let browser = null;
-  const sims = [];
-  let failed = true;
-  try {
-    processes.push(...h.startServices({ domain: DOMAIN, store: `${scratch.dir}/store.sqlite` }));
-    const gateway = await h.startGateway({ domain: DOMAIN, dataDir: `${scratch.dir}/gateway` });
-    processes.push(gateway);
-    await h.waitHealthy(gateway.base);
-    const base = gateway.base;
-    browser = await h.launchBrowser();
-
+  await withSystem('phones', { domain: DOMAIN }, async ({ gateway, base, browser, atEnd }) => {
     // --- The dashboard creates the session --------------------------------------------------
-    const dashboard = await (await browser.newContext({ viewport: { width: 1280, height: 1600 } })).newPage();
-    const dashboardErrors = [];
-    dashboard.on('pageerror', (e) => dashboardErrors.push(e.message));
-    await dashboard.goto(h.dashboardUrl(base));
+    const { page: dashboard, errors: dashboardErrors } = await openDashboard(browser, base, { viewport: { width: 1280, height: 1600 } });
     await dashboard.waitForSelector('#create:not([hidden])');  // no session yet: the form is open
     const fp = await dashboard.waitForFunction(() => document.getElementById('fingerprint').dataset.present === 'yes');
     assert.ok(fp);
@@ -81,11 +66,7 @@ test('two phones walk to their goals, read the simulated sensor, and the dashboa
     assert.match(await dashboard.textContent('#create-error'), /cell size must be from 0\.5 to 1000 m/, 'the form refuses a bad cell size');
     await dashboard.fill('input[name=cellSizeM]', String(CELL_M));
     await dashboard.click('#btn-create');
-    await dashboard.waitForFunction(() => document.getElementById('join-url').textContent.includes('/app/#s='));
-    const joinUrl = await dashboard.textContent('#join-url');
-    const joinHash = new URL(joinUrl).hash;
-    const sessionId = new URLSearchParams(joinHash.slice(1)).get('s');
-    const session = (await h.api(base, 'GET', `/api/v1/sessions/${sessionId}`)).body;
+    const { joinHash, sessionId, session } = await sessionCreated(dashboard, base);
     assert.equal(session.name, 'e2e two phones');
     assert.deepEqual(session.grid, { originLatDeg: ORIGIN.latDeg, originLonDeg: ORIGIN.lonDeg, cellSizeM: CELL_M, widthCells: 8, heightCells: 8 });
     await dashboard.waitForFunction(() => document.getElementById('qr').naturalWidth > 0);
@@ -116,7 +97,7 @@ test('two phones walk to their goals, read the simulated sensor, and the dashboa
     for (const p of people) {
       p.phone = await h.newPhone(browser, { position: h.fromLocal(ORIGIN, p.start), accuracyM: p.name === 'Ben' ? 40 : 4 });
       p.sim = new h.SimSensor(`sim-${p.name}`, ['--seed', p.seed, '--serial', p.serial]);
-      sims.push(p.sim);
+      atEnd(() => p.sim.stop());
       await p.sim.attach(p.phone.page);
       await p.phone.setHeading(p.heading);
       p.agent = await h.joinPhone(p.phone, base, joinHash, p.name);
@@ -303,14 +284,5 @@ test('two phones walk to their goals, read the simulated sensor, and the dashboa
     await h.shot(ana, 'phone-walking-full');
     await ana.check('input[name=layer][value=variance]');
     await ana.waitForFunction(() => document.getElementById('map-caption').textContent.startsWith('Uncertainty: ± kriging standard deviation'));
-    failed = false;
-  } finally {
-    if (browser) await browser.close();
-    for (const s of sims) await s.stop();
-    for (const p of processes.reverse()) {
-      await p.stop();
-      if (failed) console.log(`--- ${p.name} (last lines)\n${p.output.slice(-25).join('\n')}`);
-    }
-    scratch.remove();
-  }
+  });
 });

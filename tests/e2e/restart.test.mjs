@@ -9,6 +9,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import * as h from './harness.mjs';
+import { openDashboard, withSystem } from './scenario.mjs';
 
 const DOMAIN = 186;
 const ORIGIN = { latDeg: 40.7636, lonDeg: -74.1721 };
@@ -16,16 +17,9 @@ const CELL_M = 10;
 const at = (col, row) => h.fromLocal(ORIGIN, { eastM: (col + 0.5) * CELL_M, northM: (row + 0.5) * CELL_M });
 
 test('a dashboard open across a gateway restart with a new key recovers when the new link is opened in the same tab', { timeout: 200000 }, async (t) => {
-  h.checkPrerequisites();
-  const scratch = h.scratchDir('restart');
-  const processes = h.startServices({ domain: DOMAIN, store: `${scratch.dir}/store.sqlite` });
-  let browser = null;
-  let failed = true;
-  try {
-    let gateway = await h.startGateway({ domain: DOMAIN, dataDir: `${scratch.dir}/gateway` });
-    processes.push(gateway);
-    const { base } = gateway;
-    await h.waitHealthy(base);
+  await withSystem('restart', { domain: DOMAIN }, async (system) => {
+    let { gateway } = system;
+    const { base, browser } = system;
 
     // --- A session with two people, through the API -----------------------------------------
     const created = await h.api(base, 'POST', '/api/v1/sessions', {
@@ -71,12 +65,7 @@ test('a dashboard open across a gateway restart with a new key recovers when the
     assert.equal((await h.api(base, 'POST', `/api/v1/sessions/${old.body.session.sessionId}/end`, {})).status, 200);
 
     // --- The dashboard, in German ------------------------------------------------------------
-    browser = await h.launchBrowser();
-    const context = await browser.newContext({ viewport: { width: 1366, height: 900 }, locale: 'de-DE' });
-    const dashboard = await context.newPage();
-    const dashboardErrors = [];
-    dashboard.on('pageerror', (e) => dashboardErrors.push(e.message));
-    await dashboard.goto(h.dashboardUrl(base, { session: sessionId }));
+    const { page: dashboard, errors: dashboardErrors } = await openDashboard(browser, base, { viewport: { width: 1366, height: 900 }, locale: 'de-DE' }, { session: sessionId });
     const mapShown = (version) => dashboard.waitForFunction((v) => Number(document.getElementById('map').dataset.mapVersion) >= v, version, { timeout: 30000 });
     const readingsOf = (name) => dashboard.evaluate((n) => {
       const tr = [...document.getElementById('agents').tBodies[0].rows].find((r) => r.cells[0].textContent.includes(n));
@@ -108,9 +97,7 @@ test('a dashboard open across a gateway restart with a new key recovers when the
     // --- `bionic up` again: the same folder and ports, a new laptop key ----------------------
     await dashboard.evaluate(() => { window.bionicSameDocument = true; });
     const oldKey = gateway.laptopKey;
-    const restarted = await h.restartGateway(gateway, { newLaptopKey: true });
-    processes.splice(processes.indexOf(gateway), 1, restarted);
-    gateway = restarted;
+    gateway = system.track(await h.restartGateway(gateway, { newLaptopKey: true }));
     assert.notEqual(gateway.laptopKey, oldKey, 'a new laptop key');
     await h.waitHealthy(base);
 
@@ -170,13 +157,5 @@ test('a dashboard open across a gateway restart with a new key recovers when the
     await dashboard.waitForFunction((id) => !document.querySelector(`#ended-list tr[data-session-id="${id}"]`), oldId, { timeout: 30000 });
     assert.equal((await h.api(base, 'GET', `/api/v1/sessions/${oldId}`)).status, 404, 'deleted on the gateway');
     assert.deepEqual(dashboardErrors, []);
-    failed = false;
-  } finally {
-    if (browser) await browser.close();
-    for (const p of processes.reverse()) {
-      await p.stop();
-      if (failed) console.log(`--- ${p.name} (last lines)\n${p.output.slice(-25).join('\n')}`);
-    }
-    scratch.remove();
-  }
+  });
 });

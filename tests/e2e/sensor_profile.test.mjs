@@ -8,6 +8,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import * as h from './harness.mjs';
+import { openDashboard, sessionCreated, withSystem } from './scenario.mjs';
 
 const DOMAIN = 187;
 // The field: 6 × 6 cells of 10 m, south-west corner in Branch Brook Park (Newark, NJ).
@@ -20,24 +21,9 @@ const PH_ARGS = ['--profile', 'soil-ph', '--seed', '21'];
 const at = (eastM, northM) => h.fromLocal(ORIGIN, { eastM, northM });
 
 test('a soil pH probe: a pH session, readings of its pH channel, a map of pH; refused for vwc', { timeout: 120000 }, async (t) => {
-  h.checkPrerequisites();
-  const scratch = h.scratchDir('sensor-profile');
-  const processes = h.startServices({ domain: DOMAIN, store: `${scratch.dir}/store.sqlite` });
-  let browser = null;
-  const sims = [];
-  let failed = true;
-  try {
-    const gateway = await h.startGateway({ domain: DOMAIN, dataDir: `${scratch.dir}/gateway` });
-    processes.push(gateway);
-    const { base } = gateway;
-    await h.waitHealthy(base);
-    browser = await h.launchBrowser();
-
+  await withSystem('sensor-profile', { domain: DOMAIN }, async ({ base, browser, atEnd }) => {
     // --- The dashboard creates a session of the pH preset --------------------------------------
-    const dashboard = await (await browser.newContext({ viewport: { width: 1280, height: 1200 } })).newPage();
-    const dashboardErrors = [];
-    dashboard.on('pageerror', (e) => dashboardErrors.push(e.message));
-    await dashboard.goto(h.dashboardUrl(base));
+    const { page: dashboard, errors: dashboardErrors } = await openDashboard(browser, base, { viewport: { width: 1280, height: 1200 } });
     await dashboard.waitForSelector('#create:not([hidden])');
     await dashboard.fill('input[name=name]', 'e2e soil pH');
     await dashboard.selectOption('select[name=variable]', 'ph');
@@ -50,17 +36,14 @@ test('a soil pH probe: a pH session, readings of its pH channel, a map of pH; re
     await dashboard.fill('input[name=originLatDeg]', String(ORIGIN.latDeg));
     await dashboard.fill('input[name=originLonDeg]', String(ORIGIN.lonDeg));
     await dashboard.click('#btn-create');
-    await dashboard.waitForFunction(() => document.getElementById('join-url').textContent.includes('/app/#s='));
-    const joinHash = new URL(await dashboard.textContent('#join-url')).hash;
-    const sessionId = new URLSearchParams(joinHash.slice(1)).get('s');
-    const session = (await h.api(base, 'GET', `/api/v1/sessions/${sessionId}`)).body;
+    const { joinHash, sessionId, session } = await sessionCreated(dashboard, base);
     assert.deepEqual([session.variable, session.unit, session.valueMin, session.valueMax], ['ph', 'pH', 0, 14]);
     assert.deepEqual(session.grid, { originLatDeg: ORIGIN.latDeg, originLonDeg: ORIGIN.lonDeg, cellSizeM: CELL_M, widthCells: SIZE, heightCells: SIZE });
 
     // --- A phone with the pH probe -------------------------------------------------------------
     const phone = await h.newPhone(browser, { position: at(15, 15) });
     const sim = new h.SimSensor('sim-ph', PH_ARGS);
-    sims.push(sim);
+    atEnd(() => sim.stop());
     await sim.attach(phone.page);
     await phone.setHeading(0);
     const agent = await h.joinPhone(phone, base, joinHash, 'Ana');
@@ -147,7 +130,7 @@ test('a soil pH probe: a pH session, readings of its pH channel, a map of pH; re
     const vwcSession = created.body.session.sessionId;
     const other = await h.newPhone(browser, { position: at(25, 25) });
     const otherSim = new h.SimSensor('sim-ph-vwc', PH_ARGS);
-    sims.push(otherSim);
+    atEnd(() => otherSim.stop());
     await otherSim.attach(other.page);
     await h.joinPhone(other, base, new URL(created.body.joinUrl).hash, 'Ben');
     await other.page.click('#btn-sensor');
@@ -168,14 +151,5 @@ test('a soil pH probe: a pH session, readings of its pH channel, a map of pH; re
     assert.equal(typed.value, 0.27);
     assert.deepEqual(otherSim.requests, ['PING r1', 'INFO r2'], 'no READ of a channel the probe has not');
     assert.deepEqual(other.errors, []);
-    failed = false;
-  } finally {
-    if (browser) await browser.close();
-    for (const s of sims) await s.stop();
-    for (const p of processes.reverse()) {
-      await p.stop();
-      if (failed) console.log(`--- ${p.name} (last lines)\n${p.output.slice(-25).join('\n')}`);
-    }
-    scratch.remove();
-  }
+  });
 });

@@ -11,6 +11,20 @@ const ring = (points, origin = ORIGIN) => {
   });
   return [[...r, r[0]]];
 };
+// A rectangle from its south-west corner (west, south) to its north-east one (east, north).
+const rect = (west, south, east, north) =>
+  ring([
+    [west, south],
+    [east, south],
+    [east, north],
+    [west, north],
+  ]);
+// A small triangle, for the files whose fault is in the roles of their polygons.
+const SLIVER = ring([
+  [0, 0],
+  [9, 0],
+  [9, 9],
+]);
 const feature = (role, coordinates, type = 'Polygon') => ({
   type: 'Feature',
   properties: role === undefined ? {} : { role },
@@ -18,26 +32,9 @@ const feature = (role, coordinates, type = 'Polygon') => ({
 });
 const collection = (...features) => JSON.stringify({ type: 'FeatureCollection', features });
 // The trial's field: 121 m × 80 m with a pond as a no-go area.
-const TRIAL = collection(
-  feature(
-    'boundary',
-    ring([
-      [0, 0],
-      [121, 0],
-      [121, 80],
-      [0, 80],
-    ]),
-  ),
-  feature(
-    'nogo',
-    ring([
-      [40, 30],
-      [70, 30],
-      [70, 55],
-      [40, 55],
-    ]),
-  ),
-);
+const TRIAL_BOUNDARY = rect(0, 0, 121, 80);
+const TRIAL_POND = rect(40, 30, 70, 55);
+const TRIAL = collection(feature('boundary', TRIAL_BOUNDARY), feature('nogo', TRIAL_POND));
 
 test('cells across: the ceiling of extent / cell size, a whisker over a cell edge is no cell, at least 2', () => {
   assert.equal(cellsAcross(121, 10), 12);
@@ -72,97 +69,28 @@ test('the form shows the grid a GeoJSON boundary gives, not the 15 × 15 default
 });
 
 test("the gateway's rules for which polygon is the boundary", () => {
-  const lone = JSON.stringify(
-    feature(
-      undefined,
-      ring([
-        [0, 0],
-        [30, 0],
-        [30, 30],
-        [0, 30],
-      ]),
-    ),
-  );
+  const lone = JSON.stringify(feature(undefined, rect(0, 0, 30, 30)));
   assert.equal(
     fieldGridPreview(lone, 10).widthCells,
     3,
     'a single polygon without a role is the boundary',
   );
   const named = collection({
-    ...feature(
-      undefined,
-      ring([
-        [0, 0],
-        [50, 0],
-        [50, 20],
-        [0, 20],
-      ]),
-    ),
+    ...feature(undefined, rect(0, 0, 50, 20)),
     properties: { Name: 'Boundary' },
   });
   assert.equal(fieldGridPreview(named, 10).widthCells, 5, 'the name says the role, in any case');
   const multi = collection(
-    feature(
-      'boundary',
-      [
-        ring([
-          [0, 0],
-          [20, 0],
-          [20, 20],
-          [0, 20],
-        ]),
-        ring([
-          [40, 0],
-          [60, 0],
-          [60, 35],
-          [40, 35],
-        ]),
-      ],
-      'MultiPolygon',
-    ),
+    feature('boundary', [rect(0, 0, 20, 20), rect(40, 0, 60, 35)], 'MultiPolygon'),
   );
   assert.deepEqual(
     [fieldGridPreview(multi, 10).widthCells, fieldGridPreview(multi, 10).heightCells],
     [6, 3],
   );
+  assert.match(fieldGridPreview(collection(feature('nogo', SLIVER)), 10).error, /0 boundary/);
   assert.match(
-    fieldGridPreview(
-      collection(
-        feature(
-          'nogo',
-          ring([
-            [0, 0],
-            [9, 0],
-            [9, 9],
-          ]),
-        ),
-      ),
-      10,
-    ).error,
-    /0 boundary/,
-  );
-  assert.match(
-    fieldGridPreview(
-      collection(
-        feature(
-          'boundary',
-          ring([
-            [0, 0],
-            [9, 0],
-            [9, 9],
-          ]),
-        ),
-        feature(
-          'boundary',
-          ring([
-            [0, 0],
-            [9, 0],
-            [9, 9],
-          ]),
-        ),
-      ),
-      10,
-    ).error,
+    fieldGridPreview(collection(feature('boundary', SLIVER), feature('boundary', SLIVER)), 10)
+      .error,
     /2 boundary/,
   );
   const projected = JSON.stringify({
@@ -205,38 +133,15 @@ test('a KML document from Google Earth', () => {
       ${coords(r)}
     </coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>`;
   const kml = `<?xml version="1.0" encoding="UTF-8"?><kml xmlns="http://www.opengis.net/kml/2.2"><Document><Folder>
-    ${placemark(
-      'boundary',
-      ring([
-        [0, 0],
-        [121, 0],
-        [121, 80],
-        [0, 80],
-      ]),
-    )}
-    ${placemark(
-      'No-go',
-      ring([
-        [40, 30],
-        [70, 30],
-        [70, 55],
-        [40, 55],
-      ]),
-    )}
+    ${placemark('boundary', TRIAL_BOUNDARY)}
+    ${placemark('No-go', TRIAL_POND)}
   </Folder></Document></kml>`;
   assert.deepEqual(
     [fieldGridPreview(kml, 10).widthCells, fieldGridPreview(kml, 10).heightCells],
     [12, 8],
   );
   const extended = `<kml><Placemark><name>Meadow</name><ExtendedData><Data name="role"><value>boundary</value></Data></ExtendedData>
-    <Polygon><outerBoundaryIs><LinearRing><coordinates>${coords(
-      ring([
-        [0, 0],
-        [45, 0],
-        [45, 45],
-        [0, 45],
-      ]),
-    )}</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark></kml>`;
+    <Polygon><outerBoundaryIs><LinearRing><coordinates>${coords(rect(0, 0, 45, 45))}</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark></kml>`;
   assert.equal(fieldGridPreview(extended, 10).widthCells, 5);
 });
 

@@ -182,17 +182,25 @@ test('a bound of an unknown name is said by its name', () => {
 });
 
 test('the fullest session and the connections have words of their own; a bound said elsewhere can be left out', () => {
-  const health = {
-    limits: [
+  // Each bound with the sentence it gets.
+  const said = [
+    [
       limit('readingsInOneSession', 19000, 20000),
-      limit('connectionsHttps', 1000, 1024),
-      limit('connections', 250, 256),
+      '19,000 of 20,000 readings in the fullest session: its new readings will soon be refused.',
     ],
-  };
-  assert.deepEqual(gatewayLimitWarnings(health, en), [
-    '19,000 of 20,000 readings in the fullest session: its new readings will soon be refused.',
-    '1,000 of 1,024 HTTPS connections open: new phone connections will soon be refused.',
-    '250 of 256 connections open: new connections will soon be refused.',
-  ]);
+    [
+      limit('connectionsHttps', 1000, 1024),
+      '1,000 of 1,024 HTTPS connections open: new phone connections will soon be refused.',
+    ],
+    [
+      limit('connections', 250, 256),
+      '250 of 256 connections open: new connections will soon be refused.',
+    ],
+  ];
+  const health = { limits: said.map(([bound]) => bound) };
+  assert.deepEqual(
+    gatewayLimitWarnings(health, en),
+    said.map(([, sentence]) => sentence),
+  );
   assert.equal(gatewayLimitWarnings(health, { ...en, omit: ['readingsInOneSession'] }).length, 2);
 });

@@ -1,6 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { readingGate, StatePolicy } from '../lib/policy.js';
+import { fieldPrompt, readingGate, StatePolicy } from '../lib/policy.js';
+import { waitingText, formatCount, formatMetres, formatNumber } from '../lib/walk-text.js';
 import { fromLocal } from '../lib/geo.js';
 import { grid, origin } from './newark-field.js';
 
@@ -9,6 +10,14 @@ const at = (e, n, accuracyM = 5, extra = {}) => ({
   ...fromLocal(origin, { eastM: e, northM: n }),
   accuracyM,
   ...extra,
+});
+const ok = { ok: true, message: '' };
+// Goal 4: to cell (2, 3), on a route of `cells` cells east along row 3 from there.
+const goal4 = (cells) => ({
+  seq: 4,
+  finished: false,
+  waypoint: { col: 2, row: 3 },
+  route: Array.from({ length: cells }, (_, i) => ({ col: 2 + i, row: 3 })),
 });
 
 test('Get Reading needs a fix within the accuracy limit, on the grid, off obstacles', () => {
@@ -51,19 +60,8 @@ test('AgentState: at most once a second, on change, and at least every 10 s', ()
   assert.equal(p.due(10000, f0), true, 'heartbeat after 10 s');
 });
 
-test('the there-state: no arrow in the target cell, no second prompt until a newer goal', async () => {
-  const { fieldPrompt } = await import('../lib/policy.js');
-  const goal = {
-    seq: 4,
-    finished: false,
-    waypoint: { col: 2, row: 3 },
-    route: [
-      { col: 2, row: 3 },
-      { col: 3, row: 3 },
-      { col: 4, row: 3 },
-    ],
-  };
-  const ok = { ok: true, message: '' };
+test('the there-state: no arrow in the target cell, no second prompt until a newer goal', () => {
+  const goal = goal4(3);
   const inWaypoint = { inside: true, col: 2, row: 3 };
   const base = { goal, here: inWaypoint, link: 'live', lastReading: null, gate: ok };
   assert.deepEqual(fieldPrompt(base), {
@@ -83,21 +81,10 @@ test('the there-state: no arrow in the target cell, no second prompt until a new
   assert.equal(fieldPrompt({ ...base, goal: { ...goal, seq: 5 }, lastReading: read }).state, 'go');
 });
 
-test("offline after a reading: the arrow leads to the walk's new cell and the headline counts what waits", async () => {
-  const { fieldPrompt } = await import('../lib/policy.js');
-  const goal = {
-    seq: 4,
-    finished: false,
-    waypoint: { col: 2, row: 3 },
-    route: [
-      { col: 2, row: 3 },
-      { col: 3, row: 3 },
-    ],
-  };
-  const ok = { ok: true, message: '' };
+test("offline after a reading: the arrow leads to the walk's new cell and the headline counts what waits", () => {
   const read = { goalSeq: 4, cell: { col: 2, row: 3 } };
   const base = {
-    goal,
+    goal: goal4(2),
     here: { inside: true, col: 2, row: 3 },
     link: 'offline',
     lastReading: read,
@@ -172,9 +159,7 @@ test("offline after a reading: the arrow leads to the walk's new cell and the he
   );
 });
 
-test("the counts follow the browser's language", async () => {
-  const { waitingText, formatCount, formatMetres, formatNumber } =
-    await import('../lib/walk-text.js');
+test("the counts follow the browser's language", () => {
   assert.equal(waitingText(0), '');
   assert.equal(waitingText(1, 'en'), '1 reading waits for the laptop');
   assert.equal(waitingText(12, 'en'), '12 readings wait for the laptop');
@@ -186,8 +171,7 @@ test("the counts follow the browser's language", async () => {
   assert.equal(formatNumber(-40, 3, 'en'), '-40');
 });
 
-test('the headline says why nothing can be done: location refused, no goal yet, ended', async () => {
-  const { fieldPrompt } = await import('../lib/policy.js');
+test('the headline says why nothing can be done: location refused, no goal yet, ended', () => {
   const denied =
     'Location access was refused: allow it for this site in the browser settings, then reload.';
   assert.deepEqual(
@@ -202,36 +186,19 @@ test('the headline says why nothing can be done: location refused, no goal yet, 
     }),
     { state: 'blocked', text: denied, arrow: null },
   );
+  const noGoal = { goal: null, here: null, link: 'live', lastReading: null };
   assert.equal(
-    fieldPrompt({ goal: null, here: null, link: 'live', lastReading: null, gate: { ok: true } })
-      .text,
+    fieldPrompt({ ...noGoal, gate: { ok: true } }).text,
     'Take a first reading where you stand',
   );
   assert.equal(
-    fieldPrompt({
-      goal: null,
-      here: null,
-      link: 'live',
-      lastReading: null,
-      gate: { ok: false, message: 'You are outside the field' },
-    }).text,
+    fieldPrompt({ ...noGoal, gate: { ok: false, message: 'You are outside the field' } }).text,
     'You are outside the field',
   );
-  assert.equal(
-    fieldPrompt({
-      goal: null,
-      here: null,
-      link: 'live',
-      lastReading: null,
-      gate: { ok: true },
-      ended: true,
-    }).state,
-    'ended',
-  );
+  assert.equal(fieldPrompt({ ...noGoal, gate: { ok: true }, ended: true }).state, 'ended');
 });
 
-test('a start spot says so: walk to it, then take the first reading there', async () => {
-  const { fieldPrompt } = await import('../lib/policy.js');
+test('a start spot says so: walk to it, then take the first reading there', () => {
   const spot = {
     seq: 1,
     finished: false,
@@ -240,7 +207,6 @@ test('a start spot says so: walk to it, then take the first reading there', asyn
     goal: { col: 7, row: 7 },
     route: [{ col: 7, row: 7 }],
   };
-  const ok = { ok: true, message: '' };
   const base = {
     goal: spot,
     here: { inside: true, col: 2, row: 3 },

@@ -1,12 +1,14 @@
 // The node loop: handlers get every sample (its own writers' told apart), periodic work runs on
 // its period, a failed endpoint is reported (DDS domain 149), held operations of paced writers
-// go out with no sample arriving (DDS domain 168).
+// go out with no sample arriving (DDS domain 168), a node's own deadline starts a turn (DDS
+// domain 171).
 #include "dds/service_pump.h"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <thread>
+#include <vector>
 
 #include "support/dds_test_options.h"
 
@@ -15,6 +17,7 @@ namespace {
 
 constexpr int kDomain = 149;
 constexpr int kDomainHeld = 168;
+constexpr int kDomainTurnBy = 171;
 
 TEST(ServicePump, HandlersGetEverySampleAndPeriodicWorkRuns) {
   auto node = Participant::Create(testing::TestDdsOptions(kDomain, "pump-node"));
@@ -99,6 +102,26 @@ TEST(ServicePump, AHeldMapGoesOutWhenItsInstanceNoLongerWaits) {
       pump.Run([&] { return maps->held() == 0 || std::chrono::steady_clock::now() > deadline; })
           .ok());
   EXPECT_EQ(maps->held(), 0u);
+}
+
+// A node's own deadline (a map it paces) starts the next turn by then, with no sample arriving
+// and long before the idle wait would end.
+TEST(ServicePump, TurnByStartsTheNextTurnByItsDeadline) {
+  auto node = Participant::Create(testing::TestDdsOptions(kDomainTurnBy, "pump-turn-by"));
+  ASSERT_TRUE(node.ok()) << node.status().ToString();
+  ServicePump pump(**node);
+  using Clock = std::chrono::steady_clock;
+  std::vector<Clock::time_point> turns;
+  pump.EachTurn([&] {
+    turns.push_back(Clock::now());
+    if (turns.size() == 1) pump.TurnBy(Clock::now() + std::chrono::milliseconds(50));
+  });
+  const Clock::time_point start = Clock::now();
+  pump.TurnBy(start + std::chrono::milliseconds(20));
+  // An idle wait of a minute: without the deadlines the two turns would take two.
+  ASSERT_TRUE(pump.Run([&] { return turns.size() >= 2; }, std::chrono::minutes(1)).ok());
+  ASSERT_EQ(turns.size(), 2u);
+  EXPECT_LT(turns[1] - start, std::chrono::seconds(30));
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 // and go with it; the Participant must outlive it.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <functional>
@@ -102,6 +103,10 @@ class ServicePump {
   void EachTurn(std::function<void()> fn) { each_turn_.push_back(std::move(fn)); }
   // Starts a turn now rather than at the next sample or period; safe from any thread.
   void Wake() { wakeup_.Notify(); }
+  // The next turn starts by `deadline` at the latest (work the node held until then); from the
+  // Run thread (a handler or per-turn work) or before Run. Only the next turn's wait is
+  // shortened: work held longer asks again each turn.
+  void TurnBy(Clock::time_point deadline) { turn_by_ = std::min(turn_by_, deadline); }
 
   // Why the first endpoint that could not be made failed, else Ok.
   const Status& status() const { return status_; }
@@ -115,7 +120,10 @@ class ServicePump {
              Clock::duration idle = std::chrono::milliseconds(100)) {
     if (!status_.ok()) return status_;
     while (!stop()) {
-      wakeup_.Wait(std::chrono::duration_cast<std::chrono::milliseconds>(NextWait(idle)));
+      // Rounded up: a turn a fraction of a millisecond early would find its period or its
+      // deadline not yet due and turn again at once.
+      wakeup_.Wait(std::chrono::ceil<std::chrono::milliseconds>(NextWait(idle)));
+      turn_by_ = Clock::time_point::max();
       for (const auto& drain : drains_) drain();
       for (const auto& fn : each_turn_) fn();
       held_ = 0;
@@ -149,6 +157,9 @@ class ServicePump {
   Clock::duration NextWait(Clock::duration idle) const {
     Clock::duration wait = held_ > 0 ? std::min(idle, kHeldRetry) : idle;
     const auto now = Clock::now();
+    if (turn_by_ != Clock::time_point::max()) {
+      wait = std::min(wait, std::max(Clock::duration::zero(), turn_by_ - now));
+    }
     for (const Periodic& p : periodic_) {
       if (p.due || !p.ran) return Clock::duration::zero();
       wait = std::min(wait, std::max(Clock::duration::zero(), p.last + p.period - now));
@@ -158,6 +169,7 @@ class ServicePump {
 
   Participant& participant_;
   Wakeup wakeup_;
+  Clock::time_point turn_by_ = Clock::time_point::max();
   Status status_;
   std::vector<std::function<void()>> drains_;
   std::vector<std::shared_ptr<void>> writers_;

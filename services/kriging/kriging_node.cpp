@@ -52,10 +52,14 @@ Status RunKrigingNode(dds::Participant& participant, const KrigingServiceOptions
   };
   pump.EachTurn([&] {
     const int64_t now_ms = NowUnixMs();
-    for (const msg::MapEstimate& map :
-         kriging.Turn(readings->matched_writers(), std::chrono::steady_clock::now(), now_ms)) {
+    const auto now = std::chrono::steady_clock::now();
+    for (const msg::MapEstimate& map : kriging.Turn(readings->matched_writers(), now, now_ms)) {
       if (const Status s = maps->Write(map); !s.ok())
         BIONIC_LOG(Error) << "publishing map: " << s.ToString();
+    }
+    // A map held back for pacing goes out on time, not at the next sample or heartbeat.
+    if (const auto held = kriging.held_until_ms()) {
+      pump.TurnBy(now + std::chrono::milliseconds(*held - now_ms));
     }
     // A changed claim goes out at once: a peer waiting to acquire a released session should
     // not wait for the next period.

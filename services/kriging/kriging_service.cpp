@@ -90,12 +90,14 @@ std::vector<msg::MapEstimate> KrigingService::Turn(int writers, Clock::time_poin
     DecideOwnership(now_ms);
   }
   std::vector<msg::MapEstimate> maps;
+  held_until_ms_.reset();
   if (settled && sessions_.has_work()) {
     std::function<bool(const std::string&)> may_publish;
     if (rendezvous_) {
       may_publish = [&](const std::string& id) { return ownership_.MayPublish(id, now_ms); };
     }
     maps = sessions_.Flush(now_ms, may_publish);
+    held_until_ms_ = sessions_.held_until_ms();
   }
   sessions_.ExpirePending(now_ms);
   return maps;

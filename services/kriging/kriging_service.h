@@ -7,6 +7,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,10 @@ class KrigingService {
   // After a turn's samples, with the number of writers of readings matched now: settles,
   // takes and hands over sessions, and returns the maps to publish.
   std::vector<msg::MapEstimate> Turn(int matched_writers, Clock::time_point now, int64_t now_ms);
+  // After a Turn that flushed: when a map it held back for pacing may go out
+  // (KrigingSessions::held_until_ms), so the next Turn should come by then. Empty after a Turn
+  // that did not flush (settling): its next Turn waits for samples as usual.
+  std::optional<int64_t> held_until_ms() const { return held_until_ms_; }
 
   // A claim changed since the last Heartbeat: peers should hear it at once.
   bool heartbeat_due() const { return heartbeat_due_; }
@@ -70,6 +75,7 @@ class KrigingService {
   KrigingServiceOptions options_;
   bool rendezvous_;
   KrigingSessions sessions_;
+  std::optional<int64_t> held_until_ms_;
   SessionOwnership ownership_;
   std::string assignment_;
   Clock::time_point started_;

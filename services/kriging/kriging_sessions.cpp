@@ -8,6 +8,12 @@
 
 namespace bionic::kriging {
 
+namespace {
+
+constexpr double kMiB = 1024.0 * 1024.0;
+
+}  // namespace
+
 bool KrigingSessionsOptions::IsValid(std::string* error) const {
   if (shards == 0 || shard >= shards) {
     *error = "KrigingSessionsOptions.shard must be in [0, shards) with shards ≥ 1";
@@ -23,6 +29,10 @@ bool KrigingSessionsOptions::IsValid(std::string* error) const {
   }
   if (instance_id.empty()) {
     *error = "KrigingSessionsOptions.instance_id must not be empty";
+    return false;
+  }
+  if (!(map_mb_per_s >= 0.0) || !std::isfinite(map_mb_per_s)) {
+    *error = "KrigingSessionsOptions.map_mb_per_s must be finite and ≥ 0";
     return false;
   }
   return local.IsValid(error);
@@ -462,6 +472,12 @@ void KrigingSessions::CollectMap(const std::string& id, Session& s, int64_t now_
   if (!s.map_due) return;
   if (s.worker != nullptr) {
     if (!s.worker->finished()) return;
+    // Held with its update uncollected, so that the next update waits too: it would change
+    // the layers this map is made from.
+    if (now_ms < s.next_map_ms) {
+      held_until_ms_ = std::min(held_until_ms_.value_or(s.next_map_ms), s.next_map_ms);
+      return;
+    }
     s.worker->Collect();
   }
   s.map_due = false;
@@ -484,11 +500,17 @@ void KrigingSessions::CollectMap(const std::string& id, Session& s, int64_t now_
   s.known_count = static_cast<uint32_t>(s.handed);
   maps->push_back(MakeMap(&s, now_ms));
   Count("maps_published");
+  if (options_.background && options_.map_mb_per_s > 0.0) {
+    const double bytes = 16.0 * static_cast<double>(s.spec.grid.cells());
+    s.next_map_ms =
+        now_ms + static_cast<int64_t>(std::ceil(1000.0 * bytes / (options_.map_mb_per_s * kMiB)));
+  }
 }
 
 std::vector<msg::MapEstimate> KrigingSessions::Flush(
     int64_t now_ms, const std::function<bool(const std::string&)>& may_publish) {
   std::vector<msg::MapEstimate> maps;
+  held_until_ms_.reset();
   for (auto& [id, s] : sessions_) {
     if (!s.served) continue;
     // A finished update's map first, so that the next batch goes to the worker at once.

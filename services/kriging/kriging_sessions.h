@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <unordered_map>
@@ -59,12 +60,20 @@ struct KrigingSessionsOptions {
   // out soon; a backlog is taken in halves, so that its updates grow with it but each leaves
   // the newest readings to a shorter next one.
   size_t max_batch_readings = 32;
-  // Readings for a session whose configuration has not arrived yet wait this long (ms) and at
-  // most this many per session, then count as rejected.
+  // With `background`, a session's maps go out at most this many MB (MiB) a second: a map of
+  // B bytes (16 per cell: estimate and variance) waits until B / rate after the session's
+  // previous one, and the session's next update waits with it. Every reader of the topic
+  // (planner, gateway, recorder, this service) copies each map, so a big session kriged in
+  // small batches would otherwise take their time with maps: at 16, a 500 × 500 map (4 MB)
+  // comes at most every 239 ms, a 100 × 100 one every 10 ms, a 50 × 50 one every 3 ms.
+  // 0: no pacing.
+  double map_mb_per_s = 16.0;
   // kRendezvous: a new owner of a session that already has maps skips this many versions, so
   // that a map the previous owner had in flight when its link went down (seen by some readers,
   // not by us) cannot share a version with ours. Readers only need versions to rise.
   uint64_t takeover_version_gap = 16;
+  // Readings for a session whose configuration has not arrived yet wait this long (ms) and at
+  // most this many per session, then count as rejected.
   int64_t pending_timeout_ms = 10000;
   size_t max_pending_per_session = 100000;
 
@@ -145,6 +154,9 @@ class KrigingSessions {
   // Newest map version published or seen (0 for an unknown session).
   uint64_t map_version(const std::string& session_id) const;
   bool has_work() const;
+  // When the earliest map held back by `map_mb_per_s` may go out (Unix ms, as Flush's now_ms):
+  // the caller's next Flush should come by then. Empty when no map is held.
+  std::optional<int64_t> held_until_ms() const { return held_until_ms_; }
 
  private:
   struct Session {
@@ -170,7 +182,8 @@ class KrigingSessions {
     // newest among them: what the map being made counts and names.
     size_t handed = 0;
     std::map<std::string, size_t> handed_newest;
-    bool map_due = false;  // an update was handed over and its map not yet made
+    bool map_due = false;     // an update was handed over and its map not yet made
+    int64_t next_map_ms = 0;  // with map_mb_per_s: the earliest time of the next map
     // Written by the update, read once it is collected.
     std::vector<std::string> errors;
     size_t update_memory_bytes = 0;
@@ -207,6 +220,7 @@ class KrigingSessions {
   std::map<std::string, uint64_t> seen_versions_;
   std::map<std::string, uint32_t> seen_counts_;
   std::map<std::string, uint64_t> counters_;
+  std::optional<int64_t> held_until_ms_;  // as of the last Flush
 };
 
 // Same content apart from when it was (re)published: a retry or a replay of the same reading.

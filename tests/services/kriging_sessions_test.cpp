@@ -211,22 +211,40 @@ TEST(KrigingSessions, ALargeSessionIsKrigedLocallyAndSaysSoInItsMapAndLoad) {
   EXPECT_GT(loads[0].locations, 0u);
 }
 
+// Counts the workers' wake-ups of a KrigingSessions, so that a test can wait for the next.
+class WakeCounter {
+ public:
+  explicit WakeCounter(KrigingSessions& sessions) {
+    sessions.SetWake([this] {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++wakes_;
+      }
+      woken_.notify_all();
+    });
+  }
+  // Takes the next wake-up; false if none came within a minute (bounded so that a lost one
+  // fails the test instead of hanging it).
+  bool Next() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!woken_.wait_for(lock, std::chrono::minutes(1), [&] { return wakes_ > 0; })) return false;
+    --wakes_;
+    return true;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable woken_;
+  int wakes_ = 0;
+};
+
 TEST(KrigingSessions, InTheBackgroundEachSessionsMapComesWhenItsUpdateIsDone) {
   // The same readings krig to the same maps whether Flush krigs them or the workers do.
   KrigingSessionsOptions background;
   background.background = true;
   background.max_batch_readings = 64;  // every queued reading in one update, as Flush takes them
   KrigingSessions sync({}), async(background);
-  std::mutex mutex;
-  std::condition_variable woken;
-  int wakes = 0;
-  async.SetWake([&] {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      ++wakes;
-    }
-    woken.notify_all();
-  });
+  WakeCounter wakes(async);
   const session::SessionSpec big = TestSpec("big", 60), small = TestSpec("small");
   for (KrigingSessions* k : {&sync, &async}) {
     ASSERT_TRUE(k->OnConfig(session::ConfigFromSpec(big), 0).ok());
@@ -243,12 +261,7 @@ TEST(KrigingSessions, InTheBackgroundEachSessionsMapComesWhenItsUpdateIsDone) {
   // The first Flush hands both updates over; each map comes out of a later one.
   for (msg::MapEstimate& m : async.Flush(0)) got[m.session_id()] = m;
   while (got.size() < 2) {
-    {
-      std::unique_lock<std::mutex> lock(mutex);
-      // Bounded so that a lost wake-up fails the test instead of hanging it.
-      ASSERT_TRUE(woken.wait_for(lock, std::chrono::minutes(1), [&] { return wakes > 0; }));
-      --wakes;
-    }
+    ASSERT_TRUE(wakes.Next());
     ASSERT_TRUE(async.has_work());
     for (msg::MapEstimate& m : async.Flush(0)) {
       EXPECT_EQ(got.count(m.session_id()), 0u) << "one map per update";
@@ -270,17 +283,9 @@ TEST(KrigingSessions, AFloodIsKrigedInBatchesWhoseMapsCountWhatTheyHold) {
   KrigingSessionsOptions options;
   options.background = true;
   options.max_batch_readings = 16;
+  options.map_mb_per_s = 0.0;  // every batch's map at once (the next test paces them)
   KrigingSessions sessions(options);
-  std::mutex mutex;
-  std::condition_variable woken;
-  int wakes = 0;
-  sessions.SetWake([&] {
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      ++wakes;
-    }
-    woken.notify_all();
-  });
+  WakeCounter wakes(sessions);
   const session::SessionSpec spec = TestSpec("s1");
   ASSERT_TRUE(sessions.OnConfig(session::ConfigFromSpec(spec), 0).ok());
   for (uint32_t i = 1; i <= 40; ++i) {
@@ -301,13 +306,59 @@ TEST(KrigingSessions, AFloodIsKrigedInBatchesWhoseMapsCountWhatTheyHold) {
     }
     if (!counts.empty() && counts.back() == 40) break;
     ASSERT_TRUE(sessions.has_work()) << "an update is running or due";
-    std::unique_lock<std::mutex> lock(mutex);
-    // Bounded so that a lost wake-up fails the test instead of hanging it.
-    ASSERT_TRUE(woken.wait_for(lock, std::chrono::minutes(1), [&] { return wakes > 0; }));
-    --wakes;
+    ASSERT_TRUE(wakes.Next());
   }
   // Half of the 40 waiting, then 16 of the 20 left (half would be fewer), then the last 4.
   EXPECT_EQ(counts, (std::vector<uint32_t>{20, 36, 40}));
+  EXPECT_FALSE(sessions.has_work());
+}
+
+TEST(KrigingSessions, ASessionsMapsArePacedByTheirBytesAndItsUpdatesWaitWithThem) {
+  KrigingSessionsOptions options;
+  options.background = true;
+  options.map_mb_per_s = 1.0;  // 60 × 60 cells: 57,600 bytes, a map at most every 55 ms
+  KrigingSessions sessions(options);
+  WakeCounter wakes(sessions);
+  const session::SessionSpec spec = TestSpec("s1", 60);
+  ASSERT_TRUE(sessions.OnConfig(session::ConfigFromSpec(spec), 0).ok());
+  uint32_t seq = 0;
+  const auto reading = [&] {
+    ++seq;
+    return TestReading(spec, "a", seq, static_cast<int>(seq * 7 % 60),
+                       static_cast<int>(seq * 13 % 60), 0.05 * seq);
+  };
+  // Waits for the update handed over and flushes at `now_ms`: the maps that come out.
+  const auto flushed_after_update = [&](int64_t now_ms) {
+    EXPECT_TRUE(wakes.Next());
+    return sessions.Flush(now_ms);
+  };
+  for (int i = 0; i < 5; ++i) sessions.OnMeasurement(reading(), 1000);
+  EXPECT_TRUE(sessions.Flush(1000).empty());  // handed over
+  auto maps = flushed_after_update(1000);
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0].measurement_count(), 5u);
+  EXPECT_FALSE(sessions.held_until_ms().has_value());
+
+  // The sixth reading's update runs at once; its map waits for 1055.
+  sessions.OnMeasurement(reading(), 1001);
+  EXPECT_TRUE(sessions.Flush(1001).empty());
+  EXPECT_TRUE(flushed_after_update(1010).empty());
+  EXPECT_EQ(sessions.held_until_ms(), 1055);
+  // A seventh waits behind the held map: it is neither in it nor kriged before it is out.
+  sessions.OnMeasurement(reading(), 1020);
+  EXPECT_TRUE(sessions.has_work());
+  EXPECT_TRUE(sessions.Flush(1054).empty());
+  EXPECT_EQ(sessions.held_until_ms(), 1055);
+  maps = sessions.Flush(1055);
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0].measurement_count(), 6u);
+  // That Flush handed the seventh over; its map waits for 1110.
+  EXPECT_TRUE(flushed_after_update(1060).empty());
+  EXPECT_EQ(sessions.held_until_ms(), 1110);
+  maps = sessions.Flush(1110);
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0].measurement_count(), 7u);
+  EXPECT_FALSE(sessions.held_until_ms().has_value());
   EXPECT_FALSE(sessions.has_work());
 }
 

@@ -65,6 +65,11 @@ void RegisterKrigingCommand(CLI::App& app, CommandContext& context) {
                   "Locations per cell in the moving neighbourhood, as gstat's nmax")
       ->check(CLI::Range(size_t{1}, geostat::NeighbourhoodOptions::kMaxNeighbours))
       ->capture_default_str();
+  sub->add_option("--map-mb-per-s", options->service.map_mb_per_s,
+                  "A session's maps go out at most this many MB a second: a big map waits after "
+                  "the one before, and its session's next update with it (0: no pacing)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   sub->add_option("--pending-timeout-ms", options->service.pending_timeout_ms,
                   "How long readings for an unknown session wait for its configuration")
       ->capture_default_str();

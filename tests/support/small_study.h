@@ -1,6 +1,7 @@
 // Studies small enough for a test: a few square open maps, short runs, two jobs.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 

@@ -283,7 +283,7 @@ TEST(LocalKriging, RefusesBadOptionsAndInput) {
   EXPECT_EQ((*engine)->readings(), readings.size());
 }
 
-TEST(NeighbourSearch, FindsTheNearestInDistanceThenIndexOrderWithOrWithoutABound) {
+TEST(NeighbourSearch, FindsTheNearestInDistanceThenIndexOrderOrWithABoundAsASet) {
   std::mt19937 random(3);
   std::uniform_int_distribution<int> coordinate(0, 20);
   std::vector<double> x, y;
@@ -314,10 +314,16 @@ TEST(NeighbourSearch, FindsTheNearestInDistanceThenIndexOrderWithOrWithoutABound
           for (size_t i = 0; i < all.size(); ++i) {
             EXPECT_EQ(found[i].index, all[i].index) << qx << "," << qy << " k=" << k;
           }
-          // A bound too tight, just enough, loose, beyond maxdist, or none: the same.
+          // A bound too tight, just enough, loose, beyond maxdist, or none: the same locations,
+          // the farthest last.
           for (double bound : {0.5, 2.0, 3.0, 4.0, 6.0, 100.0, kInf}) {
             search.NearestWithin(qx, qy, k, maxdist, bound, &found);
             ASSERT_EQ(found.size(), all.size()) << bound;
+            if (all.empty()) continue;
+            EXPECT_EQ(found.back().index, all.back().index) << bound;
+            std::sort(found.begin(), found.end(), [](const Neighbour& a, const Neighbour& b) {
+              return a.distance2 < b.distance2 || (a.distance2 == b.distance2 && a.index < b.index);
+            });
             for (size_t i = 0; i < all.size(); ++i) {
               EXPECT_EQ(found[i].index, all[i].index)
                   << qx << "," << qy << " k=" << k << " bound " << bound;

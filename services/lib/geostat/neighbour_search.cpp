@@ -178,13 +178,15 @@ void NeighbourSearch::NearestWithin(double x, double y, size_t k, double max_dis
     return;
   }
   // Every location left out is farther than every one kept: the k nearest are among these, and
-  // so are all that tie with the k-th.
+  // so are all that tie with the k-th. Selecting them leaves the k-th last; ordering the rest
+  // would cost a walk along a row a tenth of its time, and a neighbourhood is a set.
   if (out->size() > k) {
     std::nth_element(out->begin(), out->begin() + static_cast<std::ptrdiff_t>(k - 1), out->end(),
                      Closer);
     out->resize(k);
+  } else if (!out->empty()) {
+    std::iter_swap(std::max_element(out->begin(), out->end(), Closer), out->end() - 1);
   }
-  std::sort(out->begin(), out->end(), Closer);
 }
 
 size_t NeighbourSearch::MemoryBytes() const {

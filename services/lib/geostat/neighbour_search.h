@@ -38,11 +38,12 @@ class NeighbourSearch {
   void Nearest(double x, double y, size_t k, double max_distance_m,
                std::vector<Neighbour>* out) const;
 
-  // What Nearest returns, found by a search of the locations within `bound_m` of (x, y): for
-  // tens of neighbours a radius search is cheaper than a nearest-k one. Any bound gives the same
-  // result; one that holds k locations but few more is fastest, as the previous cell's k-th
-  // distance plus the step to this one does along a row. A bound holding fewer than k
-  // locations (within max_distance_m) costs both searches.
+  // The locations Nearest returns, in no particular order but the farthest (the k-th) last,
+  // found by a search of the locations within `bound_m` of (x, y): for tens of neighbours a
+  // radius search is cheaper than a nearest-k one. Any bound gives the same locations; one that
+  // holds k locations but few more is fastest, as the previous cell's k-th distance plus the
+  // step to this one does along a row. A bound holding fewer than k locations (within
+  // max_distance_m) costs both searches.
   void NearestWithin(double x, double y, size_t k, double max_distance_m, double bound_m,
                      std::vector<Neighbour>* out) const;
 

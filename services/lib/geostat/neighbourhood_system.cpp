@@ -14,13 +14,25 @@ constexpr double kMaxChangedShare = 0.25;
 // others: appending it would make the factor singular.
 constexpr double kMinPivotShare = 1e-12;
 
-}  // namespace
-
-double LocationCovariances::Between(uint32_t i, uint32_t j) const {
-  const double dx = (*x)[i] - (*x)[j], dy = (*y)[i] - (*y)[j];
-  const double h = std::sqrt(dx * dx + dy * dy);
-  return h > 0.0 ? model.Covariance(h) : model.psill;
+// Solves L x = b in place for `count` right-hand sides (columns `rhs_stride` apart), with L the
+// lower triangle of the top m × m of the column-major `l`. Column by column, so that the inner
+// loop is an axpy on contiguous memory: for the tens of rows of a neighbourhood that is a few
+// times faster than Eigen's blocked solve, whose panels and packing are sized for large systems.
+template <size_t kCount>
+void ForwardSubstitute(const double* __restrict l, Eigen::Index stride, size_t m,
+                       double* __restrict rhs, Eigen::Index rhs_stride) {
+  for (size_t j = 0; j < m; ++j) {
+    const double* __restrict lj = l + static_cast<Eigen::Index>(j) * stride;
+    const double inverse = 1.0 / lj[j];
+    for (size_t c = 0; c < kCount; ++c) {
+      double* __restrict x = rhs + static_cast<Eigen::Index>(c) * rhs_stride;
+      const double xj = x[j] *= inverse;
+      for (size_t i = j + 1; i < m; ++i) x[i] -= lj[i] * xj;
+    }
+  }
 }
+
+}  // namespace
 
 double LocationCovariances::Diagonal(double jitter) const {
   double v = model.sill() * (1.0 + jitter);
@@ -100,7 +112,7 @@ bool NeighbourhoodSystem::Factorise(const std::vector<Neighbour>& members) {
     const double diagonal = cov_.Diagonal(jitter);
     for (size_t j = 0; j < m; ++j) {
       block(j, j) = diagonal;
-      for (size_t i = j + 1; i < m; ++i) block(i, j) = cov_.Between(members_[i], members_[j]);
+      CovariancesWith(members_[j], j + 1, m, &block(0, j));
     }
     Eigen::LLT<Eigen::Ref<Eigen::MatrixXd, 0, Eigen::OuterStride<>>> llt(block);
     if (llt.info() == Eigen::Success) {
@@ -150,7 +162,7 @@ void NeighbourhoodSystem::Remove(size_t position) {
 bool NeighbourhoodSystem::Append(uint32_t location) {
   ++updates_;
   const size_t m = members_.size();
-  for (size_t i = 0; i < m; ++i) column_[i] = cov_.Between(members_[i], location);
+  CovariancesWith(location, 0, m, column_.data());
   Solve(m, &column_);
   const double diagonal = cov_.Diagonal(jitter_);
   const double d2 = diagonal - column_.head(m).squaredNorm();
@@ -162,9 +174,18 @@ bool NeighbourhoodSystem::Append(uint32_t location) {
   return true;
 }
 
+void NeighbourhoodSystem::CovariancesWith(uint32_t location, size_t begin, size_t end,
+                                          double* out) {
+  const double x = (*cov_.x)[location], y = (*cov_.y)[location];
+  for (size_t i = begin; i < end; ++i) {
+    const double dx = (*cov_.x)[members_[i]] - x, dy = (*cov_.y)[members_[i]] - y;
+    h_[i] = std::sqrt(dx * dx + dy * dy);
+  }
+  CovarianceOfDistances(cov_.model, h_.data() + begin, end - begin, cov_.model.psill, out + begin);
+}
+
 void NeighbourhoodSystem::Solve(size_t m, Eigen::VectorXd* rhs) const {
-  auto head = rhs->head(m);
-  l_.topLeftCorner(m, m).triangularView<Eigen::Lower>().solveInPlace(head);
+  ForwardSubstitute<1>(l_.data(), l_.outerStride(), m, rhs->data(), 0);
 }
 
 Prediction NeighbourhoodSystem::At(double x, double y) {
@@ -177,7 +198,7 @@ Prediction NeighbourhoodSystem::At(double x, double y) {
   auto v = rhs_.col(2).head(m);
   if (solves_valid_) {
     for (size_t i = 0; i < m; ++i) v[i] = c_[i];
-    l_.topLeftCorner(m, m).triangularView<Eigen::Lower>().solveInPlace(v);
+    ForwardSubstitute<1>(l_.data(), l_.outerStride(), m, v.data(), 0);
   } else {
     // u = L⁻¹1 and w = L⁻¹z are the neighbourhood's, solved with the target's v at once.
     for (size_t i = 0; i < m; ++i) {
@@ -185,8 +206,7 @@ Prediction NeighbourhoodSystem::At(double x, double y) {
       rhs_(i, 1) = (*cov_.value)[members_[i]];
       rhs_(i, 2) = c_[i];
     }
-    auto block = rhs_.topRows(m);
-    l_.topLeftCorner(m, m).triangularView<Eigen::Lower>().solveInPlace(block);
+    ForwardSubstitute<3>(l_.data(), l_.outerStride(), m, rhs_.data(), rhs_.outerStride());
     uu_ = rhs_.col(0).head(m).squaredNorm();
     uw_ = rhs_.col(0).head(m).dot(rhs_.col(1).head(m));
     solves_valid_ = true;

@@ -28,8 +28,6 @@ struct LocationCovariances {
   VariogramModel model;
   KrigingOptions options;
 
-  // C between two distinct locations; h == 0 (unmerged duplicates) shares only psill.
-  double Between(uint32_t i, uint32_t j) const;
   // The diagonal: the sill, with measurement error when that is the policy, times 1 + jitter.
   double Diagonal(double jitter) const;
   // C(0) of a target, which is also its covariance with a location it stands on (exact
@@ -43,9 +41,10 @@ class NeighbourhoodSystem {
   // `covariances` when it is made (more may not be added while it lives).
   NeighbourhoodSystem(const LocationCovariances& covariances, size_t max_members);
 
-  // Makes `members` (as NeighbourSearch orders them) the system, by updates from the current
-  // members when few differ, by a new factorisation otherwise. False when the covariances are
-  // not positive definite even with the largest jitter; the system is then empty.
+  // Makes `members` (as NeighbourSearch finds them, in any order) the system, by updates from
+  // the current members when few differ, by a new factorisation otherwise. False when the
+  // covariances are not positive definite even with the largest jitter; the system is then
+  // empty.
   bool MoveTo(const std::vector<Neighbour>& members);
   // Forgets the members: the next MoveTo factorises.
   void Clear();
@@ -66,6 +65,10 @@ class NeighbourhoodSystem {
   // Appends a location as the last member; false when it is (numerically) a combination of
   // the members.
   bool Append(uint32_t location);
+  // out[i] = C between `location` and the member at i, for i in [begin, end), by the kernel of
+  // a target's covariances (CovarianceOfDistances); h == 0 (unmerged duplicates) shares only
+  // psill.
+  void CovariancesWith(uint32_t location, size_t begin, size_t end, double* out);
   void Solve(size_t m, Eigen::VectorXd* rhs) const;
 
   LocationCovariances cov_;

@@ -357,6 +357,19 @@ void FloodRun::Print(const Phase& phase, std::ostream& out) const {
                   Percentile(flood_latency_, 1.0), flood_latency_.size(),
                   Ms(Clock::now() - phase.started) / 1000.0);
     out << line;
+    // The latency in reading order, so that a slow start (few readings, every cell's
+    // neighbourhood changing) shows apart from the rest.
+    out << "  p50 / p95 by fifths of the readings (ms):";
+    const size_t n = flood_latency_.size();
+    for (size_t f = 0; f < 5 && n >= 5; ++f) {
+      const std::vector<double> part(
+          flood_latency_.begin() + static_cast<std::ptrdiff_t>(f * n / 5),
+          flood_latency_.begin() + static_cast<std::ptrdiff_t>((f + 1) * n / 5));
+      std::snprintf(line, sizeof line, " %.0f / %.0f", Percentile(part, 0.5),
+                    Percentile(part, 0.95));
+      out << line << (f < 4 ? "," : "");
+    }
+    out << "\n";
   }
 }
 

@@ -234,49 +234,5 @@ TEST(LiveKriging, ABigGridIsKrigedLocallyBeforeTheGlobalEngineOutgrowsItsBudget)
   EXPECT_LT((*live)->MemoryBytes(), size_t{16} << 20);
 }
 
-// The switch by memory reads the engine's own bytes: readings at free positions under a short
-// range keep covariances with a few cells each, so a big grid stays global far beyond the
-// estimate for a range that covers the field, and with such a range it goes local no later
-// than the estimate, once the next reading could take it past the budget. Either way the global
-// engine never holds more than the budget.
-TEST(LiveKriging, TheSwitchByMemoryReadsTheEnginesBytesAndKeepsItWithinTheBudget) {
-  const size_t budget = size_t{16} << 20;
-  for (double range_m : {20.0, 4000.0}) {
-    LiveKrigingOptions options;
-    options.grid.width = 250;
-    options.grid.height = 250;
-    options.grid.cell_size_m = 4.0;
-    options.local.max_global_bytes = budget;
-    options.local.neighbourhood.nmax = 16;
-    options.fixed_model = VariogramModel{ModelType::kSpherical, 0.0, 0.01, range_m};
-    const size_t estimate = options.local.MostGlobalReadings(options.grid.cells());
-    ASSERT_LT(estimate, 40u);  // 8 bytes × n × (n + 62,500 cells) passes 16 MB at n = 34
-    auto live = LiveKriging::Create(options);
-    ASSERT_TRUE(live.ok());
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> at(0.0, 1000.0);
-    size_t global_readings = 0, global_bytes = 0;
-    for (int i = 0; i < 400; ++i) {
-      const double x = at(rng), y = at(rng);
-      ASSERT_TRUE((*live)->Add({x, y, 0.3 + 0.1 * std::sin(x / 90.0)}).ok());
-      if (!(*live)->local()) {
-        global_readings = (*live)->readings();
-        global_bytes = (*live)->MemoryBytes();
-        EXPECT_LE(global_bytes, budget + (size_t{1} << 20)) << "range " << range_m;
-      }
-    }
-    if (range_m < 100.0) {
-      EXPECT_FALSE((*live)->local());
-      EXPECT_EQ(global_readings, 400u);
-    } else {
-      EXPECT_TRUE((*live)->local());
-      // Not long before the next reading could take it past the budget: each holds 62,500
-      // covariances (0.5 MB), and their storage grows by a quarter at a time.
-      EXPECT_LE(global_readings, estimate);
-      EXPECT_GT(global_bytes, budget * 3 / 4);
-    }
-  }
-}
-
 }  // namespace
 }  // namespace bionic::geostat

@@ -58,25 +58,13 @@ size_t LiveKrigingBytesAtMost(size_t readings, const GridSpec& grid,
                               const LocalKrigingSwitch& local) {
   // The readings (three doubles) and the empirical variogram's copy of them.
   const size_t own = kGrowth * 6 * sizeof(double) * readings + 64 * 1024;
-  // LiveKriging caps the global factor's growth at the switch by count.
-  const size_t by_count = local.MostGlobalReadingsByCount();
-  const size_t ceiling = by_count == SIZE_MAX ? 0 : by_count;
-  size_t global = GlobalEngineBytesAtMost(std::min(readings, by_count), grid, ceiling);
-  size_t held_at_switch = global;
-  if (local.max_global_bytes > 0) {
-    // The engine holds at most the budget after every step it takes; within a step, what it
-    // regrows is held twice (before and after), so at most twice the budget.
-    held_at_switch = std::min(global, local.max_global_bytes);
-    global = std::min(global, 2 * local.max_global_bytes);
-  }
-  // At the switch the moving neighbourhood is made before the global engine goes; by memory
-  // that can be at any count.
-  const bool may_be_local =
-      readings > by_count || local.Local(readings, grid.cells()) || local.max_global_bytes > 0;
-  size_t engine = global;
-  if (may_be_local) {
-    engine = std::max(
-        global, held_at_switch + LocalEngineBytesAtMost(readings, grid, local.neighbourhood.nmax));
+  // LiveKriging caps the global factor's growth at the switch.
+  const size_t switch_at = local.MostGlobalReadings(grid.cells());
+  const size_t ceiling = switch_at == SIZE_MAX ? 0 : switch_at;
+  size_t engine = GlobalEngineBytesAtMost(std::min(readings, switch_at), grid, ceiling);
+  // At the switch the moving neighbourhood is made before the global engine goes.
+  if (switch_at < readings) {
+    engine += LocalEngineBytesAtMost(readings, grid, local.neighbourhood.nmax);
   }
   return own + engine;
 }

@@ -133,12 +133,7 @@ StatusOr<LiveUpdate> LiveKriging::AddAll(const std::vector<Reading>& readings) {
 
   if (static_cast<int>(readings_.size()) < options_.min_readings) return update;
 
-  // By count, or when this step could take the global engine past its budget: judged before
-  // the step, on the engine's own bytes, so that it never holds more than the budget.
-  const bool go_local =
-      options_.local.ByCount(readings_.size()) ||
-      (global_ != nullptr &&
-       options_.local.Outgrows(global_->MemoryBytesAfterAdding(readings_.size() - before)));
+  const bool go_local = options_.local.Local(readings_.size(), options_.grid.cells());
   if (!ready()) {
     const Status status = CreateEngine(before);
     if (!status.ok()) return status;
@@ -217,7 +212,7 @@ Status LiveKriging::CreateEngine(size_t readings_before) {
     }
   } else {
     KrigingOptions kriging = options_.kriging;
-    const size_t most = options_.local.MostGlobalReadingsByCount();
+    const size_t most = options_.local.MostGlobalReadings(options_.grid.cells());
     if (most != SIZE_MAX) kriging.max_grown_locations = most;
     auto engine = OrdinaryKriging::Create(options_.grid, last_fit_.model, readings_, kriging);
     if (engine.ok()) {

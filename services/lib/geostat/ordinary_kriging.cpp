@@ -99,8 +99,4 @@ size_t OrdinaryKriging::recomputes() const { return engine_->recomputes(); }
 size_t OrdinaryKriging::explicit_locations() const { return engine_->explicit_locations(); }
 size_t OrdinaryKriging::MemoryBytes() const { return engine_->MemoryBytes(); }
 
-size_t OrdinaryKriging::MemoryBytesAfterAdding(size_t locations) const {
-  return engine_->MemoryBytesAfterAdding(locations);
-}
-
 }  // namespace bionic::geostat

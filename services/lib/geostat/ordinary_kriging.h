@@ -159,9 +159,6 @@ class OrdinaryKriging {
   size_t explicit_locations() const;
   // Bytes held by the factor, the stored covariances and the per-cell arrays.
   size_t MemoryBytes() const;
-  // At least MemoryBytes once `locations` more locations are added (each as far from a cell
-  // centre as can be, with covariances on every cell), whatever their positions.
-  size_t MemoryBytesAfterAdding(size_t locations) const;
 
  private:
   // The engine's state and machinery: the locations, the covariances with the cells, the

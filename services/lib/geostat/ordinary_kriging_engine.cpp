@@ -511,38 +511,11 @@ std::vector<double> OrdinaryKriging::Engine::Weights(const TargetPoint& target) 
 }
 
 size_t OrdinaryKriging::Engine::MemoryBytes() const {
-  return BytesOf(capacity_, box_values_.capacity(), spans_.capacity(), kernels_.size(),
-                 locs_.size());
-}
-
-size_t OrdinaryKriging::Engine::MemoryBytesAfterAdding(size_t added) const {
-  const size_t locations = locs_.size() + added;
-  // The factor as EnsureCapacity would grow it.
-  size_t capacity = capacity_;
-  if (locations > capacity_) {
-    capacity = std::max<size_t>({locations, 64, capacity_ + capacity_ / 2,
-                                 capacity_ == 0 ? options_.reserve_locations : 0});
-    if (options_.max_grown_locations > 0) {
-      capacity = std::max(locations, std::min(capacity, options_.max_grown_locations));
-    }
-  }
-  // Every new location with a box over the whole grid, grown by a quarter as AppendLocation
-  // grows them; a span per grid row of each box, in a vector that doubles.
-  const size_t box_end = box_values_end_ + added * grid_.cells();
-  const size_t box_capacity =
-      box_end > box_values_.capacity() ? box_end + box_end / 4 : box_values_.capacity();
-  const size_t spans = spans_.size() + added * static_cast<size_t>(std::max(grid_.height, 0));
-  const size_t spans_capacity = spans > spans_.capacity() ? 2 * spans : spans_.capacity();
-  return BytesOf(capacity, box_capacity, spans_capacity, kernels_.size() + added, locations);
-}
-
-size_t OrdinaryKriging::Engine::BytesOf(size_t capacity, size_t box_capacity, size_t spans_capacity,
-                                        size_t kernels, size_t locations) const {
   const size_t cells = grid_.cells();
-  return sizeof(RowSpan) * spans_capacity +
-         sizeof(double) * (capacity * capacity + box_capacity + offset_table_.size() +
-                           2 * capacity + 7 * cells + 4 * locations) +
-         sizeof(int) * locations + sizeof(LocationKernel) * kernels;
+  return sizeof(RowSpan) * spans_.capacity() +
+         sizeof(double) * (capacity_ * capacity_ + box_values_.capacity() + offset_table_.size() +
+                           2 * capacity_ + 7 * cells + 4 * locs_.size()) +
+         sizeof(int) * locs_.count.size() + sizeof(LocationKernel) * kernels_.size();
 }
 
 }  // namespace bionic::geostat

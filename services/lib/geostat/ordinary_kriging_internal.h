@@ -57,7 +57,6 @@ class OrdinaryKriging::Engine {
   StatusOr<std::vector<Prediction>> Predict(const std::vector<TargetPoint>& targets) const;
   std::vector<double> Weights(const TargetPoint& target) const;
   size_t MemoryBytes() const;
-  size_t MemoryBytesAfterAdding(size_t locations) const;
   const std::vector<double>& estimate() const { return estimate_; }
   const std::vector<double>& variance() const { return variance_; }
   const GridSpec& grid() const { return grid_; }
@@ -71,9 +70,6 @@ class OrdinaryKriging::Engine {
 
  private:
   using LocationKernel = ordinary_kriging_internal::LocationKernel;
-  // MemoryBytes of an engine with these capacities and counts.
-  size_t BytesOf(size_t capacity, size_t box_capacity, size_t spans_capacity, size_t kernels,
-                 size_t locations) const;
   // The cells [col_begin, col_end) × [row_begin, row_end) nearer to a location than the range
   // along each axis (the whole grid for a model without finite support).
   struct Reach {

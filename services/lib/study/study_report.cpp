@@ -53,22 +53,10 @@ std::string KrigingCadence(const SimulationOptions& sim) {
 std::string NeighbourhoodSentence(const StudyConfig& config) {
   const geostat::LocalKrigingSwitch& local = config.simulation.local_kriging;
   const size_t cells = static_cast<size_t>(config.width) * static_cast<size_t>(config.height);
-  const size_t steps = static_cast<size_t>(config.simulation.total_steps);
-  const size_t by_count = local.MostGlobalReadingsByCount();
-  // Where the memory budget ends the global phase depends on the fitted range; the estimate
-  // is where a range that covers the field would.
-  const size_t estimate = local.MostGlobalReadings(cells);
-  if (estimate >= steps) return "";
-  std::string when;
-  if (estimate == by_count) {
-    when = "From " + std::to_string(by_count + 1) + " readings on";
-  } else {
-    when = "Once the global engine would hold more than " +
-           std::to_string(local.max_global_bytes >> 20) + " MB (from about " +
-           std::to_string(estimate + 1) + " readings if the variogram's range covers the field)";
-    if (by_count < steps) when += " or from " + std::to_string(by_count + 1) + " readings on";
-  }
-  return " " + when + ", each cell is kriged from its " + std::to_string(local.neighbourhood.nmax) +
+  const size_t most_global = local.MostGlobalReadings(cells);
+  if (most_global >= static_cast<size_t>(config.simulation.total_steps)) return "";
+  return " From " + std::to_string(most_global + 1) +
+         " readings on, each cell is kriged from its " + std::to_string(local.neighbourhood.nmax) +
          " nearest locations (a moving neighbourhood).";
 }
 

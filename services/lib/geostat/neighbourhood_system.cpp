@@ -14,10 +14,10 @@ constexpr double kMaxChangedShare = 0.25;
 // others: appending it would make the factor singular.
 constexpr double kMinPivotShare = 1e-12;
 
-// Solves L x = b in place for `count` right-hand sides (columns `rhs_stride` apart), with L the
+// Solves L x = b in place for kCount right-hand sides (columns `rhs_stride` apart), with L the
 // lower triangle of the top m × m of the column-major `l`. Column by column, so that the inner
-// loop is an axpy on contiguous memory: for the tens of rows of a neighbourhood that is a few
-// times faster than Eigen's blocked solve, whose panels and packing are sized for large systems.
+// loop is an axpy on contiguous memory: a neighbourhood has tens of rows, too few for the
+// panels and packing of Eigen's blocked solve, which are sized for large systems.
 template <size_t kCount>
 void ForwardSubstitute(const double* __restrict l, Eigen::Index stride, size_t m,
                        double* __restrict rhs, Eigen::Index rhs_stride) {

@@ -93,6 +93,8 @@ TEST(OptionsConvention, EachRefusesABadFieldByItsName) {
   ExpectNamed<bench::SeasonBenchOptions>("SeasonBenchOptions.ended", [](auto& o) { o.ended = {}; });
   ExpectNamed<bench::FloodBenchOptions>("FloodBenchOptions.flood_rate_per_s",
                                         [](auto& o) { o.flood_rate_per_s = 0; });
+  ExpectNamed<bench::FloodBenchOptions>("FloodBenchOptions.alone_s",
+                                        [](auto& o) { o.alone_s = -1; });
   ExpectNamed<bench::KrigingBenchOptions>("KrigingBenchOptions.sizes",
                                           [](auto& o) { o.sizes = {2}; });
   ExpectNamed<bench::KrigingBenchOptions>("KrigingBenchOptions.session_readings",

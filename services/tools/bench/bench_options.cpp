@@ -19,6 +19,7 @@ bool FloodBenchOptions::IsValid(std::string* error) const {
       .Range("flood_grid_cells", flood_grid_cells, 2, 1000)
       .Positive("flood_rate_per_s", flood_rate_per_s)
       .Range("flood_agents", flood_agents, 1, 256)
+      .Range("alone_s", alone_s, 0.0, 86400.0)
       .Range("domain_id", domain_id, -1, 232)
       .ok();
 }

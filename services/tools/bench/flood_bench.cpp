@@ -310,18 +310,22 @@ Status FloodRun::RunPhase(bool flooding, std::ostream& out) {
   BIONIC_RETURN_IF_ERROR(Announce());
   for (HonestAgent& a : team_) BIONIC_RETURN_IF_ERROR(SendHonest(a));
   phase.started = Clock::now();
-  // Both phases last as long as the flood is sent for (alone, that long; beside it, until it is
-  // sent), and at least until `samples` round trips are timed; beside the flood, then until every
-  // flood reading is mapped.
+  // Both phases last as long as the flood is sent for (alone, that long or `alone_s`; beside it,
+  // until it is sent), and at least until `samples` round trips are timed; beside the flood, then
+  // until every flood reading is mapped.
   const auto flood_time = std::chrono::duration<double>(
       static_cast<double>(options_.flood_readings) / options_.flood_rate_per_s);
+  const auto alone_time =
+      options_.alone_s > 0.0 ? std::chrono::duration<double>(options_.alone_s) : flood_time;
   // A phase that runs on for half an hour beyond that has stalled (a slow flood's phases are
   // long: 20,000 readings at 10/s are sent for 33 minutes).
-  const auto deadline = phase.started + std::chrono::duration_cast<Clock::duration>(flood_time) +
-                        std::chrono::minutes(30);
+  const auto deadline =
+      phase.started +
+      std::chrono::duration_cast<Clock::duration>(flooding ? flood_time : alone_time) +
+      std::chrono::minutes(30);
   const auto sending = [&] {
     return flooding ? phase.flood_sent < options_.flood_readings
-                    : Clock::now() - phase.started < flood_time;
+                    : Clock::now() - phase.started < alone_time;
   };
   for (;;) {
     phase.walking = !phase.timed_enough || sending();

@@ -3,9 +3,9 @@
 // agents, each sending a reading, waiting for the goal that answers it and walking there for a
 // while before the next), first alone, then, in a session of its own again, beside a flooding
 // session: one big grid and readings published as fast as a rate allows, anywhere in their
-// cells (GPS positions). Both phases last as long as the flood, so that both honest sessions
-// grow alike. It prints the honest round trip's p50/p95 in each, the flood's reading-to-map
-// latency and the services' memory.
+// cells (GPS positions). Both phases last as long as the flood (unless `alone_s` says how long
+// alone), so that both honest sessions grow alike. It prints the honest round trip's p50/p95 in
+// each, the flood's reading-to-map latency and the services' memory.
 #pragma once
 
 #include <ostream>
@@ -26,7 +26,11 @@ struct FloodBenchOptions {
   int flood_readings = 20000;
   int flood_grid_cells = 500;  // square grid, 4 m cells: 250,000 cells
   double flood_rate_per_s = 100.0;
-  int flood_agents = 20;   // the flood's readings come from this many agents in turn
+  int flood_agents = 20;  // the flood's readings come from this many agents in turn
+  // How long the honest session is timed alone (s); 0: as long as the flood is sent. A slow
+  // flood (a live session's pace) is sent for long, and its figure alone needs no more than
+  // `samples` round trips.
+  double alone_s = 0.0;
   std::string executable;  // the bionic binary; empty: this one
   int domain_id = -1;      // -1: derived from the process id
   uint64_t seed = 1;

@@ -105,6 +105,9 @@ void AddFloodBench(CLI::App* bench, CommandContext& context) {
       ->capture_default_str();
   f->add_option("--flood-agents", flood->flood_agents, "Agents the flood's readings come from")
       ->capture_default_str();
+  f->add_option("--alone-s", flood->alone_s,
+                "Seconds the honest session is timed alone (0: as long as the flood is sent)")
+      ->capture_default_str();
   f->callback([flood, &context] {
     context.exit_code = ReportStatus("bench flood", bench::RunFloodBench(*flood, std::cout));
   });

@@ -20,6 +20,7 @@ bool FloodBenchOptions::IsValid(std::string* error) const {
       .Positive("flood_rate_per_s", flood_rate_per_s)
       .Range("flood_agents", flood_agents, 1, 256)
       .Range("alone_s", alone_s, 0.0, 86400.0)
+      .Range("map_mb_per_s", map_mb_per_s, -1.0, 1e6)
       .Range("domain_id", domain_id, -1, 232)
       .ok();
 }

@@ -151,8 +151,11 @@ Status FloodRun::Start(std::ostream& out) {
       options_.domain_id >= 0 ? options_.domain_id : 200 + static_cast<int>(getpid() % 30);
   const std::vector<std::string> env = {"BIONIC_DOMAIN_ID=" + std::to_string(domain),
                                         "BIONIC_DDS_LOCALHOST=1", "BIONIC_LOG_LEVEL=warning"};
-  kriging_ = std::make_unique<Subprocess>(std::vector<std::string>{exe, "kriging"}, env,
-                                          (dir_ / "kriging.log").string());
+  std::vector<std::string> kriging = {exe, "kriging"};
+  if (options_.map_mb_per_s >= 0.0) {
+    kriging.insert(kriging.end(), {"--map-mb-per-s", std::to_string(options_.map_mb_per_s)});
+  }
+  kriging_ = std::make_unique<Subprocess>(kriging, env, (dir_ / "kriging.log").string());
   planner_ = std::make_unique<Subprocess>(std::vector<std::string>{exe, "planner"}, env,
                                           (dir_ / "planner.log").string());
   auto participant = LoopbackParticipant(domain, "flood-bench");

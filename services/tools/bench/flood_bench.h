@@ -31,6 +31,9 @@ struct FloodBenchOptions {
   // flood (a live session's pace) is sent for long, and its figure alone needs no more than
   // `samples` round trips.
   double alone_s = 0.0;
+  // The kriging service's --map-mb-per-s (how fast a session's maps may go out); negative: its
+  // default.
+  double map_mb_per_s = -1.0;
   std::string executable;  // the bionic binary; empty: this one
   int domain_id = -1;      // -1: derived from the process id
   uint64_t seed = 1;

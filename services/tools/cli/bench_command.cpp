@@ -108,6 +108,9 @@ void AddFloodBench(CLI::App* bench, CommandContext& context) {
   f->add_option("--alone-s", flood->alone_s,
                 "Seconds the honest session is timed alone (0: as long as the flood is sent)")
       ->capture_default_str();
+  f->add_option("--map-mb-per-s", flood->map_mb_per_s,
+                "The kriging service's --map-mb-per-s (negative: its default)")
+      ->capture_default_str();
   f->callback([flood, &context] {
     context.exit_code = ReportStatus("bench flood", bench::RunFloodBench(*flood, std::cout));
   });

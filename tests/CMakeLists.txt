@@ -74,8 +74,10 @@ function(bionic_unit_test name)
 endfunction()
 
 # The DDS layer: the node loop shared by the services (DDS domain 149), paced writers of
-# fragmented maps under injected fragment loss (DDS domains 166, 167, 170), the CDR codec
-bionic_unit_test(dds_test dds/service_pump_test.cpp dds/paced_writer_test.cpp dds/cdr_codec_test.cpp
+# fragmented maps under injected fragment loss (DDS domains 166, 167, 170), a writer per
+# instance (172), the CDR codec
+bionic_unit_test(dds_test dds/service_pump_test.cpp dds/paced_writer_test.cpp
+  dds/instance_writers_test.cpp dds/cdr_codec_test.cpp
   LINK bionic::dds)
 # The nodes' bookkeeping, free of DDS
 bionic_unit_test(node_bookkeeping_test node/node_bookkeeping_test.cpp LINK bionic::node)

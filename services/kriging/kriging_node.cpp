@@ -20,7 +20,11 @@ Status RunKrigingNode(dds::Participant& participant, const KrigingServiceOptions
   if (!service.ok()) return service.status();
   KrigingService& kriging = **service;
   kriging.SetWake([&pump] { pump.Wake(); });
-  auto* maps = pump.MakeWriter<msg::MapEstimate>();
+  // A writer per session (instance_writers.h): a session whose maps stopped would otherwise
+  // make every reader walk all the later maps of the others in each GAP.
+  auto* maps = pump.MakeInstanceWriters<msg::MapEstimate>(
+      [](const msg::MapEstimate& m) { return m.session_id(); },
+      static_cast<size_t>(dds::kMaxSessions));
   auto* status = pump.MakeWriter<msg::ServiceStatus>();
   if (!pump.status().ok()) return pump.status();
   const std::string service_id = dds::ServiceId(options.service.instance_id);

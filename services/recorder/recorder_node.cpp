@@ -19,7 +19,7 @@ Status RunRecorderNode(dds::Participant& participant, const RecorderOptions& opt
   auto* status = pump.MakeWriter<msg::ServiceStatus>();
   dds::Writer<msg::SessionConfig>* configs = nullptr;
   dds::Writer<msg::Measurement>* readings = nullptr;
-  dds::Writer<msg::MapEstimate>* maps = nullptr;
+  dds::InstanceWriters<msg::MapEstimate>* maps = nullptr;
   dds::Writer<msg::GoalAssignment>* goals = nullptr;
   node::InstanceTracker<std::string> sessions_seen;
   // A session that left DDS leaves the mirrors too; the store keeps it.
@@ -48,9 +48,18 @@ Status RunRecorderNode(dds::Participant& participant, const RecorderOptions& opt
       (void)goals->Unregister(goal);
     }
   };
-  // A topic: recorded, and mirrored (when the recorder says so) onto a writer of its own.
+  // A topic: recorded, and mirrored (when the recorder says so) onto a writer of its own;
+  // maps onto a writer per session, as the kriging service publishes them (instance_writers.h).
   const auto record = [&]<typename T>(std::type_identity<T>, bool mirrored) {
-    dds::Writer<T>* mirror = mirrored ? pump.MakeWriter<T>() : nullptr;
+    auto* mirror = [&] {
+      if constexpr (std::is_same_v<T, msg::MapEstimate>) {
+        return mirrored ? pump.MakeInstanceWriters<T>([](const T& m) { return m.session_id(); },
+                                                      static_cast<size_t>(dds::kMaxSessions))
+                        : nullptr;
+      } else {
+        return mirrored ? pump.MakeWriter<T>() : nullptr;
+      }
+    }();
     pump.On<T>(
         [&, mirror](dds::Received<T>& s) {
           if constexpr (std::is_same_v<T, msg::SessionConfig>) {

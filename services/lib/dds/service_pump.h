@@ -4,7 +4,7 @@
 // only its wiring: which topics, which handlers, which periods.
 //
 //   dds::ServicePump pump(participant);
-//   auto* maps = pump.MakeWriter<msg::MapEstimate>();
+//   auto* heartbeats = pump.MakeWriter<msg::ServiceStatus>();
 //   pump.On<msg::Measurement>([&](dds::Received<msg::Measurement>& s) { ... });
 //   pump.Every(std::chrono::seconds(1), [&] { ... heartbeat ... });
 //   if (!pump.status().ok()) return pump.status();   // optional: fail before starting work
@@ -31,6 +31,7 @@
 #include <utility>
 #include <vector>
 
+#include "dds/instance_writers.h"
 #include "dds/participant.h"
 #include "dds/wakeup.h"
 #include "node/instance_tracker.h"
@@ -83,10 +84,26 @@ class ServicePump {
     return raw;
   }
 
+  // Writers of T, one per instance (instance_writers.h: a state topic whose instances change at
+  // different rates), owned and flushed by the pump like MakeWriter's.
+  template <typename T>
+  InstanceWriters<T>* MakeInstanceWriters(typename InstanceWriters<T>::KeyOf key_of,
+                                          size_t max_instances) {
+    auto writers = std::make_shared<InstanceWriters<T>>(participant_, std::move(key_of),
+                                                        max_instances, /*in_loop=*/true);
+    InstanceWriters<T>* raw = writers.get();
+    flushes_.push_back([raw] { return raw->Flush(); });
+    instance_writers_.push_back([raw](const std::string& guid) { return raw->Owns(guid); });
+    writers_.push_back(std::shared_ptr<void>(std::move(writers)));
+    return raw;
+  }
+
   // Whether a sample came from one of the pump's own writers: what a node published (a map,
   // a heartbeat, a mirrored reading) comes back to its own readers of the topic.
   bool FromOwnWriter(const SampleMeta& meta) const {
-    return own_writers_.count(meta.writer_guid) > 0;
+    if (own_writers_.count(meta.writer_guid) > 0) return true;
+    return std::any_of(instance_writers_.begin(), instance_writers_.end(),
+                       [&](const auto& owns) { return owns(meta.writer_guid); });
   }
 
   // `fn` runs after the handlers of a turn once `period` has passed since it last ran (the
@@ -176,6 +193,8 @@ class ServicePump {
   std::vector<std::function<size_t()>> flushes_;  // each writer's Flush
   size_t held_ = 0;                               // operations the writers held last turn
   std::set<std::string> own_writers_;             // their GUIDs
+  // Each MakeInstanceWriters's test of a GUID: its writers come and go.
+  std::vector<std::function<bool(const std::string&)>> instance_writers_;
   std::vector<Periodic> periodic_;
   std::vector<std::function<void()>> each_turn_;
 };

@@ -61,7 +61,8 @@ Status RunKrigingNode(dds::Participant& participant, const KrigingServiceOptions
       if (const Status s = maps->Write(map); !s.ok())
         BIONIC_LOG(Error) << "publishing map: " << s.ToString();
     }
-    // A map held back for pacing goes out on time, not at the next sample or heartbeat.
+    // A map or update held back for pacing goes on in time, not at the next sample or
+    // heartbeat.
     if (const auto held = kriging.held_until_ms()) {
       pump.TurnBy(now + std::chrono::milliseconds(*held - now_ms));
     }

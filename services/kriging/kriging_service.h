@@ -57,7 +57,7 @@ class KrigingService {
   // After a turn's samples, with the number of writers of readings matched now: settles,
   // takes and hands over sessions, and returns the maps to publish.
   std::vector<msg::MapEstimate> Turn(int matched_writers, Clock::time_point now, int64_t now_ms);
-  // After a Turn that flushed: when a map it held back for pacing may go out
+  // After a Turn that flushed: when a map or update it held back for pacing may go on
   // (KrigingSessions::held_until_ms), so the next Turn should come by then. Empty after a Turn
   // that did not flush (settling): its next Turn waits for samples as usual.
   std::optional<int64_t> held_until_ms() const { return held_until_ms_; }

@@ -419,7 +419,7 @@ std::vector<std::string> KrigingSessions::KrigeBatch(geostat::LiveKriging* krigi
   return errors;
 }
 
-void KrigingSessions::HandOver(Session& s) {
+void KrigingSessions::HandOver(Session& s, int64_t now_ms) {
   // A few readings make a short update; behind, half the backlog at a time, so that throughput
   // grows with the backlog while the maps keep coming.
   const size_t take =
@@ -453,6 +453,8 @@ void KrigingSessions::HandOver(Session& s) {
     }
   }
   s.map_due = true;
+  s.handed_ms = now_ms;
+  s.finish_seen = false;
   Session* session = &s;
   auto job = [session, batch = std::move(batch), ids = std::move(ids)] {
     session->errors = KrigeBatch(session->kriging.get(), batch, ids);
@@ -472,6 +474,7 @@ void KrigingSessions::CollectMap(const std::string& id, Session& s, int64_t now_
   if (!s.map_due) return;
   if (s.worker != nullptr) {
     if (!s.worker->finished()) return;
+    NoteFinish(s, now_ms);
     // Held with its update uncollected, so that the next update waits too: it would change
     // the layers this map is made from.
     if (now_ms < s.next_map_ms) {
@@ -507,6 +510,15 @@ void KrigingSessions::CollectMap(const std::string& id, Session& s, int64_t now_
   }
 }
 
+void KrigingSessions::NoteFinish(Session& s, int64_t now_ms) {
+  if (s.finish_seen) return;
+  s.finish_seen = true;
+  // Rises at once to a longer update and falls slowly after it: an update that takes longer
+  // than expected delays its map by the difference, one that takes less only waits.
+  const int64_t took = std::max<int64_t>(0, now_ms - s.handed_ms);
+  s.update_ms = std::max(took, s.update_ms * 3 / 4);
+}
+
 std::vector<msg::MapEstimate> KrigingSessions::Flush(
     int64_t now_ms, const std::function<bool(const std::string&)>& may_publish) {
   std::vector<msg::MapEstimate> maps;
@@ -517,7 +529,14 @@ std::vector<msg::MapEstimate> KrigingSessions::Flush(
     CollectMap(id, s, now_ms, may_publish, &maps);
     const bool idle = s.worker == nullptr || s.worker->idle();
     if (s.dirty && idle && (!may_publish || may_publish(id))) {
-      HandOver(s);
+      // Paced: the update starts when it would end as its map may go out, and takes the
+      // readings that arrive until then.
+      const int64_t start_ms = s.next_map_ms - s.update_ms;
+      if (options_.background && now_ms < start_ms) {
+        held_until_ms_ = std::min(held_until_ms_.value_or(start_ms), start_ms);
+        continue;
+      }
+      HandOver(s, now_ms);
       // Without workers the update has run: its map too.
       if (!options_.background) CollectMap(id, s, now_ms, may_publish, &maps);
     }

@@ -62,7 +62,9 @@ struct KrigingSessionsOptions {
   size_t max_batch_readings = 32;
   // With `background`, a session's maps go out at most this many MB (MiB) a second: a map of
   // B bytes (16 per cell: estimate and variance) waits until B / rate after the session's
-  // previous one, and the session's next update waits with it. Every reader of the topic
+  // previous one. The next update starts as late as lets it end then (by how long the
+  // session's updates take), so that it takes every reading that came meanwhile: a reading
+  // waits at most about one such slot and one update for its map. Every reader of the topic
   // (planner, gateway, recorder, this service) copies each map, so a big session kriged in
   // small batches would otherwise take their time with maps: at 16, a 500 × 500 map (4 MB)
   // comes at most every 239 ms, a 100 × 100 one every 10 ms, a 50 × 50 one every 3 ms.
@@ -154,8 +156,8 @@ class KrigingSessions {
   // Newest map version published or seen (0 for an unknown session).
   uint64_t map_version(const std::string& session_id) const;
   bool has_work() const;
-  // When the earliest map held back by `map_mb_per_s` may go out (Unix ms, as Flush's now_ms):
-  // the caller's next Flush should come by then. Empty when no map is held.
+  // When the earliest map or update held back by `map_mb_per_s` may go on (Unix ms, as
+  // Flush's now_ms): the caller's next Flush should come by then. Empty when none is held.
   std::optional<int64_t> held_until_ms() const { return held_until_ms_; }
 
  private:
@@ -184,6 +186,12 @@ class KrigingSessions {
     std::map<std::string, size_t> handed_newest;
     bool map_due = false;     // an update was handed over and its map not yet made
     int64_t next_map_ms = 0;  // with map_mb_per_s: the earliest time of the next map
+    // With `background`: when the update in progress was handed over, whether it was seen
+    // finished, and how long the session's updates take (ms, a decaying maximum of the times
+    // from hand-over to the first Flush that finds them done).
+    int64_t handed_ms = 0;
+    bool finish_seen = false;
+    int64_t update_ms = 0;
     // Written by the update, read once it is collected.
     std::vector<std::string> errors;
     size_t update_memory_bytes = 0;
@@ -199,7 +207,9 @@ class KrigingSessions {
   void Settle(Session* s);
   // Hands the session's queued readings (at most max_batch_readings with `background`) to its
   // update: on its worker, or at once.
-  void HandOver(Session& s);
+  void HandOver(Session& s, int64_t now_ms);
+  // With `background`: notes when the session's update in progress is first seen done.
+  static void NoteFinish(Session& s, int64_t now_ms);
   // The map of the session's finished update, if there is one to publish.
   void CollectMap(const std::string& id, Session& s, int64_t now_ms,
                   const std::function<bool(const std::string&)>& may_publish,

@@ -313,7 +313,7 @@ TEST(KrigingSessions, AFloodIsKrigedInBatchesWhoseMapsCountWhatTheyHold) {
   EXPECT_FALSE(sessions.has_work());
 }
 
-TEST(KrigingSessions, ASessionsMapsArePacedByTheirBytesAndItsUpdatesWaitWithThem) {
+TEST(KrigingSessions, ASessionsMapsArePacedByTheirBytesAndItsUpdatesStartToEndOnTime) {
   KrigingSessionsOptions options;
   options.background = true;
   options.map_mb_per_s = 1.0;  // 60 × 60 cells: 57,600 bytes, a map at most every 55 ms
@@ -322,44 +322,55 @@ TEST(KrigingSessions, ASessionsMapsArePacedByTheirBytesAndItsUpdatesWaitWithThem
   const session::SessionSpec spec = TestSpec("s1", 60);
   ASSERT_TRUE(sessions.OnConfig(session::ConfigFromSpec(spec), 0).ok());
   uint32_t seq = 0;
-  const auto reading = [&] {
+  const auto reading = [&](int64_t now_ms) {
     ++seq;
-    return TestReading(spec, "a", seq, static_cast<int>(seq * 7 % 60),
-                       static_cast<int>(seq * 13 % 60), 0.05 * seq);
+    sessions.OnMeasurement(TestReading(spec, "a", seq, static_cast<int>(seq * 7 % 60),
+                                       static_cast<int>(seq * 13 % 60), 0.05 * seq),
+                           now_ms);
   };
   // Waits for the update handed over and flushes at `now_ms`: the maps that come out.
   const auto flushed_after_update = [&](int64_t now_ms) {
     EXPECT_TRUE(wakes.Next());
     return sessions.Flush(now_ms);
   };
-  for (int i = 0; i < 5; ++i) sessions.OnMeasurement(reading(), 1000);
+  for (int i = 0; i < 5; ++i) reading(1000);
   EXPECT_TRUE(sessions.Flush(1000).empty());  // handed over
-  auto maps = flushed_after_update(1000);
+  // Found done at 1010: this session's updates take 10 ms. The next map may go at 1065.
+  auto maps = flushed_after_update(1010);
   ASSERT_EQ(maps.size(), 1u);
   EXPECT_EQ(maps[0].measurement_count(), 5u);
-  EXPECT_FALSE(sessions.held_until_ms().has_value());
 
-  // The sixth reading's update runs at once; its map waits for 1055.
-  sessions.OnMeasurement(reading(), 1001);
-  EXPECT_TRUE(sessions.Flush(1001).empty());
-  EXPECT_TRUE(flushed_after_update(1010).empty());
+  // The sixth reading's update waits to start until 1055, to end as its map may go out.
+  reading(1011);
+  EXPECT_TRUE(sessions.Flush(1011).empty());
   EXPECT_EQ(sessions.held_until_ms(), 1055);
-  // A seventh waits behind the held map: it is neither in it nor kriged before it is out.
-  sessions.OnMeasurement(reading(), 1020);
   EXPECT_TRUE(sessions.has_work());
+  // A seventh that comes meanwhile joins it.
+  reading(1030);
   EXPECT_TRUE(sessions.Flush(1054).empty());
   EXPECT_EQ(sessions.held_until_ms(), 1055);
-  maps = sessions.Flush(1055);
-  ASSERT_EQ(maps.size(), 1u);
-  EXPECT_EQ(maps[0].measurement_count(), 6u);
-  // That Flush handed the seventh over; its map waits for 1110.
+  EXPECT_TRUE(sessions.Flush(1055).empty());  // handed over
+  EXPECT_FALSE(sessions.held_until_ms().has_value());
+  // Done in 5 ms, early: its map waits for 1065. The estimate falls by a quarter, to 7 ms.
   EXPECT_TRUE(flushed_after_update(1060).empty());
-  EXPECT_EQ(sessions.held_until_ms(), 1110);
-  maps = sessions.Flush(1110);
+  EXPECT_EQ(sessions.held_until_ms(), 1065);
+  maps = sessions.Flush(1065);
   ASSERT_EQ(maps.size(), 1u);
   EXPECT_EQ(maps[0].measurement_count(), 7u);
-  EXPECT_FALSE(sessions.held_until_ms().has_value());
   EXPECT_FALSE(sessions.has_work());
+
+  reading(1070);
+  EXPECT_TRUE(sessions.Flush(1070).empty());
+  EXPECT_EQ(sessions.held_until_ms(), 1120 - 7);
+  EXPECT_TRUE(sessions.Flush(1113).empty());  // handed over
+  // Done in 17 ms, later than expected: its map goes at once, 10 ms after its slot, and the
+  // estimate rises to 17 ms.
+  maps = flushed_after_update(1130);
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0].measurement_count(), 8u);
+  reading(1131);
+  EXPECT_TRUE(sessions.Flush(1131).empty());
+  EXPECT_EQ(sessions.held_until_ms(), 1185 - 17);
 }
 
 }  // namespace

@@ -67,7 +67,8 @@ void RegisterKrigingCommand(CLI::App& app, CommandContext& context) {
       ->capture_default_str();
   sub->add_option("--map-mb-per-s", options->service.map_mb_per_s,
                   "A session's maps go out at most this many MB a second: a big map waits after "
-                  "the one before, and its session's next update with it (0: no pacing)")
+                  "the one before, and its session's next update starts to end by then "
+                  "(0: no pacing)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub->add_option("--pending-timeout-ms", options->service.pending_timeout_ms,

@@ -4,10 +4,10 @@
 // Why: with one writer for every instance of a state topic (keep one sample per instance), a
 // quiet instance's sample stays far back in the history while busy ones replace theirs. The
 // sequence numbers between are holes, and a Fast DDS 2.9 writer sends a GAP of every hole again
-// and again while samples are in flight (at the heartbeat period of a paced topic); each reader
-// walks every sequence number of it, taking a lock that asks the kernel for its thread id each
-// time. Beside a session whose maps stopped, every map of a busy one makes that GAP longer, so
-// the readers' time on GAPs grows without bound. A writer per instance has no holes.
+// and again while samples are in flight; each reader walks every sequence number of it, taking
+// a lock that asks the kernel for its thread id each time. Beside a session whose maps stopped,
+// every map of a busy one makes that GAP longer, so the readers' time on GAPs grows without bound.
+// A writer per instance has no holes.
 //
 //   auto* maps = pump.MakeInstanceWriters<msg::MapEstimate>(
 //       [](const msg::MapEstimate& m) { return m.session_id(); }, 256);

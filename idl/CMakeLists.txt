@@ -2,7 +2,7 @@
 # 2.9 in Debian 12) into the build tree, compiled into one library the services link.
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(BIONIC_IDL_NAMES Common SessionConfig Measurement AgentState MapEstimate GoalAssignment
+set(BIONIC_IDL_NAMES Common SessionConfig Measurement AgentState MapEstimate MapPatch GoalAssignment
     ServiceStatus)
 set(idl_gen_root ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(idl_gen_dir ${idl_gen_root}/bionic/msg)

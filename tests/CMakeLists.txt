@@ -131,7 +131,7 @@ bionic_unit_test(service_logic_test services/kriging_sessions_test.cpp
   services/planner_sessions_test.cpp services/sim_swarm_test.cpp services/store_test.cpp
   services/ownership_test.cpp services/supervisor_test.cpp services/recorder_test.cpp
   services/node_logic_test.cpp services/session_worker_test.cpp services/planner_lanes_test.cpp
-  LINK bionic_services)
+  services/map_patch_test.cpp LINK bionic_services)
 
 # The GIS exports through GDAL, read back (no files, no DDS)
 bionic_unit_test(gis_export_test gis/gis_export_test.cpp LINK bionic_gis)

@@ -73,7 +73,8 @@ target_link_libraries(bionic_dds PUBLIC bionic::core bionic::node bionic::dds_ty
   nlohmann_json::nlohmann_json)
 
 # The session model: a SessionConfig as the grid, frame, obstacles and settings the libraries take.
-add_library(bionic_session STATIC session/session_spec.cpp session/kriging_capacity.cpp)
+add_library(bionic_session STATIC session/session_spec.cpp session/kriging_capacity.cpp
+            session/map_patch.cpp)
 target_link_libraries(bionic_session PUBLIC bionic::search bionic::geostat bionic::dds)
 
 # GIS files through GDAL, in one CRS per session: the map as GeoTIFF, COG and ESRI ASCII grids,

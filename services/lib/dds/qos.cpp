@@ -14,6 +14,10 @@ struct Profile {
   int writer_depth;         // samples per instance a writer keeps for late joiners
   bool liveliness = false;  // assert liveliness with a short lease (AgentState)
   bool paced = false;       // replace a sample only once every reader has it (IsPaced)
+  int reader_depth = 1;     // samples per instance a reader that wants the latest keeps
+  // Keep-all up to writer_depth per instance: a sample goes from the writer's history only
+  // once every reader acknowledged it, and a write beyond is refused at once (paced topics too).
+  bool keep_unacknowledged = false;
 };
 
 // Why each topic has the profile it has:
@@ -27,18 +31,26 @@ struct Profile {
 //   planner notices an agent whose process died within a few seconds.
 // - SessionConfig and MapEstimate are also paced (IsPaced in qos.h): their samples can be
 //   megabytes, and a writer must not drop one that a reader holds only part of.
+// - MapPatch is a "stream": each patch applies to the one before it, so a reader keeps as many
+//   as the writer does and takes them in order; a late joiner gets the last ones with the full
+//   map they start from. A patch of thousands of cells travels in fragments, so, as for the
+//   paced topics, the writer lets a patch go only once every reader has it (keep-all of 32);
+//   it is not paced itself: the next patch goes at once, and one beyond 32 unacknowledged ones
+//   is refused (readers then wait for the full map).
 // - GoalAssignment is a "journal": the planner keeps every goal per agent so a restarted
 //   recorder receives the goals it missed; agents and the gateway keep only the latest.
 Profile ProfileFor(TopicId topic) {
   switch (topic) {
     case TopicId::kSessionConfig:
-      return {kMaxSessions, 1, false, true};
+      return {kMaxSessions, 1, false, true, 1, true};
     case TopicId::kMeasurement:
       return {kMaxReadingsPerEntity, 1};
     case TopicId::kAgentState:
       return {kMaxAgentInstances, 1, true};
     case TopicId::kMapEstimate:
-      return {kMaxSessions, 1, false, true};
+      return {kMaxSessions, 1, false, true, 1, true};
+    case TopicId::kMapPatch:
+      return {kMaxSessions, kMapPatchDepth, false, false, kMapPatchDepth, true};
     case TopicId::kGoalAssignment:
       return {kMaxAgentInstances, kGoalJournalDepth};
     case TopicId::kServiceStatus:
@@ -76,8 +88,9 @@ DataWriterQos WriterQosFor(TopicId topic) {
   // after every matched reader acknowledged it. Writer::Write asks for that acknowledgment
   // first and holds the sample while it is missing; the zero blocking time makes a write that
   // slips past that check refused at once (RETCODE_TIMEOUT) rather than blocking the caller.
-  qos.history().kind = profile.paced ? f::KEEP_ALL_HISTORY_QOS : f::KEEP_LAST_HISTORY_QOS;
-  if (profile.paced) qos.reliability().max_blocking_time = Duration_t(0, 0);
+  qos.history().kind =
+      profile.keep_unacknowledged ? f::KEEP_ALL_HISTORY_QOS : f::KEEP_LAST_HISTORY_QOS;
+  if (profile.keep_unacknowledged) qos.reliability().max_blocking_time = Duration_t(0, 0);
   qos.history().depth = profile.writer_depth;
   qos.resource_limits().max_instances = profile.max_instances;
   qos.resource_limits().max_samples_per_instance = profile.writer_depth;
@@ -100,7 +113,7 @@ DataReaderQos ReaderQosFor(TopicId topic, ReaderRole role) {
   DataReaderQos qos = f::DATAREADER_QOS_DEFAULT;
   qos.reliability().kind = f::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = f::TRANSIENT_LOCAL_DURABILITY_QOS;
-  const int depth = role == ReaderRole::kArchive ? profile.writer_depth : 1;
+  const int depth = role == ReaderRole::kArchive ? profile.writer_depth : profile.reader_depth;
   qos.history().kind =
       role == ReaderRole::kArchive ? f::KEEP_ALL_HISTORY_QOS : f::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = depth;

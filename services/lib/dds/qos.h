@@ -30,6 +30,7 @@ inline constexpr int kMaxAgentsPerSession = 256;
 inline constexpr int kMaxAgentInstances = 4096;       // (session, agent) pairs per entity
 inline constexpr int kMaxReadingsPerEntity = 500000;  // readings one writer/reader can hold
 inline constexpr int kGoalJournalDepth = 4096;        // goals kept per agent by the planner
+inline constexpr int kMapPatchDepth = 32;             // map patches kept per session
 
 // What a reader wants of its topic's history: the history depth its QoS gets.
 enum class ReaderRole {

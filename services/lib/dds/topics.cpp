@@ -23,6 +23,10 @@ const std::vector<TopicInfo>& AllTopics() {
        "reader has it",
        "kriging, recorder (mirror)",
        "planner, gateway, recorder, demo, kriging (its earlier versions)"},
+      {TopicId::kMapPatch, "bionic/MapPatch", "session_id",
+       "stream: reliable, transient-local, a writer per session keeps its last 32 patches, "
+       "readers take up to 32",
+       "kriging", "planner, gateway, recorder, demo, kriging (its earlier versions)"},
       {TopicId::kGoalAssignment, "bionic/GoalAssignment", "session_id, agent_id",
        "journal: reliable, transient-local, writer keeps each agent's goals, readers the latest",
        "planner, recorder (mirror)",

@@ -1,11 +1,12 @@
 // The topics of the system: one name, one type and one QoS profile each. Every message between
-// the services travels on one of these six topics, and this header is where a type is bound to
+// the services travels on one of these seven topics, and this header is where a type is bound to
 // its topic: code never spells a topic name or picks a QoS itself.
 //
 //   SessionConfig   a session: its field, grid, strategy and agents (from the gateway)
 //   Measurement     one reading at one place (from a phone through the gateway, or a simagent)
 //   AgentState      where each person is, and whether their phone is alive
 //   MapEstimate     the kriged value and variance of a session (from kriging)
+//   MapPatch        the cells of a session's map that changed since its previous version
 //   GoalAssignment  each person's next measurement spot (from the planner)
 //   ServiceStatus   each service's heartbeat and counters
 //
@@ -30,6 +31,8 @@
 #include <bionic/msg/GoalAssignmentPubSubTypes.h>
 #include <bionic/msg/MapEstimate.h>
 #include <bionic/msg/MapEstimatePubSubTypes.h>
+#include <bionic/msg/MapPatch.h>
+#include <bionic/msg/MapPatchPubSubTypes.h>
 #include <bionic/msg/Measurement.h>
 #include <bionic/msg/MeasurementPubSubTypes.h>
 #include <bionic/msg/ServiceStatus.h>
@@ -44,6 +47,7 @@ enum class TopicId {
   kMeasurement,
   kAgentState,
   kMapEstimate,
+  kMapPatch,
   kGoalAssignment,
   kServiceStatus,
 };
@@ -64,7 +68,7 @@ const std::vector<TopicInfo>& AllTopics();
 const TopicInfo& InfoFor(TopicId id);
 
 // Binds a generated message type to its topic: TopicTraits<T>::kId is T's topic, and
-// PubSubType the type support fastddsgen generated for it. Only the six types below have one,
+// PubSubType the type support fastddsgen generated for it. Only the seven types below have one,
 // so writing another type does not compile.
 template <typename T>
 struct TopicTraits;
@@ -80,6 +84,7 @@ BIONIC_TOPIC_TRAITS(SessionConfig, kSessionConfig);
 BIONIC_TOPIC_TRAITS(Measurement, kMeasurement);
 BIONIC_TOPIC_TRAITS(AgentState, kAgentState);
 BIONIC_TOPIC_TRAITS(MapEstimate, kMapEstimate);
+BIONIC_TOPIC_TRAITS(MapPatch, kMapPatch);
 BIONIC_TOPIC_TRAITS(GoalAssignment, kGoalAssignment);
 BIONIC_TOPIC_TRAITS(ServiceStatus, kServiceStatus);
 

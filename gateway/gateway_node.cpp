@@ -6,6 +6,7 @@
 #include "core/clock.h"
 #include "dds/service_pump.h"
 #include "gateway/gateway_service.h"
+#include "session/map_subscription.h"
 
 namespace bionic::gateway {
 
@@ -20,8 +21,9 @@ Status RunGatewayNode(dds::Participant& participant, const GatewayOptions& optio
   auto* status = pump.MakeWriter<msg::ServiceStatus>();
   if (!pump.status().ok()) return pump.status();
   std::unique_ptr<GatewayService> gateway;  // the handlers run only in pump.Run, once it is made
-  pump.On<msg::MapEstimate>([&](auto& s) {
-    if (s.meta.valid_data) gateway->OnMap(s.data);
+  session::MapAssembler maps;
+  session::OnMaps(pump, &maps, [&](const msg::MapEstimate& map, const node::SampleMeta&) {
+    gateway->OnMap(map);
   });
   pump.On<msg::GoalAssignment>([&](auto& s) {
     if (s.meta.valid_data) gateway->OnGoal(s.data);

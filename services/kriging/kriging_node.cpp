@@ -25,6 +25,9 @@ Status RunKrigingNode(dds::Participant& participant, const KrigingServiceOptions
   auto* maps = pump.MakeInstanceWriters<msg::MapEstimate>(
       [](const msg::MapEstimate& m) { return m.session_id(); },
       static_cast<size_t>(dds::kMaxSessions));
+  auto* patches =
+      pump.MakeInstanceWriters<msg::MapPatch>([](const msg::MapPatch& p) { return p.session_id(); },
+                                              static_cast<size_t>(dds::kMaxSessions));
   auto* status = pump.MakeWriter<msg::ServiceStatus>();
   if (!pump.status().ok()) return pump.status();
   const std::string service_id = dds::ServiceId(options.service.instance_id);
@@ -42,10 +45,16 @@ Status RunKrigingNode(dds::Participant& participant, const KrigingServiceOptions
       msg::MapEstimate key;
       key.session_id(*gone);
       (void)maps->Unregister(key);  // refused when this instance never served it
+      msg::MapPatch patch_key;
+      patch_key.session_id(*gone);
+      (void)patches->Unregister(patch_key);
     }
   });
   pump.On<msg::MapEstimate>([&](auto& s) {
     if (s.meta.valid_data && !pump.FromOwnWriter(s.meta)) kriging.OnMapSeen(s.data);
+  });
+  pump.On<msg::MapPatch>([&](auto& s) {
+    if (s.meta.valid_data && !pump.FromOwnWriter(s.meta)) kriging.OnPatchSeen(s.data);
   });
   auto* readings = pump.On<msg::Measurement>([&](auto& s) {
     if (s.meta.valid_data) kriging.OnMeasurement(s.data, NowUnixMs());
@@ -57,7 +66,15 @@ Status RunKrigingNode(dds::Participant& participant, const KrigingServiceOptions
   pump.EachTurn([&] {
     const int64_t now_ms = NowUnixMs();
     const auto now = std::chrono::steady_clock::now();
-    for (const msg::MapEstimate& map : kriging.Turn(readings->matched_writers(), now, now_ms)) {
+    std::vector<msg::MapPatch> turn_patches;
+    // Patches first: a reader that holds the previous version has the new one at once, and
+    // the full map of a version that went out as a patch is one it can skip.
+    const auto turn_maps = kriging.Turn(readings->matched_writers(), now, now_ms, &turn_patches);
+    for (const msg::MapPatch& patch : turn_patches) {
+      if (const Status s = patches->Write(patch); !s.ok())
+        BIONIC_LOG(Error) << "publishing map patch: " << s.ToString();
+    }
+    for (const msg::MapEstimate& map : turn_maps) {
       if (const Status s = maps->Write(map); !s.ok())
         BIONIC_LOG(Error) << "publishing map: " << s.ToString();
     }

@@ -76,7 +76,8 @@ void KrigingService::OnMeasurement(const msg::Measurement& m, int64_t now_ms) {
 }
 
 std::vector<msg::MapEstimate> KrigingService::Turn(int writers, Clock::time_point now,
-                                                   int64_t now_ms) {
+                                                   int64_t now_ms,
+                                                   std::vector<msg::MapPatch>* patches) {
   // A newly matched writer (the recorder, a gateway) is about to send its history.
   if (arrived_ || writers != matched_writers_) settle_.Touch(now);
   arrived_ = false;
@@ -96,7 +97,7 @@ std::vector<msg::MapEstimate> KrigingService::Turn(int writers, Clock::time_poin
     if (rendezvous_) {
       may_publish = [&](const std::string& id) { return ownership_.MayPublish(id, now_ms); };
     }
-    maps = sessions_.Flush(now_ms, may_publish);
+    maps = sessions_.Flush(now_ms, may_publish, patches);
     held_until_ms_ = sessions_.held_until_ms();
   }
   sessions_.ExpirePending(now_ms);

@@ -46,8 +46,9 @@ class KrigingService {
   // A peer's heartbeat (not our own).
   void OnHeartbeat(const msg::ServiceStatus& peer, int64_t now_ms);
   void OnConfig(const msg::SessionConfig& config, int64_t now_ms);
-  // A map of another instance.
+  // A map or patch of another instance.
   void OnMapSeen(const msg::MapEstimate& map);
+  void OnPatchSeen(const msg::MapPatch& patch) { OnMapSeen(patch.header()); }
   void OnMeasurement(const msg::Measurement& m, int64_t now_ms);
   // See KrigingSessions::SetWake.
   void SetWake(std::function<void()> wake) { sessions_.SetWake(std::move(wake)); }
@@ -55,8 +56,10 @@ class KrigingService {
   void OnSessionGone(const std::string& session_id) { sessions_.Forget(session_id); }
 
   // After a turn's samples, with the number of writers of readings matched now: settles,
-  // takes and hands over sessions, and returns the maps to publish.
-  std::vector<msg::MapEstimate> Turn(int matched_writers, Clock::time_point now, int64_t now_ms);
+  // takes and hands over sessions, and returns the maps to publish; the patches to publish go
+  // to `patches` (KrigingSessions::Flush).
+  std::vector<msg::MapEstimate> Turn(int matched_writers, Clock::time_point now, int64_t now_ms,
+                                     std::vector<msg::MapPatch>* patches);
   // After a Turn that flushed: when a map or update it held back for pacing may go on
   // (KrigingSessions::held_until_ms), so the next Turn should come by then. Empty after a Turn
   // that did not flush (settling): its next Turn waits for samples as usual.

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "core/log.h"
-#include "geostat/proxy_maps.h"
 
 namespace bionic::kriging {
 
@@ -33,6 +32,14 @@ bool KrigingSessionsOptions::IsValid(std::string* error) const {
   }
   if (!(map_mb_per_s >= 0.0) || !std::isfinite(map_mb_per_s)) {
     *error = "KrigingSessionsOptions.map_mb_per_s must be finite and ≥ 0";
+    return false;
+  }
+  if (!(patch_max_cell_fraction >= 0.0 && patch_max_cell_fraction <= 1.0)) {
+    *error = "KrigingSessionsOptions.patch_max_cell_fraction must be in [0, 1]";
+    return false;
+  }
+  if (full_map_every_ms < 0) {
+    *error = "KrigingSessionsOptions.full_map_every_ms must be ≥ 0";
     return false;
   }
   return local.IsValid(error);
@@ -87,8 +94,10 @@ std::vector<KrigingSessions::Load> KrigingSessions::Loads() const {
     load.session_id = id;
     load.readings = s.accepted.size();
     // The accepted samples and their index are the session's too, not only the engine's.
-    load.memory_bytes = s.accepted.capacity() * sizeof(msg::Measurement) +
-                        s.by_id.size() * (sizeof(std::string) + sizeof(size_t) + 32);
+    load.memory_bytes =
+        s.accepted.capacity() * sizeof(msg::Measurement) +
+        s.by_id.size() * (sizeof(std::string) + sizeof(size_t) + 32) +
+        (s.last_map.estimate().capacity() + s.last_map.variance().capacity()) * sizeof(double);
     // While an update runs the kriging is its own: the figures of the last one collected.
     if (s.kriging != nullptr && (s.worker == nullptr || s.worker->idle())) {
       load.locations = s.kriging->locations();
@@ -114,7 +123,7 @@ uint64_t KrigingSessions::map_version(const std::string& session_id) const {
 
 bool KrigingSessions::has_work() const {
   for (const auto& [id, s] : sessions_) {
-    if (!s.queued.empty() || s.map_due || (s.served && s.dirty)) return true;
+    if (!s.queued.empty() || s.map_due || (s.served && (s.dirty || !s.last_map_out))) return true;
   }
   return false;
 }
@@ -130,6 +139,10 @@ void KrigingSessions::Settle(Session* s) {
 
 Status KrigingSessions::Rebuild(Session* s) {
   Settle(s);
+  // The next map goes out whole: a new model, owner or grid changes most cells, and a new
+  // owner's readers hold another's map.
+  s->last_map = msg::MapEstimate();
+  s->last_map_out = true;
   if (!s->served) {
     s->kriging.reset();
     s->queued.clear();
@@ -331,75 +344,6 @@ void KrigingSessions::ExpirePending(int64_t now_ms) {
   }
 }
 
-msg::MapEstimate KrigingSessions::MakeMap(Session* s, int64_t now_ms) {
-  msg::MapEstimate map;
-  map.session_id(s->spec.session_id);
-  map.version(++s->version);
-  s->published_version = s->version;
-  map.measurement_count(static_cast<uint32_t>(s->handed));
-  map.computed_unix_ms(now_ms);
-  map.width_cells(static_cast<uint32_t>(s->spec.grid.width));
-  map.height_cells(static_cast<uint32_t>(s->spec.grid.height));
-  map.cell_size_m(s->spec.grid.cell_size_m);
-  map.producer(options_.instance_id);
-  // One trigger per agent: its newest reading in the map (not only in this update), so a
-  // planner that missed a map version still answers every reading; it answers only readings
-  // newer than the last one it answered, which also covers a restart that re-krigs everything.
-  for (const auto& [agent, index] : s->handed_newest) {
-    const msg::Measurement& m = s->accepted[index];
-    msg::MapTrigger t;
-    t.agent_id(m.agent_id());
-    t.measurement_id(m.measurement_id());
-    t.agent_seq(m.agent_seq());
-    int col = 0, row = 0;
-    s->spec.grid.CellOf(m.position().east_m(), m.position().north_m(), &col, &row);
-    t.col(col);
-    t.row(row);
-    t.east_m(m.position().east_m());
-    t.north_m(m.position().north_m());
-    map.triggers().push_back(t);
-  }
-  if (s->kriging->ready()) {
-    map.provisional(false);
-    map.estimate(s->kriging->estimate());
-    map.variance(s->kriging->variance());
-    map.distinct_locations(static_cast<uint32_t>(s->kriging->locations()));
-    const geostat::VariogramModel& v = s->kriging->model_in_use();
-    map.variogram().model(geostat::ModelName(v.type));
-    map.variogram().nugget(v.nugget);
-    map.variogram().psill(v.psill);
-    map.variogram().range_m(v.range);
-    map.variogram().shape(v.shape);
-    map.variogram_fitted(s->kriging->last_fit().fitted);
-    map.variogram_converged(s->kriging->last_fit().converged);
-    map.neighbourhood_nmax(
-        static_cast<uint32_t>(s->kriging->local() ? s->kriging->neighbourhood().nmax : 0));
-  } else {
-    // Before kriging starts: the mean of the readings, and distance to the nearest one as the
-    // uncertainty, as the simulation study plans with.
-    std::vector<Cell> cells;
-    double sum = 0.0;
-    for (size_t i = 0; i < s->handed; ++i) {
-      const msg::Measurement& m = s->accepted[i];
-      int col, row;
-      s->spec.grid.CellOf(m.position().east_m(), m.position().north_m(), &col, &row);
-      cells.push_back({col, row});
-      sum += m.value();
-    }
-    std::vector<double> estimate, uncertainty;
-    geostat::ProxyMaps(s->spec.obstacles.width, s->spec.obstacles.height, cells, &estimate,
-                       &uncertainty);
-    const double mean = cells.empty() ? 0.5 * (s->spec.value_min + s->spec.value_max)
-                                      : sum / static_cast<double>(cells.size());
-    estimate.assign(estimate.size(), mean);
-    map.provisional(true);
-    map.estimate(estimate);
-    map.variance(uncertainty);
-    map.distinct_locations(static_cast<uint32_t>(cells.size()));
-  }
-  return map;
-}
-
 std::vector<std::string> KrigingSessions::KrigeBatch(geostat::LiveKriging* kriging,
                                                      const std::vector<geostat::Reading>& batch,
                                                      const std::vector<std::string>& ids) {
@@ -470,7 +414,8 @@ void KrigingSessions::HandOver(Session& s, int64_t now_ms) {
 
 void KrigingSessions::CollectMap(const std::string& id, Session& s, int64_t now_ms,
                                  const std::function<bool(const std::string&)>& may_publish,
-                                 std::vector<msg::MapEstimate>* maps) {
+                                 std::vector<msg::MapEstimate>* maps,
+                                 std::vector<msg::MapPatch>* patches) {
   if (!s.map_due) return;
   if (s.worker != nullptr) {
     if (!s.worker->finished()) return;
@@ -501,10 +446,8 @@ void KrigingSessions::CollectMap(const std::string& id, Session& s, int64_t now_
   if (s.handed <= s.known_count && !s.grid_changed && !s.republish) return;
   s.grid_changed = s.republish = false;
   s.known_count = static_cast<uint32_t>(s.handed);
-  maps->push_back(MakeMap(&s, now_ms));
-  Count("maps_published");
+  const double bytes = Send(s, MakeMap(&s, now_ms), now_ms, maps, patches);
   if (options_.background && options_.map_mb_per_s > 0.0) {
-    const double bytes = 16.0 * static_cast<double>(s.spec.grid.cells());
     s.next_map_ms =
         now_ms + static_cast<int64_t>(std::ceil(1000.0 * bytes / (options_.map_mb_per_s * kMiB)));
   }
@@ -520,13 +463,15 @@ void KrigingSessions::NoteFinish(Session& s, int64_t now_ms) {
 }
 
 std::vector<msg::MapEstimate> KrigingSessions::Flush(
-    int64_t now_ms, const std::function<bool(const std::string&)>& may_publish) {
+    int64_t now_ms, const std::function<bool(const std::string&)>& may_publish,
+    std::vector<msg::MapPatch>* patches) {
   std::vector<msg::MapEstimate> maps;
   held_until_ms_.reset();
   for (auto& [id, s] : sessions_) {
     if (!s.served) continue;
     // A finished update's map first, so that the next batch goes to the worker at once.
-    CollectMap(id, s, now_ms, may_publish, &maps);
+    CollectMap(id, s, now_ms, may_publish, &maps, patches);
+    if (!may_publish || may_publish(id)) SendFullMap(s, now_ms, &maps);
     const bool idle = s.worker == nullptr || s.worker->idle();
     if (s.dirty && idle && (!may_publish || may_publish(id))) {
       // Paced: the update starts when it would end as its map may go out, and takes the
@@ -538,7 +483,7 @@ std::vector<msg::MapEstimate> KrigingSessions::Flush(
       }
       HandOver(s, now_ms);
       // Without workers the update has run: its map too.
-      if (!options_.background) CollectMap(id, s, now_ms, may_publish, &maps);
+      if (!options_.background) CollectMap(id, s, now_ms, may_publish, &maps, patches);
     }
   }
   return maps;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <bionic/msg/MapEstimate.h>
+#include <bionic/msg/MapPatch.h>
 #include <bionic/msg/Measurement.h>
 #include <bionic/msg/SessionConfig.h>
 
@@ -70,6 +71,15 @@ struct KrigingSessionsOptions {
   // comes at most every 239 ms, a 100 × 100 one every 10 ms, a 50 × 50 one every 3 ms.
   // 0: no pacing.
   double map_mb_per_s = 16.0;
+  // When Flush is given somewhere to put patches: a new version that changes at most this
+  // fraction of the cells goes out as a patch of them (MapPatch, 20 bytes a cell), paced by its
+  // own bytes; a reading in a moving neighbourhood changes a few hundred cells. More, and the
+  // version goes out whole.
+  double patch_max_cell_fraction = 0.25;
+  // The full map of the newest version follows its patches after at most this long (ms), for
+  // late joiners and readers that missed a patch; it does not hold up the next patch. At 16
+  // MiB/s a 500 × 500 map every 2 s takes an eighth of the pace.
+  int64_t full_map_every_ms = 2000;
   // kRendezvous: a new owner of a session that already has maps skips this many versions, so
   // that a map the previous owner had in flight when its link went down (seen by some readers,
   // not by us) cannot share a version with ours. Readers only need versions to rise.
@@ -123,9 +133,12 @@ class KrigingSessions {
   // more readings than the newest map known of it (or whose grid changed). `may_publish`, when
   // set, can hold a session back: its readings stay queued for a later Flush. With
   // `background`, a session's readings go to its worker when it is free, and its map comes
-  // out of the Flush after the update is done.
+  // out of the Flush after the update is done. With `patches`, a version that changed few
+  // cells goes there instead (patch_max_cell_fraction), and its full map follows in a later
+  // Flush (full_map_every_ms).
   std::vector<msg::MapEstimate> Flush(
-      int64_t now_ms, const std::function<bool(const std::string&)>& may_publish = {});
+      int64_t now_ms, const std::function<bool(const std::string&)>& may_publish = {},
+      std::vector<msg::MapPatch>* patches = nullptr);
 
   struct Claim {
     std::string session_id;
@@ -184,7 +197,12 @@ class KrigingSessions {
     // newest among them: what the map being made counts and names.
     size_t handed = 0;
     std::map<std::string, size_t> handed_newest;
-    bool map_due = false;     // an update was handed over and its map not yet made
+    bool map_due = false;  // an update was handed over and its map not yet made
+    // With patches: the newest map made, whole (what the next patch is made against), whether
+    // it went out whole too, and when the next full map may.
+    msg::MapEstimate last_map;
+    bool last_map_out = true;
+    int64_t next_full_ms = 0;
     int64_t next_map_ms = 0;  // with map_mb_per_s: the earliest time of the next map
     // With `background`: when the update in progress was handed over, whether it was seen
     // finished, and how long the session's updates take (ms, a decaying maximum of the times
@@ -213,7 +231,13 @@ class KrigingSessions {
   // The map of the session's finished update, if there is one to publish.
   void CollectMap(const std::string& id, Session& s, int64_t now_ms,
                   const std::function<bool(const std::string&)>& may_publish,
-                  std::vector<msg::MapEstimate>* maps);
+                  std::vector<msg::MapEstimate>* maps, std::vector<msg::MapPatch>* patches);
+  // Sends `map` whole or, with `patches` and few cells changed, as a patch; returns the bytes
+  // of its layers that went out.
+  double Send(Session& s, msg::MapEstimate map, int64_t now_ms, std::vector<msg::MapEstimate>* maps,
+              std::vector<msg::MapPatch>* patches);
+  // The full map of a version that went out as a patch, once full_map_every_ms allows.
+  void SendFullMap(Session& s, int64_t now_ms, std::vector<msg::MapEstimate>* maps);
   // The update of a batch: the readings join the kriging together, and one at a time after
   // one the engine refuses. Returns the errors, for the loop to count.
   static std::vector<std::string> KrigeBatch(geostat::LiveKriging* kriging,

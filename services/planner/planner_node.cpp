@@ -6,6 +6,7 @@
 #include "core/log.h"
 #include "dds/service_pump.h"
 #include "dds/service_status.h"
+#include "session/map_subscription.h"
 
 namespace bionic::planner {
 
@@ -43,8 +44,9 @@ Status RunPlannerNode(dds::Participant& participant, const PlannerServiceOptions
     if (s.meta.valid_data && !pump.FromOwnWriter(s.meta)) planner.OnGoalSeen(s.data, Clock::now());
   });
   auto* agents = pump.On<msg::AgentState>([&](auto& s) { planner.OnAgentState(s); });
-  pump.On<msg::MapEstimate>([&](auto& s) {
-    if (s.meta.valid_data) planner.OnMap(std::move(s.data));
+  session::MapAssembler maps;
+  session::OnMaps(pump, &maps, [&](const msg::MapEstimate& map, const node::SampleMeta&) {
+    planner.OnMap(map);
   });
   pump.EachTurn([&] {
     planner.OnLostWriters(agents->TakeLostWriters());

@@ -9,7 +9,9 @@
 #include <map>
 #include <mutex>
 
+#include "dds/cdr_codec.h"
 #include "services/test_session.h"
+#include "session/map_patch.h"
 
 namespace bionic::kriging {
 namespace {
@@ -209,6 +211,71 @@ TEST(KrigingSessions, ALargeSessionIsKrigedLocallyAndSaysSoInItsMapAndLoad) {
   EXPECT_EQ(loads[0].readings, 40u);
   EXPECT_EQ(loads[0].neighbourhood_nmax, 12u);
   EXPECT_GT(loads[0].locations, 0u);
+}
+
+TEST(KrigingSessions, AVersionThatChangesFewCellsGoesOutAsAPatchAndWholeLater) {
+  KrigingSessionsOptions options;
+  options.local.from_readings = 30;
+  options.local.neighbourhood.nmax = 8;
+  options.full_map_every_ms = 1000;
+  // The same readings into two: one with somewhere to put patches, one without.
+  KrigingSessions patched(options), whole(options);
+  const session::SessionSpec spec = TestSpec("s1", 60);
+  std::vector<msg::MapPatch> patches;
+  session::MapAssembler assembled;
+  // Feeds readings `from`..`to` to both at `now_ms` and flushes both: the patched one's
+  // maps, and the other's, which the assembled map must equal.
+  const auto feed = [&](uint32_t from, uint32_t to, int64_t now_ms) {
+    for (uint32_t k = from; k <= to; ++k) {
+      const auto m = TestReading(spec, "a", k, static_cast<int>(k * 7 % 60),
+                                 static_cast<int>(k * 13 % 60), 0.01 * (k % 17));
+      EXPECT_EQ(patched.OnMeasurement(m, now_ms), Outcome::kAccepted);
+      EXPECT_EQ(whole.OnMeasurement(m, now_ms), Outcome::kAccepted);
+    }
+    patches.clear();
+    auto maps = patched.Flush(now_ms, {}, &patches);
+    auto reference = whole.Flush(now_ms);
+    EXPECT_EQ(reference.size(), 1u);
+    for (const msg::MapEstimate& m : maps) assembled.OnMap(m);
+    for (const msg::MapPatch& p : patches) assembled.OnPatch(p);
+    const msg::MapEstimate* got = assembled.Find("s1");
+    EXPECT_TRUE(got != nullptr && !reference.empty() &&
+                dds::ToCdr(*got) == dds::ToCdr(reference.back()))
+        << "readings " << from << "-" << to;
+    return maps;
+  };
+  for (auto* s : {&patched, &whole})
+    ASSERT_TRUE(s->OnConfig(session::ConfigFromSpec(spec), 0).ok());
+  EXPECT_EQ(feed(1, 10, 0).size(), 1u) << "the first version is whole";
+  EXPECT_TRUE(patches.empty());
+  EXPECT_EQ(feed(11, 11, 10).size(), 1u) << "kriged from every reading: every cell changes";
+  EXPECT_TRUE(patches.empty());
+  EXPECT_EQ(feed(12, 40, 20).size(), 1u) << "the switch to a moving neighbourhood: most cells";
+  EXPECT_TRUE(patches.empty());
+
+  // One more reading changes the cells whose 8 nearest it joins: a patch, and no full map
+  // until a second after the last.
+  EXPECT_TRUE(feed(41, 41, 500).empty());
+  ASSERT_EQ(patches.size(), 1u);
+  EXPECT_GT(patches[0].cells().size(), 0u);
+  EXPECT_LT(patches[0].cells().size(), 3600u / 4);
+  EXPECT_EQ(patches[0].base_version(), 3u);
+  EXPECT_EQ(patches[0].header().version(), 4u);
+  EXPECT_EQ(patches[0].header().measurement_count(), 41u);
+  EXPECT_EQ(patched.held_until_ms(), 1020);
+  EXPECT_TRUE(patched.has_work());
+  EXPECT_TRUE(patched.Flush(1019, {}, &patches).empty());
+  // The full map of that version follows; the one without patches made the same.
+  const msg::MapEstimate reference = *assembled.Find("s1");
+  patches.clear();
+  const auto maps = patched.Flush(1020, {}, &patches);
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_TRUE(patches.empty());
+  EXPECT_EQ(dds::ToCdr(maps[0]), dds::ToCdr(reference));
+  EXPECT_FALSE(patched.has_work());
+  EXPECT_FALSE(patched.held_until_ms().has_value());
+  EXPECT_EQ(patched.counters().at("map_patches_published"), 1u);
+  EXPECT_EQ(patched.counters().at("full_maps_after_patches"), 1u);
 }
 
 // Counts the workers' wake-ups of a KrigingSessions, so that a test can wait for the next.

@@ -13,11 +13,13 @@
 #include <set>
 
 #include "core/subprocess.h"
+#include "dds/cdr_codec.h"
 #include "dds/participant.h"
 #include "dds/wakeup.h"
 #include "fields/fbm.h"
 #include "metrics/map_metrics.h"
 #include "services/test_session.h"
+#include "session/map_patch.h"
 #include "store/session_store.h"
 #include "support/dds_test_options.h"
 
@@ -39,6 +41,7 @@ class LiveSystem {
     configs_ = std::move(participant_->CreateWriter<msg::SessionConfig>()).value();
     raw_readings_ = std::move(participant_->CreateWriter<msg::Measurement>()).value();
     maps_ = std::move(participant_->CreateReader<msg::MapEstimate>()).value();
+    patches_ = std::move(participant_->CreateReader<msg::MapPatch>()).value();
     // Every goal, not only each agent's newest: a restarted planner answers what its
     // predecessor left unanswered and then the next reading, two goals in a few milliseconds.
     goals_ = std::move(participant_->CreateReader<msg::GoalAssignment>(dds::ReaderRole::kArchive))
@@ -47,6 +50,7 @@ class LiveSystem {
     statuses_ = std::move(participant_->CreateReader<msg::ServiceStatus>()).value();
     for (auto* r : {static_cast<void*>(maps_.get())}) (void)r;
     maps_->SetDataCallback(wakeup_.Callback());
+    patches_->SetDataCallback(wakeup_.Callback());
     goals_->SetDataCallback(wakeup_.Callback());
     readings_->SetDataCallback(wakeup_.Callback());
     statuses_->SetDataCallback(wakeup_.Callback());
@@ -101,6 +105,12 @@ class LiveSystem {
       if (s.data.version() > latest.version()) latest = s.data;
       maps_seen_.push_back({s.data.session_id(), s.data.version(), s.data.measurement_count(),
                             s.data.producer(), s.meta.writer_guid});
+      assembled_.OnMap(s.data);
+    }
+    for (auto& s : patches_->Take()) {
+      if (!s.meta.valid_data) continue;
+      ++patches_seen_;
+      assembled_.OnPatch(std::move(s.data));
     }
     for (auto& s : goals_->Take()) {
       if (!s.meta.valid_data) continue;
@@ -140,7 +150,9 @@ class LiveSystem {
     std::string producer;
     std::string writer;  // the kriging service, or the recorder's mirror
   };
-  std::map<std::string, msg::MapEstimate> latest_map_;
+  std::map<std::string, msg::MapEstimate> latest_map_;  // the full maps only
+  session::MapAssembler assembled_;                     // full maps and patches
+  size_t patches_seen_ = 0;
   std::map<std::string, std::set<std::string>> producers_;
   std::vector<MapSeen> maps_seen_;
   std::map<std::string, std::set<uint64_t>> goals_by_agent_;
@@ -171,6 +183,7 @@ class LiveSystem {
   std::unique_ptr<dds::Writer<msg::SessionConfig>> configs_;
   std::unique_ptr<dds::Writer<msg::Measurement>> raw_readings_;
   std::unique_ptr<dds::Reader<msg::MapEstimate>> maps_;
+  std::unique_ptr<dds::Reader<msg::MapPatch>> patches_;
   std::unique_ptr<dds::Reader<msg::GoalAssignment>> goals_;
   std::unique_ptr<dds::Reader<msg::Measurement>> readings_;
   std::unique_ptr<dds::Reader<msg::ServiceStatus>> statuses_;
@@ -248,6 +261,40 @@ TEST(LiveSystem, FourAgentsGetGoalsMapsRiseAndTheMapImproves) {
   }
   EXPECT_EQ(previous.size(), 2u);  // the kriging service and the recorder's mirror
   EXPECT_EQ(live.Stop("simagent"), 0);
+}
+
+TEST(LiveSystem, ABigSessionsMapsTravelAsPatchesThatAddUpToItsFullMap) {
+  LiveSystem live(173, "patches");
+  const session::SessionSpec spec = testing::TestSpec("patches", 60);
+  live.Publish(spec);
+  live.Start("kriging", {"kriging", "--id", "kriging-p", "--local-from", "20", "--nmax", "8"});
+  const auto reading = [&](uint32_t k) {
+    live.Inject(testing::TestReading(spec, "a", k, static_cast<int>(k * 7 % 60),
+                                     static_cast<int>(k * 13 % 60), 0.01 * (k % 17)));
+  };
+  const auto assembled_count = [&] {
+    const msg::MapEstimate* map = live.assembled_.Find("patches");
+    return map == nullptr ? 0u : map->measurement_count();
+  };
+  for (uint32_t k = 1; k <= 40; ++k) reading(k);
+  ASSERT_TRUE(live.WaitUntil([&] { return assembled_count() >= 40; })) << live.Matches();
+  // One at a time, each its own version: in a moving neighbourhood a reading changes the cells
+  // around it, so the versions go out as patches.
+  for (uint32_t k = 41; k <= 60; ++k) {
+    reading(k);
+    ASSERT_TRUE(live.WaitUntil([&] { return assembled_count() >= k; })) << k;
+  }
+  ASSERT_TRUE(
+      live.WaitUntil([&] { return live.Counter("kriging", "map_patches_published") >= 10; }));
+  EXPECT_GE(live.patches_seen_, 10u);
+  // The full map of the newest version follows within seconds, and what the patches made of
+  // the earlier full maps is it, bit for bit.
+  const uint64_t newest = live.assembled_.Find("patches")->version();
+  ASSERT_TRUE(live.WaitUntil([&] { return live.MapVersion("patches") >= newest; }));
+  EXPECT_EQ(live.latest_map_["patches"].measurement_count(), 60u);
+  EXPECT_EQ(live.MapVersion("patches"), newest);
+  EXPECT_EQ(dds::ToCdr(live.latest_map_["patches"]), dds::ToCdr(*live.assembled_.Find("patches")));
+  EXPECT_EQ(live.assembled_.refused_patches(), 0u);
 }
 
 TEST(LiveSystem, KilledKrigingRebuildsFromTheRecorderAndCountsEveryReading) {

@@ -12,10 +12,10 @@ namespace {
 // kMaxMeasurementIdLength, with the agent's and the session's) and an entry in the index by id.
 constexpr size_t kSampleHeapBytes = 3 * 64;
 constexpr size_t kIndexEntryBytes = 96;
-// The map's two layers (estimate and variance, one double each per cell), in four copies: the
-// one being built, the newest one the session holds, the serialized sample and the writer's
-// history.
-constexpr size_t kMapCopies = 4;
+// The map's two layers (estimate and variance, one double each per cell), in five copies: the
+// one being built, the newest one the session holds, the newest one published (the next patch
+// is made against it), the serialized sample and the writer's history.
+constexpr size_t kMapCopies = 5;
 
 }  // namespace
 

@@ -117,6 +117,8 @@ class FloodRun {
   Status SendDueHonest(Phase& phase);
   Status SendDueFlood(Phase& phase);
   void TakeMaps(Phase& phase);
+  // The flood readings a map counts, and the honest readings it names, are now mapped.
+  void NoteMap(const msg::MapEstimate& map, Phase& phase);
   Status TakeGoals(Phase& phase);
   void Print(const Phase& phase, std::ostream& out) const;
 
@@ -136,6 +138,7 @@ class FloodRun {
   std::unique_ptr<dds::Writer<msg::AgentState>> states_;
   std::unique_ptr<dds::Reader<msg::GoalAssignment>> goals_;
   std::unique_ptr<dds::Reader<msg::MapEstimate>> maps_;
+  std::unique_ptr<dds::Reader<msg::MapPatch>> patches_;
   Random random_;
   std::vector<HonestAgent> team_;
   std::vector<std::string> flooders_;
@@ -166,8 +169,9 @@ Status FloodRun::Start(std::ostream& out) {
   auto states = participant_->CreateWriter<msg::AgentState>();
   auto goals = participant_->CreateReader<msg::GoalAssignment>();
   auto maps = participant_->CreateReader<msg::MapEstimate>();
-  for (const Status& s :
-       {configs.status(), readings.status(), states.status(), goals.status(), maps.status()}) {
+  auto patches = participant_->CreateReader<msg::MapPatch>();
+  for (const Status& s : {configs.status(), readings.status(), states.status(), goals.status(),
+                          maps.status(), patches.status()}) {
     BIONIC_RETURN_IF_ERROR(s);
   }
   configs_ = std::move(configs).value();
@@ -175,8 +179,10 @@ Status FloodRun::Start(std::ostream& out) {
   states_ = std::move(states).value();
   goals_ = std::move(goals).value();
   maps_ = std::move(maps).value();
+  patches_ = std::move(patches).value();
   goals_->SetDataCallback(wakeup_.Callback());
   maps_->SetDataCallback(wakeup_.Callback());
+  patches_->SetDataCallback(wakeup_.Callback());
 
   for (const session::SessionSpec& honest : honest_sessions_) {
     BIONIC_RETURN_IF_ERROR(configs_->Write(session::ConfigFromSpec(honest)));
@@ -261,21 +267,30 @@ Status FloodRun::SendDueFlood(Phase& phase) {
 
 void FloodRun::TakeMaps(Phase& phase) {
   for (auto& s : maps_->Take()) {
-    if (s.meta.valid_data && s.data.session_id() == honest_->session_id) {
-      // Kriging's part of the round trip: the first map whose triggers name the reading.
-      for (const msg::MapTrigger& t : s.data.triggers()) {
-        for (HonestAgent& a : team_) {
-          if (a.id != t.agent_id() || a.mapped || t.agent_seq() != a.seq || !a.waiting) continue;
-          a.mapped = true;
-          if (a.seq > 1) phase.honest_maps.push_back(Ms(Clock::now() - a.sent));
-        }
+    if (s.meta.valid_data) NoteMap(s.data, phase);
+  }
+  // A patch's header is its version's: the planner, holding the version before, has the map
+  // when the patch arrives.
+  for (auto& s : patches_->Take()) {
+    if (s.meta.valid_data) NoteMap(s.data.header(), phase);
+  }
+}
+
+void FloodRun::NoteMap(const msg::MapEstimate& map, Phase& phase) {
+  if (map.session_id() == honest_->session_id) {
+    // Kriging's part of the round trip: the first map whose triggers name the reading.
+    for (const msg::MapTrigger& t : map.triggers()) {
+      for (HonestAgent& a : team_) {
+        if (a.id != t.agent_id() || a.mapped || t.agent_seq() != a.seq || !a.waiting) continue;
+        a.mapped = true;
+        if (a.seq > 1) phase.honest_maps.push_back(Ms(Clock::now() - a.sent));
       }
     }
-    if (!s.meta.valid_data || s.data.session_id() != flood_.session_id) continue;
-    const size_t count = std::min<size_t>(s.data.measurement_count(), phase.flood_sent_at.size());
-    for (; phase.flood_mapped < count; ++phase.flood_mapped) {
-      flood_latency_.push_back(Ms(Clock::now() - phase.flood_sent_at[phase.flood_mapped]));
-    }
+  }
+  if (map.session_id() != flood_.session_id) return;
+  const size_t count = std::min<size_t>(map.measurement_count(), phase.flood_sent_at.size());
+  for (; phase.flood_mapped < count; ++phase.flood_mapped) {
+    flood_latency_.push_back(Ms(Clock::now() - phase.flood_sent_at[phase.flood_mapped]));
   }
 }
 

@@ -23,6 +23,7 @@
 #include "fields/fbm.h"
 #include "launcher/supervisor.h"
 #include "metrics/map_metrics.h"
+#include "session/map_subscription.h"
 #include "session/session_spec.h"
 
 namespace bionic::launcher {
@@ -90,10 +91,10 @@ class DemoWatch {
   explicit DemoWatch(std::string session_id) : session_id_(std::move(session_id)) {}
 
   void Follow(dds::ServicePump& pump) {
-    pump.On<msg::MapEstimate>([this](auto& s) {
-      if (!s.meta.valid_data || s.data.session_id() != session_id_) return;
-      if (!have_map_ || s.data.version() > latest_.version()) {
-        latest_ = std::move(s.data);
+    session::OnMaps(pump, &maps_, [this](const msg::MapEstimate& map, const node::SampleMeta&) {
+      if (map.session_id() != session_id_) return;
+      if (!have_map_ || map.version() > latest_.version()) {
+        latest_ = map;
         have_map_ = true;
         if (scorer_ && latest_.estimate().size() == truth_.size())
           score_ = scorer_->Score(latest_.estimate());
@@ -162,6 +163,7 @@ class DemoWatch {
   std::string session_id_;
   std::map<std::string, AgentLine> agents_;
   std::set<std::string> reading_ids_;
+  session::MapAssembler maps_;
   msg::MapEstimate latest_;
   bool have_map_ = false;
   metrics::MapScore score_;

@@ -16,7 +16,8 @@ struct Profile {
   bool paced = false;       // replace a sample only once every reader has it (IsPaced)
   int reader_depth = 1;     // samples per instance a reader that wants the latest keeps
   // Keep-all up to writer_depth per instance: a sample goes from the writer's history only
-  // once every reader acknowledged it, and a write beyond is refused at once (paced topics too).
+  // once every reader acknowledged it, and a write beyond is refused at once. Paced topics
+  // have it too.
   bool keep_unacknowledged = false;
 };
 

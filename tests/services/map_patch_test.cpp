@@ -13,12 +13,25 @@
 namespace bionic::session {
 namespace {
 
-// A 4 × 3 map of session "s" from "kriging", version `version`, every cell `value`.
+// A 4 × 3 map of session "s" from "kriging", version `version`, every cell `value`. Every
+// field is set apart from its default, so that a patch's header that left one out would not
+// give the same map.
 msg::MapEstimate Map(uint64_t version, double value = 1.0) {
   msg::MapEstimate map;
   map.session_id("s");
   map.version(version);
   map.measurement_count(static_cast<uint32_t>(version * 10));
+  map.distinct_locations(static_cast<uint32_t>(version * 9));
+  map.computed_unix_ms(1765760000000LL);
+  map.provisional(true);
+  map.variogram().model("spherical");
+  map.variogram().nugget(0.01);
+  map.variogram().psill(0.2);
+  map.variogram().range_m(30.0);
+  map.variogram().shape(0.5);
+  map.variogram_fitted(true);
+  map.variogram_converged(true);
+  map.neighbourhood_nmax(64);
   map.width_cells(4);
   map.height_cells(3);
   map.cell_size_m(2.0);

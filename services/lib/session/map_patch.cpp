@@ -46,7 +46,9 @@ std::optional<msg::MapPatch> MakePatch(const msg::MapEstimate& from, const msg::
   }
   patch.session_id(to.session_id());
   patch.base_version(from.version());
-  // The header without the layers: a copy of the small fields, not of the megabytes.
+  // The header without the layers: a copy of the small fields, not of the megabytes. Every
+  // field of MapEstimate but the layers; map_patch_test's Map() sets each, so that one left
+  // out here fails its round trip.
   msg::MapEstimate& header = patch.header();
   header.session_id(to.session_id());
   header.version(to.version());
